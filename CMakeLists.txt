@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.20)
+project(pipewalker VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5's C component needs it
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PIPEWALKER_BUILD_TESTS "Build the tests" ON)
+option(PIPEWALKER_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX HL)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+# Warnings for the project's own targets only.
+add_library(pipewalker_warnings INTERFACE)
+target_compile_options(pipewalker_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+add_library(pipewalker::warnings ALIAS pipewalker_warnings)
+
+# HDF5 as an imported target (FindHDF5 on Debian gives variables).
+add_library(pipewalker_hdf5 INTERFACE)
+target_include_directories(pipewalker_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(pipewalker_hdf5 INTERFACE ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES})
+target_compile_definitions(pipewalker_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+add_library(pipewalker::hdf5 ALIAS pipewalker_hdf5)
+
+set(PIPEWALKER_VERSION_STRING ${PROJECT_VERSION})
+
+add_subdirectory(core)
+foreach(dir io sweep optim cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+if(PIPEWALKER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PIPEWALKER_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

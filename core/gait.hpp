@@ -1,0 +1,51 @@
+// pipewalker/core/gait.hpp — the alternating periodic symmetric gait of section 3.
+//
+// The foot law (3.6), (3.10), (3.11) as a function of the phase theta = t/T in [0, 1) of the
+// leg's own cycle (support on [0, 1/2), swing on [1/2, 1)), with analytic first and second
+// derivatives in theta. With tau = tau1 T fixed the law depends on theta alone (MODEL.md
+// section 5): time derivatives follow as d/dt = (1/T) d/dtheta. A time-domain form written
+// straight from (3.10) serves as an independent check (and as the paper's scan).
+// The gait constraints (3.12), (3.14), (3.17), (5.7), (5.8) decide feasibility.
+#pragma once
+
+#include <string>
+
+#include "core/model.hpp"
+
+namespace pw {
+
+// Foot of one leg in its leg frame [m], with derivatives in the phase theta (or in time).
+struct FootState {
+  double x, y;        // position (x_i, y_i)
+  double dx, dy;      // d/dtheta [m] (or d/dt [m/s] for the time-domain form)
+  double ddx, ddy;    // d2/dtheta2 [m] (or d2/dt2 [m/s^2])
+  bool supporting;    // in the support phase [0, 1/2): carries load
+};
+
+// Leg's own phase for pair k at step phase theta in [0, 1]: pairs (5,6), (7,8) run the law
+// shifted by half a period. Reduced into [0, 1), so theta = 1 is theta = 0 (periodicity, 3.5).
+double leg_phase(int pair, double theta);
+
+// Foot law in phase for pair k (touchdown x2 of that pair), (3.6), (3.10), (3.11).
+FootState foot_law_phase(const Model& model, int pair, double phase);
+
+// Foot law in time at speed v [m/s], time t in [0, T), T = s / v, written from (3.6), (3.10),
+// (3.11) with w = s (T/4 - tau)^-2 (3.9). Derivatives in time.
+FootState foot_law_time(const Model& model, int pair, double t, double v);
+
+// Gait feasibility: the constraints that make the tables' "-" cells.
+struct GaitCheck {
+  bool feasible = true;
+  std::string condition;  // empty when feasible, e.g. "(5.7) x2 of pair (1,2) = 0.14 m above 0.1289 m"
+};
+GaitCheck check_gait(const Model& model);
+
+// Bounds (5.7) on x2 and (5.8) on s for a model's l1, l2, h, tau1.
+struct GaitBounds {
+  double reach;      // L = sqrt((l1 + l2)^2 - h^2) [m], NaN if l1 + l2 < h
+  double x2_min, x2_max;  // (5.7) [m]
+  double s_max;      // (5.8) [m]
+};
+GaitBounds gait_bounds(const Model& model);
+
+}  // namespace pw

@@ -1,0 +1,83 @@
+#include "core/reactions.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pw {
+
+SupportStatics support_statics(const Model& mo, int plane, double x_front, double x_rear,
+                               double sum_Mx) {
+  const Design& d = mo.design;
+  const double a = d.a, b = d.b, P = mo.P;
+  const double S = d.g * (sum_Mx + 4.0 * (d.m1 + d.m2) * (a + b));  // (4.7)
+  const double sa = mo.sin_alpha_plane[plane], ca = mo.cos_alpha_plane[plane];
+  const double cd = mo.cos_delta;
+  SupportStatics st{};
+  st.plane = plane;
+  // (4.9)
+  const double phi1 = (S - P * (x_rear + b)) * cd * sa / (2.0 * (x_rear - x_front + b - a));
+  const double phi3 = (S - P * (x_front + a)) * cd * sa / (2.0 * (x_front - x_rear + a - b));
+  st.Phi = {phi1, -phi1, phi3, -phi3};
+  // (4.13)
+  st.nu[0] = (S - P * (x_rear + b)) / (P * (x_front - x_rear + a - b));
+  st.nu[1] = (S - P * (x_front + a)) / (P * (x_rear - x_front + b - a));
+  // The nu-term of (4.22): |X|/2 (1 + (-1)^(i-1) sign X), X = nu P cos(delta) cos(alpha).
+  for (int j = 0; j < 4; ++j) {
+    const double X = st.nu[j / 2] * P * cd * ca;
+    const double sgn = (X > 0.0) - (X < 0.0);
+    const double parity = (j % 2 == 0) ? 1.0 : -1.0;  // legs 1, 3 (5, 7): (-1)^0
+    st.N_offset[j] = 0.5 * std::abs(X) * (1.0 + parity * sgn);
+  }
+  return st;
+}
+
+namespace {
+// Largest normal force of the front and rear pair for kappa1 = k, (4.22).
+struct PairMax {
+  double front, rear;
+};
+PairMax pair_max(const SupportStatics& st, double mu, double Q, double k) {
+  const double off_f = std::max(st.N_offset[0], st.N_offset[1]);
+  const double off_r = std::max(st.N_offset[2], st.N_offset[3]);
+  const double Ff = k * Q, Fr = (0.5 - k) * Q;
+  return {std::sqrt(st.Phi[0] * st.Phi[0] + Ff * Ff) / mu + off_f,
+          std::sqrt(st.Phi[2] * st.Phi[2] + Fr * Fr) / mu + off_r};
+}
+}  // namespace
+
+double choose_kappa(const Model& mo, const SupportStatics& st, double Q) {
+  if (mo.design.solver.kappa == KappaRule::Quarter) return 0.25;
+  // max(N1..N4) over kappa1 in [0, 1/2]: the front pair's grows with kappa1, the rear's falls
+  // (both for kappa1 in [0, 1/2]); the minimum of the max is at an end or where they cross.
+  const double mu = mo.design.mu;
+  if (Q == 0.0) return 0.25;
+  const PairMax at0 = pair_max(st, mu, Q, 0.0);
+  if (at0.front >= at0.rear) return 0.0;
+  const PairMax at1 = pair_max(st, mu, Q, 0.5);
+  if (at1.rear >= at1.front) return 0.5;
+  double lo = 0.0, hi = 0.5;  // front - rear: negative at lo, positive at hi
+  for (int it = 0; it < 200 && hi - lo > 0.0; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    const PairMax m = pair_max(st, mu, Q, mid);
+    (m.front - m.rear < 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::array<FootReaction, kLegs> support_reactions(const Model& mo, const SupportStatics& st, double D) {
+  std::array<FootReaction, kLegs> r{};
+  const double Q = mo.P * mo.sin_delta + D;  // (4.1)
+  const double k1 = choose_kappa(mo, st, Q);
+  const double mu = mo.design.mu;
+  const int first = st.plane == 0 ? 0 : 4;
+  for (int j = 0; j < 4; ++j) {
+    FootReaction& f = r[first + j];
+    f.F = (j < 2 ? k1 : 0.5 - k1) * Q;                                   // (4.10), (4.12)
+    f.Phi = st.Phi[j];                                                   // (4.9)
+    f.N = std::sqrt(f.Phi * f.Phi + f.F * f.F) / mu + st.N_offset[j];    // (4.22)
+  }
+  return r;
+}
+
+}  // namespace pw

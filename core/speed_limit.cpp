@@ -1,0 +1,514 @@
+#include "core/speed_limit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/gait.hpp"
+#include "core/leg_setup.hpp"
+#include "core/polynomial.hpp"
+#include "core/step.hpp"
+
+namespace pw {
+
+std::string_view status_name(SpeedStatus s) {
+  switch (s) {
+    case SpeedStatus::Feasible: return "feasible";
+    case SpeedStatus::Infeasible: return "infeasible";
+    case SpeedStatus::AtRest: return "at_rest";
+    case SpeedStatus::Capped: return "capped";
+  }
+  return "infeasible";
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+inline std::size_t pair_index(int n, int k) { return std::size_t(n) * kPairs + k; }
+inline std::size_t joint_index(int n, int i, int j) { return (std::size_t(n) * kLegs + i) * 2 + j; }
+
+SpeedResult infeasible(std::string why) {
+  SpeedResult r;
+  r.status = SpeedStatus::Infeasible;
+  r.feasible = false;
+  r.V = std::nan("");
+  r.V_exact = std::nan("");
+  r.condition = std::move(why);
+  return r;
+}
+
+// The largest multiple of dv not above v: what the paper's scan reports (section 5).
+double round_down_to_dv(double v, double dv) {
+  double k = std::floor(v / dv);
+  if (k * dv > v) k -= 1.0;
+  if ((k + 1.0) * dv <= v) k += 1.0;
+  return std::max(0.0, k) * dv;
+}
+
+// Builds the coefficients of M(u) for every sample, leg and joint (MODEL.md section 5).
+void build_coefficients(const Model& mo, SpeedWorkspace& ws) {
+  const Design& d = mo.design;
+  const int N = d.solver.samples;
+  const LegInertia inertia = leg_inertia(mo);
+  const bool quarter = d.solver.kappa == KappaRule::Quarter;
+  ws.joints.resize(std::size_t(N + 1) * kLegs * 2);
+  ws.reaction_e.resize(std::size_t(N + 1) * 2);
+  ws.statics.resize(std::size_t(N + 1));
+  ws.D2.resize(std::size_t(N + 1));
+  if (!quarter) ws.terms.resize(std::size_t(N + 1) * kLegs);
+  const double Q0 = mo.P * mo.sin_delta;  // the speed-free part of (4.1)'s right side
+  for (int n = 0; n <= N; ++n) {
+    const PairSample* ps = &ws.pairs[pair_index(n, 0)];
+    double sum_Mx = 0.0, D2 = 0.0;
+    for (int k = 0; k < kPairs; ++k) {
+      sum_Mx += 2.0 * ps[k].Mx;
+      D2 += 2.0 * ps[k].Mx_dd;
+    }
+    const int plane = ps[0].supporting ? 0 : 1;
+    const SupportStatics st = support_statics(mo, plane, ps[front_pair(plane)].x, ps[rear_pair(plane)].x, sum_Mx);
+    ws.statics[n] = st;
+    ws.D2[n] = D2;
+    // kappa = 1/4 for both pairs: F = (Q0 + D2 u^2)/4, N = sqrt(Phi^2 + F^2)/mu + offset (4.22).
+    const double kq = 0.25;
+    for (int side = 0; side < 2; ++side) {
+      const double phi = st.Phi[2 * side];
+      ws.reaction_e[std::size_t(n) * 2 + side] = {phi * phi + kq * kq * Q0 * Q0, 2.0 * kq * kq * Q0 * D2,
+                                                 kq * kq * D2 * D2};
+    }
+    for (int i = 0; i < kLegs; ++i) {
+      const PairSample& p = ps[pair_of_leg(i)];
+      const TorqueTerms terms = torque_terms(inertia, p.trig, p.rates, mo.g_leg[i]);
+      if (!quarter) ws.terms[std::size_t(n) * kLegs + i] = terms;
+      const bool loaded = plane_of_leg(i) == plane;
+      const int jj = i - (plane == 0 ? 0 : 4);
+      for (int j = 0; j < 2; ++j) {
+        JointCoefficients& c = ws.joints[joint_index(n, i, j)];
+        c.dq = j == 0 ? p.rates.dq1 : p.rates.dq2;
+        if (loaded) {
+          c.A = terms.gravity[j] + terms.arm_F[j] * kq * Q0 + terms.arm_N[j] * st.N_offset[jj];
+          c.B = terms.inertial[j] + terms.arm_F[j] * kq * D2;
+          c.C = terms.arm_N[j] / d.mu;
+          c.reaction = n * 2 + (jj < 2 ? 0 : 1);
+        } else {
+          c.A = terms.gravity[j];
+          c.B = terms.inertial[j];
+          c.C = 0.0;
+          c.reaction = -1;
+        }
+      }
+    }
+  }
+}
+
+// Torque of joint (n, i, j) at u = 1/T.
+double torque_quarter(const SpeedWorkspace& ws, const JointCoefficients& c, double u) {
+  const double w = u * u;
+  double M = c.A + c.B * w;
+  if (c.reaction >= 0) {
+    const auto& e = ws.reaction_e[c.reaction];
+    M += c.C * std::sqrt(std::max(0.0, e[0] + e[1] * w + e[2] * w * w));
+  }
+  return M;
+}
+
+// All 16 torques of sample n at u, for any kappa rule (reactions evaluated in full).
+void torques_general(const Model& mo, const SpeedWorkspace& ws, int n, double u, double* M) {
+  const auto reac = support_reactions(mo, ws.statics[n], ws.D2[n] * u * u);
+  for (int i = 0; i < kLegs; ++i) {
+    const TorqueTerms& t = ws.terms[std::size_t(n) * kLegs + i];
+    for (int j = 0; j < 2; ++j)
+      M[2 * i + j] = t.inertial[j] * u * u + t.gravity[j] + t.arm_F[j] * reac[i].F + t.arm_N[j] * reac[i].N;
+  }
+}
+
+// One envelope condition written as g(u) = c0 + c1 u + c2 u^2 + gamma E(u) >= 0,
+// E(u) = sqrt(e0 + e1 u^2 + e2 u^4) (or absent).
+struct Condition {
+  double c0, c1, c2, gamma;
+  const std::array<double, 3>* e;  // nullptr: no square-root term
+  LimitCondition kind;
+
+  double operator()(double u) const {
+    double g = c0 + u * (c1 + c2 * u);
+    if (e) {
+      const double w = u * u;
+      g += gamma * std::sqrt(std::max(0.0, (*e)[0] + w * ((*e)[1] + (*e)[2] * w)));
+    }
+    return g;
+  }
+};
+
+// Cheap certificate that g > 0 on [0, U]: min of the polynomial part plus min of gamma E.
+bool certainly_positive(const Condition& g, double U) {
+  auto p = [&](double u) { return g.c0 + u * (g.c1 + g.c2 * u); };
+  double pmin = std::min(p(0.0), p(U));
+  if (g.c2 > 0.0) {
+    const double uv = -g.c1 / (2.0 * g.c2);
+    if (uv > 0.0 && uv < U) pmin = std::min(pmin, p(uv));
+  }
+  double term = 0.0;
+  if (g.e && g.gamma != 0.0) {
+    const auto& e = *g.e;
+    const double W = U * U;
+    const double E0 = std::sqrt(std::max(0.0, e[0]));
+    const double EU = std::sqrt(std::max(0.0, e[0] + W * (e[1] + e[2] * W)));
+    if (g.gamma > 0.0) {
+      double Emin = std::min(E0, EU);
+      if (e[2] > 0.0) {
+        const double wv = -e[1] / (2.0 * e[2]);
+        if (wv > 0.0 && wv < W) Emin = std::sqrt(std::max(0.0, e[0] - e[1] * e[1] / (4.0 * e[2])));
+      }
+      term = g.gamma * Emin;
+    } else {
+      term = g.gamma * std::max(E0, EU);
+    }
+  }
+  return pmin + term > 0.0;
+}
+
+// Bisection on g between lo (g >= 0) and hi (g < 0); returns the last admissible point.
+double bisect_condition(const Condition& g, double lo, double hi) {
+  for (int it = 0; it < 200; ++it) {
+    const double m = 0.5 * (lo + hi);
+    if (m <= lo || m >= hi) break;
+    (g(m) >= 0.0 ? lo : hi) = m;
+  }
+  return lo;
+}
+
+// First u in (0, U] at which g turns negative, or +inf. Requires g(0) >= 0.
+double first_violation(const Condition& g, double U) {
+  if (certainly_positive(g, U)) return kInf;
+  // Candidates: real roots of g, or of the squared form p^2 - gamma^2 E^2 (a quartic).
+  double poly[5] = {0, 0, 0, 0, 0};
+  int degree = 2;
+  const bool sqrt_term = g.e && g.gamma != 0.0 && ((*g.e)[1] != 0.0 || (*g.e)[2] != 0.0);
+  if (!sqrt_term) {
+    poly[0] = g.c0 + (g.e ? g.gamma * std::sqrt(std::max(0.0, (*g.e)[0])) : 0.0);
+    poly[1] = g.c1;
+    poly[2] = g.c2;
+  } else {
+    const auto& e = *g.e;
+    const double g2 = g.gamma * g.gamma;
+    degree = 4;
+    poly[0] = g.c0 * g.c0 - g2 * e[0];
+    poly[1] = 2.0 * g.c0 * g.c1;
+    poly[2] = g.c1 * g.c1 + 2.0 * g.c0 * g.c2 - g2 * e[1];
+    poly[3] = 2.0 * g.c1 * g.c2;
+    poly[4] = g.c2 * g.c2 - g2 * e[2];
+  }
+  double roots[4];
+  const int nr = real_roots_in(poly, degree, 0.0, U, roots);
+  // g changes sign only at candidates: test each interval between them at its midpoint.
+  double last_ok = 0.0, a = 0.0;
+  for (int k = 0; k <= nr; ++k) {
+    const double b = k < nr ? roots[k] : U;
+    if (b <= a) continue;
+    const double mid = 0.5 * (a + b);
+    if (g(mid) < 0.0) return bisect_condition(g, last_ok, mid);
+    last_ok = mid;
+    a = b;
+  }
+  if (g(U) < 0.0) return bisect_condition(g, last_ok, U);
+  return kInf;
+}
+
+// Conditions of (5.6) for a joint with torque M(u) = A + B u^2 + C E(u) and q' = u dq.
+int joint_conditions(const DriveLimits& dl, const JointCoefficients& c, const std::array<double, 3>* e,
+                     Condition* out) {
+  const double A = c.A, B = c.B, C = c.C;
+  const double Mc = dl.current_torque, Mb = dl.braking_torque, M0 = dl.stall_torque;
+  const double k = M0 * std::abs(c.dq) / dl.max_speed;  // slope of the motor line in u
+  auto upper = [&](double b0, double b1, LimitCondition kind) {  // b0 - b1 u - M >= 0
+    return Condition{b0 - A, -b1, -B, -C, e, kind};
+  };
+  auto lower = [&](double b0, double b1, LimitCondition kind) {  // M + b0 - b1 u >= 0
+    return Condition{A + b0, -b1, B, C, e, kind};
+  };
+  int n = 0;
+  if (c.dq > 0.0) {
+    out[n++] = upper(Mc, 0.0, LimitCondition::CurrentLimit);
+    out[n++] = upper(M0, k, LimitCondition::MotorLine);
+    out[n++] = lower(Mb, 0.0, LimitCondition::BrakingLimit);
+  } else if (c.dq < 0.0) {
+    out[n++] = upper(Mb, 0.0, LimitCondition::BrakingLimit);
+    out[n++] = lower(Mc, 0.0, LimitCondition::CurrentLimit);
+    out[n++] = lower(M0, k, LimitCondition::MotorLine);
+  } else {
+    out[n++] = upper(Mc, 0.0, LimitCondition::CurrentLimit);
+    out[n++] = lower(Mc, 0.0, LimitCondition::CurrentLimit);
+  }
+  return n;
+}
+
+struct Candidate {
+  double u = kInf;
+  BindingLimit binding;
+};
+
+void take(Candidate& best, double u, int n, int i, int j, LimitCondition cond, int N) {
+  if (u < best.u) {
+    best.u = u;
+    best.binding = {i, j, cond, n, double(n) / double(N)};
+  }
+}
+
+// Margins at u for every joint: smallest slack over samples.
+void fill_margins(const Model& mo, const SpeedWorkspace& ws, double u, SpeedResult& r) {
+  const int N = mo.design.solver.samples;
+  const bool quarter = mo.design.solver.kappa == KappaRule::Quarter;
+  for (auto& a : r.speed_margin) a = {kInf, kInf};
+  for (auto& a : r.torque_margin) a = {kInf, kInf};
+  double M[kLegs * 2];
+  for (int n = 0; n <= N; ++n) {
+    if (!quarter) torques_general(mo, ws, n, u, M);
+    for (int i = 0; i < kLegs; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
+        const double Mij = quarter ? torque_quarter(ws, c, u) : M[2 * i + j];
+        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, Mij);
+        r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
+        r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
+      }
+  }
+}
+
+// At rest (u = 0, q' = 0) the envelope is |M| <= Mc: the first violation found, if any.
+bool rest_violation(const Model& mo, const SpeedWorkspace& ws, BindingLimit& where) {
+  const int N = mo.design.solver.samples;
+  const bool quarter = mo.design.solver.kappa == KappaRule::Quarter;
+  double M[kLegs * 2];
+  for (int n = 0; n <= N; ++n) {
+    if (!quarter) torques_general(mo, ws, n, 0.0, M);
+    for (int i = 0; i < kLegs; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const double Mij = quarter ? torque_quarter(ws, ws.joints[joint_index(n, i, j)], 0.0) : M[2 * i + j];
+        if (!(std::abs(Mij) <= drive_of(mo, j).current_torque)) {
+          where = {i, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
+          return true;
+        }
+      }
+  }
+  return false;
+}
+
+// Kappa "minmax": the reactions are not of the closed form, so each sample's smallest slack
+// h_n(u) is bracketed on a uniform grid of kGrid points over (0, U] and the first sign change
+// bisected. A violation window narrower than U / kGrid at one sample could be stepped over.
+constexpr int kGrid = 64;
+void solve_general(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
+  const int N = mo.design.solver.samples;
+  double M[kLegs * 2];
+  auto slack = [&](int n, double u, int& leg, int& joint, LimitCondition& cond) {
+    torques_general(mo, ws, n, u, M);
+    double h = kInf;
+    for (int i = 0; i < kLegs; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
+        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, M[2 * i + j]);
+        if (s.torque < h) {
+          h = s.torque;
+          leg = i;
+          joint = j;
+          cond = s.torque_condition;
+        }
+      }
+    return h;
+  };
+  for (int n = 0; n <= N; ++n) {
+    const double U = best.u;
+    int leg = -1, joint = -1;
+    LimitCondition cond = LimitCondition::None;
+    double lo = 0.0;
+    for (int k = 1; k <= kGrid; ++k) {
+      const double u = U * double(k) / kGrid;
+      if (slack(n, u, leg, joint, cond) < 0.0) {
+        double hi = u;
+        for (int it = 0; it < 200; ++it) {
+          const double m = 0.5 * (lo + hi);
+          if (m <= lo || m >= hi) break;
+          int l2, j2;
+          LimitCondition c2;
+          if (slack(n, m, l2, j2, c2) >= 0.0) lo = m;
+          else hi = m;
+        }
+        slack(n, hi, leg, joint, cond);
+        take(best, lo, n, leg, joint, cond, N);
+        break;
+      }
+      lo = u;
+    }
+  }
+}
+
+}  // namespace
+
+bool kinematic_pass(const Model& mo, SpeedWorkspace& ws) {
+  const Design& d = mo.design;
+  const int N = d.solver.samples;
+  const LegLengths len = leg_lengths(mo);
+  const LegInertia inertia = leg_inertia(mo);
+  ws.pairs.resize(std::size_t(N + 1) * kPairs);
+  ws.bad_sample = ws.bad_pair = -1;
+  for (int n = 0; n <= N; ++n) {
+    const double theta = double(n) / double(N);
+    for (int k = 0; k < kPairs; ++k) {
+      const FootState f = foot_law_phase(mo, k, leg_phase(k, theta));
+      const auto ik = inverse_kinematics(len, f.x, f.y, d.gamma[k]);
+      if (!ik) {
+        ws.bad_sample = n;
+        ws.bad_pair = k;
+        return false;
+      }
+      PairSample& p = ws.pairs[pair_index(n, k)];
+      p.trig = *ik;
+      p.rates = joint_rates(len, p.trig, f.dx, f.dy, f.ddx, f.ddy);
+      p.x = f.x;
+      p.Mx = leg_mass_moment(inertia, p.trig).Mx;
+      p.Mx_dd = leg_mass_moment_x_dd(inertia, p.trig, p.rates);
+      p.supporting = f.supporting;
+    }
+  }
+  return true;
+}
+
+namespace {
+SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok) {
+  ok = false;
+  const GaitCheck gc = check_gait(mo);
+  if (!gc.feasible) return infeasible(gc.condition);
+  if (!kinematic_pass(mo, ws)) {
+    char b[128];
+    std::snprintf(b, sizeof b, "(1.6) foot of pair %d out of reach at t/T = %.6g", ws.bad_pair + 1,
+                  double(ws.bad_sample) / mo.design.solver.samples);
+    return infeasible(b);
+  }
+  build_coefficients(mo, ws);
+  ok = true;
+  return {};
+}
+}  // namespace
+
+SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws) {
+  bool ok = false;
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok);
+  if (!ok) return r;
+  const Design& d = mo.design;
+  const int N = d.solver.samples;
+  r.feasible = true;
+  r.trials = 1;
+
+  BindingLimit rest;
+  if (rest_violation(mo, ws, rest)) {
+    r.status = SpeedStatus::AtRest;
+    r.V = r.V_exact = 0.0;
+    r.binding = rest;
+    fill_margins(mo, ws, 0.0, r);
+    return r;
+  }
+
+  Candidate best;
+  best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
+  // (5.5): closed form.
+  for (int n = 0; n <= N; ++n)
+    for (int i = 0; i < kLegs; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const double dq = ws.joints[joint_index(n, i, j)].dq;
+        if (dq != 0.0) take(best, drive_of(mo, j).max_speed / std::abs(dq), n, i, j, LimitCondition::SpeedLimit, N);
+      }
+  // (5.6)
+  if (d.solver.kappa == KappaRule::Quarter) {
+    Condition conds[3];
+    for (int n = 0; n <= N; ++n)
+      for (int i = 0; i < kLegs; ++i)
+        for (int j = 0; j < 2; ++j) {
+          const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
+          const std::array<double, 3>* e = c.reaction >= 0 ? &ws.reaction_e[c.reaction] : nullptr;
+          const int nc = joint_conditions(drive_of(mo, j), c, e, conds);
+          for (int k = 0; k < nc; ++k) take(best, first_violation(conds[k], best.u), n, i, j, conds[k].kind, N);
+        }
+  } else {
+    solve_general(mo, ws, best);
+  }
+
+  if (best.binding.leg < 0) {
+    r.status = SpeedStatus::Capped;
+    r.V_exact = r.V = d.solver.v_max;
+    best.u = d.solver.v_max / d.s;
+  } else {
+    r.status = SpeedStatus::Feasible;
+    r.V_exact = best.u * d.s;
+    r.V = round_down_to_dv(r.V_exact, d.solver.dv);
+    r.binding = best.binding;
+  }
+  fill_margins(mo, ws, best.u, r);
+  return r;
+}
+
+SpeedResult max_speed_scan(const Model& mo) {
+  SpeedWorkspace ws;
+  bool ok = false;
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok);
+  if (!ok) return r;
+  const Design& d = mo.design;
+  r.feasible = true;
+  r.V_exact = std::nan("");
+  BindingLimit rest;
+  if (rest_violation(mo, ws, rest)) {  // v_0 = 0
+    r.status = SpeedStatus::AtRest;
+    r.V = 0.0;
+    r.binding = rest;
+    fill_margins(mo, ws, 0.0, r);
+    return r;
+  }
+  // v_k = k dv until a limit breaks; V = v_(K-1) (section 5).
+  StepTrajectory last;
+  for (long k = 1;; ++k) {
+    const double v = double(k) * d.solver.dv;
+    r.trials = int(k);
+    if (v > d.solver.v_max) {
+      r.status = SpeedStatus::Capped;
+      r.V = double(k - 1) * d.solver.dv;
+      break;
+    }
+    StepTrajectory step = simulate_step(mo, v);
+    const LimitsCheck c = check_limits(mo, step);
+    if (!c.ok) {
+      r.status = SpeedStatus::Feasible;
+      r.V = double(k - 1) * d.solver.dv;
+      r.binding = {c.leg, c.joint, static_cast<LimitCondition>(c.condition), c.sample,
+                   double(c.sample) / d.solver.samples};
+      break;
+    }
+    last = std::move(step);
+  }
+  // Margins at V, from the step simulated there.
+  if (r.V > 0.0 && last.n_samples > 0) {
+    for (auto& a : r.speed_margin) a = {kInf, kInf};
+    for (auto& a : r.torque_margin) a = {kInf, kInf};
+    for (int n = 0; n < last.n_samples; ++n)
+      for (int i = 0; i < kLegs; ++i)
+        for (int j = 0; j < 2; ++j) {
+          const std::size_t idx = StepTrajectory::at(n, i, j);
+          const EnvelopeSlack s = envelope_slack(drive_of(mo, j), last.qdot[idx], last.torque[idx]);
+          r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
+          r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
+        }
+  } else {
+    fill_margins(mo, ws, 0.0, r);
+  }
+  return r;
+}
+
+SpeedResult max_speed(const Model& mo, SpeedWorkspace& ws) {
+  return mo.design.solver.mode == SpeedMode::Scan ? max_speed_scan(mo) : max_speed_exact(mo, ws);
+}
+
+SpeedResult max_speed(const Model& mo) {
+  SpeedWorkspace ws;
+  return max_speed(mo, ws);
+}
+
+}  // namespace pw

@@ -1,0 +1,111 @@
+#include "core/step.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/drive_limits.hpp"
+#include "core/gait.hpp"
+#include "core/leg_setup.hpp"
+#include "core/reactions.hpp"
+
+namespace pw {
+
+StepTrajectory simulate_step(const Model& mo, double v) {
+  const Design& d = mo.design;
+  const int N = d.solver.samples;
+  const LegLengths len = leg_lengths(mo);
+  const LegInertia inertia = leg_inertia(mo);
+
+  StepTrajectory st;
+  st.n_samples = N + 1;
+  st.speed = v;
+  st.period = d.s / v;
+  const double T = st.period;
+  const std::size_t rows = std::size_t(N) + 1;
+  st.t.assign(rows, 0.0);
+  for (auto* a : {&st.q, &st.qdot, &st.qddot, &st.torque, &st.foot}) a->assign(rows * kLegs * 2, 0.0);
+  st.reaction.assign(rows * kLegs * 3, 0.0);
+  st.supporting.assign(rows * kLegs, 0);
+
+  for (int n = 0; n <= N; ++n) {
+    const double theta = double(n) / double(N);
+    const double t = theta * T;
+    st.t[n] = t;
+    JointTrig trig[kPairs];
+    JointRates rates[kPairs];
+    FootState foot[kPairs];
+    double sum_Mx = 0.0, D = 0.0;
+    for (int k = 0; k < kPairs; ++k) {
+      double tl = k >= 2 ? t + 0.5 * T : t;  // pairs (5,6), (7,8): half a period later
+      while (tl >= T) tl -= T;               // periodic (3.5): t = T is t = 0
+      foot[k] = foot_law_time(mo, k, tl, v);
+      const auto ik = inverse_kinematics(len, foot[k].x, foot[k].y, d.gamma[k]);
+      if (!ik) {
+        st.ok = false;
+        char b[160];
+        std::snprintf(b, sizeof b, "(1.6) foot of pair %d at (%.6g, %.6g) m out of reach at t/T = %.6g",
+                      k + 1, foot[k].x, foot[k].y, theta);
+        st.problem = b;
+        return st;
+      }
+      trig[k] = *ik;
+      rates[k] = joint_rates(len, trig[k], foot[k].dx, foot[k].dy, foot[k].ddx, foot[k].ddy);
+      const LegMassMoment mm = leg_mass_moment(inertia, trig[k]);
+      sum_Mx += 2.0 * mm.Mx;  // both legs of a pair: same x-moment (3.2)
+      D += 2.0 * leg_mass_moment_x_dd(inertia, trig[k], rates[k]);
+    }
+    const int plane = foot[0].supporting ? 0 : 1;
+    const SupportStatics statics =
+        support_statics(mo, plane, foot[front_pair(plane)].x, foot[rear_pair(plane)].x, sum_Mx);
+    const auto reac = support_reactions(mo, statics, D);
+
+    for (int i = 0; i < kLegs; ++i) {
+      const int k = pair_of_leg(i);
+      const TorqueTerms terms = torque_terms(inertia, trig[k], rates[k], mo.g_leg[i]);
+      const auto M = drive_torques(terms, reac[i].F, reac[i].N);
+      double q1, q2;
+      angles_of(trig[k], q1, q2);
+      const double qv[2] = {q1, q2}, qd[2] = {rates[k].dq1, rates[k].dq2},
+                   qdd[2] = {rates[k].ddq1, rates[k].ddq2}, fp[2] = {foot[k].x, foot[k].y};
+      for (int j = 0; j < 2; ++j) {
+        const std::size_t idx = StepTrajectory::at(n, i, j);
+        st.q[idx] = qv[j];
+        st.qdot[idx] = qd[j];
+        st.qddot[idx] = qdd[j];
+        st.torque[idx] = M[j];
+        st.foot[idx] = fp[j];
+      }
+      const std::size_t r = (std::size_t(n) * kLegs + i) * 3;
+      st.reaction[r] = reac[i].F;
+      st.reaction[r + 1] = reac[i].N;
+      st.reaction[r + 2] = reac[i].Phi;
+      st.supporting[std::size_t(n) * kLegs + i] = plane_of_leg(i) == plane ? 1 : 0;
+    }
+  }
+  return st;
+}
+
+LimitsCheck check_limits(const Model& mo, const StepTrajectory& step) {
+  LimitsCheck c;
+  if (!step.ok) {
+    c.ok = false;
+    return c;
+  }
+  for (int n = 0; n < step.n_samples; ++n)
+    for (int i = 0; i < kLegs; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const std::size_t idx = StepTrajectory::at(n, i, j);
+        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), step.qdot[idx], step.torque[idx]);
+        if (!s.ok()) {
+          c.ok = false;
+          c.sample = n;
+          c.leg = i;
+          c.joint = j;
+          c.condition = static_cast<int>(!(s.speed >= 0.0) ? LimitCondition::SpeedLimit : s.torque_condition);
+          return c;
+        }
+      }
+  return c;
+}
+
+}  // namespace pw

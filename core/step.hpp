@@ -1,0 +1,47 @@
+// pipewalker/core/step.hpp — one step of the gait at a given speed, in the time domain.
+//
+// Samples t_n = n T / samples, n = 0..samples, T = s / v. At each sample: the foot law (3.10),
+// (3.11) in time, joint angles by (1.5), rates through the Jacobian, the support reactions
+// (4.9)-(4.22) and the drive torques (2.16). This is the paper's simulation; scan mode calls it
+// once per trial speed, and it is the independent reference for the exact mode's coefficients.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/model.hpp"
+
+namespace pw {
+
+// Shapes are given as [dims]; storage is row-major, contiguous.
+struct StepTrajectory {
+  int n_samples = 0;         // samples + 1 rows
+  double speed = 0.0;        // v [m/s]
+  double period = 0.0;       // T = s / v [s]
+  std::vector<double> t;         // [n]          time [s]
+  std::vector<double> q;         // [n][8][2]    joint angles (hip q1, knee q2) [rad]
+  std::vector<double> qdot;      // [n][8][2]    [rad/s]
+  std::vector<double> qddot;     // [n][8][2]    [rad/s^2]
+  std::vector<double> torque;    // [n][8][2]    drive torques M1, M2 [N m]
+  std::vector<double> foot;      // [n][8][2]    foot (x_i, y_i) in the leg frame [m]
+  std::vector<double> reaction;  // [n][8][3]    wall force (F, N, Phi) in the leg frame [N]
+  std::vector<unsigned char> supporting;  // [n][8]  1 while the leg carries load
+
+  bool ok = true;       // false if a foot left the reach (1.6) or a knee stretched
+  std::string problem;  // why not ok
+
+  static std::size_t at(int n, int leg, int joint) { return (std::size_t(n) * kLegs + leg) * 2 + joint; }
+};
+
+// Simulates one step at speed v > 0. Gait feasibility is not checked here (see check_gait).
+StepTrajectory simulate_step(const Model& model, double v);
+
+// Whether every joint at every sample of `step` meets (5.5)-(5.6); if not, the first violation.
+struct LimitsCheck {
+  bool ok = true;
+  int sample = -1, leg = -1, joint = -1;
+  int condition = 0;  // LimitCondition
+};
+LimitsCheck check_limits(const Model& model, const StepTrajectory& step);
+
+}  // namespace pw

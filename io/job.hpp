@@ -1,0 +1,83 @@
+// pipewalker/io/job.hpp — a job file: a design description plus study settings.
+//
+// A job is a TOML file (toml++). Design keys (robot.*, mass.*, pipe.*, gait.*, env.*, drives.*,
+// solver.*) default to the paper's values with MODEL.md's corrections, so a job holds only what
+// differs. Study tables: [sweep] (axes), [output] (file, trajectories), [optimize].
+// Every problem in a job is reported as pw::InputError naming the file and line or the key,
+// and what was expected; the CLI turns it into exit code 2.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/design.hpp"
+
+namespace pw {
+
+// Bad input: message already names the file/line or key and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One sweep axis over a numeric parameter key (core/parameters.hpp): explicit values, or a
+// range from..to (inclusive, robust to rounding) by step.
+struct SweepAxis {
+  std::string key;            // e.g. "gait.s", "gait.x2", "gait.x2[2]"
+  std::vector<double> values; // the resolved grid values, in order
+};
+
+struct SweepSpec {
+  std::vector<SweepAxis> axes;  // Cartesian product in this order; last axis varies fastest
+  bool present() const { return !axes.empty(); }
+};
+
+enum class TrajectoryOutput { None, Best, All };
+
+struct OutputSpec {
+  std::string file;  // empty: default under results/ named after the job file
+  TrajectoryOutput trajectories = TrajectoryOutput::None;
+  int best = 10;     // K for trajectories = "best"
+};
+
+struct OptimizeVariable {
+  std::string key;
+  double lower, upper;
+};
+
+struct OptimizeSpec {
+  bool present = false;
+  std::string method = "cobyla";   // "cobyla", "neldermead", "bobyqa", "sbplx"
+  std::vector<OptimizeVariable> variables;
+  int best = 5;                     // starts: the best K designs of a sweep file (--from)
+  std::vector<std::vector<double>> starts;  // or listed points, one value per variable
+  double xtol_rel = 1e-6;
+  double ftol_rel = 1e-9;
+  int max_evaluations = 2000;
+};
+
+struct Job {
+  std::string path;     // as given
+  std::string text;     // the job file's full text (stored in outputs)
+  std::vector<std::string> overrides;  // --set KEY=VALUE, in order (also stored)
+  Design design;        // with overrides applied
+  SweepSpec sweep;
+  OutputSpec output;
+  OptimizeSpec optimize;
+};
+
+// Reads and validates a job file, applying `overrides` ("KEY=VALUE", VALUE in TOML syntax) after
+// the file. Throws InputError.
+Job load_job(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The same from text (path used in messages only).
+Job parse_job(const std::string& text, const std::string& path,
+              const std::vector<std::string>& overrides = {});
+
+// Canonical fingerprint of a job's content (text + overrides), for resume and merge checks.
+std::uint64_t job_fingerprint(const Job& job);
+
+}  // namespace pw
