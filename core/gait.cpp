@@ -26,8 +26,10 @@ double leg_phase(int pair, double theta) {
   return p;
 }
 
-FootState foot_law_phase(const Model& mo, int pair, double ph) {
-  const double s = mo.design.s, x2 = mo.design.x2[pair], tau = mo.tau1;
+FootState foot_law_phase(const Model& mo, int pair, double ph) { return foot_law_at(mo, mo.design.x2[pair], ph); }
+
+FootState foot_law_at(const Model& mo, double x2, double ph) {
+  const double s = mo.design.s, tau = mo.tau1;
   const double x1 = x2 - 0.5 * s;                 // lift-off
   const double quarter = 0.25 - tau;              // T/4 - tau, in periods
   const double W = s / (quarter * quarter);       // w T^2, (3.9)

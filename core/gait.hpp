@@ -28,6 +28,8 @@ double leg_phase(int pair, double theta);
 
 // Foot law in phase for pair k (touchdown x2 of that pair), (3.6), (3.10), (3.11).
 FootState foot_law_phase(const Model& model, int pair, double phase);
+// The same for a given touchdown position x2 [m].
+FootState foot_law_at(const Model& model, double x2, double phase);
 
 // Foot law in time at speed v [m/s], time t in [0, T), T = s / v, written from (3.6), (3.10),
 // (3.11) with w = s (T/4 - tau)^-2 (3.9). Derivatives in time.

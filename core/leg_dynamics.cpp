@@ -28,6 +28,12 @@ double leg_mass_moment_x_dd(const LegInertia& L, const JointTrig& t, const Joint
 
 TorqueTerms torque_terms(const LegInertia& L, const JointTrig& t, const JointRates& r,
                          const std::array<double, 2>& g_leg) {
+  TorqueTerms out = motion_terms(L, t, r);
+  out.gravity = gravity_torque(leg_mass_moment(L, t), g_leg);
+  return out;
+}
+
+TorqueTerms motion_terms(const LegInertia& L, const JointTrig& t, const JointRates& r) {
   // (2.13)-(2.16)
   const double c = L.a2 * t.c2 + L.b2 * t.s2;
   const double cd = -L.a2 * t.s2 + L.b2 * t.c2;  // dc/dq2
@@ -37,13 +43,15 @@ TorqueTerms torque_terms(const LegInertia& L, const JointTrig& t, const JointRat
   out.inertial[0] = J11 * r.ddq1 - J12 * r.ddq2 + L.m2 * L.l1 * cd * (2.0 * r.dq1 * r.dq2 - r.dq2 * r.dq2);
   out.inertial[1] = L.I2 * r.ddq2 - J12 * r.ddq1 - L.m2 * L.l1 * cd * r.dq1 * r.dq1;
   // Pi = -(gx Mx + gy My) (2.14)
-  const LegMassMoment m = leg_mass_moment(L, t);
-  out.gravity[0] = -(g_leg[0] * m.dMx_dq1 + g_leg[1] * m.dMy_dq1);
-  out.gravity[1] = -(g_leg[0] * m.dMx_dq2 + g_leg[1] * m.dMy_dq2);
+  out.gravity = {0.0, 0.0};
   // Generalised forces of the wall's (F, N) on the foot, (2.15), moved to the torque side.
   out.arm_F = {-(L.l1 * t.c1 + L.l2 * t.cp), L.l2 * t.cp};
   out.arm_N = {-(L.l1 * t.s1 + L.l2 * t.sp), L.l2 * t.sp};
   return out;
+}
+
+std::array<double, 2> gravity_torque(const LegMassMoment& m, const std::array<double, 2>& g_leg) {
+  return {-(g_leg[0] * m.dMx_dq1 + g_leg[1] * m.dMy_dq1), -(g_leg[0] * m.dMx_dq2 + g_leg[1] * m.dMy_dq2)};
 }
 
 std::array<double, 2> drive_torques(const TorqueTerms& k, double F, double N) {

@@ -47,6 +47,12 @@ struct TorqueTerms {
 TorqueTerms torque_terms(const LegInertia& leg, const JointTrig& trig, const JointRates& rates,
                          const std::array<double, 2>& g_leg);
 
+// The same without gravity (gravity = 0), for callers that add gravity_torque themselves.
+TorqueTerms motion_terms(const LegInertia& leg, const JointTrig& trig, const JointRates& rates);
+
+// dPi/dq1, dPi/dq2 of (2.14) for gravity g_leg in the leg frame [N m].
+std::array<double, 2> gravity_torque(const LegMassMoment& mm, const std::array<double, 2>& g_leg);
+
 // M = inertial + gravity + arm_F F + arm_N N for both joints [N m].
 std::array<double, 2> drive_torques(const TorqueTerms& terms, double F, double N);
 

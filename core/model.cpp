@@ -36,6 +36,8 @@ Model make_model(const Design& d) {
     }
     mo.g_leg[i] = {gx, yi};
   }
+  // Legs of a pair mirror each other: the speed limit's coefficient pass relies on it.
+  for (int i = 0; i < kLegs; i += 2) mo.g_leg[i + 1][1] = -mo.g_leg[i][1];
 
   mo.P = (d.m + 8.0 * (d.m1 + d.m2)) * d.g;
   mo.sin_delta = sd;

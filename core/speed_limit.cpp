@@ -47,70 +47,106 @@ double round_down_to_dv(double v, double dv) {
   return std::max(0.0, k) * dv;
 }
 
-// Builds the coefficients of M(u) for every sample, leg and joint (MODEL.md section 5).
-void build_coefficients(const Model& mo, SpeedWorkspace& ws) {
+// What the coefficient pass finds on its way: the first joint beyond its envelope at rest
+// (|M| <= Mc at q' = 0), and per joint type the largest |dq/dtheta| for the speed limit (5.5).
+struct BuildSummary {
+  bool rest_broken = false;
+  BindingLimit rest;
+  double dq_max[2] = {0.0, 0.0};
+  int n_max[2] = {-1, -1}, leg_max[2] = {-1, -1};
+};
+
+// Builds the coefficients of M(u) for every sample, leg and joint (MODEL.md section 5), and
+// E at rest per supporting pair.
+BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
   const Design& d = mo.design;
   const int N = d.solver.samples;
   const LegInertia inertia = leg_inertia(mo);
   const bool quarter = d.solver.kappa == KappaRule::Quarter;
   ws.joints.resize(std::size_t(N + 1) * kLegs * 2);
   ws.reaction_e.resize(std::size_t(N + 1) * 2);
+  ws.E0.resize(std::size_t(N + 1) * 2);
   ws.statics.resize(std::size_t(N + 1));
   ws.D2.resize(std::size_t(N + 1));
   if (!quarter) ws.terms.resize(std::size_t(N + 1) * kLegs);
   const double Q0 = mo.P * mo.sin_delta;  // the speed-free part of (4.1)'s right side
+  constexpr double kq = 0.25;             // kappa1 = kappa2 = 1/4 (4.10), (4.12)
+  const double inv_mu = 1.0 / d.mu;
+  const double Mc[2] = {d.hip.current_torque, d.knee.current_torque};
+  BuildSummary sum;
   for (int n = 0; n <= N; ++n) {
-    const PairSample* ps = &ws.pairs[pair_index(n, 0)];
+    const PairSample* ps[kPairs];
     double sum_Mx = 0.0, D2 = 0.0;
     for (int k = 0; k < kPairs; ++k) {
-      sum_Mx += 2.0 * ps[k].Mx;
-      D2 += 2.0 * ps[k].Mx_dd;
+      ps[k] = &pair_sample(ws, N, n, k);
+      sum_Mx += 2.0 * ps[k]->mm.Mx;  // both legs of a pair: same x-moment (3.2)
+      D2 += 2.0 * ps[k]->Mx_dd;
     }
-    const int plane = ps[0].supporting ? 0 : 1;
-    const SupportStatics st = support_statics(mo, plane, ps[front_pair(plane)].x, ps[rear_pair(plane)].x, sum_Mx);
+    const int plane = ps[0]->supporting ? 0 : 1;
+    const SupportStatics st = support_statics(mo, plane, ps[front_pair(plane)]->x, ps[rear_pair(plane)]->x, sum_Mx);
     ws.statics[n] = st;
     ws.D2[n] = D2;
-    // kappa = 1/4 for both pairs: F = (Q0 + D2 u^2)/4, N = sqrt(Phi^2 + F^2)/mu + offset (4.22).
-    const double kq = 0.25;
+    // F = (Q0 + D2 u^2)/4, N = sqrt(Phi^2 + F^2)/mu + offset (4.22).
+    double E0[2];
     for (int side = 0; side < 2; ++side) {
       const double phi = st.Phi[2 * side];
-      ws.reaction_e[std::size_t(n) * 2 + side] = {phi * phi + kq * kq * Q0 * Q0, 2.0 * kq * kq * Q0 * D2,
-                                                 kq * kq * D2 * D2};
+      const double e0 = phi * phi + kq * kq * Q0 * Q0;
+      ws.reaction_e[std::size_t(n) * 2 + side] = {e0, 2.0 * kq * kq * Q0 * D2, kq * kq * D2 * D2};
+      E0[side] = ws.E0[std::size_t(n) * 2 + side] = std::sqrt(e0);
     }
-    for (int i = 0; i < kLegs; ++i) {
-      const PairSample& p = ps[pair_of_leg(i)];
-      const TorqueTerms terms = torque_terms(inertia, p.trig, p.rates, mo.g_leg[i]);
-      if (!quarter) ws.terms[std::size_t(n) * kLegs + i] = terms;
-      const bool loaded = plane_of_leg(i) == plane;
-      const int jj = i - (plane == 0 ? 0 : 4);
-      for (int j = 0; j < 2; ++j) {
-        JointCoefficients& c = ws.joints[joint_index(n, i, j)];
-        c.dq = j == 0 ? p.rates.dq1 : p.rates.dq2;
-        if (loaded) {
-          c.A = terms.gravity[j] + terms.arm_F[j] * kq * Q0 + terms.arm_N[j] * st.N_offset[jj];
-          c.B = terms.inertial[j] + terms.arm_F[j] * kq * D2;
-          c.C = terms.arm_N[j] / d.mu;
-          c.reaction = n * 2 + (jj < 2 ? 0 : 1);
-        } else {
-          c.A = terms.gravity[j];
-          c.B = terms.inertial[j];
-          c.C = 0.0;
-          c.reaction = -1;
+    for (int k = 0; k < kPairs; ++k) {
+      const PairSample& p = *ps[k];
+      TorqueTerms terms = motion_terms(inertia, p.trig, p.rates);
+      const double dq[2] = {p.rates.dq1, p.rates.dq2};
+      for (int j = 0; j < 2; ++j)
+        if (std::abs(dq[j]) > sum.dq_max[j]) {
+          sum.dq_max[j] = std::abs(dq[j]);
+          sum.n_max[j] = n;
+          sum.leg_max[j] = 2 * k;
+        }
+      // Gravity: the partner leg's frame mirrors y (G2 = diag(1, -1, -1), ...), (1.1).
+      const double gx = mo.g_leg[2 * k][0], gy = mo.g_leg[2 * k][1];
+      const double grav_x[2] = {-gx * p.mm.dMx_dq1, -gx * p.mm.dMx_dq2};
+      const double grav_y[2] = {-gy * p.mm.dMy_dq1, -gy * p.mm.dMy_dq2};
+      for (int leg = 2 * k; leg < 2 * k + 2; ++leg) {
+        const double sy = leg == 2 * k ? 1.0 : -1.0;
+        terms.gravity = {grav_x[0] + sy * grav_y[0], grav_x[1] + sy * grav_y[1]};
+        if (!quarter) ws.terms[std::size_t(n) * kLegs + leg] = terms;
+        const bool loaded = plane_of_leg(leg) == plane;
+        const int jj = leg - (plane == 0 ? 0 : 4);
+        for (int j = 0; j < 2; ++j) {
+          JointCoefficients& c = ws.joints[joint_index(n, leg, j)];
+          c.dq = dq[j];
+          double M_rest;
+          if (loaded) {
+            c.A = terms.gravity[j] + terms.arm_F[j] * kq * Q0 + terms.arm_N[j] * st.N_offset[jj];
+            c.B = terms.inertial[j] + terms.arm_F[j] * kq * D2;
+            c.C = terms.arm_N[j] * inv_mu;
+            c.reaction = n * 2 + (jj < 2 ? 0 : 1);
+            M_rest = c.A + c.C * E0[jj < 2 ? 0 : 1];
+          } else {
+            c.A = terms.gravity[j];
+            c.B = terms.inertial[j];
+            c.C = 0.0;
+            c.reaction = -1;
+            M_rest = c.A;
+          }
+          if (quarter && !sum.rest_broken && !(std::abs(M_rest) <= Mc[j])) {
+            sum.rest_broken = true;
+            sum.rest = {leg, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
+          }
         }
       }
     }
   }
+  return sum;
 }
 
-// Torque of joint (n, i, j) at u = 1/T.
-double torque_quarter(const SpeedWorkspace& ws, const JointCoefficients& c, double u) {
+// E(u) of reaction entry r.
+inline double reaction_E(const SpeedWorkspace& ws, int r, double u) {
+  const auto& e = ws.reaction_e[r];
   const double w = u * u;
-  double M = c.A + c.B * w;
-  if (c.reaction >= 0) {
-    const auto& e = ws.reaction_e[c.reaction];
-    M += c.C * std::sqrt(std::max(0.0, e[0] + e[1] * w + e[2] * w * w));
-  }
-  return M;
+  return std::sqrt(std::max(0.0, e[0] + w * (e[1] + e[2] * w)));
 }
 
 // All 16 torques of sample n at u, for any kappa rule (reactions evaluated in full).
@@ -264,10 +300,12 @@ void fill_margins(const Model& mo, const SpeedWorkspace& ws, double u, SpeedResu
   double M[kLegs * 2];
   for (int n = 0; n <= N; ++n) {
     if (!quarter) torques_general(mo, ws, n, u, M);
+    const double E[2] = {reaction_E(ws, 2 * n, u), reaction_E(ws, 2 * n + 1, u)};
     for (int i = 0; i < kLegs; ++i)
       for (int j = 0; j < 2; ++j) {
         const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
-        const double Mij = quarter ? torque_quarter(ws, c, u) : M[2 * i + j];
+        const double Mij = quarter ? c.A + c.B * u * u + (c.reaction >= 0 ? c.C * E[c.reaction & 1] : 0.0)
+                                   : M[2 * i + j];
         const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, Mij);
         r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
         r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
@@ -284,7 +322,8 @@ bool rest_violation(const Model& mo, const SpeedWorkspace& ws, BindingLimit& whe
     if (!quarter) torques_general(mo, ws, n, 0.0, M);
     for (int i = 0; i < kLegs; ++i)
       for (int j = 0; j < 2; ++j) {
-        const double Mij = quarter ? torque_quarter(ws, ws.joints[joint_index(n, i, j)], 0.0) : M[2 * i + j];
+        const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
+        const double Mij = quarter ? c.A + (c.reaction >= 0 ? c.C * ws.E0[c.reaction] : 0.0) : M[2 * i + j];
         if (!(std::abs(Mij) <= drive_of(mo, j).current_torque)) {
           where = {i, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
           return true;
@@ -292,6 +331,76 @@ bool rest_violation(const Model& mo, const SpeedWorkspace& ws, BindingLimit& whe
       }
   }
   return false;
+}
+
+// Kappa 1/4: every condition in closed form. Per sample, bounds of M over [0, U] certify most
+// joints at once; the rest go condition by condition to first_violation.
+void solve_quarter(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
+  const int N = mo.design.solver.samples;
+  const Design& d = mo.design;
+  const double inv_w0[2] = {1.0 / d.hip.max_speed, 1.0 / d.knee.max_speed};
+  const double M_cb[2] = {std::min(d.hip.current_torque, d.hip.braking_torque),
+                          std::min(d.knee.current_torque, d.knee.braking_torque)};
+  Condition conds[3];
+  for (int n = 0; n <= N; ++n) {
+    double U = best.u, W = U * U;
+    // Range of E over [0, U] per supporting pair: E^2 is a convex quadratic in u^2.
+    double Emin[2], Emax[2];
+    auto e_range = [&]() {
+      for (int side = 0; side < 2; ++side) {
+        const int r = 2 * n + side;
+        const auto& e = ws.reaction_e[r];
+        const double E0 = ws.E0[r], EU = reaction_E(ws, r, U);
+        Emin[side] = std::min(E0, EU);
+        Emax[side] = std::max(E0, EU);
+        if (e[2] > 0.0) {
+          const double wv = -e[1] / (2.0 * e[2]);
+          if (wv > 0.0 && wv < W) Emin[side] = std::sqrt(std::max(0.0, e[0] - e[1] * e[1] / (4.0 * e[2])));
+        }
+      }
+    };
+    e_range();
+    for (int k = 0; k < kPairs; ++k)
+      for (int j = 0; j < 2; ++j) {
+        // Both legs of a pair share B, C, dq and E; only A differs (gravity, nu-offset).
+        const JointCoefficients& c0 = ws.joints[joint_index(n, 2 * k, j)];
+        const DriveLimits& dl = drive_of(mo, j);
+        double lo = std::min(0.0, c0.B * W), hi = std::max(0.0, c0.B * W);
+        if (c0.reaction >= 0) {
+          const int side = c0.reaction & 1;
+          if (c0.C >= 0.0) {
+            lo += c0.C * Emin[side];
+            hi += c0.C * Emax[side];
+          } else {
+            lo += c0.C * Emax[side];
+            hi += c0.C * Emin[side];
+          }
+        }
+        const double line = dl.stall_torque * (1.0 - U * std::abs(c0.dq) * inv_w0[j]);
+        // A sign-free first screen for both legs at once: |M| below every piece that can apply.
+        const JointCoefficients& c1 = ws.joints[joint_index(n, 2 * k + 1, j)];
+        const double Mhi_pair = std::max(c0.A, c1.A) + hi, Mlo_pair = std::min(c0.A, c1.A) + lo;
+        const double bound = std::min(M_cb[j], line);
+        if (Mhi_pair < bound && -Mlo_pair < bound) continue;
+        for (int i = 2 * k; i < 2 * k + 2; ++i) {
+          const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
+          const double Mlo = c.A + lo, Mhi = c.A + hi;  // bounds of M(u) on [0, U]
+          bool safe;
+          if (c.dq > 0.0) safe = Mhi < dl.current_torque && Mhi < line && Mlo > -dl.braking_torque;
+          else if (c.dq < 0.0) safe = Mhi < dl.braking_torque && Mlo > -dl.current_torque && Mlo > -line;
+          else safe = Mhi < dl.current_torque && Mlo > -dl.current_torque;
+          if (safe) continue;
+          const std::array<double, 3>* e = c.reaction >= 0 ? &ws.reaction_e[c.reaction] : nullptr;
+          const int nc = joint_conditions(dl, c, e, conds);
+          for (int m = 0; m < nc; ++m) take(best, first_violation(conds[m], best.u), n, i, j, conds[m].kind, N);
+        }
+        if (best.u < U) {  // a tighter bound: shrink the interval for the rest of this sample
+          U = best.u;
+          W = U * U;
+          e_range();
+        }
+      }
+  }
 }
 
 // Kappa "minmax": the reactions are not of the closed form, so each sample's smallest slack
@@ -345,29 +454,61 @@ void solve_general(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
 
 }  // namespace
 
+const PairSample& pair_sample(const SpeedWorkspace& ws, int N, int n, int k) {
+  int idx = n;
+  if (ws.pair_shift[k]) {
+    idx = n + N / 2;
+    if (idx >= N) idx -= N;
+  }
+  return ws.laws[std::size_t(ws.pair_law[k]) * (N + 1) + idx];
+}
+
 bool kinematic_pass(const Model& mo, SpeedWorkspace& ws) {
   const Design& d = mo.design;
   const int N = d.solver.samples;
   const LegLengths len = leg_lengths(mo);
   const LegInertia inertia = leg_inertia(mo);
-  ws.pairs.resize(std::size_t(N + 1) * kPairs);
+  // Distinct foot laws: pairs with the same x2 and gamma share one; pairs (5,6), (7,8) read it
+  // half a period later when N is even (the phases n/N + 1/2 are then samples too).
+  struct Law {
+    double x2;
+    int gamma, pair;  // pair: the pair whose leg_phase it is evaluated with
+  };
+  Law laws[kPairs];
+  ws.n_laws = 0;
+  for (int k = 0; k < kPairs; ++k) {
+    const bool shifted = k >= 2 && N % 2 == 0;
+    int found = -1;
+    for (int l = 0; l < ws.n_laws; ++l)
+      if (laws[l].x2 == d.x2[k] && laws[l].gamma == d.gamma[k] && (laws[l].pair >= 2) == (k >= 2 && !shifted))
+        found = l;
+    if (found < 0) {
+      found = ws.n_laws++;
+      laws[found] = {d.x2[k], d.gamma[k], shifted ? 0 : k};
+    }
+    ws.pair_law[k] = found;
+    ws.pair_shift[k] = shifted;
+  }
+  ws.laws.resize(std::size_t(ws.n_laws) * (N + 1));
   ws.bad_sample = ws.bad_pair = -1;
-  for (int n = 0; n <= N; ++n) {
-    const double theta = double(n) / double(N);
-    for (int k = 0; k < kPairs; ++k) {
-      const FootState f = foot_law_phase(mo, k, leg_phase(k, theta));
-      const auto ik = inverse_kinematics(len, f.x, f.y, d.gamma[k]);
+  for (int l = 0; l < ws.n_laws; ++l) {
+    const int pk = laws[l].pair;
+    for (int n = 0; n <= N; ++n) {
+      const double theta = double(n) / double(N);
+      const double phase = leg_phase(pk, theta);
+      const FootState f = foot_law_at(mo, laws[l].x2, phase);
+      const auto ik = inverse_kinematics(len, f.x, f.y, laws[l].gamma);
       if (!ik) {
         ws.bad_sample = n;
-        ws.bad_pair = k;
+        ws.bad_pair = pk;
         return false;
       }
-      PairSample& p = ws.pairs[pair_index(n, k)];
+      PairSample& p = ws.laws[std::size_t(l) * (N + 1) + n];
       p.trig = *ik;
       p.rates = joint_rates(len, p.trig, f.dx, f.dy, f.ddx, f.ddy);
-      p.x = f.x;
-      p.Mx = leg_mass_moment(inertia, p.trig).Mx;
+      p.mm = leg_mass_moment(inertia, p.trig);
       p.Mx_dd = leg_mass_moment_x_dd(inertia, p.trig, p.rates);
+      p.x = f.x;
       p.supporting = f.supporting;
     }
   }
@@ -375,7 +516,7 @@ bool kinematic_pass(const Model& mo, SpeedWorkspace& ws) {
 }
 
 namespace {
-SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok) {
+SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok, BuildSummary& summary) {
   ok = false;
   const GaitCheck gc = check_gait(mo);
   if (!gc.feasible) return infeasible(gc.condition);
@@ -385,50 +526,41 @@ SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok)
                   double(ws.bad_sample) / mo.design.solver.samples);
     return infeasible(b);
   }
-  build_coefficients(mo, ws);
+  summary = build_coefficients(mo, ws);
   ok = true;
   return {};
 }
 }  // namespace
 
-SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws) {
+SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, bool margins) {
   bool ok = false;
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok);
+  BuildSummary sum;
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok, sum);
   if (!ok) return r;
   const Design& d = mo.design;
   const int N = d.solver.samples;
   r.feasible = true;
   r.trials = 1;
 
-  BindingLimit rest;
-  if (rest_violation(mo, ws, rest)) {
+  BindingLimit rest = sum.rest;
+  if (d.solver.kappa == KappaRule::Quarter ? sum.rest_broken : rest_violation(mo, ws, rest)) {
     r.status = SpeedStatus::AtRest;
     r.V = r.V_exact = 0.0;
     r.binding = rest;
-    fill_margins(mo, ws, 0.0, r);
+    if (margins) fill_margins(mo, ws, 0.0, r);
     return r;
   }
 
   Candidate best;
   best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
-  // (5.5): closed form.
-  for (int n = 0; n <= N; ++n)
-    for (int i = 0; i < kLegs; ++i)
-      for (int j = 0; j < 2; ++j) {
-        const double dq = ws.joints[joint_index(n, i, j)].dq;
-        if (dq != 0.0) take(best, drive_of(mo, j).max_speed / std::abs(dq), n, i, j, LimitCondition::SpeedLimit, N);
-      }
+  // (5.5) in closed form: u <= w0 / |dq|.
+  for (int j = 0; j < 2; ++j)
+    if (sum.n_max[j] >= 0)
+      take(best, drive_of(mo, j).max_speed / sum.dq_max[j], sum.n_max[j], sum.leg_max[j], j,
+           LimitCondition::SpeedLimit, N);
   // (5.6)
   if (d.solver.kappa == KappaRule::Quarter) {
-    Condition conds[3];
-    for (int n = 0; n <= N; ++n)
-      for (int i = 0; i < kLegs; ++i)
-        for (int j = 0; j < 2; ++j) {
-          const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
-          const std::array<double, 3>* e = c.reaction >= 0 ? &ws.reaction_e[c.reaction] : nullptr;
-          const int nc = joint_conditions(drive_of(mo, j), c, e, conds);
-          for (int k = 0; k < nc; ++k) take(best, first_violation(conds[k], best.u), n, i, j, conds[k].kind, N);
-        }
+    solve_quarter(mo, ws, best);
   } else {
     solve_general(mo, ws, best);
   }
@@ -443,14 +575,15 @@ SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws) {
     r.V = round_down_to_dv(r.V_exact, d.solver.dv);
     r.binding = best.binding;
   }
-  fill_margins(mo, ws, best.u, r);
+  if (margins) fill_margins(mo, ws, best.u, r);
   return r;
 }
 
 SpeedResult max_speed_scan(const Model& mo) {
   SpeedWorkspace ws;
   bool ok = false;
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok);
+  BuildSummary unused;
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok, unused);
   if (!ok) return r;
   const Design& d = mo.design;
   r.feasible = true;
@@ -502,8 +635,8 @@ SpeedResult max_speed_scan(const Model& mo) {
   return r;
 }
 
-SpeedResult max_speed(const Model& mo, SpeedWorkspace& ws) {
-  return mo.design.solver.mode == SpeedMode::Scan ? max_speed_scan(mo) : max_speed_exact(mo, ws);
+SpeedResult max_speed(const Model& mo, SpeedWorkspace& ws, bool margins) {
+  return mo.design.solver.mode == SpeedMode::Scan ? max_speed_scan(mo) : max_speed_exact(mo, ws, margins);
 }
 
 SpeedResult max_speed(const Model& mo) {

@@ -52,42 +52,56 @@ struct SpeedResult {
   int trials = 0;           // scan: speeds simulated; exact: 1
 };
 
-// One leg pair at one sample of the kinematic pass, derivatives in the phase theta = t/T.
+// One leg pair at one phase of the kinematic pass, derivatives in the phase theta = t/T.
+// It depends on the pair's x2 and gamma and the phase only.
 struct PairSample {
   JointTrig trig;
-  JointRates rates;  // dq/dtheta, d2q/dtheta2
-  double x;          // foot x_i [m]
-  double Mx, Mx_dd;  // (m1 + m2) x_C [kg m] and its d2/dtheta2
+  JointRates rates;   // dq/dtheta, d2q/dtheta2
+  LegMassMoment mm;   // (m1 + m2) times the leg's centre of mass (2.5), and its q-derivatives
+  double Mx_dd;       // d2(Mx)/dtheta2 [kg m]
+  double x;           // foot x_i [m]
   bool supporting;
 };
 
 // Torque of one joint at one sample as a function of u = v/s = 1/T (MODEL.md section 5):
-//   M(u) = A + B u^2 + C sqrt(e0 + e1 u^2 + e2 u^4),   q'(u) = u dq.
+//   M(u) = A + B u^2 + C E(u),  E(u) = sqrt(e0 + e1 u^2 + e2 u^4),   q'(u) = u dq.
 struct JointCoefficients {
-  double A, B, C;    // [N m], [N m s^2], [1]
+  double A, B, C;    // [N m], [N m s^2], [m] x [1/mu]
   double dq;         // dq/dtheta [rad]
   int reaction;      // index into SpeedWorkspace::reaction_e, or -1 (swinging: C = 0)
 };
 
 // Per-thread scratch memory for max_speed (MuJoCo's mjData): reuse one per thread.
 struct SpeedWorkspace {
-  std::vector<PairSample> pairs;             // [samples+1][4]
-  std::vector<JointCoefficients> joints;     // [samples+1][8][2]
-  std::vector<std::array<double, 3>> reaction_e;  // [samples+1][2] (front, rear pair): e0, e1, e2
-  // For kappa "minmax" (reactions not of the closed form above): per-joint torque terms and
-  // per-sample support statics, evaluated at each trial u.
-  std::vector<TorqueTerms> terms;            // [samples+1][8]
-  std::vector<SupportStatics> statics;       // [samples+1]
-  std::vector<double> D2;                    // [samples+1] d2(sum Mx)/dtheta2 [kg m]
+  // Kinematic pass: one foot law per distinct (x2, gamma) ("law"), sampled at the phases n/N,
+  // n = 0..N. Pair k reads law pair_law[k], shifted by N/2 samples if pair_shift[k] (pairs
+  // (5,6), (7,8) run the law half a period later; with N odd they get laws of their own).
+  std::vector<PairSample> laws;              // [n_laws][N+1]
+  std::array<int, kPairs> pair_law{};
+  std::array<bool, kPairs> pair_shift{};
+  int n_laws = 0;
   int bad_sample = -1, bad_pair = -1;        // where the kinematic pass left the reach
+
+  std::vector<JointCoefficients> joints;     // [N+1][8][2]
+  std::vector<std::array<double, 3>> reaction_e;  // [N+1][2] (front, rear pair): e0, e1, e2
+  std::vector<double> E0;                    // [N+1][2] sqrt(e0): E at rest
+  // For kappa "minmax" (reactions not of the closed form above): per-leg torque terms and
+  // per-sample support statics, evaluated at each trial u.
+  std::vector<TorqueTerms> terms;            // [N+1][8]
+  std::vector<SupportStatics> statics;       // [N+1]
+  std::vector<double> D2;                    // [N+1] d2(sum of Mx)/dtheta2 [kg m]
 };
 
+// Pair k at sample n of the last kinematic pass.
+const PairSample& pair_sample(const SpeedWorkspace& ws, int samples, int n, int k);
+
 // V of a model, by model.design.solver.mode.
-SpeedResult max_speed(const Model& model, SpeedWorkspace& ws);
+// With margins = false the per-joint margins are left at zero (sweeps do not store them).
+SpeedResult max_speed(const Model& model, SpeedWorkspace& ws, bool margins = true);
 SpeedResult max_speed(const Model& model);
 
 // The two methods directly.
-SpeedResult max_speed_exact(const Model& model, SpeedWorkspace& ws);
+SpeedResult max_speed_exact(const Model& model, SpeedWorkspace& ws, bool margins = true);
 SpeedResult max_speed_scan(const Model& model);
 
 // The kinematic pass alone (the floor exact mode is measured against): fills ws, returns false

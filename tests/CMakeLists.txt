@@ -14,7 +14,12 @@ function(pipewalker_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# PIPEWALKER_TEST_AREAS: e.g. "core;io" to configure only those areas (development); empty: all.
+set(PIPEWALKER_TEST_AREAS "" CACHE STRING "Test areas to build (tests/<area>.cmake); empty for all")
 file(GLOB area_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${area_files})
-  include(${f})
+  get_filename_component(area ${f} NAME_WE)
+  if(PIPEWALKER_TEST_AREAS STREQUAL "" OR area IN_LIST PIPEWALKER_TEST_AREAS)
+    include(${f})
+  endif()
 endforeach()

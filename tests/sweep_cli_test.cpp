@@ -1,0 +1,522 @@
+// `pipewalker sweep`, `merge` and `report` end to end: determinism across thread counts,
+// SIGKILL/SIGINT and --resume, refusals (exit 2, nothing written), shards and merge, report.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
+const std::string kPaper = PIPEWALKER_SOURCE_DIR "/configs/paper";
+const std::string kData = PIPEWALKER_TEST_DATA;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// ---- processes -----------------------------------------------------------------------------
+
+struct Result {
+  int code = -1;  // exit code, or 128 + signal
+  std::string out, err;
+  double seconds = 0;
+};
+
+pid_t start(const std::vector<std::string>& args, const fs::path& out, const fs::path& err, const fs::path& cwd = {}) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
+    int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    int devnull = open("/dev/null", O_RDONLY);
+    dup2(devnull, 0);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(kExe.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(kExe.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_code(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+// ---- HDF5 comparison -------------------------------------------------------------------------
+
+// Every dataset of a file: path -> shape, type size and raw bytes.
+std::map<std::string, std::string> datasets(const std::string& path) {
+  std::map<std::string, std::string> out;
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return out;
+  auto cb = [](hid_t loc, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
+    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+    hid_t type = H5Dget_type(ds);
+    hid_t space = H5Dget_space(ds);
+    int rank = H5Sget_simple_extent_ndims(space);
+    std::vector<hsize_t> dims(std::size_t(std::max(rank, 0)));
+    H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+    std::string key = "shape";
+    for (auto d : dims) key += " " + std::to_string(d);
+    const std::size_t n = std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type);
+    std::string bytes(n, '\0');
+    if (n) H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    key += " type " + std::to_string(H5Tget_class(type)) + "/" + std::to_string(H5Tget_size(type)) + "/" +
+           std::to_string(H5Tget_sign(type)) + " ";
+    m[name] = key + bytes;
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Dclose(ds);
+    return 0;
+  };
+  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, cb, &out, H5O_INFO_BASIC);
+  H5Fclose(f);
+  return out;
+}
+
+// Root attributes as text (strings read as strings, numbers as raw bytes).
+std::map<std::string, std::string> root_attributes(const std::string& path) {
+  std::map<std::string, std::string> out;
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return out;
+  auto cb = [](hid_t loc, const char* name, const H5A_info_t*, void* data) -> herr_t {
+    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    hid_t type = H5Aget_type(a);
+    if (H5Tget_class(type) == H5T_STRING && H5Tis_variable_str(type) > 0) {
+      char* s = nullptr;
+      hid_t mt = H5Tcopy(type);
+      H5Aread(a, mt, &s);
+      m[name] = s ? s : "";
+      H5free_memory(s);
+      H5Tclose(mt);
+    } else {
+      hid_t space = H5Aget_space(a);
+      std::string bytes(std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type), '\0');
+      H5Aread(a, type, bytes.data());
+      m[name] = bytes;
+      H5Sclose(space);
+    }
+    H5Tclose(type);
+    H5Aclose(a);
+    return 0;
+  };
+  H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_INC, nullptr, cb, &out);
+  H5Fclose(f);
+  return out;
+}
+
+void expect_same_datasets(const std::string& a, const std::string& b) {
+  const auto da = datasets(a), db = datasets(b);
+  ASSERT_FALSE(da.empty()) << a;
+  std::vector<std::string> na, nb;
+  for (const auto& [k, v] : da) na.push_back(k);
+  for (const auto& [k, v] : db) nb.push_back(k);
+  ASSERT_EQ(na, nb) << a << " vs " << b;
+  for (const auto& [k, v] : da) EXPECT_TRUE(v == db.at(k)) << "dataset " << k << " differs: " << a << " vs " << b;
+}
+
+// ---- fixture ---------------------------------------------------------------------------------
+
+class SweepCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pw_sweep_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  Result run(const std::vector<std::string>& args, const fs::path& cwd = {}) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const auto t0 = Clock::now();
+    Result r;
+    r.code = wait_code(start(args, out, err, cwd));
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  std::string job(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  fs::path dir_;
+};
+
+// 5 x 20 x 41 = 4100 cheap designs (9 chunks of 512).
+const std::string kGrid = R"(
+[solver]
+samples = 20
+[sweep]
+axes = [
+  { key = "robot.l2", values = [0.13, 0.16, 0.19, 0.22, 0.25] },
+  { key = "gait.s", from = 0.02, to = 0.40, step = 0.02 },
+  { key = "gait.x2", from = -0.20, to = 0.20, step = 0.01 },
+]
+)";
+
+TEST_F(SweepCli, OneAndTwoThreadsWriteIdenticalDatasets) {
+  const std::string j = job("grid.toml", kGrid + "[output]\ntrajectories = \"all\"\n");
+  Result r1 = run({"sweep", j, "-o", path("j1.h5"), "-j", "1", "--quiet"});
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  Result r2 = run({"sweep", j, "-o", path("j2.h5"), "-j", "2"});
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  EXPECT_NE(r2.err.find("designs/s, 2 threads); writing"), std::string::npos) << r2.err;
+  EXPECT_TRUE(r1.err.empty()) << r1.err;  // --quiet
+  EXPECT_FALSE(fs::exists(path("j1.h5.chunks")));
+  expect_same_datasets(path("j1.h5"), path("j2.h5"));
+  const auto d = datasets(path("j1.h5"));
+  EXPECT_TRUE(d.count("/trajectories/q") || d.count("trajectories/q"));
+}
+
+TEST_F(SweepCli, DefaultOutputIsUnderResultsOfTheCurrentDirectory) {
+  const std::string j = job("jobs/mine.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, 0.2] } ]\n");
+  Result r = run({"sweep", j, "-q"}, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "results" / "mine.h5"));
+  // [output] file is used, -o wins over it.
+  const std::string k = job("jobs/named.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n"
+                                               "[output]\nfile = \"elsewhere/named-out.h5\"\n");
+  ASSERT_EQ(run({"sweep", k, "-q"}, dir_).code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "named-out.h5"));
+  ASSERT_EQ(run({"sweep", k, "-q", "-o", path("o.h5")}, dir_).code, 0);
+  EXPECT_TRUE(fs::exists(path("o.h5")));
+  // A shard's default name.
+  ASSERT_EQ(run({"sweep", j, "-q", "--shard", "2/3"}, dir_).code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "results" / "mine.shard-2-of-3.h5"));
+}
+
+TEST_F(SweepCli, ExistingOutputIsRefusedWithoutForce) {
+  const std::string j = job("t.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, 0.2] } ]\n");
+  ASSERT_EQ(run({"sweep", j, "-o", path("o.h5"), "-q"}).code, 0);
+  const std::string before = slurp(path("o.h5"));
+  Result r = run({"sweep", j, "-o", path("o.h5")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("exists; use --force to overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(path("o.h5")), before);
+  EXPECT_FALSE(fs::exists(path("o.h5.chunks")));
+  EXPECT_EQ(run({"sweep", j, "-o", path("o.h5"), "-q", "--force"}).code, 0);
+}
+
+TEST_F(SweepCli, BadJobsAreRefusedBeforeAnyWork) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"unknown key", "[sweep]\naxes = [ { key = \"robot.l3\", values = [0.1] } ]\n"},
+      {"empty range", "[sweep]\naxes = [ { key = \"gait.s\", from = 0.3, to = 0.1, step = 0.05 } ]\n"},
+      {"empty values", "[sweep]\naxes = [ { key = \"gait.s\", values = [] } ]\n"},
+      {"zero step", "[sweep]\naxes = [ { key = \"gait.s\", from = 0.1, to = 0.3, step = 0 } ]\n"},
+      {"wrong-sign step", "[sweep]\naxes = [ { key = \"gait.s\", from = 0.1, to = 0.3, step = -0.05 } ]\n"},
+      {"non-numeric", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, \"x\"] } ]\n"},
+      {"same key twice", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] }, { key = \"gait.s\", values = [0.2] } ]\n"},
+      {"array and element", "[sweep]\naxes = [ { key = \"gait.x2\", values = [0.1] }, { key = \"gait.x2[1]\", values = [0.2] } ]\n"},
+      {"value not allowed", "[sweep]\naxes = [ { key = \"robot.l2\", values = [0.15, -0.1] } ]\n"},
+      {"unknown output mode", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n[output]\ntrajectories = \"some\"\n"},
+      {"no sweep", "[gait]\ns = 0.2\n"},
+  };
+  for (const auto& [what, text] : cases) {
+    const std::string j = job("bad.toml", text);
+    Result r = run({"sweep", j, "-o", path("bad.h5")});
+    EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << what << ": " << r.err;
+    EXPECT_FALSE(fs::exists(path("bad.h5"))) << what;
+    EXPECT_FALSE(fs::exists(path("bad.h5.chunks"))) << what;
+  }
+  // Bad options too.
+  const std::string ok = job("ok.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n");
+  for (std::vector<std::string> args : {std::vector<std::string>{"--shard", "5/4"}, {"--shard", "x"}, {"-j", "0"}}) {
+    std::vector<std::string> a{"sweep", ok, "-o", path("bad.h5")};
+    a.insert(a.end(), args.begin(), args.end());
+    EXPECT_EQ(run(a).code, 2) << args[0] << " " << args[1];
+    EXPECT_FALSE(fs::exists(path("bad.h5")));
+    EXPECT_FALSE(fs::exists(path("bad.h5.chunks")));
+  }
+}
+
+// ---- report ------------------------------------------------------------------------------
+
+std::vector<std::vector<std::string>> read_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> r;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) r.push_back(cell);
+    if (!line.empty() && line.back() == ',') r.push_back("");
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> w;
+  std::string s;
+  while (in >> s) w.push_back(s);
+  return w;
+}
+
+TEST_F(SweepCli, ReportPrintsTable2InThePapersLayout) {
+  ASSERT_EQ(run({"sweep", kPaper + "/table2.toml", "-o", path("t2.h5"), "-q"}).code, 0);
+  Result r = run({"report", path("t2.h5")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(r.out);
+    std::string l;
+    while (std::getline(in, l)) lines.push_back(l);
+  }
+  ASSERT_EQ(lines.size(), 11u) << r.out;
+  const auto head = words(lines[0]);
+  ASSERT_EQ(head.size(), 13u) << lines[0];  // "gait.s \ gait.x2" then 10 x2 values
+  EXPECT_EQ(head[0], "gait.s");
+  EXPECT_EQ(head[2], "gait.x2");
+  EXPECT_EQ(head[3], "0.14");
+  EXPECT_EQ(head[12], "-0.13");
+  // Every cell against the paper's Table 2 (V with 3 decimals, '-' infeasible).
+  const auto paper = read_csv(slurp(kData + "/table2.csv"));
+  ASSERT_EQ(paper.size(), 101u);
+  for (std::size_t k = 1; k < paper.size(); ++k) {
+    const std::size_t i = (k - 1) / 10, j = (k - 1) % 10;
+    const auto row = words(lines[1 + i]);
+    ASSERT_EQ(row.size(), 11u) << lines[1 + i];
+    EXPECT_DOUBLE_EQ(std::stod(row[0]), std::stod(paper[k][0]));
+    EXPECT_DOUBLE_EQ(std::stod(head[3 + j]), std::stod(paper[k][1]));
+    const std::string want = paper[k].size() > 2 && !paper[k][2].empty() ? paper[k][2] : "-";
+    EXPECT_EQ(row[1 + j], want) << "s = " << paper[k][0] << ", x2 = " << paper[k][1];
+  }
+  // --csv: the long form of tests/data/table2.csv.
+  Result c = run({"report", path("t2.h5"), "--csv"});
+  ASSERT_EQ(c.code, 0);
+  const auto rows = read_csv(c.out);
+  ASSERT_EQ(rows.size(), 101u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"gait.s", "gait.x2", "V"}));
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    EXPECT_DOUBLE_EQ(std::stod(rows[k][0]), std::stod(paper[k][0]));
+    const bool feasible = paper[k].size() > 2 && !paper[k][2].empty();
+    ASSERT_EQ(rows[k].size() > 2 && !rows[k][2].empty(), feasible) << k;
+    if (feasible) EXPECT_NEAR(std::stod(rows[k][2]), std::stod(paper[k][2]), 1e-12);
+  }
+}
+
+TEST_F(SweepCli, ReportOneAndThreeAxes) {
+  const std::string one = job("one.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.06, 0.30, 0.9] } ]\n");
+  ASSERT_EQ(run({"sweep", one, "-o", path("one.h5"), "-q"}).code, 0);
+  Result r = run({"report", path("one.h5")});
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(words(r.out), (std::vector<std::string>{"gait.s", "V", "0.06", "0.030", "0.3", "0.078", "0.9", "-"}))
+      << r.out;
+  ASSERT_EQ(run({"sweep", kPaper + "/table3.toml", "-o", path("t3.h5"), "-q"}).code, 0);
+  r = run({"report", path("t3.h5")});
+  ASSERT_EQ(r.code, 0);
+  const auto w = words(r.out);
+  ASSERT_EQ(w.size(), 4u * 8u) << r.out;  // header + one row per l2
+  EXPECT_EQ(std::vector<std::string>(w.begin(), w.begin() + 4),
+            (std::vector<std::string>{"robot.l2", "gait.s", "gait.x2", "V"}));
+  // l2 = 0.15: best at s = 0.30, x2 = 0.12, V = 0.087 (Table 3).
+  EXPECT_EQ(std::vector<std::string>(w.begin() + 8, w.begin() + 12),
+            (std::vector<std::string>{"0.15", "0.3", "0.12", "0.087"}));
+  EXPECT_EQ(run({"report", path("nothing.h5")}).code, 2);
+}
+
+// ---- shards and merge ----------------------------------------------------------------------
+
+TEST_F(SweepCli, FourShardsMergeIntoTheOneMachineFile) {
+  const std::string j = job("grid.toml", kGrid + "[output]\ntrajectories = \"best\"\nbest = 5\n");
+  ASSERT_EQ(run({"sweep", j, "-o", path("one.h5"), "-q"}).code, 0);
+  std::vector<std::string> shards;
+  for (int k : {3, 1, 4, 2}) {
+    const std::string s = path("s" + std::to_string(k) + ".h5");
+    Result r = run({"sweep", j, "--shard", std::to_string(k) + "/4", "-o", s, "-q", "-j", "1"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    shards.push_back(s);
+  }
+  std::vector<std::string> args{"merge", path("merged.h5")};
+  args.insert(args.end(), shards.begin(), shards.end());
+  Result m = run(args);
+  ASSERT_EQ(m.code, 0) << m.err;
+  expect_same_datasets(path("one.h5"), path("merged.h5"));
+  auto a = root_attributes(path("one.h5")), b = root_attributes(path("merged.h5"));
+  for (const char* timing : {"created_utc", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second"}) {
+    EXPECT_TRUE(a.count(timing) && b.count(timing)) << timing;
+    a.erase(timing);
+    b.erase(timing);
+  }
+  EXPECT_EQ(a, b);
+
+  // Re-runnable: refused without --force, replaced with it.
+  EXPECT_EQ(run(args).code, 2);
+  args.push_back("--force");
+  EXPECT_EQ(run(args).code, 0);
+
+  // Missing and duplicate shards.
+  Result miss = run({"merge", path("m2.h5"), shards[0], shards[1], shards[2]});
+  EXPECT_EQ(miss.code, 2);
+  EXPECT_NE(miss.err.find("missing shard(s) 2/4"), std::string::npos) << miss.err;
+  Result dup = run({"merge", path("m2.h5"), shards[0], shards[1], shards[2], shards[3], shards[0]});
+  EXPECT_EQ(dup.code, 2);
+  EXPECT_NE(dup.err.find("duplicate shard 3/4"), std::string::npos) << dup.err;
+  // A shard of another job (one override more).
+  const std::string other = path("other2.h5");
+  ASSERT_EQ(run({"sweep", j, "--shard", "2/4", "-o", other, "-q", "--set", "solver.dv=0.002"}).code, 0);
+  Result mix = run({"merge", path("m2.h5"), shards[0], shards[1], shards[2], other});
+  EXPECT_EQ(mix.code, 2);
+  EXPECT_NE(mix.err.find("different job"), std::string::npos) << mix.err;
+  EXPECT_NE(mix.err.find("other2.h5"), std::string::npos) << mix.err;
+  // An unfinished shard (its chunk directory only) and a file that is not a shard.
+  fs::create_directories(path("s5.h5.chunks"));
+  Result unf = run({"merge", path("m2.h5"), shards[0], shards[1], shards[2], path("s5.h5")});
+  EXPECT_EQ(unf.code, 2);
+  EXPECT_NE(unf.err.find("unfinished"), std::string::npos) << unf.err;
+  Result notshard = run({"merge", path("m2.h5"), shards[0], shards[1], shards[2], path("one.h5")});
+  EXPECT_EQ(notshard.code, 2);
+  EXPECT_NE(notshard.err.find("one.h5"), std::string::npos) << notshard.err;
+  EXPECT_FALSE(fs::exists(path("m2.h5")));
+}
+
+// ---- interruption ----------------------------------------------------------------------------
+
+// ~290k cheap designs: several seconds at -j 2.
+const std::string kLong = R"(
+[solver]
+samples = 20
+[sweep]
+axes = [
+  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
+  { key = "gait.s", from = 0.02, to = 0.40, step = 0.005 },
+  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.005 },
+]
+)";
+
+class SweepInterrupt : public SweepCli {
+ protected:
+  static void SetUpTestSuite() {
+    ref_dir_ = fs::temp_directory_path() / ("pw_sweep_ref_" + std::to_string(::getpid()));
+    fs::create_directories(ref_dir_);
+    std::ofstream(ref_dir_ / "long.toml") << kLong;
+    const auto t0 = Clock::now();
+    ref_code_ = wait_code(start({"sweep", (ref_dir_ / "long.toml").string(), "-o", (ref_dir_ / "ref.h5").string(),
+                                 "-q", "-j", "2"},
+                                ref_dir_ / "out.txt", ref_dir_ / "err.txt"));
+    ref_seconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  static void TearDownTestSuite() { fs::remove_all(ref_dir_); }
+
+  std::string long_job() const { return job("long.toml", kLong); }  // same text: same fingerprint
+  std::string ref() const { return (ref_dir_ / "ref.h5").string(); }
+
+  static inline fs::path ref_dir_;
+  static inline int ref_code_ = -1;
+  static inline double ref_seconds_ = 0;
+};
+
+TEST_F(SweepInterrupt, ThreeSigkillsThenResumeGiveTheUninterruptedFile) {
+  ASSERT_EQ(ref_code_, 0);
+  const std::string j = long_job(), out = path("k.h5");
+  std::mt19937 rng(std::random_device{}());
+  std::uniform_real_distribution<double> when(0.15 * ref_seconds_, 0.45 * ref_seconds_);
+  std::vector<std::string> args{"sweep", j, "-o", out, "-q", "-j", "2"};
+  int killed = 0;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<std::string> a = args;
+    if (round > 0) a.push_back("--resume");
+    pid_t pid = start(a, dir_ / "o.txt", dir_ / "e.txt");
+    std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    kill(pid, SIGKILL);
+    const int code = wait_code(pid);
+    if (code == 128 + SIGKILL) ++killed;
+    else EXPECT_EQ(code, 0) << slurp(dir_ / "e.txt");  // finished before the kill
+  }
+  EXPECT_GE(killed, 1);
+  Result r = run({"sweep", j, "-o", out, "-j", "2", "--resume"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  if (killed == 3) EXPECT_NE(r.err.find("reused from an earlier run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + ".chunks"));
+  expect_same_datasets(ref(), out);
+}
+
+TEST_F(SweepInterrupt, SigintStopsWithinASecondAndResumes) {
+  ASSERT_EQ(ref_code_, 0);
+  const std::string j = long_job(), out = path("i.h5");
+  pid_t pid = start({"sweep", j, "-o", out, "-j", "2"}, dir_ / "o.txt", dir_ / "e.txt");
+  // Wait for a first finished chunk, then interrupt.
+  const auto t_start = Clock::now();
+  while (!fs::exists(out + ".chunks/chunk-00000000.h5") && Clock::now() - t_start < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto t0 = Clock::now();
+  kill(pid, SIGINT);
+  const int code = wait_code(pid);
+  const double stop_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const std::string err = slurp(dir_ / "e.txt");
+  if (code == 0) GTEST_SKIP() << "finished before SIGINT";
+  EXPECT_EQ(code, 130) << err;
+  EXPECT_LT(stop_seconds, 1.0);
+  EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+  ASSERT_TRUE(fs::exists(out + ".chunks/MANIFEST"));
+
+  // Without --resume: refused, pointing at --resume; nothing touched.
+  Result again = run({"sweep", j, "-o", out, "-q"});
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("use --resume to continue or --force to start over"), std::string::npos) << again.err;
+  // Resuming with another job: refused.
+  const std::string other = job("other.toml", kLong + "\n# changed\n");
+  Result wrong = run({"sweep", other, "-o", out, "-q", "--resume"});
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.err.find("different job"), std::string::npos) << wrong.err;
+  Result wrong_set = run({"sweep", j, "-o", out, "-q", "--resume", "--set", "solver.dv=0.002"});
+  EXPECT_EQ(wrong_set.code, 2);
+  ASSERT_TRUE(fs::exists(out + ".chunks/chunk-00000000.h5"));
+
+  Result r = run({"sweep", j, "-o", out, "--resume"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("reused from an earlier run"), std::string::npos) << r.err;
+  expect_same_datasets(ref(), out);
+  // A finished run resumed again: nothing to do.
+  EXPECT_EQ(run({"sweep", j, "-o", out, "-q", "--resume"}).code, 0);
+}
+
+}  // namespace
