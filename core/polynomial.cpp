@@ -13,21 +13,10 @@ double polynomial_value(const double* c, int n, double x) {
 
 namespace {
 
-// Bisection of a sign change of p on [a, b] to the last bit.
+// A sign change of p on [a, b], refined to the last bit.
 double bisect(const double* c, int n, double a, double b, double fa) {
-  for (int it = 0; it < 200; ++it) {
-    const double m = 0.5 * (a + b);
-    if (m <= a || m >= b) break;
-    const double fm = polynomial_value(c, n, m);
-    if (fm == 0.0) return m;
-    if ((fm < 0.0) == (fa < 0.0)) {
-      a = m;
-      fa = fm;
-    } else {
-      b = m;
-    }
-  }
-  return 0.5 * (a + b);
+  auto p = [&](double x) { return polynomial_value(c, n, x); };
+  return refine_root(p, a, b, fa, p(b));
 }
 
 }  // namespace

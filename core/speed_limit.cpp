@@ -27,7 +27,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 inline std::size_t pair_index(int n, int k) { return std::size_t(n) * kPairs + k; }
-inline std::size_t joint_index(int n, int i, int j) { return (std::size_t(n) * kLegs + i) * 2 + j; }
+inline std::size_t joint_index(int n, int k, int j) { return (std::size_t(n) * kPairs + k) * 2 + j; }
 
 SpeedResult infeasible(std::string why) {
   SpeedResult r;
@@ -73,12 +73,18 @@ BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
   constexpr double kq = 0.25;             // kappa1 = kappa2 = 1/4 (4.10), (4.12)
   const double inv_mu = 1.0 / d.mu;
   const double Mc[2] = {d.hip.current_torque, d.knee.current_torque};
+  // Inertial and force-arm terms (2.16) once per law sample: each serves two pairs.
+  ws.law_terms.resize(ws.laws.size());
+  for (std::size_t s = 0; s < ws.laws.size(); ++s)
+    ws.law_terms[s] = motion_terms(inertia, ws.laws[s].trig, ws.laws[s].rates);
   BuildSummary sum;
   for (int n = 0; n <= N; ++n) {
     const PairSample* ps[kPairs];
+    std::size_t slot[kPairs];
     double sum_Mx = 0.0, D2 = 0.0;
     for (int k = 0; k < kPairs; ++k) {
-      ps[k] = &pair_sample(ws, N, n, k);
+      slot[k] = pair_slot(ws, N, n, k);
+      ps[k] = &ws.laws[slot[k]];
       sum_Mx += 2.0 * ps[k]->mm.Mx;  // both legs of a pair: same x-moment (3.2)
       D2 += 2.0 * ps[k]->Mx_dd;
     }
@@ -96,7 +102,7 @@ BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
     }
     for (int k = 0; k < kPairs; ++k) {
       const PairSample& p = *ps[k];
-      TorqueTerms terms = motion_terms(inertia, p.trig, p.rates);
+      TorqueTerms terms = ws.law_terms[slot[k]];
       const double dq[2] = {p.rates.dq1, p.rates.dq2};
       for (int j = 0; j < 2; ++j)
         if (std::abs(dq[j]) > sum.dq_max[j]) {
@@ -108,35 +114,40 @@ BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
       const double gx = mo.g_leg[2 * k][0], gy = mo.g_leg[2 * k][1];
       const double grav_x[2] = {-gx * p.mm.dMx_dq1, -gx * p.mm.dMx_dq2};
       const double grav_y[2] = {-gy * p.mm.dMy_dq1, -gy * p.mm.dMy_dq2};
-      for (int leg = 2 * k; leg < 2 * k + 2; ++leg) {
-        const double sy = leg == 2 * k ? 1.0 : -1.0;
-        terms.gravity = {grav_x[0] + sy * grav_y[0], grav_x[1] + sy * grav_y[1]};
-        if (!quarter) ws.terms[std::size_t(n) * kLegs + leg] = terms;
-        const bool loaded = plane_of_leg(leg) == plane;
-        const int jj = leg - (plane == 0 ? 0 : 4);
-        for (int j = 0; j < 2; ++j) {
-          JointCoefficients& c = ws.joints[joint_index(n, leg, j)];
-          c.dq = dq[j];
-          double M_rest;
-          if (loaded) {
-            c.A = terms.gravity[j] + terms.arm_F[j] * kq * Q0 + terms.arm_N[j] * st.N_offset[jj];
-            c.B = terms.inertial[j] + terms.arm_F[j] * kq * D2;
-            c.C = terms.arm_N[j] * inv_mu;
-            c.reaction = n * 2 + (jj < 2 ? 0 : 1);
-            M_rest = c.A + c.C * E0[jj < 2 ? 0 : 1];
-          } else {
-            c.A = terms.gravity[j];
-            c.B = terms.inertial[j];
-            c.C = 0.0;
-            c.reaction = -1;
-            M_rest = c.A;
-          }
-          if (quarter && !sum.rest_broken && !(std::abs(M_rest) <= Mc[j])) {
-            sum.rest_broken = true;
-            sum.rest = {leg, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
-          }
+      const bool loaded = plane_of_leg(2 * k) == plane;
+      const int jj = 2 * k - (plane == 0 ? 0 : 4);  // first leg's place among the supporting four
+      const int side = jj < 2 ? 0 : 1;
+      for (int j = 0; j < 2; ++j) {
+        JointCoefficients& c = ws.joints[joint_index(n, k, j)];
+        c.dq = dq[j];
+        for (int l = 0; l < 2; ++l) {
+          const double grav = grav_x[j] + (l == 0 ? grav_y[j] : -grav_y[j]);
+          c.A[l] = loaded ? grav + terms.arm_F[j] * kq * Q0 + terms.arm_N[j] * st.N_offset[jj + l] : grav;
+        }
+        if (loaded) {
+          c.B = terms.inertial[j] + terms.arm_F[j] * kq * D2;
+          c.C = terms.arm_N[j] * inv_mu;
+          c.reaction = n * 2 + side;
+        } else {
+          c.B = terms.inertial[j];
+          c.C = 0.0;
+          c.reaction = -1;
+        }
+        if (quarter && !sum.rest_broken) {
+          const double CE = loaded ? c.C * E0[side] : 0.0;
+          for (int l = 0; l < 2; ++l)
+            if (!(std::abs(c.A[l] + CE) <= Mc[j])) {
+              sum.rest_broken = true;
+              sum.rest = {2 * k + l, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
+              break;
+            }
         }
       }
+      if (!quarter)
+        for (int l = 0; l < 2; ++l) {
+          terms.gravity = {grav_x[0] + (l == 0 ? grav_y[0] : -grav_y[0]), grav_x[1] + (l == 0 ? grav_y[1] : -grav_y[1])};
+          ws.terms[std::size_t(n) * kLegs + 2 * k + l] = terms;
+        }
     }
   }
   return sum;
@@ -206,12 +217,7 @@ bool certainly_positive(const Condition& g, double U) {
 
 // Bisection on g between lo (g >= 0) and hi (g < 0); returns the last admissible point.
 double bisect_condition(const Condition& g, double lo, double hi) {
-  for (int it = 0; it < 200; ++it) {
-    const double m = 0.5 * (lo + hi);
-    if (m <= lo || m >= hi) break;
-    (g(m) >= 0.0 ? lo : hi) = m;
-  }
-  return lo;
+  return refine_root(g, lo, hi, g(lo), g(hi));
 }
 
 // First u in (0, U] at which g turns negative, or +inf. Requires g(0) >= 0.
@@ -251,10 +257,10 @@ double first_violation(const Condition& g, double U) {
   return kInf;
 }
 
-// Conditions of (5.6) for a joint with torque M(u) = A + B u^2 + C E(u) and q' = u dq.
-int joint_conditions(const DriveLimits& dl, const JointCoefficients& c, const std::array<double, 3>* e,
+// Conditions of (5.6) for leg l of a pair, torque M(u) = A[l] + B u^2 + C E(u), q' = u dq.
+int joint_conditions(const DriveLimits& dl, const JointCoefficients& c, int l, const std::array<double, 3>* e,
                      Condition* out) {
-  const double A = c.A, B = c.B, C = c.C;
+  const double A = c.A[l], B = c.B, C = c.C;
   const double Mc = dl.current_torque, Mb = dl.braking_torque, M0 = dl.stall_torque;
   const double k = M0 * std::abs(c.dq) / dl.max_speed;  // slope of the motor line in u
   auto upper = [&](double b0, double b1, LimitCondition kind) {  // b0 - b1 u - M >= 0
@@ -291,6 +297,11 @@ void take(Candidate& best, double u, int n, int i, int j, LimitCondition cond, i
   }
 }
 
+// Torque of leg 2k + l, joint j at u, kappa 1/4; E: E(u) of the sample's two supporting pairs.
+inline double torque_quarter(const JointCoefficients& c, int l, double u, const double* E) {
+  return c.A[l] + c.B * u * u + (c.reaction >= 0 ? c.C * E[c.reaction & 1] : 0.0);
+}
+
 // Margins at u for every joint: smallest slack over samples.
 void fill_margins(const Model& mo, const SpeedWorkspace& ws, double u, SpeedResult& r) {
   const int N = mo.design.solver.samples;
@@ -301,14 +312,16 @@ void fill_margins(const Model& mo, const SpeedWorkspace& ws, double u, SpeedResu
   for (int n = 0; n <= N; ++n) {
     if (!quarter) torques_general(mo, ws, n, u, M);
     const double E[2] = {reaction_E(ws, 2 * n, u), reaction_E(ws, 2 * n + 1, u)};
-    for (int i = 0; i < kLegs; ++i)
+    for (int k = 0; k < kPairs; ++k)
       for (int j = 0; j < 2; ++j) {
-        const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
-        const double Mij = quarter ? c.A + c.B * u * u + (c.reaction >= 0 ? c.C * E[c.reaction & 1] : 0.0)
-                                   : M[2 * i + j];
-        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, Mij);
-        r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
-        r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
+        const JointCoefficients& c = ws.joints[joint_index(n, k, j)];
+        for (int l = 0; l < 2; ++l) {
+          const int i = 2 * k + l;
+          const double Mij = quarter ? torque_quarter(c, l, u, E) : M[2 * i + j];
+          const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, Mij);
+          r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
+          r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
+        }
       }
   }
 }
@@ -320,15 +333,17 @@ bool rest_violation(const Model& mo, const SpeedWorkspace& ws, BindingLimit& whe
   double M[kLegs * 2];
   for (int n = 0; n <= N; ++n) {
     if (!quarter) torques_general(mo, ws, n, 0.0, M);
-    for (int i = 0; i < kLegs; ++i)
-      for (int j = 0; j < 2; ++j) {
-        const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
-        const double Mij = quarter ? c.A + (c.reaction >= 0 ? c.C * ws.E0[c.reaction] : 0.0) : M[2 * i + j];
-        if (!(std::abs(Mij) <= drive_of(mo, j).current_torque)) {
-          where = {i, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
-          return true;
+    const double E[2] = {ws.E0[2 * n], ws.E0[2 * n + 1]};
+    for (int k = 0; k < kPairs; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int l = 0; l < 2; ++l) {
+          const int i = 2 * k + l;
+          const double Mij = quarter ? torque_quarter(ws.joints[joint_index(n, k, j)], l, 0.0, E) : M[2 * i + j];
+          if (!(std::abs(Mij) <= drive_of(mo, j).current_torque)) {
+            where = {i, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
+            return true;
+          }
         }
-      }
   }
   return false;
 }
@@ -363,36 +378,33 @@ void solve_quarter(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
     for (int k = 0; k < kPairs; ++k)
       for (int j = 0; j < 2; ++j) {
         // Both legs of a pair share B, C, dq and E; only A differs (gravity, nu-offset).
-        const JointCoefficients& c0 = ws.joints[joint_index(n, 2 * k, j)];
+        const JointCoefficients& c = ws.joints[joint_index(n, k, j)];
         const DriveLimits& dl = drive_of(mo, j);
-        double lo = std::min(0.0, c0.B * W), hi = std::max(0.0, c0.B * W);
-        if (c0.reaction >= 0) {
-          const int side = c0.reaction & 1;
-          if (c0.C >= 0.0) {
-            lo += c0.C * Emin[side];
-            hi += c0.C * Emax[side];
+        double lo = std::min(0.0, c.B * W), hi = std::max(0.0, c.B * W);
+        if (c.reaction >= 0) {
+          const int side = c.reaction & 1;
+          if (c.C >= 0.0) {
+            lo += c.C * Emin[side];
+            hi += c.C * Emax[side];
           } else {
-            lo += c0.C * Emax[side];
-            hi += c0.C * Emin[side];
+            lo += c.C * Emax[side];
+            hi += c.C * Emin[side];
           }
         }
-        const double line = dl.stall_torque * (1.0 - U * std::abs(c0.dq) * inv_w0[j]);
+        const double line = dl.stall_torque * (1.0 - U * std::abs(c.dq) * inv_w0[j]);
         // A sign-free first screen for both legs at once: |M| below every piece that can apply.
-        const JointCoefficients& c1 = ws.joints[joint_index(n, 2 * k + 1, j)];
-        const double Mhi_pair = std::max(c0.A, c1.A) + hi, Mlo_pair = std::min(c0.A, c1.A) + lo;
         const double bound = std::min(M_cb[j], line);
-        if (Mhi_pair < bound && -Mlo_pair < bound) continue;
-        for (int i = 2 * k; i < 2 * k + 2; ++i) {
-          const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
-          const double Mlo = c.A + lo, Mhi = c.A + hi;  // bounds of M(u) on [0, U]
+        if (std::max(c.A[0], c.A[1]) + hi < bound && -(std::min(c.A[0], c.A[1]) + lo) < bound) continue;
+        for (int l = 0; l < 2; ++l) {
+          const double Mlo = c.A[l] + lo, Mhi = c.A[l] + hi;  // bounds of M(u) on [0, U]
           bool safe;
           if (c.dq > 0.0) safe = Mhi < dl.current_torque && Mhi < line && Mlo > -dl.braking_torque;
           else if (c.dq < 0.0) safe = Mhi < dl.braking_torque && Mlo > -dl.current_torque && Mlo > -line;
           else safe = Mhi < dl.current_torque && Mlo > -dl.current_torque;
           if (safe) continue;
           const std::array<double, 3>* e = c.reaction >= 0 ? &ws.reaction_e[c.reaction] : nullptr;
-          const int nc = joint_conditions(dl, c, e, conds);
-          for (int m = 0; m < nc; ++m) take(best, first_violation(conds[m], best.u), n, i, j, conds[m].kind, N);
+          const int nc = joint_conditions(dl, c, l, e, conds);
+          for (int m = 0; m < nc; ++m) take(best, first_violation(conds[m], best.u), n, 2 * k + l, j, conds[m].kind, N);
         }
         if (best.u < U) {  // a tighter bound: shrink the interval for the rest of this sample
           U = best.u;
@@ -415,7 +427,7 @@ void solve_general(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
     double h = kInf;
     for (int i = 0; i < kLegs; ++i)
       for (int j = 0; j < 2; ++j) {
-        const JointCoefficients& c = ws.joints[joint_index(n, i, j)];
+        const JointCoefficients& c = ws.joints[joint_index(n, i / 2, j)];
         const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, M[2 * i + j]);
         if (s.torque < h) {
           h = s.torque;
@@ -454,14 +466,16 @@ void solve_general(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
 
 }  // namespace
 
-const PairSample& pair_sample(const SpeedWorkspace& ws, int N, int n, int k) {
+std::size_t pair_slot(const SpeedWorkspace& ws, int N, int n, int k) {
   int idx = n;
   if (ws.pair_shift[k]) {
     idx = n + N / 2;
     if (idx >= N) idx -= N;
   }
-  return ws.laws[std::size_t(ws.pair_law[k]) * (N + 1) + idx];
+  return std::size_t(ws.pair_law[k]) * (N + 1) + idx;
 }
+
+const PairSample& pair_sample(const SpeedWorkspace& ws, int N, int n, int k) { return ws.laws[pair_slot(ws, N, n, k)]; }
 
 bool kinematic_pass(const Model& mo, SpeedWorkspace& ws) {
   const Design& d = mo.design;

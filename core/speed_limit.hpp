@@ -63,12 +63,16 @@ struct PairSample {
   bool supporting;
 };
 
-// Torque of one joint at one sample as a function of u = v/s = 1/T (MODEL.md section 5):
-//   M(u) = A + B u^2 + C E(u),  E(u) = sqrt(e0 + e1 u^2 + e2 u^4),   q'(u) = u dq.
+// Torque of one joint (hip or knee) of the two legs of a pair at one sample as a function of
+// u = v/s = 1/T (MODEL.md section 5):
+//   M(u) = A[leg] + B u^2 + C E(u),  E(u) = sqrt(e0 + e1 u^2 + e2 u^4),   q'(u) = u dq.
+// The legs of a pair move alike (3.2) and share the same F and |Phi|; they differ in gravity
+// (mirrored frames) and the nu-term of N (4.22), which are speed-free: only A differs.
 struct JointCoefficients {
-  double A, B, C;    // [N m], [N m s^2], [m] x [1/mu]
-  double dq;         // dq/dtheta [rad]
-  int reaction;      // index into SpeedWorkspace::reaction_e, or -1 (swinging: C = 0)
+  std::array<double, 2> A;  // [N m] first and second leg of the pair
+  double B, C;              // [N m s^2], [m] x [1/mu]
+  double dq;                // dq/dtheta [rad]
+  int reaction;             // index into SpeedWorkspace::reaction_e, or -1 (swinging: C = 0)
 };
 
 // Per-thread scratch memory for max_speed (MuJoCo's mjData): reuse one per thread.
@@ -82,7 +86,8 @@ struct SpeedWorkspace {
   int n_laws = 0;
   int bad_sample = -1, bad_pair = -1;        // where the kinematic pass left the reach
 
-  std::vector<JointCoefficients> joints;     // [N+1][8][2]
+  std::vector<TorqueTerms> law_terms;        // [n_laws][N+1] motion terms (gravity 0) per law sample
+  std::vector<JointCoefficients> joints;     // [N+1][4 pairs][2 joints]
   std::vector<std::array<double, 3>> reaction_e;  // [N+1][2] (front, rear pair): e0, e1, e2
   std::vector<double> E0;                    // [N+1][2] sqrt(e0): E at rest
   // For kappa "minmax" (reactions not of the closed form above): per-leg torque terms and
@@ -92,7 +97,8 @@ struct SpeedWorkspace {
   std::vector<double> D2;                    // [N+1] d2(sum of Mx)/dtheta2 [kg m]
 };
 
-// Pair k at sample n of the last kinematic pass.
+// Pair k at sample n of the last kinematic pass: its index into ws.laws, and the sample.
+std::size_t pair_slot(const SpeedWorkspace& ws, int samples, int n, int k);
 const PairSample& pair_sample(const SpeedWorkspace& ws, int samples, int n, int k);
 
 // V of a model, by model.design.solver.mode.

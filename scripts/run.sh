@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The main job: set up (packages, Release build), then reproduce the paper's Tables 1-3 as
+# sweeps, print them beside the paper's, and draw the paper's plots and an animation of the
+# robot into results/paper/. Re-running regenerates results/paper/ (nothing else is touched).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${PIPEWALKER_BUILD_DIR:-$here/build}"
+"$here/scripts/setup.sh"
+pw="$build/bin/pipewalker"
+out="$here/results/paper"
+mkdir -p "$out"
+cd "$here"
+for t in table1 table2 table3; do
+  "$pw" sweep "configs/paper/$t.toml" -o "$out/$t.h5" --force --quiet
+done
+status=0
+/usr/bin/python3 scripts/paper_tables.py "$out" || status=$?
+
+# Example 1 at its maximum speed, and the paper's optimum refined by NLopt.
+"$pw" speed configs/paper/example1.toml
+V=$("$pw" speed configs/paper/example1.toml --json | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["V"])')
+"$pw" simulate configs/paper/example1.toml --speed "$V" -o "$out/example1-step.h5" --force
+if [ -f configs/paper/optimum.toml ]; then
+  "$pw" optimize configs/paper/optimum.toml --from "$out/table3.h5" -o "$out/optimum.h5" --force
+fi
+
+# Pictures: Table 2 as a heat map, Table 3's best V against l2, Example 1's joints against the
+# drive envelope (Fig. 4), its support reactions, and the robot walking.
+if [ -f scripts/plot.py ]; then
+  /usr/bin/python3 scripts/plot.py heatmap "$out/table2.h5" -o "$out/table2-heatmap.png"
+  /usr/bin/python3 scripts/plot.py best "$out/table3.h5" -o "$out/table3-best.png"
+  /usr/bin/python3 scripts/plot.py envelope "$out/example1-step.h5" -o "$out/example1-envelope.png"
+  /usr/bin/python3 scripts/plot.py reactions "$out/example1-step.h5" -o "$out/example1-reactions.png"
+  /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk.gif"
+fi
+echo "results in $out"
+exit $status
