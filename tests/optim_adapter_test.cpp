@@ -121,9 +121,9 @@ void expect_feasible(Synthetic& p, const Summary& s) {
   EXPECT_EQ(*v, s.value);
 }
 
-class AdapterMethod : public ::testing::TestWithParam<Method> {};
+class NloptAdapterMethod : public ::testing::TestWithParam<Method> {};
 
-TEST_P(AdapterMethod, ReachesDiscOptimum) {
+TEST_P(NloptAdapterMethod, ReachesDiscOptimum) {
   for (auto start : {std::vector<double>{0, 0}, std::vector<double>{-1, 0.5}, std::vector<double>{0.9, -0.9}}) {
     Synthetic p = disc(true);
     const Summary s = maximize(p, start, options_for(GetParam()));
@@ -135,7 +135,7 @@ TEST_P(AdapterMethod, ReachesDiscOptimum) {
   }
 }
 
-TEST_P(AdapterMethod, ReachesParabolaOptimum) {
+TEST_P(NloptAdapterMethod, ReachesParabolaOptimum) {
   Synthetic p = parabola(true);
   const Summary s = maximize(p, {-0.5, -0.5}, options_for(GetParam()));
   expect_feasible(p, s);
@@ -144,7 +144,7 @@ TEST_P(AdapterMethod, ReachesParabolaOptimum) {
   EXPECT_NEAR(s.value, 1.25, 1e-5);
 }
 
-TEST_P(AdapterMethod, ReachesInteriorOptimum) {
+TEST_P(NloptAdapterMethod, ReachesInteriorOptimum) {
   Synthetic p = interior();
   const Summary s = maximize(p, {0.9, 0.3, 0.2}, options_for(GetParam()));
   expect_feasible(p, s);
@@ -156,7 +156,7 @@ TEST_P(AdapterMethod, ReachesInteriorOptimum) {
 
 // Without a projection only the floor penalty remains: still never an infeasible report, and
 // never worse than the start.
-TEST_P(AdapterMethod, NeverReportsInfeasibleWithFloorPenalty) {
+TEST_P(NloptAdapterMethod, NeverReportsInfeasibleWithFloorPenalty) {
   for (auto make : {disc, parabola}) {
     for (auto start : {std::vector<double>{0, 0}, std::vector<double>{-0.5, -0.5}, std::vector<double>{0.4, 0.7}}) {
       Synthetic p = make(false);
@@ -168,7 +168,7 @@ TEST_P(AdapterMethod, NeverReportsInfeasibleWithFloorPenalty) {
 }
 
 // Starts spread over the box (feasible or not): every report is feasible or a refusal.
-TEST_P(AdapterMethod, NoInfeasibleReportFromAnyStart) {
+TEST_P(NloptAdapterMethod, NoInfeasibleReportFromAnyStart) {
   for (auto make : {disc, parabola})
     for (bool projection : {false, true})
       for (int i = 0; i < 5; ++i)
@@ -188,7 +188,7 @@ TEST_P(AdapterMethod, NoInfeasibleReportFromAnyStart) {
         }
 }
 
-TEST_P(AdapterMethod, HistoryAndBudget) {
+TEST_P(NloptAdapterMethod, HistoryAndBudget) {
   Synthetic p = disc(true);
   Options o = options_for(GetParam());
   o.max_evaluations = 40;
@@ -208,7 +208,7 @@ TEST_P(AdapterMethod, HistoryAndBudget) {
   EXPECT_FALSE(s.exit_reason.empty());
 }
 
-TEST_P(AdapterMethod, StartOutsideIsMovedIn) {
+TEST_P(NloptAdapterMethod, StartOutsideIsMovedIn) {
   Synthetic p = disc(true);
   const Summary s = maximize(p, {-3, 3}, options_for(GetParam()));
   expect_feasible(p, s);
@@ -218,7 +218,7 @@ TEST_P(AdapterMethod, StartOutsideIsMovedIn) {
   EXPECT_NEAR(s.value, kDiscF, 1e-4);
 }
 
-TEST_P(AdapterMethod, StartOutsideWithoutProjectionIsRefused) {
+TEST_P(NloptAdapterMethod, StartOutsideWithoutProjectionIsRefused) {
   Synthetic p = disc(false);  // clamping into the box does not reach the disc
   const Summary s = maximize(p, {2.5, 2.5}, options_for(GetParam()));
   EXPECT_FALSE(s.ok);
@@ -228,7 +228,7 @@ TEST_P(AdapterMethod, StartOutsideWithoutProjectionIsRefused) {
   EXPECT_NE(s.message.find("c[0] violated"), std::string::npos) << s.message;
 }
 
-TEST_P(AdapterMethod, StartOutsideBoundsIsClamped) {
+TEST_P(NloptAdapterMethod, StartOutsideBoundsIsClamped) {
   Synthetic p = parabola(false);
   const Summary s = maximize(p, {-5, -5}, options_for(GetParam()));  // clamps to (-1, -1): feasible
   expect_feasible(p, s);
@@ -237,11 +237,11 @@ TEST_P(AdapterMethod, StartOutsideBoundsIsClamped) {
   EXPECT_NE(s.message.find("outside [-1, 2]"), std::string::npos) << s.message;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllMethods, AdapterMethod,
+INSTANTIATE_TEST_SUITE_P(AllMethods, NloptAdapterMethod,
                          ::testing::Values(Method::Cobyla, Method::NelderMead, Method::Bobyqa, Method::Sbplx),
                          [](const ::testing::TestParamInfo<Method>& i) { return std::string(method_name(i.param)); });
 
-TEST(Adapter, OptionsAreValidated) {
+TEST(NloptAdapter, OptionsAreValidated) {
   Options o;
   EXPECT_FALSE(o.invalid().has_value());
   o.max_evaluations = 0;
@@ -259,26 +259,26 @@ TEST(Adapter, OptionsAreValidated) {
   EXPECT_TRUE(o.invalid().has_value());
 }
 
-TEST(Adapter, WrongStartSizeThrows) {
+TEST(NloptAdapter, WrongStartSizeThrows) {
   Synthetic p = disc(true);
   EXPECT_THROW(maximize(p, {0, 0, 0}, Options{}), std::invalid_argument);
 }
 
-TEST(Adapter, NonFiniteStartIsRefused) {
+TEST(NloptAdapter, NonFiniteStartIsRefused) {
   Synthetic p = disc(false);
   const Summary s = maximize(p, {std::nan(""), 0}, Options{});
   EXPECT_FALSE(s.ok);
   EXPECT_EQ(s.exit_reason, "start_refused");
 }
 
-TEST(Adapter, MethodNames) {
+TEST(NloptAdapter, MethodNames) {
   for (Method m : {Method::Cobyla, Method::NelderMead, Method::Bobyqa, Method::Sbplx})
     EXPECT_EQ(parse_method(method_name(m)), m);
   EXPECT_FALSE(parse_method("lbfgs").has_value());
 }
 
 // An exception in the objective stops the solver; the best feasible point so far is reported.
-TEST(Adapter, ObjectiveErrorStopsCleanly) {
+TEST(NloptAdapter, ObjectiveErrorStopsCleanly) {
   Synthetic p = interior();
   int calls = 0;
   auto f = p.f;

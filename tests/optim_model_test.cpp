@@ -131,8 +131,8 @@ TEST(SpeedObjective, RaisesLinkToReachTheWall) {
   ASSERT_TRUE(y.has_value()) << why;
   EXPECT_TRUE(feasible(o, *y));
   EXPECT_GT((*y)[0], 0.1625);  // l2 > h - l1
-  EXPECT_EQ((*y)[1], 0.12);    // s and x2 kept: (5.7) met by the longer leg
-  EXPECT_EQ((*y)[2], 0.15);
+  EXPECT_NEAR((*y)[1], 0.12, 1e-12);  // s and x2 kept (to round-off): (5.7) met by the longer leg
+  EXPECT_NEAR((*y)[2], 0.15, 1e-12);
 }
 
 TEST(SpeedObjective, RefusesWhatCannotBeMoved) {
@@ -172,6 +172,31 @@ TEST_P(RefinePaper, ImprovesTable3OptimumAndIsAdmissible) {
   std::printf("[ %s ] V_exact %.6f -> %.6f m/s at l2 = %.5f, s = %.5f, x2 = %.5f; %d evaluations, %d runs, %.3f s (%s)\n",
               std::string(method_name(GetParam())).c_str(), s.start_value, s.value, s.x[0], s.x[1], s.x[2],
               s.evaluations, s.runs, s.seconds, s.exit_reason.c_str());
+}
+
+// Starts off the feasible set or on its edge: moved in, and every report feasible.
+TEST_P(RefinePaper, EdgeAndOutsideStartsReportFeasiblePoints) {
+  SpeedObjective probe = make_speed_objective(paper_design(), paper_variables());
+  const GaitBounds b = gait_bounds(make_model(design_at(probe, std::vector<double>{0.13, 0.24, 0.0})));
+  const std::vector<std::vector<double>> starts{
+      {0.13, 0.5, 0.3},         // (5.8) and (5.7) broken
+      {0.13, 0.24, b.x2_max},   // on the (5.7) edge
+      {0.13, 0.24, b.x2_min},
+      {0.25, 0.6, -0.3},        // (5.7) broken below
+  };
+  for (const auto& x : starts) {
+    SpeedObjective o = make_speed_objective(paper_design(), paper_variables());
+    SpeedProblem p(o);
+    Options opt;
+    opt.method = GetParam();
+    opt.max_evaluations = 400;
+    const Summary s = maximize(p, x, opt);
+    ASSERT_TRUE(s.ok) << s.message;
+    EXPECT_TRUE(feasible(o, s.x));
+    EXPECT_TRUE(feasible(o, s.x0));
+    EXPECT_GE(s.value, s.start_value);
+    EXPECT_EQ(evaluate(o, s.x).V_exact, s.value);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, RefinePaper,

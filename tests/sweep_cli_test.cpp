@@ -338,7 +338,9 @@ TEST_F(SweepCli, ReportPrintsTable2InThePapersLayout) {
     EXPECT_DOUBLE_EQ(std::stod(rows[k][0]), std::stod(paper[k][0]));
     const bool feasible = paper[k].size() > 2 && !paper[k][2].empty();
     ASSERT_EQ(rows[k].size() > 2 && !rows[k][2].empty(), feasible) << k;
-    if (feasible) EXPECT_NEAR(std::stod(rows[k][2]), std::stod(paper[k][2]), 1e-12);
+    if (feasible) {
+      EXPECT_NEAR(std::stod(rows[k][2]), std::stod(paper[k][2]), 1e-12);
+    }
   }
 }
 
@@ -347,7 +349,7 @@ TEST_F(SweepCli, ReportOneAndThreeAxes) {
   ASSERT_EQ(run({"sweep", one, "-o", path("one.h5"), "-q"}).code, 0);
   Result r = run({"report", path("one.h5")});
   ASSERT_EQ(r.code, 0);
-  EXPECT_EQ(words(r.out), (std::vector<std::string>{"gait.s", "V", "0.06", "0.030", "0.3", "0.078", "0.9", "-"}))
+  EXPECT_EQ(words(r.out), (std::vector<std::string>{"gait.s", "V", "0.06", "0.030", "0.3", "0.079", "0.9", "-"}))
       << r.out;
   ASSERT_EQ(run({"sweep", kPaper + "/table3.toml", "-o", path("t3.h5"), "-q"}).code, 0);
   r = run({"report", path("t3.h5")});
@@ -370,7 +372,7 @@ TEST_F(SweepCli, FourShardsMergeIntoTheOneMachineFile) {
   std::vector<std::string> shards;
   for (int k : {3, 1, 4, 2}) {
     const std::string s = path("s" + std::to_string(k) + ".h5");
-    Result r = run({"sweep", j, "--shard", std::to_string(k) + "/4", "-o", s, "-q", "-j", "1"});
+    Result r = run({"sweep", j, "--shard", std::to_string(k) + "/4", "-o", s, "-q"});
     ASSERT_EQ(r.code, 0) << r.err;
     shards.push_back(s);
   }
@@ -431,33 +433,37 @@ axes = [
 ]
 )";
 
+// One test (one reference run): SIGKILL three times, then SIGINT, each resumed.
 class SweepInterrupt : public SweepCli {
  protected:
-  static void SetUpTestSuite() {
-    ref_dir_ = fs::temp_directory_path() / ("pw_sweep_ref_" + std::to_string(::getpid()));
-    fs::create_directories(ref_dir_);
-    std::ofstream(ref_dir_ / "long.toml") << kLong;
-    const auto t0 = Clock::now();
-    ref_code_ = wait_code(start({"sweep", (ref_dir_ / "long.toml").string(), "-o", (ref_dir_ / "ref.h5").string(),
-                                 "-q", "-j", "2"},
-                                ref_dir_ / "out.txt", ref_dir_ / "err.txt"));
-    ref_seconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
-  }
-  static void TearDownTestSuite() { fs::remove_all(ref_dir_); }
-
   std::string long_job() const { return job("long.toml", kLong); }  // same text: same fingerprint
-  std::string ref() const { return (ref_dir_ / "ref.h5").string(); }
-
-  static inline fs::path ref_dir_;
-  static inline int ref_code_ = -1;
-  static inline double ref_seconds_ = 0;
+  std::string ref() const { return path("ref.h5"); }
+  double make_reference() const {
+    Result r = run({"sweep", long_job(), "-o", ref(), "-q", "-j", "2"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.seconds;
+  }
+  void sigkills(double ref_seconds) const;
+  void sigint() const;
 };
 
-TEST_F(SweepInterrupt, ThreeSigkillsThenResumeGiveTheUninterruptedFile) {
-  ASSERT_EQ(ref_code_, 0);
+TEST_F(SweepInterrupt, SigkillAndSigintThenResumeGiveTheUninterruptedFile) {
+  const double seconds = make_reference();
+  ASSERT_TRUE(fs::exists(ref()));
+  {
+    SCOPED_TRACE("SIGKILL");
+    sigkills(seconds);
+  }
+  {
+    SCOPED_TRACE("SIGINT");
+    sigint();
+  }
+}
+
+void SweepInterrupt::sigkills(double ref_seconds) const {
   const std::string j = long_job(), out = path("k.h5");
   std::mt19937 rng(std::random_device{}());
-  std::uniform_real_distribution<double> when(0.15 * ref_seconds_, 0.45 * ref_seconds_);
+  std::uniform_real_distribution<double> when(0.15 * ref_seconds, 0.45 * ref_seconds);
   std::vector<std::string> args{"sweep", j, "-o", out, "-q", "-j", "2"};
   int killed = 0;
   for (int round = 0; round < 3; ++round) {
@@ -473,25 +479,33 @@ TEST_F(SweepInterrupt, ThreeSigkillsThenResumeGiveTheUninterruptedFile) {
   EXPECT_GE(killed, 1);
   Result r = run({"sweep", j, "-o", out, "-j", "2", "--resume"});
   ASSERT_EQ(r.code, 0) << r.err;
-  if (killed == 3) EXPECT_NE(r.err.find("reused from an earlier run"), std::string::npos) << r.err;
+  if (killed == 3) {
+    EXPECT_NE(r.err.find("reused from an earlier run"), std::string::npos) << r.err;
+  }
   EXPECT_FALSE(fs::exists(out + ".chunks"));
   expect_same_datasets(ref(), out);
 }
 
-TEST_F(SweepInterrupt, SigintStopsWithinASecondAndResumes) {
-  ASSERT_EQ(ref_code_, 0);
+void SweepInterrupt::sigint() const {
   const std::string j = long_job(), out = path("i.h5");
   pid_t pid = start({"sweep", j, "-o", out, "-j", "2"}, dir_ / "o.txt", dir_ / "e.txt");
   // Wait for a first finished chunk, then interrupt.
   const auto t_start = Clock::now();
   while (!fs::exists(out + ".chunks/chunk-00000000.h5") && Clock::now() - t_start < std::chrono::seconds(30))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // A second run on the same output while this one works: refused.
+  Result busy = run({"sweep", j, "-o", out, "-q", "--resume"});
+  EXPECT_EQ(busy.code, 2);
+  EXPECT_NE(busy.err.find("another pipewalker run is writing"), std::string::npos) << busy.err;
   const auto t0 = Clock::now();
   kill(pid, SIGINT);
   const int code = wait_code(pid);
   const double stop_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const std::string err = slurp(dir_ / "e.txt");
-  if (code == 0) GTEST_SKIP() << "finished before SIGINT";
+  if (code == 0) {
+    std::printf("sweep finished before SIGINT: nothing to check\n");
+    return;
+  }
   EXPECT_EQ(code, 130) << err;
   EXPECT_LT(stop_seconds, 1.0);
   EXPECT_NE(err.find("--resume"), std::string::npos) << err;

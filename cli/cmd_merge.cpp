@@ -1,0 +1,32 @@
+// pipewalker merge OUT.h5 SHARD.h5... [--force] — shards of one sweep into the file one run writes.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "sweep/run.hpp"
+
+namespace pw::cli {
+namespace {
+
+void run(const MergeOptions& o) {
+  const SweepSummary s = merge_shards(o);
+  if (!o.quiet)
+    std::fprintf(stderr, "merged %zu shards, %llu designs; writing %.3g s\n", o.shards.size(),
+                 static_cast<unsigned long long>(s.n_designs), s.write_seconds);
+  std::printf("wrote %s\n", s.output.c_str());
+}
+
+const CommandRegistration registration(50, "merge", [](CLI::App& app) {
+  auto o = std::make_shared<MergeOptions>();
+  CLI::App* cmd = app.add_subcommand("merge", "Assemble the shard files of one sweep (sweep --shard K/N) into one file");
+  cmd->add_option("output", o->output, "Output HDF5 file")->required();
+  cmd->add_option("shards", o->shards, "Shard files, one per shard 1..N, any order")->required();
+  cmd->add_flag("--force", o->force, "Overwrite an existing output");
+  cmd->add_flag("-q,--quiet", o->quiet, "No summary on stderr");
+  cmd->callback([o] { run(*o); });
+});
+
+}  // namespace
+}  // namespace pw::cli

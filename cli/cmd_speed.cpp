@@ -1,0 +1,134 @@
+// pipewalker speed JOB.toml [--set KEY=VALUE]... [--json] — V of one design (section 5).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "core/drive_limits.hpp"
+#include "core/model.hpp"
+#include "core/speed_limit.hpp"
+#include "io/job.hpp"
+
+namespace pw::cli {
+namespace {
+
+struct SpeedOptions {
+  std::string job;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+
+// %.17g so that values round-trip; null for NaN/inf (JSON has neither).
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string json_string(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_margins(const std::array<std::array<double, 2>, kLegs>& m) {
+  std::string out = "[";
+  for (int i = 0; i < kLegs; ++i)
+    out += (i ? ", [" : "[") + json_number(m[i][0]) + ", " + json_number(m[i][1]) + "]";
+  return out + "]";
+}
+
+const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
+const char* kappa_name(KappaRule k) { return k == KappaRule::Quarter ? "quarter" : "minmax"; }
+const char* mode_name(SpeedMode m) { return m == SpeedMode::Exact ? "exact" : "scan"; }
+
+void print_json(const Model& model, const SpeedResult& r, double seconds) {
+  const bool has_binding = r.binding.leg >= 0 && r.binding.condition != LimitCondition::None;
+  std::string s = "{";
+  s += "\"V\": " + (r.feasible ? json_number(r.V) : std::string("null"));
+  s += ", \"V_exact\": " + (r.feasible ? json_number(r.V_exact) : std::string("null"));
+  s += ", \"feasible\": " + std::string(r.feasible ? "true" : "false");
+  s += ", \"status\": " + json_string(status_name(r.status));
+  s += ", \"condition\": " + (r.feasible || r.condition.empty() ? std::string("null") : json_string(r.condition));
+  if (has_binding) {
+    s += ", \"binding\": {\"leg\": " + std::to_string(r.binding.leg + 1) +
+         ", \"joint\": " + json_string(joint_name(r.binding.joint)) +
+         ", \"condition\": " + json_string(condition_name(r.binding.condition)) +
+         ", \"phase\": " + json_number(r.binding.phase) + "}";
+  } else {
+    s += ", \"binding\": null";
+  }
+  s += ", \"mode\": " + json_string(mode_name(model.design.solver.mode));
+  s += ", \"kappa\": " + json_string(kappa_name(model.design.solver.kappa));
+  s += ", \"seconds\": " + json_number(seconds);
+  if (r.feasible)
+    s += ", \"margins\": {\"speed\": " + json_margins(r.speed_margin) + ", \"torque\": " + json_margins(r.torque_margin) + "}";
+  else
+    s += ", \"margins\": null";
+  s += "}\n";
+  std::fputs(s.c_str(), stdout);
+}
+
+void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r, double seconds) {
+  std::printf("job        %s\n", o.job.c_str());
+  if (r.feasible) {
+    std::printf("V          %.6g m/s\n", r.V);
+    if (std::isfinite(r.V_exact)) std::printf("V_exact    %.10g m/s\n", r.V_exact);
+    else std::printf("V_exact    -  (scan mode)\n");
+  } else {
+    std::printf("V          -  (gait infeasible)\n");
+  }
+  std::printf("status     %s\n", std::string(status_name(r.status)).c_str());
+  if (!r.feasible && !r.condition.empty()) std::printf("condition  %s\n", r.condition.c_str());
+  if (r.binding.leg >= 0 && r.binding.condition != LimitCondition::None)
+    std::printf("binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint),
+                std::string(condition_name(r.binding.condition)).c_str(), r.binding.phase);
+  std::printf("mode       %s (kappa %s, dv %.6g m/s, %d samples)\n", mode_name(model.design.solver.mode),
+              kappa_name(model.design.solver.kappa), model.design.solver.dv, model.design.solver.samples);
+  std::printf("time       %.3g s\n", seconds);
+}
+
+void run_speed(const SpeedOptions& o) {
+  const Job job = load_job(o.job, o.sets);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model model = make_model(job.design);
+  const SpeedResult r = max_speed(model);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.json) print_json(model, r, seconds);
+  else print_human(o, model, r, seconds);
+  // An infeasible design is an answer, not an error: exit 0.
+}
+
+const CommandRegistration registration(10, "speed", [](CLI::App& app) {
+  auto opts = std::make_shared<SpeedOptions>();
+  CLI::App* cmd = app.add_subcommand("speed", "Maximum admissible speed V of one design (exact or scan mode)");
+  cmd->add_option("job", opts->job, "Job file (TOML)")->required();
+  cmd->add_option("--set", opts->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  cmd->add_flag("--json", opts->json, "Print one JSON object instead of text");
+  cmd->callback([opts] { run_speed(*opts); });
+});
+
+}  // namespace
+}  // namespace pw::cli

@@ -1,0 +1,101 @@
+// pipewalker sweep JOB.toml [-o OUT.h5] [-j N] [--resume] [--force] [--quiet] [--set KEY=VALUE]...
+//                 [--shard K/N] — V over the job's [sweep] grid, in parallel, resumable.
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "cli/commands.hpp"
+#include "io/job.hpp"
+#include "sweep/run.hpp"
+
+namespace pw::cli {
+namespace {
+
+struct SweepCliOptions {
+  std::string job, output, shard;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool resume = false, force = false, quiet = false;
+};
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_signal(int) {
+  if (g_stop.load()) _exit(130);  // second signal: stop now (finished chunks are on disk)
+  g_stop.store(true);
+}
+
+void install_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string quote_args(const SweepCliOptions& o) {
+  std::string s = o.job;
+  for (const auto& v : o.sets) s += " --set '" + v + "'";
+  if (!o.output.empty()) s += " -o " + o.output;
+  if (!o.shard.empty()) s += " --shard " + o.shard;
+  if (o.force) s += " --force";  // still needed to replace an existing output
+  return s;
+}
+
+void run(const SweepCliOptions& o) {
+  SweepOptions opt;
+  opt.output = o.output;
+  opt.threads = o.threads;
+  opt.resume = o.resume;
+  opt.force = o.force;
+  opt.quiet = o.quiet;
+  if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
+  opt.validate();
+  const Job job = load_job(o.job, o.sets);
+  opt.stop = &g_stop;
+  install_handlers();
+  const SweepSummary s = run_sweep(job, opt);
+  if (s.interrupted) {
+    std::fprintf(stderr,
+                 "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
+                 "  continue with: pipewalker sweep %s --resume\n",
+                 static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
+                 chunk_directory(s.output).c_str(), quote_args(o).c_str());
+    set_exit_code(130);
+    return;
+  }
+  if (s.computed == 0 && s.skipped == 0 && s.chunks_total > 0) {
+    if (!o.quiet) std::fprintf(stderr, "pipewalker: %s is already complete\n", s.output.c_str());
+    std::printf("%s\n", s.output.c_str());
+    return;
+  }
+  if (!o.quiet) std::fprintf(stderr, "%s\n", summary_line(s).c_str());
+  std::printf("wrote %s\n", s.output.c_str());
+}
+
+const CommandRegistration registration(30, "sweep", [](CLI::App& app) {
+  auto o = std::make_shared<SweepCliOptions>();
+  CLI::App* cmd = app.add_subcommand("sweep", "V over the grid of the job's [sweep] axes, in parallel, resumable, into HDF5");
+  cmd->add_option("job", o->job, "Job file (TOML) with a [sweep] table")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "Output HDF5 file (default: [output] file, else results/<job stem>.h5; with --shard "
+                  "results/<stem>.shard-K-of-N.h5)");
+  cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd->add_flag("--resume", o->resume, "Continue an interrupted run of this job, reusing its finished chunks");
+  cmd->add_flag("--force", o->force, "Overwrite an existing output / discard an interrupted run");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary on stderr");
+  cmd->add_option("--set", o->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  cmd->add_option("--shard", o->shard, "Compute only shard K of N (chunks c with c mod N = K-1), 1-based")
+      ->type_name("K/N");
+  cmd->callback([o] { run(*o); });
+});
+
+}  // namespace
+}  // namespace pw::cli

@@ -1,0 +1,61 @@
+// pipewalker/io/optimize_file.hpp — `pipewalker optimize`'s HDF5 side (io/HDF5_LAYOUT.md):
+// reading the best designs of a sweep file (the starts of --from) and writing /optimum.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <H5Cpp.h>
+
+#include "core/model.hpp"
+#include "core/speed_limit.hpp"
+#include "core/step.hpp"
+#include "io/job.hpp"
+
+namespace pw {
+
+// One design of a sweep grid.
+struct SweepDesign {
+  std::uint64_t index = 0;          // linear (C-order) grid index
+  double V = 0.0, V_exact = 0.0;    // as stored [m/s]; V_exact NaN in scan mode
+  std::vector<double> axis_values;  // one per axis
+};
+
+struct SweepBest {
+  std::vector<std::string> axes;      // axis keys in file order
+  std::uint64_t n_designs = 0;
+  std::vector<SweepDesign> designs;   // by V descending, then V_exact descending, then index
+};
+
+// The best `k` designs with a finite V of the sweep file at `path` (layout "A sweep").
+// Throws InputError naming the file for a missing file, another kind of file or a bad layout.
+SweepBest read_sweep_best(const std::string& path, int k);
+
+// What /optimum records (one row per start; refused starts have NaN ends and 0 evaluations).
+struct OptimumRecord {
+  std::string method;
+  std::vector<std::string> variables;   // keys
+  std::vector<std::string> units;       // one per variable
+  std::vector<double> point;            // the best point
+  double V_exact = 0.0, V = 0.0;        // at the best point [m/s]
+  std::int64_t evaluations = 0;         // over all starts
+  double seconds = 0.0;                 // wall clock of the refinement
+  BindingLimit binding;                 // at the best point
+  std::vector<std::vector<double>> start_points, end_points;
+  std::vector<double> start_V_exact, end_V_exact;
+  std::vector<std::int64_t> start_evaluations;
+  std::vector<double> history_V_exact;  // every evaluation of every start, NaN where infeasible
+  std::vector<std::int64_t> history_start;  // its start (0-based)
+  std::string starts_from;              // "job" or the sweep file's path
+};
+
+// /optimum into `file` (attributes, datasets and the group /optimum/step holding `step`, the
+// step of `model` at speed V, when `step` is given).
+void write_optimum(H5::H5File& file, const OptimumRecord& record, const Model& model, const StepTrajectory* step);
+
+// A whole "optimize" file, atomically (refuses an existing `path` unless force).
+void write_optimize_file(const std::string& path, bool force, const Job& job, const OptimumRecord& record,
+                         const Model& model, const StepTrajectory* step);
+
+}  // namespace pw

@@ -1,0 +1,357 @@
+"""Reading pipewalker's HDF5 files (layouts in io/HDF5_LAYOUT.md) into xarray Datasets.
+
+Everything here returns data loaded into memory; the files are closed again.
+"""
+from __future__ import annotations
+
+import os
+import tomllib
+import warnings
+
+import h5py
+import numpy as np
+import xarray as xr
+
+__all__ = [
+    "open_sweep", "open_step", "open_optimum", "open_any_step", "list_designs", "design_step",
+    "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "LEG_PLANE",
+]
+
+# Label tables of the integer code datasets, used when a file lacks flag_values/flag_meanings.
+CODE_LABELS = {
+    "status": {0: "feasible", 1: "infeasible", 2: "at_rest", 3: "capped"},
+    "binding_joint": {-1: "none", 0: "hip", 1: "knee"},
+    "binding_condition": {0: "none", 1: "speed_limit", 2: "current_limit", 3: "motor_line",
+                          4: "braking_limit"},
+}
+LEG_PLANE = np.array([1, 1, 1, 1, 2, 2, 2, 2])  # legs 1-4 in plane pi1 (xy), 5-8 in pi2 (xz)
+
+# The design values the plots need, when a file does not carry them (a sweep's stored
+# trajectories): the defaults of core/design.hpp, overridden by the job text, --set and the axes.
+_DESIGN_DEFAULTS = {
+    "robot.a": 0.4, "robot.b": -0.4, "robot.d": 0.1125, "robot.l1": 0.15, "robot.l2": 0.15,
+    "pipe.radius": 0.375, "pipe.inclination": 0.0, "pipe.roll": 0.0, "env.mu": 1.0, "env.g": 9.81,
+    "gait.s": 0.30, "gait.tau_ratio": 0.025,
+    **{f"gait.x2[{k}]": 0.08 for k in range(4)}, **{f"gait.gamma[{k}]": 1.0 for k in range(4)},
+    "drives.hip.max_speed": 1.363, "drives.hip.current_torque": 43.0,
+    "drives.hip.braking_torque": 68.0, "drives.hip.stall_torque": 276.0,
+    "drives.knee.max_speed": 2.726, "drives.knee.current_torque": 22.0,
+    "drives.knee.braking_torque": 35.0, "drives.knee.stall_torque": 138.0,
+}
+_DESIGN_TABLES = ("robot", "mass", "pipe", "gait", "env", "drives", "solver")
+
+
+def _clean_attrs(attrs) -> dict:
+    out = {}
+    for k, v in dict(attrs).items():
+        if isinstance(v, (bytes, np.bytes_)):
+            v = v.decode("utf-8", "replace")
+        elif isinstance(v, np.ndarray) and v.dtype.kind in "SO" and v.ndim == 1:
+            v = [x.decode() if isinstance(x, bytes) else x for x in v]
+        if k in ("DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME", "_Netcdf4Dimid"):
+            continue
+        out[k] = v
+    return out
+
+
+def _read_h5py(path, group):
+    """Fallback reader (h5py) for groups h5netcdf refuses (e.g. a dataset with some dimensions
+    labelled by scales and others not). Dimensions are named after their scales."""
+    with h5py.File(path, "r") as f:
+        g = f[group] if group else f
+        coords, data = {}, {}
+        for name, obj in g.items():
+            if not isinstance(obj, h5py.Dataset):
+                continue
+            dims = []
+            for k, dim in enumerate(obj.dims):
+                dims.append(dim[0].name.rsplit("/", 1)[-1] if len(dim) else f"{name}_dim{k}")
+            var = xr.Variable(dims, obj[()], attrs=_clean_attrs(obj.attrs))
+            if obj.is_scale or name in dims:
+                coords[name] = var
+            else:
+                data[name] = var
+        return xr.Dataset(data, coords=coords, attrs=_clean_attrs(g.attrs))
+
+
+def _open(path, group=None, isel=None) -> xr.Dataset:
+    """A group of a file as a Dataset in memory; `isel` ({dim: index}) reads only that part."""
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(path)
+    group = None if group in (None, "", "/") else group.strip("/")
+    try:
+        with xr.open_dataset(path, engine="h5netcdf", group=group, phony_dims="access") as ds:
+            ds = (ds.isel(isel) if isel else ds).load()
+    except (ValueError, TypeError) as exc:  # h5netcdf is strict about dimension scales
+        warnings.warn(f"{path}: h5netcdf could not read {group or '/'} ({exc}); read with h5py instead")
+        ds = _read_h5py(path, group)
+        ds = ds.isel(isel) if isel else ds
+    ds.attrs = _clean_attrs(ds.attrs)
+    ds.encoding["source"] = path
+    return ds
+
+
+def file_kind(path) -> str:
+    """The root attribute `kind` of a pipewalker file: "step", "sweep" or "optimize"."""
+    with h5py.File(path, "r") as f:
+        kind = f.attrs.get("kind", "")
+    return kind.decode() if isinstance(kind, bytes) else str(kind)
+
+
+def _labels(codes: xr.DataArray, name: str) -> xr.DataArray:
+    table = dict(CODE_LABELS.get(name, {}))
+    values, meanings = codes.attrs.get("flag_values"), codes.attrs.get("flag_meanings")
+    if values is not None and meanings:
+        table = dict(zip(np.atleast_1d(values).tolist(), str(meanings).split()))
+    lookup = np.vectorize(lambda c: table.get(int(c), f"code_{int(c)}"), otypes=[object])
+    labels = lookup(codes.values).astype(str) if codes.size else codes.values.astype(str)
+    return xr.DataArray(labels, dims=codes.dims, coords=codes.coords,
+                        attrs={"units": "1", "description": f"{name} as a word ({', '.join(table.values())})"})
+
+
+def sweep_axes(ds: xr.Dataset) -> list[str]:
+    """The sweep's axis keys, in job order (first axis slowest)."""
+    axes = ds.attrs.get("axes")
+    if isinstance(axes, str) and axes.strip():
+        return [a for a in axes.splitlines() if a.strip()]
+    return list(ds["V"].dims)
+
+
+def open_sweep(path) -> xr.Dataset:
+    """A sweep file's root as an xarray Dataset over the sweep axes (V, V_exact, status,
+    binding_*), plus the string variables `status_label`, `binding_joint_label` and
+    `binding_condition_label` decoded from the integer codes."""
+    ds = _open(path)
+    if ds.attrs.get("kind") != "sweep":
+        raise ValueError(f"{path}: kind is {ds.attrs.get('kind')!r}, not a sweep file")
+    for name in ("status", "binding_joint", "binding_condition"):
+        if name in ds:
+            ds[name + "_label"] = _labels(ds[name], name)
+    return ds
+
+
+def open_step(path, group="/") -> xr.Dataset:
+    """A step (`pipewalker simulate`, or the group /optimum/step) as a Dataset over
+    (sample, leg, joint | axis | component), with the coordinate `phase` = t/T on `sample`.
+    For an optimize file the root is not a step: group "/" then means /optimum/step."""
+    with h5py.File(path, "r") as f:
+        g = f[group] if group not in (None, "", "/") else f
+        if "q" not in g and "optimum/step" in f and group in (None, "", "/"):
+            group = "optimum/step"
+        elif "q" not in g:
+            kind = f.attrs.get("kind", "")
+            hint = " (a sweep: use design_step(path, index))" if kind in ("sweep", b"sweep") else ""
+            raise ValueError(f"{path}: group {group!r} holds no step{hint}")
+    ds = _open(path, group)
+    return _with_phase(ds)
+
+
+def _with_phase(ds: xr.Dataset) -> xr.Dataset:
+    t = ds["t"].values
+    period = float(ds.attrs.get("period", t[-1] - t[0]))
+    ds = ds.assign_coords(phase=("sample", (t - t[0]) / period,
+                                 {"units": "1", "description": "phase t/T of the step"}))
+    if "joint" in ds.coords and "joint_name" not in ds.coords:
+        labels = str(ds["joint"].attrs.get("labels", "hip knee")).split()
+        ds = ds.assign_coords(joint_name=("joint", labels[: ds.sizes["joint"]]))
+    return ds
+
+
+def open_optimum(path) -> xr.Dataset:
+    """The /optimum group of an optimize file (start/end points, history; attributes
+    `V_exact`, `V`, `point.<key>`, binding_*). Attribute `variables` becomes a list. The
+    step at the optimum: open_step(path) (= the group /optimum/step)."""
+    ds = _open(path, "optimum")
+    if isinstance(ds.attrs.get("variables"), str):
+        ds.attrs["variables"] = [v for v in ds.attrs["variables"].splitlines() if v.strip()]
+    root = _open_root_attrs(path)
+    ds.attrs.setdefault("job_text", root.get("job_text", ""))
+    ds.attrs.setdefault("kind", root.get("kind", "optimize"))
+    return ds
+
+
+def _open_root_attrs(path) -> dict:
+    with h5py.File(path, "r") as f:
+        return _clean_attrs(f.attrs)
+
+
+def design_params(ds: xr.Dataset) -> dict:
+    """The design numbers a step carries (`design.<key>` attributes) as {key: value}."""
+    return {k[len("design."):]: v for k, v in ds.attrs.items() if k.startswith("design.")}
+
+
+def _as_sweep(ds_or_path) -> xr.Dataset:
+    return ds_or_path if isinstance(ds_or_path, xr.Dataset) else open_sweep(ds_or_path)
+
+
+def list_designs(ds, feasible_only=False, sort_by=None, limit=None) -> list[dict]:
+    """The sweep's designs as a list of dicts: `index` (linear C-order grid index), one entry per
+    axis key, `V`, `V_exact`, `status`, `binding_leg` (1..8, 0 none), `binding_joint`,
+    `binding_condition` (words), `binding_phase`. `sort_by`: a key to sort on, descending
+    (e.g. "V"; NaN last). `ds`: a Dataset from open_sweep or a path."""
+    ds = _as_sweep(ds)
+    axes = sweep_axes(ds)
+    shape = tuple(ds.sizes[a] for a in axes)
+    V = ds["V"].transpose(*axes).values.ravel()
+    columns = {name: ds[name].transpose(*axes).values.ravel()
+               for name in ("V_exact", "binding_leg", "binding_phase") if name in ds}
+    for name in ("status", "binding_joint", "binding_condition"):
+        if name + "_label" in ds:
+            columns[name] = ds[name + "_label"].transpose(*axes).values.ravel()
+    grid = np.unravel_index(np.arange(V.size), shape)
+    axis_values = [ds[a].values for a in axes]
+    rows = []
+    for i in range(V.size):
+        if feasible_only and not np.isfinite(V[i]):
+            continue
+        row = {"index": i}
+        for k, a in enumerate(axes):
+            row[a] = float(axis_values[k][grid[k][i]])
+        row["V"] = float(V[i])
+        for name, col in columns.items():
+            value = col[i]
+            row[name] = str(value) if name in ("status", "binding_joint", "binding_condition") \
+                else (int(value) if name == "binding_leg" else float(value))
+        rows.append(row)
+    if sort_by is not None:
+        def key(row):
+            v = row[sort_by]
+            missing = isinstance(v, float) and np.isnan(v)
+            return (not missing, 0.0 if missing else v)
+        rows.sort(key=key, reverse=True)
+    return rows[:limit] if limit is not None else rows
+
+
+def _grid_index(ds: xr.Dataset, which) -> int:
+    axes = sweep_axes(ds)
+    shape = tuple(ds.sizes[a] for a in axes)
+    if isinstance(which, (int, np.integer)):
+        if not 0 <= which < int(np.prod(shape)):
+            raise IndexError(f"design index {which} outside 0..{int(np.prod(shape)) - 1}")
+        return int(which)
+    if isinstance(which, (tuple, list)):
+        return int(np.ravel_multi_index(tuple(int(i) for i in which), shape))
+    if isinstance(which, dict):
+        unknown = set(which) - set(axes)
+        if unknown:
+            raise KeyError(f"not sweep axes: {sorted(unknown)} (axes: {axes})")
+        if set(which) != set(axes):
+            raise KeyError(f"give a value for every axis: {axes}")
+        multi = []
+        for a in axes:
+            values = ds[a].values
+            k = int(np.argmin(np.abs(values - which[a])))
+            tol = 1e-9 + 1e-6 * max(1.0, float(np.max(np.abs(values))))
+            if abs(values[k] - which[a]) > tol:
+                raise KeyError(f"{a} = {which[a]} is not on the grid {values.tolist()}")
+            multi.append(k)
+        return int(np.ravel_multi_index(tuple(multi), shape))
+    raise TypeError("which: a linear index, a tuple of per-axis indices, or a dict of axis values")
+
+
+def _resolved_design(root_attrs: dict, axis_values: dict) -> dict:
+    """Design values from the defaults, the job text, the --set overrides and the axis values."""
+    values = dict(_DESIGN_DEFAULTS)
+
+    rule = {"rule": "min"}
+
+    def put(key, v):
+        if key == "gait.lift" and isinstance(v, str):  # "min" / "max": 0.5 min|max(h - l1, h - l2)
+            rule["rule"] = v
+            values.pop("gait.lift", None)
+            return
+        if isinstance(v, bool) or not isinstance(v, (int, float, list)):
+            return
+        if isinstance(v, list):
+            for k, e in enumerate(v):
+                put(f"{key}[{k}]", e)
+            return
+        if key in ("gait.x2", "gait.gamma"):
+            for k in range(4):
+                values[f"{key}[{k}]"] = float(v)
+        else:
+            values[key] = float(v)
+
+    def walk(prefix, table):
+        for k, v in table.items():
+            key = f"{prefix}.{k}" if prefix else k
+            if isinstance(v, dict):
+                walk(key, v)
+            else:
+                put(key, v)
+
+    try:
+        job = tomllib.loads(root_attrs.get("job_text", "") or "")
+    except tomllib.TOMLDecodeError:
+        job = {}
+    walk("", {k: v for k, v in job.items() if k in _DESIGN_TABLES})
+    for line in str(root_attrs.get("job_overrides", "") or "").splitlines():
+        if "=" in line:
+            key, text = line.split("=", 1)
+            try:
+                put(key.strip(), tomllib.loads(f"v = {text.strip()}")["v"])
+            except tomllib.TOMLDecodeError:
+                pass
+    for key, v in axis_values.items():
+        put(key, v)
+    values["h"] = values["pipe.radius"] - values["robot.d"]
+    if "gait.lift" in values:
+        values["lift"] = values["gait.lift"]
+    else:
+        h = values["h"]
+        pick = max if rule["rule"] == "max" else min
+        values["lift"] = 0.5 * pick(h - values["robot.l1"], h - values["robot.l2"])
+    return values
+
+
+def design_step(path, which=None) -> xr.Dataset:
+    """One stored trajectory of a sweep file (/trajectories) as a step Dataset, like open_step.
+    `which`: None (the first stored: the best for trajectories = "best"), a linear grid index,
+    a tuple of per-axis indices, or a dict {axis key: value}. Attributes: speed (= V), period,
+    step_length, index, the design's axis values and binding_* from the sweep, and
+    `design.<key>` values resolved from the job (defaults, job text, --set, axis values)."""
+    sweep = open_sweep(path)
+    with h5py.File(path, "r") as f:
+        if "trajectories" not in f:
+            raise LookupError(f"{path} holds no trajectories (job: [output] trajectories = \"best\" or \"all\")")
+        stored = f["trajectories/design"][()].astype(np.int64)
+        speeds = f["trajectories/speed"][()]
+    index = int(stored[0]) if which is None else _grid_index(sweep, which)
+    hits = np.flatnonzero(stored == index)
+    if hits.size == 0:
+        raise LookupError(f"design {index} is not among the stored trajectories {stored.tolist()[:20]}")
+    step = _open(path, "trajectories", isel={"design": int(hits[0])})  # reads this design only
+    step = step.drop_vars([v for v in ("grid_index", "speed", "design") if v in step.variables])
+    step = step.drop_dims([d for d in step.dims if d not in ("sample", "leg", "joint", "axis", "component")])
+    axes = sweep_axes(sweep)
+    multi = np.unravel_index(index, tuple(sweep.sizes[a] for a in axes))
+    axis_values = {a: float(sweep[a].values[k]) for a, k in zip(axes, multi)}
+    t = step["t"].values
+    speed = float(speeds[hits[0]])
+    period = float(t[-1] - t[0])
+    attrs = {k: v for k, v in sweep.attrs.items() if k.startswith("job") or k in ("pipewalker_version", "created_utc")}
+    attrs.update(kind="step", source="sweep trajectory", index=index, speed=speed, period=period,
+                 step_length=speed * period)
+    for a, v in axis_values.items():
+        attrs[f"axis.{a}"] = v
+    at = {a: k for a, k in zip(axes, multi)}
+    for name in ("V", "V_exact", "binding_leg", "binding_joint", "binding_condition", "binding_phase", "status"):
+        if name in sweep:
+            v = sweep[name].isel(at).values.item()
+            attrs[name] = float(v) if isinstance(v, float) else int(v)
+    for key, v in _resolved_design(sweep.attrs, axis_values).items():
+        attrs[f"design.{key}"] = v
+    step.attrs = attrs
+    step.encoding["source"] = os.fspath(path)
+    return _with_phase(step)
+
+
+def open_any_step(path, group=None, design=None) -> xr.Dataset:
+    """A step from any pipewalker file: a simulate file (root or `group`), an optimize file
+    (/optimum/step) or a sweep with trajectories (`design` as for design_step; default the first
+    stored)."""
+    kind = file_kind(path)
+    if kind == "sweep":
+        return design_step(path, design)
+    return open_step(path, group or "/")

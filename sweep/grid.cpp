@@ -1,0 +1,112 @@
+#include "sweep/grid.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+
+namespace pw {
+namespace {
+
+// "gait.x2[2]" -> "gait.x2"; other keys unchanged.
+std::string_view array_base(std::string_view key) {
+  auto p = key.find('[');
+  return p == std::string_view::npos ? key : key.substr(0, p);
+}
+
+bool overlaps(std::string_view a, std::string_view b) {
+  if (a == b) return true;
+  if (array_base(a) != array_base(b)) return false;
+  // same array: overlap unless both name (different) single elements
+  return a.find('[') == std::string_view::npos || b.find('[') == std::string_view::npos;
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+SweepGrid::SweepGrid(const SweepSpec& spec) {
+  if (spec.axes.empty()) throw InputError("[sweep]: no axes given");
+  for (const auto& a : spec.axes) {
+    const ParameterSpec* p = find_parameter(a.key);
+    if (!p) throw InputError("[sweep] axis \"" + a.key + "\": unknown parameter key");
+    if (a.values.empty()) throw InputError("[sweep] axis \"" + a.key + "\": no values (empty range or list)");
+    for (const auto& prev : axes_)
+      if (overlaps(prev.key, a.key))
+        throw InputError("[sweep] axis \"" + a.key + "\" overlaps axis \"" + prev.key +
+                         "\": each parameter may be swept once");
+    for (double v : a.values)
+      if (auto why = check_value(*p, v))
+        throw InputError("[sweep] axis \"" + a.key + "\": value " + fmt(v) + " " + *why);
+    for (std::size_t i = 0; i < a.values.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (a.values[i] == a.values[j])
+          throw InputError("[sweep] axis \"" + a.key + "\": value " + fmt(a.values[i]) + " appears twice");
+    axes_.push_back({a.key, p, a.values});
+    std::uint64_t n = a.values.size();
+    if (size_ > std::numeric_limits<std::uint64_t>::max() / n / 64)
+      throw InputError("[sweep]: grid too large");
+    size_ *= n;
+    shape_.push_back(n);
+  }
+  strides_.assign(shape_.size(), 1);
+  for (std::size_t k = shape_.size(); k-- > 1;) strides_[k - 1] = strides_[k] * shape_[k];
+}
+
+void SweepGrid::unravel(std::uint64_t linear, std::span<std::uint64_t> index) const {
+  for (std::size_t k = 0; k < shape_.size(); ++k) {
+    index[k] = linear / strides_[k];
+    linear %= strides_[k];
+  }
+}
+
+std::vector<std::uint64_t> SweepGrid::unravel(std::uint64_t linear) const {
+  std::vector<std::uint64_t> idx(shape_.size());
+  unravel(linear, idx);
+  return idx;
+}
+
+std::uint64_t SweepGrid::ravel(std::span<const std::uint64_t> index) const {
+  std::uint64_t l = 0;
+  for (std::size_t k = 0; k < shape_.size(); ++k) l += index[k] * strides_[k];
+  return l;
+}
+
+void SweepGrid::apply(Design& design, std::uint64_t linear) const {
+  for (std::size_t k = 0; k < shape_.size(); ++k) {
+    axes_[k].spec->set(design, axes_[k].values[linear / strides_[k]]);
+    linear %= strides_[k];
+  }
+}
+
+bool SweepGrid::sweeps(std::string_view key) const {
+  return std::any_of(axes_.begin(), axes_.end(), [&](const GridAxis& a) { return overlaps(a.key, key); });
+}
+
+Design design_at(const Design& base, const SweepGrid& grid, std::uint64_t linear) {
+  Design d = base;
+  grid.apply(d, linear);
+  return d;
+}
+
+ChunkPlan plan_chunks(std::uint64_t n_designs, TrajectoryOutput trajectories, int samples) {
+  // ~16 chunks for small grids, at least 256 designs (one chunk for the paper's tables).
+  std::uint64_t size = 256;
+  while (size < 4096 && size * 16 < n_designs) size *= 2;
+  if (trajectories == TrajectoryOutput::All) {
+    // keep a chunk's steps under ~64 MB: ~ (samples+1) * 92 doubles per design
+    const std::uint64_t per_design = (std::uint64_t(std::max(samples, 1)) + 1) * 92 * 8;
+    while (size > 1 && size * per_design > (64u << 20)) size /= 2;
+  }
+  ChunkPlan plan;
+  plan.n_designs = n_designs;
+  plan.chunk_size = size;
+  plan.n_chunks = (n_designs + size - 1) / size;
+  return plan;
+}
+
+}  // namespace pw

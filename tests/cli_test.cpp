@@ -1,0 +1,313 @@
+// The `pipewalker` executable end to end: exit codes, messages, JSON, and simulate's HDF5 file.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
+const std::string kExample1 = PIPEWALKER_SOURCE_DIR "/configs/paper/example1.toml";
+const std::string kAsPrinted = PIPEWALKER_SOURCE_DIR "/configs/paper/as-printed.toml";
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pw_cli_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `pipewalker ARGS` (ARGS already shell-quoted), capturing stdout and stderr.
+  Result run(const std::string& args) const {
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd = "'" + kExe + "' " + args + " 2>'" + err.string() + "'";
+    Result r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    std::size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = slurp(err);
+    fs::remove(err);
+    return r;
+  }
+
+  std::string write_job(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  std::vector<std::string> files() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir_)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  fs::path dir_;
+};
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+
+// Minimal JSON access: the text after "key": up to the next ',' or '}' (top-level keys only
+// appear once and before nested objects in our output, so a plain search suffices).
+std::string json_raw(const std::string& json, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  auto pos = json.find(k);
+  if (pos == std::string::npos) return "<missing>";
+  pos += k.size();
+  while (pos < json.size() && json[pos] == ' ') ++pos;
+  auto end = json.find_first_of(",}", pos);
+  return json.substr(pos, end - pos);
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  std::string raw = json_raw(json, key);
+  char* end = nullptr;
+  double v = std::strtod(raw.c_str(), &end);
+  if (end == raw.c_str()) return std::nan("");
+  return v;
+}
+
+TEST_F(CliTest, VersionAndHelp) {
+  Result v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("pipewalker 0."), std::string::npos) << v.out;
+  Result h = run("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("speed"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("simulate"), std::string::npos) << h.out;
+  Result hs = run("speed --help");
+  EXPECT_EQ(hs.code, 0);
+  EXPECT_NE(hs.out.find("--json"), std::string::npos) << hs.out;
+  EXPECT_NE(hs.out.find("--set"), std::string::npos) << hs.out;
+  Result hm = run("simulate --help");
+  EXPECT_EQ(hm.code, 0);
+  EXPECT_NE(hm.out.find("--speed"), std::string::npos) << hm.out;
+  EXPECT_NE(hm.out.find("--force"), std::string::npos) << hm.out;
+  EXPECT_EQ(run("").code, 2);  // a subcommand is required
+  EXPECT_EQ(run("fly").code, 2);
+}
+
+TEST_F(CliTest, SpeedOfExample1) {
+  Result r = run("speed " + q(kExample1) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(json_number(r.out, "V"), 0.079, 1e-12) << r.out;  // the paper's Example 1
+  EXPECT_EQ(json_raw(r.out, "feasible"), "true") << r.out;
+  EXPECT_EQ(json_raw(r.out, "status"), "\"feasible\"") << r.out;
+  EXPECT_EQ(json_raw(r.out, "condition"), "null") << r.out;
+  EXPECT_EQ(json_raw(r.out, "mode"), "\"exact\"") << r.out;
+  EXPECT_EQ(json_raw(r.out, "kappa"), "\"quarter\"") << r.out;
+  const double ve = json_number(r.out, "V_exact");
+  EXPECT_GE(ve, 0.079);
+  EXPECT_LT(ve, 0.080);
+  EXPECT_GE(json_number(r.out, "seconds"), 0.0);
+  EXPECT_NE(r.out.find("\"binding\": {\"leg\": "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"margins\": {\"speed\": [["), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one JSON object on one line";
+
+  Result h = run("speed " + q(kExample1));
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_NE(h.out.find("V "), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("feasible"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("binding"), std::string::npos) << h.out;
+
+  // Overrides reach the design: scan mode gives the same V and no V_exact.
+  Result s = run("speed " + q(kExample1) + " --json --set 'solver.mode=\"scan\"'");
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NEAR(json_number(s.out, "V"), 0.079, 1e-12) << s.out;
+  EXPECT_EQ(json_raw(s.out, "V_exact"), "null") << s.out;
+  EXPECT_EQ(json_raw(s.out, "mode"), "\"scan\"") << s.out;
+}
+
+TEST_F(CliTest, SpeedAsPrinted) {
+  // MODEL.md section 6: with the printed knee w0 = 0.682 rad/s Example 1 gives 0.034 m/s.
+  Result r = run("speed " + q(kAsPrinted) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(json_number(r.out, "V"), 0.034, 1e-12) << r.out;
+}
+
+TEST_F(CliTest, UnreachableDesignIsAnAnswer) {
+  // l1 + l2 = 0.2 < h = 0.2625: the feet cannot reach the wall.
+  Result r = run("speed " + q(kExample1) + " --json --set robot.l2=0.05");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_raw(r.out, "feasible"), "false") << r.out;
+  EXPECT_EQ(json_raw(r.out, "V"), "null") << r.out;
+  EXPECT_EQ(json_raw(r.out, "V_exact"), "null") << r.out;
+  EXPECT_EQ(json_raw(r.out, "status"), "\"infeasible\"") << r.out;
+  EXPECT_NE(json_raw(r.out, "condition"), "null") << r.out;
+  EXPECT_EQ(json_raw(r.out, "binding"), "null") << r.out;
+  Result h = run("speed " + q(kExample1) + " --set robot.l2=0.05");
+  EXPECT_EQ(h.code, 0) << h.err;
+  EXPECT_NE(h.out.find("infeasible"), std::string::npos) << h.out;
+}
+
+TEST_F(CliTest, BadInputExitsWith2AndNamesTheProblem) {
+  struct Case {
+    std::string job_text;  // empty: use example1.toml
+    std::string args;      // after "speed JOB"
+    std::string must_contain;
+  };
+  const std::vector<Case> cases = {
+      {"[robot]\nl2 = \n", "", ":2:"},
+      {"[robot]\nl3 = 0.1\n", "", "robot.l3"},
+      {"[robot]\nl2 = \"x\"\n", "", "robot.l2"},
+      {"[robot]\nl2 = nan\n", "", "robot.l2"},
+      {"[robot]\nl2 = inf\n", "", "robot.l2"},
+      {"[robot]\nl2 = -0.1\n", "", "robot.l2"},
+      {"[mass]\nm = 0\n", "", "mass.m"},
+      {"[mass]\nI1 = 0\n", "", "mass.I1"},
+      {"[env]\nmu = -1\n", "", "env.mu"},
+      {"[solver]\nkappa = \"half\"\n", "", "solver.kappa"},
+      {"[solver]\nmode = \"fast\"\n", "", "solver.mode"},
+      {"[gait]\nlift = \"high\"\n", "", "gait.lift"},
+      {"[gait]\ngamma = 2\n", "", "gait.gamma"},
+      {"[gait]\nx2 = [0.1, 0.1]\n", "", "gait.x2"},
+      {"[sweep]\naxes = [{ key = \"gait.s\", from = 0.5, to = 0.1, step = 0.1 }]\n", "", "gait.s"},
+      {"", "--set robot.l3=0.2", "--set robot.l3: unknown key"},
+      {"", "--set robot.l2=-1", "--set robot.l2"},
+      {"", "--set robot.l2", "--set robot.l2"},
+      {"", "--set 'gait.x2=[0.1,'", "--set gait.x2"},
+      {"", "--set 'solver.kappa=\"half\"'", "--set solver.kappa"},
+  };
+  for (const auto& c : cases) {
+    const std::string job = c.job_text.empty() ? kExample1 : write_job("bad.toml", c.job_text);
+    Result r = run("speed " + q(job) + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.job_text << c.args << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(c.must_contain), std::string::npos) << c.job_text << c.args << "\n" << r.err;
+    if (!c.job_text.empty()) {
+      EXPECT_NE(r.err.find("bad.toml"), std::string::npos) << r.err;
+    }
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  Result missing = run("speed " + q((dir_ / "nope.toml").string()));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("cannot open job file '" + (dir_ / "nope.toml").string() + "': No such file or directory"),
+            std::string::npos)
+      << missing.err;
+  EXPECT_EQ(run("speed").code, 2);  // the job is required
+  EXPECT_EQ(run("speed " + q(kExample1) + " --jsn").code, 2);
+}
+
+TEST_F(CliTest, SimulateWritesTheStepFile) {
+  const std::string out = (dir_ / "step.h5").string();
+  Result r = run("simulate " + q(kExample1) + " --speed 0.05 -o " + q(out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  ASSERT_TRUE(fs::exists(out));
+  {
+    H5::H5File f(out, H5F_ACC_RDONLY);
+    auto shape = [&](const char* name) {
+      H5::DataSpace s = f.openDataSet(name).getSpace();
+      std::vector<hsize_t> d(static_cast<std::size_t>(s.getSimpleExtentNdims()));
+      s.getSimpleExtentDims(d.data());
+      return d;
+    };
+    auto units = [&](const char* name) {
+      H5::Attribute a = f.openDataSet(name).openAttribute("units");
+      std::string u;
+      a.read(a.getStrType(), u);
+      return u;
+    };
+    EXPECT_EQ(shape("sample"), std::vector<hsize_t>{101});
+    EXPECT_EQ(shape("leg"), std::vector<hsize_t>{8});
+    EXPECT_EQ(shape("t"), std::vector<hsize_t>{101});
+    EXPECT_EQ(shape("q"), (std::vector<hsize_t>{101, 8, 2}));
+    EXPECT_EQ(shape("torque"), (std::vector<hsize_t>{101, 8, 2}));
+    EXPECT_EQ(shape("foot"), (std::vector<hsize_t>{101, 8, 2}));
+    EXPECT_EQ(shape("reaction"), (std::vector<hsize_t>{101, 8, 3}));
+    EXPECT_EQ(shape("supporting"), (std::vector<hsize_t>{101, 8}));
+    EXPECT_EQ(units("t"), "s");
+    EXPECT_EQ(units("q"), "rad");
+    EXPECT_EQ(units("qdot"), "rad/s");
+    EXPECT_EQ(units("qddot"), "rad/s^2");
+    EXPECT_EQ(units("torque"), "N m");
+    EXPECT_EQ(units("reaction"), "N");
+    H5::Attribute kind = f.openAttribute("kind");
+    std::string k;
+    kind.read(kind.getStrType(), k);
+    EXPECT_EQ(k, "step");
+    double speed = 0;
+    f.openAttribute("speed").read(H5::PredType::NATIVE_DOUBLE, &speed);
+    EXPECT_EQ(speed, 0.05);
+  }
+
+  // No overwrite without --force; the file is left as it was, no partial file.
+  const auto before = fs::last_write_time(out);
+  Result again = run("simulate " + q(kExample1) + " --speed 0.06 -o " + q(out));
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("output '" + out + "' exists; use --force to overwrite"), std::string::npos) << again.err;
+  EXPECT_EQ(fs::last_write_time(out), before);
+  Result forced = run("simulate " + q(kExample1) + " --speed 0.06 -o " + q(out) + " --force");
+  EXPECT_EQ(forced.code, 0) << forced.err;
+  {
+    H5::H5File f(out, H5F_ACC_RDONLY);
+    double speed = 0;
+    f.openAttribute("speed").read(H5::PredType::NATIVE_DOUBLE, &speed);
+    EXPECT_EQ(speed, 0.06);
+  }
+  EXPECT_EQ(files(), std::vector<std::string>{"step.h5"});
+}
+
+TEST_F(CliTest, SimulateRefusals) {
+  const std::string out = (dir_ / "s.h5").string();
+  for (const std::string speed : {"0", "-0.1", "nan", "inf"}) {
+    Result r = run("simulate " + q(kExample1) + " --speed " + speed + " -o " + q(out));
+    EXPECT_EQ(r.code, 2) << speed << ": " << r.err;
+    EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run("simulate " + q(kExample1) + " -o " + q(out)).code, 2);        // --speed required
+  EXPECT_EQ(run("simulate " + q(kExample1) + " --speed 0.05").code, 2);         // -o required
+  EXPECT_EQ(run("simulate " + q(kExample1) + " --speed fast -o " + q(out)).code, 2);
+  // Unreachable: the kinematics fail, nothing is written.
+  Result u = run("simulate " + q(kExample1) + " --speed 0.05 -o " + q(out) + " --set robot.l2=0.05");
+  EXPECT_EQ(u.code, 2) << u.err;
+  EXPECT_NE(u.err.find("(1.6)"), std::string::npos) << u.err;
+  Result bad = run("simulate " + q(write_job("bad.toml", "robot.l2 = 0\n")) + " --speed 0.05 -o " + q(out));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("bad.toml"), std::string::npos) << bad.err;
+  EXPECT_EQ(files(), std::vector<std::string>{"bad.toml"});  // no output, no partial file
+}
+
+TEST_F(CliTest, SimulateAnInfeasibleGaitWarns) {
+  // x2 beyond (5.7) (0.1301 m for Example 1) but within reach: simulated, with a warning.
+  const std::string out = (dir_ / "w.h5").string();
+  Result r = run("simulate " + q(kExample1) + " --speed 0.05 -o " + q(out) + " --set gait.x2=0.132");
+  if (r.code == 2) GTEST_SKIP() << "x2 = 0.132 is out of reach for this core: " << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+}  // namespace

@@ -1,0 +1,250 @@
+// `pipewalker optimize` end to end, and the sweep reader behind --from.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+
+#include "io/job.hpp"
+#include "io/optimize_file.hpp"
+#include "io/step_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
+const std::string kOptimum = PIPEWALKER_SOURCE_DIR "/configs/paper/optimum.toml";
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+double json_value(const std::string& json, const std::string& key) {
+  const auto p = json.find("\"" + key + "\": ");
+  if (p == std::string::npos) return std::nan("");
+  return std::strtod(json.c_str() + p + key.size() + 4, nullptr);
+}
+
+double read_double_attr(const H5::H5Object& o, const std::string& name) {
+  double v = 0;
+  o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+std::string read_string_attr(const H5::H5Object& o, const std::string& name) {
+  H5::Attribute a = o.openAttribute(name);
+  H5std_string s;
+  a.read(a.getStrType(), s);
+  return s;
+}
+
+std::vector<double> read_doubles(const H5::Group& g, const std::string& name, std::vector<hsize_t>* dims = nullptr) {
+  H5::DataSet ds = g.openDataSet(name);
+  H5::DataSpace sp = ds.getSpace();
+  std::vector<hsize_t> d(static_cast<std::size_t>(sp.getSimpleExtentNdims()));
+  sp.getSimpleExtentDims(d.data());
+  if (dims) *dims = d;
+  std::vector<double> v(static_cast<std::size_t>(sp.getSimpleExtentNpoints()));
+  ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+// A minimal sweep file (layout "A sweep"): axes robot.l2 (2) x gait.s (2) x gait.x2 (3) and V.
+void write_fake_sweep(const std::string& path, const std::vector<double>& V) {
+  H5::H5File f(path, H5F_ACC_TRUNC);
+  pw::set_string_attribute(f, "kind", "sweep");
+  pw::set_string_attribute(f, "axes", "robot.l2\ngait.s\ngait.x2");
+  const std::vector<double> l2{0.23, 0.25}, s{0.12, 0.18}, x2{0.12, 0.15, 0.18};
+  pw::write_coordinate<double>(f, "robot.l2", l2, "m", "l2");
+  pw::write_coordinate<double>(f, "gait.s", s, "m", "s");
+  pw::write_coordinate<double>(f, "gait.x2", x2, "m", "x2");
+  pw::write_dataset<double>(f, "V", {2, 2, 3}, V.data(), "m/s", "V");
+}
+
+class OptimizeCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pw_optim_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliRun run(const std::string& args, const fs::path& cwd = {}) const {
+    const fs::path err = dir_ / "stderr.txt";
+    std::string cmd = "'" + kExe + "' " + args + " 2>'" + err.string() + "'";
+    if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && " + cmd;
+    CliRun r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    std::size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = slurp(err);
+    return r;
+  }
+  fs::path dir_;
+};
+
+TEST_F(OptimizeCli, PaperProblemJsonAndFile) {
+  const fs::path out = dir_ / "opt.h5";
+  const CliRun r = run("optimize '" + kOptimum + "' -o '" + out.string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double V_exact = json_value(r.out, "V_exact"), V = json_value(r.out, "V");
+  EXPECT_GT(V_exact, 0.259);  // well above Table 3's grid optimum 0.245 (Nelder-Mead: 0.259236)
+  EXPECT_LE(V, V_exact);
+  EXPECT_GT(V, V_exact - 0.001 - 1e-12);
+  EXPECT_NE(r.out.find("\"point\": {\"robot.l2\": "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"binding\": {\"leg\": "), std::string::npos) << r.out;
+  EXPECT_GT(json_value(r.out, "evaluations"), 0);
+  std::printf("[ optimize ] %s", r.out.substr(0, r.out.find(", \"method\"")).c_str());
+  std::printf("}\n");
+
+  H5::H5File f(out.string(), H5F_ACC_RDONLY);
+  EXPECT_EQ(read_string_attr(f, "kind"), "optimize");
+  H5::Group g = f.openGroup("optimum");
+  EXPECT_EQ(read_string_attr(g, "method"), "neldermead");
+  EXPECT_EQ(read_string_attr(g, "variables"), "robot.l2\ngait.s\ngait.x2");
+  EXPECT_DOUBLE_EQ(read_double_attr(g, "V_exact"), V_exact);
+  EXPECT_DOUBLE_EQ(read_double_attr(g, "V"), V);
+  EXPECT_DOUBLE_EQ(read_double_attr(g, "point.robot.l2"), json_value(r.out, "robot.l2"));
+  std::vector<hsize_t> dims;
+  const auto sp = read_doubles(g, "start_points", &dims);
+  ASSERT_EQ(dims, (std::vector<hsize_t>{4, 3}));
+  EXPECT_EQ(sp[0], 0.25);
+  EXPECT_EQ(sp[1], 0.12);
+  EXPECT_EQ(sp[2], 0.15);
+  read_doubles(g, "end_points", &dims);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{4, 3}));
+  const auto sv = read_doubles(g, "start_V_exact"), ev = read_doubles(g, "end_V_exact");
+  ASSERT_EQ(sv.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_GE(ev[i], sv[i]);
+  const auto hist = read_doubles(g, "history_V_exact"), hs = read_doubles(g, "history_start");
+  EXPECT_EQ(hist.size(), hs.size());
+  EXPECT_EQ(double(hist.size()), json_value(r.out, "evaluations"));
+  for (double h : hist) {
+    if (!std::isnan(h)) {
+      EXPECT_LE(h, V_exact);
+    }
+  }
+  H5::Group step = g.openGroup("step");
+  EXPECT_DOUBLE_EQ(read_double_attr(step, "speed"), V);
+  EXPECT_DOUBLE_EQ(read_double_attr(step, "design.robot.l2"), json_value(r.out, "robot.l2"));
+  std::vector<hsize_t> tdims;
+  read_doubles(step, "torque", &tdims);
+  EXPECT_EQ(tdims, (std::vector<hsize_t>{101, 8, 2}));
+}
+
+TEST_F(OptimizeCli, HumanOutputAndRefusals) {
+  const fs::path out = dir_ / "opt.h5";
+  CliRun r = run("optimize '" + kOptimum + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("start 1 (starts[0])"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("evaluations"), std::string::npos);
+  EXPECT_NE(r.out.find("best       start"), std::string::npos);
+  std::printf("%s", r.out.c_str());
+
+  r = run("optimize '" + kOptimum + "' -o '" + out.string() + "'");  // exists, no --force
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+
+  r = run("optimize '" + std::string(PIPEWALKER_SOURCE_DIR) + "/configs/paper/example1.toml' -o '" +
+          (dir_ / "x.h5").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("[optimize]"), std::string::npos) << r.err;
+
+  // Every start infeasible and not movable: (3.12) broken by a fixed l1 with l2 at its bound.
+  r = run("optimize '" + kOptimum + "' -o '" + (dir_ / "y.h5").string() +
+          "' --set robot.l1=0.01 --set 'optimize.starts=[[0.25, 0.12, 0.15]]'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no start could be refined"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(3.12)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "y.h5"));
+}
+
+TEST_F(OptimizeCli, DefaultOutputUnderResults) {
+  const fs::path job = dir_ / "myjob.toml";
+  fs::copy_file(kOptimum, job);
+  CliRun r = run("optimize myjob.toml --set 'optimize.starts=[[0.25, 0.12, 0.15]]'", dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "results" / "myjob.h5"));
+  r = run("optimize myjob.toml", dir_);
+  EXPECT_EQ(r.code, 2);
+  r = run("optimize myjob.toml --force --set 'optimize.starts=[[0.25, 0.12, 0.15]]'", dir_);
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(OptimizeCli, FromSweepFile) {
+  // Grid (l2, s, x2) in C order; best V at index 1*6 + 0*3 + 1 = 7 (0.25, 0.12, 0.15), then 10.
+  std::vector<double> V(12, 0.1);
+  V[3] = std::nan("");
+  V[7] = 0.24;
+  V[10] = 0.2;
+  V[4] = 0.2;  // ties with 10: lower index first
+  const fs::path sweep = dir_ / "sweep.h5";
+  write_fake_sweep(sweep.string(), V);
+  const fs::path out = dir_ / "opt.h5";
+  const CliRun r = run("optimize '" + kOptimum + "' --from '" + sweep.string() + "' -o '" + out.string() +
+                    "' --set optimize.best=3 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"origin\": \"sweep design 7, V = 0.24 m/s\""), std::string::npos) << r.out;
+  H5::H5File f(out.string(), H5F_ACC_RDONLY);
+  H5::Group g = f.openGroup("optimum");
+  std::vector<hsize_t> dims;
+  const auto sp = read_doubles(g, "start_points", &dims);
+  ASSERT_EQ(dims, (std::vector<hsize_t>{3, 3}));
+  const std::vector<double> expect{0.25, 0.12, 0.15, 0.23, 0.18, 0.15, 0.25, 0.18, 0.15};
+  for (std::size_t i = 0; i < expect.size(); ++i) EXPECT_DOUBLE_EQ(sp[i], expect[i]) << i;
+  EXPECT_EQ(read_string_attr(g, "starts_from"), sweep.string());
+
+  // The sweep file itself as output is refused; so is a file that is not a sweep.
+  CliRun r2 = run("optimize '" + kOptimum + "' --from '" + sweep.string() + "' -o '" + sweep.string() + "' --force");
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.err.find("--from"), std::string::npos) << r2.err;
+  r2 = run("optimize '" + kOptimum + "' --from '" + out.string() + "' -o '" + (dir_ / "z.h5").string() + "'");
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.err.find("expected a sweep file"), std::string::npos) << r2.err;
+}
+
+TEST_F(OptimizeCli, ReadSweepBest) {
+  std::vector<double> V(12, std::nan(""));
+  V[11] = 0.3;
+  V[0] = 0.1;
+  V[5] = 0.3;  // tie with 11 (no V_exact): lower index first
+  const fs::path sweep = dir_ / "sweep.h5";
+  write_fake_sweep(sweep.string(), V);
+  const pw::SweepBest b = pw::read_sweep_best(sweep.string(), 10);
+  EXPECT_EQ(b.axes, (std::vector<std::string>{"robot.l2", "gait.s", "gait.x2"}));
+  EXPECT_EQ(b.n_designs, 12u);
+  ASSERT_EQ(b.designs.size(), 3u);  // only finite V
+  EXPECT_EQ(b.designs[0].index, 5u);
+  EXPECT_EQ(b.designs[1].index, 11u);
+  EXPECT_EQ(b.designs[2].index, 0u);
+  EXPECT_EQ(b.designs[0].axis_values, (std::vector<double>{0.23, 0.18, 0.18}));  // 5 = (0, 1, 2)
+  EXPECT_EQ(b.designs[1].axis_values, (std::vector<double>{0.25, 0.18, 0.18}));  // 11 = (1, 1, 2)
+  EXPECT_EQ(pw::read_sweep_best(sweep.string(), 1).designs.size(), 1u);
+  EXPECT_THROW(pw::read_sweep_best((dir_ / "missing.h5").string(), 1), pw::InputError);
+}
+
+}  // namespace

@@ -1,0 +1,26 @@
+# Python side (scripts/pipewalker_results, scripts/plot.py, scripts/notebooks): tests on real
+# pipewalker output. Debian's /usr/bin/python3 only (h5py, xarray, h5netcdf, matplotlib, pillow,
+# nbclient, ipykernel); the fixture test runs the executable, the others need its files.
+set(PIPEWALKER_PYTHON /usr/bin/python3)
+if(NOT EXISTS ${PIPEWALKER_PYTHON})
+  message(WARNING "${PIPEWALKER_PYTHON} not found: the Python tests are not registered")
+  return()
+endif()
+
+set(pw_py_dir ${CMAKE_CURRENT_LIST_DIR}/python)
+set(pw_py_env
+  PIPEWALKER_EXE=${PROJECT_BINARY_DIR}/bin/pipewalker
+  PIPEWALKER_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  PIPEWALKER_PY_RESULTS=${PROJECT_BINARY_DIR}/python-results
+  PYTHONDONTWRITEBYTECODE=1
+  MPLBACKEND=Agg)
+
+add_test(NAME python_fixtures COMMAND ${PIPEWALKER_PYTHON} ${pw_py_dir}/make_fixtures.py)
+set_tests_properties(python_fixtures PROPERTIES
+  FIXTURES_SETUP pipewalker_python_results ENVIRONMENT "${pw_py_env}" TIMEOUT 120)
+
+foreach(name data plots animation cli notebook)
+  add_test(NAME python_${name} COMMAND ${PIPEWALKER_PYTHON} ${pw_py_dir}/test_${name}.py)
+  set_tests_properties(python_${name} PROPERTIES
+    FIXTURES_REQUIRED pipewalker_python_results ENVIRONMENT "${pw_py_env}" TIMEOUT 180 LABELS python)
+endforeach()
