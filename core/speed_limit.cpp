@@ -47,18 +47,29 @@ double round_down_to_dv(double v, double dv) {
   return std::max(0.0, k) * dv;
 }
 
+struct Candidate;
+// Per design: 1/w0 and min(Mc, Mb) per joint type.
+struct QuarterConstants {
+  double inv_w0[2], M_cb[2];
+  explicit QuarterConstants(const Design& d)
+      : inv_w0{1.0 / d.hip.max_speed, 1.0 / d.knee.max_speed},
+        M_cb{std::min(d.hip.current_torque, d.hip.braking_torque), std::min(d.knee.current_torque, d.knee.braking_torque)} {}
+};
+
+void solve_quarter_sample(const Model& mo, const SpeedWorkspace& ws, int n, Candidate& best, const QuarterConstants& qc);
+
 // What the coefficient pass finds on its way: the first joint beyond its envelope at rest
-// (|M| <= Mc at q' = 0), and per joint type the largest |dq/dtheta| for the speed limit (5.5).
+// (|M| <= Mc at q' = 0).
 struct BuildSummary {
   bool rest_broken = false;
   BindingLimit rest;
-  double dq_max[2] = {0.0, 0.0};
-  int n_max[2] = {-1, -1}, leg_max[2] = {-1, -1};
 };
 
 // Builds the coefficients of M(u) for every sample, leg and joint (MODEL.md section 5), and
 // E at rest per supporting pair.
-BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
+// With `best` (kappa 1/4), each sample's conditions are solved as soon as its coefficients
+// are built, while they are in cache.
+BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws, Candidate* best) {
   const Design& d = mo.design;
   const int N = d.solver.samples;
   const LegInertia inertia = leg_inertia(mo);
@@ -78,6 +89,7 @@ BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
   for (std::size_t s = 0; s < ws.laws.size(); ++s)
     ws.law_terms[s] = motion_terms(inertia, ws.laws[s].trig, ws.laws[s].rates);
   BuildSummary sum;
+  const QuarterConstants qc(d);
   for (int n = 0; n <= N; ++n) {
     const PairSample* ps[kPairs];
     std::size_t slot[kPairs];
@@ -104,12 +116,6 @@ BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
       const PairSample& p = *ps[k];
       TorqueTerms terms = ws.law_terms[slot[k]];
       const double dq[2] = {p.rates.dq1, p.rates.dq2};
-      for (int j = 0; j < 2; ++j)
-        if (std::abs(dq[j]) > sum.dq_max[j]) {
-          sum.dq_max[j] = std::abs(dq[j]);
-          sum.n_max[j] = n;
-          sum.leg_max[j] = 2 * k;
-        }
       // Gravity: the partner leg's frame mirrors y (G2 = diag(1, -1, -1), ...), (1.1).
       const double gx = mo.g_leg[2 * k][0], gy = mo.g_leg[2 * k][1];
       const double grav_x[2] = {-gx * p.mm.dMx_dq1, -gx * p.mm.dMx_dq2};
@@ -149,6 +155,7 @@ BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws) {
           ws.terms[std::size_t(n) * kLegs + 2 * k + l] = terms;
         }
     }
+    if (best && quarter && !sum.rest_broken) solve_quarter_sample(mo, ws, n, *best, qc);
   }
   return sum;
 }
@@ -348,16 +355,14 @@ bool rest_violation(const Model& mo, const SpeedWorkspace& ws, BindingLimit& whe
   return false;
 }
 
-// Kappa 1/4: every condition in closed form. Per sample, bounds of M over [0, U] certify most
+// Kappa 1/4: every condition of sample n in closed form. Bounds of M over [0, U] certify most
 // joints at once; the rest go condition by condition to first_violation.
-void solve_quarter(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
+void solve_quarter_sample(const Model& mo, const SpeedWorkspace& ws, int n, Candidate& best, const QuarterConstants& qc) {
   const int N = mo.design.solver.samples;
-  const Design& d = mo.design;
-  const double inv_w0[2] = {1.0 / d.hip.max_speed, 1.0 / d.knee.max_speed};
-  const double M_cb[2] = {std::min(d.hip.current_torque, d.hip.braking_torque),
-                          std::min(d.knee.current_torque, d.knee.braking_torque)};
+  const double* inv_w0 = qc.inv_w0;
+  const double* M_cb = qc.M_cb;
   Condition conds[3];
-  for (int n = 0; n <= N; ++n) {
+  {
     double U = best.u, W = U * U;
     // Range of E over [0, U] per supporting pair: E^2 is a convex quadratic in u^2.
     double Emin[2], Emax[2];
@@ -530,7 +535,31 @@ bool kinematic_pass(const Model& mo, SpeedWorkspace& ws) {
 }
 
 namespace {
-SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok, BuildSummary& summary) {
+// The speed limit (5.5) in closed form, u <= w0 / |dq|, from the kinematic pass: the first
+// sample and pair where |dq| is largest, per joint type. Both legs of a pair share dq (3.2).
+void speed_limit_candidate(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
+  const int N = mo.design.solver.samples;
+  for (int j = 0; j < 2; ++j) {
+    double dq_max = 0.0;
+    int n_max = -1, k_max = -1;
+    for (int n = 0; n <= N; ++n)
+      for (int k = 0; k < kPairs; ++k) {
+        const JointRates& r = pair_sample(ws, N, n, k).rates;
+        const double a = std::abs(j == 0 ? r.dq1 : r.dq2);
+        if (a > dq_max) {
+          dq_max = a;
+          n_max = n;
+          k_max = k;
+        }
+      }
+    if (n_max >= 0) take(best, drive_of(mo, j).max_speed / dq_max, n_max, 2 * k_max, j, LimitCondition::SpeedLimit, N);
+  }
+}
+
+// Gait constraints, then the kinematic pass, then the coefficients (solving kappa-1/4 conditions
+// on the way when `best` is given).
+SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok, BuildSummary& summary,
+                                  Candidate* best) {
   ok = false;
   const GaitCheck gc = check_gait(mo);
   if (!gc.feasible) return infeasible(gc.condition);
@@ -540,19 +569,22 @@ SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok,
                   double(ws.bad_sample) / mo.design.solver.samples);
     return infeasible(b);
   }
-  summary = build_coefficients(mo, ws);
+  if (best) speed_limit_candidate(mo, ws, *best);
+  summary = build_coefficients(mo, ws, best);
   ok = true;
   return {};
 }
 }  // namespace
 
 SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, bool margins) {
+  const Design& d = mo.design;
+  Candidate best;
+  best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
   bool ok = false;
   BuildSummary sum;
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok, sum);
+  // (5.5) in closed form and, for kappa 1/4, (5.6) sample by sample during the coefficient pass.
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok, sum, &best);
   if (!ok) return r;
-  const Design& d = mo.design;
-  const int N = d.solver.samples;
   r.feasible = true;
   r.trials = 1;
 
@@ -565,19 +597,8 @@ SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, bool margins) {
     return r;
   }
 
-  Candidate best;
-  best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
-  // (5.5) in closed form: u <= w0 / |dq|.
-  for (int j = 0; j < 2; ++j)
-    if (sum.n_max[j] >= 0)
-      take(best, drive_of(mo, j).max_speed / sum.dq_max[j], sum.n_max[j], sum.leg_max[j], j,
-           LimitCondition::SpeedLimit, N);
-  // (5.6)
-  if (d.solver.kappa == KappaRule::Quarter) {
-    solve_quarter(mo, ws, best);
-  } else {
-    solve_general(mo, ws, best);
-  }
+  // (5.6) for kappa "minmax": sample by sample on the finished coefficients.
+  if (d.solver.kappa != KappaRule::Quarter) solve_general(mo, ws, best);
 
   if (best.binding.leg < 0) {
     r.status = SpeedStatus::Capped;
@@ -597,7 +618,7 @@ SpeedResult max_speed_scan(const Model& mo) {
   SpeedWorkspace ws;
   bool ok = false;
   BuildSummary unused;
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok, unused);
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok, unused, nullptr);
   if (!ok) return r;
   const Design& d = mo.design;
   r.feasible = true;
