@@ -429,7 +429,10 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const bool dir_exists = fs::exists(dir, ec);
   if (fs::exists(out, ec) && !opt.force) {
     if (opt.resume && read_root_string_attribute(out, "job_fingerprint") == fp) {
-      if (dir_exists) fs::remove_all(dir, ec);  // left by a run stopped right after its rename
+      if (dir_exists) {  // left by a run stopped right after its rename
+        DirLock l(dir);
+        fs::remove_all(dir, ec);
+      }
       sum.chunks_total = sum.chunks_done = shard_chunks(plan, opt.shard_index, opt.shard_count).size();
       sum.run_seconds = now_seconds() - t_run;
       return sum;
@@ -495,7 +498,9 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
 
   // Evaluate the missing chunks.
   const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
-  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  std::optional<tbb::global_control> allow;  // only to oversubscribe: -j above the core count
+  if (threads > tbb::info::default_concurrency())
+    allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
   tbb::task_arena arena(threads);
   sum.threads = threads;
   tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;

@@ -11,7 +11,11 @@ if(TARGET pipewalker AND TARGET pipewalker::sweep)
     LIBS pipewalker::hdf5)
   add_dependencies(sweep_cli_tests pipewalker)
 
-  # xarray/h5netcdf read a sweep file (with /trajectories) as labelled arrays.
+  # xarray/h5netcdf read a sweep file (with /trajectories) as labelled arrays (Debian's python3).
+  if(NOT EXISTS /usr/bin/python3)
+    message(WARNING "/usr/bin/python3 not found: sweep_xarray_test not registered")
+    return()
+  endif()
   set(_xr_file ${CMAKE_CURRENT_BINARY_DIR}/sweep_xarray/table2.h5)
   add_test(NAME sweep_xarray_setup
     COMMAND $<TARGET_FILE:pipewalker> sweep ${PROJECT_SOURCE_DIR}/configs/paper/table2.toml

@@ -36,11 +36,20 @@ die() {
   exit 1
 }
 
-pid_alive() {  # pid_alive PIDFILE -> 0 if the pid in the file runs
-  local f=$1 pid
+proc_alive() {  # proc_alive PID -> 0 if it runs (a zombie not yet reaped by pid 1 does not)
+  local pid=$1 st
+  [[ -n $pid ]] && kill -0 "$pid" 2>/dev/null || return 1
+  st=$(sed 's/.*) //' "/proc/$pid/stat" 2>/dev/null | cut -d' ' -f1)
+  [[ $st != Z && $st != X ]]
+}
+
+pid_alive() {  # pid_alive PIDFILE -> 0 if the pid in the file runs, and is the daemon the file is for
+  local f=$1 pid name
   [[ -r $f ]] || return 1
   pid=$(tr -dc '0-9' <"$f")
-  [[ -n $pid ]] && kill -0 "$pid" 2>/dev/null
+  proc_alive "$pid" || return 1
+  name=$(basename "$f" .pid)  # slurmctld, slurmd, munged: a reused pid runs something else
+  [[ $(cat "/proc/$pid/comm" 2>/dev/null) == "$name"* ]]
 }
 
 need_root() {
@@ -200,7 +209,7 @@ wait_node() {
     state=$(node_state)
     case $state in
       idle | mixed | allocated | completing) break ;;
-      down* | drain* | drained | fail*)
+      down* | drain* | fail*)
         if ((resumed == 0)); then  # e.g. left down by an earlier run; ReturnToService=2 covers most cases
           scontrol update NodeName="$host" State=RESUME >/dev/null 2>&1 || true
           resumed=1
@@ -231,10 +240,10 @@ stop_one() {  # stop_one NAME PIDFILE
   pid=$(tr -dc '0-9' <"$f")
   kill -TERM "$pid" 2>/dev/null || true
   for _ in $(seq 75); do
-    kill -0 "$pid" 2>/dev/null || break
+    proc_alive "$pid" || break
     sleep 0.2
   done
-  if kill -0 "$pid" 2>/dev/null; then
+  if proc_alive "$pid"; then
     say "$name (pid $pid) ignored SIGTERM for 15 s: SIGKILL"
     kill -KILL "$pid" 2>/dev/null || true
     sleep 0.5
@@ -253,6 +262,8 @@ do_stop() {
     stop_one munged "$MUNGE_PID"
   elif pid_alive "$MUNGE_PID"; then
     say "munged (pid $(cat "$MUNGE_PID")) was not started by this script: left running"
+  else
+    say "munged not running"
   fi
 }
 
@@ -260,15 +271,15 @@ do_start() {
   need_root
   need_packages
   mkdir -p "$STATE_DIR" "$CONF_DIR" "$LOG_DIR" /var/spool/slurmctld /var/spool/slurmd
-  local changed=0
-  write_if_changed "$SLURM_CONF" "$(render_slurm_conf)" && changed=1
-  write_if_changed "$CGROUP_CONF" "$(render_cgroup_conf)" && changed=1
+  local changed=0 written=()
+  write_if_changed "$SLURM_CONF" "$(render_slurm_conf)" && { changed=1; written+=("$SLURM_CONF"); }
+  write_if_changed "$CGROUP_CONF" "$(render_cgroup_conf)" && { changed=1; written+=("$CGROUP_CONF"); }
   if ((changed)) && { pid_alive "$CTLD_PID" || pid_alive "$SLURMD_PID"; }; then
     say "configuration changed: restarting slurmctld and slurmd"
     stop_one slurmd "$SLURMD_PID"
     stop_one slurmctld "$CTLD_PID"
   fi
-  ((changed)) && say "wrote $SLURM_CONF and $CGROUP_CONF"
+  ((changed)) && say "wrote ${written[*]}"
   start_munge
   start_ctld
   start_slurmd

@@ -107,7 +107,7 @@ merge_id=$(sbatch "${merge_opts[@]}" ${dep:+--dependency="$dep"} "${sbatch_extra
 merge_id=${merge_id%%;*}
 echo "merge_job=$merge_id"
 
-rel=$(realpath --relative-to="$(pwd)" "$here/submit.sh" 2>/dev/null || echo "$here/submit.sh")
+rel=$here/submit.sh
 {
   echo
   if [[ -n $array_id ]]; then
