@@ -32,6 +32,7 @@ if [ -f scripts/plot.py ]; then
   /usr/bin/python3 scripts/plot.py envelope "$out/example1-step.h5" -o "$out/example1-envelope.png"
   /usr/bin/python3 scripts/plot.py reactions "$out/example1-step.h5" -o "$out/example1-reactions.png"
   /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk.gif"
+  /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk-small.gif" --dpi 45 --stride 3
 fi
 echo "results in $out"
 exit $status
