@@ -1,6 +1,7 @@
 // pipewalker/io/step_file.cpp — HDF5 writers shared by the commands; layout in io/HDF5_LAYOUT.md.
 #include "io/step_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <array>
@@ -271,7 +272,7 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
     created = true;
     fill(file);
     file.close();
-    fs::rename(part, path);
+    commit_file(part, path);
   } catch (const H5::Exception& e) {
     if (created) fs::remove(part, ec);
     throw std::runtime_error("HDF5 error while writing '" + path + "': " + e.getFuncName() + ": " + e.getDetailMsg());
@@ -279,6 +280,22 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
     if (created) fs::remove(part, ec);
     throw;
   }
+}
+
+namespace {
+void fsync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+}  // namespace
+
+void commit_file(const std::string& tmp, const std::string& path) {
+  fsync_path(tmp, false);
+  std::filesystem::rename(tmp, path);
+  const auto dir = std::filesystem::path(path).parent_path();
+  fsync_path(dir.empty() ? "." : dir.string(), true);
 }
 
 }  // namespace pw

@@ -38,6 +38,9 @@ void write_common_attributes(H5::H5File& file, std::string_view kind, const Job&
 // HDF5 C++ exceptions (not std::exception) are rethrown as std::runtime_error.
 void write_file_atomically(const std::string& path, bool force, const std::function<void(H5::H5File&)>& fill);
 
+// Makes a finished file `tmp` durable and moves it to `path`: fsync, rename, fsync the directory.
+void commit_file(const std::string& tmp, const std::string& path);
+
 // --- helpers ----------------------------------------------------------------------------------
 
 // Attributes (an existing one of the same name is replaced). Strings are variable-length UTF-8.

@@ -653,21 +653,6 @@ std::vector<std::int64_t> read_design_index(hid_t file) {
   return read_all<std::int64_t>(g, "design");
 }
 
-void fsync_path(const std::string& path, bool directory) {
-  int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
-// fsync, rename tmp -> path, fsync the directory.
-void commit(const std::string& tmp, const std::string& path) {
-  fsync_path(tmp, false);
-  std::filesystem::rename(tmp, path);
-  auto dir = std::filesystem::path(path).parent_path();
-  fsync_path(dir.empty() ? "." : dir.string(), true);
-}
-
 Handle open_file(const std::string& path) {
   return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, ("open " + path).c_str());
 }
@@ -699,7 +684,7 @@ void write_chunk_file(const std::string& path, const ChunkHeader& h, const Sweep
     }
     attr_string(f, "complete", "yes");  // last: a file without it is not a chunk
   }
-  commit(tmp, path);
+  commit_file(tmp, path);
 }
 
 std::optional<ChunkHeader> read_chunk_header(const std::string& path) {
