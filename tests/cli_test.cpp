@@ -15,25 +15,18 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
+using pw_test::kExe;
+using pw_test::slurp;
 const std::string kExample1 = PIPEWALKER_SOURCE_DIR "/configs/paper/example1.toml";
 const std::string kAsPrinted = PIPEWALKER_SOURCE_DIR "/configs/paper/as-printed.toml";
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using Result = pw_test::CliResult;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -46,21 +39,7 @@ class CliTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // Runs `pipewalker ARGS` (ARGS already shell-quoted), capturing stdout and stderr.
-  Result run(const std::string& args) const {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = "'" + kExe + "' " + args + " 2>'" + err.string() + "'";
-    Result r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    std::size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = slurp(err);
-    fs::remove(err);
-    return r;
-  }
+  Result run(const std::string& args) const { return pw_test::run_pipewalker(dir_, args); }
 
   std::string write_job(const std::string& name, const std::string& text) const {
     const fs::path p = dir_ / name;

@@ -14,6 +14,8 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
+
 #include "io/job.hpp"
 #include "io/optimize_file.hpp"
 #include "io/step_file.hpp"
@@ -22,26 +24,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
 const std::string kOptimum = PIPEWALKER_SOURCE_DIR "/configs/paper/optimum.toml";
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-double json_value(const std::string& json, const std::string& key) {
-  const auto p = json.find("\"" + key + "\": ");
-  if (p == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + p + key.size() + 4, nullptr);
-}
+using CliRun = pw_test::CliResult;
+using pw_test::json_value;
+using pw_test::kExe;
 
 double read_double_attr(const H5::H5Object& o, const std::string& name) {
   double v = 0;
@@ -89,21 +76,7 @@ class OptimizeCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  CliRun run(const std::string& args, const fs::path& cwd = {}) const {
-    const fs::path err = dir_ / "stderr.txt";
-    std::string cmd = "'" + kExe + "' " + args + " 2>'" + err.string() + "'";
-    if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && " + cmd;
-    CliRun r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    std::size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = slurp(err);
-    return r;
-  }
+  CliRun run(const std::string& args, const fs::path& cwd = {}) const { return pw_test::run_pipewalker(dir_, args, cwd); }
   fs::path dir_;
 };
 
