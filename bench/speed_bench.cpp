@@ -37,13 +37,13 @@ void BM_Example1_KinematicPass(benchmark::State& state) {
 void BM_Example1_Exact(benchmark::State& state) {
   const pw::Model m = pw::make_model(gait(0.30, 0.08));
   pw::SpeedWorkspace ws;
-  for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, false).V_exact);
+  for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, {.margins = false}).V_exact);
 }
 // The same plus every joint's margin at V_exact (what `pipewalker speed` prints).
 void BM_Example1_ExactWithMargins(benchmark::State& state) {
   const pw::Model m = pw::make_model(gait(0.30, 0.08));
   pw::SpeedWorkspace ws;
-  for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, true).V_exact);
+  for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, {.margins = true}).V_exact);
 }
 void BM_Example1_Scan(benchmark::State& state) {
   const pw::Model m = pw::make_model(gait(0.30, 0.08));
@@ -61,7 +61,7 @@ void BM_Table2_Exact(benchmark::State& state) {
   const auto models = table2_models(pw::SpeedMode::Exact);
   pw::SpeedWorkspace ws;
   for (auto _ : state)
-    for (const auto& m : models) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, false).V_exact);
+    for (const auto& m : models) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, {.margins = false}).V_exact);
   state.SetItemsProcessed(state.iterations() * long(models.size()));
 }
 void BM_Table2_Scan(benchmark::State& state) {

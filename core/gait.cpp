@@ -122,7 +122,7 @@ GaitBounds gait_bounds(const Model& mo) {
   return b;
 }
 
-GaitCheck check_gait(const Model& mo) {
+GaitCheck check_gait(const Model& mo, bool explain) {
   const Design& d = mo.design;
   GaitCheck c;
   auto fail = [&](std::string why) {
@@ -130,6 +130,17 @@ GaitCheck check_gait(const Model& mo) {
     c.condition = std::move(why);
     return c;
   };
+  if (!explain) {
+    // The same tests without the words: sweeps evaluate millions of designs.
+    const double room = mo.h - std::max(d.l1, d.l2);
+    const GaitBounds b = gait_bounds(mo);
+    const double tol = kGaitTol * std::max(1.0, b.reach);
+    bool ok = mo.h > 0.0 && d.l1 + d.l2 >= mo.h * (1 - kGaitTol) && room > 0.0 && mo.lift > 0.0 &&
+              mo.lift <= room * (1 + kGaitTol) && d.s <= b.s_max + tol;
+    for (int k = 0; ok && k < kPairs; ++k) ok = d.x2[k] >= b.x2_min - tol && d.x2[k] <= b.x2_max + tol;
+    c.feasible = ok;
+    return c;
+  }
   if (mo.h <= 0.0) return fail("(3.1) clearance h = rho - d = " + fmt(mo.h) + " m is not positive");
   if (d.l1 + d.l2 < mo.h * (1 - kGaitTol))
     return fail("(3.12) l1 + l2 = " + fmt(d.l1 + d.l2) + " m is below the clearance h = " + fmt(mo.h) + " m");

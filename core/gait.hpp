@@ -40,7 +40,8 @@ struct GaitCheck {
   bool feasible = true;
   std::string condition;  // empty when feasible, e.g. "(5.7) x2 of pair (1,2) = 0.14 m above 0.1289 m"
 };
-GaitCheck check_gait(const Model& model);
+// explain = false: the same tests, faster, with the condition left empty.
+GaitCheck check_gait(const Model& model, bool explain = true);
 
 // Bounds (5.7) on x2 and (5.8) on s for a model's l1, l2, h, tau1.
 struct GaitBounds {

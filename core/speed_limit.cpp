@@ -559,11 +559,12 @@ void speed_limit_candidate(const Model& mo, const SpeedWorkspace& ws, Candidate&
 // Gait constraints, then the kinematic pass, then the coefficients (solving kappa-1/4 conditions
 // on the way when `best` is given).
 SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok, BuildSummary& summary,
-                                  Candidate* best) {
+                                  Candidate* best, bool explain) {
   ok = false;
-  const GaitCheck gc = check_gait(mo);
+  const GaitCheck gc = check_gait(mo, explain);
   if (!gc.feasible) return infeasible(gc.condition);
   if (!kinematic_pass(mo, ws)) {
+    if (!explain) return infeasible("");
     char b[128];
     std::snprintf(b, sizeof b, "(1.6) foot of pair %d out of reach at t/T = %.6g", ws.bad_pair + 1,
                   double(ws.bad_sample) / mo.design.solver.samples);
@@ -576,14 +577,15 @@ SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok,
 }
 }  // namespace
 
-SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, bool margins) {
+SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, const SpeedOptions& options) {
+  const bool margins = options.margins;
   const Design& d = mo.design;
   Candidate best;
   best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
   bool ok = false;
   BuildSummary sum;
   // (5.5) in closed form and, for kappa 1/4, (5.6) sample by sample during the coefficient pass.
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok, sum, &best);
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok, sum, &best, options.explain);
   if (!ok) return r;
   r.feasible = true;
   r.trials = 1;
@@ -618,7 +620,7 @@ SpeedResult max_speed_scan(const Model& mo) {
   SpeedWorkspace ws;
   bool ok = false;
   BuildSummary unused;
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok, unused, nullptr);
+  SpeedResult r = gait_or_reach_problem(mo, ws, ok, unused, nullptr, true);
   if (!ok) return r;
   const Design& d = mo.design;
   r.feasible = true;
@@ -670,8 +672,8 @@ SpeedResult max_speed_scan(const Model& mo) {
   return r;
 }
 
-SpeedResult max_speed(const Model& mo, SpeedWorkspace& ws, bool margins) {
-  return mo.design.solver.mode == SpeedMode::Scan ? max_speed_scan(mo) : max_speed_exact(mo, ws, margins);
+SpeedResult max_speed(const Model& mo, SpeedWorkspace& ws, const SpeedOptions& options) {
+  return mo.design.solver.mode == SpeedMode::Scan ? max_speed_scan(mo) : max_speed_exact(mo, ws, options);
 }
 
 SpeedResult max_speed(const Model& mo) {

@@ -102,12 +102,17 @@ std::size_t pair_slot(const SpeedWorkspace& ws, int samples, int n, int k);
 const PairSample& pair_sample(const SpeedWorkspace& ws, int samples, int n, int k);
 
 // V of a model, by model.design.solver.mode.
-// With margins = false the per-joint margins are left at zero (sweeps do not store them).
-SpeedResult max_speed(const Model& model, SpeedWorkspace& ws, bool margins = true);
+// What to compute besides V, V_exact, the status and the binding limit.
+struct SpeedOptions {
+  bool margins = true;  // per-joint margins at V_exact (false: left at zero; sweeps do not store them)
+  bool explain = true;  // words for a broken gait condition (false: SpeedResult::condition empty)
+};
+
+SpeedResult max_speed(const Model& model, SpeedWorkspace& ws, const SpeedOptions& options = {});
 SpeedResult max_speed(const Model& model);
 
 // The two methods directly.
-SpeedResult max_speed_exact(const Model& model, SpeedWorkspace& ws, bool margins = true);
+SpeedResult max_speed_exact(const Model& model, SpeedWorkspace& ws, const SpeedOptions& options = {});
 SpeedResult max_speed_scan(const Model& model);
 
 // The kinematic pass alone (the floor exact mode is measured against): fills ws, returns false

@@ -96,7 +96,7 @@ std::vector<double> point_of(const SpeedObjective& o, const Design& design) {
 SpeedResult evaluate(SpeedObjective& o, std::span<const double> x) {
   const Model mo = make_model(design_at(o, x));
   ++o.evaluations;
-  return max_speed_exact(mo, o.workspace, /*margins=*/false);
+  return max_speed_exact(mo, o.workspace, {.margins = false});
 }
 
 std::optional<double> value(SpeedObjective& o, std::span<const double> x, std::string* why) {

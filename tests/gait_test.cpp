@@ -125,3 +125,28 @@ TEST(Gait, DerivedValuesFollowL2) {
 
 }  // namespace
 }  // namespace pw
+
+namespace pw {
+namespace {
+
+TEST(Gait, UnexplainedCheckAgreesWithTheExplainedOne) {
+  int infeasible = 0;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      for (int l = 0; l < 8; ++l) {
+        Design d;
+        d.s = 0.02 + 0.05 * i;
+        d.x2 = {0.2 - 0.035 * j, 0.2 - 0.035 * j, 0.1, 0.2 - 0.035 * j};
+        d.l2 = 0.08 + 0.03 * l;  // through (3.12) and (3.14)
+        const Model m = make_model(d);
+        const GaitCheck a = check_gait(m, true), b = check_gait(m, false);
+        EXPECT_EQ(a.feasible, b.feasible) << a.condition;
+        EXPECT_TRUE(b.condition.empty());
+        infeasible += !a.feasible;
+      }
+  EXPECT_GT(infeasible, 100);
+  EXPECT_LT(infeasible, 12 * 12 * 8);
+}
+
+}  // namespace
+}  // namespace pw
