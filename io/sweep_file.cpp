@@ -16,6 +16,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/model.hpp"
 #include "core/parameters.hpp"
 #include "io/step_file.hpp"
 
@@ -255,6 +256,27 @@ void write_all(hid_t ds, const T* data) {
   check(H5Dwrite(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset");
 }
 
+// A 1-d string dataset, e.g. a coordinate of keys: fixed-length UTF-8 (NUL-padded to the longest
+// value), so the bytes are the content and a file compares byte for byte; attribute `_Encoding`
+// ("utf-8") makes xarray decode the values to str.
+Handle create_string_dataset(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
+  hsize_t n = values.size();
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size());
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
+  check(H5Tset_size(t, width), "set string size");
+  check(H5Tset_strpad(t, H5T_STR_NULLPAD), "set string padding");
+  check(H5Tset_cset(t, H5T_CSET_UTF8), "set string charset");
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create dataspace");
+  Handle ds(H5Dcreate2(loc, name.c_str(), t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+            ("create dataset " + name).c_str());
+  std::string buf(std::size_t(n) * width, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) std::memcpy(buf.data() + i * width, values[i].data(), values[i].size());
+  if (n > 0) check(H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "write dataset " + name);
+  attr_string(ds, "_Encoding", "utf-8");
+  return ds;
+}
+
 // Writes/reads a box [start, start + count) of ds from/into contiguous memory.
 template <class T>
 void io_box(hid_t ds, const std::vector<hsize_t>& start, const std::vector<hsize_t>& count, T* data, bool write) {
@@ -479,8 +501,9 @@ class StepsWriter {
  public:
   // shape and keys: of the grid, for grid_index.
   StepsWriter(hid_t file, const std::vector<hsize_t>& shape, const std::vector<std::string>& keys,
-              const std::string& mode, std::uint64_t count, int n_samples, bool compress = true)
-      : ns_(hsize_t(n_samples)), shape_(shape) {
+              const std::string& mode, std::uint64_t count, int n_samples, bool compress = true,
+              std::function<Design(std::uint64_t)> design_of = {})
+      : ns_(hsize_t(n_samples)), shape_(shape), design_of_(std::move(design_of)) {
     group_ = Handle(H5Gcreate2(file, "trajectories", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                     "create group trajectories");
     attr_string(group_, "description", mode == "best"
@@ -559,6 +582,39 @@ class StepsWriter {
       check(H5DSattach_scale(ds, joint, 3), "attach joint");
     check(H5DSattach_scale(foot_, axis, 3), "attach axis");
     check(H5DSattach_scale(reaction_, component, 3), "attach component");
+    if (design_of_) {
+      // Per-design values, from the design each step was computed for: every row of the
+      // parameter table (NaN: derived, not set) and the values make_model derives.
+      std::vector<std::string> param_keys, units;
+      for (const ParameterSpec& p : parameter_table()) {
+        param_keys.emplace_back(p.key);
+        units.emplace_back(p.unit);
+      }
+      n_params_ = param_keys.size();
+      Handle parameter = create_string_dataset(group_, "parameter", param_keys);
+      units_and_description(parameter, "1", "parameter key (core/parameters.hpp), one per column of design_values");
+      check(H5DSset_scale(parameter, "parameter"), "set scale parameter");
+      Handle derived = create_string_dataset(group_, "derived", {"h", "lift", "a2", "b2", "I2"});
+      units_and_description(derived, "1", "derived value: clearance h, swing height Delta (lift), link 2 a2, b2, I2");
+      check(H5DSset_scale(derived, "derived"), "set scale derived");
+      const hsize_t P = n_params_, D = kDerived;
+      design_values_ = create_dataset<double>(group_, "design_values", {K, P},
+                                              z ? std::vector<hsize_t>{std::min<hsize_t>(K, 4096), P} : std::vector<hsize_t>{});
+      units_and_description(design_values_, "various",
+                            "value of each parameter key for the stored design (the unit of column k is "
+                            "line k of parameter_units); NaN: derived, not set");
+      attr_string(design_values_, "parameter_units", join_lines(units));
+      derived_values_ = create_dataset<double>(group_, "derived_values", {K, D},
+                                               z ? std::vector<hsize_t>{std::min<hsize_t>(K, 4096), D} : std::vector<hsize_t>{});
+      units_and_description(derived_values_, "various",
+                            "values derived for the stored design by make_model: h = rho - d, lift Delta, "
+                            "a2, b2, I2 (units: line k of derived_units)");
+      attr_string(derived_values_, "derived_units", "m\nm\nm\nm\nkg m^2");
+      check(H5DSattach_scale(design_values_, design_, 0), "attach design");
+      check(H5DSattach_scale(design_values_, parameter, 1), "attach parameter");
+      check(H5DSattach_scale(derived_values_, design_, 0), "attach design");
+      check(H5DSattach_scale(derived_values_, derived, 1), "attach derived");
+    }
     count_ = K;
   }
 
@@ -595,6 +651,19 @@ class StepsWriter {
     w(foot_, s.foot, {ns_, 8, 2});
     w(reaction_, s.reaction, {ns_, 8, 3});
     w(supporting_, s.supporting, {ns_, 8});
+    if (design_of_) {
+      const auto table = parameter_table();
+      std::vector<double> values(k * n_params_), derived(k * kDerived);
+      for (hsize_t i = 0; i < k; ++i) {
+        const Design evaluated = design_of_(s.design[i]);
+        for (std::size_t p = 0; p < n_params_; ++p) values[i * n_params_ + p] = table[p].get(evaluated);
+        const Model m = make_model(evaluated);
+        const double dv[kDerived] = {m.h, m.lift, m.a2, m.b2, m.I2};
+        std::copy(dv, dv + kDerived, derived.begin() + std::ptrdiff_t(i * kDerived));
+      }
+      io_box(design_values_, {next_, 0}, {k, hsize_t(n_params_)}, values.data(), true);
+      io_box(derived_values_, {next_, 0}, {k, hsize_t(kDerived)}, derived.data(), true);
+    }
     next_ += k;
   }
 
@@ -605,7 +674,11 @@ class StepsWriter {
  private:
   hsize_t ns_;
   std::vector<hsize_t> shape_;
+  static constexpr std::size_t kDerived = 5;  // h, lift, a2, b2, I2
   hsize_t count_ = 0, next_ = 0;
+  std::function<Design(std::uint64_t)> design_of_;
+  std::size_t n_params_ = 0;
+  Handle design_values_, derived_values_;
   Handle group_, design_, grid_index_, speed_, t_, q_, qdot_, qddot_, torque_, foot_, reaction_, supporting_;
 };
 
@@ -765,9 +838,11 @@ void SweepFileWriter::write(std::uint64_t begin, const SweepColumns& columns) {
   impl_->fields.io(impl_->shape, begin, const_cast<SweepColumns&>(columns), true);
 }
 
-void SweepFileWriter::begin_steps(std::uint64_t count, int n_samples) {
+void SweepFileWriter::begin_steps(std::uint64_t count, int n_samples,
+                                  std::function<Design(std::uint64_t)> design_of) {
   impl_->steps = std::make_unique<StepsWriter>(impl_->file, impl_->shape, axis_keys(impl_->meta),
-                                               impl_->meta.trajectories, count, n_samples);
+                                               impl_->meta.trajectories, count, n_samples, true,
+                                               std::move(design_of));
 }
 
 void SweepFileWriter::write_steps(const StackedSteps& steps) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,8 +89,10 @@ class SweepFileWriter {
 
   // Writes the designs [begin, begin + columns.size()).
   void write(std::uint64_t begin, const SweepColumns& columns);
-  // Creates /trajectories for `count` steps of `n_samples` rows.
-  void begin_steps(std::uint64_t count, int n_samples);
+  // Creates /trajectories for `count` steps of `n_samples` rows. With `design_of` (linear grid
+  // index -> the design evaluated there, i.e. design_at(base, grid, index)), also the per-design
+  // parameter values `design_values` and derived values `derived_values`.
+  void begin_steps(std::uint64_t count, int n_samples, std::function<Design(std::uint64_t)> design_of = {});
   // Appends steps (in order) to /trajectories.
   void write_steps(const StackedSteps& steps);
   void finish(const SweepTiming& timing);  // timing attributes, close

@@ -292,12 +292,14 @@ void assemble_final(const std::string& out, const Job& job, const SweepGrid& gri
                     ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop) {
   const ChunkPlan plan = plan_of(meta);
   const auto traj = job.output.trajectories;
+  // The design each stored step was computed for, as evaluated (its values go into /trajectories).
+  auto design_of = [&](std::uint64_t linear) { return design_at(job.design, grid, linear); };
   write_file_atomically(out, true, [&](H5::H5File& f) {
     SweepFileWriter w(f, job, meta);
     if (traj == TrajectoryOutput::All) {
       std::uint64_t count = 0;
       for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
-      w.begin_steps(count, job.design.solver.samples + 1);
+      w.begin_steps(count, job.design.solver.samples + 1, design_of);
     }
     TopK top(traj == TrajectoryOutput::Best ? std::size_t(std::max(job.output.best, 0)) : 0);
     SweepColumns cols;
@@ -313,7 +315,7 @@ void assemble_final(const std::string& out, const Job& job, const SweepGrid& gri
     }
     if (traj == TrajectoryOutput::Best) {
       StackedSteps b = best_steps(job, grid, top);
-      w.begin_steps(b.count(), job.design.solver.samples + 1);
+      w.begin_steps(b.count(), job.design.solver.samples + 1, design_of);
       w.write_steps(b);
     }
     timing.write_seconds += now_seconds() - t_start_write;

@@ -8,7 +8,7 @@ endif()
 if(TARGET pipewalker AND TARGET pipewalker::sweep)
   pipewalker_add_test(sweep_cli_tests
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_cli_test.cpp
-    LIBS pipewalker::hdf5)
+    LIBS pipewalker::core pipewalker::hdf5)
   add_dependencies(sweep_cli_tests pipewalker)
 
   # xarray/h5netcdf read a sweep file (with /trajectories) as labelled arrays (Debian's python3).

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +22,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "core/model.hpp"
+#include "core/parameters.hpp"
 
 namespace {
 
@@ -362,6 +367,138 @@ TEST_F(SweepCli, ReportOneAndThreeAxes) {
   EXPECT_EQ(std::vector<std::string>(w.begin() + 8, w.begin() + 12),
             (std::vector<std::string>{"0.15", "0.3", "0.12", "0.087"}));
   EXPECT_EQ(run({"report", path("nothing.h5")}).code, 2);
+}
+
+// ---- per-design values of the stored trajectories ----------------------------------------------
+
+namespace {
+template <class T>
+std::vector<T> read_h5(hid_t f, const std::string& name, hid_t type, std::vector<hsize_t>* dims = nullptr) {
+  hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  EXPECT_GE(ds, 0) << name;
+  if (ds < 0) return {};
+  hid_t space = H5Dget_space(ds);
+  std::vector<hsize_t> d(std::size_t(H5Sget_simple_extent_ndims(space)));
+  H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  std::vector<T> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+  if (!v.empty()) H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  if (dims) *dims = d;
+  H5Sclose(space);
+  H5Dclose(ds);
+  return v;
+}
+
+std::vector<std::string> read_h5_strings(hid_t f, const std::string& name) {
+  hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  EXPECT_GE(ds, 0) << name;
+  if (ds < 0) return {};
+  hid_t type = H5Dget_type(ds), space = H5Dget_space(ds);
+  EXPECT_EQ(H5Tis_variable_str(type), 0) << name << ": fixed-length strings (byte-comparable)";
+  const std::size_t w = H5Tget_size(type), n = std::size_t(H5Sget_simple_extent_npoints(space));
+  std::string buf(n * w, '\0');
+  H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(std::string(buf.c_str() + i * w, strnlen(buf.c_str() + i * w, w)));
+  H5Tclose(type);
+  H5Sclose(space);
+  H5Dclose(ds);
+  return out;
+}
+
+bool same_value(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+}  // namespace
+
+TEST_F(SweepCli, TrajectoriesCarryTheValuesEachDesignWasEvaluatedWith) {
+  const std::string j = job("values.toml", R"(
+[robot]
+d = 0.11
+a2 = 0.07
+[mass]
+m2 = 1.2
+[gait]
+lift = 0.04
+[solver]
+samples = 20
+[sweep]
+axes = [
+  { key = "robot.l2", values = [0.13, 0.16] },
+  { key = "gait.s", values = [0.1, 0.2, 0.3] },
+  { key = "gait.x2", values = [0.0, 0.05, 0.1] },
+]
+[output]
+trajectories = "all"
+)");
+  Result r = run({"sweep", j, "-o", path("v.h5"), "-q", "--set", "env.mu=0.8"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Shards merged: the same values (computed at the merge from the job), byte for byte.
+  for (const char* k : {"1/2", "2/2"}) {
+    Result s = run({"sweep", j, "--shard", k, "-o", path(std::string("v") + k[0] + ".h5"), "-q", "--set", "env.mu=0.8"});
+    ASSERT_EQ(s.code, 0) << s.err;
+  }
+  ASSERT_EQ(run({"merge", path("vm.h5"), path("v2.h5"), path("v1.h5"), "-q"}).code, 0);
+  expect_same_datasets(path("v.h5"), path("vm.h5"));
+  EXPECT_TRUE(datasets(path("vm.h5")).count("trajectories/design_values"));
+  hid_t f = H5Fopen(path("v.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const std::vector<std::string> axes{"robot.l2", "gait.s", "gait.x2"};
+  std::vector<std::vector<double>> axis_values;
+  for (const auto& a : axes) axis_values.push_back(read_h5<double>(f, a, H5T_NATIVE_DOUBLE));
+  const auto keys = read_h5_strings(f, "trajectories/parameter");
+  const auto derived = read_h5_strings(f, "trajectories/derived");
+  std::vector<hsize_t> vdims, ddims, gdims;
+  const auto values = read_h5<double>(f, "trajectories/design_values", H5T_NATIVE_DOUBLE, &vdims);
+  const auto dvalues = read_h5<double>(f, "trajectories/derived_values", H5T_NATIVE_DOUBLE, &ddims);
+  const auto design = read_h5<std::int64_t>(f, "trajectories/design", H5T_NATIVE_INT64);
+  const auto grid_index = read_h5<std::int64_t>(f, "trajectories/grid_index", H5T_NATIVE_INT64, &gdims);
+  H5Fclose(f);
+
+  const auto table = pw::parameter_table();
+  ASSERT_EQ(keys.size(), table.size());
+  for (std::size_t p = 0; p < table.size(); ++p) EXPECT_EQ(keys[p], table[p].key);
+  EXPECT_EQ(derived, (std::vector<std::string>{"h", "lift", "a2", "b2", "I2"}));
+  const std::size_t K = design.size(), P = keys.size();
+  ASSERT_GT(K, 0u);
+  ASSERT_EQ(vdims, (std::vector<hsize_t>{K, P}));
+  ASSERT_EQ(ddims, (std::vector<hsize_t>{K, 5}));
+  ASSERT_EQ(gdims, (std::vector<hsize_t>{K, 3}));
+  auto col = [&](const std::string& key) {
+    return std::size_t(std::find(keys.begin(), keys.end(), key) - keys.begin());
+  };
+
+  // The job (text and --set) on the paper's defaults; each design adds its axis values.
+  pw::Design base;
+  for (auto [key, v] : std::vector<std::pair<std::string, double>>{
+           {"robot.d", 0.11}, {"robot.a2", 0.07}, {"mass.m2", 1.2}, {"gait.lift", 0.04}, {"solver.samples", 20},
+           {"env.mu", 0.8}})
+    pw::find_parameter(key)->set(base, v);
+  for (std::size_t i = 0; i < K; ++i) {
+    const double* row = &values[i * P];
+    pw::Design want = base;
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      const double v = axis_values[a][std::size_t(grid_index[i * 3 + a])];
+      pw::find_parameter(axes[a])->set(want, v);
+      EXPECT_EQ(row[col(axes[a])], v) << "design " << design[i] << " " << axes[a];
+    }
+    for (int k = 0; k < 4; ++k)
+      EXPECT_EQ(row[col("gait.x2[" + std::to_string(k) + "]")], row[col("gait.x2")]) << design[i];
+    EXPECT_EQ(row[col("mass.m2")], 1.2);
+    EXPECT_EQ(row[col("env.mu")], 0.8);
+    EXPECT_EQ(row[col("robot.a2")], 0.07);
+    EXPECT_EQ(row[col("gait.lift")], 0.04);
+    EXPECT_TRUE(std::isnan(row[col("mass.I2")]));  // derived, not set
+    EXPECT_TRUE(std::isnan(row[col("robot.b2")]));
+    for (std::size_t p = 0; p < P; ++p)
+      EXPECT_TRUE(same_value(row[p], table[p].get(want))) << "design " << design[i] << " " << keys[p];
+    const pw::Model m = pw::make_model(want);
+    const double* dv = &dvalues[i * 5];
+    EXPECT_EQ(dv[0], m.h);
+    EXPECT_EQ(dv[0], 0.375 - 0.11);
+    EXPECT_EQ(dv[1], 0.04);
+    EXPECT_EQ(dv[2], 0.07);
+    EXPECT_EQ(dv[3], 0.0);
+    EXPECT_EQ(dv[4], m.I2);
+    EXPECT_EQ(dv[4], 1.2 * want.l2 * want.l2 / 3);
+  }
 }
 
 // ---- shards and merge ----------------------------------------------------------------------

@@ -2,10 +2,80 @@
 """A sweep file opened with xarray (h5netcdf engine): dims, coordinate labels and values
 against h5py. Usage: /usr/bin/python3 tests/sweep_xarray_test.py FILE.h5"""
 import sys
+import tomllib
 
 import h5py
 import numpy as np
 import xarray as xr
+
+
+def job_values(job_text):
+    """{key: value} of the design keys a job file sets (numbers only; arrays as lists)."""
+    out = {}
+
+    def walk(prefix, table):
+        for k, v in table.items():
+            key = f"{prefix}.{k}" if prefix else k
+            if isinstance(v, dict):
+                walk(key, v)
+            elif isinstance(v, (int, float)) and not isinstance(v, bool):
+                out[key] = float(v)
+    job = tomllib.loads(job_text)
+    walk("", {k: v for k, v in job.items() if k in ("robot", "mass", "pipe", "gait", "env", "drives")})
+    return out
+
+
+def check_design_values(f, t, axes, shape):
+    """/trajectories/design_values: every stored design's axis keys equal the axis values at its
+    grid index, the job's keys the job's values, every other key one value for all designs
+    (the base design); NaN for the derived keys the job leaves unset; derived_values follow."""
+    g = f["trajectories"]
+    assert t.design_values.dims == ("design", "parameter"), t.design_values.dims
+    assert t.derived_values.dims == ("design", "derived"), t.derived_values.dims
+    assert t.design_values.attrs["units"] == "various" and t.design_values.attrs["description"]
+    assert t.derived_values.attrs["units"] == "various" and t.derived_values.attrs["description"]
+    assert t.design_values.values.tobytes() == g["design_values"][()].tobytes()
+    assert t.derived_values.values.tobytes() == g["derived_values"][()].tobytes()
+    keys = [str(k) for k in t.parameter.values]
+    assert list(t.derived.values) == ["h", "lift", "a2", "b2", "I2"], t.derived.values
+    assert len(t.design_values.attrs["parameter_units"].split("\n")) == len(keys)
+    assert len(set(keys)) == len(keys) and "robot.l2" in keys and "gait.x2[3]" in keys, keys
+    job = job_values(f.attrs["job_text"])
+    assert job, "the job sets design keys"
+    K = t.sizes["design"]
+    assert K > 0
+    for a in axes:  # an axis over a whole array sets every element
+        assert a in keys, a
+    for i in range(K):
+        row = t.design_values.isel(design=i)
+        value = {k: float(row.sel(parameter=k)) for k in keys}
+        gi = t.grid_index.values[i]
+        swept = {}
+        for a, k in zip(axes, gi):
+            v = float(f[a][k])
+            swept[a] = v
+            for e in range(4):
+                if f"{a}[{e}]" in value:
+                    swept[f"{a}[{e}]"] = v
+        for k, v in swept.items():
+            assert value[k] == v, (i, k, value[k], v)
+        for k, v in job.items():
+            if k not in swept and k in value:
+                assert value[k] == v, (i, k, value[k], v)
+        for k in ("robot.a2", "robot.b2", "mass.I2", "gait.lift"):
+            if k not in job and k not in swept:
+                assert np.isnan(value[k]), (k, value[k])
+        first = t.design_values.isel(design=0)
+        for k in keys:
+            if k not in swept:
+                assert np.array_equal(row.sel(parameter=k).values, first.sel(parameter=k).values,
+                                      equal_nan=True), k
+        d = {str(n): float(x) for n, x in zip(t.derived.values, t.derived_values.values[i])}
+        h = value["pipe.radius"] - value["robot.d"]
+        assert d["h"] == h, d
+        assert abs(d["a2"] - value["robot.l2"] / 2) < 1e-15 and d["b2"] == 0.0, d
+        assert abs(d["I2"] - value["mass.m2"] * value["robot.l2"] ** 2 / 3) < 1e-15, d
+        assert abs(d["lift"] - 0.5 * min(h - value["robot.l1"], h - value["robot.l2"])) < 1e-15, d
 
 
 def main(path):
@@ -52,6 +122,7 @@ def main(path):
         for d, gi, sp in zip(t.design.values, t.grid_index.values, t.speed.values):
             assert np.ravel_multi_index(tuple(gi), shape) == d
             assert V[tuple(gi)] == sp
+        check_design_values(f, t, axes, shape)
         if f.attrs["trajectories"] == "best":
             assert np.all(np.diff(t.speed.values) <= 0)
             assert t.speed.values[0] == np.nanmax(V)

@@ -26,8 +26,9 @@ CODE_LABELS = {
 }
 LEG_PLANE = np.array([1, 1, 1, 1, 2, 2, 2, 2])  # legs 1-4 in plane pi1 (xy), 5-8 in pi2 (xz)
 
-# The design values the plots need, when a file does not carry them (a sweep's stored
-# trajectories): the defaults of core/design.hpp, overridden by the job text, --set and the axes.
+# Only for sweep files written before /trajectories carried `design_values`/`derived_values`:
+# the defaults of core/design.hpp, overridden by the job text, --set and the axes. Newer files
+# store the values each design was evaluated with; _stored_design reads those instead.
 _DESIGN_DEFAULTS = {
     "robot.a": 0.4, "robot.b": -0.4, "robot.d": 0.1125, "robot.l1": 0.15, "robot.l2": 0.15,
     "pipe.radius": 0.375, "pipe.inclination": 0.0, "pipe.roll": 0.0, "env.mu": 1.0, "env.g": 9.81,
@@ -177,7 +178,9 @@ def _open_root_attrs(path) -> dict:
 
 
 def design_params(ds: xr.Dataset) -> dict:
-    """The design numbers a step carries (`design.<key>` attributes) as {key: value}."""
+    """The design numbers a step carries (`design.<key>` attributes) as {key: value}: for a
+    sweep trajectory from design_step, the stored /trajectories/design_values and
+    derived_values of that design."""
     return {k[len("design."):]: v for k, v in ds.attrs.items() if k.startswith("design.")}
 
 
@@ -305,22 +308,45 @@ def _resolved_design(root_attrs: dict, axis_values: dict) -> dict:
     return values
 
 
+def _stored_design(group, row: int) -> dict | None:
+    """The values stored for trajectory `row` of a sweep's /trajectories (h5py group):
+    {key: value} for every parameter key (NaN: derived, not set; whole-array keys such as
+    "gait.x2" as arrays of their elements, as in a step's design.* attributes) and the derived
+    values h, lift, a2, b2, I2. None when the file does not carry them."""
+    if "design_values" not in group or "parameter" not in group:
+        return None
+    keys = [k.decode() if isinstance(k, bytes) else str(k) for k in group["parameter"][()]]
+    row_values = group["design_values"][row, :]
+    values = {k: float(v) for k, v in zip(keys, row_values)}
+    for key in keys:
+        if f"{key}[0]" in values:
+            values[key] = np.array([values[f"{key}[{k}]"] for k in range(4) if f"{key}[{k}]" in values])
+    if "derived_values" in group and "derived" in group:
+        names = [k.decode() if isinstance(k, bytes) else str(k) for k in group["derived"][()]]
+        values.update({k: float(v) for k, v in zip(names, group["derived_values"][row, :])})
+    return values
+
+
 def design_step(path, which=None) -> xr.Dataset:
     """One stored trajectory of a sweep file (/trajectories) as a step Dataset, like open_step.
     `which`: None (the first stored: the best for trajectories = "best"), a linear grid index,
     a tuple of per-axis indices, or a dict {axis key: value}. Attributes: speed (= V), period,
     step_length, index, the design's axis values and binding_* from the sweep, and
-    `design.<key>` values resolved from the job (defaults, job text, --set, axis values)."""
+    `design.<key>`: the values the design was evaluated with (/trajectories/design_values: every
+    parameter key, NaN where derived and not set) and the derived `design.h`, `design.lift`,
+    `design.a2`, `design.b2`, `design.I2` (/trajectories/derived_values). Files written before
+    those datasets existed get values rebuilt from the job (defaults, job text, --set, axes)."""
     sweep = open_sweep(path)
     with h5py.File(path, "r") as f:
         if "trajectories" not in f:
             raise LookupError(f"{path} holds no trajectories (job: [output] trajectories = \"best\" or \"all\")")
         stored = f["trajectories/design"][()].astype(np.int64)
         speeds = f["trajectories/speed"][()]
-    index = int(stored[0]) if which is None else _grid_index(sweep, which)
-    hits = np.flatnonzero(stored == index)
-    if hits.size == 0:
-        raise LookupError(f"design {index} is not among the stored trajectories {stored.tolist()[:20]}")
+        index = int(stored[0]) if which is None else _grid_index(sweep, which)
+        hits = np.flatnonzero(stored == index)
+        if hits.size == 0:
+            raise LookupError(f"design {index} is not among the stored trajectories {stored.tolist()[:20]}")
+        design = _stored_design(f["trajectories"], int(hits[0]))
     step = _open(path, "trajectories", isel={"design": int(hits[0])})  # reads this design only
     step = step.drop_vars([v for v in ("grid_index", "speed", "design") if v in step.variables])
     step = step.drop_dims([d for d in step.dims if d not in ("sample", "leg", "joint", "axis", "component")])
@@ -340,7 +366,9 @@ def design_step(path, which=None) -> xr.Dataset:
         if name in sweep:
             v = sweep[name].isel(at).values.item()
             attrs[name] = float(v) if isinstance(v, float) else int(v)
-    for key, v in _resolved_design(sweep.attrs, axis_values).items():
+    if design is None:  # a file from before design_values: rebuild from the job
+        design = _resolved_design(sweep.attrs, axis_values)
+    for key, v in design.items():
         attrs[f"design.{key}"] = v
     step.attrs = attrs
     step.encoding["source"] = os.fspath(path)

@@ -104,6 +104,47 @@ class SweepTest(unittest.TestCase):
             pr.design_step(self.path, {"gait.s": 0.123456, "gait.x2": 0.08})
 
 
+    def test_design_step_reads_the_stored_design_values(self):
+        """design.<key> of a sweep trajectory come from /trajectories/design_values and
+        derived_values; a file without them (older pipewalker) falls back to rebuilding the
+        values from the job, which must agree."""
+        import shutil
+        import tempfile
+        import warnings
+        with h5py.File(self.path, "r") as f:
+            g = f["trajectories"]
+            stored = g["design"][()]
+            keys = [k.decode() for k in g["parameter"][()]]
+            values = g["design_values"][()]
+            derived = [k.decode() for k in g["derived"][()]]
+            derived_values = g["derived_values"][()]
+        row = len(stored) - 1
+        step = pr.design_step(self.path, int(stored[row]))
+        p = pr.design_params(step)
+        for k, key in enumerate(keys):
+            np.testing.assert_equal(p[key] if "[" in key or key not in ("gait.x2", "gait.gamma")
+                                    else p[key][0], values[row, k], err_msg=key)
+        np.testing.assert_array_equal(p["gait.x2"], [p[f"gait.x2[{k}]"] for k in range(4)])
+        for k, key in enumerate(derived):
+            self.assertEqual(p[key], derived_values[row, k], key)
+        self.assertTrue(np.isnan(p["mass.I2"]))  # derived, not set: the value is in p["I2"]
+        with tempfile.TemporaryDirectory() as tmp:
+            old = os.path.join(tmp, "old.h5")
+            shutil.copy(self.path, old)
+            with h5py.File(old, "r+") as f:
+                g = f["trajectories"]
+                for name, scale in (("design_values", "parameter"), ("derived_values", "derived")):
+                    g[name].dims[0].detach_scale(g["design"])
+                    g[name].dims[1].detach_scale(g[scale])
+                    del g[name], g[scale]
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")  # h5netcdf still opens the group
+                rebuilt = pr.design_params(pr.design_step(old, int(stored[row])))
+        for key, v in rebuilt.items():
+            self.assertAlmostEqual(v, float(np.atleast_1d(p[key])[0]), places=12, msg=key)
+        self.assertIn("lift", rebuilt)
+
+
 class StepTest(unittest.TestCase):
     def setUp(self):
         self.path = FILES["step"]
