@@ -2,6 +2,7 @@
 #include "io/step_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <array>
@@ -249,6 +250,49 @@ void write_common_attributes(H5::H5File& file, std::string_view kind, const Job&
   set_string_attribute(file, "created_utc", iso);
 }
 
+namespace {
+// The partial file being written, for the signal handler below (one writer at a time).
+char g_part_path[4096];
+
+extern "C" void remove_part_and_reraise(int sig) {
+  ::unlink(g_part_path);  // async-signal-safe
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+// While a partial file exists, Ctrl-C or SIGTERM would leave it behind under the default
+// disposition: remove it, then die of the signal as before. Callers with handlers of their own
+// (a sweep stops gracefully) are left alone.
+class PartFileGuard {
+ public:
+  explicit PartFileGuard(const std::string& part) {
+    if (part.size() >= sizeof g_part_path) return;
+    std::snprintf(g_part_path, sizeof g_part_path, "%s", part.c_str());
+    for (int i = 0; i < 2; ++i) {
+      struct sigaction old {};
+      sigaction(kSignals[i], nullptr, &old);
+      if (old.sa_handler != SIG_DFL) continue;
+      struct sigaction sa {};
+      sa.sa_handler = remove_part_and_reraise;
+      sigemptyset(&sa.sa_mask);
+      sigaction(kSignals[i], &sa, &old_[i]);
+      installed_[i] = true;
+    }
+  }
+  ~PartFileGuard() {
+    for (int i = 0; i < 2; ++i)
+      if (installed_[i]) sigaction(kSignals[i], &old_[i], nullptr);
+  }
+  PartFileGuard(const PartFileGuard&) = delete;
+  PartFileGuard& operator=(const PartFileGuard&) = delete;
+
+ private:
+  static constexpr int kSignals[2] = {SIGINT, SIGTERM};
+  struct sigaction old_[2] {};
+  bool installed_[2] = {false, false};
+};
+}  // namespace
+
 void write_file_atomically(const std::string& path, bool force, const std::function<void(H5::H5File&)>& fill) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -259,6 +303,7 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
     if (ec) throw InputError("cannot create directory '" + parent.string() + "' for output '" + path + "': " + ec.message());
   }
   const std::string part = path + ".part-" + std::to_string(::getpid());
+  const PartFileGuard guard(part);
   H5::Exception::dontPrint();  // errors are reported through the exceptions below
   bool created = false;
   try {

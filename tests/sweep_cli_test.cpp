@@ -671,3 +671,37 @@ void SweepInterrupt::sigint() const {
 }
 
 }  // namespace
+
+namespace {
+
+// An interrupted merge (SIGTERM while it writes) leaves neither its output nor a partial file.
+TEST_F(SweepCli, InterruptedMergeLeavesNoPartialFile) {
+  const std::string j = job("traj.toml", R"(
+[sweep]
+axes = [ { key = "gait.s", from = 0.02, to = 0.30, step = 0.008 }, { key = "gait.x2", from = -0.10, to = 0.12, step = 0.008 } ]
+[output]
+trajectories = "all"
+)");
+  for (const char* k : {"1/2", "2/2"}) {
+    Result r = run({"sweep", j, "--shard", k, "-o", path(std::string("s") + k[0] + ".h5"), "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const std::string out = path("merged.h5");
+  Result full = run({"merge", out, path("s1.h5"), path("s2.h5"), "-q"});
+  ASSERT_EQ(full.code, 0) << full.err;
+  fs::remove(out);
+  pid_t pid = start({"merge", out, path("s1.h5"), path("s2.h5"), "-q"}, dir_ / "o.txt", dir_ / "e.txt");
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.4 * full.seconds));
+  kill(pid, SIGTERM);
+  const int code = wait_code(pid);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".part-"), std::string::npos) << e.path();
+  if (code == 0) {
+    EXPECT_TRUE(fs::exists(out));  // finished before the signal
+  } else {
+    EXPECT_EQ(code, 128 + SIGTERM);
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+}  // namespace
