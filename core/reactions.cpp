@@ -1,5 +1,7 @@
 #include "core/reactions.hpp"
 
+#include "core/polynomial.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -55,14 +57,12 @@ double choose_kappa(const Model& mo, const SupportStatics& st, double Q) {
   if (at0.front >= at0.rear) return 0.0;
   const PairMax at1 = pair_max(st, mu, Q, 0.5);
   if (at1.rear >= at1.front) return 0.5;
-  double lo = 0.0, hi = 0.5;  // front - rear: negative at lo, positive at hi
-  for (int it = 0; it < 200 && hi - lo > 0.0; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    const PairMax m = pair_max(st, mu, Q, mid);
-    (m.front - m.rear < 0.0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  // front - rear rises from negative at 0 to positive at 1/2: its root, to the last bit.
+  auto gap = [&](double k) {
+    const PairMax m = pair_max(st, mu, Q, k);
+    return m.front - m.rear;
+  };
+  return refine_root(gap, 0.0, 0.5, at0.front - at0.rear, at1.front - at1.rear);
 }
 
 std::array<FootReaction, kLegs> support_reactions(const Model& mo, const SupportStatics& st, double D) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "core/gait.hpp"
@@ -420,12 +421,20 @@ void solve_quarter_sample(const Model& mo, const SpeedWorkspace& ws, int n, Cand
   }
 }
 
-// Kappa "minmax": the reactions are not of the closed form, so each sample's smallest slack
-// h_n(u) is bracketed on a uniform grid of kGrid points over (0, U] and the first sign change
-// bisected. A violation window narrower than U / kGrid at one sample could be stepped over.
+// Kappa "minmax": the reactions have no closed form in u, but they are Lipschitz in it. With
+// Q = P sin(delta) + D2 u^2 and F1 + F3 = Q/2, the minimiser moves each pair's F with
+// 0 <= dF/dQ <= 1/2 (both F share the sign of Q inside [0, 1/2], and at the ends one is 0), and
+// N = sqrt(Phi^2 + F^2)/mu + offset follows F with slope <= 1/mu. So on [0, U]
+//   |dM/du| <= 2U (|inertial| + (|arm_F| + |arm_N|/mu) |D2| / 2),
+// plus the motor line's slope M0 |dq| / w0. Each sample's smallest slack h_n(u) is then searched
+// for its first sign change by certified subdivision: an interval [a, b] holds no root when
+// h(a) + h(b) > L (b - a); otherwise it is split, left half first, down to a relative width
+// kRootTol. Starts from a uniform grid of kGrid intervals.
 constexpr int kGrid = 64;
+constexpr double kRootTol = 1e-13;
 void solve_general(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
   const int N = mo.design.solver.samples;
+  const double inv_mu = 1.0 / mo.design.mu;
   double M[kLegs * 2];
   auto slack = [&](int n, double u, int& leg, int& joint, LimitCondition& cond) {
     torques_general(mo, ws, n, u, M);
@@ -443,28 +452,53 @@ void solve_general(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
       }
     return h;
   };
+  auto h_of = [&](int n, double u) {
+    int l, j;
+    LimitCondition c;
+    return slack(n, u, l, j, c);
+  };
   for (int n = 0; n <= N; ++n) {
     const double U = best.u;
-    int leg = -1, joint = -1;
-    LimitCondition cond = LimitCondition::None;
-    double lo = 0.0;
+    // Lipschitz constant of h_n on [0, U].
+    double L = 0.0;
+    const double D2 = std::abs(ws.D2[n]);
+    for (int i = 0; i < kLegs; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const TorqueTerms& t = ws.terms[std::size_t(n) * kLegs + i];
+        const DriveLimits& dl = drive_of(mo, j);
+        const double dq = std::abs(ws.joints[joint_index(n, i / 2, j)].dq);
+        const double LM = 2.0 * U * (std::abs(t.inertial[j]) + 0.5 * (std::abs(t.arm_F[j]) + std::abs(t.arm_N[j]) * inv_mu) * D2);
+        L = std::max(L, LM + dl.stall_torque * dq / dl.max_speed);
+      }
+    L *= 1.0 + 1e-12;  // round-off in the bound itself
+    // First u in [a, b] with h < 0 (h(a) >= 0 known), or -1: certified subdivision, left first.
+    const double tol = kRootTol * U;
+    std::function<double(double, double, double, double)> first = [&](double a, double ha, double b, double hb) {
+      if (hb >= 0.0 && ha + hb > L * (b - a)) return -1.0;
+      if (b - a <= tol) return hb < 0.0 ? a : -1.0;
+      const double m = 0.5 * (a + b), hm = h_of(n, m);
+      if (hm < 0.0) {
+        const double r = first(a, ha, m, hm);
+        return r >= 0.0 ? r : (m - a <= tol ? a : refine_root([&](double u) { return h_of(n, u); }, a, m, ha, hm));
+      }
+      const double r = first(a, ha, m, hm);
+      return r >= 0.0 ? r : first(m, hm, b, hb);
+    };
+    double a = 0.0, ha = h_of(n, 0.0);
     for (int k = 1; k <= kGrid; ++k) {
-      const double u = U * double(k) / kGrid;
-      if (slack(n, u, leg, joint, cond) < 0.0) {
-        double hi = u;
-        for (int it = 0; it < 200; ++it) {
-          const double m = 0.5 * (lo + hi);
-          if (m <= lo || m >= hi) break;
-          int l2, j2;
-          LimitCondition c2;
-          if (slack(n, m, l2, j2, c2) >= 0.0) lo = m;
-          else hi = m;
-        }
-        slack(n, hi, leg, joint, cond);
-        take(best, lo, n, leg, joint, cond, N);
+      const double b = U * double(k) / kGrid, hb = h_of(n, b);
+      const double r = first(a, ha, b, hb);
+      if (r >= 0.0) {
+        int leg = -1, joint = -1;
+        LimitCondition cond = LimitCondition::None;
+        // Name the limit that breaks just past the root.
+        const double past = std::min(U, r + std::max(tol, 4.0 * std::numeric_limits<double>::epsilon() * r));
+        slack(n, past, leg, joint, cond);
+        take(best, r, n, leg, joint, cond, N);
         break;
       }
-      lo = u;
+      a = b;
+      ha = hb;
     }
   }
 }

@@ -600,23 +600,36 @@ TEST_F(SweepInterrupt, SigkillAndSigintThenResumeGiveTheUninterruptedFile) {
 void SweepInterrupt::sigkills(double ref_seconds) const {
   const std::string j = long_job(), out = path("k.h5");
   std::mt19937 rng(std::random_device{}());
-  std::uniform_real_distribution<double> when(0.15 * ref_seconds, 0.45 * ref_seconds);
+  // Kill times relative to the reference run; a run that finishes first (the machine got faster)
+  // is thrown away and the kills start over, sooner.
+  double lo = 0.15 * ref_seconds, hi = 0.45 * ref_seconds;
   std::vector<std::string> args{"sweep", j, "-o", out, "-q", "-j", "2"};
   int killed = 0;
-  for (int round = 0; round < 3; ++round) {
+  for (int attempt = 0; killed < 3 && attempt < 12; ++attempt) {
     std::vector<std::string> a = args;
-    if (round > 0) a.push_back("--resume");
+    if (killed > 0) a.push_back("--resume");
     pid_t pid = start(a, dir_ / "o.txt", dir_ / "e.txt");
-    std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::uniform_real_distribution<double>(lo, hi)(rng)));
     kill(pid, SIGKILL);
     const int code = wait_code(pid);
-    if (code == 128 + SIGKILL) ++killed;
-    else EXPECT_EQ(code, 0) << slurp(dir_ / "e.txt");  // finished before the kill
+    if (code == 128 + SIGKILL) {
+      ++killed;
+      continue;
+    }
+    EXPECT_EQ(code, 0) << slurp(dir_ / "e.txt");  // finished before the kill
+    fs::remove(out);
+    fs::remove_all(out + ".chunks");
+    killed = 0;
+    lo *= 0.5;
+    hi *= 0.5;
   }
-  EXPECT_GE(killed, 1);
+  ASSERT_EQ(killed, 3);
+  std::size_t chunk_files = 0;
+  if (fs::exists(out + ".chunks"))
+    for (const auto& e : fs::directory_iterator(out + ".chunks")) chunk_files += e.path().filename().string().rfind("chunk-", 0) == 0;
   Result r = run({"sweep", j, "-o", out, "-j", "2", "--resume"});
   ASSERT_EQ(r.code, 0) << r.err;
-  if (killed == 3) {
+  if (chunk_files > 0) {
     EXPECT_NE(r.err.find("reused from an earlier run"), std::string::npos) << r.err;
   }
   EXPECT_FALSE(fs::exists(out + ".chunks"));
