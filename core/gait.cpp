@@ -125,42 +125,42 @@ GaitBounds gait_bounds(const Model& mo) {
 GaitCheck check_gait(const Model& mo, bool explain) {
   const Design& d = mo.design;
   GaitCheck c;
-  auto fail = [&](std::string why) {
+  // The words are formatted only when asked for: sweeps check millions of designs.
+  auto fail = [&](auto&& why) {
     c.feasible = false;
-    c.condition = std::move(why);
+    if (explain) c.condition = why();
     return c;
   };
-  if (!explain) {
-    // The same tests without the words: sweeps evaluate millions of designs.
-    const double room = mo.h - std::max(d.l1, d.l2);
-    const GaitBounds b = gait_bounds(mo);
-    const double tol = kGaitTol * std::max(1.0, b.reach);
-    bool ok = mo.h > 0.0 && d.l1 + d.l2 >= mo.h * (1 - kGaitTol) && room > 0.0 && mo.lift > 0.0 &&
-              mo.lift <= room * (1 + kGaitTol) && d.s <= b.s_max + tol;
-    for (int k = 0; ok && k < kPairs; ++k) ok = d.x2[k] >= b.x2_min - tol && d.x2[k] <= b.x2_max + tol;
-    c.feasible = ok;
-    return c;
-  }
-  if (mo.h <= 0.0) return fail("(3.1) clearance h = rho - d = " + fmt(mo.h) + " m is not positive");
+  if (mo.h <= 0.0) return fail([&] { return "(3.1) clearance h = rho - d = " + fmt(mo.h) + " m is not positive"; });
   if (d.l1 + d.l2 < mo.h * (1 - kGaitTol))
-    return fail("(3.12) l1 + l2 = " + fmt(d.l1 + d.l2) + " m is below the clearance h = " + fmt(mo.h) + " m");
+    return fail([&] {
+      return "(3.12) l1 + l2 = " + fmt(d.l1 + d.l2) + " m is below the clearance h = " + fmt(mo.h) + " m";
+    });
   // (3.14) with (3.17): some Delta1 > 0 with Delta <= Delta1 <= h - max(l1, l2).
   const double room = mo.h - std::max(d.l1, d.l2);
   if (room <= 0.0)
-    return fail("(3.14) max(l1, l2) = " + fmt(std::max(d.l1, d.l2)) + " m is not below h = " + fmt(mo.h) + " m");
-  if (!(mo.lift > 0.0)) return fail("(3.11) swing height Delta = " + fmt(mo.lift) + " m is not positive");
+    return fail([&] {
+      return "(3.14) max(l1, l2) = " + fmt(std::max(d.l1, d.l2)) + " m is not below h = " + fmt(mo.h) + " m";
+    });
+  if (!(mo.lift > 0.0))
+    return fail([&] { return "(3.11) swing height Delta = " + fmt(mo.lift) + " m is not positive"; });
   if (mo.lift > room * (1 + kGaitTol))
-    return fail("(3.14)/(3.17) swing height Delta = " + fmt(mo.lift) + " m exceeds h - max(l1, l2) = " +
-                fmt(room) + " m");
+    return fail([&] {
+      return "(3.14)/(3.17) swing height Delta = " + fmt(mo.lift) + " m exceeds h - max(l1, l2) = " + fmt(room) + " m";
+    });
   const GaitBounds b = gait_bounds(mo);
   const double tol = kGaitTol * std::max(1.0, b.reach);
   if (d.s > b.s_max + tol)
-    return fail("(5.8) step length s = " + fmt(d.s) + " m exceeds " + fmt(b.s_max) + " m");
+    return fail([&] { return "(5.8) step length s = " + fmt(d.s) + " m exceeds " + fmt(b.s_max) + " m"; });
   for (int k = 0; k < kPairs; ++k) {
     if (d.x2[k] < b.x2_min - tol)
-      return fail("(5.7) x2 of pair " + pair_name(k) + " = " + fmt(d.x2[k]) + " m is below " + fmt(b.x2_min) + " m");
+      return fail([&] {
+        return "(5.7) x2 of pair " + pair_name(k) + " = " + fmt(d.x2[k]) + " m is below " + fmt(b.x2_min) + " m";
+      });
     if (d.x2[k] > b.x2_max + tol)
-      return fail("(5.7) x2 of pair " + pair_name(k) + " = " + fmt(d.x2[k]) + " m is above " + fmt(b.x2_max) + " m");
+      return fail([&] {
+        return "(5.7) x2 of pair " + pair_name(k) + " = " + fmt(d.x2[k]) + " m is above " + fmt(b.x2_max) + " m";
+      });
   }
   return c;
 }
