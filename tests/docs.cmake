@@ -1,0 +1,10 @@
+# docs: every relative link in the Markdown files and the notebook resolves to a tracked file
+# (and heading), every docs/*.md mention in code resolves, and no tracked file points outside
+# the clone. The self-test checks the checker on a small repository with known problems.
+if(NOT EXISTS /usr/bin/python3)
+  message(WARNING "/usr/bin/python3 not found: the docs link tests are not registered")
+  return()
+endif()
+add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/docs_links_test.py ${PROJECT_SOURCE_DIR})
+add_test(NAME docs_links_selftest COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/docs_links_test.py --self-test)
+set_tests_properties(docs_links docs_links_selftest PROPERTIES LABELS docs TIMEOUT 60)
