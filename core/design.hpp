@@ -33,13 +33,14 @@ enum class KappaRule {
 
 // How V is found.
 enum class SpeedMode {
-  Exact,  // one kinematic pass and the scaling law of MODEL.md section 5; V = floor(V_exact/dv) dv
+  Exact,  // one kinematic pass and the scaling law; V = floor(V_exact/dv) dv
+          // (docs/MODEL.md#exact-v-the-scaling-law)
   Scan,   // the paper's method: re-simulate at v = dv, 2dv, ... until a limit breaks
 };
 
 // How the swing height Delta (3.11) is chosen when the job does not give a number.
 enum class LiftRule {
-  HalfMinClearance,  // Delta = 0.5 min(h - l1, h - l2)  (MODEL.md's correction; satisfies (3.17))
+  HalfMinClearance,  // Delta = 0.5 min(h - l1, h - l2)  (satisfies (3.17), docs/MODEL.md#swing-height)
   HalfMaxClearance,  // Delta = 0.5 max(h - l1, h - l2)  (as printed in the paper)
   Fixed,             // Delta = Design::lift_value
 };
@@ -89,7 +90,7 @@ struct Design {
   double g = 9.81;
   double mu = 1.0;
 
-  // Drive limits per joint (section 5, with MODEL.md's corrected knee speed limit).
+  // Drive limits per joint (section 5; knee speed limit corrected, docs/MODEL.md#knee-speed-limit).
   DriveLimits hip{1.363, 43.0, 68.0, 276.0};
   DriveLimits knee{2.726, 22.0, 35.0, 138.0};
 
@@ -97,7 +98,8 @@ struct Design {
   SolverSettings solver;
 };
 
-// The paper's Example 1 design with MODEL.md's corrections: the defaults above.
+// The paper's Example 1 design with the corrections of
+// docs/MODEL.md#corrections-to-the-printed-paper: the defaults above.
 inline Design paper_design() { return Design{}; }
 
 }  // namespace pw

@@ -2,9 +2,10 @@
 //
 // The foot law (3.6), (3.10), (3.11) as a function of the phase theta = t/T in [0, 1) of the
 // leg's own cycle (support on [0, 1/2), swing on [1/2, 1)), with analytic first and second
-// derivatives in theta. With tau = tau1 T fixed the law depends on theta alone (MODEL.md
-// section 5): time derivatives follow as d/dt = (1/T) d/dtheta. A time-domain form written
-// straight from (3.10) serves as an independent check (and as the paper's scan).
+// derivatives in theta. With tau = tau1 T fixed the law depends on theta alone
+// (docs/MODEL.md#exact-v-the-scaling-law): time derivatives follow as d/dt = (1/T) d/dtheta.
+// A time-domain form written straight from (3.10) serves as an independent check (and as the
+// paper's scan).
 // The gait constraints (3.12), (3.14), (3.17), (5.7), (5.8) decide feasibility.
 #pragma once
 

@@ -35,7 +35,8 @@ LegMassMoment leg_mass_moment(const LegInertia& leg, const JointTrig& trig);
 // d2(Mx)/ds2 along a motion with rates (dq, ddq) in any parameter s, for the reactions' D (4.7).
 double leg_mass_moment_x_dd(const LegInertia& leg, const JointTrig& trig, const JointRates& rates);
 
-// The pieces of (2.16), so that callers can scale the inertial part with speed (MODEL.md s. 5).
+// The pieces of (2.16), so that callers can scale the inertial part with speed
+// (docs/MODEL.md#exact-v-the-scaling-law).
 struct TorqueTerms {
   std::array<double, 2> inertial;  // J q'' + Coriolis terms, for rates as given [N m]
   std::array<double, 2> gravity;   // dPi/dq [N m]

@@ -66,7 +66,8 @@ struct BuildSummary {
   BindingLimit rest;
 };
 
-// Builds the coefficients of M(u) for every sample, leg and joint (MODEL.md section 5), and
+// Builds the coefficients of M(u) for every sample, leg and joint
+// (docs/MODEL.md#exact-v-the-scaling-law), and
 // E at rest per supporting pair.
 // With `best` (kappa 1/4), each sample's conditions are solved as soon as its coefficients
 // are built, while they are in cache.

@@ -3,7 +3,7 @@
 // A speed v* is admissible if every v in [0, v*] meets the drive envelope (5.5)-(5.6) at every
 // sample of the step (section 5). Two methods:
 //  - Exact (default): one kinematic pass in the phase theta = t/T gives, for every sample, leg
-//    and joint, the torque as a function of u = v/s (MODEL.md section 5):
+//    and joint, the torque as a function of u = v/s (docs/MODEL.md#exact-v-the-scaling-law):
 //        M(u) = A + B u^2 + C sqrt(e0 + e1 u^2 + e2 u^4),     q' = u dq/dtheta,
 //    and each envelope piece becomes a scalar condition g(u) >= 0 whose first root is found in
 //    closed form (quadratic) or from the real roots of a quartic, then polished by bisection on
@@ -64,7 +64,7 @@ struct PairSample {
 };
 
 // Torque of one joint (hip or knee) of the two legs of a pair at one sample as a function of
-// u = v/s = 1/T (MODEL.md section 5):
+// u = v/s = 1/T (docs/MODEL.md#exact-v-the-scaling-law):
 //   M(u) = A[leg] + B u^2 + C E(u),  E(u) = sqrt(e0 + e1 u^2 + e2 u^4),   q'(u) = u dq.
 // The legs of a pair move alike (3.2) and share the same F and |Phi|; they differ in gravity
 // (mirrored frames) and the nu-term of N (4.22), which are speed-free: only A differs.

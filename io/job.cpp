@@ -410,7 +410,7 @@ class JobParser {
     spec.set(job_.design, parameter_value(spec, n, key));
   }
 
-  // gait.lift: a number [m] (Delta fixed), "min" (0.5 min(h-l1, h-l2), MODEL.md's correction)
+  // gait.lift: a number [m] (Delta fixed), "min" (0.5 min(h-l1, h-l2), docs/MODEL.md#swing-height)
   // or "max" (0.5 max(h-l1, h-l2), as printed in (3.11)'s text).
   void apply_lift(const toml::node& n, const std::string& key) {
     if (n.is_string()) {

@@ -1,7 +1,8 @@
 // pipewalker/io/job.hpp — a job file: a design description plus study settings.
 //
 // A job is a TOML file (toml++). Design keys (robot.*, mass.*, pipe.*, gait.*, env.*, drives.*,
-// solver.*) default to the paper's values with MODEL.md's corrections, so a job holds only what
+// solver.*) default to the paper's values with the corrections of
+// docs/MODEL.md#corrections-to-the-printed-paper, so a job holds only what
 // differs. Study tables: [sweep] (axes), [output] (file, trajectories), [optimize].
 // Every problem in a job is reported as pw::InputError naming the file and line or the key,
 // and what was expected; the CLI turns it into exit code 2.

@@ -3,8 +3,8 @@
 
 Usage: /usr/bin/python3 scripts/paper_tables.py RESULTS_DIR [--data tests/data]
 RESULTS_DIR holds table1.h5, table2.h5, table3.h5 written by `pipewalker sweep
-configs/paper/tableN.toml`. Exit status 0 when every cell agrees as MODEL.md says it should
-(Table 3: same best s and x2, V within 0.001 m/s), 1 otherwise.
+configs/paper/tableN.toml`. Exit status 0 when every cell agrees as docs/MODEL.md#the-evidence
+says it should (Table 3: same best s and x2, V within 0.001 m/s), 1 otherwise.
 """
 import argparse
 import csv

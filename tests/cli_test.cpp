@@ -131,7 +131,7 @@ TEST_F(CliTest, SpeedOfExample1) {
 }
 
 TEST_F(CliTest, SpeedAsPrinted) {
-  // MODEL.md section 6: with the printed knee w0 = 0.682 rad/s Example 1 gives 0.034 m/s.
+  // docs/MODEL.md#knee-speed-limit: with the printed knee w0 = 0.682 rad/s Example 1 gives 0.034 m/s.
   Result r = run("speed " + q(kAsPrinted) + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NEAR(json_number(r.out, "V"), 0.034, 1e-12) << r.out;

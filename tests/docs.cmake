@@ -1,6 +1,13 @@
-# docs: every relative link in the Markdown files and the notebook resolves to a tracked file
-# (and heading), every docs/*.md mention in code resolves, and no tracked file points outside
-# the clone. The self-test checks the checker on a small repository with known problems.
+# docs: docs/MODEL.md's symbols table against the parameter table and the job reader (C++), and
+# the link check: every relative link in the Markdown files and the notebook resolves to a
+# tracked file (and heading), every docs/*.md mention in code resolves, and no tracked file
+# points outside the clone. The self-test checks the checker on a repository with known problems.
+if(TARGET pipewalker::io)
+  pipewalker_add_test(docs_keys_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/docs_keys_test.cpp
+    LIBS pipewalker::core pipewalker::io)
+endif()
+
 if(NOT EXISTS /usr/bin/python3)
   message(WARNING "/usr/bin/python3 not found: the docs link tests are not registered")
   return()

@@ -24,8 +24,7 @@ import subprocess
 import sys
 import tempfile
 
-# Patterns of paths outside the repository. Spelled in pieces so that this file does not match
-# itself.
+# Patterns of paths outside the repository.
 _SHARED = r"\.\./" + "shared" + r"\b"
 OUTSIDE = [
     (re.compile(_SHARED), "the team's shared folder (outside the clone)"),
@@ -192,7 +191,8 @@ class Checker:
             text = read_text(path)
             if text is None:
                 continue
-            self.check_text(f, text)
+            if not os.path.samefile(path, __file__):  # this file holds the patterns as test data
+                self.check_text(f, text)
             if f.endswith(".md"):
                 self.check_markdown(f, text, os.path.dirname(f))
             elif f.endswith(".ipynb"):

@@ -60,7 +60,7 @@ TEST(Gait, AnalyticDerivativesMatchFiniteDifferences) {
 }
 
 TEST(Gait, TimeFormEqualsPhaseFormUnderTheScalingLaw) {
-  // MODEL.md section 5: x(t) = X(t/T), x' = X'/T, x'' = X''/T^2 with tau = tau1 T.
+  // docs/MODEL.md#exact-v-the-scaling-law: x(t) = X(t/T), x' = X'/T, x'' = X''/T^2 with tau = tau1 T.
   const Model m = example1();
   for (double v : {0.01, 0.079, 0.3}) {
     const double T = m.design.s / v;

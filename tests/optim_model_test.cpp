@@ -164,7 +164,7 @@ TEST_P(RefinePaper, ImprovesTable3OptimumAndIsAdmissible) {
   ASSERT_TRUE(s.ok) << s.message;
   EXPECT_FALSE(s.start_moved);
   EXPECT_GE(s.value, s.start_value);
-  EXPECT_GT(s.start_value, 0.24);  // the grid cell itself (paper 0.245; MODEL.md: 0.244)
+  EXPECT_GT(s.start_value, 0.24);  // the grid cell itself (paper 0.245; docs/MODEL.md#the-evidence: 0.244)
   EXPECT_TRUE(feasible(o, s.x));
   const SpeedResult r = evaluate(o, s.x);
   EXPECT_EQ(r.V_exact, s.value);

@@ -103,7 +103,7 @@ TEST(PaperTables, Table3SameBestGaitPerL2AndVWithinOneThousandth) {
 }
 
 TEST(PaperTables, AsPrintedKneeSpeedLimitGivesExampleOneFarBelowThePaper) {
-  // MODEL.md section 6: with the printed knee w0 = 0.682 rad/s, Example 1 gives 0.034 m/s.
+  // docs/MODEL.md#knee-speed-limit: with the printed knee w0 = 0.682 rad/s, Example 1 gives 0.034 m/s.
   Design d = with_gait(0.15, 0.30, 0.08);
   d.knee.max_speed = 0.682;
   d.lift_rule = LiftRule::HalfMaxClearance;

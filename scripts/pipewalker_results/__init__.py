@@ -11,7 +11,7 @@
 Data: open_sweep, open_step, open_optimum, open_any_step, list_designs, design_step,
 sweep_axes, design_params. Figures (each returns a matplotlib Figure): heatmap, best, envelope,
 reactions, robot_frame; animate writes a GIF/MP4; save writes a figure. Layouts:
-io/HDF5_LAYOUT.md; the model: MODEL.md.
+io/HDF5_LAYOUT.md; the model: docs/MODEL.md.
 """
 from .data import (CODE_LABELS, design_params, design_step, file_kind, list_designs, open_any_step,
                    open_optimum, open_step, open_sweep, sweep_axes)

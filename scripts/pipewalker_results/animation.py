@@ -1,7 +1,8 @@
 """The robot walking in the pipe, drawn from a step file: one frame (`robot_frame`) or one
 period as a looping GIF/MP4 (`animate`).
 
-Views in the body frame S (inertial: the body moves at constant speed, MODEL.md 1): side view
+Views in the body frame S (inertial: the body moves at constant speed,
+docs/MODEL.md#the-robot-and-the-pipe): side view
 x-y (plane pi1, legs 1-4), top view x-z (plane pi2, legs 5-8), end view y-z (all legs, looking
 along -x), and the gait diagram. The pipe wall slides backwards at -v (its tick marks), so the
 supporting feet stand still on it.

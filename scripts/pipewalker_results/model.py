@@ -1,4 +1,4 @@
-"""The robot's geometry and drive envelope, as far as the plots need them (MODEL.md 1, 2, 5)."""
+"""The robot's geometry and drive envelope, as far as the plots need them (docs/MODEL.md)."""
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -3,7 +3,7 @@
 #
 # For trying the array-job scripts (and for tests/slurm_test.sh) on one Debian 12 machine:
 # munged runs as the munge user, slurmctld and slurmd as root, with a minimal slurm.conf for this
-# host's name, CPUs and memory (see /work/shared/notes/slurm-single-node.md). Needs root and the
+# host's name, CPUs and memory. Needs root and the
 # packages slurm-wlm and munge (apt-get install -y slurm-wlm munge).
 #
 #   start    write /etc/slurm/{slurm,cgroup}.conf (if missing or changed), start munged, slurmctld,
