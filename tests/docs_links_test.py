@@ -39,7 +39,8 @@ INLINE = re.compile(r"!?\[(?:[^\[\]]|\[[^\[\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"
 REFDEF = re.compile(r"^\s{0,3}\[[^\]]+\]:\s*<?(\S+?)>?(?:\s+.*)?$")
 HTML = re.compile(r"""<(?:a|img)\b[^>]*?\b(?:href|src)\s*=\s*["']([^"']+)["']""", re.I)
 # docs/<name>.md with an optional anchor, anywhere in any text file.
-DOCS_MENTION = re.compile(r"(?<![\w/.-])((?:\.\./)*docs/[\w.-]+\.md)(#[\w-]+)?")
+# In code a path may be joined to the source directory: "/docs/MODEL.md" right after a quote.
+DOCS_MENTION = re.compile(r"(?:(?<=[\"'])/|(?<![\w/.-]))((?:\.\./)*docs/[\w.-]+\.md)(#[\w-]+)?")
 MODEL_MENTION = re.compile(r"(?<![\w-])([\w./-]*)MODEL\.md")
 SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*:")
 
@@ -178,6 +179,8 @@ class Checker:
                 self.resolve(where, n, base, path + anchor, "mention")
             for m in MODEL_MENTION.finditer(line):
                 prefix = m.group(1)
+                if prefix.startswith("/docs/") and m.start() > 0 and line[m.start() - 1] in "\"'":
+                    prefix = prefix[1:]  # joined to the source directory
                 full = os.path.normpath(os.path.join(base_dir if prefix.startswith(".") else ".", prefix + "MODEL.md"))
                 same_dir = where.startswith("docs/") and prefix == ""
                 if full.replace(os.sep, "/") != "docs/MODEL.md" and not same_dir:
@@ -236,6 +239,7 @@ def self_test():
         "docs/MODEL.md": "# The model\n\n## Two `words`: here\n\n[back](../README.md#top) [self](#two-words-here)\n"
                          "[bad self](#nothing)\nMODEL.md is this file.\n",
         "core/a.cpp": "// docs/MODEL.md#the-model is fine; docs/MODEL.md#missing is not.\n"
+                      "// dir + \"/docs/MODEL.md\" is fine, dir + \"/docs/MODEL2.md\" is not.\n"
                       "// MODEL.md section 6 is ambiguous.\n"
                       f"// {work} and {home} are outside; /usr/bin/python3 and /tmp/x are fine.\n",
         "scripts/s.py": "print('ok')\n",
@@ -251,9 +255,10 @@ def self_test():
         "README.md:9: '" + shared[:9] + "' refers to the team's shared folder (outside the clone)",
         "docs/MODEL.md:6: link '#nothing': no heading or anchor #nothing in docs/MODEL.md",
         "core/a.cpp:1: mention 'docs/MODEL.md#missing': no heading or anchor #missing in docs/MODEL.md",
-        "core/a.cpp:2: 'MODEL.md': the model's documentation is docs/MODEL.md",
-        "core/a.cpp:3: '" + work[:6] + "' refers to an absolute path on the team's machines",
-        "core/a.cpp:3: '" + home[:11] + "' refers to a home directory",
+        "core/a.cpp:2: mention 'docs/MODEL2.md': docs/MODEL2.md is not a tracked file",
+        "core/a.cpp:3: 'MODEL.md': the model's documentation is docs/MODEL.md",
+        "core/a.cpp:4: '" + work[:6] + "' refers to an absolute path on the team's machines",
+        "core/a.cpp:4: '" + home[:11] + "' refers to a home directory",
         "nb.ipynb:1: mention 'docs/Y.md': docs/Y.md is not a tracked file",
         "nb.ipynb:cell 0 line 2: link 'docs/X.md': docs/X.md is not a tracked file",
     ]
