@@ -16,12 +16,13 @@ pw::Design gait(double s, double x2) {
 }
 
 // The 48 feasible designs of the paper's Table 2 (l2 = 0.15).
-std::vector<pw::Model> table2_models(pw::SpeedMode mode) {
+std::vector<pw::Model> table2_models(pw::SpeedMode mode, pw::KappaRule kappa = pw::KappaRule::Quarter) {
   std::vector<pw::Model> out;
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j) {
       pw::Design d = gait(0.01 + 0.05 * i, 0.14 - 0.03 * j);
       d.solver.mode = mode;
+      d.solver.kappa = kappa;
       pw::Model m = pw::make_model(d);
       if (pw::max_speed(m).status != pw::SpeedStatus::Infeasible) out.push_back(m);
     }
@@ -45,6 +46,14 @@ void BM_Example1_ExactWithMargins(benchmark::State& state) {
   pw::SpeedWorkspace ws;
   for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, {.margins = true}).V_exact);
 }
+// kappa "minmax" (4.22) chosen per instant: compare with BM_Example1_Exact (kappa 1/4).
+void BM_Example1_ExactMinMax(benchmark::State& state) {
+  pw::Design d = gait(0.30, 0.08);
+  d.solver.kappa = pw::KappaRule::MinMax;
+  const pw::Model m = pw::make_model(d);
+  pw::SpeedWorkspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, {.margins = false}).V_exact);
+}
 void BM_Example1_Scan(benchmark::State& state) {
   const pw::Model m = pw::make_model(gait(0.30, 0.08));
   for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_scan(m).V);
@@ -64,6 +73,13 @@ void BM_Table2_Exact(benchmark::State& state) {
     for (const auto& m : models) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, {.margins = false}).V_exact);
   state.SetItemsProcessed(state.iterations() * long(models.size()));
 }
+void BM_Table2_ExactMinMax(benchmark::State& state) {
+  const auto models = table2_models(pw::SpeedMode::Exact, pw::KappaRule::MinMax);
+  pw::SpeedWorkspace ws;
+  for (auto _ : state)
+    for (const auto& m : models) benchmark::DoNotOptimize(pw::max_speed_exact(m, ws, {.margins = false}).V_exact);
+  state.SetItemsProcessed(state.iterations() * long(models.size()));
+}
 void BM_Table2_Scan(benchmark::State& state) {
   const auto models = table2_models(pw::SpeedMode::Scan);
   for (auto _ : state)
@@ -74,9 +90,11 @@ void BM_Table2_Scan(benchmark::State& state) {
 BENCHMARK(BM_Example1_KinematicPass)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Example1_Exact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Example1_ExactWithMargins)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Example1_ExactMinMax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Example1_Scan)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table2_KinematicPass)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table2_Exact)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Table2_ExactMinMax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table2_Scan)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -7,5 +7,6 @@ pipewalker_add_test(core_tests
     ${CMAKE_CURRENT_LIST_DIR}/drive_limits_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/speed_limit_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/paper_tables_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/speed_regression_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/parameters_test.cpp
   LIBS pipewalker::core)
