@@ -1,4 +1,9 @@
 # pipewalker::core — the physics. No TBB, no HDF5, no I/O.
+# PIPEWALKER_NATIVE=ON compiles the core for this machine's instruction set (-march=native);
+# results agree with the portable build within 1e-12 relative (FMA contraction), and
+# build_instruction_set() says which one a binary uses (files record it).
+option(PIPEWALKER_NATIVE "Compile the core with -march=native" OFF)
+
 add_library(pipewalker_core
   parameters.cpp
   model.cpp
@@ -10,9 +15,15 @@ add_library(pipewalker_core
   step.cpp
   speed_limit.cpp
   polynomial.cpp
+  build_info.cpp
 )
 add_library(pipewalker::core ALIAS pipewalker_core)
 target_include_directories(pipewalker_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(pipewalker_core PUBLIC cxx_std_20)
-target_link_libraries(pipewalker_core PRIVATE pipewalker::warnings)
+target_link_libraries(pipewalker_core PRIVATE pipewalker::warnings Eigen3::Eigen)
 target_compile_definitions(pipewalker_core PUBLIC PIPEWALKER_VERSION="${PIPEWALKER_VERSION_STRING}")
+# Eigen's own assertions off in the core's inner loops; no -ffast-math anywhere.
+target_compile_definitions(pipewalker_core PRIVATE EIGEN_NO_DEBUG)
+if(PIPEWALKER_NATIVE)
+  target_compile_options(pipewalker_core PRIVATE -march=native)
+endif()

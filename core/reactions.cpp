@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pw {
 
@@ -57,9 +58,43 @@ double choose_kappa(const Model& mo, const SupportStatics& st, double Q) {
   if (at0.front >= at0.rear) return 0.0;
   const PairMax at1 = pair_max(st, mu, Q, 0.5);
   if (at1.rear >= at1.front) return 0.5;
-  // front - rear rises from negative at 0 to positive at 1/2: its root, to the last bit.
-  auto gap = [&](double k) {
-    const PairMax m = pair_max(st, mu, Q, k);
+  // Interior: sqrt(Phi_f^2 + F_f^2) - sqrt(Phi_r^2 + F_r^2) = c, c = mu (off_r - off_f), with
+  // F_f + F_r = H = Q/2. With z = F_f - F_r: z H + K0 = 2 c E_r, K0 = Phi_f^2 - Phi_r^2 - c^2,
+  // squared a quadratic in z:  (H^2 - c^2) z^2 + 2 H (Phi_f^2 - Phi_r^2) z
+  //                            + K0^2 - 4 c^2 Phi_r^2 - c^2 H^2 = 0,
+  // its root with z H + K0 of the sign of c and |z| <= |H|. Scaled by the largest magnitude so
+  // that no square overflows; kappa1 = (H + z) / (2 Q).
+  const double off_f = std::max(st.N_offset[0], st.N_offset[1]);
+  const double off_r = std::max(st.N_offset[2], st.N_offset[3]);
+  const double scale = std::max({std::abs(st.Phi[0]), std::abs(st.Phi[2]), std::abs(0.5 * Q), mu * std::abs(off_r - off_f)});
+  const double pf = st.Phi[0] / scale, pr = st.Phi[2] / scale, H = 0.5 * Q / scale;
+  const double c = mu * (off_r - off_f) / scale;
+  const double dphi = (pf - pr) * (pf + pr);
+  const double K0 = dphi - c * c;
+  double z;
+  if (c == 0.0) {
+    z = -K0 / H;
+  } else {
+    const double qa = (H - c) * (H + c), qb = 2.0 * H * dphi, qc = K0 * K0 - 4.0 * c * c * pr * pr - c * c * H * H;
+    const double disc = std::max(0.0, qb * qb - 4.0 * qa * qc);
+    const double q = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));
+    double best = std::nan(""), best_err = std::numeric_limits<double>::infinity();
+    for (double r : {q / qa, qc / q}) {  // the root that solves the unsquared equation
+      if (!std::isfinite(r) || std::abs(r) > std::abs(H) * (1.0 + 1e-12)) continue;
+      const double Ff = 0.5 * (H + r), Fr = 0.5 * (H - r);
+      const double err = std::abs(std::sqrt(pf * pf + Ff * Ff) - std::sqrt(pr * pr + Fr * Fr) - c);
+      if (err < best_err) {
+        best_err = err;
+        best = r;
+      }
+    }
+    z = best;
+  }
+  const double k = (H + z) / (4.0 * H);
+  if (std::isfinite(k) && k > 0.0 && k < 0.5) return k;
+  // Round-off at the regime ends: fall back to refining the crossing itself.
+  auto gap = [&](double kk) {
+    const PairMax m = pair_max(st, mu, Q, kk);
     return m.front - m.rear;
   };
   return refine_root(gap, 0.0, 0.5, at0.front - at0.rear, at1.front - at1.rear);

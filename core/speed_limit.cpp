@@ -1,34 +1,107 @@
+// pipewalker/core/speed_limit.cpp — exact V in named stages, and the paper's scan.
+//
+//   kinematic_pass      foot laws (3.6), (3.10), (3.11) -> (1.5) -> rates -> (2.5), per law  [SoA]
+//   build_statics       per sample: S (4.7), Phi (4.9), nu (4.13), the nu-term of (4.22)    [SoA]
+//   build_joint_table   per pair and joint: M(u) = A + B u^2 + C E(u) for kappa 1/4          [SoA]
+//   rest_violation      |M| <= Mc at u = 0
+//   speed_limit_bound   (5.5) in closed form
+//   solve_quarter       kappa 1/4: lower bounds prune, closed-form roots decide
+//   solve_minmax        kappa "minmax": lower bounds prune, certified subdivision (interval stack)
+// Every array expression keeps the scalar formula's operation order, so results do not depend
+// on the vector width.
 #include "core/speed_limit.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
+#include <cstdlib>
 #include <limits>
+#include <new>
+#include <numbers>
 
 #include "core/gait.hpp"
 #include "core/leg_setup.hpp"
 #include "core/polynomial.hpp"
+#include "core/reactions.hpp"
+#include "core/speed_tables.hpp"
 #include "core/step.hpp"
 
 namespace pw {
 
+// ---- status words ---------------------------------------------------------------------------
+
+namespace {
+constexpr std::string_view kStatusNames[] = {"feasible", "infeasible", "at_rest", "capped", "below_dv"};
+}
+std::span<const std::string_view> status_names() { return kStatusNames; }
 std::string_view status_name(SpeedStatus s) {
-  switch (s) {
-    case SpeedStatus::Feasible: return "feasible";
-    case SpeedStatus::Infeasible: return "infeasible";
-    case SpeedStatus::AtRest: return "at_rest";
-    case SpeedStatus::Capped: return "capped";
+  const int i = int(s);
+  return i >= 0 && i < int(std::size(kStatusNames)) ? kStatusNames[i] : "infeasible";
+}
+std::optional<SpeedStatus> status_from_name(std::string_view name) {
+  for (std::size_t i = 0; i < std::size(kStatusNames); ++i)
+    if (kStatusNames[i] == name) return SpeedStatus(i);
+  return std::nullopt;
+}
+
+// ---- workspace ------------------------------------------------------------------------------
+
+SpeedWorkspace::SpeedWorkspace() : scratch_(std::make_unique<detail::SpeedScratch>()) {}
+SpeedWorkspace::~SpeedWorkspace() = default;
+SpeedWorkspace::SpeedWorkspace(const SpeedWorkspace&) : SpeedWorkspace() {}
+SpeedWorkspace& SpeedWorkspace::operator=(const SpeedWorkspace&) { return *this; }
+SpeedWorkspace::SpeedWorkspace(SpeedWorkspace&& o) noexcept : scratch_(std::move(o.scratch_)) {}
+SpeedWorkspace& SpeedWorkspace::operator=(SpeedWorkspace&& o) noexcept {
+  std::swap(scratch_, o.scratch_);
+  return *this;
+}
+
+// ---- settings -------------------------------------------------------------------------------
+
+int min_samples(const Design& d) {
+  // One sample inside every safety interval tau1 T needs a spacing T/N <= tau1 T.
+  const double t = d.tau_ratio;
+  const double need = t > 0.0 ? std::ceil(1.0 / t - 1e-9) : 0.0;
+  return int(std::max(20.0, std::min(need, 1e9)));
+}
+
+std::optional<SettingsProblem> check_solver_settings(const Design& d) {
+  char b[256];
+  const int need = min_samples(d);
+  if (d.solver.samples < need) {
+    std::snprintf(b, sizeof b,
+                  "%d samples per step cannot resolve the gait: at least %d are needed (one sample inside "
+                  "each safety interval tau1 T = %.6g T, and never fewer than 20)",
+                  d.solver.samples, need, d.tau_ratio);
+    return SettingsProblem{"solver.samples", b};
   }
-  return "infeasible";
+  if (d.solver.mode == SpeedMode::Scan && !(d.solver.v_max / d.solver.dv <= kMaxScanSteps)) {
+    std::snprintf(b, sizeof b, "scan mode would try v_max / dv = %.6g / %.6g = %.3g velocity steps per design, "
+                  "more than the 1e6 allowed (raise solver.dv, lower solver.v_max, or use mode \"exact\")",
+                  d.solver.v_max, d.solver.dv, d.solver.v_max / d.solver.dv);
+    return SettingsProblem{"solver.v_max / solver.dv", b};
+  }
+  if (!(d.solver.v_max / d.s <= 1e150)) {
+    std::snprintf(b, sizeof b, "v_max / s = %.3g / s is beyond the solver's range (1e150 / s)", d.solver.v_max / d.s);
+    return SettingsProblem{"solver.v_max / gait.s", b};
+  }
+  return std::nullopt;
 }
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using detail::Array;
+using detail::Entry;
+using detail::Interval;
+using detail::Run;
+using Mask = Eigen::Array<bool, Eigen::Dynamic, 1>;
+using detail::JointTable;
+using detail::LawTable;
+using detail::SampleStatics;
+using detail::SpeedScratch;
 
-inline std::size_t pair_index(int n, int k) { return std::size_t(n) * kPairs + k; }
-inline std::size_t joint_index(int n, int k, int j) { return (std::size_t(n) * kPairs + k) * 2 + j; }
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kq = 0.25;  // kappa1 = kappa2 = 1/4 (4.10), (4.12)
 
 SpeedResult infeasible(std::string why) {
   SpeedResult r;
@@ -48,149 +121,335 @@ double round_down_to_dv(double v, double dv) {
   return std::max(0.0, k) * dv;
 }
 
-struct Candidate;
-// Per design: 1/w0 and min(Mc, Mb) per joint type.
-struct QuarterConstants {
-  double inv_w0[2], M_cb[2];
-  explicit QuarterConstants(const Design& d)
-      : inv_w0{1.0 / d.hip.max_speed, 1.0 / d.knee.max_speed},
-        M_cb{std::min(d.hip.current_torque, d.hip.braking_torque), std::min(d.knee.current_torque, d.knee.braking_torque)} {}
-};
+// sqrt(a^2 + b^2) without overflow for any finite a, b.
+inline double hyp(double a, double b) {
+  a = std::abs(a);
+  b = std::abs(b);
+  const double m = std::max(a, b);
+  if (m < 1e150) return std::sqrt(a * a + b * b);
+  const double x = a / m, y = b / m;
+  return m * std::sqrt(x * x + y * y);
+}
 
-void solve_quarter_sample(const Model& mo, const SpeedWorkspace& ws, int n, Candidate& best, const QuarterConstants& qc);
+// Pair k reads its law at sample n + N/2 (mod N) when shifted: two contiguous pieces.
+// f(law_begin, out_begin, length) for each piece.
+template <class F>
+void for_pieces(const detail::PairView& pv, int N, F&& f) {
+  if (!pv.shift) {
+    f(0, 0, N + 1);
+    return;
+  }
+  const int h = N / 2;
+  f(h, 0, N - h);   // n = 0 .. N-h-1  ->  n + h
+  f(0, N - h, h + 1);  // n = N-h .. N  ->  n + h - N
+}
 
-// What the coefficient pass finds on its way: the first joint beyond its envelope at rest
-// (|M| <= Mc at q' = 0).
-struct BuildSummary {
-  bool rest_broken = false;
-  BindingLimit rest;
-};
+// ---- stage 1: the kinematic pass, one law at a time ------------------------------------------
 
-// Builds the coefficients of M(u) for every sample, leg and joint (MODEL.md section 5), and
-// E at rest per supporting pair.
-// With `best` (kappa 1/4), each sample's conditions are solved as soon as its coefficients
-// are built, while they are in cache.
-BuildSummary build_coefficients(const Model& mo, SpeedWorkspace& ws, Candidate* best) {
+// Foot law (3.6), (3.10), (3.11) in phase, inverse kinematics (1.5), rates, (2.5). Returns the
+// first sample out of reach, or -1.
+int compute_law(const Model& mo, int N, LawTable& L, Array* tmp) {
   const Design& d = mo.design;
-  const int N = d.solver.samples;
-  const LegInertia inertia = leg_inertia(mo);
-  const bool quarter = d.solver.kappa == KappaRule::Quarter;
-  ws.joints.resize(std::size_t(N + 1) * kLegs * 2);
-  ws.reaction_e.resize(std::size_t(N + 1) * 2);
-  ws.E0.resize(std::size_t(N + 1) * 2);
-  ws.statics.resize(std::size_t(N + 1));
-  ws.D2.resize(std::size_t(N + 1));
-  if (!quarter) ws.terms.resize(std::size_t(N + 1) * kLegs);
-  const double Q0 = mo.P * mo.sin_delta;  // the speed-free part of (4.1)'s right side
-  constexpr double kq = 0.25;             // kappa1 = kappa2 = 1/4 (4.10), (4.12)
-  const double inv_mu = 1.0 / d.mu;
-  const double Mc[2] = {d.hip.current_torque, d.knee.current_torque};
-  // Inertial and force-arm terms (2.16) once per law sample: each serves two pairs.
-  ws.law_terms.resize(ws.laws.size());
-  for (std::size_t s = 0; s < ws.laws.size(); ++s)
-    ws.law_terms[s] = motion_terms(inertia, ws.laws[s].trig, ws.laws[s].rates);
-  BuildSummary sum;
-  const QuarterConstants qc(d);
-  for (int n = 0; n <= N; ++n) {
-    const PairSample* ps[kPairs];
-    std::size_t slot[kPairs];
-    double sum_Mx = 0.0, D2 = 0.0;
-    for (int k = 0; k < kPairs; ++k) {
-      slot[k] = pair_slot(ws, N, n, k);
-      ps[k] = &ws.laws[slot[k]];
-      sum_Mx += 2.0 * ps[k]->mm.Mx;  // both legs of a pair: same x-moment (3.2)
-      D2 += 2.0 * ps[k]->Mx_dd;
+  const int S = N + 1;
+  const double l1 = d.l1, l2 = d.l2;
+  const double s = d.s, tau = mo.tau1, x2 = L.x2;
+  const double x1 = x2 - 0.5 * s;
+  const double quarter = 0.25 - tau;
+  const double W = s / (quarter * quarter);  // w T^2 (3.9)
+  Array& ph = tmp[0];
+  ph = Array::LinSpaced(S, 0.0, double(N)) / double(N);
+  if (L.pair >= 2) ph += 0.5;
+  ph = (ph >= 1.0).select(ph - 1.0, ph);  // leg_phase: reduced into [0, 1)
+  // Foot position and phase derivatives, piece by piece of (3.10).
+  Array& x = L.x;
+  Array& dx = tmp[1];
+  Array& ddx = tmp[2];
+  const Array r2_ = ph - 0.5 - tau, r3_ = ph - 1.0 + tau;
+  x = (ph < 0.5).select(x2 - s * ph,
+      (ph <= 0.5 + tau).select(x1 - s * (ph - 0.5),
+      (ph <= 0.75).select(x1 - s * (ph - 0.5) + 0.5 * W * r2_ * r2_,
+      (ph <= 1.0 - tau).select(x1 - s * (ph - 1.5) - 0.5 * W * r3_ * r3_, x1 - s * (ph - 1.5)))));
+  dx = (ph <= 0.5 + tau || ph > 1.0 - tau).select(Array::Constant(S, -s),
+       (ph <= 0.75).select(-s + W * r2_, -s - W * r3_));
+  ddx = (ph <= 0.5 + tau || ph > 1.0 - tau).select(Array::Zero(S), (ph <= 0.75).select(Array::Constant(S, W), Array::Constant(S, -W)));
+  L.supporting = ph < 0.5;
+  // (3.11): lift on [1/2 + tau, 1 - tau]
+  Array& y = tmp[3];
+  Array& dy = tmp[4];
+  Array& ddy = tmp[5];
+  y.setConstant(S, -mo.h);
+  dy.setZero(S);
+  ddy.setZero(S);
+  {
+    const double om = std::numbers::pi / quarter, half = 0.5 * mo.lift;
+    for (int n = 0; n < S; ++n) {
+      const double p = ph[n];
+      if (p >= 0.5 + tau && p <= 1.0 - tau) {
+        const double arg = om * (p - 0.5 - tau);
+        const double c = std::cos(arg), sn = std::sin(arg);
+        y[n] = -mo.h + half * (1.0 - c);
+        dy[n] = half * om * sn;
+        ddy[n] = half * om * om * c;
+      }
     }
-    const int plane = ps[0]->supporting ? 0 : 1;
-    const SupportStatics st = support_statics(mo, plane, ps[front_pair(plane)]->x, ps[rear_pair(plane)]->x, sum_Mx);
-    ws.statics[n] = st;
-    ws.D2[n] = D2;
-    // F = (Q0 + D2 u^2)/4, N = sqrt(Phi^2 + F^2)/mu + offset (4.22).
-    double E0[2];
-    for (int side = 0; side < 2; ++side) {
-      const double phi = st.Phi[2 * side];
-      const double e0 = phi * phi + kq * kq * Q0 * Q0;
-      ws.reaction_e[std::size_t(n) * 2 + side] = {e0, 2.0 * kq * kq * Q0 * D2, kq * kq * D2 * D2};
-      E0[side] = ws.E0[std::size_t(n) * 2 + side] = std::sqrt(e0);
+  }
+  // (1.5)
+  const Array r2 = x * x + y * y;
+  Array A2 = 2.0 * (l1 * l1 + l2 * l2) * r2 - r2 * r2 - (l1 * l1 - l2 * l2) * (l1 * l1 - l2 * l2);
+  const double scale = (l1 + l2) * (l1 + l2) * (l1 + l2) * (l1 + l2);
+  const Mask bad = (r2 <= 0.0 || A2 < -1e-12 * scale || !(r2 == r2) || !(A2 == A2));
+  if (bad.any())
+    for (int n = 0; n < S; ++n)
+      if (bad[n]) return n;
+  A2 = A2.max(0.0);
+  const Array A = A2.sqrt();
+  const double g = L.gamma >= 0 ? 1.0 : -1.0;
+  const Array k = r2 + l1 * l1 - l2 * l2;
+  L.s1 = (x * k - g * y * A) / (2.0 * l1 * r2);
+  L.c1 = -(y * k + g * x * A) / (2.0 * l1 * r2);
+  L.s2 = g * A / (2.0 * l1 * l2);
+  L.c2 = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  L.sp = L.s1 * L.c2 - L.c1 * L.s2;
+  L.cp = L.c1 * L.c2 + L.s1 * L.s2;
+  // Rates through the Jacobian of (1.4).
+  {
+    const Array j11 = l1 * L.c1 + l2 * L.cp, j12 = -l2 * L.cp;
+    const Array j21 = l1 * L.s1 + l2 * L.sp, j22 = -l2 * L.sp;
+    const Array det = l1 * l2 * L.s2;
+    L.dq1 = (j22 * dx - j12 * dy) / det;
+    L.dq2 = (-j21 * dx + j11 * dy) / det;
+    const Array dp = L.dq1 - L.dq2;
+    const Array hx = -l1 * L.s1 * L.dq1 * L.dq1 - l2 * L.sp * dp * dp;
+    const Array hy = l1 * L.c1 * L.dq1 * L.dq1 + l2 * L.cp * dp * dp;
+    const Array bx = ddx - hx, by = ddy - hy;
+    L.ddq1 = (j22 * bx - j12 * by) / det;
+    L.ddq2 = (-j21 * bx + j11 * by) / det;
+  }
+  // (2.5) times (m1 + m2), its derivatives, and d2(Mx)/dtheta2.
+  {
+    const double m1 = d.m1, m2 = d.m2, a1 = d.a1, b1 = d.b1, a2 = mo.a2, b2 = mo.b2;
+    const double k1 = m1 * a1 + m2 * l1;
+    const Array u1 = a2 * L.cp - b2 * L.sp, u2 = a2 * L.sp + b2 * L.cp;
+    L.Mx = k1 * L.s1 + m1 * b1 * L.c1 + m2 * u2;
+    const Array My = -k1 * L.c1 + m1 * b1 * L.s1 - m2 * u1;
+    L.dMx1 = -My;
+    L.dMy1 = L.Mx;
+    L.dMx2 = -m2 * u1;
+    L.dMy2 = -m2 * u2;
+    const Array R1d = k1 * L.c1 - m1 * b1 * L.s1;
+    const Array R1dd = -(k1 * L.s1 + m1 * b1 * L.c1);
+    const Array dp = L.dq1 - L.dq2, ddp = L.ddq1 - L.ddq2;
+    L.Mx_dd = R1d * L.ddq1 + R1dd * L.dq1 * L.dq1 + m2 * u1 * ddp + (-m2 * u2) * dp * dp;
+  }
+  return -1;
+}
+
+// Motion terms of (2.16) per law sample (gravity apart).
+void compute_motion_terms(const Model& mo, LawTable& L) {
+  const Design& d = mo.design;
+  const double l1 = d.l1, l2 = d.l2, m2 = d.m2, a2 = mo.a2, b2 = mo.b2, I1 = d.I1, I2 = mo.I2;
+  const Array c = a2 * L.c2 + b2 * L.s2;
+  const Array cd = -a2 * L.s2 + b2 * L.c2;  // dc/dq2
+  const Array J11 = (I1 + I2 + m2 * l1 * l1) + (2.0 * m2 * l1) * c;
+  const Array J12 = I2 + (m2 * l1) * c;
+  L.inertial[0] = J11 * L.ddq1 - J12 * L.ddq2 + (m2 * l1) * cd * (2.0 * L.dq1 * L.dq2 - L.dq2 * L.dq2);
+  L.inertial[1] = I2 * L.ddq2 - J12 * L.ddq1 - (m2 * l1) * cd * L.dq1 * L.dq1;
+  L.arm_F[0] = -(l1 * L.c1 + l2 * L.cp);
+  L.arm_F[1] = l2 * L.cp;
+  L.arm_N[0] = -(l1 * L.s1 + l2 * L.sp);
+  L.arm_N[1] = l2 * L.sp;
+}
+
+// ---- stage 2: per-sample statics (4.7)-(4.22) ------------------------------------------------
+
+// Copies law array `a` of pair k into `out`, aligned to the samples n.
+void aligned(const SpeedScratch& sc, int k, int N, const Array& a, Array& out) {
+  out.resize(N + 1);
+  for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) { out.segment(o0, len) = a.segment(l0, len); });
+}
+
+void build_statics(const Model& mo, SpeedScratch& sc) {
+  const Design& d = mo.design;
+  const int N = sc.samples, S = N + 1;
+  SampleStatics& st = sc.statics;
+  Array& sum_Mx = sc.tmp[0];
+  Array& xf = sc.tmp[1];  // x of the front pair's foot in the supporting plane
+  Array& xr = sc.tmp[2];
+  Array& t = sc.tmp[3];
+  sum_Mx.setZero(S);
+  st.D2.setZero(S);
+  for (int k = 0; k < kPairs; ++k) {
+    const LawTable& L = sc.laws[sc.pairs[k].law];
+    for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) {
+      sum_Mx.segment(o0, len) += 2.0 * L.Mx.segment(l0, len);  // both legs of a pair: same x-moment (3.2)
+      st.D2.segment(o0, len) += 2.0 * L.Mx_dd.segment(l0, len);
+    });
+  }
+  {
+    aligned(sc, 0, N, sc.laws[sc.pairs[0].law].x, xf);
+    aligned(sc, 1, N, sc.laws[sc.pairs[1].law].x, xr);
+    const LawTable& L0 = sc.laws[sc.pairs[0].law];  // pair (1,2) is never shifted
+    st.plane = L0.supporting.select(Eigen::ArrayXi::Zero(S), Eigen::ArrayXi::Ones(S));
+    aligned(sc, 2, N, sc.laws[sc.pairs[2].law].x, t);
+    xf = (st.plane == 0).select(xf, t);
+    aligned(sc, 3, N, sc.laws[sc.pairs[3].law].x, t);
+    xr = (st.plane == 0).select(xr, t);
+  }
+  const double a = d.a, b = d.b, P = mo.P, cdl = mo.cos_delta;
+  Array& Sv = sc.tmp[4];
+  Array& sa = sc.tmp[5];
+  Array& ca = sc.tmp[6];
+  Array& num_r = sc.tmp[7];  // S - P (x_rear + b)
+  Array& num_f = sc.tmp[8];  // S - P (x_front + a)
+  Array& gap = sc.tmp[9];    // x_front - x_rear + a - b
+  Sv = d.g * (sum_Mx + 4.0 * (d.m1 + d.m2) * (a + b));  // (4.7)
+  sa = (st.plane == 0).select(Array::Constant(S, mo.sin_alpha_plane[0]), Array::Constant(S, mo.sin_alpha_plane[1]));
+  ca = (st.plane == 0).select(Array::Constant(S, mo.cos_alpha_plane[0]), Array::Constant(S, mo.cos_alpha_plane[1]));
+  num_r = Sv - P * (xr + b);
+  num_f = Sv - P * (xf + a);
+  gap = xf - xr + a - b;
+  // (4.9)
+  st.Phi[0] = num_r * cdl * sa / (2.0 * (xr - xf + b - a));
+  st.Phi[1] = -st.Phi[0];
+  st.Phi[2] = num_f * cdl * sa / (2.0 * gap);
+  st.Phi[3] = -st.Phi[2];
+  // (4.13) and the nu-term of (4.22): |X|/2 (1 + (-1)^(i-1) sign X), X = nu P cos(delta) cos(alpha);
+  // for legs 1, 3 (5, 7) it is max(X, 0), for legs 2, 4 (6, 8) max(-X, 0).
+  for (int side = 0; side < 2; ++side) {
+    Array& X = sc.tmp[10];
+    if (side == 0) X = num_r / (P * gap) * P * cdl * ca;
+    else X = num_f / (P * (xr - xf + b - a)) * P * cdl * ca;
+    st.N_offset[2 * side] = X.max(0.0);
+    st.N_offset[2 * side + 1] = (-X).max(0.0);
+  }
+  // kappa 1/4: F = (Q0 + D2 u^2)/4 per pair, N = E(u)/mu + offset, E = sqrt(Phi^2 + F^2).
+  const double f0 = kq * mo.P * mo.sin_delta;
+  for (int side = 0; side < 2; ++side) {
+    const Array& phi = st.Phi[2 * side];
+    st.E0[side] = (phi * phi + f0 * f0).sqrt();
+    for (int n = 0; n < S; ++n)
+      if (!std::isfinite(st.E0[side][n])) st.E0[side][n] = hyp(phi[n], f0);
+  }
+}
+
+// ---- stage 3: the coefficient table per pair and joint --------------------------------------
+
+// Runs of samples with the same supporting plane (typically three: [0, N/2), [N/2, N), {N}).
+void plane_runs(SpeedScratch& sc) {
+  sc.runs.clear();
+  const Eigen::ArrayXi& pl = sc.statics.plane;
+  int start = 0;
+  for (int n = 1; n <= sc.samples + 1; ++n)
+    if (n == sc.samples + 1 || pl[n] != pl[start]) {
+      sc.runs.push_back({start, n - start, pl[start]});
+      start = n;
     }
-    for (int k = 0; k < kPairs; ++k) {
-      const PairSample& p = *ps[k];
-      TorqueTerms terms = ws.law_terms[slot[k]];
-      const double dq[2] = {p.rates.dq1, p.rates.dq2};
-      // Gravity: the partner leg's frame mirrors y (G2 = diag(1, -1, -1), ...), (1.1).
-      const double gx = mo.g_leg[2 * k][0], gy = mo.g_leg[2 * k][1];
-      const double grav_x[2] = {-gx * p.mm.dMx_dq1, -gx * p.mm.dMx_dq2};
-      const double grav_y[2] = {-gy * p.mm.dMy_dq1, -gy * p.mm.dMy_dq2};
-      const bool loaded = plane_of_leg(2 * k) == plane;
-      const int jj = 2 * k - (plane == 0 ? 0 : 4);  // first leg's place among the supporting four
-      const int side = jj < 2 ? 0 : 1;
-      for (int j = 0; j < 2; ++j) {
-        JointCoefficients& c = ws.joints[joint_index(n, k, j)];
-        c.dq = dq[j];
-        for (int l = 0; l < 2; ++l) {
-          const double grav = grav_x[j] + (l == 0 ? grav_y[j] : -grav_y[j]);
-          c.A[l] = loaded ? grav + terms.arm_F[j] * kq * Q0 + terms.arm_N[j] * st.N_offset[jj + l] : grav;
+}
+
+// The terms of (2.16) per pair and joint, aligned to the samples n; then, for kappa 1/4, a
+// vector screen at the current bound U: per sample, whether some joint of some pair could leave
+// its envelope on [0, U]. With kappa1 = 1/4, |E(u) - E(0)| <= |D2| u^2 / 4 (E is 1-Lipschitz in
+// F), so the torque stays within M(0) - Klo u^2 .. M(0) + Kup u^2, Kup = B + |C| |D2|/4,
+// Klo = -B + |C| |D2|/4; both legs of a pair share B, C, dq and E, only A differs.
+void build_joint_table(const Model& mo, SpeedScratch& sc) {
+  const int N = sc.samples, S = N + 1;
+  for (int k = 0; k < kPairs; ++k) {
+    const LawTable& L = sc.laws[sc.pairs[k].law];
+    // Gravity: the partner leg's frame mirrors y (G2 = diag(1, -1, -1), ...), (1.1).
+    const double gx = mo.g_leg[leg_of(k, 0)][0], gy = mo.g_leg[leg_of(k, 0)][1];
+    for (int j = 0; j < 2; ++j) {
+      JointTable& J = sc.joints[k][j];
+      const Array& dMx = j == 0 ? L.dMx1 : L.dMx2;
+      const Array& dMy = j == 0 ? L.dMy1 : L.dMy2;
+      const Array& dq = j == 0 ? L.dq1 : L.dq2;
+      const Array* src[4] = {&dq, &L.inertial[j], &L.arm_F[j], &L.arm_N[j]};
+      JointTable::View* dst[4] = {&J.dq, &J.inertial, &J.arm_F, &J.arm_N};
+      for (int f = 0; f < 4; ++f) {
+        const double* data = src[f]->data();
+        if (sc.pairs[k].shift) {
+          aligned(sc, k, N, *src[f], J.own[f]);
+          data = J.own[f].data();
         }
-        if (loaded) {
-          c.B = terms.inertial[j] + terms.arm_F[j] * kq * D2;
-          c.C = terms.arm_N[j] * inv_mu;
-          c.reaction = n * 2 + side;
+        new (dst[f]) JointTable::View(data, S);  // re-seat the view (Eigen's documented idiom)
+      }
+      J.grav_x.resize(S);
+      J.grav_y.resize(S);
+      for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) {
+        J.grav_x.segment(o0, len) = -gx * dMx.segment(l0, len);
+        J.grav_y.segment(o0, len) = -gy * dMy.segment(l0, len);
+      });
+    }
+  }
+}
+
+// Samples (flag 1) where some entry may break on [0, U], kappa 1/4: the smallest margin of
+// the bounds above against min(Mc, Mb, motor line at U) over the sample's entries.
+void screen_quarter(const Model& mo, SpeedScratch& sc, double U) {
+  const SampleStatics& st = sc.statics;
+  const int S = sc.samples + 1;
+  const double W = U * U, c1 = kq * mo.P * mo.sin_delta, inv_mu = 1.0 / mo.design.mu;
+  Array& margin = sc.tmp[0];
+  Array& kD2 = sc.tmp[1];   // D2 / 4
+  Array& gN = sc.tmp[2];    // |D2| / (4 mu)
+  Array* cE = &sc.tmp[3];   // [2] E0 / mu per side
+  Array* NS = &sc.tmp[5];   // [2] mean nu-term of the side's two legs
+  Array* ND = &sc.tmp[7];   // [2] half their difference
+  margin.setConstant(S, kInf);
+  kD2 = kq * st.D2;
+  gN = (inv_mu * kq) * st.D2.abs();
+  for (int side = 0; side < 2; ++side) {
+    cE[side] = inv_mu * st.E0[side];
+    NS[side] = 0.5 * (st.N_offset[2 * side] + st.N_offset[2 * side + 1]);
+    ND[side] = 0.5 * (st.N_offset[2 * side] - st.N_offset[2 * side + 1]);
+  }
+  for (int k = 0; k < kPairs; ++k) {
+    const int side = int(side_of_pair(k));
+    for (int j = 0; j < 2; ++j) {
+      const JointTable& J = sc.joints[k][j];
+      const DriveLimits& dl = drive_of(mo, j);
+      const double Mcb = std::min(dl.current_torque, dl.braking_torque);
+      const double slope = dl.stall_torque / dl.max_speed * U;
+      for (const Run& r : sc.runs) {
+        const int a = r.start, len = r.len;
+        const auto bound = (dl.stall_torque - slope * J.dq.segment(a, len).abs()).min(Mcb);
+        const auto arm_N = J.arm_N.segment(a, len);
+        if (plane_of_pair(k) == r.plane) {
+          const auto mid = J.grav_x.segment(a, len) + J.arm_F.segment(a, len) * c1 +
+                           arm_N * (cE[side].segment(a, len) + NS[side].segment(a, len));
+          const auto hd = (J.grav_y.segment(a, len) + arm_N * ND[side].segment(a, len)).abs();
+          const auto B = J.inertial.segment(a, len) + J.arm_F.segment(a, len) * kD2.segment(a, len);
+          const auto g = arm_N.abs() * gN.segment(a, len);
+          margin.segment(a, len) = margin.segment(a, len)
+                                       .min(bound - (mid + hd + (B + g).max(0.0) * W))
+                                       .min(bound + (mid - hd - (g - B).max(0.0) * W));
         } else {
-          c.B = terms.inertial[j];
-          c.C = 0.0;
-          c.reaction = -1;
-        }
-        if (quarter && !sum.rest_broken) {
-          const double CE = loaded ? c.C * E0[side] : 0.0;
-          for (int l = 0; l < 2; ++l)
-            if (!(std::abs(c.A[l] + CE) <= Mc[j])) {
-              sum.rest_broken = true;
-              sum.rest = {2 * k + l, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
-              break;
-            }
+          const auto hd = J.grav_y.segment(a, len).abs();
+          const auto B = J.inertial.segment(a, len);
+          margin.segment(a, len) = margin.segment(a, len)
+                                       .min(bound - (J.grav_x.segment(a, len) + hd + B.max(0.0) * W))
+                                       .min(bound + (J.grav_x.segment(a, len) - hd + B.min(0.0) * W));
         }
       }
-      if (!quarter)
-        for (int l = 0; l < 2; ++l) {
-          terms.gravity = {grav_x[0] + (l == 0 ? grav_y[0] : -grav_y[0]), grav_x[1] + (l == 0 ? grav_y[1] : -grav_y[1])};
-          ws.terms[std::size_t(n) * kLegs + 2 * k + l] = terms;
-        }
     }
-    if (best && quarter && !sum.rest_broken) solve_quarter_sample(mo, ws, n, *best, qc);
   }
-  return sum;
+  sc.flag = (margin > 0.0).select(Array::Zero(S), Array::Ones(S));  // NaN: flagged
 }
 
-// E(u) of reaction entry r.
-inline double reaction_E(const SpeedWorkspace& ws, int r, double u) {
-  const auto& e = ws.reaction_e[r];
-  const double w = u * u;
-  return std::sqrt(std::max(0.0, e[0] + w * (e[1] + e[2] * w)));
-}
+// E(u) = sqrt(phi^2 + (f0 + f1 u^2)^2): the kappa-1/4 reaction term of one side at sample n.
+struct Reaction {
+  double phi = 0.0, f0 = 0.0, f1 = 0.0;
+  double at(double u) const { return hyp(phi, f0 + f1 * (u * u)); }
+};
 
-// All 16 torques of sample n at u, for any kappa rule (reactions evaluated in full).
-void torques_general(const Model& mo, const SpeedWorkspace& ws, int n, double u, double* M) {
-  const auto reac = support_reactions(mo, ws.statics[n], ws.D2[n] * u * u);
-  for (int i = 0; i < kLegs; ++i) {
-    const TorqueTerms& t = ws.terms[std::size_t(n) * kLegs + i];
-    for (int j = 0; j < 2; ++j)
-      M[2 * i + j] = t.inertial[j] * u * u + t.gravity[j] + t.arm_F[j] * reac[i].F + t.arm_N[j] * reac[i].N;
-  }
-}
-
-// One envelope condition written as g(u) = c0 + c1 u + c2 u^2 + gamma E(u) >= 0,
-// E(u) = sqrt(e0 + e1 u^2 + e2 u^4) (or absent).
+// One envelope condition g(u) = c0 + c1 u + c2 u^2 + gamma E(u) >= 0 (E absent: gamma = 0).
 struct Condition {
   double c0, c1, c2, gamma;
-  const std::array<double, 3>* e;  // nullptr: no square-root term
+  Reaction e;
   LimitCondition kind;
 
   double operator()(double u) const {
     double g = c0 + u * (c1 + c2 * u);
-    if (e) {
-      const double w = u * u;
-      g += gamma * std::sqrt(std::max(0.0, (*e)[0] + w * ((*e)[1] + (*e)[2] * w)));
-    }
+    if (gamma != 0.0) g += gamma * e.at(u);
     return g;
   }
 };
@@ -204,17 +463,11 @@ bool certainly_positive(const Condition& g, double U) {
     if (uv > 0.0 && uv < U) pmin = std::min(pmin, p(uv));
   }
   double term = 0.0;
-  if (g.e && g.gamma != 0.0) {
-    const auto& e = *g.e;
-    const double W = U * U;
-    const double E0 = std::sqrt(std::max(0.0, e[0]));
-    const double EU = std::sqrt(std::max(0.0, e[0] + W * (e[1] + e[2] * W)));
+  if (g.gamma != 0.0) {
+    const double F0 = g.e.f0, FU = g.e.f0 + g.e.f1 * (U * U);
+    const double E0 = hyp(g.e.phi, F0), EU = hyp(g.e.phi, FU);
     if (g.gamma > 0.0) {
-      double Emin = std::min(E0, EU);
-      if (e[2] > 0.0) {
-        const double wv = -e[1] / (2.0 * e[2]);
-        if (wv > 0.0 && wv < W) Emin = std::sqrt(std::max(0.0, e[0] - e[1] * e[1] / (4.0 * e[2])));
-      }
+      const double Emin = (F0 > 0.0) != (FU > 0.0) ? std::abs(g.e.phi) : std::min(E0, EU);
       term = g.gamma * Emin;
     } else {
       term = g.gamma * std::max(E0, EU);
@@ -223,54 +476,57 @@ bool certainly_positive(const Condition& g, double U) {
   return pmin + term > 0.0;
 }
 
-// Bisection on g between lo (g >= 0) and hi (g < 0); returns the last admissible point.
-double bisect_condition(const Condition& g, double lo, double hi) {
-  return refine_root(g, lo, hi, g(lo), g(hi));
-}
-
 // First u in (0, U] at which g turns negative, or +inf. Requires g(0) >= 0.
+// Candidates: real roots of g, or of the squared form p^2 - gamma^2 E^2 (a quartic), found in
+// t = u / U with every coefficient divided by the largest one, so nothing overflows.
 double first_violation(const Condition& g, double U) {
   if (certainly_positive(g, U)) return kInf;
-  // Candidates: real roots of g, or of the squared form p^2 - gamma^2 E^2 (a quartic).
   double poly[5] = {0, 0, 0, 0, 0};
   int degree = 2;
-  const bool sqrt_term = g.e && g.gamma != 0.0 && ((*g.e)[1] != 0.0 || (*g.e)[2] != 0.0);
+  const double a1 = g.c1 * U, a2 = (g.c2 * U) * U;
+  const bool sqrt_term = g.gamma != 0.0 && g.e.f1 != 0.0;
   if (!sqrt_term) {
-    poly[0] = g.c0 + (g.e ? g.gamma * std::sqrt(std::max(0.0, (*g.e)[0])) : 0.0);
-    poly[1] = g.c1;
-    poly[2] = g.c2;
+    const double p0 = g.c0 + (g.gamma != 0.0 ? g.gamma * hyp(g.e.phi, g.e.f0) : 0.0);
+    const double G = std::max({std::abs(p0), std::abs(a1), std::abs(a2)});
+    if (G > 0.0) {
+      poly[0] = p0 / G;
+      poly[1] = a1 / G;
+      poly[2] = a2 / G;
+    }
   } else {
-    const auto& e = *g.e;
-    const double g2 = g.gamma * g.gamma;
+    const double F1 = (g.e.f1 * U) * U;
+    const double ga = std::abs(g.gamma);
+    const double G = std::max({std::abs(g.c0), std::abs(a1), std::abs(a2), ga * std::abs(g.e.phi), ga * std::abs(g.e.f0),
+                               ga * std::abs(F1)});
+    const double q0 = g.c0 / G, q1 = a1 / G, q2 = a2 / G;
+    const double P = ga * g.e.phi / G, R0 = ga * g.e.f0 / G, R1 = ga * F1 / G;
     degree = 4;
-    poly[0] = g.c0 * g.c0 - g2 * e[0];
-    poly[1] = 2.0 * g.c0 * g.c1;
-    poly[2] = g.c1 * g.c1 + 2.0 * g.c0 * g.c2 - g2 * e[1];
-    poly[3] = 2.0 * g.c1 * g.c2;
-    poly[4] = g.c2 * g.c2 - g2 * e[2];
+    poly[0] = q0 * q0 - P * P - R0 * R0;
+    poly[1] = 2.0 * q0 * q1;
+    poly[2] = q1 * q1 + 2.0 * q0 * q2 - 2.0 * R0 * R1;
+    poly[3] = 2.0 * q1 * q2;
+    poly[4] = q2 * q2 - R1 * R1;
   }
   double roots[4];
-  const int nr = real_roots_in(poly, degree, 0.0, U, roots);
+  const int nr = real_roots_in(poly, degree, 0.0, 1.0, roots);
   // g changes sign only at candidates: test each interval between them at its midpoint.
   double last_ok = 0.0, a = 0.0;
   for (int k = 0; k <= nr; ++k) {
-    const double b = k < nr ? roots[k] : U;
+    const double b = k < nr ? std::min(U, roots[k] * U) : U;
     if (b <= a) continue;
     const double mid = 0.5 * (a + b);
-    if (g(mid) < 0.0) return bisect_condition(g, last_ok, mid);
+    if (g(mid) < 0.0) return refine_root(g, last_ok, mid, g(last_ok), g(mid));
     last_ok = mid;
     a = b;
   }
-  if (g(U) < 0.0) return bisect_condition(g, last_ok, U);
+  if (g(U) < 0.0) return refine_root(g, last_ok, U, g(last_ok), g(U));
   return kInf;
 }
 
-// Conditions of (5.6) for leg l of a pair, torque M(u) = A[l] + B u^2 + C E(u), q' = u dq.
-int joint_conditions(const DriveLimits& dl, const JointCoefficients& c, int l, const std::array<double, 3>* e,
-                     Condition* out) {
-  const double A = c.A[l], B = c.B, C = c.C;
+// Conditions of (5.6) for one leg, torque M(u) = A + B u^2 + C E(u), q' = u dq.
+int joint_conditions(const DriveLimits& dl, double A, double B, double C, double dq, const Reaction& e, Condition* out) {
   const double Mc = dl.current_torque, Mb = dl.braking_torque, M0 = dl.stall_torque;
-  const double k = M0 * std::abs(c.dq) / dl.max_speed;  // slope of the motor line in u
+  const double k = M0 * std::abs(dq) / dl.max_speed;  // slope of the motor line in u
   auto upper = [&](double b0, double b1, LimitCondition kind) {  // b0 - b1 u - M >= 0
     return Condition{b0 - A, -b1, -B, -C, e, kind};
   };
@@ -278,11 +534,11 @@ int joint_conditions(const DriveLimits& dl, const JointCoefficients& c, int l, c
     return Condition{A + b0, -b1, B, C, e, kind};
   };
   int n = 0;
-  if (c.dq > 0.0) {
+  if (dq > 0.0) {
     out[n++] = upper(Mc, 0.0, LimitCondition::CurrentLimit);
     out[n++] = upper(M0, k, LimitCondition::MotorLine);
     out[n++] = lower(Mb, 0.0, LimitCondition::BrakingLimit);
-  } else if (c.dq < 0.0) {
+  } else if (dq < 0.0) {
     out[n++] = upper(Mb, 0.0, LimitCondition::BrakingLimit);
     out[n++] = lower(Mc, 0.0, LimitCondition::CurrentLimit);
     out[n++] = lower(M0, k, LimitCondition::MotorLine);
@@ -293,383 +549,449 @@ int joint_conditions(const DriveLimits& dl, const JointCoefficients& c, int l, c
   return n;
 }
 
+// The best candidate so far: smallest u; among equal u the first in (sample, pair, joint, leg,
+// condition) order, the speed limit (5.5) before all.
 struct Candidate {
   double u = kInf;
+  long key = std::numeric_limits<long>::max();
   BindingLimit binding;
 };
+inline long entry_key(int n, int k, int j, int l, int m) { return (((long(n) * kPairs + k) * 2 + j) * 2 + l) * 4 + m; }
 
-void take(Candidate& best, double u, int n, int i, int j, LimitCondition cond, int N) {
-  if (u < best.u) {
+void take(Candidate& best, double u, long key, int n, int leg, int j, LimitCondition cond, int N) {
+  if (u < best.u || (u == best.u && key < best.key)) {
     best.u = u;
-    best.binding = {i, j, cond, n, double(n) / double(N)};
+    best.key = key;
+    best.binding = {leg, j, cond, n, double(n) / double(N)};
   }
 }
 
-// Torque of leg 2k + l, joint j at u, kappa 1/4; E: E(u) of the sample's two supporting pairs.
-inline double torque_quarter(const JointCoefficients& c, int l, double u, const double* E) {
-  return c.A[l] + c.B * u * u + (c.reaction >= 0 ? c.C * E[c.reaction & 1] : 0.0);
+// Lower bound on the first u at which M(0) + dM(u) leaves [-(b0l - b1l u), b0u - b1u u] given
+// |dM| grows at most as K u^2 upwards (Kup) and downwards (Klo): the positive root of
+// K u^2 + b1 u = slack, elementwise.
+
+// Lower bound on the first u > 0 at which a torque starting at M0 (within the envelope at rest)
+// and moving by at most Kup u^2 upwards, Klo u^2 downwards, leaves (5.6): the smallest positive
+// root of K u^2 + b1 u = slack over the conditions that apply for the sign of dq.
+double violation_bound(double slack, double K, double b1) {
+  const double s = std::max(slack, 0.0);
+  if (K > 0.0) {
+    const double den = b1 + std::sqrt(b1 * b1 + 4.0 * K * s);
+    return den > 0.0 ? 2.0 * s / den : 0.0;
+  }
+  return b1 > 0.0 ? s / b1 : kInf;  // K <= 0: only the motor line's slope can close the slack
+}
+double entry_bound(const DriveLimits& dl, double dq, double M0, double Kup, double Klo) {
+  const double kM = dl.stall_torque / dl.max_speed * std::abs(dq);
+  double lb = std::min(violation_bound((dq < 0.0 ? dl.braking_torque : dl.current_torque) - M0, Kup, 0.0),
+                       violation_bound(M0 + (dq > 0.0 ? dl.braking_torque : dl.current_torque), Klo, 0.0));
+  if (dq > 0.0) lb = std::min(lb, violation_bound(dl.stall_torque - M0, Kup, kM));
+  if (dq < 0.0) lb = std::min(lb, violation_bound(M0 + dl.stall_torque, Klo, kM));
+  lb *= 1.0 - 1e-9;  // round-off in the bound itself
+  return lb == lb ? lb : 0.0;  // NaN: no bound
 }
 
+// ---- stage 4: rest and the speed limit -------------------------------------------------------
+
+// The speed limit (5.5) in closed form, u <= w0 / |dq|: the first sample and pair where |dq| is
+// largest, per joint. Both legs of a pair share dq (3.2).
+void speed_limit_bound(const Model& mo, const SpeedScratch& sc, Candidate& best) {
+  const int N = sc.samples;
+  for (int j = 0; j < 2; ++j) {
+    double dq_max = 0.0;
+    int n_max = -1, k_max = -1;
+    for (int k = 0; k < kPairs; ++k) {
+      Eigen::Index i;
+      const double m = sc.joints[k][j].dq.abs().maxCoeff(&i);
+      if (m > dq_max || (m == dq_max && m > 0.0 && (i < n_max || (i == n_max && k < k_max)))) {
+        dq_max = m;
+        n_max = int(i);
+        k_max = k;
+      }
+    }
+    if (n_max >= 0)
+      take(best, drive_of(mo, j).max_speed / dq_max, j - 2, n_max, leg_of(k_max, 0), j, LimitCondition::SpeedLimit, N);
+  }
+}
+
+// Reactions at u for the minmax rule at sample n: F and N by support place.
+struct PlaceForces {
+  double F[4], N[4];
+};
+PlaceForces minmax_forces(const Model& mo, const SampleStatics& st, int n, double u) {
+  SupportStatics s;
+  s.plane = st.plane[n];
+  for (int i = 0; i < 4; ++i) {
+    s.Phi[i] = st.Phi[i][n];
+    s.N_offset[i] = st.N_offset[i][n];
+  }
+  const double Q = mo.P * mo.sin_delta + st.D2[n] * u * u;  // (4.1)
+  const double k1 = choose_kappa(mo, s, Q);
+  const double inv_mu = 1.0 / mo.design.mu;
+  PlaceForces f;
+  for (int j = 0; j < 4; ++j) {
+    f.F[j] = (j < 2 ? k1 : 0.5 - k1) * Q;                                          // (4.10)
+    f.N[j] = std::sqrt(s.Phi[j] * s.Phi[j] + f.F[j] * f.F[j]) * inv_mu + s.N_offset[j];  // (4.22)
+  }
+  return f;
+}
+
+// E(u) of side `side` at sample n, kappa 1/4.
+inline Reaction reaction_of(const Model& mo, const SampleStatics& st, int n, int side) {
+  return {st.Phi[2 * side][n], kq * mo.P * mo.sin_delta, kq * st.D2[n]};
+}
+
+// Kappa 1/4 coefficients of leg l of pair k, joint j at sample n: M(u) = A + B u^2 + C E(u).
+struct QuarterCoefficients {
+  double A, B, C;
+};
+inline QuarterCoefficients quarter_coefficients(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l) {
+  const JointTable& J = sc.joints[k][j];
+  const double grav = J.grav_x[n] + (l == 0 ? J.grav_y[n] : -J.grav_y[n]);
+  if (sc.statics.plane[n] != plane_of_pair(k)) return {grav, J.inertial[n], 0.0};
+  const double Q0 = mo.P * mo.sin_delta;
+  return {grav + J.arm_F[n] * kq * Q0 + J.arm_N[n] * sc.statics.N_offset[support_place(k, l)][n],
+          J.inertial[n] + J.arm_F[n] * kq * sc.statics.D2[n], J.arm_N[n] / mo.design.mu};
+}
+
+inline double torque_quarter(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l, double u) {
+  const QuarterCoefficients c = quarter_coefficients(mo, sc, n, k, j, l);
+  double M = c.A + c.B * u * u;
+  if (c.C != 0.0) M += c.C * reaction_of(mo, sc.statics, n, int(side_of_pair(k))).at(u);
+  return M;
+}
+
+// Torque of leg l of pair k, joint j at sample n for given minmax forces.
+inline double torque_minmax(const SpeedScratch& sc, int n, int k, int j, int l, double u, const PlaceForces& f) {
+  const JointTable& J = sc.joints[k][j];
+  double M = J.inertial[n] * u * u + (J.grav_x[n] + (l == 0 ? J.grav_y[n] : -J.grav_y[n]));
+  if (sc.statics.plane[n] == plane_of_pair(k)) {
+    const int p = support_place(k, l);
+    M += J.arm_F[n] * f.F[p] + J.arm_N[n] * f.N[p];
+  }
+  return M;
+}
+
+// All 16 torques of sample n at u into M[leg][joint], either rule.
+void torques_at(const Model& mo, const SpeedScratch& sc, int n, double u, bool quarter, double (*M)[2]) {
+  PlaceForces f{};
+  if (!quarter) f = minmax_forces(mo, sc.statics, n, u);
+  for (int k = 0; k < kPairs; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int l = 0; l < 2; ++l)
+        M[leg_of(k, l)][j] = quarter ? torque_quarter(mo, sc, n, k, j, l, u) : torque_minmax(sc, n, k, j, l, u, f);
+}
+
+// At rest (u = 0, q' = 0) the envelope is |M| <= Mc: the first violation, if any. `flagged`:
+// only samples the screen flagged can break (kappa 1/4, screen at any U >= 0).
+std::optional<BindingLimit> rest_violation(const Model& mo, const SpeedScratch& sc, bool quarter, bool flagged) {
+  const int N = sc.samples;
+  double M[kLegs][2];
+  for (int n = 0; n <= N; ++n) {
+    if (flagged && sc.flag[n] == 0.0) continue;
+    torques_at(mo, sc, n, 0.0, quarter, M);
+    for (int k = 0; k < kPairs; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int l = 0; l < 2; ++l)
+          if (!(std::abs(M[leg_of(k, l)][j]) <= drive_of(mo, j).current_torque))
+            return BindingLimit{leg_of(k, l), j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
+  }
+  return std::nullopt;
+}
+
+// ---- stage 5: kappa 1/4 ----------------------------------------------------------------------
+
+// The screen at the bound U from (5.5) and the cap leaves few samples; their entries get a
+// closed-form lower bound on their first violation (violation_bound) and are visited by
+// increasing bound; an entry is solved exactly (first_violation: quadratic or quartic roots,
+// polished on the condition itself) only while its bound is below the best root so far.
+Candidate solve_quarter(const Model& mo, SpeedScratch& sc, Candidate best) {
+  const int N = sc.samples;
+  const SampleStatics& st = sc.statics;
+  sc.entries.clear();
+  for (int n = 0; n <= N; ++n) {
+    if (sc.flag[n] == 0.0) continue;
+    const double kD = kq * std::abs(st.D2[n]);
+    for (int k = 0; k < kPairs; ++k) {
+      const double E0 = st.E0[int(side_of_pair(k))][n];
+      for (int j = 0; j < 2; ++j)
+        for (int l = 0; l < 2; ++l) {
+          const QuarterCoefficients c = quarter_coefficients(mo, sc, n, k, j, l);
+          const double growth = std::abs(c.C) * kD;
+          const double lb = entry_bound(drive_of(mo, j), sc.joints[k][j].dq[n], c.A + c.C * E0, c.B + growth, growth - c.B);
+          if (lb < best.u) sc.entries.push_back({lb, n, k, j, l});
+        }
+    }
+  }
+  std::sort(sc.entries.begin(), sc.entries.end(), [](const Entry& x, const Entry& y) { return x.lb < y.lb; });
+  Condition conds[3];
+  for (const Entry& e : sc.entries) {
+    if (!(e.lb < best.u)) break;
+    const QuarterCoefficients c = quarter_coefficients(mo, sc, e.n, e.k, e.j, e.l);
+    const Reaction r = c.C != 0.0 ? reaction_of(mo, st, e.n, int(side_of_pair(e.k))) : Reaction{};
+    const int nc = joint_conditions(drive_of(mo, e.j), c.A, c.B, c.C, sc.joints[e.k][e.j].dq[e.n], r, conds);
+    for (int m = 0; m < nc; ++m)
+      take(best, first_violation(conds[m], best.u), entry_key(e.n, e.k, e.j, e.l, m), e.n, leg_of(e.k, e.l), e.j,
+           conds[m].kind, N);
+  }
+  return best;
+}
+
+// ---- stage 6: kappa "minmax" -----------------------------------------------------------------
+
+// kappa1 in [0, 1/2] minimising max N (4.22), in closed form per instant (choose_kappa: at a
+// bound, or the interior value equalising the pairs' largest normal forces). With Q = P sin(delta)
+// + D2 u^2 and F1 + F3 = Q/2 the minimiser moves each pair's F with 0 <= dF/dQ <= 1/2, and N
+// follows F with slope <= 1/mu, so |M(u) - M(0)| <= (|inertial| + (|arm_F| + |arm_N|/mu) |D2|/2) u^2:
+// closed-form lower bounds on each entry's first violation prune samples and entries. A sample
+// that may bind is searched for the first sign change of its smallest slack h_n(u) (over the
+// entries that can break below the best root) by certified subdivision with an explicit
+// interval stack: [a, b] holds no root when h(a) + h(b) > L (b - a), L the Lipschitz constant
+// of h_n on [0, U]; otherwise it is split, left half first, down to a width kRootTol U.
+constexpr double kRootTol = 1e-13;
+
+Candidate solve_minmax(const Model& mo, SpeedScratch& sc, Candidate best) {
+  const int N = sc.samples;
+  const SampleStatics& st = sc.statics;
+  const double inv_mu = 1.0 / mo.design.mu;
+  // Per sample: entries with their growth constant and lower bound, smallest bound first.
+  sc.entries.clear();
+  sc.growth.resize(std::size_t(N + 1) * kPairs * 2);
+  std::vector<std::pair<double, int>>& order = sc.order;
+  order.clear();
+  for (int n = 0; n <= N; ++n) {
+    const PlaceForces f = minmax_forces(mo, st, n, 0.0);
+    const double hD = 0.5 * std::abs(st.D2[n]);
+    double lb_min = kInf;
+    for (int k = 0; k < kPairs; ++k)
+      for (int j = 0; j < 2; ++j) {
+        const JointTable& J = sc.joints[k][j];
+        const bool loaded = st.plane[n] == plane_of_pair(k);
+        const double K = std::abs(J.inertial[n]) + (loaded ? (std::abs(J.arm_F[n]) + std::abs(J.arm_N[n]) * inv_mu) * hD : 0.0);
+        sc.growth[(std::size_t(n) * kPairs + k) * 2 + j] = K;
+        for (int l = 0; l < 2; ++l) {
+          const double lb = entry_bound(drive_of(mo, j), J.dq[n], torque_minmax(sc, n, k, j, l, 0.0, f), K, K);
+          lb_min = std::min(lb_min, lb);
+          sc.entries.push_back({lb, n, k, j, l});
+        }
+      }
+    if (lb_min < best.u) order.emplace_back(lb_min, n);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<Interval>& stack = sc.stack;
+  for (const auto& [bound, n] : order) {
+    const double U = best.u;
+    if (!(bound < U)) break;
+    // Entries that can break below U, and the Lipschitz constant of their smallest slack.
+    int active[kPairs * 4][3];
+    int na = 0;
+    double L = 0.0;
+    for (int i = 0; i < kPairs * 4; ++i) {
+      const Entry& e = sc.entries[std::size_t(n) * kPairs * 4 + i];
+      if (!(e.lb < U)) continue;
+      active[na][0] = e.k;
+      active[na][1] = e.j;
+      active[na][2] = e.l;
+      ++na;
+      const DriveLimits& dl = drive_of(mo, e.j);
+      const double K = sc.growth[(std::size_t(n) * kPairs + e.k) * 2 + e.j];
+      L = std::max(L, 2.0 * U * K + dl.stall_torque * std::abs(sc.joints[e.k][e.j].dq[n]) / dl.max_speed);
+    }
+    L *= 1.0 + 1e-12;  // round-off in the bound itself
+    auto slack = [&](double u, int* which, LimitCondition* cond) {
+      const PlaceForces f = minmax_forces(mo, st, n, u);
+      double h = kInf;
+      for (int i = 0; i < na; ++i) {
+        const int k = active[i][0], j = active[i][1], l = active[i][2];
+        const double M = torque_minmax(sc, n, k, j, l, u, f);
+        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * sc.joints[k][j].dq[n], M);
+        if (s.torque < h) {
+          h = s.torque;
+          if (which) *which = i;
+          if (cond) *cond = s.torque_condition;
+        }
+      }
+      return h;
+    };
+    auto h = [&](double u) { return slack(u, nullptr, nullptr); };
+    const double tol = kRootTol * U;
+    // h >= 0 on [0, bound) by the lower bounds: start there.
+    double a0 = std::max(0.0, bound);
+    double ha0 = h(a0);
+    if (ha0 < 0.0) {
+      a0 = 0.0;
+      ha0 = h(0.0);
+    }
+    double root = -1.0;
+    stack.clear();
+    stack.push_back({a0, ha0, U, h(U)});
+    while (!stack.empty()) {
+      const Interval iv = stack.back();
+      stack.pop_back();
+      if (iv.hb >= 0.0 && iv.ha + iv.hb > L * (iv.b - iv.a)) continue;  // certified root-free
+      if (iv.b - iv.a <= tol) {
+        if (iv.hb < 0.0) {
+          root = iv.a;
+          break;
+        }
+        continue;
+      }
+      const double m = 0.5 * (iv.a + iv.b), hm = h(m);
+      if (hm < 0.0) stack.clear();  // a violation at m: nothing right of m matters
+      else stack.push_back({m, hm, iv.b, iv.hb});
+      stack.push_back({iv.a, iv.ha, m, hm});  // left half first
+    }
+    if (root >= 0.0) {
+      // Name the limit that breaks just past the root.
+      const double past = std::min(U, root + std::max(tol, 4.0 * std::numeric_limits<double>::epsilon() * root));
+      int which = 0;
+      LimitCondition cond = LimitCondition::None;
+      slack(past, &which, &cond);
+      const int k = active[which][0], j = active[which][1], l = active[which][2];
+      take(best, root, entry_key(n, k, j, l, 0), n, leg_of(k, l), j, cond, N);
+    }
+  }
+  return best;
+}
+
+// ---- margins ---------------------------------------------------------------------------------
+
 // Margins at u for every joint: smallest slack over samples.
-void fill_margins(const Model& mo, const SpeedWorkspace& ws, double u, SpeedResult& r) {
-  const int N = mo.design.solver.samples;
+void fill_margins(const Model& mo, const SpeedScratch& sc, double u, SpeedResult& r) {
+  const int N = sc.samples;
   const bool quarter = mo.design.solver.kappa == KappaRule::Quarter;
   for (auto& a : r.speed_margin) a = {kInf, kInf};
   for (auto& a : r.torque_margin) a = {kInf, kInf};
-  double M[kLegs * 2];
+  double M[kLegs][2];
   for (int n = 0; n <= N; ++n) {
-    if (!quarter) torques_general(mo, ws, n, u, M);
-    const double E[2] = {reaction_E(ws, 2 * n, u), reaction_E(ws, 2 * n + 1, u)};
-    for (int k = 0; k < kPairs; ++k)
-      for (int j = 0; j < 2; ++j) {
-        const JointCoefficients& c = ws.joints[joint_index(n, k, j)];
-        for (int l = 0; l < 2; ++l) {
-          const int i = 2 * k + l;
-          const double Mij = quarter ? torque_quarter(c, l, u, E) : M[2 * i + j];
-          const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, Mij);
-          r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
-          r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
-        }
-      }
-  }
-}
-
-// At rest (u = 0, q' = 0) the envelope is |M| <= Mc: the first violation found, if any.
-bool rest_violation(const Model& mo, const SpeedWorkspace& ws, BindingLimit& where) {
-  const int N = mo.design.solver.samples;
-  const bool quarter = mo.design.solver.kappa == KappaRule::Quarter;
-  double M[kLegs * 2];
-  for (int n = 0; n <= N; ++n) {
-    if (!quarter) torques_general(mo, ws, n, 0.0, M);
-    const double E[2] = {ws.E0[2 * n], ws.E0[2 * n + 1]};
+    torques_at(mo, sc, n, u, quarter, M);
     for (int k = 0; k < kPairs; ++k)
       for (int j = 0; j < 2; ++j)
         for (int l = 0; l < 2; ++l) {
-          const int i = 2 * k + l;
-          const double Mij = quarter ? torque_quarter(ws.joints[joint_index(n, k, j)], l, 0.0, E) : M[2 * i + j];
-          if (!(std::abs(Mij) <= drive_of(mo, j).current_torque)) {
-            where = {i, j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
-            return true;
-          }
+          const int i = leg_of(k, l);
+          const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * sc.joints[k][j].dq[n], M[i][j]);
+          r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
+          r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
         }
-  }
-  return false;
-}
-
-// Kappa 1/4: every condition of sample n in closed form. Bounds of M over [0, U] certify most
-// joints at once; the rest go condition by condition to first_violation.
-void solve_quarter_sample(const Model& mo, const SpeedWorkspace& ws, int n, Candidate& best, const QuarterConstants& qc) {
-  const int N = mo.design.solver.samples;
-  const double* inv_w0 = qc.inv_w0;
-  const double* M_cb = qc.M_cb;
-  Condition conds[3];
-  {
-    double U = best.u, W = U * U;
-    // Range of E over [0, U] per supporting pair: E^2 is a convex quadratic in u^2.
-    double Emin[2], Emax[2];
-    auto e_range = [&]() {
-      for (int side = 0; side < 2; ++side) {
-        const int r = 2 * n + side;
-        const auto& e = ws.reaction_e[r];
-        const double E0 = ws.E0[r], EU = reaction_E(ws, r, U);
-        Emin[side] = std::min(E0, EU);
-        Emax[side] = std::max(E0, EU);
-        if (e[2] > 0.0) {
-          const double wv = -e[1] / (2.0 * e[2]);
-          if (wv > 0.0 && wv < W) Emin[side] = std::sqrt(std::max(0.0, e[0] - e[1] * e[1] / (4.0 * e[2])));
-        }
-      }
-    };
-    e_range();
-    for (int k = 0; k < kPairs; ++k)
-      for (int j = 0; j < 2; ++j) {
-        // Both legs of a pair share B, C, dq and E; only A differs (gravity, nu-offset).
-        const JointCoefficients& c = ws.joints[joint_index(n, k, j)];
-        const DriveLimits& dl = drive_of(mo, j);
-        double lo = std::min(0.0, c.B * W), hi = std::max(0.0, c.B * W);
-        if (c.reaction >= 0) {
-          const int side = c.reaction & 1;
-          if (c.C >= 0.0) {
-            lo += c.C * Emin[side];
-            hi += c.C * Emax[side];
-          } else {
-            lo += c.C * Emax[side];
-            hi += c.C * Emin[side];
-          }
-        }
-        const double line = dl.stall_torque * (1.0 - U * std::abs(c.dq) * inv_w0[j]);
-        // A sign-free first screen for both legs at once: |M| below every piece that can apply.
-        const double bound = std::min(M_cb[j], line);
-        if (std::max(c.A[0], c.A[1]) + hi < bound && -(std::min(c.A[0], c.A[1]) + lo) < bound) continue;
-        for (int l = 0; l < 2; ++l) {
-          const double Mlo = c.A[l] + lo, Mhi = c.A[l] + hi;  // bounds of M(u) on [0, U]
-          bool safe;
-          if (c.dq > 0.0) safe = Mhi < dl.current_torque && Mhi < line && Mlo > -dl.braking_torque;
-          else if (c.dq < 0.0) safe = Mhi < dl.braking_torque && Mlo > -dl.current_torque && Mlo > -line;
-          else safe = Mhi < dl.current_torque && Mlo > -dl.current_torque;
-          if (safe) continue;
-          const std::array<double, 3>* e = c.reaction >= 0 ? &ws.reaction_e[c.reaction] : nullptr;
-          const int nc = joint_conditions(dl, c, l, e, conds);
-          for (int m = 0; m < nc; ++m) take(best, first_violation(conds[m], best.u), n, 2 * k + l, j, conds[m].kind, N);
-        }
-        if (best.u < U) {  // a tighter bound: shrink the interval for the rest of this sample
-          U = best.u;
-          W = U * U;
-          e_range();
-        }
-      }
   }
 }
 
-// Kappa "minmax": the reactions have no closed form in u, but they are Lipschitz in it. With
-// Q = P sin(delta) + D2 u^2 and F1 + F3 = Q/2, the minimiser moves each pair's F with
-// 0 <= dF/dQ <= 1/2 (both F share the sign of Q inside [0, 1/2], and at the ends one is 0), and
-// N = sqrt(Phi^2 + F^2)/mu + offset follows F with slope <= 1/mu. So on [0, U]
-//   |dM/du| <= 2U (|inertial| + (|arm_F| + |arm_N|/mu) |D2| / 2),
-// plus the motor line's slope M0 |dq| / w0. Each sample's smallest slack h_n(u) is then searched
-// for its first sign change by certified subdivision: an interval [a, b] holds no root when
-// h(a) + h(b) > L (b - a); otherwise it is split, left half first, down to a relative width
-// kRootTol. Starts from a uniform grid of kGrid intervals.
-constexpr int kGrid = 64;
-constexpr double kRootTol = 1e-13;
-void solve_general(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
-  const int N = mo.design.solver.samples;
-  const double inv_mu = 1.0 / mo.design.mu;
-  double M[kLegs * 2];
-  auto slack = [&](int n, double u, int& leg, int& joint, LimitCondition& cond) {
-    torques_general(mo, ws, n, u, M);
-    double h = kInf;
-    for (int i = 0; i < kLegs; ++i)
-      for (int j = 0; j < 2; ++j) {
-        const JointCoefficients& c = ws.joints[joint_index(n, i / 2, j)];
-        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * c.dq, M[2 * i + j]);
-        if (s.torque < h) {
-          h = s.torque;
-          leg = i;
-          joint = j;
-          cond = s.torque_condition;
-        }
-      }
-    return h;
-  };
-  auto h_of = [&](int n, double u) {
-    int l, j;
-    LimitCondition c;
-    return slack(n, u, l, j, c);
-  };
-  for (int n = 0; n <= N; ++n) {
-    const double U = best.u;
-    // Lipschitz constant of h_n on [0, U].
-    double L = 0.0;
-    const double D2 = std::abs(ws.D2[n]);
-    for (int i = 0; i < kLegs; ++i)
-      for (int j = 0; j < 2; ++j) {
-        const TorqueTerms& t = ws.terms[std::size_t(n) * kLegs + i];
-        const DriveLimits& dl = drive_of(mo, j);
-        const double dq = std::abs(ws.joints[joint_index(n, i / 2, j)].dq);
-        const double LM = 2.0 * U * (std::abs(t.inertial[j]) + 0.5 * (std::abs(t.arm_F[j]) + std::abs(t.arm_N[j]) * inv_mu) * D2);
-        L = std::max(L, LM + dl.stall_torque * dq / dl.max_speed);
-      }
-    L *= 1.0 + 1e-12;  // round-off in the bound itself
-    // First u in [a, b] with h < 0 (h(a) >= 0 known), or -1: certified subdivision, left first.
-    const double tol = kRootTol * U;
-    std::function<double(double, double, double, double)> first = [&](double a, double ha, double b, double hb) {
-      if (hb >= 0.0 && ha + hb > L * (b - a)) return -1.0;
-      if (b - a <= tol) return hb < 0.0 ? a : -1.0;
-      const double m = 0.5 * (a + b), hm = h_of(n, m);
-      if (hm < 0.0) {
-        const double r = first(a, ha, m, hm);
-        return r >= 0.0 ? r : (m - a <= tol ? a : refine_root([&](double u) { return h_of(n, u); }, a, m, ha, hm));
-      }
-      const double r = first(a, ha, m, hm);
-      return r >= 0.0 ? r : first(m, hm, b, hb);
-    };
-    double a = 0.0, ha = h_of(n, 0.0);
-    for (int k = 1; k <= kGrid; ++k) {
-      const double b = U * double(k) / kGrid, hb = h_of(n, b);
-      const double r = first(a, ha, b, hb);
-      if (r >= 0.0) {
-        int leg = -1, joint = -1;
-        LimitCondition cond = LimitCondition::None;
-        // Name the limit that breaks just past the root.
-        const double past = std::min(U, r + std::max(tol, 4.0 * std::numeric_limits<double>::epsilon() * r));
-        slack(n, past, leg, joint, cond);
-        take(best, r, n, leg, joint, cond, N);
-        break;
-      }
-      a = b;
-      ha = hb;
-    }
+// Gait constraints, the kinematic pass and the tables; an infeasible result, or nullopt.
+std::optional<SpeedResult> prepare(const Model& mo, SpeedWorkspace& ws, bool explain) {
+  const GaitCheck gc = check_gait(mo, explain);
+  if (!gc.feasible) return infeasible(gc.condition);
+  SpeedScratch& sc = ws.scratch();
+  if (!kinematic_pass(mo, ws)) {
+    if (!explain) return infeasible("");
+    char b[128];
+    std::snprintf(b, sizeof b, "(1.6) foot of pair %d out of reach at t/T = %.6g", sc.bad_pair + 1,
+                  double(sc.bad_sample) / mo.design.solver.samples);
+    return infeasible(b);
   }
+  for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l]);
+  build_statics(mo, sc);
+  plane_runs(sc);
+  build_joint_table(mo, sc);
+  return std::nullopt;
 }
 
 }  // namespace
 
-std::size_t pair_slot(const SpeedWorkspace& ws, int N, int n, int k) {
-  int idx = n;
-  if (ws.pair_shift[k]) {
-    idx = n + N / 2;
-    if (idx >= N) idx -= N;
-  }
-  return std::size_t(ws.pair_law[k]) * (N + 1) + idx;
-}
-
-const PairSample& pair_sample(const SpeedWorkspace& ws, int N, int n, int k) { return ws.laws[pair_slot(ws, N, n, k)]; }
+// ---- public entry points ---------------------------------------------------------------------
 
 bool kinematic_pass(const Model& mo, SpeedWorkspace& ws) {
   const Design& d = mo.design;
+  SpeedScratch& sc = ws.scratch();
   const int N = d.solver.samples;
-  const LegLengths len = leg_lengths(mo);
-  const LegInertia inertia = leg_inertia(mo);
+  sc.samples = N;
   // Distinct foot laws: pairs with the same x2 and gamma share one; pairs (5,6), (7,8) read it
   // half a period later when N is even (the phases n/N + 1/2 are then samples too).
-  struct Law {
-    double x2;
-    int gamma, pair;  // pair: the pair whose leg_phase it is evaluated with
-  };
-  Law laws[kPairs];
-  ws.n_laws = 0;
+  sc.n_laws = 0;
   for (int k = 0; k < kPairs; ++k) {
     const bool shifted = k >= 2 && N % 2 == 0;
     int found = -1;
-    for (int l = 0; l < ws.n_laws; ++l)
-      if (laws[l].x2 == d.x2[k] && laws[l].gamma == d.gamma[k] && (laws[l].pair >= 2) == (k >= 2 && !shifted))
+    for (int l = 0; l < sc.n_laws; ++l)
+      if (sc.laws[l].x2 == d.x2[k] && sc.laws[l].gamma == d.gamma[k] && (sc.laws[l].pair >= 2) == (k >= 2 && !shifted))
         found = l;
     if (found < 0) {
-      found = ws.n_laws++;
-      laws[found] = {d.x2[k], d.gamma[k], shifted ? 0 : k};
+      found = sc.n_laws++;
+      sc.laws[found].x2 = d.x2[k];
+      sc.laws[found].gamma = d.gamma[k];
+      sc.laws[found].pair = shifted ? 0 : k;
     }
-    ws.pair_law[k] = found;
-    ws.pair_shift[k] = shifted;
+    sc.pairs[k] = {found, shifted};
   }
-  ws.laws.resize(std::size_t(ws.n_laws) * (N + 1));
-  ws.bad_sample = ws.bad_pair = -1;
-  for (int l = 0; l < ws.n_laws; ++l) {
-    const int pk = laws[l].pair;
-    for (int n = 0; n <= N; ++n) {
-      const double theta = double(n) / double(N);
-      const double phase = leg_phase(pk, theta);
-      const FootState f = foot_law_at(mo, laws[l].x2, phase);
-      const auto ik = inverse_kinematics(len, f.x, f.y, laws[l].gamma);
-      if (!ik) {
-        ws.bad_sample = n;
-        ws.bad_pair = pk;
-        return false;
-      }
-      PairSample& p = ws.laws[std::size_t(l) * (N + 1) + n];
-      p.trig = *ik;
-      p.rates = joint_rates(len, p.trig, f.dx, f.dy, f.ddx, f.ddy);
-      p.mm = leg_mass_moment(inertia, p.trig);
-      p.Mx_dd = leg_mass_moment_x_dd(inertia, p.trig, p.rates);
-      p.x = f.x;
-      p.supporting = f.supporting;
+  sc.bad_sample = sc.bad_pair = -1;
+  for (int l = 0; l < sc.n_laws; ++l) {
+    const int bad = compute_law(mo, N, sc.laws[l], sc.tmp);
+    if (bad >= 0) {
+      sc.bad_sample = bad;
+      sc.bad_pair = sc.laws[l].pair;
+      return false;
     }
   }
   return true;
 }
 
-namespace {
-// The speed limit (5.5) in closed form, u <= w0 / |dq|, from the kinematic pass: the first
-// sample and pair where |dq| is largest, per joint type. Both legs of a pair share dq (3.2).
-void speed_limit_candidate(const Model& mo, const SpeedWorkspace& ws, Candidate& best) {
-  const int N = mo.design.solver.samples;
-  for (int j = 0; j < 2; ++j) {
-    double dq_max = 0.0;
-    int n_max = -1, k_max = -1;
-    for (int n = 0; n <= N; ++n)
-      for (int k = 0; k < kPairs; ++k) {
-        const JointRates& r = pair_sample(ws, N, n, k).rates;
-        const double a = std::abs(j == 0 ? r.dq1 : r.dq2);
-        if (a > dq_max) {
-          dq_max = a;
-          n_max = n;
-          k_max = k;
-        }
-      }
-    if (n_max >= 0) take(best, drive_of(mo, j).max_speed / dq_max, n_max, 2 * k_max, j, LimitCondition::SpeedLimit, N);
-  }
-}
-
-// Gait constraints, then the kinematic pass, then the coefficients (solving kappa-1/4 conditions
-// on the way when `best` is given).
-SpeedResult gait_or_reach_problem(const Model& mo, SpeedWorkspace& ws, bool& ok, BuildSummary& summary,
-                                  Candidate* best, bool explain) {
-  ok = false;
-  const GaitCheck gc = check_gait(mo, explain);
-  if (!gc.feasible) return infeasible(gc.condition);
-  if (!kinematic_pass(mo, ws)) {
-    if (!explain) return infeasible("");
-    char b[128];
-    std::snprintf(b, sizeof b, "(1.6) foot of pair %d out of reach at t/T = %.6g", ws.bad_pair + 1,
-                  double(ws.bad_sample) / mo.design.solver.samples);
-    return infeasible(b);
-  }
-  if (best) speed_limit_candidate(mo, ws, *best);
-  summary = build_coefficients(mo, ws, best);
-  ok = true;
-  return {};
-}
-}  // namespace
-
 SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, const SpeedOptions& options) {
-  const bool margins = options.margins;
   const Design& d = mo.design;
-  Candidate best;
-  best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
-  bool ok = false;
-  BuildSummary sum;
-  // (5.5) in closed form and, for kappa 1/4, (5.6) sample by sample during the coefficient pass.
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok, sum, &best, options.explain);
-  if (!ok) return r;
+  if (auto bad = prepare(mo, ws, options.explain)) return *bad;
+  SpeedScratch& sc = ws.scratch();
+  const bool quarter = d.solver.kappa == KappaRule::Quarter;
+  SpeedResult r;
   r.feasible = true;
   r.trials = 1;
-
-  BindingLimit rest = sum.rest;
-  if (d.solver.kappa == KappaRule::Quarter ? sum.rest_broken : rest_violation(mo, ws, rest)) {
+  Candidate best;
+  best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
+  speed_limit_bound(mo, sc, best);  // (5.5)
+  // Kappa 1/4: the screen at that bound also tells which samples can break at rest.
+  if (quarter) screen_quarter(mo, sc, best.u);
+  if (const auto rest = rest_violation(mo, sc, quarter, quarter)) {
     r.status = SpeedStatus::AtRest;
     r.V = r.V_exact = 0.0;
-    r.binding = rest;
-    if (margins) fill_margins(mo, ws, 0.0, r);
+    r.binding = *rest;
+    if (options.margins) fill_margins(mo, sc, 0.0, r);
     return r;
   }
-
-  // (5.6) for kappa "minmax": sample by sample on the finished coefficients.
-  if (d.solver.kappa != KappaRule::Quarter) solve_general(mo, ws, best);
-
+  best = quarter ? solve_quarter(mo, sc, best) : solve_minmax(mo, sc, best);  // (5.6)
   if (best.binding.leg < 0) {
     r.status = SpeedStatus::Capped;
     r.V_exact = r.V = d.solver.v_max;
     best.u = d.solver.v_max / d.s;
   } else {
-    r.status = SpeedStatus::Feasible;
     r.V_exact = best.u * d.s;
     r.V = round_down_to_dv(r.V_exact, d.solver.dv);
+    r.status = r.V > 0.0 || r.V_exact <= 0.0 ? SpeedStatus::Feasible : SpeedStatus::BelowDv;
     r.binding = best.binding;
   }
-  if (margins) fill_margins(mo, ws, best.u, r);
+  if (options.margins) fill_margins(mo, sc, best.u, r);
   return r;
 }
 
-SpeedResult max_speed_scan(const Model& mo) {
+SpeedResult max_speed_scan(const Model& mo, const SpeedOptions& options) {
   SpeedWorkspace ws;
-  bool ok = false;
-  BuildSummary unused;
-  SpeedResult r = gait_or_reach_problem(mo, ws, ok, unused, nullptr, true);
-  if (!ok) return r;
+  if (auto bad = prepare(mo, ws, true)) return *bad;
+  const SpeedScratch& sc = ws.scratch();
   const Design& d = mo.design;
+  const bool quarter = d.solver.kappa == KappaRule::Quarter;
+  SpeedResult r;
   r.feasible = true;
   r.V_exact = std::nan("");
-  BindingLimit rest;
-  if (rest_violation(mo, ws, rest)) {  // v_0 = 0
+  if (const auto rest = rest_violation(mo, sc, quarter, false)) {  // v_0 = 0
     r.status = SpeedStatus::AtRest;
     r.V = 0.0;
-    r.binding = rest;
-    fill_margins(mo, ws, 0.0, r);
+    r.binding = *rest;
+    fill_margins(mo, sc, 0.0, r);
     return r;
   }
   // v_k = k dv until a limit breaks; V = v_(K-1) (section 5).
   StepTrajectory last;
   for (long k = 1;; ++k) {
+    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+      r.interrupted = true;
+      r.V = std::nan("");
+      return r;
+    }
     const double v = double(k) * d.solver.dv;
     r.trials = int(k);
     if (v > d.solver.v_max) {
@@ -680,8 +1002,8 @@ SpeedResult max_speed_scan(const Model& mo) {
     StepTrajectory step = simulate_step(mo, v);
     const LimitsCheck c = check_limits(mo, step);
     if (!c.ok) {
-      r.status = SpeedStatus::Feasible;
       r.V = double(k - 1) * d.solver.dv;
+      r.status = k > 1 ? SpeedStatus::Feasible : SpeedStatus::BelowDv;
       r.binding = {c.leg, c.joint, static_cast<LimitCondition>(c.condition), c.sample,
                    double(c.sample) / d.solver.samples};
       break;
@@ -701,13 +1023,13 @@ SpeedResult max_speed_scan(const Model& mo) {
           r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
         }
   } else {
-    fill_margins(mo, ws, 0.0, r);
+    fill_margins(mo, sc, 0.0, r);
   }
   return r;
 }
 
 SpeedResult max_speed(const Model& mo, SpeedWorkspace& ws, const SpeedOptions& options) {
-  return mo.design.solver.mode == SpeedMode::Scan ? max_speed_scan(mo) : max_speed_exact(mo, ws, options);
+  return mo.design.solver.mode == SpeedMode::Scan ? max_speed_scan(mo, options) : max_speed_exact(mo, ws, options);
 }
 
 SpeedResult max_speed(const Model& mo) {

@@ -1,0 +1,103 @@
+// pipewalker/core/speed_tables.hpp — the exact speed limit's tables (private to the core).
+//
+// Structure of arrays over the samples n = 0..N of one step (S = N + 1 entries per array), so
+// that the kinematic pass and the coefficient build are plain Eigen array expressions.
+//  - LawTable: one foot law (a distinct (x2, gamma)) sampled at its leg phases, in the phase
+//    theta = t/T: trig, rates, mass moments, and the motion terms of (2.16).
+//  - PairView: where pair k reads its law: law index and a shift of N/2 samples (pairs (5,6),
+//    (7,8) run the law half a period later; with N odd they get laws of their own).
+//  - SampleStatics: the per-sample support problem (4.7)-(4.22), speed-free parts.
+//  - JointTable: per pair k and joint j, the coefficients of M(u) for kappa 1/4 and the raw
+//    terms the "minmax" rule needs.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "core/design.hpp"
+
+namespace pw {
+
+// Typed indices (instead of arithmetic on leg numbers).
+enum class Joint : int { Hip = 0, Knee = 1 };
+// The side of a pair within its plane: front (pairs (1,2), (5,6)) or rear ((3,4), (7,8)).
+enum class Side : int { Front = 0, Rear = 1 };
+constexpr Side side_of_pair(int pair) { return pair % 2 == 0 ? Side::Front : Side::Rear; }
+constexpr int plane_of_pair(int pair) { return pair < 2 ? 0 : 1; }
+constexpr int leg_of(int pair, int l) { return 2 * pair + l; }  // l = 0, 1: the pair's two legs
+// A leg's place among the four supporting legs of its plane, (4.9)-(4.22) order (1,2,3,4).
+constexpr int support_place(int pair, int l) { return 2 * int(side_of_pair(pair)) + l; }
+
+namespace detail {
+
+using Array = Eigen::ArrayXd;  // [S]
+
+struct LawTable {
+  double x2 = 0.0;
+  int gamma = 1, pair = 0;  // pair: whose leg_phase the law is evaluated with
+  Array x;                  // foot x_i [m]
+  Array s1, c1, s2, c2, sp, cp;
+  Array dq1, dq2, ddq1, ddq2;                  // d/dtheta, d2/dtheta2
+  Array Mx, dMx1, dMx2, dMy1, dMy2, Mx_dd;     // (2.5) and derivatives; d2(Mx)/dtheta2
+  Array inertial[2], arm_F[2], arm_N[2];       // (2.16) per joint, gravity apart
+  Eigen::Array<bool, Eigen::Dynamic, 1> supporting;
+};
+
+struct PairView {
+  int law = 0;
+  bool shift = false;
+};
+
+struct SampleStatics {
+  Eigen::ArrayXi plane;         // [S] 0: legs 1-4 support
+  Array Phi[4], N_offset[4];    // (4.9), nu-term of (4.22), by support place
+  Array D2;                     // d2(sum of Mx)/dtheta2 [kg m]
+  // kappa 1/4 reactions per side: E(u) = sqrt(Phi^2 + (Q(u)/4)^2), E0 = E(0).
+  Array E0[2];
+};
+
+// Aligned to the samples n (from the pair's law). Kappa 1/4: M(u) = A[l] + B u^2 + C E_side(u)
+// with A[l] = grav_x +- grav_y (+ arm_F Q0/4 + arm_N N_offset when loaded), B = inertial
+// (+ arm_F D2/4), C = arm_N / mu (0 when swinging).
+// dq .. arm_N view the law's arrays directly, or (shifted pairs) the table's own copies.
+struct JointTable {
+  using View = Eigen::Map<const Array>;
+  View dq{nullptr, 0};          // dq/dtheta [rad]
+  View inertial{nullptr, 0};    // (2.16): J q'' + Coriolis (in theta)
+  View arm_F{nullptr, 0}, arm_N{nullptr, 0};  // torque per unit F, N
+  Array grav_x, grav_y;         // dPi/dq = grav_x + grav_y (first leg), grav_x - grav_y (second)
+  Array own[4];                 // storage of the views for a shifted pair
+};
+
+struct Run {
+  int start, len, plane;  // samples [start, start + len) with supporting plane `plane`
+};
+struct Entry {
+  double lb;        // lower bound on the first violation in u
+  int n, k, j, l;   // sample, pair, joint, leg of the pair
+};
+
+struct Interval {
+  double a, ha, b, hb;  // [a, b] with h(a), h(b)
+};
+
+struct SpeedScratch {
+  int samples = -1;             // N of the tables below
+  int n_laws = 0;
+  std::array<LawTable, kPairs> laws;
+  std::array<PairView, kPairs> pairs;
+  int bad_sample = -1, bad_pair = -1;
+  SampleStatics statics;
+  std::array<std::array<JointTable, 2>, kPairs> joints;  // [pair][joint]
+  std::vector<Run> runs;
+  Array flag;                   // [S] 1: the screen could not clear the sample
+  std::vector<Entry> entries;
+  std::vector<double> growth;   // [S][4][2] minmax growth constants
+  std::vector<std::pair<double, int>> order;  // samples by lower bound
+  std::vector<Interval> stack;  // minmax subdivision
+  Array tmp[16];
+};
+
+}  // namespace detail
+}  // namespace pw
