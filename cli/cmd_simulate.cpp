@@ -32,6 +32,8 @@ void run_simulate(const SimulateOptions& o) {
     throw InputError(std::string("--speed: expected a positive, finite speed in m/s, got ") + buf);
   }
   const Job job = load_job(o.job, o.sets);
+  if (char b[160]; o.speed > job.design.solver.v_max && std::snprintf(b, sizeof b, "--speed: %g m/s is above solver.v_max = %g m/s", o.speed, job.design.solver.v_max))
+    throw InputError(b);
   const Model model = make_model(job.design);
 
   const GaitCheck gait = check_gait(model);

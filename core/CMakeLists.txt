@@ -25,5 +25,5 @@ target_compile_definitions(pipewalker_core PUBLIC PIPEWALKER_VERSION="${PIPEWALK
 # Eigen's own assertions off in the core's inner loops; no -ffast-math anywhere.
 target_compile_definitions(pipewalker_core PRIVATE EIGEN_NO_DEBUG)
 if(PIPEWALKER_NATIVE)
-  target_compile_options(pipewalker_core PRIVATE -march=native)
+  target_compile_options(pipewalker_core PRIVATE -march=native -Wno-maybe-uninitialized)
 endif()

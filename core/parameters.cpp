@@ -107,6 +107,8 @@ const ParameterSpec* find_parameter(std::string_view key) {
 
 std::optional<std::string> check_value(const ParameterSpec& spec, double v) {
   if (!std::isfinite(v)) return "must be a finite number";
+  // Products of two such values (squared in the exact solver's quartics) must stay finite.
+  if (std::abs(v) > kMaxParameterMagnitude) return "must be at most 1e100 in magnitude (larger values overflow the solver's products)";
   switch (spec.rule) {
     case ValueRule::Finite: return std::nullopt;
     case ValueRule::Positive:

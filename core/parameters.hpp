@@ -40,6 +40,10 @@ std::span<const ParameterSpec> parameter_table();
 // The row for `key`, or nullptr. Accepts "gait.x2" and "gait.x2[k]" for k = 0..3.
 const ParameterSpec* find_parameter(std::string_view key);
 
+// No parameter may exceed this magnitude: the solver squares products of parameters, and
+// beyond it they would overflow double (check_value refuses such values, naming the key).
+inline constexpr double kMaxParameterMagnitude = 1e100;
+
 // Why `value` is not allowed for `spec` ("must be > 0", ...), or nullopt when it is allowed.
 std::optional<std::string> check_value(const ParameterSpec& spec, double value);
 

@@ -81,6 +81,20 @@ StepTrajectory simulate_step(const Model& mo, double v) {
       st.reaction[r + 2] = reac[i].Phi;
       st.supporting[std::size_t(n) * kLegs + i] = plane_of_leg(i) == plane ? 1 : 0;
     }
+    // A stretched knee or a speed beyond double's range: never hand on NaN or inf as a result.
+    bool finite = std::isfinite(st.t[n]);
+    for (std::size_t i = std::size_t(n) * kLegs * 2; i < std::size_t(n + 1) * kLegs * 2; ++i)
+      finite = finite && std::isfinite(st.q[i]) && std::isfinite(st.qdot[i]) && std::isfinite(st.qddot[i]) &&
+               std::isfinite(st.torque[i]);
+    for (std::size_t i = std::size_t(n) * kLegs * 3; i < std::size_t(n + 1) * kLegs * 3; ++i)
+      finite = finite && std::isfinite(st.reaction[i]);
+    if (!finite) {
+      st.ok = false;
+      char b[160];
+      std::snprintf(b, sizeof b, "non-finite joint rates, torques or reactions at t/T = %.6g (v = %g m/s)", theta, v);
+      st.problem = b;
+      return st;
+    }
   }
   return st;
 }

@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "core/parameters.hpp"
+#include "core/speed_limit.hpp"
 
 namespace pw {
 namespace {
@@ -227,6 +228,19 @@ class JobParser {
 
   void finish() {
     set_key_.clear();
+    // Solver settings that cannot give an honest V (core: check_solver_settings), for the design
+    // and for every value of a sweep axis that enters them.
+    auto check_settings = [&](const Design& d, const std::string& at) {
+      if (auto p = check_solver_settings(d)) throw InputError(at + ": " + p->key + ": " + p->why);
+    };
+    check_settings(job_.design, job_.path);
+    for (const auto& ax : job_.sweep.axes)
+      if (ax.key.starts_with("solver.") || ax.key == "gait.tau_ratio" || ax.key == "gait.s")
+        for (double v : ax.values) {
+          Design d = job_.design;
+          find_parameter(ax.key)->set(d, v);
+          check_settings(d, job_.path + ": [sweep] " + ax.key + " = " + fmt_num(v));
+        }
     if (sweep_seen_ && job_.sweep.axes.empty())
       throw InputError(job_.path + ": [sweep]: expected a non-empty 'axes' array of "
                        "{ key = ..., values = [...] } or { key = ..., from = ..., to = ..., step = ... }");

@@ -196,7 +196,8 @@ struct Evaluator {
             SpeedWorkspace& ws = workspaces.local();
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
               const Model model = make_model(design_at(job.design, grid, begin + i));
-              const SpeedResult s = max_speed(model, ws, {.margins = false, .explain = false});
+              const SpeedResult s = max_speed(model, ws, {.margins = false, .explain = false, .stop = stop});
+              if (s.interrupted) return aborted.store(true, std::memory_order_relaxed);  // scan stopped mid-design
               const bool bound = s.feasible && s.binding.leg >= 0 && s.binding.condition != LimitCondition::None;
               const double nan = std::nan("");
               c.V[i] = s.feasible ? s.V : nan;
