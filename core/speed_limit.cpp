@@ -164,7 +164,10 @@ int compute_law(const Model& mo, int N, LawTable& L, Array* tmp) {
   Array& x = L.x;
   Array& dx = tmp[1];
   Array& ddx = tmp[2];
-  const Array r2_ = ph - 0.5 - tau, r3_ = ph - 1.0 + tau;
+  Array& r2_ = tmp[6];
+  r2_ = ph - 0.5 - tau;
+  Array& r3_ = tmp[7];
+  r3_ = ph - 1.0 + tau;
   x = (ph < 0.5).select(x2 - s * ph,
       (ph <= 0.5 + tau).select(x1 - s * (ph - 0.5),
       (ph <= 0.75).select(x1 - s * (ph - 0.5) + 0.5 * W * r2_ * r2_,
@@ -194,17 +197,21 @@ int compute_law(const Model& mo, int N, LawTable& L, Array* tmp) {
     }
   }
   // (1.5)
-  const Array r2 = x * x + y * y;
-  Array A2 = 2.0 * (l1 * l1 + l2 * l2) * r2 - r2 * r2 - (l1 * l1 - l2 * l2) * (l1 * l1 - l2 * l2);
+  Array& r2 = tmp[8];
+  r2 = x * x + y * y;
+  Array& A2 = tmp[9];
+  A2 = 2.0 * (l1 * l1 + l2 * l2) * r2 - r2 * r2 - (l1 * l1 - l2 * l2) * (l1 * l1 - l2 * l2);
   const double scale = (l1 + l2) * (l1 + l2) * (l1 + l2) * (l1 + l2);
   const Mask bad = (r2 <= 0.0 || A2 < -1e-12 * scale || !(r2 == r2) || !(A2 == A2));
   if (bad.any())
     for (int n = 0; n < S; ++n)
       if (bad[n]) return n;
   A2 = A2.max(0.0);
-  const Array A = A2.sqrt();
+  Array& A = tmp[10];
+  A = A2.sqrt();
   const double g = L.gamma >= 0 ? 1.0 : -1.0;
-  const Array k = r2 + l1 * l1 - l2 * l2;
+  Array& k = tmp[11];
+  k = r2 + l1 * l1 - l2 * l2;
   L.s1 = (x * k - g * y * A) / (2.0 * l1 * r2);
   L.c1 = -(y * k + g * x * A) / (2.0 * l1 * r2);
   L.s2 = g * A / (2.0 * l1 * l2);
@@ -213,15 +220,28 @@ int compute_law(const Model& mo, int N, LawTable& L, Array* tmp) {
   L.cp = L.c1 * L.c2 + L.s1 * L.s2;
   // Rates through the Jacobian of (1.4).
   {
-    const Array j11 = l1 * L.c1 + l2 * L.cp, j12 = -l2 * L.cp;
-    const Array j21 = l1 * L.s1 + l2 * L.sp, j22 = -l2 * L.sp;
-    const Array det = l1 * l2 * L.s2;
+    Array& j11 = tmp[12];
+    j11 = l1 * L.c1 + l2 * L.cp;
+    Array& j12 = tmp[13];
+    j12 = -l2 * L.cp;
+    Array& j21 = tmp[14];
+    j21 = l1 * L.s1 + l2 * L.sp;
+    Array& j22 = tmp[15];
+    j22 = -l2 * L.sp;
+    Array& det = tmp[16];
+    det = l1 * l2 * L.s2;
     L.dq1 = (j22 * dx - j12 * dy) / det;
     L.dq2 = (-j21 * dx + j11 * dy) / det;
-    const Array dp = L.dq1 - L.dq2;
-    const Array hx = -l1 * L.s1 * L.dq1 * L.dq1 - l2 * L.sp * dp * dp;
-    const Array hy = l1 * L.c1 * L.dq1 * L.dq1 + l2 * L.cp * dp * dp;
-    const Array bx = ddx - hx, by = ddy - hy;
+    Array& dp = tmp[17];
+    dp = L.dq1 - L.dq2;
+    Array& hx = tmp[18];
+    hx = -l1 * L.s1 * L.dq1 * L.dq1 - l2 * L.sp * dp * dp;
+    Array& hy = tmp[19];
+    hy = l1 * L.c1 * L.dq1 * L.dq1 + l2 * L.cp * dp * dp;
+    Array& bx = tmp[20];
+    bx = ddx - hx;
+    Array& by = tmp[21];
+    by = ddy - hy;
     L.ddq1 = (j22 * bx - j12 * by) / det;
     L.ddq2 = (-j21 * bx + j11 * by) / det;
   }
@@ -229,29 +249,42 @@ int compute_law(const Model& mo, int N, LawTable& L, Array* tmp) {
   {
     const double m1 = d.m1, m2 = d.m2, a1 = d.a1, b1 = d.b1, a2 = mo.a2, b2 = mo.b2;
     const double k1 = m1 * a1 + m2 * l1;
-    const Array u1 = a2 * L.cp - b2 * L.sp, u2 = a2 * L.sp + b2 * L.cp;
+    Array& u1 = tmp[22];
+    u1 = a2 * L.cp - b2 * L.sp;
+    Array& u2 = tmp[23];
+    u2 = a2 * L.sp + b2 * L.cp;
     L.Mx = k1 * L.s1 + m1 * b1 * L.c1 + m2 * u2;
-    const Array My = -k1 * L.c1 + m1 * b1 * L.s1 - m2 * u1;
+    Array& My = tmp[24];
+    My = -k1 * L.c1 + m1 * b1 * L.s1 - m2 * u1;
     L.dMx1 = -My;
     L.dMy1 = L.Mx;
     L.dMx2 = -m2 * u1;
     L.dMy2 = -m2 * u2;
-    const Array R1d = k1 * L.c1 - m1 * b1 * L.s1;
-    const Array R1dd = -(k1 * L.s1 + m1 * b1 * L.c1);
-    const Array dp = L.dq1 - L.dq2, ddp = L.ddq1 - L.ddq2;
+    Array& R1d = tmp[25];
+    R1d = k1 * L.c1 - m1 * b1 * L.s1;
+    Array& R1dd = tmp[26];
+    R1dd = -(k1 * L.s1 + m1 * b1 * L.c1);
+    Array& dp = tmp[17];
+    dp = L.dq1 - L.dq2;
+    Array& ddp = tmp[27];
+    ddp = L.ddq1 - L.ddq2;
     L.Mx_dd = R1d * L.ddq1 + R1dd * L.dq1 * L.dq1 + m2 * u1 * ddp + (-m2 * u2) * dp * dp;
   }
   return -1;
 }
 
 // Motion terms of (2.16) per law sample (gravity apart).
-void compute_motion_terms(const Model& mo, LawTable& L) {
+void compute_motion_terms(const Model& mo, LawTable& L, Array* tmp) {
   const Design& d = mo.design;
   const double l1 = d.l1, l2 = d.l2, m2 = d.m2, a2 = mo.a2, b2 = mo.b2, I1 = d.I1, I2 = mo.I2;
-  const Array c = a2 * L.c2 + b2 * L.s2;
-  const Array cd = -a2 * L.s2 + b2 * L.c2;  // dc/dq2
-  const Array J11 = (I1 + I2 + m2 * l1 * l1) + (2.0 * m2 * l1) * c;
-  const Array J12 = I2 + (m2 * l1) * c;
+  Array& c = tmp[28];
+  c = a2 * L.c2 + b2 * L.s2;
+  Array& cd = tmp[29];
+  cd = -a2 * L.s2 + b2 * L.c2;  // dc/dq2
+  Array& J11 = tmp[30];
+  J11 = (I1 + I2 + m2 * l1 * l1) + (2.0 * m2 * l1) * c;
+  Array& J12 = tmp[31];
+  J12 = I2 + (m2 * l1) * c;
   L.inertial[0] = J11 * L.ddq1 - J12 * L.ddq2 + (m2 * l1) * cd * (2.0 * L.dq1 * L.dq2 - L.dq2 * L.dq2);
   L.inertial[1] = I2 * L.ddq2 - J12 * L.ddq1 - (m2 * l1) * cd * L.dq1 * L.dq1;
   L.arm_F[0] = -(l1 * L.c1 + l2 * L.cp);
@@ -888,7 +921,7 @@ std::optional<SpeedResult> prepare(const Model& mo, SpeedWorkspace& ws, bool exp
                   double(sc.bad_sample) / mo.design.solver.samples);
     return infeasible(b);
   }
-  for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l]);
+  for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l], sc.tmp);
   build_statics(mo, sc);
   plane_runs(sc);
   build_joint_table(mo, sc);

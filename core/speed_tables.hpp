@@ -96,7 +96,7 @@ struct SpeedScratch {
   std::vector<double> growth;   // [S][4][2] minmax growth constants
   std::vector<std::pair<double, int>> order;  // samples by lower bound
   std::vector<Interval> stack;  // minmax subdivision
-  Array tmp[16];
+  Array tmp[32];
 };
 
 }  // namespace detail
