@@ -20,7 +20,6 @@
 namespace pw {
 
 // Typed indices (instead of arithmetic on leg numbers).
-enum class Joint : int { Hip = 0, Knee = 1 };
 // The side of a pair within its plane: front (pairs (1,2), (5,6)) or rear ((3,4), (7,8)).
 enum class Side : int { Front = 0, Rear = 1 };
 constexpr Side side_of_pair(int pair) { return pair % 2 == 0 ? Side::Front : Side::Rear; }

@@ -51,7 +51,7 @@ std::string base(std::string_view key) { return std::string(key.substr(0, key.fi
 double other_value(const ParameterSpec& p) {
   switch (p.rule) {
     case ValueRule::Sign: return -1.0;
-    case ValueRule::PositiveInteger: return 37.0;
+    case ValueRule::PositiveInteger: return 47.0;  // >= 40: solver.samples must resolve tau1 = 0.025
     case ValueRule::OpenUnitQuarter: return 0.1;
     default: {
       double d = p.get(Design{});

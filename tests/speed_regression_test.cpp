@@ -134,6 +134,7 @@ TEST(SpeedRegression, ExactVMatchesTheStoredScalarResults) {
   ASSERT_GT(rows.size(), 500u);
   SpeedWorkspace ws;
   int compared = 0, minmax = 0;
+  double worst_quarter = 0.0, worst_minmax = 0.0;  // largest relative change in V_exact
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& row = rows[i];
     const SpeedResult r = max_speed_exact(make_model(row.design), ws, {.margins = false});
@@ -147,8 +148,12 @@ TEST(SpeedRegression, ExactVMatchesTheStoredScalarResults) {
     EXPECT_EQ(int(r.status), row.status) << "row " << i;
     EXPECT_EQ(r.V, row.V) << "row " << i << " V_exact " << r.V_exact << " stored " << row.V_exact;
     const double tol = (mm ? 2e-12 : 1e-12) * std::abs(row.V_exact);
+    const double rel = row.V_exact != 0.0 ? std::abs(r.V_exact / row.V_exact - 1.0) : std::abs(r.V_exact);
+    (mm ? worst_minmax : worst_quarter) = std::max(mm ? worst_minmax : worst_quarter, rel);
     EXPECT_NEAR(r.V_exact, row.V_exact, tol) << "row " << i << (mm ? " minmax" : " quarter");
   }
+  std::printf("compared %d designs (%d minmax): largest relative change of V_exact %.3g (kappa 1/4), %.3g (minmax)\n",
+              compared, minmax, worst_quarter, worst_minmax);
   EXPECT_GT(compared, 400);
   EXPECT_GT(minmax, 80);
 }

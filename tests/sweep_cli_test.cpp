@@ -192,6 +192,8 @@ class SweepCli : public ::testing::Test {
 
 // 5 x 20 x 41 = 4100 cheap designs (9 chunks of 512).
 const std::string kGrid = R"(
+[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
 [solver]
 samples = 20
 [sweep]
@@ -417,6 +419,7 @@ a2 = 0.07
 m2 = 1.2
 [gait]
 lift = 0.04
+tau_ratio = 0.05
 [solver]
 samples = 20
 [sweep]
@@ -468,7 +471,7 @@ trajectories = "all"
   // The job (text and --set) on the paper's defaults; each design adds its axis values.
   pw::Design base;
   for (auto [key, v] : std::vector<std::pair<std::string, double>>{
-           {"robot.d", 0.11}, {"robot.a2", 0.07}, {"mass.m2", 1.2}, {"gait.lift", 0.04}, {"solver.samples", 20},
+           {"robot.d", 0.11}, {"robot.a2", 0.07}, {"mass.m2", 1.2}, {"gait.lift", 0.04}, {"gait.tau_ratio", 0.05}, {"solver.samples", 20},
            {"env.mu", 0.8}})
     pw::find_parameter(key)->set(base, v);
   for (std::size_t i = 0; i < K; ++i) {
@@ -560,6 +563,8 @@ TEST_F(SweepCli, FourShardsMergeIntoTheOneMachineFile) {
 
 // ~290k cheap designs: several seconds at -j 2.
 const std::string kLong = R"(
+[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
 [solver]
 samples = 20
 [sweep]
