@@ -2,13 +2,14 @@
 //
 //   kinematic_pass      foot laws (3.6), (3.10), (3.11) -> (1.5) -> rates -> (2.5), per law  [SoA]
 //   build_statics       per sample: S (4.7), Phi (4.9), nu (4.13), the nu-term of (4.22)    [SoA]
-//   build_joint_table   per pair and joint: M(u) = A + B u^2 + C E(u) for kappa 1/4          [SoA]
+//   build_joint_table   per pair and joint: the terms of (2.16), aligned to the samples       [SoA]
+//   speed_limit_bound   (5.5) in closed form: the first bound U on u = v/s
+//   screen_quarter      kappa 1/4: which samples can leave the envelope on [0, U]          [SoA]
 //   rest_violation      |M| <= Mc at u = 0
-//   speed_limit_bound   (5.5) in closed form
-//   solve_quarter       kappa 1/4: lower bounds prune, closed-form roots decide
+//   solve_quarter       kappa 1/4: closed-form lower bounds order and prune, quartic roots decide
 //   solve_minmax        kappa "minmax": lower bounds prune, certified subdivision (interval stack)
-// Every array expression keeps the scalar formula's operation order, so results do not depend
-// on the vector width.
+// The kinematic pass keeps the scalar formulas' operation order (identical results without
+// FMA); the screens only decide what is solved, never the roots themselves.
 #include "core/speed_limit.hpp"
 
 #include <algorithm>
