@@ -293,12 +293,24 @@ void compute_motion_terms(const Model& mo, LawTable& L, Array* tmp) {
   L.arm_N[1] = l2 * L.sp;
 }
 
+// Runs of samples with the same supporting plane (typically three: [0, N/2), [N/2, N), {N}).
+void plane_runs(SpeedScratch& sc) {
+  sc.runs.clear();
+  const Eigen::ArrayXi& pl = sc.statics.plane;
+  int start = 0;
+  for (int n = 1; n <= sc.samples + 1; ++n)
+    if (n == sc.samples + 1 || pl[n] != pl[start]) {
+      sc.runs.push_back({start, n - start, pl[start]});
+      start = n;
+    }
+}
+
 // ---- stage 2: per-sample statics (4.7)-(4.22) ------------------------------------------------
 
 // Copies law array `a` of pair k into `out`, aligned to the samples n.
 void aligned(const SpeedScratch& sc, int k, int N, const Array& a, Array& out) {
   out.resize(N + 1);
-  for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) { out.segment(o0, len) = a.segment(l0, len); });
+  for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) { std::copy_n(a.data() + l0, len, out.data() + o0); });
 }
 
 void build_statics(const Model& mo, SpeedScratch& sc) {
@@ -318,15 +330,13 @@ void build_statics(const Model& mo, SpeedScratch& sc) {
       st.D2.segment(o0, len) += 2.0 * L.Mx_dd.segment(l0, len);
     });
   }
+  // The supporting plane per sample (pair (1,2) is never shifted), its runs, and per run the
+  // current foot x of the plane's front and rear pairs.
   {
-    aligned(sc, 0, N, sc.laws[sc.pairs[0].law].x, xf);
-    aligned(sc, 1, N, sc.laws[sc.pairs[1].law].x, xr);
-    const LawTable& L0 = sc.laws[sc.pairs[0].law];  // pair (1,2) is never shifted
-    st.plane = L0.supporting.select(Eigen::ArrayXi::Zero(S), Eigen::ArrayXi::Ones(S));
-    aligned(sc, 2, N, sc.laws[sc.pairs[2].law].x, t);
-    xf = (st.plane == 0).select(xf, t);
-    aligned(sc, 3, N, sc.laws[sc.pairs[3].law].x, t);
-    xr = (st.plane == 0).select(xr, t);
+    const LawTable& L0 = sc.laws[sc.pairs[0].law];
+    st.plane.resize(S);
+    for (int n = 0; n < S; ++n) st.plane[n] = L0.supporting[n] ? 0 : 1;
+    plane_runs(sc);
   }
   const double a = d.a, b = d.b, P = mo.P, cdl = mo.cos_delta;
   Array& Sv = sc.tmp[4];
@@ -335,9 +345,25 @@ void build_statics(const Model& mo, SpeedScratch& sc) {
   Array& num_r = sc.tmp[7];  // S - P (x_rear + b)
   Array& num_f = sc.tmp[8];  // S - P (x_front + a)
   Array& gap = sc.tmp[9];    // x_front - x_rear + a - b
+  xf.resize(S);
+  xr.resize(S);
+  sa.resize(S);
+  ca.resize(S);
+  for (int pl = 0; pl < 2; ++pl) {
+    const bool used = std::any_of(sc.runs.begin(), sc.runs.end(), [&](const Run& r) { return r.plane == pl; });
+    if (!used) continue;
+    aligned(sc, front_pair(pl), N, sc.laws[sc.pairs[front_pair(pl)].law].x, t);
+    for (const Run& r : sc.runs)
+      if (r.plane == pl) xf.segment(r.start, r.len) = t.segment(r.start, r.len);
+    aligned(sc, rear_pair(pl), N, sc.laws[sc.pairs[rear_pair(pl)].law].x, t);
+    for (const Run& r : sc.runs)
+      if (r.plane == pl) {
+        xr.segment(r.start, r.len) = t.segment(r.start, r.len);
+        sa.segment(r.start, r.len).setConstant(mo.sin_alpha_plane[pl]);
+        ca.segment(r.start, r.len).setConstant(mo.cos_alpha_plane[pl]);
+      }
+  }
   Sv = d.g * (sum_Mx + 4.0 * (d.m1 + d.m2) * (a + b));  // (4.7)
-  sa = (st.plane == 0).select(Array::Constant(S, mo.sin_alpha_plane[0]), Array::Constant(S, mo.sin_alpha_plane[1]));
-  ca = (st.plane == 0).select(Array::Constant(S, mo.cos_alpha_plane[0]), Array::Constant(S, mo.cos_alpha_plane[1]));
   num_r = Sv - P * (xr + b);
   num_f = Sv - P * (xf + a);
   gap = xf - xr + a - b;
@@ -366,18 +392,6 @@ void build_statics(const Model& mo, SpeedScratch& sc) {
 }
 
 // ---- stage 3: the coefficient table per pair and joint --------------------------------------
-
-// Runs of samples with the same supporting plane (typically three: [0, N/2), [N/2, N), {N}).
-void plane_runs(SpeedScratch& sc) {
-  sc.runs.clear();
-  const Eigen::ArrayXi& pl = sc.statics.plane;
-  int start = 0;
-  for (int n = 1; n <= sc.samples + 1; ++n)
-    if (n == sc.samples + 1 || pl[n] != pl[start]) {
-      sc.runs.push_back({start, n - start, pl[start]});
-      start = n;
-    }
-}
 
 // The terms of (2.16) per pair and joint, aligned to the samples n; then, for kappa 1/4, a
 // vector screen at the current bound U: per sample, whether some joint of some pair could leave
@@ -923,7 +937,6 @@ std::optional<SpeedResult> prepare(const Model& mo, SpeedWorkspace& ws, bool exp
   }
   for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l], sc.tmp);
   build_statics(mo, sc);
-  plane_runs(sc);
   build_joint_table(mo, sc);
   return std::nullopt;
 }
