@@ -5,12 +5,18 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/shell.hpp"
+#include "io/output_safety.hpp"
 #include "sweep/run.hpp"
 
 namespace pw::cli {
 namespace {
 
 void run(const MergeOptions& o) {
+  std::vector<InputFile> inputs;
+  for (const auto& s : o.shards) inputs.push_back({"shard", s});
+  check_output_path(o.output, inputs, "output");  // never one of the shards, even with --force
+  remove_stale_part_files(o.output);
   const SweepSummary s = merge_shards(o);
   if (!o.quiet)
     std::fprintf(stderr, "merged %zu shards, %llu designs; writing %.3g s\n", o.shards.size(),
@@ -21,8 +27,8 @@ void run(const MergeOptions& o) {
 const CommandRegistration registration(50, "merge", [](CLI::App& app) {
   auto o = std::make_shared<MergeOptions>();
   CLI::App* cmd = app.add_subcommand("merge", "Assemble the shard files of one sweep (sweep --shard K/N) into one file");
-  cmd->add_option("output", o->output, "Output HDF5 file")->required();
-  cmd->add_option("shards", o->shards, "Shard files, one per shard 1..N, any order")->required();
+  cmd->add_option("output", o->output, "Output HDF5 file")->required()->check(refuse_empty);
+  cmd->add_option("shards", o->shards, "Shard files, one per shard 1..N, any order")->required()->check(refuse_empty);
   cmd->add_flag("--force", o->force, "Overwrite an existing output");
   cmd->add_flag("-q,--quiet", o->quiet, "No summary on stderr");
   cmd->callback([o] { run(*o); });

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "cli/json.hpp"
+#include "cli/shell.hpp"
 #include "core/drive_limits.hpp"
 #include "core/model.hpp"
 #include "core/parameters.hpp"
@@ -18,9 +18,12 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/optimize_file.hpp"
+#include "io/output_safety.hpp"
 #include "optim/nlopt_adapter.hpp"
 #include "optim/objective.hpp"
 #include "optim/refine.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace pw::cli {
 namespace {
@@ -39,13 +42,12 @@ std::string num(double v) {
   return buf;
 }
 
-// %.17g so that values round-trip; null for NaN/inf.
-
-std::string json_point(const std::vector<optim::Variable>& vars, const std::vector<double>& x) {
-  if (x.size() != vars.size()) return "null";
-  std::string s = "{";
-  for (std::size_t i = 0; i < vars.size(); ++i) s += (i ? ", " : "") + json_string(vars[i].key) + ": " + json_number(x[i]);
-  return s + "}";
+// A point as {key: value}; null when it has no values (a refused start).
+nlohmann::ordered_json json_point(const std::vector<optim::Variable>& vars, const std::vector<double>& x) {
+  if (x.size() != vars.size()) return nullptr;
+  nlohmann::ordered_json p = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < vars.size(); ++i) p[vars[i].key] = x[i];
+  return p;
 }
 
 std::string text_point(const std::vector<optim::Variable>& vars, const std::vector<double>& x) {
@@ -62,12 +64,6 @@ std::string output_path(const OptimizeCliOptions& o, const Job& job) {
   if (!o.output.empty()) return o.output;
   if (!job.output.file.empty()) return job.output.file;
   return (fs::path("results") / (fs::path(o.job).stem().string() + ".h5")).string();
-}
-
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
 }
 
 // The starts: the best designs of --from (sweep axes that are not variables fix the start's
@@ -136,10 +132,10 @@ void run_optimize(const OptimizeCliOptions& o) {
   if (auto why = options.invalid()) throw InputError(o.job + ": [optimize]: " + *why);
 
   const std::string out = output_path(o, job);
-  if (!o.from.empty() && same_file(o.from, out))
-    throw InputError("output '" + out + "' is the sweep file given to --from; choose another with -o");
+  check_output_path(out, {{"job file", o.job}, {"--from file", o.from}}, "output");  // never the job or the --from file, even with --force
   std::error_code ec;
   if (fs::exists(out, ec) && !o.force) throw InputError("output '" + out + "' exists; use --force to overwrite");
+  remove_stale_part_files(out);
 
   std::string described;
   const std::vector<optim::Start> starts = make_starts(o, job, vars, described);
@@ -198,30 +194,43 @@ void run_optimize(const OptimizeCliOptions& o) {
   }
   write_optimize_file(out, o.force, job, rec, model, step.get());
 
-  if (o.json) {
-    std::string js = "{\"V_exact\": " + json_number(r.V_exact) + ", \"V\": " + json_number(r.V);
-    js += ", \"point\": " + json_point(vars, best.summary.x);
-    js += ", \"evaluations\": " + std::to_string(ref.evaluations());
-    js += ", \"seconds\": " + json_number(ref.seconds);
+  if (o.json) {  // counts and indices 1-based, as in the text output
+    using nlohmann::ordered_json;
+    ordered_json j;
+    j["V_exact"] = r.V_exact;
+    j["V"] = r.V;
+    j["point"] = json_point(vars, best.summary.x);
+    ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};
+    for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
+    j["units"] = std::move(units);
+    j["evaluations"] = ref.evaluations();
+    j["seconds"] = ref.seconds;
     if (has_binding(r.binding))
-      js += ", \"binding\": {\"leg\": " + std::to_string(r.binding.leg + 1) + ", \"joint\": " +
-            json_string(joint_name(r.binding.joint)) + ", \"condition\": " +
-            json_string(condition_name(r.binding.condition)) + ", \"phase\": " + json_number(r.binding.phase) + "}";
+      j["binding"] = {{"leg", r.binding.leg + 1},
+                      {"joint", joint_name(r.binding.joint)},
+                      {"condition", std::string(condition_name(r.binding.condition))},
+                      {"phase", r.binding.phase}};
     else
-      js += ", \"binding\": null";
-    js += ", \"method\": " + json_string(rec.method) + ", \"best_start\": " + std::to_string(ref.best);
-    js += ", \"output\": " + json_string(out) + ", \"starts\": [";
+      j["binding"] = nullptr;
+    j["method"] = rec.method;
+    j["best_start"] = ref.best + 1;
+    j["output"] = out;
+    ordered_json list = ordered_json::array();
     for (std::size_t i = 0; i < ref.starts.size(); ++i) {
       const auto& s = ref.starts[i].summary;
-      js += std::string(i ? ", " : "") + "{\"origin\": " + json_string(starts[i].origin);
-      js += ", \"start\": " + json_point(vars, starts[i].x) + ", \"end\": " + (s.ok ? json_point(vars, s.x) : "null");
-      js += ", \"start_V_exact\": " + (s.ok ? json_number(s.start_value) : "null");
-      js += ", \"end_V_exact\": " + (s.ok ? json_number(s.value) : "null");
-      js += ", \"evaluations\": " + std::to_string(s.evaluations) + ", \"seconds\": " + json_number(s.seconds);
-      js += ", \"exit_reason\": " + json_string(s.exit_reason) + ", \"message\": " + json_string(s.message) + "}";
+      list.push_back({{"start_index", i + 1},
+                      {"origin", starts[i].origin},
+                      {"start", json_point(vars, starts[i].x)},
+                      {"end", s.ok ? json_point(vars, s.x) : ordered_json(nullptr)},
+                      {"start_V_exact", s.ok ? ordered_json(s.start_value) : ordered_json(nullptr)},
+                      {"end_V_exact", s.ok ? ordered_json(s.value) : ordered_json(nullptr)},
+                      {"evaluations", s.evaluations},
+                      {"seconds", s.seconds},
+                      {"exit_reason", s.exit_reason},
+                      {"message", s.message}});
     }
-    js += "]}\n";
-    std::fputs(js.c_str(), stdout);
+    j["starts"] = std::move(list);
+    std::printf("%s\n", j.dump().c_str());
     return;
   }
 
@@ -260,9 +269,10 @@ void run_optimize(const OptimizeCliOptions& o) {
 const CommandRegistration registration(60, "optimize", [](CLI::App& app) {
   auto opts = std::make_shared<OptimizeCliOptions>();
   CLI::App* cmd = app.add_subcommand("optimize", "Refine the best design with NLopt on the exact V (the job's [optimize])");
-  cmd->add_option("job", opts->job, "Job file (TOML) with an [optimize] table")->required();
-  cmd->add_option("--from", opts->from, "Sweep file (HDF5): start from its best [optimize] best designs");
-  cmd->add_option("-o,--output", opts->output, "Output HDF5 file (default: [output] file, else results/<job stem>.h5)");
+  cmd->add_option("job", opts->job, "Job file (TOML) with an [optimize] table")->required()->check(refuse_empty);
+  cmd->add_option("--from", opts->from, "Sweep file (HDF5): start from its best [optimize] best designs")->check(refuse_empty);
+  cmd->add_option("-o,--output", opts->output, "Output HDF5 file (default: [output] file, else results/<job stem>.h5)")
+      ->check(refuse_empty);
   cmd->add_flag("--force", opts->force, "Overwrite an existing output file");
   cmd->add_flag("--json", opts->json, "Print one JSON object instead of text");
   cmd->add_option("--set", opts->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")

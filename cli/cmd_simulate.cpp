@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/shell.hpp"
 #include "core/drive_limits.hpp"
 #include "core/gait.hpp"
 #include "core/model.hpp"
 #include "core/step.hpp"
 #include "io/job.hpp"
+#include "io/output_safety.hpp"
 #include "io/step_file.hpp"
 
 namespace pw::cli {
@@ -32,6 +34,8 @@ void run_simulate(const SimulateOptions& o) {
     throw InputError(std::string("--speed: expected a positive, finite speed in m/s, got ") + buf);
   }
   const Job job = load_job(o.job, o.sets);
+  check_output_path(o.output, {{"job file", o.job}}, "output");
+  remove_stale_part_files(o.output);
   const Model model = make_model(job.design);
 
   const GaitCheck gait = check_gait(model);
@@ -63,9 +67,9 @@ void run_simulate(const SimulateOptions& o) {
 const CommandRegistration registration(20, "simulate", [](CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate one step of a design at a given speed and write it to HDF5");
-  cmd->add_option("job", opts->job, "Job file (TOML)")->required();
+  cmd->add_option("job", opts->job, "Job file (TOML)")->required()->check(refuse_empty);
   cmd->add_option("--speed", opts->speed, "Walking speed v [m/s], > 0")->required();
-  cmd->add_option("-o,--output", opts->output, "Output HDF5 file")->required();
+  cmd->add_option("-o,--output", opts->output, "Output HDF5 file")->required()->check(refuse_empty);
   cmd->add_flag("--force", opts->force, "Overwrite an existing output file");
   cmd->add_option("--set", opts->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
       ->allow_extra_args(false)

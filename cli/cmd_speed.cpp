@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "cli/json.hpp"
+#include "cli/shell.hpp"
 #include "core/drive_limits.hpp"
 #include "core/model.hpp"
 #include "core/speed_limit.hpp"
 #include "io/job.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace pw::cli {
 namespace {
@@ -22,44 +24,45 @@ struct SpeedOptions {
   bool json = false;
 };
 
-// %.17g so that values round-trip; null for NaN/inf (JSON has neither).
-
-std::string json_margins(const std::array<std::array<double, 2>, kLegs>& m) {
-  std::string out = "[";
-  for (int i = 0; i < kLegs; ++i)
-    out += (i ? ", [" : "[") + json_number(m[i][0]) + ", " + json_number(m[i][1]) + "]";
-  return out + "]";
+// Per-joint margins at V_exact as a named object: legs 1..8, each with its hip and knee value.
+nlohmann::ordered_json json_margins(const std::array<std::array<double, 2>, kLegs>& m, const char* units,
+                                    const char* description) {
+  nlohmann::ordered_json legs = nlohmann::ordered_json::array();
+  for (int i = 0; i < kLegs; ++i) legs.push_back({{"leg", i + 1}, {"hip", m[i][0]}, {"knee", m[i][1]}});
+  return {{"units", units}, {"description", description}, {"legs", std::move(legs)}};
 }
 
 const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
 const char* kappa_name(KappaRule k) { return k == KappaRule::Quarter ? "quarter" : "minmax"; }
 const char* mode_name(SpeedMode m) { return m == SpeedMode::Exact ? "exact" : "scan"; }
 
+// One JSON object (nlohmann-json: numbers in their shortest round-trip form, NaN as null).
 void print_json(const Model& model, const SpeedResult& r, double seconds) {
+  using nlohmann::ordered_json;
   const bool has_binding = r.binding.leg >= 0 && r.binding.condition != LimitCondition::None;
-  std::string s = "{";
-  s += "\"V\": " + (r.feasible ? json_number(r.V) : std::string("null"));
-  s += ", \"V_exact\": " + (r.feasible ? json_number(r.V_exact) : std::string("null"));
-  s += ", \"feasible\": " + std::string(r.feasible ? "true" : "false");
-  s += ", \"status\": " + json_string(status_name(r.status));
-  s += ", \"condition\": " + (r.feasible || r.condition.empty() ? std::string("null") : json_string(r.condition));
-  if (has_binding) {
-    s += ", \"binding\": {\"leg\": " + std::to_string(r.binding.leg + 1) +
-         ", \"joint\": " + json_string(joint_name(r.binding.joint)) +
-         ", \"condition\": " + json_string(condition_name(r.binding.condition)) +
-         ", \"phase\": " + json_number(r.binding.phase) + "}";
-  } else {
-    s += ", \"binding\": null";
-  }
-  s += ", \"mode\": " + json_string(mode_name(model.design.solver.mode));
-  s += ", \"kappa\": " + json_string(kappa_name(model.design.solver.kappa));
-  s += ", \"seconds\": " + json_number(seconds);
-  if (r.feasible)
-    s += ", \"margins\": {\"speed\": " + json_margins(r.speed_margin) + ", \"torque\": " + json_margins(r.torque_margin) + "}";
+  ordered_json j;
+  j["V"] = r.feasible ? ordered_json(r.V) : ordered_json(nullptr);
+  j["V_exact"] = r.feasible ? ordered_json(r.V_exact) : ordered_json(nullptr);
+  j["units"] = {{"V", "m/s"}, {"V_exact", "m/s"}, {"seconds", "s"}};
+  j["feasible"] = r.feasible;
+  j["status"] = std::string(status_name(r.status));
+  j["condition"] = r.feasible || r.condition.empty() ? ordered_json(nullptr) : ordered_json(r.condition);
+  if (has_binding)
+    j["binding"] = {{"leg", r.binding.leg + 1},
+                    {"joint", joint_name(r.binding.joint)},
+                    {"condition", std::string(condition_name(r.binding.condition))},
+                    {"phase", r.binding.phase}};
   else
-    s += ", \"margins\": null";
-  s += "}\n";
-  std::fputs(s.c_str(), stdout);
+    j["binding"] = nullptr;
+  j["mode"] = mode_name(model.design.solver.mode);
+  j["kappa"] = kappa_name(model.design.solver.kappa);
+  j["seconds"] = seconds;
+  if (r.feasible)
+    j["margins"] = {{"speed", json_margins(r.speed_margin, "rad/s", "no-load speed w0 minus |q'|, at V_exact (5.5)")},
+                    {"torque", json_margins(r.torque_margin, "N m", "torque slack to the nearest drive limit, at V_exact (5.6)")}};
+  else
+    j["margins"] = nullptr;
+  std::printf("%s\n", j.dump().c_str());
 }
 
 void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r, double seconds) {
@@ -95,7 +98,7 @@ void run_speed(const SpeedOptions& o) {
 const CommandRegistration registration(10, "speed", [](CLI::App& app) {
   auto opts = std::make_shared<SpeedOptions>();
   CLI::App* cmd = app.add_subcommand("speed", "Maximum admissible speed V of one design (exact or scan mode)");
-  cmd->add_option("job", opts->job, "Job file (TOML)")->required();
+  cmd->add_option("job", opts->job, "Job file (TOML)")->required()->check(refuse_empty);
   cmd->add_option("--set", opts->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");

@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
+#include "cli/shell.hpp"
 #include "io/job.hpp"
+#include "io/output_safety.hpp"
 #include "sweep/run.hpp"
 
 namespace pw::cli {
@@ -23,10 +25,12 @@ struct SweepCliOptions {
 };
 
 std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
+std::atomic<int> g_signal{0};  // the first stopping signal, for the exit code 128 + signal
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 
-extern "C" void on_signal(int) {
-  if (g_stop.load()) _exit(130);  // second signal: stop now (finished chunks are on disk)
+extern "C" void on_signal(int sig) {
+  if (g_stop.load()) _exit(128 + sig);  // second signal: stop now (finished chunks are on disk)
+  g_signal.store(sig);
   g_stop.store(true);
 }
 
@@ -38,13 +42,14 @@ void install_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-std::string quote_args(const SweepCliOptions& o) {
-  std::string s = o.job;
-  for (const auto& v : o.sets) s += " --set '" + v + "'";
-  if (!o.output.empty()) s += " -o " + o.output;
-  if (!o.shard.empty()) s += " --shard " + o.shard;
+// The command that continues this run, every word shell-quoted.
+std::string resume_command(const SweepCliOptions& o) {
+  std::string s = "pipewalker sweep " + shell_quote(o.job);
+  for (const auto& v : o.sets) s += " --set " + shell_quote(v);
+  if (!o.output.empty()) s += " -o " + shell_quote(o.output);
+  if (!o.shard.empty()) s += " --shard " + shell_quote(o.shard);
   if (o.force) s += " --force";  // still needed to replace an existing output
-  return s;
+  return s + " --resume";
 }
 
 void run(const SweepCliOptions& o) {
@@ -57,16 +62,22 @@ void run(const SweepCliOptions& o) {
   if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
   opt.validate();
   const Job job = load_job(o.job, o.sets);
+  refuse_overrides_of_axes(job);
+  // The output, checked before any computing; partial files of dead runs for it removed.
+  const std::string out = o.output.empty() ? default_sweep_output(job, opt.shard_index, opt.shard_count) : o.output;
+  check_output_path(out, {{"job file", o.job}}, "output");
+  remove_stale_part_files(out);
   opt.stop = &g_stop;
   install_handlers();
   const SweepSummary s = run_sweep(job, opt);
   if (s.interrupted) {
     std::fprintf(stderr,
                  "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
-                 "  continue with: pipewalker sweep %s --resume\n",
+                 "  continue with: %s\n",
                  static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
-                 chunk_directory(s.output).c_str(), quote_args(o).c_str());
-    set_exit_code(130);
+                 chunk_directory(s.output).c_str(), resume_command(o).c_str());
+    const int sig = g_signal.load();
+    set_exit_code(128 + (sig > 0 ? sig : SIGINT));  // 130 for SIGINT, 143 for SIGTERM
     return;
   }
   if (s.computed == 0 && s.skipped == 0 && s.chunks_total > 0) {
@@ -81,10 +92,11 @@ void run(const SweepCliOptions& o) {
 const CommandRegistration registration(30, "sweep", [](CLI::App& app) {
   auto o = std::make_shared<SweepCliOptions>();
   CLI::App* cmd = app.add_subcommand("sweep", "V over the grid of the job's [sweep] axes, in parallel, resumable, into HDF5");
-  cmd->add_option("job", o->job, "Job file (TOML) with a [sweep] table")->required();
+  cmd->add_option("job", o->job, "Job file (TOML) with a [sweep] table")->required()->check(refuse_empty);
   cmd->add_option("-o,--output", o->output,
                   "Output HDF5 file (default: [output] file, else results/<job stem>.h5; with --shard "
-                  "results/<stem>.shard-K-of-N.h5)");
+                  "results/<stem>.shard-K-of-N.h5)")
+      ->check(refuse_empty);
   cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run of this job, reusing its finished chunks");
   cmd->add_flag("--force", o->force, "Overwrite an existing output / discard an interrupted run");
@@ -93,7 +105,8 @@ const CommandRegistration registration(30, "sweep", [](CLI::App& app) {
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
   cmd->add_option("--shard", o->shard, "Compute only shard K of N (chunks c with c mod N = K-1), 1-based")
-      ->type_name("K/N");
+      ->type_name("K/N")
+      ->check(refuse_empty);
   cmd->callback([o] { run(*o); });
 });
 

@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "core/parameters.hpp"
+#include "io/fingerprint.hpp"
 
 namespace pw {
 namespace {
@@ -150,6 +151,7 @@ std::string closest(std::string_view key, const std::vector<std::string>& candid
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
   for (const auto& k : candidates) {
+    if (k == key) continue;  // the user typed it: suggesting it back helps nobody
     std::size_t d = edit_distance(key, k);
     if (d < best_d) best_d = d, best = k;
   }
@@ -178,12 +180,14 @@ std::string unknown_key_hint(std::string_view key, bool table = false) {
   return hint + ")";
 }
 
-std::uint64_t fnv1a(std::uint64_t h, std::string_view s) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+// Why `key` cannot be a sweep axis or an optimisation variable: a key the job knows but that does
+// not take a number (solver.mode, gait.lift's words, ...) is named as such, never "did you mean"
+// itself; anything else is unknown, with the nearest keys.
+std::string not_numeric_parameter(std::string_view key) {
+  if (is_known_key(base_key(key)))
+    return "'" + std::string(key) + "' is a job key but not a numeric parameter (only number-valued keys such as "
+           "robot.l2 or gait.x2[1] can vary; set '" + std::string(key) + "' in the job or with --set instead)";
+  return "unknown parameter '" + std::string(key) + "' " + unknown_key_hint(base_key(key));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -490,7 +494,7 @@ class JobParser {
       var.key = string(*t.get("key"), vk + ".key");
       const ParameterSpec* spec = find_parameter(var.key);
       if (!spec)  // a whole-array key ("gait.x2") is one variable setting all four pairs
-        fail(*t.get("key"), vk + ".key", "unknown parameter '" + var.key + "' " + unknown_key_hint(base_key(var.key)));
+        fail(*t.get("key"), vk + ".key", not_numeric_parameter(var.key));
       var.lower = parameter_value(*spec, *t.get("lower"), vk + ".lower");
       var.upper = parameter_value(*spec, *t.get("upper"), vk + ".upper");
       if (!(var.lower < var.upper))
@@ -515,7 +519,7 @@ class JobParser {
       axis.key = string(*t.get("key"), ak + ".key");
       ak += " (" + axis.key + ")";  // name the parameter in every message about this axis
       const ParameterSpec* spec = find_parameter(axis.key);
-      if (!spec) fail(*t.get("key"), ak + ".key", "unknown parameter '" + axis.key + "' " + unknown_key_hint(base_key(axis.key)));
+      if (!spec) fail(*t.get("key"), ak + ".key", not_numeric_parameter(axis.key));
       for (const auto& other : axes)
         if (keys_overlap(other.key, axis.key))
           fail(*t.get("key"), ak + ".key", "'" + axis.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");
@@ -528,8 +532,14 @@ class JobParser {
       if (has_values) {
         const auto& vals = array(*t.get("values"), ak + ".values", "an array of numbers");
         if (vals.empty()) fail(*t.get("values"), ak + ".values", "expected at least one value");
-        for (std::size_t j = 0; j < vals.size(); ++j)
-          axis.values.push_back(parameter_value(*spec, vals[j], axis.key));
+        for (std::size_t j = 0; j < vals.size(); ++j) {
+          const double v = parameter_value(*spec, vals[j], axis.key);
+          for (std::size_t k = 0; k < axis.values.size(); ++k)
+            if (axis.values[k] == v)
+              fail(vals[j], ak + ".values[" + std::to_string(j) + "]",
+                   "value " + fmt_num(v) + " appears twice (also values[" + std::to_string(k) + "])");
+          axis.values.push_back(v);
+        }
       } else {
         for (auto f : {"from", "to", "step"})
           if (!t.contains(f)) fail(arr[i], ak, std::string("missing field '") + f + "' of the range");
@@ -599,15 +609,21 @@ Job load_job(const std::string& path, const std::vector<std::string>& overrides)
   return parse_job(text, path, overrides);
 }
 
-std::uint64_t job_fingerprint(const Job& job) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64 offset basis
-  h = fnv1a(h, job.text);
-  h = fnv1a(h, std::string_view("\0", 1));
-  for (std::size_t i = 0; i < job.overrides.size(); ++i) {
-    if (i) h = fnv1a(h, "\n");
-    h = fnv1a(h, job.overrides[i]);
+std::uint64_t job_fingerprint(const Job& job) { return resolved_fingerprint(job).hash; }
+
+void refuse_overrides_of_axes(const Job& job) {
+  for (const auto& o : job.overrides) {
+    const std::string key = [&] {
+      std::string k = o.substr(0, o.find('='));
+      const auto b = k.find_first_not_of(" \t"), e = k.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : k.substr(b, e - b + 1);
+    }();
+    for (const auto& a : job.sweep.axes)
+      if (keys_overlap(key, a.key))
+        throw InputError("--set " + key + ": '" + a.key + "' is a [sweep] axis of " + job.path +
+                         " (every design takes its value from the axis, so the --set would be ignored); drop "
+                         "the --set, or replace the axes with --set 'sweep.axes=[...]'");
   }
-  return h;
 }
 
 }  // namespace pw

@@ -77,7 +77,12 @@ Job load_job(const std::string& path, const std::vector<std::string>& overrides 
 Job parse_job(const std::string& text, const std::string& path,
               const std::vector<std::string>& overrides = {});
 
-// Canonical fingerprint of a job's content (text + overrides), for resume and merge checks.
+// Fingerprint of the resolved job (io/fingerprint.hpp: every value after defaults and --set,
+// plus the file format and pipewalker versions), for resume and merge checks.
 std::uint64_t job_fingerprint(const Job& job);
+
+// For a sweep: refuses (InputError) a --set of a key that is one of the job's sweep axes, whose
+// value every design takes from the axis instead.
+void refuse_overrides_of_axes(const Job& job);
 
 }  // namespace pw

@@ -47,11 +47,14 @@ inline CliResult run_pipewalker(const std::filesystem::path& scratch, const std:
   return r;
 }
 
-// The number after "key": in a flat JSON text, NaN if absent.
+// The number after the first "key": in a JSON text, NaN if absent.
 inline double json_value(const std::string& json, const std::string& key) {
-  const auto p = json.find("\"" + key + "\": ");
+  const std::string k = "\"" + key + "\":";
+  auto p = json.find(k);
   if (p == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + p + key.size() + 4, nullptr);
+  p += k.size();
+  while (p < json.size() && json[p] == ' ') ++p;
+  return std::strtod(json.c_str() + p, nullptr);
 }
 
 }  // namespace pw_test

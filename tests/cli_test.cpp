@@ -14,6 +14,7 @@
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 
@@ -112,8 +113,24 @@ TEST_F(CliTest, SpeedOfExample1) {
   EXPECT_GE(ve, 0.079);
   EXPECT_LT(ve, 0.080);
   EXPECT_GE(json_number(r.out, "seconds"), 0.0);
-  EXPECT_NE(r.out.find("\"binding\": {\"leg\": "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"margins\": {\"speed\": [["), std::string::npos) << r.out;
+  // Shortest round-trip numbers (0.079, not 0.079000000000000001); legs 1-based; margins named,
+  // with units.
+  EXPECT_NE(r.out.find("\"V\":0.079,"), std::string::npos) << r.out;
+  const nlohmann::json js = nlohmann::json::parse(r.out);
+  EXPECT_EQ(js["V"].get<double>(), 0.079);
+  EXPECT_EQ(js["units"]["V"], "m/s");
+  EXPECT_EQ(js["binding"]["leg"], 1) << r.out;
+  EXPECT_EQ(js["binding"]["joint"], "hip") << r.out;
+  for (const char* kind : {"speed", "torque"}) {
+    const auto& m = js["margins"][kind];
+    EXPECT_EQ(m["units"], std::string(kind) == "speed" ? "rad/s" : "N m") << kind;
+    ASSERT_EQ(m["legs"].size(), 8u) << kind;
+    for (int leg = 0; leg < 8; ++leg) {
+      EXPECT_EQ(m["legs"][std::size_t(leg)]["leg"], leg + 1);
+      EXPECT_GE(m["legs"][std::size_t(leg)]["hip"].get<double>(), -1e-9);
+      EXPECT_GE(m["legs"][std::size_t(leg)]["knee"].get<double>(), -1e-9);
+    }
+  }
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one JSON object on one line";
 
   Result h = run("speed " + q(kExample1));

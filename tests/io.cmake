@@ -8,6 +8,6 @@ pipewalker_add_test(io_tests
 if(TARGET pipewalker)
   pipewalker_add_test(cli_tests
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli_test.cpp
-    LIBS pipewalker::io)
+    LIBS pipewalker::io nlohmann_json::nlohmann_json)
   add_dependencies(cli_tests pipewalker)
 endif()

@@ -396,6 +396,8 @@ TEST(JobFile, OutputAndOptimize) {
   EXPECT_EQ(all.output.trajectories, TrajectoryOutput::All);
 }
 
+// The fingerprint is the resolved job (tests/safety_test.cpp has the details): the path, spaces
+// and repeated --set of one value do not count; values do.
 TEST(JobFile, Fingerprint) {
   Job a = parse_job("robot.l2 = 0.2\n", "a.toml");
   Job b = parse_job("robot.l2 = 0.2\n", "b.toml");  // the path does not count
@@ -403,12 +405,10 @@ TEST(JobFile, Fingerprint) {
   Job d = parse_job("robot.l2 = 0.2\n", "a.toml", {"gait.s=0.2"});
   Job e = parse_job("robot.l2 = 0.2\n", "a.toml", {"gait.s=0.2", "gait.s=0.2"});
   EXPECT_EQ(job_fingerprint(a), job_fingerprint(b));
-  EXPECT_NE(job_fingerprint(a), job_fingerprint(c));
+  EXPECT_EQ(job_fingerprint(a), job_fingerprint(c));
   EXPECT_NE(job_fingerprint(a), job_fingerprint(d));
-  EXPECT_NE(job_fingerprint(d), job_fingerprint(e));
-  // FNV-1a 64 of "" + '\0': one byte 0 folded into the offset basis.
-  Job empty = parse_job("", "e");
-  EXPECT_EQ(job_fingerprint(empty), (0xcbf29ce484222325ULL ^ 0u) * 0x100000001b3ULL);
+  EXPECT_EQ(job_fingerprint(d), job_fingerprint(e));
+  EXPECT_NE(job_fingerprint(parse_job("", "e")), job_fingerprint(a));
 }
 
 }  // namespace

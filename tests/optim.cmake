@@ -10,6 +10,6 @@ endif()
 if(TARGET pipewalker AND TARGET pipewalker::io)
   pipewalker_add_test(optim_cli_tests
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/optim_cli_test.cpp
-    LIBS pipewalker::io)
+    LIBS pipewalker::io nlohmann_json::nlohmann_json)
   add_dependencies(optim_cli_tests pipewalker)
 endif()

@@ -13,6 +13,7 @@
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 
@@ -88,10 +89,19 @@ TEST_F(OptimizeCli, PaperProblemJsonAndFile) {
   EXPECT_GT(V_exact, 0.259);  // well above Table 3's grid optimum 0.245 (Nelder-Mead: 0.259236)
   EXPECT_LE(V, V_exact);
   EXPECT_GT(V, V_exact - 0.001 - 1e-12);
-  EXPECT_NE(r.out.find("\"point\": {\"robot.l2\": "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"binding\": {\"leg\": "), std::string::npos) << r.out;
+  const nlohmann::json js = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(js["point"].contains("robot.l2")) << r.out;
+  EXPECT_GE(js["binding"]["leg"].get<int>(), 1) << r.out;  // legs 1..8, as in the text
+  EXPECT_EQ(js["units"]["robot.l2"], "m") << r.out;
+  // Starts are numbered 1.. as in the text output ("best start N").
+  ASSERT_EQ(js["starts"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(js["starts"][i]["start_index"].get<std::size_t>(), i + 1);
+  const int best = js["best_start"].get<int>();
+  EXPECT_GE(best, 1);
+  EXPECT_LE(best, 4);
+  EXPECT_EQ(js["starts"][std::size_t(best - 1)]["end_V_exact"].get<double>(), V_exact);
   EXPECT_GT(json_value(r.out, "evaluations"), 0);
-  std::printf("[ optimize ] %s", r.out.substr(0, r.out.find(", \"method\"")).c_str());
+  std::printf("[ optimize ] %s", r.out.substr(0, r.out.find(",\"method\"")).c_str());
   std::printf("}\n");
 
   H5::H5File f(out.string(), H5F_ACC_RDONLY);
@@ -181,7 +191,7 @@ TEST_F(OptimizeCli, FromSweepFile) {
   const CliRun r = run("optimize '" + kOptimum + "' --from '" + sweep.string() + "' -o '" + out.string() +
                     "' --set optimize.best=3 --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"origin\": \"sweep design 7, V = 0.24 m/s\""), std::string::npos) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["starts"][0]["origin"], "sweep design 7, V = 0.24 m/s") << r.out;
   H5::H5File f(out.string(), H5F_ACC_RDONLY);
   H5::Group g = f.openGroup("optimum");
   std::vector<hsize_t> dims;

@@ -1,0 +1,198 @@
+// pipewalker/io/output_safety.cpp — see io/output_safety.hpp.
+#include "io/output_safety.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+namespace pw {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string os_error(int err) { return std::strerror(err); }
+
+// fsync of a file or directory; the OS's error as a message, empty on success.
+std::string fsync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return os_error(errno);
+  std::string why;
+  if (::fsync(fd) != 0 && errno != EINVAL) why = os_error(errno);  // EINVAL: no fsync on this fs
+  ::close(fd);
+  return why;
+}
+
+std::string directory_of(const std::string& path) {
+  const fs::path dir = fs::path(path).parent_path();
+  return dir.empty() ? std::string(".") : dir.string();
+}
+
+[[noreturn]] void refuse_exists(const std::string& path) {
+  throw OutputExistsError("output '" + path +
+                          "' appeared while this run was writing it (another pipewalker run?): it was not "
+                          "replaced; use --force to overwrite");
+}
+
+}  // namespace
+
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  std::error_code ea, eb;
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ea), ea);
+  const fs::path cb = fs::weakly_canonical(fs::absolute(b, eb), eb);
+  return !ea && !eb && ca == cb;
+}
+
+void check_output_path(const std::string& output, const std::vector<InputFile>& inputs, std::string_view what) {
+  const std::string w(what);
+  if (output.empty()) throw InputError(w + ": expected a file name, got an empty string");
+  if (output.back() == '/')
+    throw InputError(w + " '" + output + "' names a directory (it ends in '/'): give a file name, e.g. '" + output +
+                     "result.h5'");
+  std::error_code ec;
+  if (fs::is_directory(output, ec))
+    throw InputError(w + " '" + output + "' is a directory: give a file name, e.g. '" +
+                     (fs::path(output) / "result.h5").string() + "'");
+  for (const auto& in : inputs)
+    if (!in.path.empty() && same_file(output, in.path))
+      throw InputError(w + " '" + output + "' is the " + in.what + " '" + in.path +
+                       "' of this run: refusing to overwrite an input, with or without --force; choose another output");
+  // The directory the file goes into, or its nearest existing ancestor when it is to be made.
+  fs::path dir = fs::path(directory_of(output));
+  while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  if (!fs::exists(dir, ec)) dir = ".";
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0)
+    throw InputError("cannot write " + w + " '" + output + "': '" + dir.string() + "': " + os_error(errno));
+  if (!S_ISDIR(st.st_mode))
+    throw InputError("cannot write " + w + " '" + output + "': '" + dir.string() + "': " + os_error(ENOTDIR));
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError("cannot write " + w + " '" + output + "': directory '" + dir.string() + "': " + os_error(errno));
+}
+
+void commit_file(const std::string& tmp, const std::string& path, bool replace) {
+  if (auto why = fsync_path(tmp, false); !why.empty())
+    throw std::runtime_error("cannot write '" + tmp + "': " + why);
+  if (replace) {
+    if (::rename(tmp.c_str(), path.c_str()) != 0)
+      throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + os_error(errno));
+  } else if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, path.c_str(), RENAME_NOREPLACE) != 0) {
+    const int err = errno;
+    if (err == EEXIST) refuse_exists(path);
+    if (err != EINVAL && err != ENOSYS && err != ENOTSUP)
+      throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + os_error(err));
+    // No RENAME_NOREPLACE on this file system: link() fails with EEXIST just as atomically.
+    if (::link(tmp.c_str(), path.c_str()) != 0) {
+      const int lerr = errno;
+      if (lerr == EEXIST) refuse_exists(path);
+      throw std::runtime_error("cannot move '" + tmp + "' to '" + path + "': " + os_error(lerr));
+    }
+    ::unlink(tmp.c_str());
+  }
+  if (auto why = fsync_path(directory_of(path), true); !why.empty())
+    throw std::runtime_error("cannot write directory '" + directory_of(path) + "': " + why);
+}
+
+// --- owned directories ---------------------------------------------------------------------------
+
+void create_owned_directory(const std::string& dir) {
+  std::error_code ec;
+  const fs::path parent = fs::path(dir).parent_path();
+  if (!parent.empty()) {
+    fs::create_directories(parent, ec);
+    if (ec) throw InputError("cannot create directory '" + parent.string() + "': " + ec.message());
+  }
+  if (::mkdir(dir.c_str(), 0777) != 0) {
+    const int err = errno;
+    if (err == EEXIST) throw InputError("'" + dir + "' exists already (another run?)");
+    throw InputError("cannot create directory '" + dir + "': " + os_error(err));
+  }
+  const std::string marker = (fs::path(dir) / kOwnedMarker).string();
+  std::FILE* f = std::fopen(marker.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot create '" + marker + "': " + os_error(errno));
+  std::fprintf(f, "made by pipewalker %s (pid %ld); pipewalker empties and removes only directories holding this file\n",
+               PIPEWALKER_VERSION, static_cast<long>(::getpid()));
+  const bool bad = std::fclose(f) != 0;
+  if (bad) throw std::runtime_error("cannot write '" + marker + "': " + os_error(errno));
+  if (auto why = fsync_path(dir, true); !why.empty()) throw std::runtime_error("cannot write '" + dir + "': " + why);
+}
+
+bool is_owned_directory(const std::string& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir, ec) && fs::is_regular_file(fs::path(dir) / kOwnedMarker, ec);
+}
+
+void require_owned_directory(const std::string& dir, std::string_view action) {
+  std::error_code ec;
+  const std::string act(action);
+  const bool link = fs::is_symlink(dir, ec);
+  std::string what = "'" + dir + "'";
+  if (link) {
+    const fs::path target = fs::read_symlink(dir, ec);
+    what += " (a symlink to '" + target.string() + "')";
+  }
+  if (!fs::exists(dir, ec))
+    throw InputError(what + " does not lead to a directory: refusing to " + act + " it");
+  if (!fs::is_directory(dir, ec)) throw InputError(what + " is not a directory: refusing to " + act + " it");
+  if (!is_owned_directory(dir))
+    throw InputError(what + " was not made by pipewalker (it holds no " + std::string(kOwnedMarker) +
+                     " file): refusing to " + act + " it; move it away or choose another output with -o");
+}
+
+void empty_owned_directory(const std::string& dir, const std::vector<std::string>& keep) {
+  require_owned_directory(dir, "empty");
+  std::vector<fs::path> doomed;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name == kOwnedMarker) continue;
+    bool kept = false;
+    for (const auto& k : keep) kept = kept || k == name;
+    if (!kept) doomed.push_back(e.path());
+  }
+  for (const auto& p : doomed) fs::remove_all(p);  // a symlink inside: the link only
+}
+
+void remove_owned_directory(const std::string& dir) {
+  require_owned_directory(dir, "remove");
+  std::error_code ec;
+  const bool link = fs::is_symlink(dir, ec);
+  const fs::path real = link ? fs::canonical(dir) : fs::path(dir);
+  empty_owned_directory(real.string());
+  fs::remove(real / kOwnedMarker);  // the marker last: an interrupted removal stays recognisable
+  fs::remove(real);
+  if (link) fs::remove(dir);
+}
+
+// --- partial files -------------------------------------------------------------------------------
+
+std::string part_file_path(const std::string& output) { return output + ".part-" + std::to_string(::getpid()); }
+
+std::vector<std::string> remove_stale_part_files(const std::string& output) {
+  std::vector<std::string> removed;
+  const fs::path dir = directory_of(output);
+  const std::string prefix = fs::path(output).filename().string() + ".part-";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask)
+    std::error_code rec;
+    const fs::path p = dir / name;
+    if (fs::is_regular_file(fs::symlink_status(p, rec)) && fs::remove(p, rec)) removed.push_back(p.string());
+  }
+  return removed;
+}
+
+}  // namespace pw

@@ -1,0 +1,78 @@
+// pipewalker/io/output_safety.hpp — what pipewalker may write, replace and delete.
+//
+// Every output is checked before any computing (check_output_path): not empty, not a directory,
+// not ending in '/', not one of the run's inputs (same inode or same resolved path), and in a
+// directory that can be written (the OS's reason otherwise). The final commit (commit_file) cannot
+// replace a file that appeared meanwhile unless replacing was asked for: renameat2 with
+// RENAME_NOREPLACE (link() + unlink() where the file system lacks it) instead of a check followed by
+// rename(). Directories pipewalker makes (OUT.chunks) carry a marker file; one without it — or a
+// symlink whose target lacks it — is never emptied or removed. Partial files OUT.part-PID of
+// processes that no longer exist are removed by the next run for the same output.
+// Every refusal is an InputError (exit 2) naming the path.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/job.hpp"
+
+namespace pw {
+
+// The final file exists and was not to be replaced (another writer finished first).
+class OutputExistsError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// An input of a run, for the message: {"job file", "j.toml"}, {"--from file", "s.h5"}, {"shard", ...}.
+struct InputFile {
+  std::string what, path;
+};
+
+// Refuses an output path that is empty, ends in '/', is a directory, is the same file as any of
+// `inputs` (with or without --force), or whose directory (the nearest existing ancestor, when
+// the directory is still to be made) is not writable. `what` names the output in messages.
+void check_output_path(const std::string& output, const std::vector<InputFile>& inputs,
+                       std::string_view what = "output");
+
+// Whether two paths name the same file: same device and inode when both exist, else the same
+// absolute, normalised path with symlinks of existing parts resolved.
+bool same_file(const std::string& a, const std::string& b);
+
+// Makes `tmp` durable and moves it to `path`: fsync(tmp), then rename (replace) or
+// renameat2(RENAME_NOREPLACE) (no replace; OutputExistsError if `path` exists, `tmp` left for
+// the caller to remove), then fsync of the directory.
+void commit_file(const std::string& tmp, const std::string& path, bool replace);
+
+// --- directories pipewalker owns ---------------------------------------------------------------
+
+// Name of the marker file in every directory pipewalker creates.
+inline constexpr std::string_view kOwnedMarker = ".pipewalker-owned";
+
+// Creates `dir` (and missing parents) with the marker file. `dir` must not exist.
+void create_owned_directory(const std::string& dir);
+
+// Whether `dir` (a directory, or a symlink to one) holds the marker file.
+bool is_owned_directory(const std::string& dir);
+
+// Throws InputError unless `dir` is a directory pipewalker created (marker present): "'DIR' was
+// not created by pipewalker (no .pipewalker-owned in it): refusing to ACTION it; ...".
+void require_owned_directory(const std::string& dir, std::string_view action);
+
+// Removes every entry of an owned `dir` except the marker and those named in `keep`.
+void empty_owned_directory(const std::string& dir, const std::vector<std::string>& keep = {});
+
+// Removes an owned `dir` and its contents (a symlink: the link and its target's contents).
+void remove_owned_directory(const std::string& dir);
+
+// --- partial files ---------------------------------------------------------------------------
+
+// The partial file of this process for `output`: OUTPUT.part-<pid>.
+std::string part_file_path(const std::string& output);
+
+// Removes OUTPUT.part-PID files whose process PID no longer exists; never a live process's.
+// Returns the paths removed.
+std::vector<std::string> remove_stale_part_files(const std::string& output);
+
+}  // namespace pw

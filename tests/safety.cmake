@@ -1,0 +1,12 @@
+# safety (issue 10): what pipewalker may write, replace and delete (io/output_safety), the
+# resolved-job fingerprint (io/fingerprint), job-file messages; and the same end to end.
+pipewalker_add_test(safety_tests
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/safety_test.cpp
+  LIBS pipewalker::io)
+
+if(TARGET pipewalker)
+  pipewalker_add_test(safety_cli_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/safety_cli_test.cpp
+    LIBS pipewalker::io nlohmann_json::nlohmann_json)
+  add_dependencies(safety_cli_tests pipewalker)
+endif()

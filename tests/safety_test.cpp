@@ -1,0 +1,281 @@
+// io/output_safety and io/fingerprint: what pipewalker may write, replace and delete, and what a
+// result was computed from. Unit tests on real files in a scratch directory.
+#include <sys/mount.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/parameters.hpp"
+#include "io/fingerprint.hpp"
+#include "io/job.hpp"
+#include "io/output_safety.hpp"
+
+namespace pw {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Safety : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pw-safety-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  static std::string read(const std::string& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  }
+  fs::path dir_;
+};
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// ---- output paths -----------------------------------------------------------------------------
+
+TEST_F(Safety, OutputPathRefusals) {
+  const std::string job = write("job.toml", "robot.l2 = 0.2\n");
+  EXPECT_NE(error_of([&] { check_output_path("", {{"job file", job}}); }).find("empty"), std::string::npos);
+  EXPECT_NE(error_of([&] { check_output_path(path("sub/"), {{"job file", job}}); }).find("ends in '/'"), std::string::npos);
+  EXPECT_NE(error_of([&] { check_output_path(dir_.string(), {{"job file", job}}); }).find("is a directory"), std::string::npos);
+  // The job itself, by another spelling, through a symlink and through a hard link.
+  EXPECT_NE(error_of([&] { check_output_path(job, {{"job file", job}}); }).find("is the job file"), std::string::npos);
+  EXPECT_NE(error_of([&] { check_output_path((dir_ / "." / "job.toml").string(), {{"job file", job}}); }).find("is the job file"),
+            std::string::npos);
+  fs::create_symlink(job, path("link.toml"));
+  fs::create_hard_link(job, path("hard.toml"));
+  EXPECT_NE(error_of([&] { check_output_path(path("link.toml"), {{"job file", job}}); }).find("is the job file"), std::string::npos);
+  EXPECT_NE(error_of([&] { check_output_path(path("hard.toml"), {{"shard", ""}, {"job file", job}}); }).find("is the job file"), std::string::npos);
+  // Under a regular file: the OS's reason.
+  EXPECT_NE(error_of([&] { check_output_path(path("job.toml/out.h5"), {}); }).find("Not a directory"), std::string::npos);
+  // Allowed: a new file, a file in directories still to be made, an existing non-input file.
+  EXPECT_EQ(error_of([&] { check_output_path(path("out.h5"), {{"job file", job}}); }), "");
+  EXPECT_EQ(error_of([&] { check_output_path(path("a/b/out.h5"), {{"job file", job}}); }), "");
+  EXPECT_EQ(error_of([&] { check_output_path(write("old.h5", "x"), {{"job file", job}}); }), "");
+  EXPECT_EQ(read(job), "robot.l2 = 0.2\n");
+}
+
+// A read-only file system refuses even root: the reason is the OS's.
+TEST_F(Safety, ReadOnlyDirectoryRefusedWithTheReason) {
+  const std::string ro = path("ro");
+  fs::create_directories(ro);
+  if (::mount("tmpfs", ro.c_str(), "tmpfs", MS_RDONLY, "size=64k") != 0) {
+    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true") FAIL() << "cannot mount a tmpfs under CI";
+    GTEST_SKIP() << "cannot mount a read-only tmpfs here (not root?)";
+  }
+  const std::string e1 = error_of([&] { check_output_path(ro + "/out.h5", {}); });
+  const std::string e2 = error_of([&] { check_output_path(ro + "/new/dir/out.h5", {}); });
+  ::umount(ro.c_str());
+  EXPECT_NE(e1.find("Read-only file system"), std::string::npos) << e1;
+  EXPECT_NE(e1.find(ro), std::string::npos) << e1;
+  EXPECT_NE(e2.find("Read-only file system"), std::string::npos) << e2;
+}
+
+// ---- the final commit ---------------------------------------------------------------------------
+
+TEST_F(Safety, CommitDoesNotReplaceAFileThatAppeared) {
+  const std::string out = path("out.h5");
+  const std::string tmp = write("out.h5.part-1", "mine");
+  write("out.h5", "theirs");  // another writer finished first
+  EXPECT_THROW(commit_file(tmp, out, false), OutputExistsError);
+  EXPECT_EQ(read(out), "theirs");
+  EXPECT_EQ(read(tmp), "mine");  // left for the caller to remove
+  commit_file(tmp, out, true);   // --force
+  EXPECT_EQ(read(out), "mine");
+  EXPECT_FALSE(fs::exists(tmp));
+  const std::string tmp2 = write("new.h5.part-1", "new");
+  commit_file(tmp2, path("new.h5"), false);
+  EXPECT_EQ(read(path("new.h5")), "new");
+  EXPECT_FALSE(fs::exists(tmp2));
+}
+
+// ---- directories pipewalker owns ----------------------------------------------------------------
+
+TEST_F(Safety, DirectoriesWithoutTheMarkerAreNeverEmptied) {
+  const std::string mine = path("res.h5.chunks");
+  create_owned_directory(mine);
+  EXPECT_TRUE(is_owned_directory(mine));
+  write("res.h5.chunks/chunk-00000000.h5", "x");
+  write("res.h5.chunks/LOCK", "");
+  empty_owned_directory(mine, {"LOCK"});
+  EXPECT_TRUE(fs::exists(path("res.h5.chunks/LOCK")));
+  EXPECT_FALSE(fs::exists(path("res.h5.chunks/chunk-00000000.h5")));
+  EXPECT_TRUE(is_owned_directory(mine));
+  remove_owned_directory(mine);
+  EXPECT_FALSE(fs::exists(mine));
+
+  // The user's directory: refused, named, untouched.
+  const std::string theirs = path("other.h5.chunks");
+  fs::create_directories(theirs);
+  write("other.h5.chunks/notes.txt", "x");
+  const std::string e = error_of([&] { empty_owned_directory(theirs); });
+  EXPECT_NE(e.find(theirs), std::string::npos) << e;
+  EXPECT_NE(e.find("not made by pipewalker"), std::string::npos) << e;
+  EXPECT_NE(error_of([&] { remove_owned_directory(theirs); }), "");
+  EXPECT_EQ(read(path("other.h5.chunks/notes.txt")), "x");
+
+  // A symlink to the user's directory: its target is left intact.
+  fs::create_directory_symlink(theirs, path("link.h5.chunks"));
+  const std::string el = error_of([&] { remove_owned_directory(path("link.h5.chunks")); });
+  EXPECT_NE(el.find("symlink"), std::string::npos) << el;
+  EXPECT_NE(error_of([&] { empty_owned_directory(path("link.h5.chunks")); }), "");
+  EXPECT_EQ(read(path("other.h5.chunks/notes.txt")), "x");
+  EXPECT_TRUE(fs::is_symlink(path("link.h5.chunks")));
+  // An existing path is not taken over.
+  EXPECT_NE(error_of([&] { create_owned_directory(theirs); }), "");
+}
+
+// ---- partial files --------------------------------------------------------------------------------
+
+TEST_F(Safety, StalePartFilesOfDeadProcessesOnly) {
+  const std::string out = path("out.h5");
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  ::waitpid(dead, nullptr, 0);  // gone: its pid names no process (until reused, which is rare)
+  const pid_t alive = fork();
+  if (alive == 0) {
+    ::pause();
+    _exit(0);
+  }
+  write("out.h5.part-" + std::to_string(dead), "dead");
+  write("out.h5.part-" + std::to_string(alive), "alive");
+  write("out.h5.part-" + std::to_string(::getpid()), "me");
+  write("other.h5.part-" + std::to_string(dead), "another output");
+  write("out.h5.part-x1", "not a pid");
+  const auto removed = remove_stale_part_files(out);
+  ::kill(alive, SIGKILL);
+  ::waitpid(alive, nullptr, 0);
+  ASSERT_EQ(removed.size(), 1u);
+  EXPECT_EQ(removed[0], path("out.h5.part-" + std::to_string(dead)));
+  EXPECT_FALSE(fs::exists(removed[0]));
+  EXPECT_TRUE(fs::exists(path("out.h5.part-" + std::to_string(alive))));
+  EXPECT_TRUE(fs::exists(path("out.h5.part-" + std::to_string(::getpid()))));
+  EXPECT_TRUE(fs::exists(path("other.h5.part-" + std::to_string(dead))));
+  EXPECT_TRUE(fs::exists(path("out.h5.part-x1")));
+  EXPECT_EQ(part_file_path(out), out + ".part-" + std::to_string(::getpid()));
+}
+
+// ---- the fingerprint -----------------------------------------------------------------------------
+
+const char* kJob = R"(# a study
+[robot]
+l2 = 0.2
+[sweep]
+axes = [ { key = "gait.s", values = [0.2, 0.3] } ]
+)";
+
+TEST(Fingerprint, TheResolvedJobNotItsText) {
+  const Job a = parse_job(kJob, "a.toml");
+  // Comments, layout, key order and the path do not count.
+  const Job b = parse_job("sweep.axes = [{key=\"gait.s\",values=[0.2,0.30]}] # moved\nrobot.l2=0.20\n", "b.toml");
+  EXPECT_EQ(resolved_fingerprint(a).hash, resolved_fingerprint(b).hash) << resolved_fingerprint(a).text << "\n"
+                                                                          << resolved_fingerprint(b).text;
+  EXPECT_EQ(resolved_fingerprint(a).text, resolved_fingerprint(b).text);
+  EXPECT_EQ(job_fingerprint(a), resolved_fingerprint(a).hash);
+  // A value given in the file or by --set is the same job; a default written out is too.
+  const Job c = parse_job("[sweep]\naxes = [ { key = \"gait.s\", values = [0.2, 0.3] } ]\n", "c.toml", {"robot.l2=0.2"});
+  EXPECT_EQ(resolved_fingerprint(a).hash, resolved_fingerprint(c).hash);
+  const Job d = parse_job(std::string(kJob) + "[env]\nmu = 1.0\n", "d.toml");
+  EXPECT_EQ(resolved_fingerprint(a).hash, resolved_fingerprint(d).hash);
+  // Any value that changes a result does.
+  for (const char* set : {"robot.l2=0.21", "solver.dv=0.002", "solver.mode=\"scan\"", "solver.kappa=\"minmax\"",
+                          "gait.x2[3]=0.09", "gait.lift=\"max\"", "output.trajectories=\"all\"", "output.best=3",
+                          "sweep.axes=[{key=\"gait.s\",values=[0.2,0.31]}]", "robot.a2=0.1"}) {
+    const Job e = parse_job(kJob, "a.toml", {set});
+    EXPECT_NE(resolved_fingerprint(a).hash, resolved_fingerprint(e).hash) << set;
+  }
+  // So do the format and pipewalker versions.
+  EXPECT_NE(resolved_fingerprint(a).hash, resolved_fingerprint(a, kFileFormatVersion + 1).hash);
+  EXPECT_NE(resolved_fingerprint(a).hash, resolved_fingerprint(a, kFileFormatVersion, "0.0.1").hash);
+}
+
+TEST(Fingerprint, CanonicalTextNamesEverySetting) {
+  const JobFingerprint f = resolved_fingerprint(parse_job(kJob, "a.toml"));
+  for (const auto& p : parameter_table()) {
+    const std::string key(p.key);
+    if (key.find('[') == std::string::npos && find_parameter(key + "[0]")) continue;  // whole-array rows
+    EXPECT_NE(f.text.find("\n" + key + " = "), std::string::npos) << key;
+  }
+  for (const char* k : {"format_version = ", "pipewalker_version = \"" PIPEWALKER_VERSION "\"", "solver.kappa = ",
+                        "solver.mode = ", "sweep.axes[0] = ", "output.trajectories = ", "robot.l2 = 0.2\n",
+                        "robot.a2 = \"default\"", "gait.lift = \"min\""})
+    EXPECT_NE(f.text.find(k), std::string::npos) << k << "\n" << f.text;
+  EXPECT_EQ(f.hash, fingerprint_hash(f.text));
+  EXPECT_EQ(fingerprint_hash(""), 0xcbf29ce484222325ULL);  // FNV-1a 64 offset basis
+}
+
+TEST(Fingerprint, AnotherVersionIsRefusedNamingBoth) {
+  EXPECT_NO_THROW(require_same_version("s.h5", PIPEWALKER_VERSION, kFileFormatVersion, "merge"));
+  const std::string e = error_of([] { require_same_version("s.h5", "0.0.1", kFileFormatVersion, "merge"); });
+  EXPECT_NE(e.find("'s.h5'"), std::string::npos) << e;
+  EXPECT_NE(e.find("pipewalker 0.0.1"), std::string::npos) << e;
+  EXPECT_NE(e.find("pipewalker " PIPEWALKER_VERSION), std::string::npos) << e;
+  EXPECT_NE(e.find("merge"), std::string::npos) << e;
+  EXPECT_NE(error_of([] { require_same_version("s.h5", PIPEWALKER_VERSION, kFileFormatVersion - 1, "resume"); }), "");
+}
+
+// ---- job-file messages (issue 10 item 11) ----------------------------------------------------------
+
+TEST(JobMessages, DuplicateAxisValueNamesFileAndLine) {
+  const std::string e = error_of([] {
+    parse_job("[sweep]\naxes = [\n  { key = \"robot.l2\", values = [0.13, 0.15, 0.13] },\n]\n", "dup.toml");
+  });
+  EXPECT_NE(e.find("dup.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.13 appears twice"), std::string::npos) << e;
+}
+
+// No key a job knows is ever "did you mean" itself, wherever it is misused.
+TEST(JobMessages, NeverSuggestsTheKeyTyped) {
+  for (const char* key : {"solver.mode", "solver.kappa", "output.best", "optimize.method", "title"}) {
+    for (const std::string& text :
+         {"[sweep]\naxes = [ { key = \"" + std::string(key) + "\", values = [1] } ]\n",
+          "[optimize]\nvariables = [ { key = \"" + std::string(key) + "\", lower = 0, upper = 1 } ]\n"}) {
+      const std::string e = error_of([&] { parse_job(text, "j.toml"); });
+      EXPECT_NE(e, "") << text;
+      EXPECT_EQ(e.find("did you mean '" + std::string(key) + "'"), std::string::npos) << e;
+      EXPECT_NE(e.find("not a numeric parameter"), std::string::npos) << e;
+    }
+  }
+  // A typo still gets its suggestion.
+  const std::string e = error_of([] { parse_job("[sweep]\naxes = [ { key = \"robot.l22\", values = [1] } ]\n", "j"); });
+  EXPECT_NE(e.find("did you mean 'robot.l2'"), std::string::npos) << e;
+}
+
+TEST(JobMessages, SetOfASweptKeyIsRefused) {
+  const Job ok = parse_job(kJob, "a.toml", {"robot.l2=0.21"});
+  EXPECT_NO_THROW(refuse_overrides_of_axes(ok));
+  for (const char* set : {"gait.s=0.25", " gait.s = 0.25"}) {
+    const Job j = parse_job(kJob, "a.toml", {set});
+    const std::string e = error_of([&] { refuse_overrides_of_axes(j); });
+    EXPECT_NE(e.find("--set gait.s"), std::string::npos) << e;
+    EXPECT_NE(e.find("[sweep] axis"), std::string::npos) << e;
+  }
+  const Job arr = parse_job("[sweep]\naxes = [ { key = \"gait.x2[1]\", values = [0.05, 0.1] } ]\n", "b.toml",
+                            {"gait.x2=0.07"});
+  EXPECT_NE(error_of([&] { refuse_overrides_of_axes(arr); }), "");
+}
+
+}  // namespace
+}  // namespace pw
