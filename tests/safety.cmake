@@ -10,3 +10,9 @@ if(TARGET pipewalker)
     LIBS pipewalker::io nlohmann_json::nlohmann_json)
   add_dependencies(safety_cli_tests pipewalker)
 endif()
+
+if(TARGET pipewalker::sweep)
+  pipewalker_add_test(progress_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/progress_test.cpp
+    LIBS pipewalker::sweep)
+endif()

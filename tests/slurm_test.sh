@@ -311,6 +311,11 @@ expect_completed "$m3" "merge after resubmission"
 grep -q "^resuming: [1-9][0-9]* chunk files" "$tmp"/run2/logs/sweep-"${a3}"_2.out ||
   fail "resubmitted task 2 did not resume from kept chunks: $(cat "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
 log "task 2 resumed: $(grep '^resuming' "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
+# The Slurm log keeps pipewalker's progress: the start line and the closing designs/s line.
+grep -q "^sweep shard 2/4: .* designs in .* chunks.*threads" "$tmp"/run2/logs/sweep-"${a3}"_2.out ||
+  fail "no progress start line in the Slurm log: $(cat "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
+grep -q "^sweep shard 2/4: .* designs (.*%), .* designs/s" "$tmp"/run2/logs/sweep-"${a3}"_2.out ||
+  fail "no progress line (rate) in the Slurm log: $(cat "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
 $python "$tmp/compare.py" "$tmp/ref.h5" "$tmp/run2/slurmtest.h5" || fail "merged file after cancel+resubmit differs from the one-process file"
 
 # ---- 4. merge refusals -------------------------------------------------------------------------

@@ -4,7 +4,9 @@
 #   sbatch --array=1-N sweep-array.sbatch JOB.toml OUTDIR N [PIPEWALKER] [-- SWEEP_ARGS...]
 #
 # Task K runs
-#   pipewalker sweep JOB.toml --shard K/N --resume -o OUTDIR/shard-K-of-N.h5 --quiet -j $SLURM_CPUS_PER_TASK
+#   pipewalker sweep JOB.toml --shard K/N --resume -o OUTDIR/shard-K-of-N.h5 -j $SLURM_CPUS_PER_TASK
+# Its progress goes to the task's Slurm log (no terminal there): a start line (designs, chunks,
+# threads), then done/total, rate and ETA every PIPEWALKER_PROGRESS_SECONDS (default 10 s).
 # Instead of arguments, the environment may give PW_JOB, PW_OUTDIR, PW_NSHARDS, PW_EXE
 # (sbatch --export=ALL,PW_JOB=...,...); arguments win. PIPEWALKER defaults to PW_EXE, else
 # `pipewalker` on PATH. SWEEP_ARGS go to `pipewalker sweep` (e.g. --set solver.dv=0.0005).
@@ -57,7 +59,7 @@ mkdir -p "$outdir" || die "cannot create output directory '$outdir'"
 threads=${SLURM_CPUS_PER_TASK:-$(nproc)}
 out=$outdir/shard-$k-of-$nshards.h5
 chunks=$out.chunks
-cmd=("$exe" sweep "$job" --shard "$k/$nshards" --resume -o "$out" --quiet -j "$threads" "${extra[@]}")
+cmd=("$exe" sweep "$job" --shard "$k/$nshards" --resume -o "$out" -j "$threads" "${extra[@]}")
 
 echo "pipewalker sweep shard $k/$nshards: array job ${SLURM_ARRAY_JOB_ID:-?} task $k (job ${SLURM_JOB_ID:-?}) on $(hostname -s), $threads CPUs, $(date -u +%FT%TZ)"
 if [[ -e $out && ! -d $chunks ]]; then
