@@ -19,7 +19,6 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX HL)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings for the project's own targets only.
 add_library(pipewalker_warnings INTERFACE)
