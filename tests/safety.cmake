@@ -12,7 +12,7 @@ if(TARGET pipewalker)
 endif()
 
 if(TARGET pipewalker::sweep)
-  pipewalker_add_test(progress_tests
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/progress_test.cpp
+  pipewalker_add_test(safety_sweep_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/progress_test.cpp ${CMAKE_CURRENT_LIST_DIR}/manifest_test.cpp
     LIBS pipewalker::sweep)
 endif()
