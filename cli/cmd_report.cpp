@@ -1,7 +1,9 @@
 // pipewalker report OUT.h5 [--csv] — a sweep file as a table in the paper's layout.
 //   1 axis: key and V. 2 axes: rows = first axis, columns = second, '-' infeasible (Tables 1, 2).
 //   3 axes: for each value of the first axis, the best V over the other two and where (Table 3).
-//   More axes: one row per design. --csv: long form (key columns, then V; empty V infeasible).
+//   More axes: one row per design, saying so. --csv, any number of axes: the long form, one row
+//   per design: axis values, V, V_exact, status, binding leg, joint, condition and phase (empty
+//   where none), quoted as RFC 4180 asks.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -10,6 +12,7 @@
 
 #include "cli/commands.hpp"
 #include "io/job.hpp"
+#include "io/sweep_fields.hpp"
 #include "io/sweep_file.hpp"
 
 namespace pw::cli {
@@ -54,40 +57,79 @@ void print_table(const std::vector<std::vector<std::string>>& rows) {
   }
 }
 
+// One CSV field, quoted as RFC 4180 asks when it holds a comma, quote, line break or edge space.
+std::string csv_field(const std::string& v) {
+  const bool quote = v.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!v.empty() && (v.front() == ' ' || v.back() == ' '));
+  if (!quote) return v;
+  std::string q = "\"";
+  for (char ch : v) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
 void print_csv(const std::vector<std::vector<std::string>>& rows) {
   for (const auto& r : rows) {
     std::string line;
-    for (std::size_t j = 0; j < r.size(); ++j) line += (j ? "," : "") + r[j];
+    for (std::size_t j = 0; j < r.size(); ++j) line += (j ? "," : "") + csv_field(r[j]);
     std::printf("%s\n", line.c_str());
   }
 }
 
+// The word of a code (flag table), "" for "none".
+std::string word(const FlagTable& t, int code) {
+  for (std::size_t i = 0; i < t.values.size(); ++i)
+    if (t.values[i] == code) return t.meanings[i] == "none" ? std::string() : t.meanings[i];
+  return std::to_string(code);
+}
+
+// Long form: every design (C order) with its axis values, V, V_exact, status and binding limit.
+std::vector<std::vector<std::string>> long_form(const SweepFileContents& f) {
+  const SweepColumns& c = f.columns;
+  const FlagTable status = status_flags(), joint = joint_flags(), condition = condition_flags();
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> head;
+  for (const auto& a : f.axes) head.push_back(a.key);
+  for (const char* h : {"V", "V_exact", "status", "binding_leg", "binding_joint", "binding_condition", "binding_phase"})
+    head.emplace_back(h);
+  rows.push_back(head);
+  auto opt = [](double v) { return std::isfinite(v) ? num(v) : std::string(); };
+  const std::size_t d = f.axes.size();
+  std::vector<std::size_t> idx(d, 0);
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    std::vector<std::string> r;
+    for (std::size_t j = 0; j < d; ++j) r.push_back(num(f.axes[j].values[idx[j]]));
+    r.push_back(opt(c.V[k]));
+    r.push_back(opt(c.V_exact[k]));
+    r.push_back(word(status, c.status[k]));
+    r.push_back(c.binding_leg[k] > 0 ? std::to_string(c.binding_leg[k]) : std::string());
+    r.push_back(word(joint, c.binding_joint[k]));
+    r.push_back(word(condition, c.binding_condition[k]));
+    r.push_back(opt(c.binding_phase[k]));
+    rows.push_back(r);
+    for (std::size_t j = d; j-- > 0;) {
+      if (++idx[j] < f.axes[j].values.size()) break;
+      idx[j] = 0;
+    }
+  }
+  return rows;
+}
+
 void run(const ReportOptions& o) {
-  const SweepFileContents f = read_sweep_file(o.file);
+  const SweepFileContents f = read_sweep_file(o.file);  // verified: checksums and domains
+  const std::vector<double>& V = f.columns.V;
   const std::size_t d = f.axes.size();
   std::size_t n = 1;
   for (const auto& a : f.axes) n *= a.values.size();
-  if (d == 0 || f.V.size() != n) throw InputError(o.file + ": V does not match the axes");
+  if (d == 0 || V.size() != n) throw InputError(o.file + ": V does not match the axes");
+  if (o.csv) {
+    print_csv(long_form(f));
+    return;
+  }
   std::vector<std::vector<std::string>> rows;
-  auto csv_v = [](double v) { return std::isfinite(v) ? num(v) : std::string(); };
-
-  if (d == 3) {
-    // Best V over axes 2, 3 for each value of axis 1 (ties: first in grid order).
-    const std::size_t n1 = f.axes[0].values.size(), n2 = f.axes[1].values.size(), n3 = f.axes[2].values.size();
-    rows.push_back({f.axes[0].key, f.axes[1].key, f.axes[2].key, "V"});
-    for (std::size_t i = 0; i < n1; ++i) {
-      std::size_t best = n;
-      for (std::size_t k = i * n2 * n3; k < (i + 1) * n2 * n3; ++k)
-        if (std::isfinite(f.V[k]) && (best == n || f.V[k] > f.V[best])) best = k;
-      if (best == n) {
-        rows.push_back({num(f.axes[0].values[i]), o.csv ? "" : "-", o.csv ? "" : "-", o.csv ? "" : "-"});
-      } else {
-        const std::size_t r = best - i * n2 * n3;
-        rows.push_back({num(f.axes[0].values[i]), num(f.axes[1].values[r / n3]), num(f.axes[2].values[r % n3]),
-                        o.csv ? csv_v(f.V[best]) : v3(f.V[best])});
-      }
-    }
-  } else if (d == 2 && !o.csv) {
+  if (d == 1) {
+    rows.push_back({f.axes[0].key, "V"});
+    for (std::size_t i = 0; i < n; ++i) rows.push_back({num(f.axes[0].values[i]), v3(V[i])});
+  } else if (d == 2) {
     const auto& a = f.axes[0];
     const auto& b = f.axes[1];
     std::vector<std::string> head{a.key + " \\ " + b.key};
@@ -95,36 +137,43 @@ void run(const ReportOptions& o) {
     rows.push_back(head);
     for (std::size_t i = 0; i < a.values.size(); ++i) {
       std::vector<std::string> r{num(a.values[i])};
-      for (std::size_t j = 0; j < b.values.size(); ++j) r.push_back(v3(f.V[i * b.values.size() + j]));
+      for (std::size_t j = 0; j < b.values.size(); ++j) r.push_back(v3(V[i * b.values.size() + j]));
       rows.push_back(r);
     }
-  } else {
-    // Long form: one row per design, C order.
-    std::vector<std::string> head;
-    for (const auto& a : f.axes) head.push_back(a.key);
-    head.push_back("V");
-    rows.push_back(head);
-    std::vector<std::size_t> idx(d, 0);
-    for (std::size_t k = 0; k < n; ++k) {
-      std::vector<std::string> r;
-      for (std::size_t j = 0; j < d; ++j) r.push_back(num(f.axes[j].values[idx[j]]));
-      r.push_back(o.csv ? csv_v(f.V[k]) : v3(f.V[k]));
-      rows.push_back(r);
-      for (std::size_t j = d; j-- > 0;) {
-        if (++idx[j] < f.axes[j].values.size()) break;
-        idx[j] = 0;
+  } else if (d == 3) {
+    // Best V over axes 2, 3 for each value of axis 1 (ties: first in grid order), as Table 3.
+    std::printf("best V [m/s] over %s and %s for each %s ('-': none feasible)\n", f.axes[1].key.c_str(),
+                f.axes[2].key.c_str(), f.axes[0].key.c_str());
+    const std::size_t n1 = f.axes[0].values.size(), n2 = f.axes[1].values.size(), n3 = f.axes[2].values.size();
+    rows.push_back({f.axes[0].key, f.axes[1].key, f.axes[2].key, "V"});
+    for (std::size_t i = 0; i < n1; ++i) {
+      std::size_t best = n;
+      for (std::size_t k = i * n2 * n3; k < (i + 1) * n2 * n3; ++k)
+        if (std::isfinite(V[k]) && (best == n || V[k] > V[best])) best = k;
+      if (best == n) {
+        rows.push_back({num(f.axes[0].values[i]), "-", "-", "-"});
+      } else {
+        const std::size_t r = best - i * n2 * n3;
+        rows.push_back({num(f.axes[0].values[i]), num(f.axes[1].values[r / n3]), num(f.axes[2].values[r % n3]), v3(V[best])});
       }
     }
+  } else {
+    std::printf("%zu axes: one row per design (C order, last axis fastest), V [m/s] ('-': infeasible); "
+                "report --csv gives every field\n", d);
+    const auto all = long_form(f);
+    for (const auto& r : all) rows.push_back(std::vector<std::string>(r.begin(), r.begin() + std::ptrdiff_t(d + 1)));
+    for (std::size_t k = 1; k < rows.size(); ++k)
+      if (rows[k][d].empty()) rows[k][d] = "-";
+      else rows[k][d] = v3(V[k - 1]);
   }
-  if (o.csv) print_csv(rows);
-  else print_table(rows);
+  print_table(rows);
 }
 
 const CommandRegistration registration(40, "report", [](CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* cmd = app.add_subcommand("report", "Print a sweep file as a table in the paper's layout (V in m/s)");
   cmd->add_option("file", o->file, "Sweep HDF5 file (pipewalker sweep or merge)")->required();
-  cmd->add_flag("--csv", o->csv, "Comma-separated long form: axis columns then V (empty where infeasible)");
+  cmd->add_flag("--csv", o->csv, "Comma-separated long form: axis values, V, V_exact, status, binding leg/joint/condition/phase");
   cmd->callback([o] { run(*o); });
 });
 

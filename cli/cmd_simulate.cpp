@@ -56,7 +56,7 @@ void run_simulate(const SimulateOptions& o) {
                  std::string(condition_name(static_cast<LimitCondition>(limits.condition))).c_str(),
                  double(limits.sample) / double(model.design.solver.samples));
 
-  write_file_atomically(o.output, o.force, [&](H5::H5File& file) {
+  write_file_atomically(o.output, o.force, [&](hid_t file) {
     write_common_attributes(file, "step", job);
     write_step(file, model, step);
   });

@@ -6,11 +6,10 @@
 #include <string>
 #include <vector>
 
-#include <H5Cpp.h>
-
 #include "core/model.hpp"
 #include "core/speed_limit.hpp"
 #include "core/step.hpp"
+#include "io/hdf5.hpp"
 #include "io/job.hpp"
 
 namespace pw {
@@ -47,12 +46,13 @@ struct OptimumRecord {
   std::vector<std::int64_t> start_evaluations;
   std::vector<double> history_V_exact;  // every evaluation of every start, NaN where infeasible
   std::vector<std::int64_t> history_start;  // its start (0-based)
+  std::vector<std::vector<double>> history_points;  // the design vector of each evaluation (or empty)
   std::string starts_from;              // "job" or the sweep file's path
 };
 
 // /optimum into `file` (attributes, datasets and the group /optimum/step holding `step`, the
 // step of `model` at speed V, when `step` is given).
-void write_optimum(H5::H5File& file, const OptimumRecord& record, const Model& model, const StepTrajectory* step);
+void write_optimum(hid_t file, const OptimumRecord& record, const Model& model, const StepTrajectory* step);
 
 // A whole "optimize" file, atomically (refuses an existing `path` unless force).
 void write_optimize_file(const std::string& path, bool force, const Job& job, const OptimumRecord& record,

@@ -5,140 +5,23 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <numeric>
 #include <stdexcept>
 #include <system_error>
 
-#include <hdf5_hl.h>
-
 #include "core/parameters.hpp"
+#include "io/sweep_fields.hpp"
 
 namespace pw {
 
-// --- types --------------------------------------------------------------------------------------
-
-#define PW_H5_TYPE(T, FILE_TYPE, MEM_TYPE)                              \
-  template <>                                                           \
-  const H5::PredType& h5_file_type<T>() { return H5::PredType::FILE_TYPE; } \
-  template <>                                                           \
-  const H5::PredType& h5_mem_type<T>() { return H5::PredType::MEM_TYPE; }
-PW_H5_TYPE(double, IEEE_F64LE, NATIVE_DOUBLE)
-PW_H5_TYPE(float, IEEE_F32LE, NATIVE_FLOAT)
-PW_H5_TYPE(std::int8_t, STD_I8LE, NATIVE_INT8)
-PW_H5_TYPE(std::int16_t, STD_I16LE, NATIVE_INT16)
-PW_H5_TYPE(std::int32_t, STD_I32LE, NATIVE_INT32)
-PW_H5_TYPE(std::int64_t, STD_I64LE, NATIVE_INT64)
-PW_H5_TYPE(std::uint8_t, STD_U8LE, NATIVE_UINT8)
-PW_H5_TYPE(std::uint16_t, STD_U16LE, NATIVE_UINT16)
-PW_H5_TYPE(std::uint32_t, STD_U32LE, NATIVE_UINT32)
-PW_H5_TYPE(std::uint64_t, STD_U64LE, NATIVE_UINT64)
-#undef PW_H5_TYPE
-
-// --- attributes ---------------------------------------------------------------------------------
-
-namespace {
-
-H5::Attribute fresh_attribute(H5::H5Object& object, const std::string& name, const H5::DataType& type,
-                              const H5::DataSpace& space) {
-  if (object.attrExists(name)) object.removeAttr(name);
-  return object.createAttribute(name, type, space);
-}
-
-H5::StrType utf8_string_type() {
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  type.setCset(H5T_CSET_UTF8);
-  return type;
-}
-
-}  // namespace
-
-void set_string_attribute(H5::H5Object& object, const std::string& name, std::string_view value) {
-  H5::StrType type = utf8_string_type();
-  H5::Attribute attr = fresh_attribute(object, name, type, H5::DataSpace(H5S_SCALAR));
-  attr.write(type, std::string(value));
-}
-
-void set_double_attribute(H5::H5Object& object, const std::string& name, double value) {
-  H5::Attribute attr = fresh_attribute(object, name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR));
-  attr.write(H5::PredType::NATIVE_DOUBLE, &value);
-}
-
-void set_int_attribute(H5::H5Object& object, const std::string& name, std::int64_t value) {
-  H5::Attribute attr = fresh_attribute(object, name, H5::PredType::STD_I64LE, H5::DataSpace(H5S_SCALAR));
-  attr.write(H5::PredType::NATIVE_INT64, &value);
-}
-
-void set_double_array_attribute(H5::H5Object& object, const std::string& name, std::span<const double> values) {
-  hsize_t n = values.size();
-  H5::Attribute attr = fresh_attribute(object, name, H5::PredType::IEEE_F64LE, H5::DataSpace(1, &n));
-  attr.write(H5::PredType::NATIVE_DOUBLE, values.data());
-}
-
-void set_int_array_attribute(H5::H5Object& object, const std::string& name, std::span<const std::int64_t> values) {
-  hsize_t n = values.size();
-  H5::Attribute attr = fresh_attribute(object, name, H5::PredType::STD_I64LE, H5::DataSpace(1, &n));
-  attr.write(H5::PredType::NATIVE_INT64, values.data());
-}
-
-// --- datasets and dimension scales ---------------------------------------------------------------
-
-template <class T>
-H5::DataSet write_dataset(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
-                          const T* data, std::string_view units, std::string_view description,
-                          const H5::DSetCreatPropList& plist) {
-  H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
-  H5::DataSet ds = group.createDataSet(name, h5_file_type<T>(), space, plist);
-  hsize_t count = std::accumulate(dims.begin(), dims.end(), hsize_t{1}, std::multiplies<>());
-  if (count > 0) ds.write(data, h5_mem_type<T>());
-  set_string_attribute(ds, "units", units);
-  set_string_attribute(ds, "description", description);
-  return ds;
-}
-
-template <class T>
-H5::DataSet write_coordinate(H5::Group& group, const std::string& name, std::span<const T> values,
-                             std::string_view units, std::string_view description) {
-  H5::DataSet ds = write_dataset<T>(group, name, {values.size()}, values.data(), units, description);
-  if (H5DSset_scale(ds.getId(), name.c_str()) < 0)
-    throw std::runtime_error("HDF5: cannot make '" + name + "' a dimension scale");
-  return ds;
-}
-
-void attach_scale(const H5::DataSet& dataset, const H5::DataSet& scale, unsigned dim) {
-  if (H5DSattach_scale(dataset.getId(), scale.getId(), dim) < 0)
-    throw std::runtime_error("HDF5: cannot attach a dimension scale to dimension " + std::to_string(dim));
-}
-
-void attach_scales(const H5::DataSet& dataset, std::initializer_list<const H5::DataSet*> scales) {
-  unsigned dim = 0;
-  for (const H5::DataSet* s : scales) attach_scale(dataset, *s, dim++);
-}
-
-#define PW_H5_INSTANTIATE(T)                                                                        \
-  template H5::DataSet write_dataset<T>(H5::Group&, const std::string&, const std::vector<hsize_t>&, \
-                                        const T*, std::string_view, std::string_view,               \
-                                        const H5::DSetCreatPropList&);                              \
-  template H5::DataSet write_coordinate<T>(H5::Group&, const std::string&, std::span<const T>,      \
-                                           std::string_view, std::string_view);
-PW_H5_INSTANTIATE(double)
-PW_H5_INSTANTIATE(float)
-PW_H5_INSTANTIATE(std::int8_t)
-PW_H5_INSTANTIATE(std::int16_t)
-PW_H5_INSTANTIATE(std::int32_t)
-PW_H5_INSTANTIATE(std::int64_t)
-PW_H5_INSTANTIATE(std::uint8_t)
-PW_H5_INSTANTIATE(std::uint16_t)
-PW_H5_INSTANTIATE(std::uint32_t)
-PW_H5_INSTANTIATE(std::uint64_t)
-#undef PW_H5_INSTANTIATE
-
 // --- design and step ------------------------------------------------------------------------------
 
-void write_design_attributes(H5::H5Object& object, const Model& model) {
+void write_design_attributes(hid_t object, const Model& model) {
   const Design& d = model.design;
   for (const ParameterSpec& p : parameter_table()) {
     std::string key(p.key);
@@ -148,106 +31,103 @@ void write_design_attributes(H5::H5Object& object, const Model& model) {
       if (!e) break;
       elements.push_back(e->get(d));
     }
-    if (elements.empty()) set_double_attribute(object, "design." + key, p.get(d));
-    else set_double_array_attribute(object, "design." + key, elements);
+    if (elements.empty()) h5::set_attr<double>(object, "design." + key, p.get(d));
+    else h5::set_attr_array<double>(object, "design." + key, elements);
   }
   // Derived values (model.hpp): h = rho - d (3.1), the link-2 rod defaults, Delta (3.11).
-  set_double_attribute(object, "design.h", model.h);
-  set_double_attribute(object, "design.lift", model.lift);
-  set_double_attribute(object, "design.a2", model.a2);
-  set_double_attribute(object, "design.b2", model.b2);
-  set_double_attribute(object, "design.I2", model.I2);
-  set_string_attribute(object, "design.solver.kappa", d.solver.kappa == KappaRule::Quarter ? "quarter" : "minmax");
-  set_string_attribute(object, "design.solver.mode", d.solver.mode == SpeedMode::Exact ? "exact" : "scan");
-  set_string_attribute(object, "design.gait.lift_rule",
-                       d.lift_rule == LiftRule::HalfMinClearance   ? "min"
-                       : d.lift_rule == LiftRule::HalfMaxClearance ? "max"
-                                                                   : "fixed");
+  const double derived[kDerivedCount] = {model.h, model.lift, model.a2, model.b2, model.I2};
+  for (std::size_t i = 0; i < kDerivedCount; ++i)
+    h5::set_attr<double>(object, "design." + std::string(kDerivedNames[i]), derived[i]);
+  h5::set_attr(object, "design.solver.kappa", d.solver.kappa == KappaRule::Quarter ? "quarter" : "minmax");
+  h5::set_attr(object, "design.solver.mode", d.solver.mode == SpeedMode::Exact ? "exact" : "scan");
+  h5::set_attr(object, "design.gait.lift_rule",
+               d.lift_rule == LiftRule::HalfMinClearance   ? "min"
+               : d.lift_rule == LiftRule::HalfMaxClearance ? "max"
+                                                           : "fixed");
 }
 
-void write_step(H5::Group& group, const Model& model, const StepTrajectory& step) {
-  const auto n = static_cast<std::size_t>(step.n_samples);
-  const std::size_t per_joint = n * kLegs * 2;
-  if (step.t.size() != n || step.q.size() != per_joint || step.qdot.size() != per_joint ||
-      step.qddot.size() != per_joint || step.torque.size() != per_joint || step.foot.size() != per_joint ||
-      step.reaction.size() != n * kLegs * 3 || step.supporting.size() != n * kLegs)
-    throw std::logic_error("write_step: trajectory arrays do not match n_samples = " + std::to_string(n));
+hid_t StepScales::of(std::string_view dim) const {
+  if (dim == "sample") return sample;
+  if (dim == "leg") return leg;
+  if (dim == "joint") return joint;
+  if (dim == "axis") return axis;
+  if (dim == "component") return component;
+  throw std::logic_error("no step scale " + std::string(dim));
+}
 
-  // Coordinates (dimension scales).
-  std::vector<std::int32_t> sample(n);
+StepScales write_step_scales(hid_t loc, int n_samples) {
+  auto labels = [](const auto& arr) { return std::vector<std::string>(std::begin(arr), std::end(arr)); };
+  std::vector<std::int32_t> sample(static_cast<std::size_t>(n_samples)), legs(static_cast<std::size_t>(kLegs));
   std::iota(sample.begin(), sample.end(), 0);
-  const std::array<std::int32_t, kLegs> legs{1, 2, 3, 4, 5, 6, 7, 8};
-  const std::array<std::int32_t, 2> two{0, 1};
-  const std::array<std::int32_t, 3> three{0, 1, 2};
-  H5::DataSet c_sample = write_coordinate<std::int32_t>(group, "sample", sample, "1", "sample n = 0..samples, t = n T / samples");
-  H5::DataSet c_leg = write_coordinate<std::int32_t>(group, "leg", legs, "1", "leg number 1..8");
-  H5::DataSet c_joint = write_coordinate<std::int32_t>(group, "joint", two, "1", "joint: 0 hip (q1), 1 knee (q2)");
-  set_string_attribute(c_joint, "labels", "hip knee");
-  H5::DataSet c_axis = write_coordinate<std::int32_t>(group, "axis", two, "1", "leg-frame axis: 0 x_i, 1 y_i");
-  set_string_attribute(c_axis, "labels", "x y");
-  H5::DataSet c_comp = write_coordinate<std::int32_t>(group, "component", three, "1",
-                                                      "reaction component: 0 F (along x_i), 1 N (along y_i), 2 Phi (along z_i)");
-  set_string_attribute(c_comp, "labels", "F N Phi");
+  std::iota(legs.begin(), legs.end(), 1);
+  StepScales s;
+  s.sample = h5::write_coordinate<std::int32_t>(loc, "sample", sample, "1", "sample n = 0..samples, t = n T / samples");
+  s.leg = h5::write_coordinate<std::int32_t>(loc, "leg", legs, "1", "leg number 1..8");
+  s.joint = h5::write_string_coordinate(loc, "joint", labels(kJointLabels), "joint: hip (q1), knee (q2)");
+  s.axis = h5::write_string_coordinate(loc, "axis", labels(kAxisLabels), "leg-frame axis: x_i, y_i");
+  s.component = h5::write_string_coordinate(loc, "component", labels(kComponentLabels),
+                                            "reaction component: F (along x_i), N (along y_i), Phi (along z_i)");
+  return s;
+}
 
-  const hsize_t hn = n, hl = kLegs;
-  auto joint_set = [&](const char* name, const std::vector<double>& v, const char* units, const char* desc) {
-    H5::DataSet ds = write_dataset<double>(group, name, {hn, hl, 2}, v.data(), units, desc);
-    attach_scales(ds, {&c_sample, &c_leg, &c_joint});
-  };
-  {
-    H5::DataSet ds = write_dataset<double>(group, "t", {hn}, step.t.data(), "s", "time t = n T / samples");
-    attach_scale(ds, c_sample, 0);
+void write_step(hid_t group, const Model& model, const StepTrajectory& step) {
+  const int n = step.n_samples;
+  const StepScales scales = write_step_scales(group, n);
+#define PW_X(name, type, dims, units, long_name)                                                              \
+  {                                                                                                          \
+    const StepArrayInfo info{#name, #type, dims, units, long_name};                                          \
+    std::vector<hsize_t> shape;                                                                              \
+    std::size_t count = 1;                                                                                   \
+    for (auto d : step_array_shape(info, n)) {                                                               \
+      shape.push_back(d);                                                                                    \
+      count *= d;                                                                                            \
+    }                                                                                                        \
+    if (step.name.size() != count)                                                                           \
+      throw std::logic_error("write_step: " #name " does not match n_samples = " + std::to_string(n));      \
+    h5::Handle ds = h5::write_dataset<type>(group, #name, shape, reinterpret_cast<const type*>(step.name.data()), \
+                                            units, long_name);                                               \
+    const auto dn = split_words(dims);                                                                       \
+    for (unsigned k = 0; k < dn.size(); ++k) h5::attach(ds, scales.of(dn[k]), k);                            \
+    if (std::string_view(#name) != "t") h5::set_attr(ds, "coordinates", "t");                                \
+    if (std::string_view(#name) == "supporting") {                                                           \
+      const std::int8_t flags[2] = {0, 1};                                                                   \
+      h5::set_attr_array<std::int8_t>(ds, "flag_values", flags);                                             \
+      h5::set_attr(ds, "flag_meanings", "swing support");                                                    \
+    }                                                                                                        \
   }
-  joint_set("q", step.q, "rad", "joint angles q1 (hip), q2 (knee, relative) (1.5)");
-  joint_set("qdot", step.qdot, "rad/s", "joint angular velocities");
-  joint_set("qddot", step.qddot, "rad/s^2", "joint angular accelerations");
-  joint_set("torque", step.torque, "N m", "drive torques M1 (hip), M2 (knee) (2.16)");
-  {
-    H5::DataSet ds = write_dataset<double>(group, "foot", {hn, hl, 2}, step.foot.data(), "m",
-                                           "foot position (x_i, y_i) in the leg frame (3.10), (3.11)");
-    attach_scales(ds, {&c_sample, &c_leg, &c_axis});
-  }
-  {
-    H5::DataSet ds = write_dataset<double>(group, "reaction", {hn, hl, 3}, step.reaction.data(), "N",
-                                           "wall force (F, N, Phi) on the foot in the leg frame (4.9)-(4.22)");
-    attach_scales(ds, {&c_sample, &c_leg, &c_comp});
-  }
-  {
-    static_assert(sizeof(unsigned char) == sizeof(std::uint8_t));
-    H5::DataSet ds = write_dataset<std::uint8_t>(group, "supporting", {hn, hl},
-                                                 reinterpret_cast<const std::uint8_t*>(step.supporting.data()), "1",
-                                                 "1 while the leg carries load (support phase), 0 while it swings");
-    const std::array<std::int64_t, 2> flags{0, 1};
-    set_int_array_attribute(ds, "flag_values", flags);
-    set_string_attribute(ds, "flag_meanings", "swing support");
-    attach_scales(ds, {&c_sample, &c_leg});
-  }
-
-  set_double_attribute(group, "speed", step.speed);
-  set_double_attribute(group, "period", step.period);
-  set_double_attribute(group, "step_length", model.design.s);
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  h5::set_attr<double>(group, "speed", step.speed);
+  h5::set_attr<double>(group, "period", step.period);
+  h5::set_attr<double>(group, "step_length", model.design.s);
   write_design_attributes(group, model);
 }
 
 // --- file -----------------------------------------------------------------------------------------
 
-void write_common_attributes(H5::H5File& file, std::string_view kind, const Job& job) {
-  set_string_attribute(file, "pipewalker_version", PIPEWALKER_VERSION);
-  set_string_attribute(file, "kind", kind);
-  set_string_attribute(file, "job_text", job.text);
-  set_string_attribute(file, "job_path", job.path);
+void write_common_attributes(hid_t file, std::string_view kind, const Job& job) {
+  h5::set_attr(file, "Conventions", "CF-1.10");
+  h5::set_attr(file, "pipewalker_version", PIPEWALKER_VERSION);
+  h5::set_attr(file, "kind", kind);
+  h5::set_attr(file, "job_text", job.text);
+  h5::set_attr(file, "job_path", job.path);
   std::string overrides;
   for (std::size_t i = 0; i < job.overrides.size(); ++i) overrides += (i ? "\n" : "") + job.overrides[i];
-  set_string_attribute(file, "job_overrides", overrides);
+  h5::set_attr(file, "job_overrides", overrides);
   char hex[32];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(job_fingerprint(job)));
-  set_string_attribute(file, "job_fingerprint", hex);
+  h5::set_attr(file, "job_fingerprint", hex);
   std::time_t now = std::time(nullptr);
   std::tm utc{};
   gmtime_r(&now, &utc);
   char iso[32];
   std::strftime(iso, sizeof iso, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  set_string_attribute(file, "created_utc", iso);
+  h5::set_attr(file, "created_utc", iso);
+}
+
+void throw_write_error(const std::string& path, const h5::H5Error& e) {
+  if (!e.os_reason().empty()) throw WriteError("cannot write '" + path + "': " + e.os_reason());
+  throw WriteError("cannot write '" + path + "': " + e.what());
 }
 
 namespace {
@@ -293,7 +173,7 @@ class PartFileGuard {
 };
 }  // namespace
 
-void write_file_atomically(const std::string& path, bool force, const std::function<void(H5::H5File&)>& fill) {
+void write_file_atomically(const std::string& path, bool force, const std::function<void(hid_t)>& fill) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(path, ec) && !force) throw InputError("output '" + path + "' exists; use --force to overwrite");
@@ -304,41 +184,48 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
   }
   const std::string part = path + ".part-" + std::to_string(::getpid());
   const PartFileGuard guard(part);
-  H5::Exception::dontPrint();  // errors are reported through the exceptions below
-  bool created = false;
+  h5::Handle file;
   try {
-    H5::H5File file = [&] {
-      try {
-        return H5::H5File(part, H5F_ACC_TRUNC);
-      } catch (const H5::Exception& e) {
-        throw InputError("cannot create output '" + part + "': " + e.getDetailMsg());
-      }
-    }();
-    created = true;
+    file = h5::create_file(part);
+  } catch (const h5::H5Error& e) {
+    if (!e.os_reason().empty()) throw InputError("cannot create output '" + part + "': " + e.os_reason());
+    throw InputError(std::string(e.what()));
+  }
+  try {
     fill(file);
-    file.close();
+    h5::close_file(file, part);  // a failed close: the file is incomplete, never committed
     commit_file(part, path);
-  } catch (const H5::Exception& e) {
-    if (created) fs::remove(part, ec);
-    throw std::runtime_error("HDF5 error while writing '" + path + "': " + e.getFuncName() + ": " + e.getDetailMsg());
+  } catch (const h5::H5Error& e) {
+    file.reset();
+    fs::remove(part, ec);
+    throw_write_error(path, e);
   } catch (...) {
-    if (created) fs::remove(part, ec);
+    file.reset();
+    fs::remove(part, ec);
     throw;
   }
 }
 
 namespace {
+// fsync of a file or directory; the OS's reason on failure.
 void fsync_path(const std::string& path, bool directory) {
   const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
+  if (fd < 0) {
+    if (directory) return;  // some file systems refuse opening directories: nothing to sync
+    throw WriteError("cannot write '" + path + "': " + std::strerror(errno));
+  }
+  const int r = ::fsync(fd);
+  const int err = errno;
   ::close(fd);
+  if (r != 0 && !(directory && (err == EINVAL || err == EBADF)))
+    throw WriteError("cannot write '" + path + "': " + std::strerror(err));
 }
 }  // namespace
 
 void commit_file(const std::string& tmp, const std::string& path) {
   fsync_path(tmp, false);
-  std::filesystem::rename(tmp, path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw WriteError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
   const auto dir = std::filesystem::path(path).parent_path();
   fsync_path(dir.empty() ? "." : dir.string(), true);
 }

@@ -1,77 +1,61 @@
 // pipewalker/io/step_file.hpp — HDF5 output common to every command (io/HDF5_LAYOUT.md).
 //
 // write_step: one step's trajectories into a group. write_common_attributes: the root attributes
-// of every file. write_file_atomically: create a file under a temporary name and rename it into
-// place. The small attribute/dataset/dimension-scale helpers below are for the other writers
-// (sweep, optimize), so that every file follows the same conventions (units, description).
+// of every file. write_file_atomically: create a file under a temporary name, close it (checked)
+// and rename it into place. Everything goes through the C layer of io/hdf5.hpp.
 #pragma once
 
 #include <cstdint>
 #include <functional>
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <H5Cpp.h>
-
 #include "core/model.hpp"
 #include "core/step.hpp"
+#include "io/hdf5.hpp"
 #include "io/job.hpp"
 
 namespace pw {
 
-// The step datasets and group attributes of io/HDF5_LAYOUT.md ("A step") in `group`.
-void write_step(H5::Group& group, const Model& model, const StepTrajectory& step);
+// A write that failed (disk full, quota, I/O error, unwritable directory): the message is one
+// line naming the path and the OS's reason. The CLI exits 1.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The step datasets and group attributes of io/HDF5_LAYOUT.md ("A step") in `group`: the
+// arrays of PW_STEP_ARRAYS over (sample, ...), with the label coordinates.
+void write_step(hid_t group, const Model& model, const StepTrajectory& step);
+
+// The step coordinates `sample` (0..n-1), `leg` (1..8), and the string label coordinates
+// `joint` ("hip", "knee"), `axis` ("x", "y"), `component` ("F", "N", "Phi") in `loc`.
+struct StepScales {
+  h5::Handle sample, leg, joint, axis, component;
+  hid_t of(std::string_view dim) const;
+};
+StepScales write_step_scales(hid_t loc, int n_samples);
 
 // `design.<key>` for every key of core/parameters.hpp (whole-array keys as 4-element arrays),
 // the derived `design.h`, `design.lift`, `design.a2`, `design.b2`, `design.I2`, and the solver's
 // string settings (`design.solver.kappa`, `design.solver.mode`, `design.gait.lift_rule`).
-void write_design_attributes(H5::H5Object& object, const Model& model);
+void write_design_attributes(hid_t object, const Model& model);
 
-// Root attributes of every file: pipewalker_version, kind, job_text, job_path, job_overrides,
-// job_fingerprint (16 hex digits), created_utc.
-void write_common_attributes(H5::H5File& file, std::string_view kind, const Job& job);
+// Root attributes of every file: Conventions ("CF-1.10"), pipewalker_version, kind, job_text,
+// job_path, job_overrides, job_fingerprint (16 hex digits), created_utc.
+void write_common_attributes(hid_t file, std::string_view kind, const Job& job);
 
-// Creates `path + ".part-<pid>"`, calls fill, closes and renames it to `path`. Refuses an
-// existing `path` unless force (InputError); removes the partial file if anything throws.
-// HDF5 C++ exceptions (not std::exception) are rethrown as std::runtime_error.
-void write_file_atomically(const std::string& path, bool force, const std::function<void(H5::H5File&)>& fill);
+// Creates `path + ".part-<pid>"`, calls fill, closes it (a failed close is a failed write) and
+// renames it to `path`. Refuses an existing `path` unless force (InputError); removes the
+// partial file if anything throws. HDF5 errors become WriteError naming `path`.
+void write_file_atomically(const std::string& path, bool force, const std::function<void(hid_t file)>& fill);
 
 // Makes a finished file `tmp` durable and moves it to `path`: fsync, rename, fsync the directory.
+// Throws WriteError with the OS's reason.
 void commit_file(const std::string& tmp, const std::string& path);
 
-// --- helpers ----------------------------------------------------------------------------------
-
-// Attributes (an existing one of the same name is replaced). Strings are variable-length UTF-8.
-void set_string_attribute(H5::H5Object& object, const std::string& name, std::string_view value);
-void set_double_attribute(H5::H5Object& object, const std::string& name, double value);
-void set_int_attribute(H5::H5Object& object, const std::string& name, std::int64_t value);
-void set_double_array_attribute(H5::H5Object& object, const std::string& name, std::span<const double> values);
-void set_int_array_attribute(H5::H5Object& object, const std::string& name, std::span<const std::int64_t> values);
-
-// A dataset of `dims` from contiguous row-major `data`, with `units` and `description`.
-// Element types: double, float, int8/16/32/64, uint8/16/32/64.
-template <class T>
-H5::DataSet write_dataset(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
-                          const T* data, std::string_view units, std::string_view description,
-                          const H5::DSetCreatPropList& plist = H5::DSetCreatPropList::DEFAULT);
-
-// A 1-D coordinate: a dataset made a dimension scale named `name` (H5DSset_scale).
-template <class T>
-H5::DataSet write_coordinate(H5::Group& group, const std::string& name, std::span<const T> values,
-                             std::string_view units, std::string_view description);
-
-// Attaches coordinate `scale` to dimension `dim` of `dataset` (H5DSattach_scale).
-void attach_scale(const H5::DataSet& dataset, const H5::DataSet& scale, unsigned dim);
-
-// Attaches scales[k] to dimension k for every k.
-void attach_scales(const H5::DataSet& dataset, std::initializer_list<const H5::DataSet*> scales);
-
-// The HDF5 file type (little-endian, fixed width) and memory type for T.
-template <class T>
-const H5::PredType& h5_file_type();
-template <class T>
-const H5::PredType& h5_mem_type();
+// Turns an HDF5 error while writing `path` into a WriteError ("cannot write 'path': reason").
+[[noreturn]] void throw_write_error(const std::string& path, const h5::H5Error& e);
 
 }  // namespace pw

@@ -13,6 +13,7 @@
 #include <future>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <queue>
 #include <sstream>
@@ -30,6 +31,7 @@
 #include "core/step.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_file.hpp"
+#include "sweep/design_set.hpp"
 #include "sweep/progress.hpp"
 
 namespace pw {
@@ -47,16 +49,19 @@ const char* trajectories_name(TrajectoryOutput t) {
 
 std::string shard_text(int k, int n) { return n > 0 ? std::to_string(k) + "/" + std::to_string(n) : "1/1"; }
 
-SweepMeta make_meta(const Job& job, const SweepGrid& grid) {
+SweepMeta make_meta(const Job& job, const DesignSet& set) {
   SweepMeta m;
   m.fingerprint = job_fingerprint(job);
-  const ChunkPlan plan = plan_chunks(grid.size(), job.output.trajectories, job.design.solver.samples);
+  const ChunkPlan plan = plan_chunks(set.count(), job.output.trajectories, job.design.solver.samples);
   m.n_designs = plan.n_designs;
   m.chunk_size = plan.chunk_size;
   m.n_chunks = plan.n_chunks;
-  for (const auto& a : grid.axes()) m.axes.push_back({a.key, a.values});
+  m.axes = set.coordinates();
   m.mode = job.design.solver.mode == SpeedMode::Exact ? "exact" : "scan";
   m.trajectories = trajectories_name(job.output.trajectories);
+  m.best = job.output.trajectories == TrajectoryOutput::Best ? job.output.best : 0;
+  m.n_samples = job.design.solver.samples + 1;
+  m.v_max = set.v_max();
   return m;
 }
 
@@ -168,9 +173,25 @@ class DirLock {
 
 // ---- evaluation ----------------------------------------------------------------------------
 
+// The better of two stored designs: higher V, then lower index (the order of "best").
+bool better(double va, std::uint64_t ia, double vb, std::uint64_t ib) { return va > vb || (va == vb && ia < ib); }
+
+// Positions of the `k` best designs of `c` (feasible, V > 0 finite), best first.
+std::vector<std::size_t> best_rows(const SweepColumns& c, std::uint64_t begin, std::size_t k) {
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c.feasible[i] && c.V[i] > 0 && std::isfinite(c.V[i])) rows.push_back(i);
+  const std::size_t take = std::min(k, rows.size());
+  std::partial_sort(rows.begin(), rows.begin() + std::ptrdiff_t(take), rows.end(), [&](std::size_t a, std::size_t b) {
+    return better(c.V[a], begin + a, c.V[b], begin + b);
+  });
+  rows.resize(take);
+  return rows;
+}
+
 struct Evaluator {
   const Job& job;
-  const SweepGrid& grid;
+  const DesignSet& set;
   tbb::task_arena& arena;
   tbb::enumerable_thread_specific<SpeedWorkspace>& workspaces;
   const std::atomic<bool>* stop;
@@ -178,12 +199,22 @@ struct Evaluator {
 
   bool stopped() const { return stop && stop->load(std::memory_order_relaxed); }
 
-  // Evaluates [begin, end) into columns (and, for "all", the steps in index order). Returns
+  // Evaluates [begin, end) into out.columns, and the steps the output keeps ("all": every design
+  // with a step; "best": the chunk's best), each with the model it was evaluated with. Returns
   // false when stopped before the end.
-  bool run(std::uint64_t begin, std::uint64_t end, SweepColumns& c, StackedSteps* steps) {
+  bool run(std::uint64_t begin, std::uint64_t end, ChunkResult& out) {
     const std::size_t n = std::size_t(end - begin);
+    SweepColumns& c = out.columns;
     c.resize(n);
-    std::vector<std::unique_ptr<StepTrajectory>> traj(steps ? n : 0);
+    out.begin = begin;
+    out.steps.clear();
+    out.steps.n_samples = job.design.solver.samples + 1;
+    const bool all = job.output.trajectories == TrajectoryOutput::All;
+    struct Kept {
+      Model model;
+      StepTrajectory step;
+    };
+    std::vector<std::unique_ptr<Kept>> kept(all ? n : 0);
     std::atomic<bool> aborted{false};
     arena.execute([&] {
       tbb::parallel_for(
@@ -195,7 +226,7 @@ struct Evaluator {
             }
             SpeedWorkspace& ws = workspaces.local();
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
-              const Model model = make_model(design_at(job.design, grid, begin + i));
+              Model model = make_model(set.design_at(begin + i));
               const SpeedResult s = max_speed(model, ws, {.margins = false, .explain = false});
               const bool bound = s.feasible && s.binding.leg >= 0 && s.binding.condition != LimitCondition::None;
               const double nan = std::nan("");
@@ -207,116 +238,115 @@ struct Evaluator {
               c.binding_joint[i] = static_cast<std::int8_t>(bound ? s.binding.joint : -1);
               c.binding_condition[i] = static_cast<std::int8_t>(bound ? int(s.binding.condition) : 0);
               c.binding_phase[i] = bound ? s.binding.phase : nan;
-              if (steps && s.feasible && s.V > 0 && std::isfinite(s.V))
-                traj[i] = std::make_unique<StepTrajectory>(simulate_step(model, s.V));
+              if (all && s.feasible && s.V > 0 && std::isfinite(s.V)) {
+                StepTrajectory step = simulate_step(model, s.V);
+                kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});
+              }
             }
             progress.add(r.size());
           },
           tbb::simple_partitioner());
     });
     if (aborted.load()) return false;
-    if (steps) {
-      steps->clear();
-      steps->n_samples = job.design.solver.samples + 1;
+    if (all) {
       for (std::size_t i = 0; i < n; ++i)
-        if (traj[i]) steps->append(begin + i, *traj[i]);
+        if (kept[i]) out.steps.append(begin + i, kept[i]->model, kept[i]->step);
+    } else if (job.output.trajectories == TrajectoryOutput::Best) {
+      // The chunk's best K: the sweep's best K are among the chunks' best, so assembly only
+      // picks from what the chunks hold (stored in ascending index, like "all").
+      std::vector<std::size_t> rows = best_rows(c, begin, std::size_t(std::max(job.output.best, 0)));
+      std::sort(rows.begin(), rows.end());
+      for (std::size_t i : rows) {
+        const Model model = make_model(set.design_at(begin + i));
+        out.steps.append(begin + i, model, simulate_step(model, c.V[i]));
+      }
     }
     return true;
   }
 };
 
-// ---- assembly ------------------------------------------------------------------------------
-
-struct Candidate {
-  double V;
-  std::uint64_t index;
-};
-struct Better {
-  bool operator()(const Candidate& a, const Candidate& b) const {
-    return a.V > b.V || (a.V == b.V && a.index < b.index);
-  }
-};
-
-// The K designs of highest V (ties: lower index first), streamed chunk by chunk.
-class TopK {
- public:
-  explicit TopK(std::size_t k) : k_(k) {}
-  void offer(std::uint64_t begin, const SweepColumns& c) {
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      if (!c.feasible[i] || !(c.V[i] > 0) || !std::isfinite(c.V[i])) continue;
-      Candidate x{c.V[i], begin + i};
-      if (heap_.size() < k_) heap_.push(x);
-      else if (Better{}(x, heap_.top())) {
-        heap_.pop();
-        heap_.push(x);
-      }
-    }
-  }
-  std::vector<Candidate> sorted() {
-    std::vector<Candidate> v;
-    while (!heap_.empty()) {
-      v.push_back(heap_.top());
-      heap_.pop();
-    }
-    std::sort(v.begin(), v.end(), Better{});
-    return v;
-  }
-
- private:
-  std::size_t k_;
-  std::priority_queue<Candidate, std::vector<Candidate>, Better> heap_;  // worst on top
-};
-
-StackedSteps best_steps(const Job& job, const SweepGrid& grid, TopK& top) {
-  StackedSteps s;
-  s.n_samples = job.design.solver.samples + 1;
-  for (const auto& c : top.sorted()) {
-    const Model model = make_model(design_at(job.design, grid, c.index));
-    s.append(c.index, simulate_step(model, c.V));
-  }
-  return s;
-}
+// ---- sources and assembly ------------------------------------------------------------------
 
 // Thrown out of an assembly stopped by the stop flag (the partial file is removed).
 struct Stopped {};
 
-// Where each chunk's results come from: chunk files, or shard files.
+// Where each chunk's results are: a partial file (a chunk file or a shard) and its first row.
 struct ChunkSource {
-  virtual ~ChunkSource() = default;
-  virtual std::uint64_t steps_in(std::uint64_t c) = 0;
-  virtual void read(std::uint64_t c, SweepColumns& cols, StackedSteps* steps) = 0;
+  struct Where {
+    PartialReader* reader = nullptr;
+    std::uint64_t row = 0;
+  };
+  ChunkPlan plan;
+  std::vector<std::unique_ptr<PartialReader>> readers;
+  std::map<std::uint64_t, Where> where;
+
+  void add(std::unique_ptr<PartialReader> r) {
+    std::uint64_t row = 0;
+    for (std::uint64_t c : r->info().chunks) {
+      where[c] = {r.get(), row};
+      row += plan.end(c) - plan.begin(c);
+    }
+    readers.push_back(std::move(r));
+  }
+  bool has(std::uint64_t c) const { return where.count(c) > 0; }
+  std::uint64_t steps_in(std::uint64_t c) const { return where.at(c).reader->count_steps(plan.begin(c), plan.end(c)); }
+  double compute_seconds(std::uint64_t c) const {
+    const auto& w = where.at(c);
+    const auto& info = w.reader->info();
+    const auto it = std::find(info.chunks.begin(), info.chunks.end(), c);
+    return info.chunk_compute_seconds[std::size_t(it - info.chunks.begin())];
+  }
+  // Chunk c, verified (DamagedFile naming the file otherwise).
+  void read(std::uint64_t c, ChunkResult& out) {
+    const auto& w = where.at(c);
+    out.chunk = c;
+    out.begin = plan.begin(c);
+    w.reader->read_rows(w.row, plan.end(c) - plan.begin(c), plan.begin(c), out.columns);
+    out.steps.clear();
+    w.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
+    out.compute_seconds = compute_seconds(c);
+  }
 };
 
-// Writes the final sweep file from every chunk of `plan`.
-void assemble_final(const std::string& out, const Job& job, const SweepGrid& grid, const SweepMeta& meta,
-                    ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop) {
+// Keeps the best `k` steps offered (V descending, then index), as "best" stores them.
+void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
+  StackedSteps all = best;
+  for (std::size_t i = 0; i < offered.count(); ++i) all.append(offered, i);
+  std::vector<std::size_t> order(all.count());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return better(all.speed[a], all.design[a], all.speed[b], all.design[b]);
+  });
+  if (order.size() > k) order.resize(k);
+  all.select(order);
+  best = std::move(all);
+}
+
+// Writes the final sweep file from every chunk in `src`: copies, never recomputes.
+void assemble_final(const std::string& out, const Job& job, const SweepMeta& meta, ChunkSource& src,
+                    SweepTiming timing, double t_start_write, const std::atomic<bool>* stop) {
   const ChunkPlan plan = plan_of(meta);
   const auto traj = job.output.trajectories;
-  // The design each stored step was computed for, as evaluated (its values go into /trajectories).
-  auto design_of = [&](std::uint64_t linear) { return design_at(job.design, grid, linear); };
-  write_file_atomically(out, true, [&](H5::H5File& f) {
+  write_file_atomically(out, true, [&](hid_t f) {
     SweepFileWriter w(f, job, meta);
     if (traj == TrajectoryOutput::All) {
       std::uint64_t count = 0;
       for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
-      w.begin_steps(count, job.design.solver.samples + 1, design_of);
+      w.begin_steps(count);
     }
-    TopK top(traj == TrajectoryOutput::Best ? std::size_t(std::max(job.output.best, 0)) : 0);
-    SweepColumns cols;
-    StackedSteps steps;
+    StackedSteps best;
+    best.n_samples = meta.n_samples;
+    ChunkResult r;
     for (std::uint64_t c = 0; c < plan.n_chunks; ++c) {
       if (stop && stop->load()) throw Stopped{};
-      steps.clear();
-      src.read(c, cols, traj == TrajectoryOutput::All ? &steps : nullptr);
-      if (cols.size() != plan.end(c) - plan.begin(c)) throw std::runtime_error("chunk " + std::to_string(c) + " has the wrong size");
-      w.write(plan.begin(c), cols);
-      if (traj == TrajectoryOutput::All) w.write_steps(steps);
-      if (traj == TrajectoryOutput::Best) top.offer(plan.begin(c), cols);
+      src.read(c, r);
+      w.write(plan.begin(c), r.columns);
+      if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
+      if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
     }
     if (traj == TrajectoryOutput::Best) {
-      StackedSteps b = best_steps(job, grid, top);
-      w.begin_steps(b.count(), job.design.solver.samples + 1, design_of);
-      w.write_steps(b);
+      w.begin_steps(best.count());
+      w.write_steps(best);
     }
     timing.write_seconds += now_seconds() - t_start_write;
     timing.run_seconds += now_seconds() - t_start_write;
@@ -324,14 +354,30 @@ void assemble_final(const std::string& out, const Job& job, const SweepGrid& gri
   });
 }
 
-struct ChunkDirSource : ChunkSource {
-  std::string dir;
-  std::map<std::uint64_t, ChunkHeader> headers;
-  std::uint64_t steps_in(std::uint64_t c) override { return headers.at(c).n_steps; }
-  void read(std::uint64_t c, SweepColumns& cols, StackedSteps* steps) override {
-    read_chunk_file(chunk_path(dir, c), cols, steps);
+// Writes a shard file holding `chunks` from `src`.
+void assemble_shard(const std::string& out, const Job& job, const SweepMeta& meta, const SweepPart& part,
+                    const std::vector<std::uint64_t>& chunks, ChunkSource& src, SweepTiming timing,
+                    double t_start_write, const std::atomic<bool>* stop) {
+  const ChunkPlan plan = plan_of(meta);
+  std::uint64_t n_rows = 0, n_steps = 0;
+  for (std::uint64_t c : chunks) {
+    n_rows += plan.end(c) - plan.begin(c);
+    n_steps += src.steps_in(c);
   }
-};
+  write_file_atomically(out, true, [&](hid_t f) {
+    PartialWriter w(f, job, meta, part, false, chunks, n_rows, n_steps);
+    ChunkResult r;
+    for (std::uint64_t c : chunks) {
+      if (stop && stop->load()) throw Stopped{};
+      src.read(c, r);
+      w.write_chunk(r);
+    }
+    timing.write_seconds += now_seconds() - t_start_write;
+    timing.run_seconds += now_seconds() - t_start_write;
+    w.finish(timing);
+  });
+}
+
 
 std::string describe_manifest(const std::optional<Manifest>& m) {
   if (!m) return "no MANIFEST";
@@ -411,163 +457,218 @@ std::string summary_line(const SweepSummary& s) {
 
 // ---- run ---------------------------------------------------------------------------------------
 
-SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
-  const double t_run = now_seconds();
-  opt.validate();
-  const SweepGrid grid = check_sweep_job(job);
-  const SweepMeta meta = make_meta(job, grid);
-  const ChunkPlan plan = plan_of(meta);
-  const bool sharded = opt.sharded();
-  const std::string out = opt.output.empty() ? default_sweep_output(job, opt.shard_index, opt.shard_count) : opt.output;
-  const std::string dir = chunk_directory(out);
-  const std::string fp = fingerprint_hex(meta.fingerprint);
-  const std::string shard = shard_text(opt.shard_index, opt.shard_count);
+namespace {
 
-  SweepSummary sum;
-  sum.output = out;
+// What a run writes: resolved once, before any work.
+struct RunPlan {
+  SweepMeta meta;
+  ChunkPlan plan;
+  SweepPart part;
+  std::string out, dir, fp;
+  std::vector<std::uint64_t> chunks;  // of this run (its shard's, or all)
+};
 
-  // Existing output: refused unless --force; with --resume, a finished run of this job is done.
+RunPlan plan_run(const Job& job, const DesignSet& set, const SweepOptions& opt) {
+  RunPlan r;
+  r.meta = make_meta(job, set);
+  r.plan = plan_of(r.meta);
+  if (opt.sharded()) r.part = SweepPart{opt.shard_index, opt.shard_count};
+  r.out = opt.output.empty() ? default_sweep_output(job, opt.shard_index, opt.shard_count) : opt.output;
+  r.dir = chunk_directory(r.out);
+  r.fp = fingerprint_hex(r.meta.fingerprint);
+  r.chunks = shard_chunks(r.plan, opt.shard_index, opt.shard_count);
+  return r;
+}
+
+// Stage 1: an existing output. With --resume, a finished run of this job and this part is done;
+// a file of this job holding another part (a shard for a whole run, or the reverse) is refused.
+bool output_already_done(const RunPlan& r, const SweepOptions& opt, SweepSummary& sum) {
   std::error_code ec;
-  const bool dir_exists = fs::exists(dir, ec);
-  if (fs::exists(out, ec) && !opt.force) {
-    if (opt.resume && read_root_string_attribute(out, "job_fingerprint") == fp) {
-      if (dir_exists) {  // left by a run stopped right after its rename
-        DirLock l(dir);
-        fs::remove_all(dir, ec);
-      }
-      sum.chunks_total = sum.chunks_done = shard_chunks(plan, opt.shard_index, opt.shard_count).size();
-      sum.run_seconds = now_seconds() - t_run;
-      return sum;
+  if (!fs::exists(r.out, ec) || opt.force) return false;
+  if (opt.resume && read_root_string_attribute(r.out, "job_fingerprint") == r.fp) {
+    const std::string kind = read_root_string_attribute(r.out, "kind").value_or("");
+    const std::string shard = read_root_string_attribute(r.out, "shard").value_or(kind == "sweep" ? "whole" : "?");
+    const bool mine = r.part.whole() ? kind == "sweep" && shard == "whole"
+                                     : kind == "sweep_partial" && shard == r.part.text();
+    if (!mine)
+      throw InputError("output '" + r.out + "' holds " + (shard == "whole" ? std::string("the whole sweep") : "shard " + shard) +
+                       " of this job, not " + (r.part.whole() ? std::string("the whole sweep") : "shard " + r.part.text()) +
+                       ": refusing to take one for the other; choose another -o or use --force");
+    if (fs::exists(r.dir, ec)) {  // left by a run stopped right after its rename
+      DirLock l(r.dir);
+      fs::remove_all(r.dir, ec);
     }
-    throw InputError("output '" + out + "' exists; use --force to overwrite");
+    sum.chunks_total = sum.chunks_done = r.chunks.size();
+    return true;
   }
+  throw InputError("output '" + r.out + "' exists; use --force to overwrite");
+}
 
-  // The chunk directory: reuse (--resume), refuse, or start over (--force).
-  Manifest mine{fp, job.path, shard, meta.n_designs, meta.chunk_size};
+// Stage 2: the chunk directory: reused (--resume), refused, or started over (--force).
+std::unique_ptr<DirLock> open_work_dir(const RunPlan& r, const Job& job, const SweepOptions& opt) {
+  const std::string shard = shard_text(opt.shard_index, opt.shard_count);
+  Manifest mine{r.fp, job.path, shard, r.meta.n_designs, r.meta.chunk_size};
   std::unique_ptr<DirLock> lock;
-  if (dir_exists) {
-    lock = std::make_unique<DirLock>(dir);  // refused while another run writes it
-    auto m = read_manifest(dir);
-    const bool empty_own = !m && !has_chunk_files(dir);
-    const bool same = empty_own || (m && m->fingerprint == fp && m->n_designs == meta.n_designs &&
-                                    m->chunk_size == meta.chunk_size && m->shard == shard);
+  std::error_code ec;
+  if (fs::exists(r.dir, ec)) {
+    lock = std::make_unique<DirLock>(r.dir);  // refused while another run writes it
+    auto m = read_manifest(r.dir);
+    const bool empty_own = !m && !has_chunk_files(r.dir);
+    const bool same = empty_own || (m && m->fingerprint == r.fp && m->n_designs == r.meta.n_designs &&
+                                    m->chunk_size == r.meta.chunk_size && m->shard == shard);
     if (opt.resume && same) {
-      // continue below
+      // continue
     } else if (!opt.force) {
       if (same)
-        throw InputError("an interrupted run of this job is in '" + dir +
+        throw InputError("an interrupted run of this job is in '" + r.dir +
                          "': use --resume to continue or --force to start over");
-      throw InputError("'" + dir + "' holds an interrupted run of a different job (" + describe_manifest(m) +
-                       "; this job: " + job.path + ", fingerprint " + fp + ", shard " + shard +
-                       "): refusing to " + (opt.resume ? "resume" : "overwrite") + "; use --force to discard it");
+      throw InputError("'" + r.dir + "' holds an interrupted run of a different job (" + describe_manifest(m) +
+                       "; this job: " + job.path + ", fingerprint " + r.fp + ", shard " + shard + "): refusing to " +
+                       (opt.resume ? "resume" : "overwrite") + "; use --force to discard it");
     } else {
-      for (const auto& e : fs::directory_iterator(dir))
+      for (const auto& e : fs::directory_iterator(r.dir))
         if (e.path().filename() != "LOCK") fs::remove_all(e.path());
     }
   } else {
-    fs::create_directories(dir);
-    lock = std::make_unique<DirLock>(dir);
+    fs::create_directories(r.dir);
+    lock = std::make_unique<DirLock>(r.dir);
   }
-  write_manifest(dir, mine);
+  write_manifest(r.dir, mine);
+  return lock;
+}
 
-  // Chunks of this run, and those already done.
-  const std::vector<std::uint64_t> chunks = shard_chunks(plan, opt.shard_index, opt.shard_count);
-  ChunkDirSource src;
-  src.dir = dir;
-  for (const auto& e : fs::directory_iterator(dir))
+// Stage 3: the chunks an earlier run finished, each read in full and verified; a damaged one
+// is named, removed and computed again. Returns the chunks still to compute.
+std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& src, SweepSummary& sum,
+                                                 double& resumed_compute) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(r.dir))
     if (e.path().extension() == ".tmp") fs::remove(e.path(), ec);
   std::vector<std::uint64_t> todo;
-  double resumed_compute = 0.0;
-  for (std::uint64_t c : chunks) {
-    const std::string p = chunk_path(dir, c);
-    if (fs::exists(p, ec)) {
-      auto h = read_chunk_header(p);
-      if (h && h->fingerprint != meta.fingerprint)
-        throw InputError("'" + p + "' belongs to a different job (fingerprint " + fingerprint_hex(h->fingerprint) +
-                         ", expected " + fp + "): use --force to discard '" + dir + "'");
-      if (h && h->chunk == c && h->begin == plan.begin(c) && h->end == plan.end(c)) {
-        src.headers[c] = *h;
-        sum.skipped += h->end - h->begin;
-        resumed_compute += h->compute_seconds;
-        continue;
-      }
-      fs::remove(p, ec);  // damaged: recompute
+  for (std::uint64_t c : r.chunks) {
+    const std::string p = chunk_path(r.dir, c);
+    if (!fs::exists(p, ec)) {
+      todo.push_back(c);
+      continue;
     }
-    todo.push_back(c);
+    try {
+      auto reader = std::make_unique<PartialReader>(p);
+      const PartialInfo& info = reader->info();
+      if (info.meta.fingerprint != r.meta.fingerprint)
+        throw InputError("'" + p + "' belongs to a different job (fingerprint " + fingerprint_hex(info.meta.fingerprint) +
+                         ", expected " + r.fp + "): use --force to discard '" + r.dir + "'");
+      if (!info.chunk_file || info.part != r.part || info.chunks != std::vector<std::uint64_t>{c} ||
+          info.meta.n_designs != r.meta.n_designs || info.meta.chunk_size != r.meta.chunk_size ||
+          info.meta.trajectories != r.meta.trajectories || info.meta.n_samples != r.meta.n_samples)
+        throw DamagedFile(p, "it is not chunk " + std::to_string(c) + " of this run");
+      reader->verify(r.meta.chunk_size);
+      sum.skipped += r.plan.end(c) - r.plan.begin(c);
+      resumed_compute += info.chunk_compute_seconds.at(0);
+      src.add(std::move(reader));
+    } catch (const DamagedFile& e) {
+      std::fprintf(stderr, "pipewalker: %s: computing chunk %llu again\n", e.what(), static_cast<unsigned long long>(c));
+      fs::remove(p, ec);
+      todo.push_back(c);
+    }
   }
-  sum.chunks_total = chunks.size();
-  for (std::uint64_t c : chunks) sum.n_designs += plan.end(c) - plan.begin(c);
+  return todo;
+}
 
-  // Evaluate the missing chunks.
-  const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
+// Stage 4: computes the chunks `todo`, each written to its chunk file in the background while
+// the next is computed. Returns false when stopped.
+bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
+                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum) {
   std::optional<tbb::global_control> allow;  // only to oversubscribe: -j above the core count
   if (threads > tbb::info::default_concurrency())
     allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
   tbb::task_arena arena(threads);
-  sum.threads = threads;
   tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
   std::uint64_t to_compute = 0;
-  for (std::uint64_t c : todo) to_compute += plan.end(c) - plan.begin(c);
-  {
-    Progress progress(sharded ? "sweep shard " + shard : "sweep", to_compute, opt.quiet);
-    Evaluator ev{job, grid, arena, workspaces, opt.stop, progress};
-    const bool all = job.output.trajectories == TrajectoryOutput::All;
-    // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
-    struct Buffer {
-      SweepColumns cols;
-      StackedSteps steps;
-      ChunkHeader header;
-    };
-    Buffer buf[2];
-    int cur = 0;
-    std::future<double> writing;  // seconds spent writing
-    Buffer* pending = nullptr;
-    auto join_write = [&] {
-      if (!writing.valid()) return;
-      const double w0 = now_seconds();
-      sum.chunk_write_seconds += writing.get();  // rethrows a write error
-      sum.write_seconds += now_seconds() - w0;   // the run waited this long
-      src.headers[pending->header.chunk] = pending->header;
-      sum.computed += pending->header.end - pending->header.begin;
-      pending = nullptr;
-    };
-    for (std::uint64_t c : todo) {
-      if (ev.stopped()) {
-        sum.interrupted = true;
-        break;
-      }
-      Buffer& b = buf[cur];
-      const double t0 = now_seconds();
-      const bool complete = ev.run(plan.begin(c), plan.end(c), b.cols, all ? &b.steps : nullptr);
-      const double t1 = now_seconds();
-      sum.compute_seconds += t1 - t0;
-      if (!complete) {
-        sum.interrupted = true;
-        break;
-      }
-      b.header = ChunkHeader{meta.fingerprint, c, plan.begin(c), plan.end(c), all ? b.steps.count() : 0, t1 - t0};
-      join_write();
-      pending = &b;
-      writing = std::async(std::launch::async, [&dir, &b, all] {
-        const double w0 = now_seconds();
-        write_chunk_file(chunk_path(dir, b.header.chunk), b.header, b.cols, all ? &b.steps : nullptr);
-        return now_seconds() - w0;
-      });
-      cur ^= 1;
+  for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);
+  Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet);
+  Evaluator ev{job, set, arena, workspaces, opt.stop, progress};
+  // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
+  ChunkResult buf[2];
+  int cur = 0;
+  std::future<double> writing;  // seconds spent writing
+  ChunkResult* pending = nullptr;
+  auto join_write = [&] {
+    if (!writing.valid()) return;
+    const double w0 = now_seconds();
+    sum.chunk_write_seconds += writing.get();  // rethrows a write error
+    sum.write_seconds += now_seconds() - w0;   // the run waited this long
+    src.add(std::make_unique<PartialReader>(chunk_path(r.dir, pending->chunk)));
+    sum.computed += pending->columns.size();
+    pending = nullptr;
+  };
+  bool complete = true;
+  for (std::uint64_t c : todo) {
+    if (ev.stopped()) {
+      complete = false;
+      break;
     }
+    ChunkResult& b = buf[cur];
+    const double t0 = now_seconds();
+    const bool done = ev.run(r.plan.begin(c), r.plan.end(c), b);
+    const double t1 = now_seconds();
+    sum.compute_seconds += t1 - t0;
+    if (!done) {
+      complete = false;
+      break;
+    }
+    b.chunk = c;
+    b.compute_seconds = t1 - t0;
     join_write();
-    progress.finish();
+    pending = &b;
+    writing = std::async(std::launch::async, [&job, &r, &b] {
+      const double w0 = now_seconds();
+      write_chunk_file(chunk_path(r.dir, b.chunk), job, r.meta, r.part, b);
+      return now_seconds() - w0;
+    });
+    cur ^= 1;
   }
-  sum.chunks_done = src.headers.size();
+  join_write();
+  progress.finish();
+  return complete;
+}
+
+}  // namespace
+
+SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
+  const double t_run = now_seconds();
+  opt.validate();
+  const GridDesignSet set(job.design, check_sweep_job(job));
+  const RunPlan r = plan_run(job, set, opt);
+  SweepSummary sum;
+  sum.output = r.out;
+
+  if (output_already_done(r, opt, sum)) {
+    sum.run_seconds = now_seconds() - t_run;
+    return sum;
+  }
+  const std::unique_ptr<DirLock> lock = open_work_dir(r, job, opt);
+
+  ChunkSource src;
+  src.plan = r.plan;
+  double resumed_compute = 0.0;
+  const std::vector<std::uint64_t> todo = reuse_finished_chunks(r, src, sum, resumed_compute);
+  sum.chunks_total = r.chunks.size();
+  for (std::uint64_t c : r.chunks) sum.n_designs += r.plan.end(c) - r.plan.begin(c);
+
+  const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
+  sum.threads = threads;
+  const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum);
+  sum.chunks_done = src.where.size();
   sum.designs_per_second = sum.compute_seconds > 0 ? double(sum.computed) / sum.compute_seconds : 0.0;
-  if (sum.interrupted) {
+  if (!complete) {
+    sum.interrupted = true;
     sum.run_seconds = now_seconds() - t_run;
     return sum;
   }
 
-  // Assemble the output from the chunks, then drop the chunk directory.
+  // Stage 5: the output, assembled from the verified chunk files; then the chunk directory goes.
   const double t_write = now_seconds();
-  double total_compute = resumed_compute + sum.compute_seconds;
+  const double total_compute = resumed_compute + sum.compute_seconds;
   SweepTiming timing;
   timing.threads = threads;
   timing.compute_seconds = total_compute;
@@ -575,35 +676,19 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   timing.run_seconds = t_write - t_run;  // the writer adds its share
   timing.designs_per_second = total_compute > 0 ? double(sum.n_designs) / total_compute : 0.0;
   try {
-    if (!sharded) {
-      assemble_final(out, job, grid, meta, src, timing, t_write, opt.stop);
-    } else {
-      std::uint64_t n_steps = 0;
-      for (std::uint64_t c : chunks) n_steps += src.headers.at(c).n_steps;
-      write_file_atomically(out, true, [&](H5::H5File& f) {
-        ShardFileWriter w(f, job, meta, opt.shard_index, opt.shard_count, chunks, sum.n_designs, n_steps,
-                          job.design.solver.samples + 1);
-        SweepColumns cols;
-        StackedSteps steps;
-        const bool all = job.output.trajectories == TrajectoryOutput::All;
-        for (std::uint64_t c : chunks) {
-          if (opt.stop && opt.stop->load()) throw Stopped{};
-          steps.clear();
-          src.read(c, cols, all ? &steps : nullptr);
-          w.write_chunk(plan.begin(c), cols, all ? &steps : nullptr, src.headers.at(c).compute_seconds);
-        }
-        timing.write_seconds += now_seconds() - t_write;
-        timing.run_seconds += now_seconds() - t_write;
-        w.finish(timing);
-      });
-    }
+    if (r.part.whole())
+      assemble_final(r.out, job, r.meta, src, timing, t_write, opt.stop);
+    else
+      assemble_shard(r.out, job, r.meta, r.part, r.chunks, src, timing, t_write, opt.stop);
   } catch (const Stopped&) {  // chunks kept: --resume assembles again
     sum.interrupted = true;
     sum.run_seconds = now_seconds() - t_run;
     return sum;
   }
   sum.write_seconds += now_seconds() - t_write;
-  fs::remove_all(dir, ec);
+  src.readers.clear();
+  std::error_code ec;
+  fs::remove_all(r.dir, ec);
   sum.run_seconds = now_seconds() - t_run;
   return sum;
 }
@@ -625,24 +710,6 @@ std::vector<std::string> split_overrides(const std::string& s) {
   return v;
 }
 
-struct ShardSource : ChunkSource {
-  struct Where {
-    ShardReader* reader;
-    std::uint64_t row;
-  };
-  std::vector<std::unique_ptr<ShardReader>> readers;
-  std::map<std::uint64_t, Where> where;
-  ChunkPlan plan;
-  std::uint64_t steps_in(std::uint64_t c) override {
-    return where.at(c).reader->count_steps(plan.begin(c), plan.end(c));
-  }
-  void read(std::uint64_t c, SweepColumns& cols, StackedSteps* steps) override {
-    const auto& w = where.at(c);
-    w.reader->read_rows(w.row, plan.end(c) - plan.begin(c), cols);
-    if (steps) w.reader->read_steps(plan.begin(c), plan.end(c), *steps);
-  }
-};
-
 }  // namespace
 
 SweepSummary merge_shards(const MergeOptions& opt) {
@@ -652,8 +719,8 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   if (fs::exists(opt.output, ec) && !opt.force)
     throw InputError("output '" + opt.output + "' exists; use --force to overwrite");
 
-  // Read every shard's description; unfinished and unreadable ones are named.
-  std::vector<ShardInfo> infos;
+  // Read every shard's description; unfinished, damaged and unreadable ones are named.
+  std::vector<PartialInfo> infos;
   std::vector<std::string> problems;
   for (const auto& p : opt.shards) {
     if (!fs::exists(p, ec)) {
@@ -665,7 +732,11 @@ SweepSummary merge_shards(const MergeOptions& opt) {
       continue;
     }
     try {
-      infos.push_back(read_shard_info(p));
+      PartialInfo info = read_partial_info(p);
+      if (info.chunk_file || info.part.whole())
+        problems.push_back("'" + p + "' is not a shard file (" + (info.chunk_file ? "a chunk file" : "a whole sweep") + ")");
+      else
+        infos.push_back(std::move(info));
     } catch (const InputError& e) {
       problems.push_back(e.what());
     }
@@ -678,27 +749,26 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   if (!problems.empty()) fail();
 
   // One job, one way of sharding it.
-  const ShardInfo& first = infos[0];
+  const PartialInfo& first = infos[0];
   for (std::size_t i = 1; i < infos.size(); ++i) {
-    const ShardInfo& s = infos[i];
+    const PartialInfo& s = infos[i];
     if (s.meta.fingerprint != first.meta.fingerprint)
       problems.push_back("'" + opt.shards[i] + "' is a shard of a different job (" + s.job_path + ", fingerprint " +
                          fingerprint_hex(s.meta.fingerprint) + ") than '" + opt.shards[0] + "' (" + first.job_path +
                          ", fingerprint " + fingerprint_hex(first.meta.fingerprint) + ")");
-    else if (s.shard_count != first.shard_count || s.meta.chunk_size != first.meta.chunk_size ||
+    else if (s.part.shard_count != first.part.shard_count || s.meta.chunk_size != first.meta.chunk_size ||
              s.meta.n_chunks != first.meta.n_chunks || s.meta.n_designs != first.meta.n_designs)
-      problems.push_back("'" + opt.shards[i] + "' is shard " + std::to_string(s.shard_index) + "/" +
-                         std::to_string(s.shard_count) + ", not of the same split as '" + opt.shards[0] + "' (of " +
-                         std::to_string(first.shard_count) + ")");
+      problems.push_back("'" + opt.shards[i] + "' is shard " + s.part.text() + ", not of the same split as '" +
+                         opt.shards[0] + "' (of " + std::to_string(first.part.shard_count) + ")");
   }
   if (!problems.empty()) fail();
-  const int N = first.shard_count;
+  const int N = first.part.shard_count;
   std::map<int, std::size_t> by_index;
   for (std::size_t i = 0; i < infos.size(); ++i) {
-    auto [it, fresh] = by_index.emplace(infos[i].shard_index, i);
+    auto [it, fresh] = by_index.emplace(infos[i].part.shard_index, i);
     if (!fresh)
-      problems.push_back("duplicate shard " + std::to_string(infos[i].shard_index) + "/" + std::to_string(N) + ": '" +
-                         opt.shards[it->second] + "' and '" + opt.shards[i] + "'");
+      problems.push_back("duplicate shard " + infos[i].part.text() + ": '" + opt.shards[it->second] + "' and '" +
+                         opt.shards[i] + "'");
   }
   std::string missing;
   for (int k = 1; k <= N; ++k)
@@ -710,32 +780,24 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   const Job job = parse_job(first.job_text, first.job_path, split_overrides(first.job_overrides));
   if (job_fingerprint(job) != first.meta.fingerprint)
     throw InputError("'" + opt.shards[0] + "': stored job does not reproduce its fingerprint");
-  const SweepGrid grid = check_sweep_job(job);
-  const SweepMeta meta = make_meta(job, grid);
+  const GridDesignSet set(job.design, check_sweep_job(job));
+  const SweepMeta meta = make_meta(job, set);
   const ChunkPlan plan = plan_of(meta);
   if (meta.n_chunks != first.meta.n_chunks || meta.chunk_size != first.meta.chunk_size)
     throw InputError("'" + opt.shards[0] + "' was cut into chunks differently (another pipewalker version?)");
 
-  ShardSource src;
+  ChunkSource src;
   src.plan = plan;
   SweepTiming timing;
   for (std::size_t i = 0; i < infos.size(); ++i) {
-    const ShardInfo& s = infos[i];
-    if (s.chunks != shard_chunks(plan, s.shard_index, N))
-      problems.push_back("'" + opt.shards[i] + "' does not hold the chunks of shard " + std::to_string(s.shard_index) +
-                         "/" + std::to_string(N));
+    const PartialInfo& s = infos[i];
+    if (s.chunks != shard_chunks(plan, s.part.shard_index, N))
+      problems.push_back("'" + opt.shards[i] + "' does not hold the chunks of shard " + s.part.text());
     timing.threads = std::max(timing.threads, s.threads);
     for (double x : s.chunk_compute_seconds) timing.compute_seconds += x;
   }
   if (!problems.empty()) fail();
-  for (std::size_t i = 0; i < infos.size(); ++i) {
-    src.readers.push_back(std::make_unique<ShardReader>(opt.shards[i]));
-    std::uint64_t row = 0;
-    for (std::uint64_t c : infos[i].chunks) {
-      src.where[c] = {src.readers.back().get(), row};
-      row += plan.end(c) - plan.begin(c);
-    }
-  }
+  for (const auto& p : opt.shards) src.add(std::make_unique<PartialReader>(p));
 
   SweepSummary sum;
   sum.output = opt.output;
@@ -746,7 +808,12 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   const double t_write = now_seconds();
   timing.run_seconds = t_write - t_run;
   timing.designs_per_second = timing.compute_seconds > 0 ? double(meta.n_designs) / timing.compute_seconds : 0.0;
-  assemble_final(opt.output, job, grid, meta, src, timing, t_write, nullptr);
+  // Every shard's data is verified as it is copied: a damaged shard refuses the merge (exit 2).
+  try {
+    assemble_final(opt.output, job, meta, src, timing, t_write, nullptr);
+  } catch (const DamagedFile& e) {
+    throw InputError(std::string("merge refused: ") + e.what());
+  }
   sum.write_seconds = now_seconds() - t_write;
   sum.run_seconds = now_seconds() - t_run;
   return sum;

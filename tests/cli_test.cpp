@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include <H5Cpp.h>
+#include "h5_read.hpp"
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -223,19 +223,9 @@ TEST_F(CliTest, SimulateWritesTheStepFile) {
   EXPECT_TRUE(r.err.empty()) << r.err;
   ASSERT_TRUE(fs::exists(out));
   {
-    H5::H5File f(out, H5F_ACC_RDONLY);
-    auto shape = [&](const char* name) {
-      H5::DataSpace s = f.openDataSet(name).getSpace();
-      std::vector<hsize_t> d(static_cast<std::size_t>(s.getSimpleExtentNdims()));
-      s.getSimpleExtentDims(d.data());
-      return d;
-    };
-    auto units = [&](const char* name) {
-      H5::Attribute a = f.openDataSet(name).openAttribute("units");
-      std::string u;
-      a.read(a.getStrType(), u);
-      return u;
-    };
+    pw::h5::Handle f = pw::h5::open_file(out);
+    auto shape = [&](const char* name) { return pw_test::dims_of(f, name); };
+    auto units = [&](const char* name) { return pw_test::dataset_attr(f, name, "units"); };
     EXPECT_EQ(shape("sample"), std::vector<hsize_t>{101});
     EXPECT_EQ(shape("leg"), std::vector<hsize_t>{8});
     EXPECT_EQ(shape("t"), std::vector<hsize_t>{101});
@@ -250,13 +240,8 @@ TEST_F(CliTest, SimulateWritesTheStepFile) {
     EXPECT_EQ(units("qddot"), "rad/s^2");
     EXPECT_EQ(units("torque"), "N m");
     EXPECT_EQ(units("reaction"), "N");
-    H5::Attribute kind = f.openAttribute("kind");
-    std::string k;
-    kind.read(kind.getStrType(), k);
-    EXPECT_EQ(k, "step");
-    double speed = 0;
-    f.openAttribute("speed").read(H5::PredType::NATIVE_DOUBLE, &speed);
-    EXPECT_EQ(speed, 0.05);
+    EXPECT_EQ(pw_test::attr_string(f, "kind"), "step");
+    EXPECT_EQ(pw_test::attr_double(f, "speed"), 0.05);
   }
 
   // No overwrite without --force; the file is left as it was, no partial file.
@@ -268,10 +253,8 @@ TEST_F(CliTest, SimulateWritesTheStepFile) {
   Result forced = run("simulate " + q(kExample1) + " --speed 0.06 -o " + q(out) + " --force");
   EXPECT_EQ(forced.code, 0) << forced.err;
   {
-    H5::H5File f(out, H5F_ACC_RDONLY);
-    double speed = 0;
-    f.openAttribute("speed").read(H5::PredType::NATIVE_DOUBLE, &speed);
-    EXPECT_EQ(speed, 0.06);
+    pw::h5::Handle f = pw::h5::open_file(out);
+    EXPECT_EQ(pw_test::attr_double(f, "speed"), 0.06);
   }
   EXPECT_EQ(files(), std::vector<std::string>{"step.h5"});
 }

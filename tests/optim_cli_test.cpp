@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include <H5Cpp.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -20,6 +19,8 @@
 #include "io/job.hpp"
 #include "io/optimize_file.hpp"
 #include "io/step_file.hpp"
+#include "io/sweep_file.hpp"
+#include "h5_read.hpp"
 
 namespace {
 
@@ -31,40 +32,42 @@ using CliRun = pw_test::CliResult;
 using pw_test::json_value;
 using pw_test::kExe;
 
-double read_double_attr(const H5::H5Object& o, const std::string& name) {
-  double v = 0;
-  o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
-  return v;
-}
+using pw_test::read_doubles;
+double read_double_attr(hid_t o, const std::string& name) { return pw_test::attr_double(o, name); }
+std::string read_string_attr(hid_t o, const std::string& name) { return pw_test::attr_string(o, name); }
 
-std::string read_string_attr(const H5::H5Object& o, const std::string& name) {
-  H5::Attribute a = o.openAttribute(name);
-  H5std_string s;
-  a.read(a.getStrType(), s);
-  return s;
-}
-
-std::vector<double> read_doubles(const H5::Group& g, const std::string& name, std::vector<hsize_t>* dims = nullptr) {
-  H5::DataSet ds = g.openDataSet(name);
-  H5::DataSpace sp = ds.getSpace();
-  std::vector<hsize_t> d(static_cast<std::size_t>(sp.getSimpleExtentNdims()));
-  sp.getSimpleExtentDims(d.data());
-  if (dims) *dims = d;
-  std::vector<double> v(static_cast<std::size_t>(sp.getSimpleExtentNpoints()));
-  ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
-  return v;
-}
-
-// A minimal sweep file (layout "A sweep"): axes robot.l2 (2) x gait.s (2) x gait.x2 (3) and V.
+// A real sweep file of axes robot.l2 (2) x gait.s (2) x gait.x2 (3) with the given V (NaN:
+// infeasible), written by the sweep file writer.
 void write_fake_sweep(const std::string& path, const std::vector<double>& V) {
-  H5::H5File f(path, H5F_ACC_TRUNC);
-  pw::set_string_attribute(f, "kind", "sweep");
-  pw::set_string_attribute(f, "axes", "robot.l2\ngait.s\ngait.x2");
-  const std::vector<double> l2{0.23, 0.25}, s{0.12, 0.18}, x2{0.12, 0.15, 0.18};
-  pw::write_coordinate<double>(f, "robot.l2", l2, "m", "l2");
-  pw::write_coordinate<double>(f, "gait.s", s, "m", "s");
-  pw::write_coordinate<double>(f, "gait.x2", x2, "m", "x2");
-  pw::write_dataset<double>(f, "V", {2, 2, 3}, V.data(), "m/s", "V");
+  const pw::Job job = pw::parse_job("", "fake.toml");
+  pw::SweepMeta meta;
+  meta.fingerprint = pw::job_fingerprint(job);
+  meta.n_designs = 12;
+  meta.chunk_size = 256;
+  meta.n_chunks = 1;
+  meta.axes = {{"robot.l2", {0.23, 0.25}}, {"gait.s", {0.12, 0.18}}, {"gait.x2", {0.12, 0.15, 0.18}}};
+  meta.mode = "exact";
+  meta.trajectories = "none";
+  meta.n_samples = 101;
+  meta.v_max = 10;
+  pw::SweepColumns c;
+  c.resize(12);
+  for (std::size_t i = 0; i < 12; ++i) {
+    const bool ok = !std::isnan(V[i]);
+    c.V[i] = V[i];
+    c.V_exact[i] = std::nan("");
+    c.feasible[i] = ok ? 1 : 0;
+    c.status[i] = ok ? 0 : 1;
+    c.binding_leg[i] = 0;
+    c.binding_joint[i] = -1;
+    c.binding_condition[i] = 0;
+    c.binding_phase[i] = std::nan("");
+  }
+  pw::write_file_atomically(path, true, [&](hid_t f) {
+    pw::SweepFileWriter w(f, job, meta);
+    w.write(0, c);
+    w.finish({});
+  });
 }
 
 class OptimizeCli : public ::testing::Test {
@@ -104,9 +107,9 @@ TEST_F(OptimizeCli, PaperProblemJsonAndFile) {
   std::printf("[ optimize ] %s", r.out.substr(0, r.out.find(",\"method\"")).c_str());
   std::printf("}\n");
 
-  H5::H5File f(out.string(), H5F_ACC_RDONLY);
+  pw::h5::Handle f = pw::h5::open_file(out.string());
   EXPECT_EQ(read_string_attr(f, "kind"), "optimize");
-  H5::Group g = f.openGroup("optimum");
+  pw::h5::Handle g = pw::h5::open_group(f, "optimum");
   EXPECT_EQ(read_string_attr(g, "method"), "neldermead");
   EXPECT_EQ(read_string_attr(g, "variables"), "robot.l2\ngait.s\ngait.x2");
   EXPECT_DOUBLE_EQ(read_double_attr(g, "V_exact"), V_exact);
@@ -131,7 +134,7 @@ TEST_F(OptimizeCli, PaperProblemJsonAndFile) {
       EXPECT_LE(h, V_exact);
     }
   }
-  H5::Group step = g.openGroup("step");
+  pw::h5::Handle step = pw::h5::open_group(g, "step");
   EXPECT_DOUBLE_EQ(read_double_attr(step, "speed"), V);
   EXPECT_DOUBLE_EQ(read_double_attr(step, "design.robot.l2"), json_value(r.out, "robot.l2"));
   std::vector<hsize_t> tdims;
@@ -192,8 +195,8 @@ TEST_F(OptimizeCli, FromSweepFile) {
                     "' --set optimize.best=3 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["starts"][0]["origin"], "sweep design 7, V = 0.24 m/s") << r.out;
-  H5::H5File f(out.string(), H5F_ACC_RDONLY);
-  H5::Group g = f.openGroup("optimum");
+  pw::h5::Handle f = pw::h5::open_file(out.string());
+  pw::h5::Handle g = pw::h5::open_group(f, "optimum");
   std::vector<hsize_t> dims;
   const auto sp = read_doubles(g, "start_points", &dims);
   ASSERT_EQ(dims, (std::vector<hsize_t>{3, 3}));

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <H5Cpp.h>
 #include <gtest/gtest.h>
 #include <hdf5_hl.h>
 
@@ -16,6 +15,7 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/step_file.hpp"
+#include "h5_read.hpp"
 
 namespace pw {
 namespace {
@@ -41,26 +41,9 @@ class StepFileTest : public ::testing::Test {
   fs::path dir_;
 };
 
-std::string read_string_attribute(const H5::H5Object& obj, const std::string& name) {
-  H5::Attribute a = obj.openAttribute(name);
-  std::string s;
-  a.read(a.getStrType(), s);
-  return s;
-}
-
-double read_double_attribute(const H5::H5Object& obj, const std::string& name) {
-  H5::Attribute a = obj.openAttribute(name);
-  double v = 0;
-  a.read(H5::PredType::NATIVE_DOUBLE, &v);
-  return v;
-}
-
-std::vector<hsize_t> shape_of(const H5::DataSet& ds) {
-  H5::DataSpace space = ds.getSpace();
-  std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
-  space.getSimpleExtentDims(dims.data());
-  return dims;
-}
+std::string read_string_attribute(hid_t obj, const std::string& name) { return pw_test::attr_string(obj, name); }
+double read_double_attribute(hid_t obj, const std::string& name) { return pw_test::attr_double(obj, name); }
+std::vector<hsize_t> shape_of(hid_t ds) { return h5::shape(ds); }
 
 TEST_F(StepFileTest, WritesTheStepLayout) {
   const Job job = parse_job("robot.l2 = 0.15\n", "job.toml", {"gait.x2=[0.08,0.07,0.08,0.07]"});
@@ -68,14 +51,14 @@ TEST_F(StepFileTest, WritesTheStepLayout) {
   const StepTrajectory step = simulate_step(model, 0.05);
   ASSERT_TRUE(step.ok) << step.problem;
   const std::string path = (dir_ / "step.h5").string();
-  write_file_atomically(path, false, [&](H5::H5File& f) {
+  write_file_atomically(path, false, [&](hid_t f) {
     write_common_attributes(f, "step", job);
     write_step(f, model, step);
   });
   ASSERT_TRUE(fs::exists(path));
   EXPECT_EQ(files(), std::vector<std::string>{"step.h5"});  // no partial file left
 
-  H5::H5File f(path, H5F_ACC_RDONLY);
+  h5::Handle f = h5::open_file(path);
   const hsize_t n = static_cast<hsize_t>(job.design.solver.samples + 1);
   struct Expect {
     const char* name;
@@ -100,34 +83,39 @@ TEST_F(StepFileTest, WritesTheStepLayout) {
   };
   for (const auto& e : expected) {
     SCOPED_TRACE(e.name);
-    H5::DataSet ds = f.openDataSet(e.name);
+    h5::Handle ds = h5::open_dataset(f, e.name);
     EXPECT_EQ(shape_of(ds), e.shape);
     EXPECT_EQ(read_string_attribute(ds, "units"), e.units);
-    EXPECT_FALSE(read_string_attribute(ds, "description").empty());
+    EXPECT_FALSE(read_string_attribute(ds, "long_name").empty());
+    if (std::string(e.name) != "t" && e.dims.size() > 1) {
+      EXPECT_EQ(read_string_attribute(ds, "coordinates"), "t");
+    }
     for (unsigned k = 0; k < e.dims.size(); ++k) {
-      H5::DataSet scale = f.openDataSet(e.dims[k]);
-      EXPECT_GT(H5DSis_scale(scale.getId()), 0);
+      h5::Handle scale = h5::open_dataset(f, e.dims[k]);
+      EXPECT_GT(H5DSis_scale(scale), 0);
       if (std::string(e.name) != e.dims[k]) {
-        EXPECT_GT(H5DSis_attached(ds.getId(), scale.getId(), k), 0) << e.dims[k];
+        EXPECT_GT(H5DSis_attached(ds, scale, k), 0) << e.dims[k];
       }
       char label[64] = {};
-      H5DSget_scale_name(scale.getId(), label, sizeof label);
+      H5DSget_scale_name(scale, label, sizeof label);
       EXPECT_STREQ(label, e.dims[k]);
     }
   }
-  EXPECT_EQ(read_string_attribute(f.openDataSet("joint"), "labels"), "hip knee");
-  EXPECT_EQ(read_string_attribute(f.openDataSet("supporting"), "flag_meanings"), "swing support");
-  EXPECT_EQ(f.openDataSet("supporting").getDataType().getSize(), 1u);
+  // String label coordinates, so ds.torque.sel(joint="hip") works in xarray.
+  EXPECT_EQ(h5::read_strings(f, "joint"), (std::vector<std::string>{"hip", "knee"}));
+  EXPECT_EQ(h5::read_strings(f, "axis"), (std::vector<std::string>{"x", "y"}));
+  EXPECT_EQ(h5::read_strings(f, "component"), (std::vector<std::string>{"F", "N", "Phi"}));
+  EXPECT_EQ(read_string_attribute(f, "Conventions"), "CF-1.10");
+  std::vector<std::string> unchecked;
+  EXPECT_TRUE(h5::all_checksummed(f, &unchecked)) << unchecked.size();
+  EXPECT_EQ(read_string_attribute(h5::open_dataset(f, "supporting"), "flag_meanings"), "swing support");
+  EXPECT_EQ(H5Tget_size(h5::Handle(H5Dget_type(h5::open_dataset(f, "supporting")), "type")), 1u);
 
   // Data round trip.
-  std::vector<double> q(step.q.size()), t(step.t.size());
-  f.openDataSet("q").read(q.data(), H5::PredType::NATIVE_DOUBLE);
-  f.openDataSet("t").read(t.data(), H5::PredType::NATIVE_DOUBLE);
+  const std::vector<double> q = h5::read_all<double>(f, "q"), t = h5::read_all<double>(f, "t");
   EXPECT_EQ(q, step.q);
   EXPECT_EQ(t, step.t);
-  std::vector<int> legs(8);
-  f.openDataSet("leg").read(legs.data(), H5::PredType::NATIVE_INT);
-  EXPECT_EQ(legs, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(h5::read_all<std::int32_t>(f, "leg"), (std::vector<std::int32_t>{1, 2, 3, 4, 5, 6, 7, 8}));
 
   // Root attributes.
   EXPECT_EQ(read_string_attribute(f, "kind"), "step");
@@ -149,19 +137,17 @@ TEST_F(StepFileTest, WritesTheStepLayout) {
   for (const auto& p : parameter_table()) {
     SCOPED_TRACE(p.key);
     const std::string name = "design." + std::string(p.key);
-    ASSERT_TRUE(f.attrExists(name));
-    H5::Attribute a = f.openAttribute(name);
-    const hssize_t count = a.getSpace().getSimpleExtentNpoints();
+    ASSERT_TRUE(h5::has_attr(f, name));
+    const std::size_t count = h5::get_attr_array<double>(f, name).size();
     if (count == 1) {
       const double v = read_double_attribute(f, name);
       const double want = p.get(job.design);
       EXPECT_TRUE(v == want || (std::isnan(v) && std::isnan(want)));
     } else {
-      EXPECT_EQ(count, kPairs);
+      EXPECT_EQ(count, std::size_t(kPairs));
     }
   }
-  std::vector<double> x2(4);
-  f.openAttribute("design.gait.x2").read(H5::PredType::NATIVE_DOUBLE, x2.data());
+  const std::vector<double> x2 = h5::get_attr_array<double>(f, "design.gait.x2");
   EXPECT_EQ(x2, (std::vector<double>{0.08, 0.07, 0.08, 0.07}));
   EXPECT_EQ(read_double_attribute(f, "design.robot.l2"), 0.15);
   EXPECT_EQ(read_double_attribute(f, "design.h"), model.h);
@@ -176,20 +162,19 @@ TEST_F(StepFileTest, WritesIntoAGroup) {
   const Model model = make_model(Design{});
   const StepTrajectory step = simulate_step(model, 0.02);
   const std::string path = (dir_ / "g.h5").string();
-  write_file_atomically(path, false, [&](H5::H5File& f) {
-    H5::Group g = f.createGroup("optimum");
-    H5::Group s = g.createGroup("step");
+  write_file_atomically(path, false, [&](hid_t f) {
+    h5::Handle g = h5::create_group(f, "optimum");
+    h5::Handle s = h5::create_group(g, "step");
     write_step(s, model, step);
   });
-  H5::H5File f(path, H5F_ACC_RDONLY);
-  H5::DataSet q = f.openDataSet("optimum/step/q");
-  EXPECT_EQ(shape_of(q), (std::vector<hsize_t>{101, 8, 2}));
-  EXPECT_EQ(read_double_attribute(f.openGroup("optimum/step"), "speed"), 0.02);
+  h5::Handle f = h5::open_file(path);
+  EXPECT_EQ(shape_of(h5::open_dataset(f, "optimum/step/q")), (std::vector<hsize_t>{101, 8, 2}));
+  EXPECT_EQ(read_double_attribute(h5::open_group(f, "optimum/step"), "speed"), 0.02);
 }
 
 TEST_F(StepFileTest, RefusesToOverwriteWithoutForce) {
   const std::string path = (dir_ / "out.h5").string();
-  auto fill = [](double v) { return [v](H5::H5File& f) { set_double_attribute(f, "v", v); }; };
+  auto fill = [](double v) { return [v](hid_t f) { h5::set_attr<double>(f, "v", v); }; };
   write_file_atomically(path, false, fill(1.0));
   try {
     write_file_atomically(path, false, fill(2.0));
@@ -197,35 +182,35 @@ TEST_F(StepFileTest, RefusesToOverwriteWithoutForce) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "output '" + path + "' exists; use --force to overwrite");
   }
-  EXPECT_EQ(read_double_attribute(H5::H5File(path, H5F_ACC_RDONLY), "v"), 1.0);
+  EXPECT_EQ(read_double_attribute(h5::open_file(path), "v"), 1.0);
   write_file_atomically(path, true, fill(3.0));
-  EXPECT_EQ(read_double_attribute(H5::H5File(path, H5F_ACC_RDONLY), "v"), 3.0);
+  EXPECT_EQ(read_double_attribute(h5::open_file(path), "v"), 3.0);
   EXPECT_EQ(files(), std::vector<std::string>{"out.h5"});
 }
 
 TEST_F(StepFileTest, RemovesThePartialFileOnError) {
   const std::string path = (dir_ / "bad.h5").string();
   EXPECT_THROW(write_file_atomically(path, false,
-                                     [](H5::H5File& f) {
-                                       set_double_attribute(f, "v", 1.0);
+                                     [](hid_t f) {
+                                       h5::set_attr<double>(f, "v", 1.0);
                                        throw std::runtime_error("fill failed");
                                      }),
                std::runtime_error);
   EXPECT_TRUE(files().empty());
   // An HDF5 error inside fill comes out as std::runtime_error, also without a partial file.
-  EXPECT_THROW(write_file_atomically(path, false, [](H5::H5File& f) { f.openDataSet("missing"); }),
+  EXPECT_THROW(write_file_atomically(path, false, [](hid_t f) { h5::open_dataset(f, "missing"); }),
                std::runtime_error);
   EXPECT_TRUE(files().empty());
   // And a failed overwrite keeps the old file.
-  write_file_atomically(path, false, [](H5::H5File& f) { set_double_attribute(f, "v", 1.0); });
-  EXPECT_THROW(write_file_atomically(path, true, [](H5::H5File&) { throw std::runtime_error("x"); }),
+  write_file_atomically(path, false, [](hid_t f) { h5::set_attr<double>(f, "v", 1.0); });
+  EXPECT_THROW(write_file_atomically(path, true, [](hid_t) { throw std::runtime_error("x"); }),
                std::runtime_error);
   EXPECT_EQ(files(), std::vector<std::string>{"bad.h5"});
 }
 
 TEST_F(StepFileTest, CreatesTheParentDirectory) {
   const std::string path = (dir_ / "a" / "b" / "c.h5").string();
-  write_file_atomically(path, false, [](H5::H5File& f) { set_int_attribute(f, "n", 7); });
+  write_file_atomically(path, false, [](hid_t f) { h5::set_attr<std::int64_t>(f, "n", 7); });
   EXPECT_TRUE(fs::exists(path));
 }
 
@@ -234,7 +219,7 @@ TEST_F(StepFileTest, RejectsInconsistentTrajectories) {
   StepTrajectory step = simulate_step(model, 0.02);
   step.q.pop_back();
   EXPECT_THROW(write_file_atomically((dir_ / "x.h5").string(), false,
-                                     [&](H5::H5File& f) { write_step(f, model, step); }),
+                                     [&](hid_t f) { write_step(f, model, step); }),
                std::logic_error);
   EXPECT_TRUE(files().empty());
 }

@@ -338,7 +338,8 @@ TEST_F(SweepCli, ReportPrintsTable2InThePapersLayout) {
   ASSERT_EQ(c.code, 0);
   const auto rows = read_csv(c.out);
   ASSERT_EQ(rows.size(), 101u);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"gait.s", "gait.x2", "V"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"gait.s", "gait.x2", "V", "V_exact", "status", "binding_leg",
+                                               "binding_joint", "binding_condition", "binding_phase"}));
   for (std::size_t k = 1; k < rows.size(); ++k) {
     EXPECT_DOUBLE_EQ(std::stod(rows[k][0]), std::stod(paper[k][0]));
     const bool feasible = paper[k].size() > 2 && !paper[k][2].empty();
@@ -359,7 +360,10 @@ TEST_F(SweepCli, ReportOneAndThreeAxes) {
   ASSERT_EQ(run({"sweep", kPaper + "/table3.toml", "-o", path("t3.h5"), "-q"}).code, 0);
   r = run({"report", path("t3.h5")});
   ASSERT_EQ(r.code, 0);
-  const auto w = words(r.out);
+  // Three axes: a first line says what the table shows (the best V over the last two axes).
+  const std::string said = r.out.substr(0, r.out.find('\n'));
+  EXPECT_EQ(said, "best V [m/s] over gait.s and gait.x2 for each robot.l2 ('-': none feasible)");
+  const auto w = words(r.out.substr(said.size()));
   ASSERT_EQ(w.size(), 4u * 8u) << r.out;  // header + one row per l2
   EXPECT_EQ(std::vector<std::string>(w.begin(), w.begin() + 4),
             (std::vector<std::string>{"robot.l2", "gait.s", "gait.x2", "V"}));
@@ -667,7 +671,9 @@ void SweepInterrupt::sigint() const {
   EXPECT_EQ(again.code, 2);
   EXPECT_NE(again.err.find("use --resume to continue or --force to start over"), std::string::npos) << again.err;
   // Resuming with another job: refused.
-  const std::string other = job("other.toml", kLong + "\n# changed\n");
+  std::string changed = kLong;
+  changed.replace(changed.find("samples = 20"), 12, "samples = 21");
+  const std::string other = job("other.toml", changed);
   Result wrong = run({"sweep", other, "-o", out, "-q", "--resume"});
   EXPECT_EQ(wrong.code, 2);
   EXPECT_NE(wrong.err.find("different job"), std::string::npos) << wrong.err;

@@ -32,8 +32,8 @@ def check_design_values(f, t, axes, shape):
     g = f["trajectories"]
     assert t.design_values.dims == ("design", "parameter"), t.design_values.dims
     assert t.derived_values.dims == ("design", "derived"), t.derived_values.dims
-    assert t.design_values.attrs["units"] == "various" and t.design_values.attrs["description"]
-    assert t.derived_values.attrs["units"] == "various" and t.derived_values.attrs["description"]
+    assert t.design_values.attrs["units"] == "1" and t.design_values.attrs["long_name"]
+    assert t.derived_values.attrs["units"] == "1" and t.derived_values.attrs["long_name"]
     assert t.design_values.values.tobytes() == g["design_values"][()].tobytes()
     assert t.derived_values.values.tobytes() == g["derived_values"][()].tobytes()
     keys = [str(k) for k in t.parameter.values]
@@ -93,12 +93,19 @@ def main(path):
         a, b = v.values, f[name][()]
         assert a.dtype == b.dtype, (name, a.dtype, b.dtype)
         assert a.tobytes() == b.tobytes(), name
-        assert v.attrs["units"] == f[name].attrs["units"] and "description" in v.attrs, name
+        assert v.attrs["units"] == f[name].attrs["units"] and "long_name" in v.attrs, name
     for k in axes:
         assert k in ds.coords, k
         assert np.array_equal(ds[k].values, f[k][()]), k
         assert ds[k].attrs["units"] == "m", (k, ds[k].attrs)
-    assert list(ds.status.attrs["flag_meanings"].split()) == ["feasible", "infeasible", "at_rest", "capped"]
+    assert list(ds.status.attrs["flag_meanings"].split())[:4] == ["feasible", "infeasible", "at_rest", "capped"]
+    # CF: Conventions, units and long_name on every variable; every dataset checksummed.
+    assert f.attrs["Conventions"] == "CF-1.10"
+    for name, var in ds.variables.items():
+        assert "units" in var.attrs and var.attrs.get("long_name"), name
+    checked = []
+    f.visititems(lambda n, o: checked.append((n, o.fletcher32)) if isinstance(o, h5py.Dataset) else None)
+    assert checked and all(c for _, c in checked), [n for n, c in checked if not c]
     # Label-based selection works: V at s = 0.06, x2 = 0.08 is Table 2's 0.030.
     assert abs(float(ds.V.sel({"gait.s": 0.06, "gait.x2": 0.08})) - 0.030) < 1e-12
     assert np.isnan(float(ds.V.sel({"gait.s": 0.46, "gait.x2": 0.14})))
@@ -112,7 +119,16 @@ def main(path):
         assert t.reaction.dims == ("design", "sample", "leg", "component")
         assert t.foot.dims == ("design", "sample", "leg", "axis")
         assert t.grid_index.dims == ("design", "axis_dim")
-        assert t.axis_dim.attrs["labels"].split("\n") == axes
+        assert [str(a) for a in t.axis_dim.values] == axes
+        # String label coordinates and t as a coordinate of every step array.
+        assert [str(j) for j in t.joint.values] == ["hip", "knee"]
+        assert t.torque.sel(leg=1, joint="hip").dims == ("design", "sample")
+        assert np.array_equal(t.reaction.sel(component="N").values, g["reaction"][()][..., 1])
+        assert np.array_equal(t.foot.sel(axis="y").values, g["foot"][()][..., 1])
+        for name in ["q", "qdot", "qddot", "torque", "foot", "reaction", "supporting"]:
+            assert "t" in t[name].coords, name
+        for name, var in t.variables.items():
+            assert "units" in var.attrs and var.attrs.get("long_name"), name
         assert list(t.leg.values) == list(range(1, 9))
         for name in ["t", "q", "qdot", "qddot", "torque", "foot", "reaction", "supporting", "speed",
                      "grid_index", "design"]:

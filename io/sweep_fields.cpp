@@ -1,0 +1,233 @@
+// pipewalker/io/sweep_fields.cpp — the field tables of io/sweep_fields.hpp as data.
+#include "io/sweep_fields.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "core/drive_limits.hpp"
+#include "core/parameters.hpp"
+#include "core/speed_limit.hpp"
+
+namespace pw {
+
+bool FlagTable::contains(int v) const { return std::find(values.begin(), values.end(), v) != values.end(); }
+
+std::string FlagTable::meanings_text() const {
+  std::string s;
+  for (std::size_t i = 0; i < meanings.size(); ++i) s += (i ? " " : "") + meanings[i];
+  return s;
+}
+
+namespace {
+// Every value of an enum numbered 0, 1, 2, ...: codes up to the first whose word repeats (the
+// name functions answer out-of-range codes with a word already given). So a value added to the
+// enum and its name function appears here without an edit.
+template <class E, class Name>
+FlagTable enumerate(Name name) {
+  FlagTable t;
+  std::set<std::string> seen;
+  for (int k = 0; k < 127; ++k) {
+    std::string w(name(static_cast<E>(k)));
+    if (!seen.insert(w).second) break;
+    t.values.push_back(k);
+    t.meanings.push_back(w);
+  }
+  return t;
+}
+}  // namespace
+
+FlagTable no_flags() { return {}; }
+FlagTable feasible_flags() { return {{0, 1}, {"infeasible", "feasible"}}; }
+FlagTable status_flags() { return enumerate<SpeedStatus>(status_name); }
+FlagTable leg_flags() {
+  FlagTable t{{0}, {"none"}};
+  for (int i = 1; i <= kLegs; ++i) {
+    t.values.push_back(i);
+    t.meanings.push_back("leg_" + std::to_string(i));
+  }
+  return t;
+}
+FlagTable joint_flags() {
+  FlagTable t{{-1}, {"none"}};
+  for (int j = 0; j < 2; ++j) {
+    t.values.push_back(j);
+    t.meanings.emplace_back(kJointLabels[j]);
+  }
+  return t;
+}
+FlagTable condition_flags() { return enumerate<LimitCondition>(condition_name); }
+
+std::span<const DesignFieldInfo> design_fields() {
+  static const DesignFieldInfo table[] = {
+#define PW_X(name, type, units, long_name, flags, domain) {#name, #type, units, long_name, flags, domain},
+      PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+  };
+  return table;
+}
+
+std::span<const StepArrayInfo> step_arrays() {
+  static const StepArrayInfo table[] = {
+#define PW_X(name, type, dims, units, long_name) {#name, #type, dims, units, long_name},
+      PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  };
+  return table;
+}
+
+std::vector<std::string> split_words(std::string_view s) {
+  std::vector<std::string> out;
+  std::size_t p = 0;
+  while (p < s.size()) {
+    while (p < s.size() && s[p] == ' ') ++p;
+    std::size_t q = p;
+    while (q < s.size() && s[q] != ' ') ++q;
+    if (q > p) out.emplace_back(s.substr(p, q - p));
+    p = q;
+  }
+  return out;
+}
+
+std::vector<std::uint64_t> step_array_shape(const StepArrayInfo& a, int n_samples) {
+  std::vector<std::uint64_t> shape;
+  for (const auto& d : split_words(a.dims)) {
+    if (d == "sample") shape.push_back(std::uint64_t(n_samples));
+    else if (d == "leg") shape.push_back(kLegs);
+    else if (d == "joint") shape.push_back(std::size(kJointLabels));
+    else if (d == "axis") shape.push_back(std::size(kAxisLabels));
+    else if (d == "component") shape.push_back(std::size(kComponentLabels));
+    else throw std::logic_error("unknown step dimension " + d);
+  }
+  return shape;
+}
+
+std::size_t parameter_count() { return parameter_table().size(); }
+
+void SweepColumns::resize(std::size_t n) {
+#define PW_X(name, ...) name.resize(n);
+  PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+}
+
+namespace {
+template <class T>
+std::optional<std::string> check_field(const char* name, const std::vector<T>& v, FlagTable (*flags)(),
+                                       FieldDomain domain, double v_max, std::uint64_t row0) {
+  auto bad = [&](std::size_t i, double x) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s = %.17g at row %llu is outside its domain", name, x,
+                  static_cast<unsigned long long>(row0 + i));
+    return std::optional<std::string>(buf);
+  };
+  switch (domain) {
+    case FieldDomain::Speed:
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const double x = double(v[i]);
+        if (!std::isnan(x) && !(x >= 0.0 && x <= v_max)) return bad(i, x);
+      }
+      break;
+    case FieldDomain::Phase:
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const double x = double(v[i]);
+        if (!std::isnan(x) && !(x >= 0.0 && x <= 1.0)) return bad(i, x);
+      }
+      break;
+    case FieldDomain::Flags: {
+      const FlagTable t = flags();
+      bool ok[256] = {};
+      for (int c : t.values) ok[(c + 256) % 256] = true;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!ok[(int(v[i]) + 256) % 256]) return bad(i, double(v[i]));
+      break;
+    }
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::string> check_columns(const SweepColumns& c, double v_max, std::uint64_t row0) {
+  const std::size_t n = c.size();
+#define PW_X(name, type, units, long_name, flags, domain)                                              \
+  if (c.name.size() != n) return std::string(#name " has ") + std::to_string(c.name.size()) + " rows"; \
+  if (auto e = check_field(#name, c.name, flags, domain, v_max, row0)) return e;
+  PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isnan(c.V[i]) != (c.feasible[i] == 0))
+      return "V and feasible disagree at row " + std::to_string(row0 + i);
+  return std::nullopt;
+}
+
+void StackedSteps::append(std::uint64_t index, const Model& model, const StepTrajectory& step) {
+  if (design.empty()) n_samples = step.n_samples;
+  if (step.n_samples != n_samples) throw std::logic_error("steps of different sample counts cannot be stacked");
+  design.push_back(index);
+  speed.push_back(step.speed);
+#define PW_X(name, ...) name.insert(name.end(), step.name.begin(), step.name.end());
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  for (const ParameterSpec& p : parameter_table()) design_values.push_back(p.get(model.design));
+  const double dv[kDerivedCount] = {model.h, model.lift, model.a2, model.b2, model.I2};
+  derived_values.insert(derived_values.end(), dv, dv + kDerivedCount);
+}
+
+void StackedSteps::append(const StackedSteps& o, std::size_t i) {
+  if (design.empty()) n_samples = o.n_samples;
+  if (o.n_samples != n_samples) throw std::logic_error("steps of different sample counts cannot be stacked");
+  auto copy = [&](auto& to, const auto& from, std::size_t per) {
+    to.insert(to.end(), from.begin() + std::ptrdiff_t(i * per), from.begin() + std::ptrdiff_t((i + 1) * per));
+  };
+  copy(design, o.design, 1);
+  copy(speed, o.speed, 1);
+#define PW_X(name, ...) copy(name, o.name, o.name.size() / std::max<std::size_t>(o.count(), 1));
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  copy(design_values, o.design_values, parameter_count());
+  copy(derived_values, o.derived_values, kDerivedCount);
+}
+
+void StackedSteps::clear() {
+  design.clear();
+  speed.clear();
+#define PW_X(name, ...) name.clear();
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  design_values.clear();
+  derived_values.clear();
+}
+
+void StackedSteps::select(const std::vector<std::size_t>& keep) {
+  StackedSteps out;
+  out.n_samples = n_samples;
+  for (std::size_t i : keep) out.append(*this, i);
+  *this = std::move(out);
+}
+
+std::optional<std::string> check_steps(const StackedSteps& s, std::uint64_t n_designs, double v_max, bool ascending) {
+  const std::size_t k = s.count();
+  if (s.speed.size() != k || s.design_values.size() != k * parameter_count() ||
+      s.derived_values.size() != k * kDerivedCount)
+    return std::string("trajectory sizes are inconsistent");
+  for (const StepArrayInfo& a : step_arrays()) {
+    std::uint64_t per = 1;
+    for (auto d : step_array_shape(a, s.n_samples)) per *= d;
+    std::size_t have = 0;
+#define PW_X(nm, ...) \
+  if (a.name == std::string_view(#nm)) have = s.nm.size();
+    PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+    if (have != k * per) return "trajectory array " + std::string(a.name) + " has the wrong size";
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    if (s.design[i] >= n_designs) return "trajectory design index " + std::to_string(s.design[i]) + " out of range";
+    if (ascending && i > 0 && s.design[i] <= s.design[i - 1]) return std::string("trajectory design indices not ascending");
+    if (!(s.speed[i] >= 0.0 && s.speed[i] <= v_max)) return "trajectory speed out of range at step " + std::to_string(i);
+  }
+  for (auto b : s.supporting)
+    if (b > 1) return std::string("trajectory supporting is not 0/1");
+  return std::nullopt;
+}
+
+}  // namespace pw
