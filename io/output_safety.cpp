@@ -103,6 +103,8 @@ void commit_file(const std::string& tmp, const std::string& path, bool replace) 
 
 // --- owned directories ---------------------------------------------------------------------------
 
+// Made under a temporary name with its marker, then renamed into place without replacing: another
+// run never sees the directory without its marker.
 void create_owned_directory(const std::string& dir) {
   std::error_code ec;
   const fs::path parent = fs::path(dir).parent_path();
@@ -110,19 +112,33 @@ void create_owned_directory(const std::string& dir) {
     fs::create_directories(parent, ec);
     if (ec) throw InputError("cannot create directory '" + parent.string() + "': " + ec.message());
   }
-  if (::mkdir(dir.c_str(), 0777) != 0) {
-    const int err = errno;
-    if (err == EEXIST) throw InputError("'" + dir + "' exists already (another run?)");
-    throw InputError("cannot create directory '" + dir + "': " + os_error(err));
+  const std::string tmp = dir + ".new-" + std::to_string(::getpid());
+  fs::remove_all(tmp, ec);
+  if (::mkdir(tmp.c_str(), 0777) != 0) throw InputError("cannot create directory '" + tmp + "': " + os_error(errno));
+  try {
+    const std::string marker = (fs::path(tmp) / kOwnedMarker).string();
+    std::FILE* f = std::fopen(marker.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot create '" + marker + "': " + os_error(errno));
+    std::fprintf(f, "made by pipewalker %s (pid %ld); pipewalker empties and removes only directories holding this file\n",
+                 PIPEWALKER_VERSION, static_cast<long>(::getpid()));
+    if (std::fclose(f) != 0) throw std::runtime_error("cannot write '" + marker + "': " + os_error(errno));
+    if (auto why = fsync_path(marker, false); !why.empty()) throw std::runtime_error("cannot write '" + marker + "': " + why);
+    int r = ::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, dir.c_str(), RENAME_NOREPLACE);
+    if (r != 0 && (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP)) {
+      // No RENAME_NOREPLACE here (NFS): rename() still refuses a non-empty directory.
+      errno = EEXIST;
+      r = fs::exists(fs::symlink_status(dir, ec)) ? -1 : ::rename(tmp.c_str(), dir.c_str());
+    }
+    if (r != 0) {
+      const int err = errno;
+      if (err == EEXIST || err == ENOTEMPTY) throw InputError("'" + dir + "' exists already (another run?)");
+      throw InputError("cannot create directory '" + dir + "': " + os_error(err));
+    }
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
   }
-  const std::string marker = (fs::path(dir) / kOwnedMarker).string();
-  std::FILE* f = std::fopen(marker.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot create '" + marker + "': " + os_error(errno));
-  std::fprintf(f, "made by pipewalker %s (pid %ld); pipewalker empties and removes only directories holding this file\n",
-               PIPEWALKER_VERSION, static_cast<long>(::getpid()));
-  const bool bad = std::fclose(f) != 0;
-  if (bad) throw std::runtime_error("cannot write '" + marker + "': " + os_error(errno));
-  if (auto why = fsync_path(dir, true); !why.empty()) throw std::runtime_error("cannot write '" + dir + "': " + why);
+  fsync_path(parent.empty() ? "." : parent.string(), true);
 }
 
 bool is_owned_directory(const std::string& dir) {

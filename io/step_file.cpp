@@ -15,6 +15,8 @@
 #include <system_error>
 
 #include "core/parameters.hpp"
+#include "io/fingerprint.hpp"
+#include "io/output_safety.hpp"
 #include "io/sweep_fields.hpp"
 
 namespace pw {
@@ -114,9 +116,12 @@ void write_common_attributes(hid_t file, std::string_view kind, const Job& job) 
   std::string overrides;
   for (std::size_t i = 0; i < job.overrides.size(); ++i) overrides += (i ? "\n" : "") + job.overrides[i];
   h5::set_attr(file, "job_overrides", overrides);
+  const JobFingerprint fp = resolved_fingerprint(job);  // what the results were computed from
   char hex[32];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(job_fingerprint(job)));
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fp.hash));
   h5::set_attr(file, "job_fingerprint", hex);
+  h5::set_attr(file, "job_resolved", fp.text);
+  h5::set_attr<std::int32_t>(file, "format_version", kFileFormatVersion);
   std::time_t now = std::time(nullptr);
   std::tm utc{};
   gmtime_r(&now, &utc);
@@ -182,7 +187,7 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
     fs::create_directories(parent, ec);
     if (ec) throw InputError("cannot create directory '" + parent.string() + "' for output '" + path + "': " + ec.message());
   }
-  const std::string part = path + ".part-" + std::to_string(::getpid());
+  const std::string part = part_file_path(path);
   const PartFileGuard guard(part);
   h5::Handle file;
   try {
@@ -194,7 +199,7 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
   try {
     fill(file);
     h5::close_file(file, part);  // a failed close: the file is incomplete, never committed
-    commit_file(part, path);
+    commit_file(part, path, force);  // no replace without --force: of two writers one wins
   } catch (const h5::H5Error& e) {
     file.reset();
     fs::remove(part, ec);
@@ -204,30 +209,6 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
     fs::remove(part, ec);
     throw;
   }
-}
-
-namespace {
-// fsync of a file or directory; the OS's reason on failure.
-void fsync_path(const std::string& path, bool directory) {
-  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) {
-    if (directory) return;  // some file systems refuse opening directories: nothing to sync
-    throw WriteError("cannot write '" + path + "': " + std::strerror(errno));
-  }
-  const int r = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (r != 0 && !(directory && (err == EINVAL || err == EBADF)))
-    throw WriteError("cannot write '" + path + "': " + std::strerror(err));
-}
-}  // namespace
-
-void commit_file(const std::string& tmp, const std::string& path) {
-  fsync_path(tmp, false);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw WriteError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
-  const auto dir = std::filesystem::path(path).parent_path();
-  fsync_path(dir.empty() ? "." : dir.string(), true);
 }
 
 }  // namespace pw

@@ -42,18 +42,16 @@ StepScales write_step_scales(hid_t loc, int n_samples);
 // string settings (`design.solver.kappa`, `design.solver.mode`, `design.gait.lift_rule`).
 void write_design_attributes(hid_t object, const Model& model);
 
-// Root attributes of every file: Conventions ("CF-1.10"), pipewalker_version, kind, job_text,
-// job_path, job_overrides, job_fingerprint (16 hex digits), created_utc.
+// Root attributes of every file: Conventions ("CF-1.10"), pipewalker_version, format_version,
+// kind, job_text, job_path, job_overrides, job_fingerprint (16 hex digits of the resolved job,
+// io/fingerprint.hpp), job_resolved (its canonical text), created_utc.
 void write_common_attributes(hid_t file, std::string_view kind, const Job& job);
 
 // Creates `path + ".part-<pid>"`, calls fill, closes it (a failed close is a failed write) and
-// renames it to `path`. Refuses an existing `path` unless force (InputError); removes the
-// partial file if anything throws. HDF5 errors become WriteError naming `path`.
+// moves it to `path` with commit_file (io/output_safety.hpp): without force, a `path` that
+// exists at the start (InputError) or appeared meanwhile (OutputExistsError) is never replaced.
+// Removes the partial file if anything throws. HDF5 errors become WriteError naming `path`.
 void write_file_atomically(const std::string& path, bool force, const std::function<void(hid_t file)>& fill);
-
-// Makes a finished file `tmp` durable and moves it to `path`: fsync, rename, fsync the directory.
-// Throws WriteError with the OS's reason.
-void commit_file(const std::string& tmp, const std::string& path);
 
 // Turns an HDF5 error while writing `path` into a WriteError ("cannot write 'path': reason").
 [[noreturn]] void throw_write_error(const std::string& path, const h5::H5Error& e);

@@ -1,6 +1,8 @@
 // pipewalker/io/sweep_file.cpp — final and partial sweep files on the C layer (io/hdf5.hpp).
 #include "io/sweep_file.hpp"
 
+#include "io/output_safety.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -467,7 +469,7 @@ void write_chunk_file(const std::string& path, const Job& job, const SweepMeta& 
     throw;
   }
   try {
-    commit_file(tmp, path);
+    commit_file(tmp, path, true);  // in the run's locked chunk directory: a stale chunk is replaced
   } catch (...) {
     std::remove(tmp.c_str());
     throw;

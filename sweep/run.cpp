@@ -31,7 +31,10 @@
 #include "core/step.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_file.hpp"
+#include "io/fingerprint.hpp"
+#include "io/output_safety.hpp"
 #include "sweep/design_set.hpp"
+#include "sweep/manifest.hpp"
 #include "sweep/progress.hpp"
 
 namespace pw {
@@ -85,58 +88,6 @@ std::string chunk_path(const std::string& dir, std::uint64_t c) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "chunk-%08llu.h5", static_cast<unsigned long long>(c));
   return (fs::path(dir) / buf).string();
-}
-
-void fsync_path(const std::string& path, bool directory) {
-  int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
-// ---- the chunk directory's manifest ---------------------------------------------------------
-
-struct Manifest {
-  std::string fingerprint, job_path, shard;
-  std::uint64_t n_designs = 0, chunk_size = 0;
-};
-
-std::string manifest_path(const std::string& dir) { return (fs::path(dir) / "MANIFEST").string(); }
-
-void write_manifest(const std::string& dir, const Manifest& m) {
-  const std::string path = manifest_path(dir), tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << "pipewalker sweep chunks\n"
-        << "job_fingerprint " << m.fingerprint << "\n"
-        << "n_designs " << m.n_designs << "\n"
-        << "chunk_size " << m.chunk_size << "\n"
-        << "shard " << m.shard << "\n"
-        << "job_path " << m.job_path << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  fsync_path(tmp, false);
-  fs::rename(tmp, path);
-  fsync_path(dir, true);
-}
-
-std::optional<Manifest> read_manifest(const std::string& dir) {
-  std::ifstream in(manifest_path(dir));
-  if (!in) return std::nullopt;
-  std::string line;
-  if (!std::getline(in, line) || line != "pipewalker sweep chunks") return std::nullopt;
-  Manifest m;
-  while (std::getline(in, line)) {
-    auto sp = line.find(' ');
-    if (sp == std::string::npos) continue;
-    std::string k = line.substr(0, sp), v = line.substr(sp + 1);
-    if (k == "job_fingerprint") m.fingerprint = v;
-    else if (k == "n_designs") m.n_designs = std::stoull(v);
-    else if (k == "chunk_size") m.chunk_size = std::stoull(v);
-    else if (k == "shard") m.shard = v;
-    else if (k == "job_path") m.job_path = v;
-  }
-  return m;
 }
 
 bool has_chunk_files(const std::string& dir) {
@@ -324,10 +275,10 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
 
 // Writes the final sweep file from every chunk in `src`: copies, never recomputes.
 void assemble_final(const std::string& out, const Job& job, const SweepMeta& meta, ChunkSource& src,
-                    SweepTiming timing, double t_start_write, const std::atomic<bool>* stop) {
+                    SweepTiming timing, double t_start_write, const std::atomic<bool>* stop, bool replace) {
   const ChunkPlan plan = plan_of(meta);
   const auto traj = job.output.trajectories;
-  write_file_atomically(out, true, [&](hid_t f) {
+  write_file_atomically(out, replace, [&](hid_t f) {  // without --force: never over a file that appeared
     SweepFileWriter w(f, job, meta);
     if (traj == TrajectoryOutput::All) {
       std::uint64_t count = 0;
@@ -357,14 +308,14 @@ void assemble_final(const std::string& out, const Job& job, const SweepMeta& met
 // Writes a shard file holding `chunks` from `src`.
 void assemble_shard(const std::string& out, const Job& job, const SweepMeta& meta, const SweepPart& part,
                     const std::vector<std::uint64_t>& chunks, ChunkSource& src, SweepTiming timing,
-                    double t_start_write, const std::atomic<bool>* stop) {
+                    double t_start_write, const std::atomic<bool>* stop, bool replace) {
   const ChunkPlan plan = plan_of(meta);
   std::uint64_t n_rows = 0, n_steps = 0;
   for (std::uint64_t c : chunks) {
     n_rows += plan.end(c) - plan.begin(c);
     n_steps += src.steps_in(c);
   }
-  write_file_atomically(out, true, [&](hid_t f) {
+  write_file_atomically(out, replace, [&](hid_t f) {
     PartialWriter w(f, job, meta, part, false, chunks, n_rows, n_steps);
     ChunkResult r;
     for (std::uint64_t c : chunks) {
@@ -494,31 +445,52 @@ bool output_already_done(const RunPlan& r, const SweepOptions& opt, SweepSummary
       throw InputError("output '" + r.out + "' holds " + (shard == "whole" ? std::string("the whole sweep") : "shard " + shard) +
                        " of this job, not " + (r.part.whole() ? std::string("the whole sweep") : "shard " + r.part.text()) +
                        ": refusing to take one for the other; choose another -o or use --force");
-    if (fs::exists(r.dir, ec)) {  // left by a run stopped right after its rename
+    if (is_owned_directory(r.dir)) {  // left by a run stopped right after its rename
       DirLock l(r.dir);
-      fs::remove_all(r.dir, ec);
+      remove_owned_directory(r.dir);
     }
     sum.chunks_total = sum.chunks_done = r.chunks.size();
     return true;
   }
+  if (opt.resume)  // a finished file of another version: say so, naming both
+    if (const auto v = read_root_string_attribute(r.out, "pipewalker_version"); v && *v != PIPEWALKER_VERSION)
+      require_same_version(r.out, *v, kFileFormatVersion, "resume");
   throw InputError("output '" + r.out + "' exists; use --force to overwrite");
 }
 
-// Stage 2: the chunk directory: reused (--resume), refused, or started over (--force).
+// Stage 2: the chunk directory: reused (--resume), refused, or started over (--force). Only a
+// directory pipewalker made (its marker inside) is reused or emptied; the user's directory, or a
+// symlink to one, is refused untouched. A damaged or missing MANIFEST, or another version's, is
+// named; --force discards the run in pipewalker's own directory.
 std::unique_ptr<DirLock> open_work_dir(const RunPlan& r, const Job& job, const SweepOptions& opt) {
   const std::string shard = shard_text(opt.shard_index, opt.shard_count);
-  Manifest mine{r.fp, job.path, shard, r.meta.n_designs, r.meta.chunk_size};
+  const Manifest mine{r.fp, job.path, shard, r.meta.n_designs, r.meta.chunk_size, PIPEWALKER_VERSION, kFileFormatVersion};
   std::unique_ptr<DirLock> lock;
   std::error_code ec;
-  if (fs::exists(r.dir, ec)) {
+  if (fs::exists(r.dir, ec) || fs::is_symlink(r.dir, ec)) {
+    require_owned_directory(r.dir, opt.force ? "empty" : "resume in");
     lock = std::make_unique<DirLock>(r.dir);  // refused while another run writes it
-    auto m = read_manifest(r.dir);
-    const bool empty_own = !m && !has_chunk_files(r.dir);
-    const bool same = empty_own || (m && m->fingerprint == r.fp && m->n_designs == r.meta.n_designs &&
+    std::optional<Manifest> m;
+    std::string damaged;
+    try {
+      m = read_manifest(r.dir);
+    } catch (const InputError& e) {
+      damaged = e.what();
+    }
+    const bool empty_own = damaged.empty() && !m && !has_chunk_files(r.dir);
+    const bool versions_ok = m && m->pipewalker_version == PIPEWALKER_VERSION && m->format_version == kFileFormatVersion;
+    const bool same = empty_own || (versions_ok && m->fingerprint == r.fp && m->n_designs == r.meta.n_designs &&
                                     m->chunk_size == r.meta.chunk_size && m->shard == shard);
     if (opt.resume && same) {
       // continue
     } else if (!opt.force) {
+      if (!damaged.empty()) throw InputError(damaged);
+      if (!m)
+        throw InputError("'" + r.dir + "' holds chunk files but no MANIFEST (removed, or the run was killed while " +
+                         "starting): which run they belong to is unknown; use --force to discard them");
+      if (!versions_ok)
+        require_same_version(manifest_path(r.dir), m->pipewalker_version, m->format_version,
+                             opt.resume ? "resume" : "reuse");
       if (same)
         throw InputError("an interrupted run of this job is in '" + r.dir +
                          "': use --resume to continue or --force to start over");
@@ -526,11 +498,10 @@ std::unique_ptr<DirLock> open_work_dir(const RunPlan& r, const Job& job, const S
                        "; this job: " + job.path + ", fingerprint " + r.fp + ", shard " + shard + "): refusing to " +
                        (opt.resume ? "resume" : "overwrite") + "; use --force to discard it");
     } else {
-      for (const auto& e : fs::directory_iterator(r.dir))
-        if (e.path().filename() != "LOCK") fs::remove_all(e.path());
+      empty_owned_directory(r.dir, {"LOCK"});
     }
   } else {
-    fs::create_directories(r.dir);
+    create_owned_directory(r.dir);
     lock = std::make_unique<DirLock>(r.dir);
   }
   write_manifest(r.dir, mine);
@@ -585,7 +556,8 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
   std::uint64_t to_compute = 0;
   for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);
-  Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet);
+  const ProgressStart start{sum.n_designs, r.chunks.size(), r.chunks.size() - todo.size(), threads};
+  Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet, start);
   Evaluator ev{job, set, arena, workspaces, opt.stop, progress};
   // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
   ChunkResult buf[2];
@@ -677,9 +649,9 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   timing.designs_per_second = total_compute > 0 ? double(sum.n_designs) / total_compute : 0.0;
   try {
     if (r.part.whole())
-      assemble_final(r.out, job, r.meta, src, timing, t_write, opt.stop);
+      assemble_final(r.out, job, r.meta, src, timing, t_write, opt.stop, opt.force);
     else
-      assemble_shard(r.out, job, r.meta, r.part, r.chunks, src, timing, t_write, opt.stop);
+      assemble_shard(r.out, job, r.meta, r.part, r.chunks, src, timing, t_write, opt.stop, opt.force);
   } catch (const Stopped&) {  // chunks kept: --resume assembles again
     sum.interrupted = true;
     sum.run_seconds = now_seconds() - t_run;
@@ -687,8 +659,11 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   }
   sum.write_seconds += now_seconds() - t_write;
   src.readers.clear();
-  std::error_code ec;
-  fs::remove_all(r.dir, ec);
+  try {
+    remove_owned_directory(r.dir);
+  } catch (const std::exception& e) {  // the output is complete: a leftover directory is only untidy
+    std::fprintf(stderr, "pipewalker: warning: could not remove '%s': %s\n", r.dir.c_str(), e.what());
+  }
   sum.run_seconds = now_seconds() - t_run;
   return sum;
 }
@@ -733,6 +708,7 @@ SweepSummary merge_shards(const MergeOptions& opt) {
     }
     try {
       PartialInfo info = read_partial_info(p);
+      require_same_version(p, info.pipewalker_version, kFileFormatVersion, "merge");  // names both versions
       if (info.chunk_file || info.part.whole())
         problems.push_back("'" + p + "' is not a shard file (" + (info.chunk_file ? "a chunk file" : "a whole sweep") + ")");
       else
@@ -810,7 +786,7 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   timing.designs_per_second = timing.compute_seconds > 0 ? double(meta.n_designs) / timing.compute_seconds : 0.0;
   // Every shard's data is verified as it is copied: a damaged shard refuses the merge (exit 2).
   try {
-    assemble_final(opt.output, job, meta, src, timing, t_write, nullptr);
+    assemble_final(opt.output, job, meta, src, timing, t_write, nullptr, opt.force);
   } catch (const DamagedFile& e) {
     throw InputError(std::string("merge refused: ") + e.what());
   }

@@ -16,3 +16,10 @@ if(TARGET pipewalker::sweep)
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/progress_test.cpp ${CMAKE_CURRENT_LIST_DIR}/manifest_test.cpp
     LIBS pipewalker::sweep)
 endif()
+
+if(TARGET pipewalker AND TARGET pipewalker::sweep)
+  pipewalker_add_test(safety_resume_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/safety_resume_test.cpp
+    LIBS pipewalker::core)
+  add_dependencies(safety_resume_tests pipewalker)
+endif()

@@ -1,0 +1,287 @@
+// `pipewalker sweep/merge/simulate` end to end on what they may delete and replace (issue 10,
+// items 2, 3, 5, 8, 10, 11): directories pipewalker did not make, two writers of one output,
+// partial files of dead runs, the resolved-job fingerprint and versions on resume and merge,
+// damaged or missing MANIFEST.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using pw_test::kExe;
+using pw_test::slurp;
+
+const std::string kSmall = R"(# a small study
+[sweep]
+axes = [ { key = "robot.l2", values = [0.13, 0.15, 0.17] }, { key = "gait.s", values = [0.2, 0.3] } ]
+)";
+// Trajectories of every design: a merge that takes a while (the window two writers race in).
+const std::string kTraj = R"(
+[sweep]
+axes = [ { key = "gait.s", from = 0.02, to = 0.30, step = 0.012 }, { key = "gait.x2", from = -0.10, to = 0.12, step = 0.012 } ]
+[output]
+trajectories = "all"
+)";
+// ~290k cheap designs: several seconds at -j 2.
+const std::string kLong = R"(
+[solver]
+samples = 20
+[sweep]
+axes = [
+  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
+  { key = "gait.s", from = 0.02, to = 0.40, step = 0.005 },
+  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.005 },
+]
+)";
+
+class SafetyResume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pw-safety-resume-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  pw_test::CliResult run(const std::string& args) const { return pw_test::run_pipewalker(dir_, args, dir_); }
+
+  pid_t start(const std::vector<std::string>& args, const std::string& tag) const {
+    const std::string out = path(tag + ".out"), err = path(tag + ".err");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (chdir(dir_.c_str()) != 0) _exit(127);
+      const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(o, 1);
+      dup2(e, 2);
+      std::vector<char*> argv{const_cast<char*>(kExe.c_str())};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(kExe.c_str(), argv.data());
+      _exit(127);
+    }
+    return pid;
+  }
+  static int wait_code(pid_t pid) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+  }
+  // An interrupted run of JOB into OUT: started, stopped by SIGINT after its first chunk.
+  void interrupted_run(const std::string& job, const std::string& out) const {
+    const pid_t pid = start({"sweep", job, "-o", out, "-q", "-j", "2"}, "bg");
+    const auto t0 = Clock::now();
+    while (!fs::exists(out + ".chunks/chunk-00000000.h5") && Clock::now() - t0 < std::chrono::seconds(30))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    kill(pid, SIGINT);
+    ASSERT_EQ(wait_code(pid), 130) << slurp(path("bg.err"));
+    ASSERT_TRUE(fs::exists(out + ".chunks/MANIFEST"));
+  }
+  std::vector<std::string> part_files() const {
+    std::vector<std::string> v;
+    for (const auto& e : fs::recursive_directory_iterator(dir_))
+      if (e.path().filename().string().find(".part-") != std::string::npos) v.push_back(e.path().string());
+    return v;
+  }
+  fs::path dir_;
+};
+
+// mkdir res.h5.chunks; echo x > res.h5.chunks/notes.txt; sweep -o res.h5 --resume (or --force):
+// exit 2 naming the directory; notes.txt kept.
+TEST_F(SafetyResume, ADirectoryPipewalkerDidNotMakeIsNeverEmptied) {
+  write("j.toml", kSmall);
+  fs::create_directories(path("res.h5.chunks"));
+  write("res.h5.chunks/notes.txt", "x");
+  for (const char* flag : {"--resume", "--force", "--resume --force", ""}) {
+    const auto r = run(std::string("sweep j.toml -q -o res.h5 ") + flag);
+    EXPECT_EQ(r.code, 2) << flag << "\n" << r.err;
+    EXPECT_NE(r.err.find("res.h5.chunks"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(path("res.h5.chunks/notes.txt")), "x") << flag;
+    EXPECT_FALSE(fs::exists(path("res.h5"))) << flag;
+  }
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(path("res.h5.chunks"))) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"notes.txt"}) << "nothing added to the user's directory either";
+}
+
+// OUT.chunks a symlink to the user's directory: --force leaves its target intact.
+TEST_F(SafetyResume, ASymlinkedChunkDirectoryKeepsItsTarget) {
+  write("j.toml", kSmall);
+  fs::create_directories(path("mine"));
+  write("mine/data.txt", "precious");
+  fs::create_directory_symlink(path("mine"), path("res.h5.chunks"));
+  const auto r = run("sweep j.toml -q -o res.h5 --force");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("symlink"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(path("mine/data.txt")), "precious");
+  EXPECT_TRUE(fs::is_symlink(path("res.h5.chunks")));
+}
+
+// Pipewalker's own directory still works: made, marked, removed at the end.
+TEST_F(SafetyResume, ItsOwnDirectoryIsMarkedAndRemoved) {
+  write("long.toml", kLong);
+  interrupted_run(path("long.toml"), path("r.h5"));
+  EXPECT_TRUE(fs::exists(path("r.h5.chunks/.pipewalker-owned")));
+  const auto r = run("sweep long.toml -q -j 2 -o r.h5 --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(path("r.h5.chunks")));
+}
+
+// Two writers of one output, started together: exactly one succeeds, the other exits 2 and
+// replaces nothing; no partial file is left.
+TEST_F(SafetyResume, OfTwoConcurrentWritersExactlyOneSucceeds) {
+  write("traj.toml", kTraj);
+  for (const char* k : {"1", "2"}) {
+    const auto r = run(std::string("sweep traj.toml -q --shard ") + k + "/2 -o s" + k + ".h5");
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  struct Writer {
+    const char* what;
+    std::vector<std::string> args;
+  };
+  write("small.toml", kSmall);
+  const std::vector<Writer> writers{
+      {"merge", {"merge", "m.h5", "s1.h5", "s2.h5", "-q"}},
+      {"simulate", {"simulate", "traj.toml", "--speed", "0.05", "-o", "m.h5"}},
+      {"sweep", {"sweep", "small.toml", "-q", "-o", "m.h5"}},
+  };
+  for (const auto& w : writers) {
+    for (int round = 0; round < 2; ++round) {
+      fs::remove(path("m.h5"));
+      const pid_t a = start(w.args, "a"), b = start(w.args, "b");
+      const int ca = wait_code(a), cb = wait_code(b);
+      const std::string ea = slurp(path("a.err")), eb = slurp(path("b.err"));
+      std::vector<int> codes{ca, cb};
+      std::sort(codes.begin(), codes.end());
+      EXPECT_EQ(codes, (std::vector<int>{0, 2})) << w.what << " round " << round << "\nA: " << ea << "\nB: " << eb;
+      EXPECT_TRUE(fs::exists(path("m.h5"))) << w.what;
+      EXPECT_EQ(part_files(), std::vector<std::string>{}) << w.what;
+    }
+  }
+}
+
+// Partial files of dead runs for the same output are removed by the next run; a live
+// process's is not.
+TEST_F(SafetyResume, LeftoverPartFilesOfDeadRunsAreRemoved) {
+  write("j.toml", kSmall);
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  const pid_t alive = fork();
+  if (alive == 0) {
+    pause();
+    _exit(0);
+  }
+  for (const std::string cmd : {"sweep j.toml -q -o out.h5", "simulate j.toml --speed 0.05 -o out.h5 --force"}) {
+    write("out.h5.part-" + std::to_string(dead), std::string(1 << 16, 'x'));
+    write("out.h5.part-" + std::to_string(alive), "being written");
+    fs::remove(path("out.h5"));
+    const auto r = run(cmd);
+    EXPECT_EQ(r.code, 0) << cmd << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(path("out.h5.part-" + std::to_string(dead)))) << cmd;
+    EXPECT_TRUE(fs::exists(path("out.h5.part-" + std::to_string(alive)))) << cmd;
+  }
+  kill(alive, SIGKILL);
+  waitpid(alive, nullptr, 0);
+}
+
+// The fingerprint is the resolved job: a comment or another layout resumes and merges; a
+// changed value does not; a default written out is the same job.
+TEST_F(SafetyResume, CommentsDoNotBlockResumeOrMergeValuesDo) {
+  write("long.toml", kLong);
+  write("long-commented.toml", "# the same study, commented\n" + kLong + "\n# end\n");
+  interrupted_run(path("long.toml"), path("r.h5"));
+  const auto other = run("sweep long-commented.toml -q -j 2 -o r.h5 --resume --set solver.dv=0.002");
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_NE(other.err.find("different job"), std::string::npos) << other.err;
+  const auto r = run("sweep long-commented.toml -j 2 -o r.h5 --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("reused from an earlier run"), std::string::npos) << r.err;
+
+  write("a.toml", kSmall);
+  write("b.toml", "[env]\nmu = 1.0  # the default, written out\n" + kSmall);
+  ASSERT_EQ(run("sweep a.toml -q --shard 1/2 -o s1.h5").code, 0);
+  ASSERT_EQ(run("sweep b.toml -q --shard 2/2 -o s2.h5").code, 0);
+  const auto m = run("merge m.h5 s1.h5 s2.h5 -q");
+  EXPECT_EQ(m.code, 0) << m.err;
+  ASSERT_EQ(run("sweep a.toml -q --shard 2/2 -o s2x.h5 --set env.mu=0.9").code, 0);
+  const auto mx = run("merge mx.h5 s1.h5 s2x.h5 -q");
+  EXPECT_EQ(mx.code, 2) << mx.err;
+  EXPECT_NE(mx.err.find("different job"), std::string::npos) << mx.err;
+}
+
+// Shards and interrupted runs of another pipewalker version are refused, naming both versions.
+TEST_F(SafetyResume, AnotherVersionIsRefusedNamingBoth) {
+  write("a.toml", kSmall);
+  ASSERT_EQ(run("sweep a.toml -q --shard 1/2 -o s1.h5").code, 0);
+  ASSERT_EQ(run("sweep a.toml -q --shard 2/2 -o s2.h5").code, 0);
+  const int py = std::system(("/usr/bin/python3 -c \"import h5py; f = h5py.File('" + path("s2.h5") +
+                              "', 'r+'); f.attrs['pipewalker_version'] = '0.0.1'\"")
+                                 .c_str());
+  ASSERT_EQ(py, 0);
+  const auto m = run("merge m.h5 s1.h5 s2.h5 -q");
+  EXPECT_EQ(m.code, 2) << m.err;
+  EXPECT_NE(m.err.find("0.0.1"), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("pipewalker " PIPEWALKER_VERSION), std::string::npos) << m.err;
+
+  write("long.toml", kLong);
+  interrupted_run(path("long.toml"), path("r.h5"));
+  std::string text = slurp(path("r.h5.chunks/MANIFEST"));
+  const auto at = text.find("pipewalker_version ");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, text.find('\n', at) - at, "pipewalker_version 0.0.1");
+  write("r.h5.chunks/MANIFEST", text);
+  const auto r = run("sweep long.toml -q -o r.h5 --resume");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("0.0.1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pipewalker " PIPEWALKER_VERSION), std::string::npos) << r.err;
+}
+
+// A damaged MANIFEST is named with its line (not "stoull"); a missing one is not "another job".
+TEST_F(SafetyResume, DamagedOrMissingManifest) {
+  write("long.toml", kLong);
+  interrupted_run(path("long.toml"), path("r.h5"));
+  const std::string good = slurp(path("r.h5.chunks/MANIFEST"));
+  std::string bad = good;
+  const auto at = bad.find("n_designs ");
+  ASSERT_NE(at, std::string::npos);
+  bad.replace(at, bad.find('\n', at) - at, "n_designs lots");
+  write("r.h5.chunks/MANIFEST", bad);
+  const auto r = run("sweep long.toml -q -o r.h5 --resume");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("MANIFEST:3"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("stoull"), std::string::npos) << r.err;
+  fs::remove(path("r.h5.chunks/MANIFEST"));
+  const auto m = run("sweep long.toml -q -o r.h5 --resume");
+  EXPECT_EQ(m.code, 2) << m.err;
+  EXPECT_EQ(m.err.find("different job"), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("MANIFEST"), std::string::npos) << m.err;
+  // --force starts over in the directory pipewalker made.
+  const auto f = run("sweep long.toml -q -j 2 -o r.h5 --force");
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_FALSE(fs::exists(path("r.h5.chunks")));
+}
+
+}  // namespace
