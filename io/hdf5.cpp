@@ -15,7 +15,11 @@ void quiet() {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   done = true;
 }
-[[maybe_unused]] const bool g_quiet_at_load = (quiet(), true);
+// No H5close at exit: a file whose close failed (disk full) stays registered in HDF5 1.10, and
+// the library's own shutdown would flush it again and crash (H5F__close_cb). Every file
+// pipewalker keeps is closed, checked, before it is committed; at exit there is nothing left
+// that HDF5 could still save. H5dont_atexit must come before any other HDF5 call.
+[[maybe_unused]] const bool g_quiet_at_load = (H5dont_atexit(), quiet(), true);
 
 struct Walk {
   std::vector<std::string> lines;
@@ -421,7 +425,9 @@ void io_box(hid_t ds, const std::vector<hsize_t>& start, const std::vector<hsize
   if (n == 0) return;
   Handle fspace(H5Dget_space(ds), "get a dataspace");
   check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select");
-  Handle mspace(H5Screate_simple(1, &n, nullptr), "create a dataspace");
+  // Memory space of the box's own shape: HDF5 then maps whole chunks instead of iterating
+  // the selection element by element (what a rank mismatch costs).
+  Handle mspace(H5Screate_simple(int(count.size()), count.data(), nullptr), "create a dataspace");
   if (write)
     check(H5Dwrite(ds, mem_type<T>(), mspace, fspace, H5P_DEFAULT, data), "write");
   else

@@ -508,20 +508,27 @@ PartialInfo read_partial_open(hid_t f) {
 }
 }  // namespace
 
-PartialInfo read_partial_info(const std::string& path) {
-  auto f = h5::try_open_file(path);
-  if (!f) throw DamagedFile(path, "cannot open it as an HDF5 file");
-  const std::string kind = h5::get_attr_string(*f, "kind").value_or("");
+namespace {
+// Checks kind and completeness of an open file and reads its description.
+PartialInfo read_partial_checked(hid_t f, const std::string& path) {
+  const std::string kind = h5::get_attr_string(f, "kind").value_or("");
   if (kind != "sweep_partial")
     throw InputError("'" + path + "' is not a partial sweep file (kind \"" + kind + "\", expected \"sweep_partial\")");
-  if (h5::get_attr_string(*f, "complete") != "yes") throw DamagedFile(path, "unfinished (no complete = yes)");
+  if (h5::get_attr_string(f, "complete") != "yes") throw DamagedFile(path, "unfinished (no complete = yes)");
   try {
-    return read_partial_open(*f);
+    return read_partial_open(f);
   } catch (const h5::H5Error& e) {
     throw DamagedFile(path, e.what());
   } catch (const std::runtime_error& e) {
     throw DamagedFile(path, e.what());
   }
+}
+}  // namespace
+
+PartialInfo read_partial_info(const std::string& path) {
+  auto f = h5::try_open_file(path);
+  if (!f) throw DamagedFile(path, "cannot open it as an HDF5 file");
+  return read_partial_checked(*f, path);
 }
 
 struct PartialReader::Impl {
@@ -536,9 +543,11 @@ struct PartialReader::Impl {
 PartialReader::PartialReader(const std::string& path) : impl_(new Impl) {
   try {
     impl_->path = path;
-    impl_->info = read_partial_info(path);
+    auto f = h5::try_open_file(path);
+    if (!f) throw DamagedFile(path, "cannot open it as an HDF5 file");
+    impl_->file = std::move(*f);
+    impl_->info = read_partial_checked(impl_->file, path);
     try {
-      impl_->file = h5::open_file(path);
       impl_->fields.open(impl_->file);
       impl_->fields.check_length(impl_->info.n_rows);
       impl_->design = h5::open_dataset(impl_->file, "design");
@@ -605,6 +614,10 @@ std::uint64_t PartialReader::count_steps(std::uint64_t lo, std::uint64_t hi) con
   const auto& d = impl_->step_design;
   return std::uint64_t(std::lower_bound(d.begin(), d.end(), std::int64_t(hi)) -
                        std::lower_bound(d.begin(), d.end(), std::int64_t(lo)));
+}
+
+std::vector<std::uint64_t> PartialReader::step_designs() const {
+  return std::vector<std::uint64_t>(impl_->step_design.begin(), impl_->step_design.end());
 }
 
 void PartialReader::verify(std::uint64_t chunk_size) {

@@ -129,6 +129,7 @@ class PartialReader {
   // Appends the stored steps of designs in [design_begin, design_end), verified.
   void read_steps(std::uint64_t design_begin, std::uint64_t design_end, StackedSteps& steps);
   std::uint64_t count_steps(std::uint64_t design_begin, std::uint64_t design_end) const;
+  std::vector<std::uint64_t> step_designs() const;  // design index of every stored step
   // Reads everything once (rows, steps) and throws DamagedFile at the first problem.
   void verify(std::uint64_t chunk_size);
 

@@ -222,40 +222,73 @@ struct Evaluator {
 struct Stopped {};
 
 // Where each chunk's results are: a partial file (a chunk file or a shard) and its first row.
+// Chunk files are opened one at a time while read (a large sweep has thousands of them); shard
+// files stay open.
 struct ChunkSource {
+  struct File {
+    std::string path;
+    std::vector<std::uint64_t> chunks;
+    std::vector<double> chunk_seconds;
+    std::vector<std::uint64_t> step_design;  // design index of each stored step, ascending
+    bool keep_open = false;
+    std::unique_ptr<PartialReader> reader;
+  };
   struct Where {
-    PartialReader* reader = nullptr;
+    std::size_t file = 0;
     std::uint64_t row = 0;
+    double seconds = 0.0;
   };
   ChunkPlan plan;
-  std::vector<std::unique_ptr<PartialReader>> readers;
+  std::vector<File> files;
   std::map<std::uint64_t, Where> where;
 
-  void add(std::unique_ptr<PartialReader> r) {
+  void add(File f) {
     std::uint64_t row = 0;
-    for (std::uint64_t c : r->info().chunks) {
-      where[c] = {r.get(), row};
+    for (std::size_t i = 0; i < f.chunks.size(); ++i) {
+      const std::uint64_t c = f.chunks[i];
+      where[c] = {files.size(), row, f.chunk_seconds.at(i)};
       row += plan.end(c) - plan.begin(c);
     }
-    readers.push_back(std::move(r));
+    files.push_back(std::move(f));
   }
-  bool has(std::uint64_t c) const { return where.count(c) > 0; }
-  std::uint64_t steps_in(std::uint64_t c) const { return where.at(c).reader->count_steps(plan.begin(c), plan.end(c)); }
-  double compute_seconds(std::uint64_t c) const {
-    const auto& w = where.at(c);
-    const auto& info = w.reader->info();
-    const auto it = std::find(info.chunks.begin(), info.chunks.end(), c);
-    return info.chunk_compute_seconds[std::size_t(it - info.chunks.begin())];
+  // A verified reader (its info read); kept open for shards.
+  void add(std::unique_ptr<PartialReader> r, bool keep_open) {
+    File f;
+    f.path = r->path();
+    f.chunks = r->info().chunks;
+    f.chunk_seconds = r->info().chunk_compute_seconds;
+    f.keep_open = keep_open;
+    f.step_design = r->step_designs();
+    if (keep_open) f.reader = std::move(r);
+    add(std::move(f));
   }
+  // A chunk this run wrote.
+  void add_written(const std::string& path, const ChunkResult& c) {
+    File f;
+    f.path = path;
+    f.chunks = {c.chunk};
+    f.chunk_seconds = {c.compute_seconds};
+    f.step_design = c.steps.design;
+    add(std::move(f));
+  }
+  std::uint64_t steps_in(std::uint64_t c) const {
+    const auto& d = files[where.at(c).file].step_design;
+    return std::uint64_t(std::lower_bound(d.begin(), d.end(), plan.end(c)) - std::lower_bound(d.begin(), d.end(), plan.begin(c)));
+  }
+  double compute_seconds(std::uint64_t c) const { return where.at(c).seconds; }
   // Chunk c, verified (DamagedFile naming the file otherwise).
   void read(std::uint64_t c, ChunkResult& out) {
-    const auto& w = where.at(c);
+    const Where& w = where.at(c);
+    File& f = files[w.file];
+    if (!f.reader) f.reader = std::make_unique<PartialReader>(f.path);
     out.chunk = c;
     out.begin = plan.begin(c);
-    w.reader->read_rows(w.row, plan.end(c) - plan.begin(c), plan.begin(c), out.columns);
+    f.reader->read_rows(w.row, plan.end(c) - plan.begin(c), plan.begin(c), out.columns);
     out.steps.clear();
-    w.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
-    out.compute_seconds = compute_seconds(c);
+    out.steps.n_samples = f.reader->info().meta.n_samples;
+    f.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
+    out.compute_seconds = w.seconds;
+    if (!f.keep_open) f.reader.reset();
   }
 };
 
@@ -535,7 +568,7 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
       reader->verify(r.meta.chunk_size);
       sum.skipped += r.plan.end(c) - r.plan.begin(c);
       resumed_compute += info.chunk_compute_seconds.at(0);
-      src.add(std::move(reader));
+      src.add(std::move(reader), false);
     } catch (const DamagedFile& e) {
       std::fprintf(stderr, "pipewalker: %s: computing chunk %llu again\n", e.what(), static_cast<unsigned long long>(c));
       fs::remove(p, ec);
@@ -569,7 +602,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     const double w0 = now_seconds();
     sum.chunk_write_seconds += writing.get();  // rethrows a write error
     sum.write_seconds += now_seconds() - w0;   // the run waited this long
-    src.add(std::make_unique<PartialReader>(chunk_path(r.dir, pending->chunk)));
+    src.add_written(chunk_path(r.dir, pending->chunk), *pending);
     sum.computed += pending->columns.size();
     pending = nullptr;
   };
@@ -658,7 +691,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
     return sum;
   }
   sum.write_seconds += now_seconds() - t_write;
-  src.readers.clear();
+  src.files.clear();
   try {
     remove_owned_directory(r.dir);
   } catch (const std::exception& e) {  // the output is complete: a leftover directory is only untidy
@@ -773,7 +806,7 @@ SweepSummary merge_shards(const MergeOptions& opt) {
     for (double x : s.chunk_compute_seconds) timing.compute_seconds += x;
   }
   if (!problems.empty()) fail();
-  for (const auto& p : opt.shards) src.add(std::make_unique<PartialReader>(p));
+  for (const auto& p : opt.shards) src.add(std::make_unique<PartialReader>(p), true);
 
   SweepSummary sum;
   sum.output = opt.output;

@@ -10,3 +10,11 @@ if(TARGET pipewalker AND EXISTS /usr/bin/python3)
   set_tests_properties(python_verified PROPERTIES
     ENVIRONMENT "PIPEWALKER_EXE=${PROJECT_BINARY_DIR}/bin/pipewalker;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 180)
 endif()
+
+# Full disk: a 1 MiB tmpfs (root; skipped with a message where mounting is impossible, never
+# under CI=true).
+if(TARGET pipewalker AND EXISTS /usr/bin/python3)
+  add_test(NAME python_write_errors COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/python/test_write_errors.py)
+  set_tests_properties(python_write_errors PROPERTIES
+    ENVIRONMENT "PIPEWALKER_EXE=${PROJECT_BINARY_DIR}/bin/pipewalker;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 180)
+endif()
