@@ -200,9 +200,6 @@ void run_optimize(const OptimizeCliOptions& o) {
     j["V_exact"] = r.V_exact;
     j["V"] = r.V;
     j["point"] = json_point(vars, best.summary.x);
-    ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};
-    for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
-    j["units"] = std::move(units);
     j["evaluations"] = ref.evaluations();
     j["seconds"] = ref.seconds;
     if (has_binding(r.binding))
@@ -230,6 +227,9 @@ void run_optimize(const OptimizeCliOptions& o) {
                       {"message", s.message}});
     }
     j["starts"] = std::move(list);
+    ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};  // last: the values come first
+    for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
+    j["units"] = std::move(units);
     std::printf("%s\n", j.dump().c_str());
     return;
   }

@@ -43,7 +43,6 @@ void print_json(const Model& model, const SpeedResult& r, double seconds) {
   ordered_json j;
   j["V"] = r.feasible ? ordered_json(r.V) : ordered_json(nullptr);
   j["V_exact"] = r.feasible ? ordered_json(r.V_exact) : ordered_json(nullptr);
-  j["units"] = {{"V", "m/s"}, {"V_exact", "m/s"}, {"seconds", "s"}};
   j["feasible"] = r.feasible;
   j["status"] = std::string(status_name(r.status));
   j["condition"] = r.feasible || r.condition.empty() ? ordered_json(nullptr) : ordered_json(r.condition);
@@ -62,6 +61,7 @@ void print_json(const Model& model, const SpeedResult& r, double seconds) {
                     {"torque", json_margins(r.torque_margin, "N m", "torque slack to the nearest drive limit, at V_exact (5.6)")}};
   else
     j["margins"] = nullptr;
+  j["units"] = {{"V", "m/s"}, {"V_exact", "m/s"}, {"seconds", "s"}};  // last: the values come first
   std::printf("%s\n", j.dump().c_str());
 }
 
