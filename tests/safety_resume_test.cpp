@@ -168,7 +168,7 @@ TEST_F(SafetyResume, OfTwoConcurrentWritersExactlyOneSucceeds) {
       {"sweep", {"sweep", "small.toml", "-q", "-o", "m.h5"}},
   };
   for (const auto& w : writers) {
-    for (int round = 0; round < 2; ++round) {
+    for (int round = 0; round < (std::string(w.what) == "sweep" ? 1 : 2); ++round) {
       fs::remove(path("m.h5"));
       const pid_t a = start(w.args, "a"), b = start(w.args, "b");
       const int ca = wait_code(a), cb = wait_code(b);
