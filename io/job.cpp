@@ -19,6 +19,16 @@
 #include "io/fingerprint.hpp"
 
 namespace pw {
+
+int range_decimals(double x) {
+  if (!std::isfinite(x)) return -1;
+  char buf[64];
+  for (int d = 0; d <= 15; ++d) {
+    std::snprintf(buf, sizeof buf, "%.*f", d, x);
+    if (std::strtod(buf, nullptr) == x) return d;
+  }
+  return -1;
+}
 namespace {
 
 // ---------------------------------------------------------------------------------------------
@@ -561,13 +571,21 @@ class JobParser {
   }
 
   // n = floor((to - from)/step + 1e-9) + 1 points from + k step; `to` inclusive, and a last point
-  // within rounding of `to` is set to `to` exactly.
+  // within rounding of `to` is set to `to` exactly. Each point is the decimal number a user
+  // would write: from + k step rounded to the decimals of from and step (0.13 + 8 x 0.01 is
+  // 0.21, not 0.21000000000000002), so files select by value exactly (range_decimals).
   static std::vector<double> resolve_range(double from, double to, double step) {
     double span = (to - from) / step + 1e-9;
     if (span > 2e7) return std::vector<double>(10'000'001);
     auto n = static_cast<std::size_t>(std::floor(span)) + 1;
     std::vector<double> v(n);
-    for (std::size_t k = 0; k < n; ++k) v[k] = from + static_cast<double>(k) * step;
+    const int d = std::max(range_decimals(from), range_decimals(step));
+    const double scale = std::pow(10.0, d);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double x = from + static_cast<double>(k) * step;
+      const double r = std::round(x * scale) / scale;  // nearest double to the decimal m / 10^d
+      v[k] = d >= 0 && std::abs(x * scale) < 1e15 ? r : x;
+    }
     if (std::abs(v.back() - to) <= 1e-9 * std::abs(step)) v.back() = to;
     return v;
   }

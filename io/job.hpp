@@ -85,4 +85,9 @@ std::uint64_t job_fingerprint(const Job& job);
 // value every design takes from the axis instead.
 void refuse_overrides_of_axes(const Job& job);
 
+// Decimals of the shortest fixed-point text that reads back as x (0.13: 2, 0.005: 3, 2: 0),
+// -1 if none up to 15. Range axes store from + k step rounded to max(decimals(from),
+// decimals(step)) decimals, and `report` prints axis values by the same rule.
+int range_decimals(double x);
+
 }  // namespace pw

@@ -29,7 +29,10 @@ std::string fmt(double v) {
 
 }  // namespace
 
-SweepGrid::SweepGrid(const SweepSpec& spec) {
+SweepGrid::SweepGrid(const SweepSpec& spec, const std::atomic<bool>* stop) {
+  auto check_stop = [&](std::size_t i) {
+    if ((i & 0xFFFF) == 0 && stop && stop->load(std::memory_order_relaxed)) throw PreparationStopped();
+  };
   if (spec.axes.empty()) throw InputError("[sweep]: no axes given");
   for (const auto& a : spec.axes) {
     const ParameterSpec* p = find_parameter(a.key);
@@ -39,13 +42,28 @@ SweepGrid::SweepGrid(const SweepSpec& spec) {
       if (overlaps(prev.key, a.key))
         throw InputError("[sweep] axis \"" + a.key + "\" overlaps axis \"" + prev.key +
                          "\": each parameter may be swept once");
-    for (double v : a.values)
-      if (auto why = check_value(*p, v))
-        throw InputError("[sweep] axis \"" + a.key + "\": value " + fmt(v) + " " + *why);
-    for (std::size_t i = 0; i < a.values.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        if (a.values[i] == a.values[j])
-          throw InputError("[sweep] axis \"" + a.key + "\": value " + fmt(a.values[i]) + " appears twice");
+    for (std::size_t i = 0; i < a.values.size(); ++i) {
+      check_stop(i);
+      if (auto why = check_value(*p, a.values[i]))
+        throw InputError("[sweep] axis \"" + a.key + "\": value " + fmt(a.values[i]) + " " + *why);
+    }
+    // No value twice: a strictly monotone axis (every range) in one pass, others sorted (a copy).
+    bool increasing = true, decreasing = true;
+    for (std::size_t i = 1; i < a.values.size() && (increasing || decreasing); ++i) {
+      check_stop(i);
+      increasing = increasing && a.values[i - 1] < a.values[i];
+      decreasing = decreasing && a.values[i - 1] > a.values[i];
+    }
+    if (!increasing && !decreasing) {
+      std::vector<double> sorted = a.values;
+      if (stop && stop->load()) throw PreparationStopped();
+      std::sort(sorted.begin(), sorted.end());
+      for (std::size_t i = 1; i < sorted.size(); ++i) {
+        check_stop(i);
+        if (sorted[i] == sorted[i - 1])
+          throw InputError("[sweep] axis \"" + a.key + "\": value " + fmt(sorted[i]) + " appears twice");
+      }
+    }
     axes_.push_back({a.key, p, a.values});
     std::uint64_t n = a.values.size();
     if (size_ > std::numeric_limits<std::uint64_t>::max() / n / 64)

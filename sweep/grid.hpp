@@ -5,7 +5,9 @@
 // indices; their size is a pure function of the job, so every run, resume and shard agrees.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <stdexcept>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,11 +24,17 @@ struct GridAxis {
   std::vector<double> values;
 };
 
+// Preparing the grid was stopped by the stop flag.
+struct PreparationStopped : std::runtime_error {
+  PreparationStopped() : std::runtime_error("stopped while preparing the grid") {}
+};
+
 class SweepGrid {
  public:
-  // Validates the axes (known keys, values present and allowed, no key or array element twice).
-  // Throws InputError.
-  explicit SweepGrid(const SweepSpec& spec);
+  // Validates the axes (known keys, values present and allowed, no key or array element twice,
+  // no value twice: O(n log n)). Throws InputError; with `stop` set (SIGINT/SIGTERM) while a
+  // long axis is checked, throws PreparationStopped within a fraction of a second.
+  explicit SweepGrid(const SweepSpec& spec, const std::atomic<bool>* stop = nullptr);
 
   const std::vector<GridAxis>& axes() const { return axes_; }
   std::size_t rank() const { return axes_.size(); }

@@ -412,10 +412,10 @@ std::string default_sweep_output(const Job& job, int k, int n) {
 
 std::string chunk_directory(const std::string& output) { return output + ".chunks"; }
 
-SweepGrid check_sweep_job(const Job& job) {
+SweepGrid check_sweep_job(const Job& job, const std::atomic<bool>* stop) {
   if (!job.sweep.present())
     throw InputError(job.path + ": no [sweep] axes: nothing to sweep (expected [sweep] axes = [{ key = ..., values = [...] }, ...])");
-  SweepGrid grid(job.sweep);
+  SweepGrid grid(job.sweep, stop);
   if (job.output.trajectories != TrajectoryOutput::None && grid.sweeps("solver.samples"))
     throw InputError(job.path + ": [output] trajectories = \"" + trajectories_name(job.output.trajectories) +
                      "\" needs one sample count: do not sweep solver.samples");
@@ -433,6 +433,10 @@ std::string summary_line(const SweepSummary& s) {
   std::string line = buf;
   if (s.chunk_write_seconds > 0) {
     std::snprintf(buf, sizeof buf, "; chunk files %.3g s, in the background", s.chunk_write_seconds);
+    line += buf;
+  }
+  if (s.prepare_seconds >= 0.0005) {
+    std::snprintf(buf, sizeof buf, "; preparing %.3g s", s.prepare_seconds);
     line += buf;
   }
   if (s.skipped > 0) line += "; " + std::to_string(s.skipped) + " designs reused from an earlier run";
@@ -642,9 +646,18 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
 SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const double t_run = now_seconds();
   opt.validate();
-  const GridDesignSet set(job.design, check_sweep_job(job));
-  const RunPlan r = plan_run(job, set, opt);
   SweepSummary sum;
+  std::optional<GridDesignSet> prepared;
+  try {  // a 10^7-point axis takes a while to check: the stop flag is honoured meanwhile
+    prepared.emplace(job.design, check_sweep_job(job, opt.stop));
+  } catch (const PreparationStopped&) {
+    sum.interrupted = true;
+    sum.output = opt.output;
+    sum.prepare_seconds = sum.run_seconds = now_seconds() - t_run;
+    return sum;
+  }
+  const GridDesignSet& set = *prepared;
+  const RunPlan r = plan_run(job, set, opt);
   sum.output = r.out;
 
   if (output_already_done(r, opt, sum)) {
@@ -662,6 +675,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
 
   const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
   sum.threads = threads;
+  sum.prepare_seconds = now_seconds() - t_run;
   const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum);
   sum.chunks_done = src.where.size();
   sum.designs_per_second = sum.compute_seconds > 0 ? double(sum.computed) / sum.compute_seconds : 0.0;

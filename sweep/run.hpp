@@ -50,13 +50,14 @@ struct SweepSummary {
   double write_seconds = 0.0;         // time the run spent writing: waiting for chunk files, assembly
   double chunk_write_seconds = 0.0;   // chunk files written in the background (overlaps computing)
   double run_seconds = 0.0;
+  double prepare_seconds = 0.0;       // checking the grid, reading finished chunks (part of run_seconds)
   double designs_per_second = 0.0;    // computed / compute_seconds
   int threads = 1;
   bool interrupted = false;           // stopped early; resume with --resume
 };
 
 // Checks the job for a sweep (axes, trajectory output), throws InputError before any work.
-SweepGrid check_sweep_job(const Job& job);
+SweepGrid check_sweep_job(const Job& job, const std::atomic<bool>* stop = nullptr);
 
 SweepSummary run_sweep(const Job& job, const SweepOptions& options);
 

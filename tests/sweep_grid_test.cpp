@@ -1,7 +1,13 @@
 // sweep/grid: order of the grid, application of axes to designs, chunk plans, validation.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <filesystem>
+#include <random>
 #include <set>
 
 #include "core/model.hpp"
@@ -141,6 +147,91 @@ TEST(SweepOptions, ShardsAndOutputs) {
   o.shard_index = 3;
   o.shard_count = 2;
   EXPECT_THROW(o.validate(), InputError);
+}
+
+}  // namespace
+}  // namespace pw
+
+namespace pw {
+namespace {
+
+// Duplicates are found by sorting a copy (O(n log n)): 300k shuffled values, one repeated.
+TEST(SweepGridPrepare, DuplicateInALargeUnsortedAxis) {
+  SweepSpec s;
+  SweepAxis a;
+  a.key = "gait.s";
+  for (int i = 0; i < 300000; ++i) a.values.push_back(0.01 + 1e-7 * i);
+  std::mt19937 rng(7);
+  std::shuffle(a.values.begin(), a.values.end(), rng);
+  s.axes.push_back(a);
+  EXPECT_NO_THROW(SweepGrid{s});
+  s.axes[0].values.push_back(s.axes[0].values[1234]);
+  try {
+    SweepGrid g(s);
+    FAIL() << "duplicate not found";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("appears twice"), std::string::npos) << e.what();
+  }
+}
+
+// A long axis honours the stop flag (SIGINT/SIGTERM) while it is prepared.
+TEST(SweepGridPrepare, StopFlagDuringPreparation) {
+  SweepSpec s;
+  SweepAxis a;
+  a.key = "gait.s";
+  for (int i = 0; i < 2000000; ++i) a.values.push_back(0.01 + 1e-8 * i);
+  s.axes.push_back(a);
+  std::atomic<bool> stop{true};
+  EXPECT_THROW(SweepGrid(s, &stop), PreparationStopped);
+  stop = false;
+  EXPECT_NO_THROW(SweepGrid(s, &stop));
+  // run_sweep returns interrupted, having written nothing.
+  Job job = parse_job("", "prep.toml");
+  job.sweep = s;
+  SweepOptions opt;
+  opt.output = (std::filesystem::temp_directory_path() / ("pw_prep_" + std::to_string(::getpid()) + ".h5")).string();
+  opt.quiet = true;
+  stop = true;
+  opt.stop = &stop;
+  const SweepSummary sum = run_sweep(job, opt);
+  EXPECT_TRUE(sum.interrupted);
+  EXPECT_EQ(sum.computed, 0u);
+  EXPECT_FALSE(std::filesystem::exists(opt.output));
+  EXPECT_FALSE(std::filesystem::exists(opt.output + ".chunks"));
+}
+
+}  // namespace
+}  // namespace pw
+
+namespace pw {
+namespace {
+
+// Range axes store the decimals a user wrote: 0.13 + 8 x 0.01 is 0.21 exactly (the double of
+// the literal 0.21), not 0.21000000000000002.
+TEST(SweepGridPrepare, RangeValuesAreTheDecimalsWritten) {
+  EXPECT_EQ(range_decimals(0.13), 2);
+  EXPECT_EQ(range_decimals(0.005), 3);
+  EXPECT_EQ(range_decimals(-0.15), 2);
+  EXPECT_EQ(range_decimals(2.0), 0);
+  const Job job = parse_job(
+      "[sweep]\naxes = [ { key = \"robot.l2\", from = 0.13, to = 0.25, step = 0.01 },\n"
+      "  { key = \"gait.x2\", from = -0.15, to = 0.15, step = 0.005 } ]\n",
+      "dec.toml");
+  const auto& l2 = job.sweep.axes[0].values;
+  ASSERT_EQ(l2.size(), 13u);
+  EXPECT_EQ(l2[8], 0.21);
+  EXPECT_EQ(l2[12], 0.25);
+  for (std::size_t k = 0; k < l2.size(); ++k) EXPECT_EQ(l2[k], std::round((0.13 + 0.01 * double(k)) * 100) / 100) << k;
+  const auto& x2 = job.sweep.axes[1].values;
+  ASSERT_EQ(x2.size(), 61u);
+  EXPECT_EQ(x2[30], 0.0);
+  EXPECT_EQ(x2[31], 0.005);
+  EXPECT_EQ(x2[54], 0.12);
+  char buf[32];
+  for (double v : x2) {
+    std::snprintf(buf, sizeof buf, "%.3f", v);
+    EXPECT_EQ(std::strtod(buf, nullptr), v);
+  }
 }
 
 }  // namespace

@@ -103,6 +103,16 @@ class Verified(unittest.TestCase):
                 return
         self.fail("could not interrupt a sweep after its first chunks")
 
+    def test_range_axes_select_by_the_decimals_written(self):
+        import xarray as xr
+        with xr.open_dataset(self.ref, engine="h5netcdf") as ds:
+            # robot.l2 from 0.13 by 0.004: 0.21 is point 20, stored as the double of 0.21
+            v = ds.V.sel({"robot.l2": 0.21, "gait.s": 0.12, "gait.x2": 0.05})
+            self.assertEqual(v.shape, ())
+            self.assertEqual(float(ds["robot.l2"][20]), 0.21)
+        r = run("report", self.ref, "--csv")
+        self.assertIn("\n0.21,0.12,0.05,", r.stdout)
+
     def test_every_dataset_is_checksummed(self):
         for path in [self.ref]:
             with h5py.File(path, "r") as f:
