@@ -312,7 +312,7 @@ grep -q "^resuming: [1-9][0-9]* chunk files" "$tmp"/run2/logs/sweep-"${a3}"_2.ou
   fail "resubmitted task 2 did not resume from kept chunks: $(cat "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
 log "task 2 resumed: $(grep '^resuming' "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
 # The Slurm log keeps pipewalker's progress: the start line and the closing designs/s line.
-grep -q "^sweep shard 2/4: .* designs in .* chunks.*threads" "$tmp"/run2/logs/sweep-"${a3}"_2.out ||
+grep -q "^sweep shard 2/4: [0-9,]* designs in [0-9,]* chunks.* thread" "$tmp"/run2/logs/sweep-"${a3}"_2.out ||
   fail "no progress start line in the Slurm log: $(cat "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
 grep -q "^sweep shard 2/4: .* designs (.*%), .* designs/s" "$tmp"/run2/logs/sweep-"${a3}"_2.out ||
   fail "no progress line (rate) in the Slurm log: $(cat "$tmp"/run2/logs/sweep-"${a3}"_2.out)"
