@@ -187,9 +187,11 @@ void run_optimize(const OptimizeCliOptions& o) {
     rec.start_V_exact.push_back(s.ok ? s.start_value : std::nan(""));
     rec.end_V_exact.push_back(s.ok ? s.value : std::nan(""));
     rec.start_evaluations.push_back(s.evaluations);
-    for (double h : s.history) {
-      rec.history_V_exact.push_back(h);
+    for (std::size_t e = 0; e < s.history.size(); ++e) {
+      rec.history_V_exact.push_back(s.history[e]);
       rec.history_start.push_back(static_cast<std::int64_t>(i));
+      // the path of every evaluation: its design vector (empty rows never: one per value)
+      rec.history_points.push_back(e < s.history_x.size() ? s.history_x[e] : nan_point);
     }
   }
   write_optimize_file(out, o.force, job, rec, model, step.get());

@@ -112,6 +112,7 @@ struct Run {
   // What the solver maximises: the value where feasible, the mapped penalty elsewhere.
   double extended(const double* x) {
     ++sum.evaluations;
+    if (opt.record_history) sum.history_x.emplace_back(x, x + n);
     if (auto v = feasible_value(x)) {
       if (opt.record_history) sum.history.push_back(*v);
       return *v;

@@ -63,6 +63,7 @@ struct Summary {
   int value_calls = 0;           // Objective::value calls (with mapped points and re-checks)
   int infeasible_evaluations = 0;
   std::vector<double> history;   // value at each solver evaluation, NaN where infeasible
+  std::vector<std::vector<double>> history_x;  // the point of each solver evaluation (with history)
   double seconds = 0.0;
 };
 

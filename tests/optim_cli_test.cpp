@@ -134,6 +134,18 @@ TEST_F(OptimizeCli, PaperProblemJsonAndFile) {
       EXPECT_LE(h, V_exact);
     }
   }
+  // The optimize group's coordinate of its variables (their keys) and the path of every
+  // evaluation: its design vector, row by row beside history_V_exact.
+  EXPECT_EQ(pw::h5::read_strings(g, "variable"), (std::vector<std::string>{"robot.l2", "gait.s", "gait.x2"}));
+  std::vector<hsize_t> pdims;
+  const auto path = read_doubles(g, "history_points", &pdims);
+  ASSERT_EQ(pdims, (std::vector<hsize_t>{hist.size(), 3}));
+  EXPECT_EQ(path[0], sp[0]);  // the first evaluation is the first start
+  EXPECT_EQ(path[1], sp[1]);
+  std::size_t at_best = 0;
+  for (std::size_t e = 0; e < hist.size(); ++e)
+    if (hist[e] == V_exact && path[e * 3] == json_value(r.out, "robot.l2")) ++at_best;
+  EXPECT_GE(at_best, 1u);  // the optimum is on the path
   pw::h5::Handle step = pw::h5::open_group(g, "step");
   EXPECT_DOUBLE_EQ(read_double_attr(step, "speed"), V);
   EXPECT_DOUBLE_EQ(read_double_attr(step, "design.robot.l2"), json_value(r.out, "robot.l2"));

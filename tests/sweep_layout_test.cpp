@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "io/hdf5.hpp"
 #include "io/sweep_fields.hpp"
 
 namespace pw {
@@ -126,6 +127,33 @@ TEST(SweepLayout, DomainChecksCatchBadValues) {
     d.feasible[0] = 0;
     d.status[0] = 1;
   }));
+}
+
+// HDF5 errors: no diagnostic printed; the error stack walked into the message, with the OS's
+// reason when there is one.
+TEST(Hdf5Layer, ErrorsCarryTheStackAndTheOsReason) {
+  ::testing::internal::CaptureStderr();
+  try {
+    h5::create_file("/nonexistent-dir-pw/x.h5");
+    ADD_FAILURE() << "no error";
+  } catch (const h5::H5Error& e) {
+    EXPECT_EQ(e.os_reason(), "No such file or directory");
+    EXPECT_EQ(std::string(e.what()), "cannot create '/nonexistent-dir-pw/x.h5': No such file or directory");
+  }
+  const std::string bad = ::testing::TempDir() + "/pw_not_hdf5.txt";
+  { std::ofstream(bad) << "not hdf5\n"; }
+  try {
+    h5::open_file(bad);
+    ADD_FAILURE() << "no error";
+  } catch (const h5::H5Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("cannot open '" + bad + "' as an HDF5 file (HDF5: ", 0), 0u) << m;
+    EXPECT_NE(m.find("signature"), std::string::npos) << m;  // the innermost cause
+  }
+  EXPECT_FALSE(h5::try_open_file(bad).has_value());
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err.find("HDF5-DIAG"), std::string::npos) << err;
+  EXPECT_TRUE(err.empty()) << err;
 }
 
 }  // namespace
