@@ -70,7 +70,10 @@ std::string csv_field(const std::string& v) {
 void print_csv(const std::vector<std::vector<std::string>>& rows) {
   for (const auto& r : rows) {
     std::string line;
-    for (std::size_t j = 0; j < r.size(); ++j) line += (j ? "," : "") + csv_field(r[j]);
+    for (std::size_t j = 0; j < r.size(); ++j) {
+      if (j) line += ',';
+      line += csv_field(r[j]);
+    }
     std::printf("%s\n", line.c_str());
   }
 }
