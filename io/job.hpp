@@ -78,7 +78,17 @@ Job load_job(const std::string& path, const std::vector<std::string>& overrides 
 Job parse_job(const std::string& text, const std::string& path,
               const std::vector<std::string>& overrides = {});
 
-// Canonical fingerprint of a job's content (text + overrides), for resume and merge checks.
+// Fingerprint of the resolved job (io/fingerprint.hpp: every value after defaults and --set,
+// plus the file format and pipewalker versions), for resume and merge checks.
 std::uint64_t job_fingerprint(const Job& job);
+
+// For a sweep: refuses (InputError) a --set of a key that is one of the job's sweep axes, whose
+// value every design takes from the axis instead.
+void refuse_overrides_of_axes(const Job& job);
+
+// Decimals of the shortest fixed-point text that reads back as x (0.13: 2, 0.005: 3, 2: 0),
+// -1 if none up to 15. Range axes store from + k step rounded to max(decimals(from),
+// decimals(step)) decimals, and `report` prints axis values by the same rule.
+int range_decimals(double x);
 
 }  // namespace pw

@@ -12,8 +12,9 @@
 #include <string>
 #include <vector>
 
-#include <H5Cpp.h>
+#include "h5_read.hpp"
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 
@@ -112,8 +113,24 @@ TEST_F(CliTest, SpeedOfExample1) {
   EXPECT_GE(ve, 0.079);
   EXPECT_LT(ve, 0.080);
   EXPECT_GE(json_number(r.out, "seconds"), 0.0);
-  EXPECT_NE(r.out.find("\"binding\": {\"leg\": "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"margins\": {\"speed\": [["), std::string::npos) << r.out;
+  // Shortest round-trip numbers (0.079, not 0.079000000000000001); legs 1-based; margins named,
+  // with units.
+  EXPECT_NE(r.out.find("\"V\":0.079,"), std::string::npos) << r.out;
+  const nlohmann::json js = nlohmann::json::parse(r.out);
+  EXPECT_EQ(js["V"].get<double>(), 0.079);
+  EXPECT_EQ(js["units"]["V"], "m/s");
+  EXPECT_EQ(js["binding"]["leg"], 1) << r.out;
+  EXPECT_EQ(js["binding"]["joint"], "hip") << r.out;
+  for (const char* kind : {"speed", "torque"}) {
+    const auto& m = js["margins"][kind];
+    EXPECT_EQ(m["units"], std::string(kind) == "speed" ? "rad/s" : "N m") << kind;
+    ASSERT_EQ(m["legs"].size(), 8u) << kind;
+    for (int leg = 0; leg < 8; ++leg) {
+      EXPECT_EQ(m["legs"][std::size_t(leg)]["leg"], leg + 1);
+      EXPECT_GE(m["legs"][std::size_t(leg)]["hip"].get<double>(), -1e-9);
+      EXPECT_GE(m["legs"][std::size_t(leg)]["knee"].get<double>(), -1e-9);
+    }
+  }
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one JSON object on one line";
 
   Result h = run("speed " + q(kExample1));
@@ -206,19 +223,9 @@ TEST_F(CliTest, SimulateWritesTheStepFile) {
   EXPECT_TRUE(r.err.empty()) << r.err;
   ASSERT_TRUE(fs::exists(out));
   {
-    H5::H5File f(out, H5F_ACC_RDONLY);
-    auto shape = [&](const char* name) {
-      H5::DataSpace s = f.openDataSet(name).getSpace();
-      std::vector<hsize_t> d(static_cast<std::size_t>(s.getSimpleExtentNdims()));
-      s.getSimpleExtentDims(d.data());
-      return d;
-    };
-    auto units = [&](const char* name) {
-      H5::Attribute a = f.openDataSet(name).openAttribute("units");
-      std::string u;
-      a.read(a.getStrType(), u);
-      return u;
-    };
+    pw::h5::Handle f = pw::h5::open_file(out);
+    auto shape = [&](const char* name) { return pw_test::dims_of(f, name); };
+    auto units = [&](const char* name) { return pw_test::dataset_attr(f, name, "units"); };
     EXPECT_EQ(shape("sample"), std::vector<hsize_t>{101});
     EXPECT_EQ(shape("leg"), std::vector<hsize_t>{8});
     EXPECT_EQ(shape("t"), std::vector<hsize_t>{101});
@@ -233,13 +240,8 @@ TEST_F(CliTest, SimulateWritesTheStepFile) {
     EXPECT_EQ(units("qddot"), "rad/s^2");
     EXPECT_EQ(units("torque"), "N m");
     EXPECT_EQ(units("reaction"), "N");
-    H5::Attribute kind = f.openAttribute("kind");
-    std::string k;
-    kind.read(kind.getStrType(), k);
-    EXPECT_EQ(k, "step");
-    double speed = 0;
-    f.openAttribute("speed").read(H5::PredType::NATIVE_DOUBLE, &speed);
-    EXPECT_EQ(speed, 0.05);
+    EXPECT_EQ(pw_test::attr_string(f, "kind"), "step");
+    EXPECT_EQ(pw_test::attr_double(f, "speed"), 0.05);
   }
 
   // No overwrite without --force; the file is left as it was, no partial file.
@@ -251,10 +253,8 @@ TEST_F(CliTest, SimulateWritesTheStepFile) {
   Result forced = run("simulate " + q(kExample1) + " --speed 0.06 -o " + q(out) + " --force");
   EXPECT_EQ(forced.code, 0) << forced.err;
   {
-    H5::H5File f(out, H5F_ACC_RDONLY);
-    double speed = 0;
-    f.openAttribute("speed").read(H5::PredType::NATIVE_DOUBLE, &speed);
-    EXPECT_EQ(speed, 0.06);
+    pw::h5::Handle f = pw::h5::open_file(out);
+    EXPECT_EQ(pw_test::attr_double(f, "speed"), 0.06);
   }
   EXPECT_EQ(files(), std::vector<std::string>{"step.h5"});
 }
