@@ -5,3 +5,6 @@ add_library(pipewalker::io ALIAS pipewalker_io)
 target_link_libraries(pipewalker_io
   PUBLIC pipewalker::core tomlplusplus::tomlplusplus pipewalker::hdf5
   PRIVATE pipewalker::warnings)
+# zlib: trajectory chunks are deflated in worker threads (io/hdf5_chunk_codec.cpp).
+find_package(ZLIB REQUIRED)
+target_link_libraries(pipewalker_io PRIVATE ZLIB::ZLIB)

@@ -1,0 +1,194 @@
+#include "io/hdf5_chunk_codec.hpp"
+
+#include <zlib.h>
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace pw {
+
+namespace {
+
+constexpr std::size_t kFletcherBytes = 4;
+
+// H5Zshuffle.c: element i's byte k goes to k * n_elements + i; the remainder stays at the end.
+void shuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t size, std::uint8_t* dst) {
+  const std::size_t n = nbytes / size;
+  for (std::size_t k = 0; k < size; ++k) {
+    const std::uint8_t* s = src + k;
+    std::uint8_t* d = dst + k * n;
+    for (std::size_t i = 0; i < n; ++i) d[i] = s[i * size];
+  }
+  std::memcpy(dst + n * size, src + n * size, nbytes - n * size);
+}
+
+void unshuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t size, std::uint8_t* dst) {
+  const std::size_t n = nbytes / size;
+  for (std::size_t k = 0; k < size; ++k) {
+    const std::uint8_t* s = src + k * n;
+    std::uint8_t* d = dst + k;
+    for (std::size_t i = 0; i < n; ++i) d[i * size] = s[i];
+  }
+  std::memcpy(dst + n * size, src + n * size, nbytes - n * size);
+}
+
+bool has_bit(std::uint32_t mask, int bit) { return bit >= 0 && (mask >> unsigned(bit)) & 1u; }
+
+void check(herr_t r, const char* what) {
+  if (r < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+}
+
+}  // namespace
+
+std::uint32_t hdf5_fletcher32(std::span<const std::uint8_t> bytes) {
+  const std::uint8_t* data = bytes.data();
+  std::size_t len = bytes.size() / 2;  // 16-bit words
+  std::uint32_t sum1 = 0, sum2 = 0;
+  while (len) {
+    std::size_t tlen = len > 360 ? 360 : len;  // most sums without overflow
+    len -= tlen;
+    do {
+      sum1 += (std::uint32_t(data[0]) << 8) | std::uint32_t(data[1]);
+      data += 2;
+      sum2 += sum1;
+    } while (--tlen);
+    sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+    sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  }
+  if (bytes.size() % 2) {  // odd last byte: the high byte of a word
+    sum1 += std::uint32_t(*data) << 8;
+    sum2 += sum1;
+    sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+    sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  }
+  sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+  sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  return (sum2 << 16) | sum1;
+}
+
+void encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t> raw, EncodedChunk& out,
+                  ChunkScratch& scratch) {
+  out.filter_mask = 0;
+  const std::uint8_t* cur = raw.data();
+  std::size_t n = raw.size();
+  // 1. shuffle (a no-op for 1-byte elements, as in HDF5)
+  if (codec.shuffle && codec.element_size > 1) {
+    scratch.a.resize(n);
+    shuffle_bytes(cur, n, codec.element_size, scratch.a.data());
+    cur = scratch.a.data();
+  }
+  // 2. deflate into HDF5's buffer size; an overflow skips the (optional) filter
+  out.bytes.clear();
+  if (codec.deflate_level > 0) {
+    uLongf dst_n = uLongf(std::ceil(double(n) * double(1.001f)) + double(12.0f));
+    scratch.b.resize(std::size_t(dst_n));
+    const int status = compress2(scratch.b.data(), &dst_n, cur, uLong(n), codec.deflate_level);
+    if (status == Z_OK) {
+      cur = scratch.b.data();
+      n = std::size_t(dst_n);
+    } else if (status == Z_BUF_ERROR) {
+      out.filter_mask |= 1u << unsigned(codec.deflate_bit());
+    } else {
+      throw std::runtime_error("zlib compress2 failed (" + std::to_string(status) + ")");
+    }
+  }
+  out.bytes.resize(n + (codec.fletcher32 ? kFletcherBytes : 0));
+  std::memcpy(out.bytes.data(), cur, n);
+  // 3. Fletcher-32 of everything before it, little-endian
+  if (codec.fletcher32) {
+    const std::uint32_t f = hdf5_fletcher32({out.bytes.data(), n});
+    for (unsigned k = 0; k < 4; ++k) out.bytes[n + k] = std::uint8_t(f >> (8 * k));
+  }
+}
+
+EncodedChunk encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t> raw) {
+  EncodedChunk out;
+  ChunkScratch scratch;
+  encode_chunk(codec, raw, out, scratch);
+  return out;
+}
+
+bool chunk_checksum_ok(std::span<const std::uint8_t> stored) {
+  if (stored.size() < kFletcherBytes) return false;
+  const std::size_t n = stored.size() - kFletcherBytes;
+  std::uint32_t f = 0;
+  for (unsigned k = 0; k < 4; ++k) f |= std::uint32_t(stored[n + k]) << (8 * k);
+  return f == hdf5_fletcher32(stored.first(n));
+}
+
+std::vector<std::uint8_t> decode_chunk(const ChunkCodec& codec, const EncodedChunk& stored, std::size_t raw_size,
+                                       const char* what) {
+  std::span<const std::uint8_t> cur(stored.bytes);
+  if (codec.fletcher32) {
+    if (!chunk_checksum_ok(cur)) throw std::runtime_error(std::string(what) + ": Fletcher32 checksum mismatch (damaged)");
+    cur = cur.first(cur.size() - kFletcherBytes);
+  }
+  std::vector<std::uint8_t> inflated;
+  if (codec.deflate_level > 0 && !has_bit(stored.filter_mask, codec.deflate_bit())) {
+    inflated.resize(raw_size);
+    uLongf n = uLongf(raw_size);
+    if (uncompress(inflated.data(), &n, cur.data(), uLong(cur.size())) != Z_OK || n != raw_size)
+      throw std::runtime_error(std::string(what) + ": does not inflate to " + std::to_string(raw_size) + " bytes");
+  } else {
+    if (cur.size() != raw_size) throw std::runtime_error(std::string(what) + ": wrong size");
+    inflated.assign(cur.begin(), cur.end());
+  }
+  if (codec.shuffle && codec.element_size > 1 && !has_bit(stored.filter_mask, codec.shuffle_bit())) {
+    std::vector<std::uint8_t> raw(raw_size);
+    unshuffle_bytes(inflated.data(), raw_size, codec.element_size, raw.data());
+    return raw;
+  }
+  return inflated;
+}
+
+// ---- HDF5 glue ---------------------------------------------------------------------------------
+
+void set_chunk_pipeline(hid_t dcpl, const ChunkCodec& codec) {
+  if (codec.shuffle) check(H5Pset_shuffle(dcpl), "set shuffle");
+  if (codec.deflate_level > 0) check(H5Pset_deflate(dcpl, unsigned(codec.deflate_level)), "set deflate");
+  if (codec.fletcher32) check(H5Pset_fletcher32(dcpl), "set fletcher32");
+}
+
+bool chunk_pipeline_matches(hid_t dataset, const ChunkCodec& codec) {
+  const hid_t dcpl = H5Dget_create_plist(dataset);
+  if (dcpl < 0) return false;
+  bool ok = H5Pget_nfilters(dcpl) == codec.filter_count();
+  int i = 0;
+  auto expect = [&](H5Z_filter_t id, int level) {
+    if (!ok) return;
+    unsigned flags = 0, cd[8] = {};
+    std::size_t ncd = 8;
+    char name[64];
+    const H5Z_filter_t got = H5Pget_filter2(dcpl, unsigned(i++), &flags, &ncd, cd, sizeof name, name, nullptr);
+    ok = got == id && (level < 0 || (ncd >= 1 && cd[0] == unsigned(level)));
+  };
+  if (codec.shuffle) expect(H5Z_FILTER_SHUFFLE, -1);
+  if (codec.deflate_level > 0) expect(H5Z_FILTER_DEFLATE, codec.deflate_level);
+  if (codec.fletcher32) expect(H5Z_FILTER_FLETCHER32, -1);
+  if (ok && codec.shuffle) {  // shuffle's element size is the file type's size
+    const hid_t t = H5Dget_type(dataset);
+    ok = t >= 0 && H5Tget_size(t) == codec.element_size;
+    if (t >= 0) H5Tclose(t);
+  }
+  H5Pclose(dcpl);
+  return ok;
+}
+
+void write_encoded_chunk(hid_t dataset, std::span<const hsize_t> offset, const EncodedChunk& chunk) {
+  check(H5Dwrite_chunk(dataset, H5P_DEFAULT, chunk.filter_mask, offset.data(), chunk.bytes.size(), chunk.bytes.data()),
+        "write a chunk (H5Dwrite_chunk)");
+}
+
+EncodedChunk read_encoded_chunk(hid_t dataset, std::span<const hsize_t> offset) {
+  hsize_t n = 0;
+  check(H5Dget_chunk_storage_size(dataset, offset.data(), &n), "get a chunk's stored size");
+  EncodedChunk c;
+  c.bytes.resize(std::size_t(n));
+  check(H5Dread_chunk(dataset, H5P_DEFAULT, offset.data(), &c.filter_mask, c.bytes.data()),
+        "read a chunk (H5Dread_chunk)");
+  return c;
+}
+
+}  // namespace pw

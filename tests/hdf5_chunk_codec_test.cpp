@@ -1,0 +1,189 @@
+// io/hdf5_chunk_codec: chunks encoded outside HDF5 are byte for byte what HDF5's own filter
+// pipeline stores, H5Dread reads them back bit-exactly (checksums verified), and a damaged byte
+// is detected — by H5Dread and by decode_chunk.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include "io/hdf5_chunk_codec.hpp"
+
+namespace pw {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Owns an hid_t; closes it with `close`.
+struct Id {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Id() {
+    if (id >= 0) close(id);
+  }
+  operator hid_t() const { return id; }
+};
+
+class ChunkCodecTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // failures are expected in some tests
+    path_ = (fs::temp_directory_path() / ("pw_chunk_codec_" + std::to_string(::getpid()) + "_" +
+                                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".h5"))
+                .string();
+  }
+  void TearDown() override { fs::remove(path_); }
+  std::string path_;
+};
+
+// A chunked dataset of `dims` / `chunk` with the codec's pipeline.
+hid_t make_dataset(hid_t file, const char* name, hid_t type, const std::vector<hsize_t>& dims,
+                   const std::vector<hsize_t>& chunk, const ChunkCodec& codec) {
+  Id space{H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose};
+  Id dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
+  set_chunk_pipeline(dcpl, codec);
+  return H5Dcreate2(file, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+}
+
+// Trajectory-like doubles: smooth curves of a few legs, as the stacked step arrays hold.
+std::vector<double> smooth_values(std::size_t n, double phase) {
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = 0.3 * std::sin(0.01 * double(i) + phase) + 1e-3 * double(i % 7);
+  return v;
+}
+
+template <class T>
+std::span<const std::uint8_t> bytes_of(const std::vector<T>& v) {
+  return {reinterpret_cast<const std::uint8_t*>(v.data()), v.size() * sizeof(T)};
+}
+
+TEST_F(ChunkCodecTest, EncodesExactlyWhatHdf5StoresForStackedDoubles) {
+  // (design, sample, leg, joint) = (70, 101, 8, 2), chunks of 32 designs: two full chunks and an
+  // edge chunk of 6 designs (stored at the full chunk extent).
+  const std::vector<hsize_t> dims{70, 101, 8, 2}, chunk{32, 101, 8, 2};
+  const std::size_t row = 101 * 8 * 2;
+  const std::vector<double> data = smooth_values(70 * row, 0.2);
+  for (int level : {1, 6}) {
+    ChunkCodec codec{.element_size = 8, .shuffle = true, .deflate_level = level, .fletcher32 = true};
+    Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    ASSERT_GE(file.id, 0);
+    Id by_hdf5{make_dataset(file, "by_hdf5", H5T_IEEE_F64LE, dims, chunk, codec), H5Dclose};
+    Id direct{make_dataset(file, "direct", H5T_IEEE_F64LE, dims, chunk, codec), H5Dclose};
+    ASSERT_TRUE(chunk_pipeline_matches(by_hdf5, codec));
+    ASSERT_GE(H5Dwrite(by_hdf5, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
+    for (hsize_t j = 0; j < 3; ++j) {
+      std::vector<double> raw(32 * row, 0.0);  // the edge chunk's tail: zeros, as HDF5 fills it
+      const std::size_t rows = std::min<std::size_t>(32, 70 - j * 32);
+      std::memcpy(raw.data(), data.data() + j * 32 * row, rows * row * sizeof(double));
+      const EncodedChunk mine = encode_chunk(codec, bytes_of(raw));
+      const std::vector<hsize_t> offset{j * 32, 0, 0, 0};
+      const EncodedChunk stored = read_encoded_chunk(by_hdf5, offset);
+      EXPECT_EQ(mine.filter_mask, stored.filter_mask) << "chunk " << j << ", level " << level;
+      EXPECT_EQ(mine.bytes, stored.bytes) << "chunk " << j << ", level " << level;
+      EXPECT_LT(mine.bytes.size(), raw.size() * sizeof(double));  // compressed
+      write_encoded_chunk(direct, offset, mine);
+      EXPECT_EQ(decode_chunk(codec, mine, raw.size() * sizeof(double)),
+                std::vector<std::uint8_t>(bytes_of(raw).begin(), bytes_of(raw).end()));
+    }
+    std::vector<double> back(data.size(), -1.0);
+    ASSERT_GE(H5Dread(direct, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0);
+    EXPECT_EQ(std::memcmp(back.data(), data.data(), data.size() * sizeof(double)), 0);  // bit for bit
+    // one design out of the middle of a chunk (a hyperslab read through the pipeline)
+    std::vector<double> one(row);
+    Id fspace{H5Dget_space(direct), H5Sclose};
+    const hsize_t start[4] = {37, 0, 0, 0}, count[4] = {1, 101, 8, 2};
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    Id mspace{H5Screate_simple(4, count, nullptr), H5Sclose};
+    ASSERT_GE(H5Dread(direct, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, one.data()), 0);
+    EXPECT_EQ(std::memcmp(one.data(), data.data() + 37 * row, row * sizeof(double)), 0);
+  }
+}
+
+TEST_F(ChunkCodecTest, MatchesHdf5ForOddSizesBytesFloatsAndIncompressibleData) {
+  std::mt19937_64 rng(7);
+  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  // uint8 with an odd chunk size: shuffle is a no-op, Fletcher-32 takes an odd last byte
+  {
+    ChunkCodec codec{.element_size = 1, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+    std::vector<std::uint8_t> v(7 * 101 * 3);  // 2121 bytes: odd
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint8_t((i / 13) % 2);
+    Id ds{make_dataset(file, "u8", H5T_STD_U8LE, {7, 101, 3}, {7, 101, 3}, codec), H5Dclose};
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+    const EncodedChunk stored = read_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0});
+    EXPECT_EQ(encode_chunk(codec, bytes_of(v)).bytes, stored.bytes);
+  }
+  // random bytes: deflate cannot shrink them (zlib's stored blocks), and only Fletcher-32
+  for (const ChunkCodec codec : {ChunkCodec{.element_size = 4, .shuffle = true, .deflate_level = 1, .fletcher32 = true},
+                                 ChunkCodec{.element_size = 4, .shuffle = false, .deflate_level = 0, .fletcher32 = true}}) {
+    std::vector<std::uint32_t> v(1001);
+    for (auto& x : v) x = std::uint32_t(rng());
+    const std::string name = "rand" + std::to_string(codec.deflate_level);
+    Id ds{make_dataset(file, name.c_str(), H5T_STD_U32LE, {1001}, {1001}, codec), H5Dclose};
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+    const EncodedChunk stored = read_encoded_chunk(ds, std::vector<hsize_t>{0});
+    const EncodedChunk mine = encode_chunk(codec, bytes_of(v));
+    EXPECT_EQ(mine.bytes, stored.bytes) << name;
+    EXPECT_EQ(mine.filter_mask, stored.filter_mask) << name;
+  }
+  // float32 trajectories (the [output] precision = "float32" option)
+  {
+    ChunkCodec codec{.element_size = 4, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+    std::vector<float> v(16 * 101 * 8 * 3);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(std::cos(0.003 * double(i)));
+    Id ds{make_dataset(file, "f32", H5T_IEEE_F32LE, {16, 101, 8, 3}, {16, 101, 8, 3}, codec), H5Dclose};
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+    EXPECT_EQ(encode_chunk(codec, bytes_of(v)).bytes, read_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0, 0}).bytes);
+  }
+}
+
+TEST_F(ChunkCodecTest, FletcherIsHdf5sAlgorithm) {
+  // HDF5's variant by hand: "abcde" -> 16-bit words 0x6162 0x6364 (big-endian), then the odd
+  // byte as 0x6500. Words: sum1 0x6162, 0xc4c6; sum2 0x6162, 0x12628 -> folded 0x2629. Odd byte:
+  // sum1 0x129c6, sum2 0x14fef; folded sum1 0x29c7, sum2 0x4ff0.
+  const std::string s = "abcde";
+  const std::span<const std::uint8_t> b(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+  EXPECT_EQ(hdf5_fletcher32(b), 0x4ff029c7u);
+  EXPECT_EQ(hdf5_fletcher32({}), 0u);
+}
+
+TEST_F(ChunkCodecTest, AFlippedByteIsDetectedByHdf5AndByDecode) {
+  const ChunkCodec codec{.element_size = 8, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+  const std::vector<double> data = smooth_values(32 * 101 * 16, 1.0);
+  const EncodedChunk good = encode_chunk(codec, bytes_of(data));
+  ASSERT_TRUE(chunk_checksum_ok(good.bytes));
+  for (std::size_t where : {std::size_t(0), good.bytes.size() / 2, good.bytes.size() - 5, good.bytes.size() - 1}) {
+    EncodedChunk bad = good;
+    bad.bytes[where] ^= 0x10;
+    EXPECT_FALSE(chunk_checksum_ok(bad.bytes)) << where;
+    EXPECT_THROW(decode_chunk(codec, bad, data.size() * 8), std::runtime_error) << where;
+    Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    Id ds{make_dataset(file, "q", H5T_IEEE_F64LE, {32, 101, 8, 2}, {32, 101, 8, 2}, codec), H5Dclose};
+    write_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0, 0}, bad);
+    std::vector<double> back(data.size());
+    EXPECT_LT(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0) << where;
+    write_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0, 0}, good);  // the intact chunk reads
+    EXPECT_GE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0);
+    EXPECT_EQ(back, data);
+  }
+}
+
+TEST_F(ChunkCodecTest, PipelineMismatchIsRecognised) {
+  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  const ChunkCodec gz1{.element_size = 8, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+  Id ds{make_dataset(file, "q", H5T_IEEE_F64LE, {4, 3}, {4, 3}, gz1), H5Dclose};
+  EXPECT_TRUE(chunk_pipeline_matches(ds, gz1));
+  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = true, .deflate_level = 4}));
+  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = false, .deflate_level = 1}));
+  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 4, .shuffle = true, .deflate_level = 1}));
+}
+
+}  // namespace
+}  // namespace pw
