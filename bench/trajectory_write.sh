@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# A trajectories = "all" sweep, side by side for several pipewalker binaries in one run:
+# compute time, write time, MB/s of file data, designs/s, peak memory, and the time to read one
+# design's trajectory back with scripts/pipewalker_results.
+#
+#   bench/trajectory_write.sh [-n SIDE] [-k] BINARY [BINARY...]
+#
+# The grid is SIDE x SIDE designs (gait.s x gait.x2; default 201: 40,401 designs, about half of
+# them with a step). Each binary runs the same job once, in turn, into a scratch directory
+# (removed at the end unless -k). Figures per binary:
+#   wall        the run's elapsed time (/usr/bin/time), s
+#   compute     the file's compute_seconds (evaluation time summed over chunks), s
+#   write       the file's write_seconds (time the run spent on writing beyond computing), s
+#   file        the output's size, MB (10^6 bytes)
+#   MB/s        file / write: the writer's rate of file data
+#   MB/s run    file / wall
+#   designs/s   designs / wall (end to end)
+#   RSS         peak resident memory (/usr/bin/time), MB
+#   read 1      seconds for pipewalker_results.design_step(file, <a stored design>) (fresh process)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+side=201
+keep=0
+while getopts "n:k" o; do
+  case "$o" in
+    n) side="$OPTARG" ;;
+    k) keep=1 ;;
+    *) echo "usage: $0 [-n SIDE] [-k] BINARY [BINARY...]" >&2; exit 2 ;;
+  esac
+done
+shift $((OPTIND - 1))
+(($# >= 1)) || { echo "usage: $0 [-n SIDE] [-k] BINARY [BINARY...]" >&2; exit 2; }
+[[ "$side" =~ ^[0-9]+$ ]] && ((side >= 2)) || { echo "$0: -n SIDE must be an integer >= 2" >&2; exit 2; }
+for b in "$@"; do [ -x "$b" ] || { echo "$0: '$b' is not an executable" >&2; exit 2; }; done
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/pw_traj_bench.XXXXXX")"
+((keep)) || trap 'rm -rf "$work"' EXIT
+# gait.s in [0.10, 0.40] and gait.x2 in [-0.15, 0.15], SIDE evenly spaced values each.
+/usr/bin/python3 - "$side" "$work/job.toml" <<'EOF'
+import sys
+n, path = int(sys.argv[1]), sys.argv[2]
+s = ", ".join(repr(round(0.10 + 0.30 * i / (n - 1), 12)) for i in range(n))
+x = ", ".join(repr(round(-0.15 + 0.30 * i / (n - 1), 12)) for i in range(n))
+with open(path, "w") as f:
+    f.write(f"""[sweep]
+axes = [
+  {{ key = "gait.s", values = [{s}] }},
+  {{ key = "gait.x2", values = [{x}] }},
+]
+[output]
+trajectories = "all"
+""")
+EOF
+
+echo "trajectories = \"all\" sweep of $((side * side)) designs ($side x $side), $(nproc) cores, $(date -u +%FT%TZ)"
+printf '%-28s %8s %8s %8s %8s %8s %9s %10s %7s %7s\n' binary "wall s" "compute" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1"
+i=0
+for b in "$@"; do
+  i=$((i + 1))
+  out="$work/out$i.h5"
+  /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force --quiet >/dev/null
+  read -r wall rss_kb <"$work/time$i"
+  PYTHONPATH="$here/scripts" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" <<'EOF'
+import os, subprocess, sys, h5py
+b, out, wall, rss_kb = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
+with h5py.File(out, "r") as f:
+    a = f.attrs
+    n = int(a["n_designs"]); compute = float(a["compute_seconds"]); write = float(a["write_seconds"])
+    stored = f["trajectories/design"][()]
+    pick = int(stored[len(stored) * 2 // 3])
+size_mb = os.path.getsize(out) / 1e6
+# one design read back in a fresh interpreter (imports excluded from the timing)
+code = ("import time, pipewalker_results as r; t=time.perf_counter(); "
+        f"s=r.design_step({out!r}, {pick}); s['q'].values; print(time.perf_counter()-t)")
+read1 = float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                             env=dict(os.environ)).stdout.split()[-1])
+name = b if len(b) <= 28 else "..." + b[-25:]
+print(f"{name:<28} {wall:8.2f} {compute:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
+      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:7.3f}")
+EOF
+  rm -f "$out"
+done
