@@ -54,6 +54,7 @@ struct EncodedChunk {
 // Per-thread scratch buffers of encode/decode (reused: no allocation per chunk once warm).
 struct ChunkScratch {
   std::vector<std::uint8_t> a, b;
+  std::vector<std::uint8_t> gather;  // for callers assembling a chunk's raw bytes
 };
 
 // HDF5's Fletcher-32 checksum of `data` (H5_checksum_fletcher32).

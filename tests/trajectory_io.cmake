@@ -1,5 +1,5 @@
 # Trajectory output: HDF5 chunks encoded in worker threads (io/hdf5_chunk_codec) and stored by
 # direct chunk write.
 pipewalker_add_test(trajectory_io_tests
-  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hdf5_chunk_codec_test.cpp
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hdf5_chunk_codec_test.cpp ${CMAKE_CURRENT_LIST_DIR}/stacked_chunks_test.cpp
   LIBS pipewalker::io)

@@ -1,0 +1,190 @@
+// io/stacked_chunks: rows arriving in runs of any length are cut into chunks of whole designs;
+// stored by direct chunk write they read back (H5Dread, checksums verified) equal to the rows,
+// byte for byte what HDF5's own pipeline stores, and an interrupted sequence continued from its
+// saved open chunks gives the same chunks as an uninterrupted one.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include "io/stacked_chunks.hpp"
+
+namespace pw {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Id {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Id() {
+    if (id >= 0) close(id);
+  }
+  operator hid_t() const { return id; }
+};
+
+// K designs of three arrays: q (K, 101, 8, 2) doubles, supporting (K, 101, 8) bytes, design (K)
+// int64; different chunk rows so their chunk boundaries differ.
+struct Rows {
+  std::size_t K;
+  std::vector<double> q;
+  std::vector<std::uint8_t> supporting;
+  std::vector<std::int64_t> design;
+  explicit Rows(std::size_t k) : K(k), q(k * 1616), supporting(k * 808), design(k) {
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = std::sin(1e-3 * double(i)) * (1 + double(i % 5) / 3.0);
+    for (std::size_t i = 0; i < supporting.size(); ++i) supporting[i] = std::uint8_t((i / 37) % 2);
+    for (std::size_t i = 0; i < K; ++i) design[i] = std::int64_t(3 * i + 1);
+  }
+};
+
+std::vector<StackedArray> arrays(StackedType float_type = StackedType::F64) {
+  return {{"q", 1616, float_type, 32}, {"supporting", 808, StackedType::U8, 32}, {"design", 1, StackedType::I64, 64}};
+}
+
+// Feeds rows [0, K) in runs of `runs` (sizes), encoding on two threads; chunks by (array, index).
+using Chunks = std::map<std::pair<std::size_t, std::uint64_t>, EncodedChunk>;
+void feed(StackedChunker& c, const Rows& r, std::uint64_t from, const std::vector<std::uint64_t>& runs, Chunks& out) {
+  std::uint64_t at = from;
+  for (std::uint64_t n : runs) {
+    StackedRows rows{at, n, {r.q.data() + at * 1616, r.supporting.data() + at * 808, r.design.data() + at}};
+    const std::size_t tasks = c.add(rows);
+    std::thread other([&] {
+      ChunkScratch s;
+      for (std::size_t t = 1; t < tasks; t += 2) c.encode(t, s);
+    });
+    ChunkScratch s;
+    for (std::size_t t = 0; t < tasks; t += 2) c.encode(t, s);
+    other.join();
+    auto runs_done = c.take();
+    for (std::size_t a = 0; a < runs_done.size(); ++a)
+      for (std::size_t k = 0; k < runs_done[a].chunks.size(); ++k)
+        out[{a, runs_done[a].first_chunk + k}] = runs_done[a].chunks[k];
+    at += n;
+  }
+}
+
+class StackedChunksTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    path_ = (fs::temp_directory_path() / ("pw_stacked_" + std::to_string(::getpid()) + "_" +
+                                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".h5"))
+                .string();
+  }
+  void TearDown() override { fs::remove(path_); }
+  std::string path_;
+};
+
+hid_t make(hid_t file, const StackedArray& a, hsize_t K, hid_t type, bool direct) {
+  std::vector<hsize_t> dims{K}, chunk{a.chunk_rows};
+  if (a.name == "q") dims = {K, 101, 8, 2}, chunk = {a.chunk_rows, 101, 8, 2};
+  if (a.name == "supporting") dims = {K, 101, 8}, chunk = {a.chunk_rows, 101, 8};
+  Id space{H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose};
+  Id dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
+  set_chunk_pipeline(dcpl, a.codec(1));
+  const std::string name = a.name + (direct ? "_direct" : "_hdf5");
+  return H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+}
+
+TEST_F(StackedChunksTest, RunsOfAnyLengthReadBackExactlyAndMatchHdf5) {
+  const Rows r(203);
+  StackedChunker c(arrays(), 1);
+  Chunks chunks;
+  feed(c, r, 0, {0, 5, 40, 1, 30, 24, 0, 64, 39}, chunks);  // 203 rows
+  ASSERT_EQ(c.next_row(), 203u);
+  const auto open = c.encode_open();  // the edge chunks: 203 = 6 x 32 + 11 = 3 x 64 + 11
+  EXPECT_EQ(c.open_rows(0), 11u);
+  EXPECT_EQ(c.open_rows(2), 11u);
+
+  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  const hid_t types[3] = {H5T_IEEE_F64LE, H5T_STD_U8LE, H5T_STD_I64LE};
+  const hid_t mem[3] = {H5T_NATIVE_DOUBLE, H5T_NATIVE_UINT8, H5T_NATIVE_INT64};
+  const void* src[3] = {r.q.data(), r.supporting.data(), r.design.data()};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const StackedArray& s = c.arrays()[a];
+    Id direct{make(file, s, 203, types[a], true), H5Dclose};
+    Id by_hdf5{make(file, s, 203, types[a], false), H5Dclose};
+    ASSERT_TRUE(chunk_pipeline_matches(direct, s.codec(1)));
+    ASSERT_GE(H5Dwrite(by_hdf5, mem[a], H5S_ALL, H5S_ALL, H5P_DEFAULT, src[a]), 0);
+    const std::uint64_t n_chunks = (203 + s.chunk_rows - 1) / s.chunk_rows;
+    for (std::uint64_t j = 0; j < n_chunks; ++j) {
+      const EncodedChunk& e = j < 203 / s.chunk_rows ? chunks.at({a, j}) : open[a];
+      std::vector<hsize_t> offset(a == 0 ? 4 : a == 1 ? 3 : 1, 0);
+      offset[0] = j * s.chunk_rows;
+      write_encoded_chunk(direct, offset, e);
+      EXPECT_EQ(e.bytes, read_encoded_chunk(by_hdf5, offset).bytes) << s.name << " chunk " << j;
+    }
+    const std::size_t bytes = 203 * s.row_values * s.memory_size();
+    std::vector<std::uint8_t> back(bytes);
+    ASSERT_GE(H5Dread(direct, mem[a], H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0) << s.name;
+    EXPECT_EQ(std::memcmp(back.data(), src[a], bytes), 0) << s.name;
+  }
+}
+
+TEST_F(StackedChunksTest, ResumedFromSavedOpenChunksGivesTheSameChunks) {
+  const Rows r(150);
+  Chunks whole, resumed;
+  StackedChunker a(arrays(), 1);
+  feed(a, r, 0, {17, 50, 3, 80}, whole);
+  const auto end_open = a.encode_open();
+
+  StackedChunker b(arrays(), 1);
+  feed(b, r, 0, {17, 50}, resumed);
+  const std::uint64_t at = b.next_row();
+  const auto saved = b.encode_open();  // what a chunk of a partial sweep keeps
+  StackedChunker c(arrays(), 1);        // a new process
+  c.restore(at, saved);
+  feed(c, r, at, {3, 80}, resumed);
+  EXPECT_EQ(whole.size(), resumed.size());
+  for (const auto& [key, chunk] : whole) EXPECT_EQ(chunk.bytes, resumed.at(key).bytes);
+  const auto end_open2 = c.encode_open();
+  for (std::size_t i = 0; i < end_open.size(); ++i) EXPECT_EQ(end_open[i].bytes, end_open2[i].bytes);
+
+  // a damaged saved open chunk is refused, not used
+  auto bad = saved;
+  bad[0].bytes[bad[0].bytes.size() / 3] ^= 1;
+  StackedChunker d(arrays(), 1);
+  EXPECT_THROW(d.restore(at, bad), std::runtime_error);
+}
+
+TEST_F(StackedChunksTest, Float32StoresRoundedValues) {
+  const Rows r(40);
+  StackedChunker c(arrays(StackedType::F32), 1);
+  Chunks chunks;
+  feed(c, r, 0, {40}, chunks);
+  const auto open = c.encode_open();  // rows 32..39 of q
+  const StackedArray& q = c.arrays()[0];
+  const auto raw0 = decode_chunk(q.codec(1), chunks.at({0, 0}), q.chunk_bytes());
+  const auto raw1 = decode_chunk(q.codec(1), open[0], q.chunk_bytes());
+  for (std::size_t i : {std::size_t(0), std::size_t(777), std::size_t(32 * 1616 - 1)}) {
+    float f;
+    std::memcpy(&f, raw0.data() + 4 * i, 4);
+    EXPECT_EQ(f, static_cast<float>(r.q[i]));
+  }
+  float f;
+  std::memcpy(&f, raw1.data() + 4 * 5, 4);
+  EXPECT_EQ(f, static_cast<float>(r.q[32 * 1616 + 5]));
+  std::memcpy(&f, raw1.data() + 4 * (8 * 1616), 4);  // padding past the 8 open rows
+  EXPECT_EQ(f, 0.0f);
+}
+
+TEST(TrajectoryChunkRows, WholeDesignsWithinOneMebibyte) {
+  EXPECT_EQ(trajectory_chunk_rows(101 * 8 * 3 * 8), 32u);  // reaction at the default 100 samples
+  EXPECT_EQ(trajectory_chunk_rows(2 << 20), 1u);
+  EXPECT_EQ(trajectory_chunk_rows(8), 1024u);
+  for (std::size_t b : {std::size_t(100), std::size_t(19392), std::size_t(300000)})
+    EXPECT_LE(trajectory_chunk_rows(b) * b, std::size_t(1) << 20);
+}
+
+}  // namespace
+}  // namespace pw
