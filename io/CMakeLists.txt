@@ -5,6 +5,9 @@ add_library(pipewalker::io ALIAS pipewalker_io)
 target_link_libraries(pipewalker_io
   PUBLIC pipewalker::core tomlplusplus::tomlplusplus pipewalker::hdf5
   PRIVATE pipewalker::warnings)
-# zlib: trajectory chunks are deflated in worker threads (io/hdf5_chunk_codec.cpp).
+# Trajectory chunks are compressed in worker threads (io/hdf5_chunk_codec.cpp): zlib (HDF5's
+# own bytes), libdeflate (the same deflate format, faster) and LZ4 (the H5Z-LZ4 filter's format).
 find_package(ZLIB REQUIRED)
-target_link_libraries(pipewalker_io PRIVATE ZLIB::ZLIB)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(pipewalker_codecs REQUIRED IMPORTED_TARGET libdeflate liblz4)
+target_link_libraries(pipewalker_io PRIVATE ZLIB::ZLIB PkgConfig::pipewalker_codecs)

@@ -1,5 +1,7 @@
 #include "io/hdf5_chunk_codec.hpp"
 
+#include <libdeflate.h>
+#include <lz4.h>
 #include <zlib.h>
 
 #include <cmath>
@@ -68,6 +70,28 @@ std::uint32_t hdf5_fletcher32(std::span<const std::uint8_t> bytes) {
   return (sum2 << 16) | sum1;
 }
 
+ChunkScratch::ChunkScratch() = default;
+ChunkScratch::~ChunkScratch() {
+  for (auto* d : deflaters_)
+    if (d) libdeflate_free_compressor(d);
+}
+libdeflate_compressor* ChunkScratch::deflater(int level) {
+  if (level < 1 || level > 12) throw std::invalid_argument("deflate level " + std::to_string(level));
+  if (!deflaters_[level] && !(deflaters_[level] = libdeflate_alloc_compressor(level)))
+    throw std::runtime_error("libdeflate: cannot allocate a compressor");
+  return deflaters_[level];
+}
+
+namespace {
+void put_be32(std::uint8_t* p, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) p[k] = std::uint8_t(v >> (8 * (3 - k)));
+}
+std::uint32_t get_be32(const std::uint8_t* p) {
+  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | std::uint32_t(p[3]);
+}
+constexpr std::size_t kLz4Header = 12;  // raw size (8) + block size (4)
+}  // namespace
+
 void encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t> raw, EncodedChunk& out,
                   ChunkScratch& scratch) {
   out.filter_mask = 0;
@@ -79,20 +103,44 @@ void encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t> raw, En
     shuffle_bytes(cur, n, codec.element_size, scratch.a.data());
     cur = scratch.a.data();
   }
-  // 2. deflate into HDF5's buffer size; an overflow skips the (optional) filter
-  out.bytes.clear();
-  if (codec.deflate_level > 0) {
-    uLongf dst_n = uLongf(std::ceil(double(n) * double(1.001f)) + double(12.0f));
-    scratch.b.resize(std::size_t(dst_n));
-    const int status = compress2(scratch.b.data(), &dst_n, cur, uLong(n), codec.deflate_level);
-    if (status == Z_OK) {
-      cur = scratch.b.data();
-      n = std::size_t(dst_n);
-    } else if (status == Z_BUF_ERROR) {
-      out.filter_mask |= 1u << unsigned(codec.deflate_bit());
+  // 2. compression
+  if (codec.compression == ChunkCompression::Deflate) {
+    // HDF5's output buffer; an overflow skips the (optional) filter for this chunk
+    std::size_t cap = std::size_t(std::ceil(double(n) * double(1.001f)) + double(12.0f));
+    scratch.b.resize(cap);
+    bool fits = false;
+    if (codec.engine == DeflateEngine::Zlib) {
+      uLongf dst_n = uLongf(cap);
+      const int status = compress2(scratch.b.data(), &dst_n, cur, uLong(n), codec.level);
+      if (status != Z_OK && status != Z_BUF_ERROR)
+        throw std::runtime_error("zlib compress2 failed (" + std::to_string(status) + ")");
+      fits = status == Z_OK;
+      cap = std::size_t(dst_n);
     } else {
-      throw std::runtime_error("zlib compress2 failed (" + std::to_string(status) + ")");
+      cap = libdeflate_zlib_compress(scratch.deflater(codec.level), cur, n, scratch.b.data(), cap);
+      fits = cap > 0;
     }
+    if (fits) {
+      cur = scratch.b.data();
+      n = cap;
+    } else {
+      out.filter_mask |= 1u << unsigned(codec.compression_bit());
+    }
+  } else if (codec.compression == ChunkCompression::Lz4) {
+    if (n == 0 || n > std::size_t(LZ4_MAX_INPUT_SIZE)) throw std::runtime_error("LZ4: chunk size out of range");
+    scratch.b.resize(kLz4Header + 4 + std::size_t(LZ4_compressBound(int(n))));
+    std::uint8_t* d = scratch.b.data();
+    for (int k = 0; k < 8; ++k) d[k] = std::uint8_t(std::uint64_t(n) >> (8 * (7 - k)));
+    put_be32(d + 8, std::uint32_t(n));  // one block: the whole chunk
+    int c = LZ4_compress_default(reinterpret_cast<const char*>(cur), reinterpret_cast<char*>(d + kLz4Header + 4), int(n),
+                                 LZ4_compressBound(int(n)));
+    if (c <= 0 || std::size_t(c) >= n) {  // not smaller: the raw block
+      c = int(n);
+      std::memcpy(d + kLz4Header + 4, cur, n);
+    }
+    put_be32(d + kLz4Header, std::uint32_t(c));
+    cur = d;
+    n = kLz4Header + 4 + std::size_t(c);
   }
   out.bytes.resize(n + (codec.fletcher32 ? kFletcherBytes : 0));
   std::memcpy(out.bytes.data(), cur, n);
@@ -126,13 +174,29 @@ std::vector<std::uint8_t> decode_chunk(const ChunkCodec& codec, const EncodedChu
     cur = cur.first(cur.size() - kFletcherBytes);
   }
   std::vector<std::uint8_t> inflated;
-  if (codec.deflate_level > 0 && !has_bit(stored.filter_mask, codec.deflate_bit())) {
+  const bool compressed = codec.compression != ChunkCompression::None && !has_bit(stored.filter_mask, codec.compression_bit());
+  auto bad = [&](const std::string& why) { return std::runtime_error(std::string(what) + ": " + why); };
+  if (compressed && codec.compression == ChunkCompression::Deflate) {
     inflated.resize(raw_size);
     uLongf n = uLongf(raw_size);
     if (uncompress(inflated.data(), &n, cur.data(), uLong(cur.size())) != Z_OK || n != raw_size)
-      throw std::runtime_error(std::string(what) + ": does not inflate to " + std::to_string(raw_size) + " bytes");
+      throw bad("does not inflate to " + std::to_string(raw_size) + " bytes");
+  } else if (compressed && codec.compression == ChunkCompression::Lz4) {
+    if (cur.size() < kLz4Header + 4) throw bad("LZ4 chunk too short");
+    std::uint64_t orig = 0;
+    for (int k = 0; k < 8; ++k) orig = (orig << 8) | cur[std::size_t(k)];
+    const std::uint32_t block = get_be32(cur.data() + 8), c = get_be32(cur.data() + kLz4Header);
+    if (orig != raw_size || block != raw_size || kLz4Header + 4 + c != cur.size()) throw bad("LZ4 header does not match");
+    inflated.resize(raw_size);
+    const std::uint8_t* src = cur.data() + kLz4Header + 4;
+    if (c == block) {
+      std::memcpy(inflated.data(), src, raw_size);
+    } else if (LZ4_decompress_safe(reinterpret_cast<const char*>(src), reinterpret_cast<char*>(inflated.data()), int(c),
+                                   int(raw_size)) != int(raw_size)) {
+      throw bad("does not decompress to " + std::to_string(raw_size) + " bytes");
+    }
   } else {
-    if (cur.size() != raw_size) throw std::runtime_error(std::string(what) + ": wrong size");
+    if (cur.size() != raw_size) throw bad("wrong size");
     inflated.assign(cur.begin(), cur.end());
   }
   if (codec.shuffle && codec.element_size > 1 && !has_bit(stored.filter_mask, codec.shuffle_bit())) {
@@ -147,7 +211,11 @@ std::vector<std::uint8_t> decode_chunk(const ChunkCodec& codec, const EncodedChu
 
 void set_chunk_pipeline(hid_t dcpl, const ChunkCodec& codec) {
   if (codec.shuffle) check(H5Pset_shuffle(dcpl), "set shuffle");
-  if (codec.deflate_level > 0) check(H5Pset_deflate(dcpl, unsigned(codec.deflate_level)), "set deflate");
+  if (codec.compression == ChunkCompression::Deflate) check(H5Pset_deflate(dcpl, unsigned(codec.level)), "set deflate");
+  if (codec.compression == ChunkCompression::Lz4) {
+    const unsigned cd[1] = {0};  // block size: the plugin's default (more than any chunk here)
+    check(H5Pset_filter(dcpl, kLz4FilterId, H5Z_FLAG_MANDATORY, 1, cd), "set the LZ4 filter (32004)");
+  }
   if (codec.fletcher32) check(H5Pset_fletcher32(dcpl), "set fletcher32");
 }
 
@@ -165,7 +233,8 @@ bool chunk_pipeline_matches(hid_t dataset, const ChunkCodec& codec) {
     ok = got == id && (level < 0 || (ncd >= 1 && cd[0] == unsigned(level)));
   };
   if (codec.shuffle) expect(H5Z_FILTER_SHUFFLE, -1);
-  if (codec.deflate_level > 0) expect(H5Z_FILTER_DEFLATE, codec.deflate_level);
+  if (codec.compression == ChunkCompression::Deflate) expect(H5Z_FILTER_DEFLATE, codec.level);
+  if (codec.compression == ChunkCompression::Lz4) expect(kLz4FilterId, -1);
   if (codec.fletcher32) expect(H5Z_FILTER_FLETCHER32, -1);
   if (ok && codec.shuffle) {  // shuffle's element size is the file type's size
     const hid_t t = H5Dget_type(dataset);

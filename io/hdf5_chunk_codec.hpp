@@ -8,18 +8,19 @@
 //
 //   1. shuffle   (H5Z_FILTER_SHUFFLE, optional): byte k of every element, then byte k+1, ...;
 //                the nbytes % element_size trailing bytes are copied unchanged (H5Zshuffle.c).
-//   2. deflate   (H5Z_FILTER_DEFLATE, optional): zlib compress2() at `deflate_level` into a
-//                buffer of ceil(1.001 n) + 12 bytes (H5Zdeflate.c); if that overflows, HDF5
-//                skips this optional filter for the chunk and sets its bit in the filter mask —
-//                so do we.
+//   2. deflate   (H5Z_FILTER_DEFLATE, optional): zlib compress2() at `level` into a buffer of
+//                ceil(1.001 n) + 12 bytes (H5Zdeflate.c); if that overflows, HDF5 skips this
+//                optional filter for the chunk and sets its bit in the filter mask — so do we.
+//                (Or the same zlib stream format from libdeflate, or LZ4 instead: see below.)
 //   3. fletcher32 (H5Z_FILTER_FLETCHER32, mandatory): HDF5's Fletcher-32 (H5checksum.c: 16-bit
 //                words taken big-endian, sums folded every 360 words, an odd last byte as the
 //                high byte of a word) of everything before it, appended as 4 bytes little-endian
 //                (UINT32ENCODE in H5Zfletcher32.c). H5Dread verifies it (unless EDC is off).
 //
-// The encoded bytes are identical to what H5Dwrite produces through HDF5's own filters for the
-// same dataset creation property list (tested), so any HDF5 reader (h5py, xarray, h5dump) reads
-// the chunks and verifies their checksums as usual.
+// With zlib the encoded bytes are identical to what H5Dwrite produces through HDF5's own filters
+// for the same dataset creation property list (tested); with libdeflate or LZ4 they decode to the
+// same bytes (tested). Any HDF5 reader (h5py, xarray, h5dump; for LZ4 with the plugin) reads the
+// chunks and verifies their checksums as usual.
 #pragma once
 
 #include <hdf5.h>
@@ -29,19 +30,42 @@
 #include <span>
 #include <vector>
 
+struct libdeflate_compressor;  // libdeflate.h
+
 namespace pw {
+
+// The compression filter of the pipeline (step 2).
+enum class ChunkCompression : std::uint8_t {
+  None,
+  Deflate,  // H5Z_FILTER_DEFLATE ("gzip"): every HDF5 reader has it
+  Lz4,      // H5Z-LZ4 (registered filter 32004; Debian's hdf5-filter-plugin, Python's hdf5plugin)
+};
+// Who produces the deflate stream. Both are zlib streams HDF5 inflates the same way; zlib's are
+// byte for byte HDF5's own, libdeflate's differ in bytes (not in content) and come about twice
+// as fast at level 1.
+enum class DeflateEngine : std::uint8_t { Zlib, Libdeflate };
+
+// H5Z-LZ4's id (hdf5-filter-plugin's H5Zlz4.c). Its chunk format: the raw size (8 bytes,
+// big-endian), the block size (4 bytes, big-endian; one block here, the whole chunk), then per
+// block its compressed size (4 bytes, big-endian) and LZ4 block data — the raw bytes when LZ4
+// does not make the block smaller (compressed size = block size).
+inline constexpr H5Z_filter_t kLz4FilterId = 32004;
 
 // The filter pipeline of a chunked dataset (see above).
 struct ChunkCodec {
   std::size_t element_size = 8;  // bytes per element of the file type (shuffle's cd_values[0])
   bool shuffle = true;
-  int deflate_level = 1;         // 1..9; 0: no deflate filter
+  ChunkCompression compression = ChunkCompression::Deflate;
+  int level = 1;                 // deflate level 1..9
+  DeflateEngine engine = DeflateEngine::Zlib;
   bool fletcher32 = true;
 
   // Bit of each filter in a chunk's filter mask (its position in the pipeline); -1 if absent.
   int shuffle_bit() const { return shuffle ? 0 : -1; }
-  int deflate_bit() const { return deflate_level > 0 ? (shuffle ? 1 : 0) : -1; }
-  int filter_count() const { return int(shuffle) + int(deflate_level > 0) + int(fletcher32); }
+  int compression_bit() const { return compression != ChunkCompression::None ? (shuffle ? 1 : 0) : -1; }
+  int filter_count() const {
+    return int(shuffle) + int(compression != ChunkCompression::None) + int(fletcher32);
+  }
 };
 
 // One chunk as stored: the bytes after the pipeline, and the mask of filters skipped for it
@@ -52,9 +76,18 @@ struct EncodedChunk {
 };
 
 // Per-thread scratch buffers of encode/decode (reused: no allocation per chunk once warm).
-struct ChunkScratch {
+class ChunkScratch {
+ public:
+  ChunkScratch();
+  ~ChunkScratch();
+  ChunkScratch(const ChunkScratch&) = delete;
+  ChunkScratch& operator=(const ChunkScratch&) = delete;
   std::vector<std::uint8_t> a, b;
   std::vector<std::uint8_t> gather;  // for callers assembling a chunk's raw bytes
+  ::libdeflate_compressor* deflater(int level);  // one per level, made on first use
+
+ private:
+  ::libdeflate_compressor* deflaters_[13] = {};
 };
 
 // HDF5's Fletcher-32 checksum of `data` (H5_checksum_fletcher32).

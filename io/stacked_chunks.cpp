@@ -18,8 +18,10 @@ std::size_t StackedArray::stored_size() const {
 
 std::size_t StackedArray::memory_size() const { return type == StackedType::U8 ? 1 : 8; }
 
-ChunkCodec StackedArray::codec(int deflate_level) const {
-  return ChunkCodec{.element_size = stored_size(), .shuffle = true, .deflate_level = deflate_level, .fletcher32 = true};
+ChunkCodec StackedArray::codec(const ChunkCodec& base) const {
+  ChunkCodec c = base;
+  c.element_size = stored_size();
+  return c;
 }
 
 std::uint64_t trajectory_chunk_rows(std::size_t largest_row_bytes) {
@@ -28,8 +30,8 @@ std::uint64_t trajectory_chunk_rows(std::size_t largest_row_bytes) {
   return r;
 }
 
-StackedChunker::StackedChunker(std::vector<StackedArray> arrays, int deflate_level)
-    : arrays_(std::move(arrays)), level_(deflate_level) {
+StackedChunker::StackedChunker(std::vector<StackedArray> arrays, const ChunkCodec& codec)
+    : arrays_(std::move(arrays)), codec_(codec) {
   for (const auto& a : arrays_) {
     if (a.chunk_rows == 0 || a.row_values == 0) throw std::invalid_argument("stacked array " + a.name + ": empty chunk");
     open_.emplace_back(a.chunk_bytes(), std::uint8_t(0));
@@ -87,7 +89,7 @@ void StackedChunker::encode(std::size_t task, ChunkScratch& scratch) {
   const Task& t = tasks_.at(task);
   const std::span<const std::uint8_t> raw = chunk_bytes(t.array, t.chunk, scratch);
   EncodedChunk& out = done_[t.array].chunks[std::size_t(t.chunk - done_[t.array].first_chunk)];
-  encode_chunk(arrays_[t.array].codec(level_), raw, out, scratch);
+  encode_chunk(arrays_[t.array].codec(codec_), raw, out, scratch);
 }
 
 std::vector<EncodedChunkRun> StackedChunker::take() {
@@ -116,7 +118,7 @@ std::vector<EncodedChunk> StackedChunker::encode_open() const {
   std::vector<EncodedChunk> out(arrays_.size());
   ChunkScratch scratch;
   for (std::size_t a = 0; a < arrays_.size(); ++a)
-    if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(level_), open_[a], out[a], scratch);
+    if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(codec_), open_[a], out[a], scratch);
   return out;
 }
 
@@ -133,7 +135,7 @@ void StackedChunker::restore(std::uint64_t next_row, const std::vector<EncodedCh
       continue;
     }
     const std::string what = "open chunk of " + arrays_[a].name;
-    open_[a] = decode_chunk(arrays_[a].codec(level_), open[a], n, what.c_str());
+    open_[a] = decode_chunk(arrays_[a].codec(codec_), open[a], n, what.c_str());
     // rows past the open ones must be the zero padding
     const std::size_t used = std::size_t(open_rows(a)) * arrays_[a].row_bytes();
     if (std::any_of(open_[a].begin() + std::ptrdiff_t(used), open_[a].end(), [](std::uint8_t b) { return b != 0; }))

@@ -42,7 +42,8 @@ struct StackedArray {
   std::size_t memory_size() const;  // bytes per value in memory: double, int64_t or uint8_t
   std::size_t row_bytes() const { return row_values * stored_size(); }
   std::size_t chunk_bytes() const { return std::size_t(chunk_rows) * row_bytes(); }
-  ChunkCodec codec(int deflate_level) const;
+  // The pipeline of this array: `base` with the element size of its stored type.
+  ChunkCodec codec(const ChunkCodec& base) const;
 };
 
 // Designs per chunk for trajectory rows of `largest_row_bytes` (the widest array's design, e.g.
@@ -65,10 +66,11 @@ struct EncodedChunkRun {
 
 class StackedChunker {
  public:
-  StackedChunker(std::vector<StackedArray> arrays, int deflate_level);
+  // `codec`: the pipeline of every array (its element size set per array).
+  StackedChunker(std::vector<StackedArray> arrays, const ChunkCodec& codec);
 
   const std::vector<StackedArray>& arrays() const { return arrays_; }
-  int deflate_level() const { return level_; }
+  const ChunkCodec& codec() const { return codec_; }
   std::uint64_t next_row() const { return next_; }  // rows taken so far
 
   // Takes the rows [next_row(), next_row() + rows.count); returns the number of encode tasks.
@@ -98,7 +100,7 @@ class StackedChunker {
   void to_stored(std::size_t a, const void* src, std::uint64_t rows, std::uint8_t* dst) const;
 
   std::vector<StackedArray> arrays_;
-  int level_;
+  ChunkCodec codec_;
   std::uint64_t next_ = 0;
   std::vector<std::vector<std::uint8_t>> open_;  // per array: chunk_bytes() raw, zero beyond open_rows
   StackedRows pending_;

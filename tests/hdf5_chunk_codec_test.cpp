@@ -72,7 +72,7 @@ TEST_F(ChunkCodecTest, EncodesExactlyWhatHdf5StoresForStackedDoubles) {
   const std::size_t row = 101 * 8 * 2;
   const std::vector<double> data = smooth_values(70 * row, 0.2);
   for (int level : {1, 6}) {
-    ChunkCodec codec{.element_size = 8, .shuffle = true, .deflate_level = level, .fletcher32 = true};
+    ChunkCodec codec{.element_size = 8, .shuffle = true, .level = level, .fletcher32 = true};
     Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     ASSERT_GE(file.id, 0);
     Id by_hdf5{make_dataset(file, "by_hdf5", H5T_IEEE_F64LE, dims, chunk, codec), H5Dclose};
@@ -112,7 +112,7 @@ TEST_F(ChunkCodecTest, MatchesHdf5ForOddSizesBytesFloatsAndIncompressibleData) {
   Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
   // uint8 with an odd chunk size: shuffle is a no-op, Fletcher-32 takes an odd last byte
   {
-    ChunkCodec codec{.element_size = 1, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+    ChunkCodec codec{.element_size = 1, .shuffle = true, .level = 1, .fletcher32 = true};
     std::vector<std::uint8_t> v(7 * 101 * 3);  // 2121 bytes: odd
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint8_t((i / 13) % 2);
     Id ds{make_dataset(file, "u8", H5T_STD_U8LE, {7, 101, 3}, {7, 101, 3}, codec), H5Dclose};
@@ -121,11 +121,11 @@ TEST_F(ChunkCodecTest, MatchesHdf5ForOddSizesBytesFloatsAndIncompressibleData) {
     EXPECT_EQ(encode_chunk(codec, bytes_of(v)).bytes, stored.bytes);
   }
   // random bytes: deflate cannot shrink them (zlib's stored blocks), and only Fletcher-32
-  for (const ChunkCodec codec : {ChunkCodec{.element_size = 4, .shuffle = true, .deflate_level = 1, .fletcher32 = true},
-                                 ChunkCodec{.element_size = 4, .shuffle = false, .deflate_level = 0, .fletcher32 = true}}) {
+  for (const ChunkCodec codec : {ChunkCodec{.element_size = 4, .shuffle = true, .level = 1, .fletcher32 = true},
+                                 ChunkCodec{.element_size = 4, .shuffle = false, .compression = ChunkCompression::None, .fletcher32 = true}}) {
     std::vector<std::uint32_t> v(1001);
     for (auto& x : v) x = std::uint32_t(rng());
-    const std::string name = "rand" + std::to_string(codec.deflate_level);
+    const std::string name = "rand" + std::to_string(int(codec.compression));
     Id ds{make_dataset(file, name.c_str(), H5T_STD_U32LE, {1001}, {1001}, codec), H5Dclose};
     ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
     const EncodedChunk stored = read_encoded_chunk(ds, std::vector<hsize_t>{0});
@@ -135,7 +135,7 @@ TEST_F(ChunkCodecTest, MatchesHdf5ForOddSizesBytesFloatsAndIncompressibleData) {
   }
   // float32 trajectories (the [output] precision = "float32" option)
   {
-    ChunkCodec codec{.element_size = 4, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+    ChunkCodec codec{.element_size = 4, .shuffle = true, .level = 1, .fletcher32 = true};
     std::vector<float> v(16 * 101 * 8 * 3);
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(std::cos(0.003 * double(i)));
     Id ds{make_dataset(file, "f32", H5T_IEEE_F32LE, {16, 101, 8, 3}, {16, 101, 8, 3}, codec), H5Dclose};
@@ -155,7 +155,7 @@ TEST_F(ChunkCodecTest, FletcherIsHdf5sAlgorithm) {
 }
 
 TEST_F(ChunkCodecTest, AFlippedByteIsDetectedByHdf5AndByDecode) {
-  const ChunkCodec codec{.element_size = 8, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+  const ChunkCodec codec{.element_size = 8, .shuffle = true, .level = 1, .fletcher32 = true};
   const std::vector<double> data = smooth_values(32 * 101 * 16, 1.0);
   const EncodedChunk good = encode_chunk(codec, bytes_of(data));
   ASSERT_TRUE(chunk_checksum_ok(good.bytes));
@@ -175,14 +175,55 @@ TEST_F(ChunkCodecTest, AFlippedByteIsDetectedByHdf5AndByDecode) {
   }
 }
 
+// libdeflate's and LZ4's chunks differ in bytes from zlib's but H5Dread (HDF5's inflate, the
+// H5Z-LZ4 plugin) gives back exactly the data, checksums verified; a damaged one is refused.
+TEST_F(ChunkCodecTest, LibdeflateAndLz4ChunksReadBackThroughHdf5) {
+  const std::vector<hsize_t> dims{40, 101, 8, 2}, chunk{32, 101, 8, 2};
+  const std::size_t row = 101 * 8 * 2;
+  std::vector<double> data = smooth_values(40 * row, 0.7);
+  data[5] = std::nan("");
+  data[6] = -0.0;
+  const ChunkCodec codecs[] = {
+      {.element_size = 8, .compression = ChunkCompression::Deflate, .level = 1, .engine = DeflateEngine::Libdeflate},
+      {.element_size = 8, .compression = ChunkCompression::Deflate, .level = 6, .engine = DeflateEngine::Libdeflate},
+      {.element_size = 8, .compression = ChunkCompression::Lz4},
+  };
+  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  int k = 0;
+  for (const ChunkCodec& codec : codecs) {
+    const std::string name = "ds" + std::to_string(k++);
+    Id ds{make_dataset(file, name.c_str(), H5T_IEEE_F64LE, dims, chunk, codec), H5Dclose};
+    ASSERT_GE(ds.id, 0) << name << ": the filter is not available (LZ4: Debian's hdf5-filter-plugin)";
+    ASSERT_TRUE(chunk_pipeline_matches(ds, codec)) << name;
+    std::vector<EncodedChunk> encoded;
+    for (hsize_t j = 0; j < 2; ++j) {
+      std::vector<double> raw(32 * row, 0.0);
+      const std::size_t rows = std::min<std::size_t>(32, 40 - j * 32);
+      std::memcpy(raw.data(), data.data() + j * 32 * row, rows * row * sizeof(double));
+      encoded.push_back(encode_chunk(codec, bytes_of(raw)));
+      EXPECT_LT(encoded.back().bytes.size(), raw.size() * 8) << name;  // compressed
+      EXPECT_EQ(decode_chunk(codec, encoded.back(), raw.size() * 8),
+                std::vector<std::uint8_t>(bytes_of(raw).begin(), bytes_of(raw).end()));
+      write_encoded_chunk(ds, std::vector<hsize_t>{j * 32, 0, 0, 0}, encoded.back());
+    }
+    std::vector<double> back(data.size());
+    ASSERT_GE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0) << name;
+    EXPECT_EQ(std::memcmp(back.data(), data.data(), data.size() * 8), 0) << name;
+    EncodedChunk bad = encoded[0];
+    bad.bytes[bad.bytes.size() / 2] ^= 4;
+    write_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0, 0}, bad);
+    EXPECT_LT(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0) << name;
+  }
+}
+
 TEST_F(ChunkCodecTest, PipelineMismatchIsRecognised) {
   Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-  const ChunkCodec gz1{.element_size = 8, .shuffle = true, .deflate_level = 1, .fletcher32 = true};
+  const ChunkCodec gz1{.element_size = 8, .shuffle = true, .level = 1, .fletcher32 = true};
   Id ds{make_dataset(file, "q", H5T_IEEE_F64LE, {4, 3}, {4, 3}, gz1), H5Dclose};
   EXPECT_TRUE(chunk_pipeline_matches(ds, gz1));
-  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = true, .deflate_level = 4}));
-  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = false, .deflate_level = 1}));
-  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 4, .shuffle = true, .deflate_level = 1}));
+  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = true, .level = 4}));
+  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = false, .level = 1}));
+  EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 4, .shuffle = true, .level = 1}));
 }
 
 }  // namespace

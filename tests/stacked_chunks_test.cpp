@@ -91,14 +91,14 @@ hid_t make(hid_t file, const StackedArray& a, hsize_t K, hid_t type, bool direct
   Id space{H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose};
   Id dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
   H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
-  set_chunk_pipeline(dcpl, a.codec(1));
+  set_chunk_pipeline(dcpl, a.codec(ChunkCodec{}));
   const std::string name = a.name + (direct ? "_direct" : "_hdf5");
   return H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
 }
 
 TEST_F(StackedChunksTest, RunsOfAnyLengthReadBackExactlyAndMatchHdf5) {
   const Rows r(203);
-  StackedChunker c(arrays(), 1);
+  StackedChunker c(arrays(), ChunkCodec{});
   Chunks chunks;
   feed(c, r, 0, {0, 5, 40, 1, 30, 24, 0, 64, 39}, chunks);  // 203 rows
   ASSERT_EQ(c.next_row(), 203u);
@@ -114,7 +114,7 @@ TEST_F(StackedChunksTest, RunsOfAnyLengthReadBackExactlyAndMatchHdf5) {
     const StackedArray& s = c.arrays()[a];
     Id direct{make(file, s, 203, types[a], true), H5Dclose};
     Id by_hdf5{make(file, s, 203, types[a], false), H5Dclose};
-    ASSERT_TRUE(chunk_pipeline_matches(direct, s.codec(1)));
+    ASSERT_TRUE(chunk_pipeline_matches(direct, s.codec(ChunkCodec{})));
     ASSERT_GE(H5Dwrite(by_hdf5, mem[a], H5S_ALL, H5S_ALL, H5P_DEFAULT, src[a]), 0);
     const std::uint64_t n_chunks = (203 + s.chunk_rows - 1) / s.chunk_rows;
     for (std::uint64_t j = 0; j < n_chunks; ++j) {
@@ -134,15 +134,15 @@ TEST_F(StackedChunksTest, RunsOfAnyLengthReadBackExactlyAndMatchHdf5) {
 TEST_F(StackedChunksTest, ResumedFromSavedOpenChunksGivesTheSameChunks) {
   const Rows r(150);
   Chunks whole, resumed;
-  StackedChunker a(arrays(), 1);
+  StackedChunker a(arrays(), ChunkCodec{});
   feed(a, r, 0, {17, 50, 3, 80}, whole);
   const auto end_open = a.encode_open();
 
-  StackedChunker b(arrays(), 1);
+  StackedChunker b(arrays(), ChunkCodec{});
   feed(b, r, 0, {17, 50}, resumed);
   const std::uint64_t at = b.next_row();
   const auto saved = b.encode_open();  // what a chunk of a partial sweep keeps
-  StackedChunker c(arrays(), 1);        // a new process
+  StackedChunker c(arrays(), ChunkCodec{});        // a new process
   c.restore(at, saved);
   feed(c, r, at, {3, 80}, resumed);
   EXPECT_EQ(whole.size(), resumed.size());
@@ -153,19 +153,19 @@ TEST_F(StackedChunksTest, ResumedFromSavedOpenChunksGivesTheSameChunks) {
   // a damaged saved open chunk is refused, not used
   auto bad = saved;
   bad[0].bytes[bad[0].bytes.size() / 3] ^= 1;
-  StackedChunker d(arrays(), 1);
+  StackedChunker d(arrays(), ChunkCodec{});
   EXPECT_THROW(d.restore(at, bad), std::runtime_error);
 }
 
 TEST_F(StackedChunksTest, Float32StoresRoundedValues) {
   const Rows r(40);
-  StackedChunker c(arrays(StackedType::F32), 1);
+  StackedChunker c(arrays(StackedType::F32), ChunkCodec{});
   Chunks chunks;
   feed(c, r, 0, {40}, chunks);
   const auto open = c.encode_open();  // rows 32..39 of q
   const StackedArray& q = c.arrays()[0];
-  const auto raw0 = decode_chunk(q.codec(1), chunks.at({0, 0}), q.chunk_bytes());
-  const auto raw1 = decode_chunk(q.codec(1), open[0], q.chunk_bytes());
+  const auto raw0 = decode_chunk(q.codec(ChunkCodec{}), chunks.at({0, 0}), q.chunk_bytes());
+  const auto raw1 = decode_chunk(q.codec(ChunkCodec{}), open[0], q.chunk_bytes());
   for (std::size_t i : {std::size_t(0), std::size_t(777), std::size_t(32 * 1616 - 1)}) {
     float f;
     std::memcpy(&f, raw0.data() + 4 * i, 4);
