@@ -114,15 +114,17 @@ std::vector<EncodedChunkRun> StackedChunker::take() {
   return std::move(done_);
 }
 
-std::vector<EncodedChunk> StackedChunker::encode_open() const {
+ChunkCodec saved_open_codec() { return ChunkCodec{.compression = ChunkCompression::Lz4}; }
+
+std::vector<EncodedChunk> StackedChunker::encode_open(const ChunkCodec& codec) const {
   std::vector<EncodedChunk> out(arrays_.size());
   ChunkScratch scratch;
   for (std::size_t a = 0; a < arrays_.size(); ++a)
-    if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(codec_), open_[a], out[a], scratch);
+    if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(codec), open_[a], out[a], scratch);
   return out;
 }
 
-void StackedChunker::restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open) {
+void StackedChunker::restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open, const ChunkCodec& codec) {
   if (open.size() != arrays_.size()) throw std::runtime_error("open chunks: one per stacked array expected");
   next_ = next_row;
   pending_ = {};
@@ -135,7 +137,7 @@ void StackedChunker::restore(std::uint64_t next_row, const std::vector<EncodedCh
       continue;
     }
     const std::string what = "open chunk of " + arrays_[a].name;
-    open_[a] = decode_chunk(arrays_[a].codec(codec_), open[a], n, what.c_str());
+    open_[a] = decode_chunk(arrays_[a].codec(codec), open[a], n, what.c_str());
     // rows past the open ones must be the zero padding
     const std::size_t used = std::size_t(open_rows(a)) * arrays_[a].row_bytes();
     if (std::any_of(open_[a].begin() + std::ptrdiff_t(used), open_[a].end(), [](std::uint8_t b) { return b != 0; }))

@@ -51,6 +51,10 @@ struct StackedArray {
 // 1 MiB, between 1 and 1024. For the default 100 samples: 32 designs.
 std::uint64_t trajectory_chunk_rows(std::size_t largest_row_bytes);
 
+// The pipeline for saving open chunks between runs (not for final files): shuffle, LZ4 (fast),
+// Fletcher32.
+ChunkCodec saved_open_codec();
+
 // Rows [first, first + count) of every array (in StackedChunker's array order), each contiguous
 // and design-major in memory type; they must stay valid until take().
 struct StackedRows {
@@ -83,12 +87,14 @@ class StackedChunker {
   // Open chunk of array a: index and rows it holds (0: nothing open).
   std::uint64_t open_chunk(std::size_t a) const { return next_ / arrays_[a].chunk_rows; }
   std::uint64_t open_rows(std::size_t a) const { return next_ % arrays_[a].chunk_rows; }
-  // The open chunks, encoded zero-padded (empty for an array with no open rows): the datasets'
-  // edge chunks once every row is in, and the state restore() takes back.
-  std::vector<EncodedChunk> encode_open() const;
-  // Continues after `next_row` rows whose open chunks were saved by encode_open(); verifies their
-  // checksums and sizes (std::runtime_error if damaged).
-  void restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open);
+  // The open chunks, encoded zero-padded through `codec`'s pipeline with each array's element
+  // size (empty for an array with no open rows): with the dataset's codec, its edge chunks once
+  // every row is in; with a cheap one (saved_open_codec), the state restore() takes back.
+  std::vector<EncodedChunk> encode_open(const ChunkCodec& codec) const;
+  std::vector<EncodedChunk> encode_open() const { return encode_open(codec_); }
+  // Continues after `next_row` rows whose open chunks were saved by encode_open(codec); verifies
+  // their checksums and sizes (std::runtime_error if damaged).
+  void restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open, const ChunkCodec& codec);
 
  private:
   struct Task {

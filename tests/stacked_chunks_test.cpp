@@ -141,9 +141,9 @@ TEST_F(StackedChunksTest, ResumedFromSavedOpenChunksGivesTheSameChunks) {
   StackedChunker b(arrays(), ChunkCodec{});
   feed(b, r, 0, {17, 50}, resumed);
   const std::uint64_t at = b.next_row();
-  const auto saved = b.encode_open();  // what a chunk of a partial sweep keeps
-  StackedChunker c(arrays(), ChunkCodec{});        // a new process
-  c.restore(at, saved);
+  const auto saved = b.encode_open(saved_open_codec());  // what a chunk of a partial sweep keeps
+  StackedChunker c(arrays(), ChunkCodec{});              // a new process
+  c.restore(at, saved, saved_open_codec());
   feed(c, r, at, {3, 80}, resumed);
   EXPECT_EQ(whole.size(), resumed.size());
   for (const auto& [key, chunk] : whole) EXPECT_EQ(chunk.bytes, resumed.at(key).bytes);
@@ -154,7 +154,7 @@ TEST_F(StackedChunksTest, ResumedFromSavedOpenChunksGivesTheSameChunks) {
   auto bad = saved;
   bad[0].bytes[bad[0].bytes.size() / 3] ^= 1;
   StackedChunker d(arrays(), ChunkCodec{});
-  EXPECT_THROW(d.restore(at, bad), std::runtime_error);
+  EXPECT_THROW(d.restore(at, bad, saved_open_codec()), std::runtime_error);
 }
 
 TEST_F(StackedChunksTest, Float32StoresRoundedValues) {
