@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include "io/encoded_steps.hpp"
 #include "io/stacked_chunks.hpp"
 
 namespace pw {
@@ -176,6 +177,56 @@ TEST_F(StackedChunksTest, Float32StoresRoundedValues) {
   EXPECT_EQ(f, static_cast<float>(r.q[32 * 1616 + 5]));
   std::memcpy(&f, raw1.data() + 4 * (8 * 1616), 4);  // padding past the 8 open rows
   EXPECT_EQ(f, 0.0f);
+}
+
+TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefused) {
+  const Rows r(120);
+  StackedChunker c(arrays(), ChunkCodec{});
+  c.add(StackedRows{0, 45, {r.q.data(), r.supporting.data(), r.design.data()}});
+  ChunkScratch scratch;
+  for (std::size_t t = 0; t < 2; ++t) c.encode(t, scratch);  // q and supporting chunk 0
+  c.take();
+  const std::size_t tasks = c.add(StackedRows{45, 75, {r.q.data() + 45 * 1616, r.supporting.data() + 45 * 808, r.design.data() + 45}});
+  for (std::size_t t = 0; t < tasks; ++t) c.encode(t, scratch);
+  EncodedSteps e;
+  e.first_row = 45;
+  e.n_rows = 75;
+  e.runs = c.take();
+  e.open = c.encode_open(saved_open_codec());
+  ASSERT_EQ(e.runs[0].first_chunk, 1u);
+  ASSERT_EQ(e.runs[0].chunks.size(), 2u);  // q chunks 1, 2 (rows 32..95); 96..119 open
+  ASSERT_EQ(e.runs[2].chunks.size(), 1u);  // design chunk 0 (rows 0..63)
+  {
+    Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    write_encoded_steps(file, c.arrays(), e);
+  }
+  Id file{H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  ASSERT_TRUE(has_encoded_steps(file));
+  const EncodedSteps back = read_encoded_steps(file, c.arrays());
+  EXPECT_EQ(back.first_row, 45u);
+  EXPECT_EQ(back.n_rows, 75u);
+  for (std::size_t a = 0; a < 3; ++a) {
+    EXPECT_EQ(back.runs[a].first_chunk, e.runs[a].first_chunk);
+    ASSERT_EQ(back.runs[a].chunks.size(), e.runs[a].chunks.size());
+    for (std::size_t k = 0; k < e.runs[a].chunks.size(); ++k) EXPECT_EQ(back.runs[a].chunks[k].bytes, e.runs[a].chunks[k].bytes);
+    EXPECT_EQ(back.open[a].bytes, e.open[a].bytes);
+  }
+  // a chunk whose bytes were damaged before they were written, and rows that do not match
+  auto arr = c.arrays();
+  EncodedSteps bad = e;
+  bad.runs[0].chunks[1].bytes[100] ^= 0x40;
+  const std::string other = path_ + ".bad.h5";
+  {
+    Id f{H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    write_encoded_steps(f, arr, bad);
+  }
+  {
+    Id f{H5Fopen(other.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    EXPECT_THROW(read_encoded_steps(f, arr), std::runtime_error);
+  }
+  arr[0].chunk_rows = 16;  // read as another layout
+  EXPECT_THROW(read_encoded_steps(file, arr), std::runtime_error);
+  fs::remove(other);
 }
 
 TEST(TrajectoryChunkRows, WholeDesignsWithinOneMebibyte) {

@@ -1,0 +1,156 @@
+#include "io/encoded_steps.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace pw {
+
+namespace {
+
+struct Id {
+  hid_t id = -1;
+  herr_t (*close)(hid_t) = nullptr;
+  Id(hid_t i, herr_t (*c)(hid_t), const std::string& what) : id(i), close(c) {
+    if (i < 0) throw std::runtime_error("HDF5: cannot " + what);
+  }
+  Id(const Id&) = delete;
+  Id& operator=(const Id&) = delete;
+  ~Id() {
+    if (id >= 0) close(id);
+  }
+  operator hid_t() const { return id; }
+};
+
+void check(herr_t r, const std::string& what) {
+  if (r < 0) throw std::runtime_error("HDF5: cannot " + what);
+}
+
+constexpr const char* kGroup = "encoded_steps";
+
+template <class T> hid_t file_type();
+template <> hid_t file_type<std::uint8_t>() { return H5T_STD_U8LE; }
+template <> hid_t file_type<std::uint32_t>() { return H5T_STD_U32LE; }
+template <> hid_t file_type<std::uint64_t>() { return H5T_STD_U64LE; }
+template <class T> hid_t mem_type();
+template <> hid_t mem_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+template <> hid_t mem_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
+template <> hid_t mem_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+
+// A 1-d dataset, chunked with Fletcher32 (extendible, so it may be empty).
+template <class T>
+void write_vector(hid_t loc, const std::string& name, const std::vector<T>& v) {
+  const hsize_t n = v.size(), maxn = H5S_UNLIMITED;
+  const hsize_t chunk = std::clamp<hsize_t>(n, 1, (hsize_t(1) << 20) / sizeof(T));
+  Id space(H5Screate_simple(1, &n, &maxn), H5Sclose, "create dataspace");
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create property list");
+  check(H5Pset_chunk(dcpl, 1, &chunk), "set chunk");
+  check(H5Pset_fletcher32(dcpl), "set fletcher32");
+  Id ds(H5Dcreate2(loc, name.c_str(), file_type<T>(), space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
+        "create dataset " + name);
+  if (n > 0) check(H5Dwrite(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);
+}
+
+template <class T>
+std::vector<T> read_vector(hid_t loc, const std::string& name) {
+  Id ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+  Id space(H5Dget_space(ds), H5Sclose, "get dataspace");
+  if (H5Sget_simple_extent_ndims(space) != 1) throw std::runtime_error(name + ": not 1-d");
+  std::vector<T> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+  if (!v.empty())  // checksums verified by the pipeline
+    check(H5Dread(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + name + " (damaged?)");
+  return v;
+}
+
+void set_u64(hid_t obj, const char* name, std::uint64_t v) {
+  Id space(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
+  Id a(H5Acreate2(obj, name, H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, std::string("create ") + name);
+  check(H5Awrite(a, H5T_NATIVE_UINT64, &v), std::string("write ") + name);
+}
+
+std::uint64_t get_u64(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) throw std::runtime_error(std::string("attribute ") + name + " missing");
+  Id a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, std::string("open ") + name);
+  std::uint64_t v = 0;
+  check(H5Aread(a, H5T_NATIVE_UINT64, &v), std::string("read ") + name);
+  return v;
+}
+
+}  // namespace
+
+std::uint64_t EncodedSteps::stored_bytes() const {
+  std::uint64_t n = 0;
+  for (const auto& r : runs)
+    for (const auto& c : r.chunks) n += c.bytes.size();
+  return n;
+}
+
+bool has_encoded_steps(hid_t loc) { return H5Lexists(loc, kGroup, H5P_DEFAULT) > 0; }
+
+void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& s) {
+  if (s.runs.size() != arrays.size() || s.open.size() != arrays.size())
+    throw std::logic_error("encoded steps: one run and one open chunk per stacked array expected");
+  Id g(H5Gcreate2(loc, kGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create group encoded_steps");
+  set_u64(g, "first_row", s.first_row);
+  set_u64(g, "n_rows", s.n_rows);
+  for (std::size_t a = 0; a < arrays.size(); ++a) {
+    std::vector<std::uint8_t> bytes;
+    std::vector<std::uint64_t> sizes;
+    std::vector<std::uint32_t> masks;
+    auto add = [&](const EncodedChunk& c) {
+      bytes.insert(bytes.end(), c.bytes.begin(), c.bytes.end());
+      sizes.push_back(c.bytes.size());
+      masks.push_back(c.filter_mask);
+    };
+    for (const auto& c : s.runs[a].chunks) add(c);
+    add(s.open[a]);
+    const std::string& n = arrays[a].name;
+    write_vector(g, n + ".bytes", bytes);
+    write_vector(g, n + ".sizes", sizes);
+    write_vector(g, n + ".masks", masks);
+    Id ds(H5Dopen2(g, (n + ".sizes").c_str(), H5P_DEFAULT), H5Dclose, "open " + n + ".sizes");
+    set_u64(ds, "first_chunk", s.runs[a].first_chunk);
+  }
+}
+
+EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays) {
+  Id g(H5Gopen2(loc, kGroup, H5P_DEFAULT), H5Gclose, "open group encoded_steps");
+  EncodedSteps s;
+  s.first_row = get_u64(g, "first_row");
+  s.n_rows = get_u64(g, "n_rows");
+  const std::uint64_t end = s.first_row + s.n_rows;
+  for (const StackedArray& arr : arrays) {
+    const std::string& n = arr.name;
+    const auto bytes = read_vector<std::uint8_t>(g, n + ".bytes");
+    const auto sizes = read_vector<std::uint64_t>(g, n + ".sizes");
+    const auto masks = read_vector<std::uint32_t>(g, n + ".masks");
+    Id ds(H5Dopen2(g, (n + ".sizes").c_str(), H5P_DEFAULT), H5Dclose, "open " + n + ".sizes");
+    EncodedChunkRun run;
+    run.first_chunk = get_u64(ds, "first_chunk");
+    // the rows [first_row, end) complete chunks [first_row / R, end / R)
+    const std::uint64_t R = arr.chunk_rows, expect = end / R - s.first_row / R;
+    if (sizes.empty() || masks.size() != sizes.size() || sizes.size() != expect + 1 || run.first_chunk != s.first_row / R)
+      throw std::runtime_error(n + ": encoded chunks do not match rows " + std::to_string(s.first_row) + ".." +
+                               std::to_string(end));
+    std::uint64_t at = 0;
+    for (std::size_t k = 0; k < sizes.size(); ++k) {
+      if (at + sizes[k] > bytes.size()) throw std::runtime_error(n + ": encoded chunk sizes exceed the bytes held");
+      EncodedChunk c;
+      c.bytes.assign(bytes.begin() + std::ptrdiff_t(at), bytes.begin() + std::ptrdiff_t(at + sizes[k]));
+      c.filter_mask = masks[k];
+      at += sizes[k];
+      const bool is_open = k + 1 == sizes.size();
+      if (!c.bytes.empty() && !chunk_checksum_ok(c.bytes))
+        throw std::runtime_error(n + ": " + (is_open ? std::string("open chunk") : "chunk " + std::to_string(run.first_chunk + k)) +
+                                 " fails its Fletcher32 checksum (damaged)");
+      if (!is_open && c.bytes.empty()) throw std::runtime_error(n + ": empty chunk");
+      if (is_open && c.bytes.empty() != (end % R == 0)) throw std::runtime_error(n + ": open chunk does not match rows");
+      (is_open ? s.open.emplace_back() : run.chunks.emplace_back()) = std::move(c);
+    }
+    if (at != bytes.size()) throw std::runtime_error(n + ": encoded bytes left over");
+    s.runs.push_back(std::move(run));
+  }
+  return s;
+}
+
+}  // namespace pw

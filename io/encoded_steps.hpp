@@ -1,0 +1,44 @@
+// pipewalker/io/encoded_steps.hpp — one chunk of a run's trajectories, already encoded: what a
+// chunk file of a trajectories = "all" sweep holds instead of raw steps.
+//
+// The worker threads encode a chunk's steps into the final file's HDF5 chunks
+// (io/stacked_chunks.hpp); the chunk file keeps those bytes, and the final file is assembled by
+// copying them (checksums verified) with direct chunk writes — nothing is compressed twice.
+// Layout in the chunk file: group `encoded_steps` with attributes `first_row`, `n_rows` (the
+// stored designs before this chunk and the ones it adds) and for each stacked array `<name>`
+// three datasets: `<name>.bytes` (uint8: the completed chunks' bytes, then the open chunk's),
+// `<name>.sizes` (uint64: bytes of each completed chunk, then of the open chunk, 0 if none) and
+// `<name>.masks` (uint32: filter masks, same order), `<name>.sizes` with attribute `first_chunk`.
+// Every dataset is chunked with Fletcher32, and each stored chunk carries its own Fletcher32.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/stacked_chunks.hpp"
+
+namespace pw {
+
+struct EncodedSteps {
+  std::uint64_t first_row = 0;          // stored designs before this chunk
+  std::uint64_t n_rows = 0;             // stored designs this chunk adds
+  std::vector<EncodedChunkRun> runs;    // per stacked array: the chunks these rows completed
+  std::vector<EncodedChunk> open;       // per stacked array: the open chunk after them (saved_open_codec)
+  std::uint64_t stored_bytes() const;   // of the completed chunks
+};
+
+// Writes `steps` into group `encoded_steps` of `loc` (created).
+void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& steps);
+
+// Reads group `encoded_steps` of `loc` back, verifying the datasets' checksums, the structure
+// against `arrays` and every stored chunk's own Fletcher32; throws std::runtime_error naming what
+// is wrong.
+EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays);
+
+// True if `loc` has an `encoded_steps` group.
+bool has_encoded_steps(hid_t loc);
+
+}  // namespace pw
