@@ -228,7 +228,12 @@ def list_designs(ds, feasible_only=False, sort_by=None, limit=None) -> list[dict
 
 def _grid_index(ds: xr.Dataset, which) -> int:
     axes = sweep_axes(ds)
-    shape = tuple(ds.sizes[a] for a in axes)
+    return _grid_index_of(axes, {a: ds[a].values for a in axes}, which)
+
+
+def _grid_index_of(axes: list[str], axis_values: dict, which) -> int:
+    """The linear grid index of `which` on the grid of `axes` (values per axis, job order)."""
+    shape = tuple(len(axis_values[a]) for a in axes)
     if isinstance(which, (int, np.integer)):
         if not 0 <= which < int(np.prod(shape)):
             raise IndexError(f"design index {which} outside 0..{int(np.prod(shape)) - 1}")
@@ -243,7 +248,7 @@ def _grid_index(ds: xr.Dataset, which) -> int:
             raise KeyError(f"give a value for every axis: {axes}")
         multi = []
         for a in axes:
-            values = ds[a].values
+            values = np.asarray(axis_values[a])
             k = int(np.argmin(np.abs(values - which[a])))
             tol = 1e-9 + 1e-6 * max(1.0, float(np.max(np.abs(values))))
             if abs(values[k] - which[a]) > tol:
@@ -336,38 +341,47 @@ def design_step(path, which=None) -> xr.Dataset:
     parameter key, NaN where derived and not set) and the derived `design.h`, `design.lift`,
     `design.a2`, `design.b2`, `design.I2` (/trajectories/derived_values). Files written before
     those datasets existed get values rebuilt from the job (defaults, job text, --set, axes)."""
-    sweep = open_sweep(path)
+    # Only what this design needs is read (h5py, no labelled sweep): the time does not grow with
+    # the grid beyond reading the `design` index of the stored steps.
     with h5py.File(path, "r") as f:
+        root_attrs = _clean_attrs(f.attrs)
+        if root_attrs.get("kind") != "sweep":
+            raise ValueError(f"{path}: kind is {root_attrs.get('kind')!r}, not a sweep file")
         if "trajectories" not in f:
             raise LookupError(f"{path} holds no trajectories (job: [output] trajectories = \"best\" or \"all\")")
+        axes = [a for a in str(root_attrs.get("axes", "")).splitlines() if a.strip()] or \
+            [d[0].name.rsplit("/", 1)[-1] for d in f["V"].dims]
+        grid = {a: f[a][()] for a in axes}
         stored = f["trajectories/design"][()].astype(np.int64)
-        speeds = f["trajectories/speed"][()]
-        index = int(stored[0]) if which is None else _grid_index(sweep, which)
-        hits = np.flatnonzero(stored == index)
-        if hits.size == 0:
+        index = int(stored[0]) if which is None else _grid_index_of(axes, grid, which)
+        # `design` ascends for "all" (binary search); "best" holds a few, by V
+        k = int(np.searchsorted(stored, index)) if np.all(stored[1:] >= stored[:-1]) else -1
+        hits = [k] if 0 <= k < stored.size and stored[k] == index else np.flatnonzero(stored == index).tolist()
+        if not hits:
             raise LookupError(f"design {index} is not among the stored trajectories {stored.tolist()[:20]}")
-        design = _stored_design(f["trajectories"], int(hits[0]))
-    step = _open(path, "trajectories", isel={"design": int(hits[0])})  # reads this design only
+        row = int(hits[0])
+        speed = float(f["trajectories/speed"][row])
+        design = _stored_design(f["trajectories"], row)
+        multi = np.unravel_index(index, tuple(len(grid[a]) for a in axes))
+        per_design = {}
+        for name in ("V", "V_exact", "binding_leg", "binding_joint", "binding_condition", "binding_phase", "status"):
+            if name in f:
+                v = f[name][tuple(int(m) for m in multi)]
+                per_design[name] = float(v) if np.issubdtype(np.asarray(v).dtype, np.floating) else int(v)
+    step = _open(path, "trajectories", isel={"design": row})  # reads this design only
     step = step.drop_vars([v for v in ("grid_index", "speed", "design") if v in step.variables])
     step = step.drop_dims([d for d in step.dims if d not in ("sample", "leg", "joint", "axis", "component")])
-    axes = sweep_axes(sweep)
-    multi = np.unravel_index(index, tuple(sweep.sizes[a] for a in axes))
-    axis_values = {a: float(sweep[a].values[k]) for a, k in zip(axes, multi)}
+    axis_values = {a: float(grid[a][k]) for a, k in zip(axes, multi)}
     t = step["t"].values
-    speed = float(speeds[hits[0]])
     period = float(t[-1] - t[0])
-    attrs = {k: v for k, v in sweep.attrs.items() if k.startswith("job") or k in ("pipewalker_version", "created_utc")}
+    attrs = {k: v for k, v in root_attrs.items() if k.startswith("job") or k in ("pipewalker_version", "created_utc")}
     attrs.update(kind="step", source="sweep trajectory", index=index, speed=speed, period=period,
                  step_length=speed * period)
     for a, v in axis_values.items():
         attrs[f"axis.{a}"] = v
-    at = {a: k for a, k in zip(axes, multi)}
-    for name in ("V", "V_exact", "binding_leg", "binding_joint", "binding_condition", "binding_phase", "status"):
-        if name in sweep:
-            v = sweep[name].isel(at).values.item()
-            attrs[name] = float(v) if isinstance(v, float) else int(v)
+    attrs.update(per_design)
     if design is None:  # a file from before design_values: rebuild from the job
-        design = _resolved_design(sweep.attrs, axis_values)
+        design = _resolved_design(root_attrs, axis_values)
     for key, v in design.items():
         attrs[f"design.{key}"] = v
     step.attrs = attrs
