@@ -85,6 +85,29 @@ std::uint64_t EncodedSteps::stored_bytes() const {
   return n;
 }
 
+std::vector<StackedArray> trajectory_arrays(int n_samples, std::size_t n_parameters, std::size_t grid_rank,
+                                           bool float32) {
+  const std::size_t ns = std::size_t(std::max(n_samples, 1));
+  const StackedType f = float32 ? StackedType::F32 : StackedType::F64;
+  const std::uint64_t R = trajectory_chunk_rows(ns * 8 * 3 * 8);  // reaction, the widest, at float64
+  const std::uint64_t S = kSmallArrayChunkRows;
+  return {
+      {"design", 1, StackedType::I64, S},
+      {"speed", 1, StackedType::F64, S},
+      {"t", ns, f, R},
+      {"q", ns * 16, f, R},
+      {"qdot", ns * 16, f, R},
+      {"qddot", ns * 16, f, R},
+      {"torque", ns * 16, f, R},
+      {"foot", ns * 16, f, R},
+      {"reaction", ns * 24, f, R},
+      {"supporting", ns * 8, StackedType::U8, R},
+      {"design_values", std::max<std::size_t>(n_parameters, 1), StackedType::F64, S},
+      {"derived_values", 5, StackedType::F64, S},
+      {"grid_index", std::max<std::size_t>(grid_rank, 1), StackedType::I64, S},
+  };
+}
+
 bool has_encoded_steps(hid_t loc) { return H5Lexists(loc, kGroup, H5P_DEFAULT) > 0; }
 
 void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& s) {

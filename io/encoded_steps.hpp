@@ -38,6 +38,14 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
 // is wrong.
 EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays);
 
+// The stacked arrays of a final file's /trajectories, in this order: design (int64), speed, t, q,
+// qdot, qddot, torque, foot, reaction, supporting (uint8), design_values (n_parameters
+// columns), derived_values (5), grid_index (grid_rank columns, int64). The step arrays hold
+// trajectory_chunk_rows designs per chunk, stored as float32 when `float32`; the small per-design
+// ones 4096 (their chunks stay under 1.5 MB).
+std::vector<StackedArray> trajectory_arrays(int n_samples, std::size_t n_parameters, std::size_t grid_rank, bool float32);
+inline constexpr std::uint64_t kSmallArrayChunkRows = 4096;
+
 // True if `loc` has an `encoded_steps` group.
 bool has_encoded_steps(hid_t loc);
 

@@ -1,0 +1,35 @@
+#include "sweep/trajectory_encoder.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace pw {
+
+TrajectoryEncoder::TrajectoryEncoder(std::vector<StackedArray> arrays, const ChunkCodec& codec, tbb::task_arena& arena)
+    : chunker_(std::move(arrays), codec), arena_(arena) {}
+
+void TrajectoryEncoder::restore(std::uint64_t first_row, const std::vector<EncodedChunk>& saved_open) {
+  if (first_row == 0 && saved_open.empty()) {
+    chunker_.restore(0, std::vector<EncodedChunk>(arrays().size()), saved_open_codec());
+    return;
+  }
+  chunker_.restore(first_row, saved_open, saved_open_codec());
+}
+
+EncodedSteps TrajectoryEncoder::encode(const StackedRows& rows) {
+  EncodedSteps out;
+  out.first_row = rows.first;
+  out.n_rows = rows.count;
+  const std::size_t tasks = chunker_.add(rows);
+  arena_.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      ChunkScratch& scratch = scratch_.local();
+      for (std::size_t t = r.begin(); t != r.end(); ++t) chunker_.encode(t, scratch);
+    });
+  });
+  out.runs = chunker_.take();
+  out.open = chunker_.encode_open(saved_open_codec());
+  return out;
+}
+
+}  // namespace pw

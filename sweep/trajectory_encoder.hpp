@@ -1,0 +1,45 @@
+// pipewalker/sweep/trajectory_encoder.hpp — a sweep's trajectories encoded in the worker threads.
+//
+// The evaluation hands each chunk's steps over in stored order; their HDF5 chunks (whole designs,
+// io/stacked_chunks.hpp) are compressed as tasks on the same TBB arena as the evaluation, and the
+// chunk file keeps the finished bytes (io/encoded_steps.hpp). The writer of the final file only
+// copies them (H5Dwrite_chunk): compression runs on every core, the single writer at disk speed.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
+
+#include "io/encoded_steps.hpp"
+#include "io/stacked_chunks.hpp"
+
+namespace pw {
+
+class TrajectoryEncoder {
+ public:
+  TrajectoryEncoder(std::vector<StackedArray> arrays, const ChunkCodec& codec, tbb::task_arena& arena);
+
+  const std::vector<StackedArray>& arrays() const { return chunker_.arrays(); }
+  const ChunkCodec& codec() const { return chunker_.codec(); }
+  std::uint64_t next_row() const { return chunker_.next_row(); }
+
+  // Continues after `first_row` stored rows, from the open chunks saved with them (EncodedSteps::
+  // open of the chunk before; empty vectors for first_row 0). Throws if they are damaged.
+  void restore(std::uint64_t first_row, const std::vector<EncodedChunk>& saved_open);
+
+  // Encodes rows [next_row(), next_row() + rows.count) on the arena's threads: the chunks they
+  // complete, and the open chunks after them (saved_open_codec).
+  EncodedSteps encode(const StackedRows& rows);
+
+  // The open rows as the datasets' edge chunks (the final codec): after the last rows.
+  std::vector<EncodedChunk> edge_chunks() const { return chunker_.encode_open(); }
+
+ private:
+  StackedChunker chunker_;
+  tbb::task_arena& arena_;
+  tbb::enumerable_thread_specific<ChunkScratch> scratch_;
+};
+
+}  // namespace pw
