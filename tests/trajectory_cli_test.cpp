@@ -1,0 +1,375 @@
+// trajectories = "all" end to end (the built executable): every stored design's arrays equal,
+// bit for bit, `pipewalker simulate` of that design at its V; a run killed with SIGKILL and
+// resumed, and a merge of shards, give the one-machine file dataset for dataset; the float32
+// and LZ4 options store what they say and read back through HDF5 (and Python's hdf5plugin).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+pid_t start(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(kExe.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(kExe.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_code(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+struct Result {
+  int code = -1;
+  std::string err;
+  double seconds = 0;
+};
+
+// ---- HDF5 --------------------------------------------------------------------------------------
+
+struct H5 {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~H5() {
+    if (id >= 0) close(id);
+  }
+  operator hid_t() const { return id; }
+};
+
+std::vector<hsize_t> dims_of(hid_t file, const std::string& name) {
+  H5 ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) return {};
+  H5 sp{H5Dget_space(ds), H5Sclose};
+  std::vector<hsize_t> d(std::size_t(H5Sget_simple_extent_ndims(sp)));
+  H5Sget_simple_extent_dims(sp, d.data(), nullptr);
+  return d;
+}
+
+// Rows [row, row + 1) of a dataset (or all of it for row < 0) as raw bytes of its file type's
+// size, read through HDF5 (checksums verified); empty if unreadable.
+std::string read_raw(hid_t file, const std::string& name, long row = -1, hid_t mem = -1) {
+  H5 ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) return {};
+  H5 type{H5Dget_type(ds), H5Tclose};
+  H5 fs_{H5Dget_space(ds), H5Sclose};
+  std::vector<hsize_t> d = dims_of(file, name), start(d.size(), 0), count = d;
+  if (row >= 0) {
+    start[0] = hsize_t(row);
+    count[0] = 1;
+  }
+  hsize_t n = 1;
+  for (auto c : count) n *= c;
+  H5Sselect_hyperslab(fs_, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  H5 ms{H5Screate_simple(1, &n, nullptr), H5Sclose};
+  const hid_t mt = mem >= 0 ? mem : hid_t(type);
+  std::string bytes(std::size_t(n) * H5Tget_size(mt), '\0');
+  if (n > 0 && H5Dread(ds, mt, ms, fs_, H5P_DEFAULT, bytes.data()) < 0) return {};
+  return bytes;
+}
+
+template <class T>
+std::vector<T> as(const std::string& bytes) {
+  std::vector<T> v(bytes.size() / sizeof(T));
+  std::memcpy(v.data(), bytes.data(), v.size() * sizeof(T));
+  return v;
+}
+
+// Every dataset of a file: name -> shape, type and values (through HDF5, checksums verified).
+std::map<std::string, std::string> datasets(const std::string& path) {
+  std::map<std::string, std::string> out;
+  H5 f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) return out;
+  auto cb = [](hid_t loc, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
+    H5 ds{H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose};
+    H5 type{H5Dget_type(ds), H5Tclose};
+    std::string key = "shape";
+    for (auto d : dims_of(loc, name)) key += " " + std::to_string(d);
+    key += " type " + std::to_string(H5Tget_class(type)) + "/" + std::to_string(H5Tget_size(type)) + " ";
+    m[name] = key + read_raw(loc, name);
+    return 0;
+  };
+  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, cb, &out, H5O_INFO_BASIC);
+  return out;
+}
+
+void expect_same_datasets(const std::string& a, const std::string& b) {
+  const auto da = datasets(a), db = datasets(b);
+  ASSERT_FALSE(da.empty()) << a;
+  ASSERT_FALSE(db.empty()) << b;
+  std::vector<std::string> na, nb;
+  for (const auto& [k, v] : da) na.push_back(k);
+  for (const auto& [k, v] : db) nb.push_back(k);
+  ASSERT_EQ(na, nb) << a << " vs " << b;
+  for (const auto& [k, v] : da) EXPECT_TRUE(v == db.at(k)) << "dataset " << k << " differs: " << a << " vs " << b;
+}
+
+const char* kStepArrays[] = {"t", "q", "qdot", "qddot", "torque", "foot", "reaction", "supporting"};
+
+class TrajectoryCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    dir_ = fs::temp_directory_path() / ("pw_traj_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  Result run(const std::vector<std::string>& args) const {
+    const auto t0 = Clock::now();
+    Result r;
+    r.code = wait_code(start(args, dir_ / "stdout.txt", dir_ / "stderr.txt"));
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.err = slurp(dir_ / "stderr.txt");
+    return r;
+  }
+  std::string file(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+// The design of these sweeps (simulate's job) and the grid over it: 41 x 41 = 1681 designs in
+// 7 chunks of 256; of the 21-sample steps (reaction: 4032 bytes a design) 256 fill an HDF5 chunk,
+// so the stored designs (about half) fill HDF5 chunks across chunks of the grid, with an edge.
+const std::string kDesign = "[solver]\nsamples = 20\n";
+const std::string kAll = kDesign + R"(
+[sweep]
+axes = [
+  { key = "gait.s", from = 0.10, to = 0.40, step = 0.0075 },
+  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.0075 },
+]
+[output]
+trajectories = "all"
+)";
+
+std::string g17(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+TEST_F(TrajectoryCli, StoredDesignsEqualSimulateAtTheirSpeedBitForBit) {
+  const std::string job = file("all.toml", kAll), design = file("design.toml", kDesign);
+  const std::string out = path("all.h5");
+  Result r = run({"sweep", job, "-o", out, "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  H5 f{H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  ASSERT_GE(f.id, 0);
+  const auto stored = as<std::int64_t>(read_raw(f, "trajectories/design", -1, H5T_NATIVE_INT64));
+  const auto speed = as<double>(read_raw(f, "trajectories/speed", -1, H5T_NATIVE_DOUBLE));
+  const auto s_axis = as<double>(read_raw(f, "gait.s", -1, H5T_NATIVE_DOUBLE));
+  const auto x_axis = as<double>(read_raw(f, "gait.x2", -1, H5T_NATIVE_DOUBLE));
+  ASSERT_GT(stored.size(), 300u);
+  ASSERT_EQ(speed.size(), stored.size());
+  // every design with V > 0 is stored, in ascending index
+  const auto V = as<double>(read_raw(f, "V", -1, H5T_NATIVE_DOUBLE));
+  std::vector<std::int64_t> expect;
+  for (std::size_t i = 0; i < V.size(); ++i)
+    if (V[i] > 0) expect.push_back(std::int64_t(i));
+  EXPECT_EQ(stored, expect);
+  // several designs: the first, the last, both sides of HDF5 chunk boundaries, the middle
+  const std::size_t K = stored.size();
+  for (std::size_t row : {std::size_t(0), std::size_t(255), std::size_t(256), K / 2, K - 2, K - 1}) {
+    SCOPED_TRACE("stored row " + std::to_string(row) + ", design " + std::to_string(stored[row]));
+    const std::size_t i = std::size_t(stored[row]), nx = x_axis.size();
+    EXPECT_EQ(speed[row], V[i]);
+    const std::string step = path("step" + std::to_string(row) + ".h5");
+    Result s = run({"simulate", design, "--speed", g17(speed[row]), "-o", step, "--set", "gait.s=" + g17(s_axis[i / nx]),
+                    "--set", "gait.x2=" + g17(x_axis[i % nx])});
+    ASSERT_EQ(s.code, 0) << s.err;
+    H5 sf{H5Fopen(step.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    for (const char* name : kStepArrays) {
+      const std::string a = read_raw(sf, name), b = read_raw(f, std::string("trajectories/") + name, long(row));
+      ASSERT_FALSE(a.empty()) << name;
+      EXPECT_TRUE(a == b) << name << " differs from simulate";
+    }
+  }
+  // chunks of many designs, gzip (shuffle, deflate) with Fletcher32: what any HDF5 reader opens
+  H5 q{H5Dopen2(f, "trajectories/q", H5P_DEFAULT), H5Dclose};
+  H5 dcpl{H5Dget_create_plist(q), H5Pclose};
+  hsize_t chunk[4] = {};
+  ASSERT_EQ(H5Pget_chunk(dcpl, 4, chunk), 4);
+  EXPECT_EQ(chunk[0], 256u);
+  EXPECT_EQ(chunk[1], 21u);
+  std::vector<H5Z_filter_t> filters;
+  for (int k = 0; k < H5Pget_nfilters(dcpl); ++k) {
+    unsigned flags = 0, cd[8];
+    std::size_t n = 8;
+    filters.push_back(H5Pget_filter2(dcpl, unsigned(k), &flags, &n, cd, 0, nullptr, nullptr));
+  }
+  EXPECT_EQ(filters, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE, H5Z_FILTER_FLETCHER32}));
+}
+
+TEST_F(TrajectoryCli, FourShardsOfAnAllSweepMergeIntoTheOneMachineFile) {
+  const std::string job = file("all.toml", kAll);
+  ASSERT_EQ(run({"sweep", job, "-o", path("one.h5"), "-q"}).code, 0);
+  std::vector<std::string> args{"merge", path("merged.h5")};
+  for (int k : {2, 4, 1, 3}) {
+    const std::string s = path("s" + std::to_string(k) + ".h5");
+    Result r = run({"sweep", job, "--shard", std::to_string(k) + "/4", "-o", s, "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    args.push_back(s);
+  }
+  Result m = run(args);
+  ASSERT_EQ(m.code, 0) << m.err;
+  expect_same_datasets(path("one.h5"), path("merged.h5"));
+}
+
+// ~20,000 designs of 21-sample steps: a few seconds at -j 2, most of it trajectories.
+const std::string kLongAll = kDesign + R"(
+[sweep]
+axes = [
+  { key = "robot.l2", values = [0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25, 0.27] },
+  { key = "gait.s", from = 0.10, to = 0.40, step = 0.006 },
+  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.006 },
+]
+[output]
+trajectories = "all"
+)";
+
+TEST_F(TrajectoryCli, KilledAllSweepResumesToTheUninterruptedFile) {
+  const std::string job = file("long.toml", kLongAll), ref = path("ref.h5"), out = path("k.h5");
+  Result r0 = run({"sweep", job, "-o", ref, "-q", "-j", "2"});
+  ASSERT_EQ(r0.code, 0) << r0.err;
+  std::mt19937 rng(std::random_device{}());
+  double lo = 0.2 * r0.seconds, hi = 0.6 * r0.seconds;
+  int killed = 0;
+  for (int attempt = 0; killed < 2 && attempt < 10; ++attempt) {
+    std::vector<std::string> a{"sweep", job, "-o", out, "-q", "-j", "2"};
+    if (killed > 0) a.push_back("--resume");
+    pid_t pid = start(a, dir_ / "o.txt", dir_ / "e.txt");
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::uniform_real_distribution<double>(lo, hi)(rng)));
+    kill(pid, SIGKILL);
+    const int code = wait_code(pid);
+    if (code == 128 + SIGKILL) {
+      ++killed;
+      continue;
+    }
+    ASSERT_EQ(code, 0) << slurp(dir_ / "e.txt");  // finished first: start over, sooner
+    fs::remove(out);
+    fs::remove_all(out + ".chunks");
+    killed = 0;
+    lo *= 0.5;
+    hi *= 0.5;
+  }
+  ASSERT_EQ(killed, 2);
+  Result r = run({"sweep", job, "-o", out, "-j", "2", "--resume"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out + ".chunks"));
+  expect_same_datasets(ref, out);
+}
+
+TEST_F(TrajectoryCli, Float32IsAnExplicitOptionAndStoresRoundedValues) {
+  const std::string job = file("all.toml", kAll);
+  ASSERT_EQ(run({"sweep", job, "-o", path("f64.h5"), "-q"}).code, 0);
+  Result r = run({"sweep", job, "-o", path("f32.h5"), "-q", "--set", "output.precision=\"float32\""});
+  ASSERT_EQ(r.code, 0) << r.err;
+  H5 a{H5Fopen(path("f64.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  H5 b{H5Fopen(path("f32.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  for (const char* name : {"t", "q", "torque", "reaction"}) {
+    const std::string n = std::string("trajectories/") + name;
+    H5 ds{H5Dopen2(b, n.c_str(), H5P_DEFAULT), H5Dclose};
+    H5 type{H5Dget_type(ds), H5Tclose};
+    EXPECT_EQ(H5Tget_class(type), H5T_FLOAT) << name;
+    EXPECT_EQ(H5Tget_size(type), 4u) << name;
+    const auto wide = as<double>(read_raw(a, n, -1, H5T_NATIVE_DOUBLE));
+    const auto narrow = as<float>(read_raw(b, n, -1, H5T_NATIVE_FLOAT));
+    ASSERT_EQ(wide.size(), narrow.size()) << name;
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < wide.size(); ++i) bad += !(narrow[i] == static_cast<float>(wide[i]) || (std::isnan(wide[i]) && std::isnan(narrow[i])));
+    EXPECT_EQ(bad, 0u) << name;
+  }
+  // the default stays float64; a bad precision is refused naming the key
+  H5 q{H5Dopen2(a, "trajectories/q", H5P_DEFAULT), H5Dclose};
+  H5 qt{H5Dget_type(q), H5Tclose};
+  EXPECT_EQ(H5Tget_size(qt), 8u);
+  Result bad = run({"sweep", job, "-o", path("bad.h5"), "-q", "--set", "output.precision=\"float16\""});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("output.precision"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(path("bad.h5")));
+}
+
+TEST_F(TrajectoryCli, Lz4OptionReadsBackThroughHdf5AndPythonsHdf5plugin) {
+  const std::string job = file("all.toml", kAll);
+  ASSERT_EQ(run({"sweep", job, "-o", path("gz.h5"), "-q"}).code, 0);
+  Result r = run({"sweep", job, "-o", path("lz4.h5"), "-q", "--set", "output.compression=\"lz4\""});
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_datasets(path("gz.h5"), path("lz4.h5"));  // HDF5 (its plugin path) decodes the LZ4 chunks
+  H5 f{H5Fopen(path("lz4.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  H5 q{H5Dopen2(f, "trajectories/q", H5P_DEFAULT), H5Dclose};
+  H5 dcpl{H5Dget_create_plist(q), H5Pclose};
+  unsigned flags = 0, cd[8];
+  std::size_t n = 8;
+  EXPECT_EQ(H5Pget_filter2(dcpl, 1, &flags, &n, cd, 0, nullptr, nullptr), 32004);
+  // Python: h5py with hdf5plugin reads the same numbers
+  const std::string script = file("read.py", R"(
+import sys, h5py, numpy as np, hdf5plugin
+with h5py.File(sys.argv[1]) as a, h5py.File(sys.argv[2]) as b:
+    for name in ("q", "torque", "reaction", "supporting"):
+        x, y = a["trajectories/" + name][()], b["trajectories/" + name][()]
+        assert x.dtype == y.dtype and np.array_equal(x.view(np.uint8), y.view(np.uint8)), name
+print("same")
+)");
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + path("gz.h5") + "' '" + path("lz4.h5") + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  std::string text;
+  std::size_t k;
+  while ((k = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, k);
+  EXPECT_EQ(pclose(p), 0) << text;
+  EXPECT_NE(text.find("same"), std::string::npos) << text;
+}
+
+}  // namespace
