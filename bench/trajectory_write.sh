@@ -10,7 +10,10 @@
 # (removed at the end unless -k). Figures per binary:
 #   wall        the run's elapsed time (/usr/bin/time), s
 #   compute     the file's compute_seconds (evaluation time summed over chunks), s
-#   write       the file's write_seconds (time the run spent on writing beyond computing), s
+#   compress    trajectory compression in the worker threads, s (the summary line's "compressed
+#               by the workers"; 0 where the binary compresses in its writer, inside `write`)
+#   write       the file's write_seconds (time the run spent on writing beyond computing and
+#               compressing in the workers), s
 #   file        the output's size, MB (10^6 bytes)
 #   MB/s        file / write: the writer's rate of file data
 #   MB/s run    file / wall
@@ -53,16 +56,18 @@ trajectories = "all"
 EOF
 
 echo "trajectories = \"all\" sweep of $((side * side)) designs ($side x $side), $(nproc) cores, $(date -u +%FT%TZ)"
-printf '%-28s %8s %8s %8s %8s %8s %9s %10s %7s %7s\n' binary "wall s" "compute" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1"
+printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1"
 i=0
 for b in "$@"; do
   i=$((i + 1))
   out="$work/out$i.h5"
-  /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force --quiet >/dev/null
+  /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force >/dev/null 2>"$work/err$i"
   read -r wall rss_kb <"$work/time$i"
-  PYTHONPATH="$here/scripts" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" <<'EOF'
-import os, subprocess, sys, h5py
+  PYTHONPATH="$here/scripts" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" <<'EOF'
+import os, re, subprocess, sys, h5py
 b, out, wall, rss_kb = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
+m = re.search(r"compressed by the workers in ([0-9.e+-]+) s", open(sys.argv[5]).read())
+compress = float(m.group(1)) if m else 0.0
 with h5py.File(out, "r") as f:
     a = f.attrs
     n = int(a["n_designs"]); compute = float(a["compute_seconds"]); write = float(a["write_seconds"])
@@ -75,7 +80,7 @@ code = ("import time, pipewalker_results as r; t=time.perf_counter(); "
 read1 = float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                              env=dict(os.environ)).stdout.split()[-1])
 name = b if len(b) <= 28 else "..." + b[-25:]
-print(f"{name:<28} {wall:8.2f} {compute:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
+print(f"{name:<28} {wall:8.2f} {compute:8.2f} {compress:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
       f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:7.3f}")
 EOF
   rm -f "$out"
