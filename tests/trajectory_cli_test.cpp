@@ -130,8 +130,9 @@ std::map<std::string, std::string> datasets(const std::string& path) {
     H5 type{H5Dget_type(ds), H5Tclose};
     std::string key = "shape";
     for (auto d : dims_of(loc, name)) key += " " + std::to_string(d);
-    key += " type " + std::to_string(H5Tget_class(type)) + "/" + std::to_string(H5Tget_size(type)) + " ";
-    m[name] = key + read_raw(loc, name);
+    key.append(" type ").append(std::to_string(H5Tget_class(type))).append("/").append(std::to_string(H5Tget_size(type))).append(" ");
+    key.append(read_raw(loc, name));
+    m[name] = std::move(key);
     return 0;
   };
   H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, cb, &out, H5O_INFO_BASIC);
