@@ -74,6 +74,8 @@ JobFingerprint resolved_fingerprint(const Job& job, int format_version, std::str
   const auto tr = job.output.trajectories;
   line(t, "output.trajectories", quoted(tr == TrajectoryOutput::None ? "none" : tr == TrajectoryOutput::Best ? "best" : "all"));
   line(t, "output.best", std::to_string(job.output.best));
+  line(t, "output.precision", quoted(precision_name(job.output.precision)));
+  line(t, "output.compression", quoted(compression_name(job.output.compression)));
   const OptimizeSpec& o = job.optimize;
   if (o.present) {
     line(t, "optimize.method", quoted(o.method));

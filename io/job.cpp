@@ -98,6 +98,8 @@ constexpr std::string_view kSpecialKeys[] = {
     "output.file",
     "output.trajectories",
     "output.best",
+    "output.precision",
+    "output.compression",
     "optimize.method",
     "optimize.variables",
     "optimize.best",
@@ -436,6 +438,12 @@ class JobParser {
       out.trajectories = s == "none" ? TrajectoryOutput::None : s == "best" ? TrajectoryOutput::Best : TrajectoryOutput::All;
     } else if (key == "output.best") {
       out.best = static_cast<int>(std::min<std::int64_t>(integer(n, key, 1), 1 << 30));
+    } else if (key == "output.precision") {
+      const auto s = choice(n, key, {kPrecisionWords[0], kPrecisionWords[1]});
+      out.precision = s == kPrecisionWords[1] ? TrajectoryPrecision::Float32 : TrajectoryPrecision::Float64;
+    } else if (key == "output.compression") {
+      const auto s = choice(n, key, {kCompressionWords[0], kCompressionWords[1]});
+      out.compression = s == kCompressionWords[1] ? TrajectoryCompression::Lz4 : TrajectoryCompression::Gzip;
     }
   }
 

@@ -37,10 +37,22 @@ struct SweepSpec {
 
 enum class TrajectoryOutput { None, Best, All };
 
+// How stored trajectories are written: [output] precision ("float64" default, "float32") and
+// compression ("gzip" default: every HDF5 reader has it; "lz4": faster, needs the H5Z-LZ4 plugin
+// to read, e.g. Debian's hdf5-filter-plugin or Python's hdf5plugin). The words live here only.
+enum class TrajectoryPrecision { Float64, Float32 };
+enum class TrajectoryCompression { Gzip, Lz4 };
+inline constexpr const char* kPrecisionWords[] = {"float64", "float32"};
+inline constexpr const char* kCompressionWords[] = {"gzip", "lz4"};
+inline const char* precision_name(TrajectoryPrecision p) { return kPrecisionWords[int(p)]; }
+inline const char* compression_name(TrajectoryCompression c) { return kCompressionWords[int(c)]; }
+
 struct OutputSpec {
   std::string file;  // empty: default under results/ named after the job file
   TrajectoryOutput trajectories = TrajectoryOutput::None;
   int best = 10;     // K for trajectories = "best"
+  TrajectoryPrecision precision = TrajectoryPrecision::Float64;
+  TrajectoryCompression compression = TrajectoryCompression::Gzip;
 };
 
 struct OptimizeVariable {

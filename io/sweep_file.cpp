@@ -24,6 +24,54 @@ std::string fingerprint_hex(std::uint64_t f) {
   return buf;
 }
 
+std::vector<StackedArray> final_trajectory_arrays(const SweepMeta& m) {
+  return trajectory_arrays(m.n_samples, parameter_count(), m.axes.size(), m.precision == TrajectoryPrecision::Float32);
+}
+
+ChunkCodec final_trajectory_codec(const SweepMeta& m) {
+  ChunkCodec c;  // shuffle, ..., Fletcher32
+  if (m.compression == TrajectoryCompression::Lz4) {
+    c.compression = ChunkCompression::Lz4;
+  } else {  // gzip: deflate level 1, by libdeflate (twice zlib's speed, the same format)
+    c.compression = ChunkCompression::Deflate;
+    c.level = 1;
+    c.engine = DeflateEngine::Libdeflate;
+  }
+  return c;
+}
+
+StackedRows trajectory_rows(const StackedSteps& s, std::uint64_t first_row, const SweepMeta& meta,
+                            std::vector<std::int64_t>& gi) {
+  const std::size_t k = s.count(), d = meta.axes.size();
+  gi.assign(k * d, 0);
+  for (std::size_t r = 0; r < k; ++r) {
+    std::uint64_t l = s.design[r];
+    for (std::size_t j = d; j-- > 0;) {
+      const std::uint64_t n = meta.axes[j].values.size();
+      gi[r * d + j] = std::int64_t(l % n);
+      l /= n;
+    }
+  }
+  StackedRows rows;
+  rows.first = first_row;
+  rows.count = k;
+  rows.data = {s.design.data(), s.speed.data()};  // design: uint64 < 2^63, the bytes of int64
+#define PW_X(name, ...) rows.data.push_back(s.name.data());
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  rows.data.push_back(s.design_values.data());
+  rows.data.push_back(s.derived_values.data());
+  rows.data.push_back(gi.data());
+  return rows;
+}
+
+EncodeRunner serial_encode_runner() {
+  return [](std::size_t tasks, const std::function<void(std::size_t, ChunkScratch&)>& task) {
+    ChunkScratch scratch;
+    for (std::size_t t = 0; t < tasks; ++t) task(t, scratch);
+  };
+}
+
 std::string SweepPart::text() const {
   return whole() ? std::string("whole") : std::to_string(shard_index) + "/" + std::to_string(shard_count);
 }
@@ -203,20 +251,62 @@ struct FieldSet {
 
 // ---- /trajectories, from PW_STEP_ARRAYS ---------------------------------------------------------
 
+// A dataset whose chunks are written encoded (direct chunk write): chunked over `chunk_rows`
+// whole designs, with `codec`'s pipeline (checked), of file type `type`.
+Handle create_direct_dataset(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& dims,
+                             std::uint64_t chunk_rows, const ChunkCodec& codec) {
+  std::vector<hsize_t> chunk = dims, maxdims = dims;
+  chunk[0] = chunk_rows;
+  // chunks of R designs whatever the count (R does not depend on it, so that the workers can
+  // encode before the count is known): HDF5 allows chunks longer than a dimension only if that
+  // dimension is extendible
+  maxdims[0] = H5S_UNLIMITED;
+  Handle space(H5Screate_simple(int(dims.size()), dims.data(), maxdims.data()), "create the dataspace of " + name);
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), "create a property list");
+  h5::check(H5Pset_chunk(dcpl, int(chunk.size()), chunk.data()), "set the chunks of " + name);
+  set_chunk_pipeline(dcpl, codec);
+  h5::check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "set the fill time of " + name);
+  Handle d(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "create dataset " + name);
+  if (!chunk_pipeline_matches(d, codec)) throw std::logic_error(name + ": filter pipeline differs from the chunk codec's");
+  return d;
+}
+
 class StepsWriter {
  public:
   // `grid`: the design set's shape, for grid_index (final files); empty for partial files.
+  // `direct`: a final file's meta: every array chunked over whole designs and written encoded
+  // (final_trajectory_arrays, final_trajectory_codec); null: HDF5's pipeline, one design a chunk.
   StepsWriter(hid_t file, std::uint64_t count, int n_samples, const std::vector<hsize_t>& grid,
-              const std::vector<std::string>& keys, const std::string& description, bool compress)
+              const std::vector<std::string>& keys, const std::string& description, bool compress,
+              const SweepMeta* direct = nullptr)
       : K_(count), ns_(n_samples), grid_(grid) {
     group_ = h5::create_group(file, "trajectories");
     h5::set_attr(group_, "description", description);
     const hsize_t K = count, chunk_k = std::max<hsize_t>(1, std::min<hsize_t>(K, 4096));
-    design_ = h5::create_dataset<std::int64_t>(group_, "design", {K}, {chunk_k});
+    std::vector<StackedArray> layout;
+    if (direct) {
+      meta_ = *direct;
+      layout = final_trajectory_arrays(meta_);
+      codec_ = final_trajectory_codec(meta_);
+      chunker_ = std::make_unique<StackedChunker>(layout, codec_);
+    }
+    // the dataset of stacked array `name` (direct) or as before
+    const bool f32 = direct && direct->precision == TrajectoryPrecision::Float32;
+    auto make = [&](const std::string& name, hid_t type, const std::vector<hsize_t>& dims, auto tag,
+                    const std::vector<hsize_t>& chunk, bool z) -> Handle {
+      using T = decltype(tag);
+      if (!direct) return h5::create_dataset<T>(group_, name, dims, chunk, z);
+      const auto it = std::find_if(layout.begin(), layout.end(), [&](const StackedArray& a) { return a.name == name; });
+      if (it == layout.end()) throw std::logic_error("no stacked array " + name);
+      const hid_t t = std::is_same_v<T, double> && it->type == StackedType::F32 ? H5T_IEEE_F32LE : type;
+      return create_direct_dataset(group_, name, t, dims, it->chunk_rows, it->codec(codec_));
+    };
+    (void)f32;
+    design_ = make("design", H5T_STD_I64LE, {K}, std::int64_t{}, {chunk_k}, false);
     h5::describe(design_, "1", "index of the stored design in the sweep (C order over the coordinates)");
     h5::set_scale(design_, "design");
     scales_ = write_step_scales(group_, n_samples);
-    speed_ = h5::create_dataset<double>(group_, "speed", {K}, {chunk_k});
+    speed_ = make("speed", H5T_IEEE_F64LE, {K}, double{}, {chunk_k}, false);
     h5::describe(speed_, "m/s", "speed v of the step (the design's V)");
     h5::attach(speed_, design_, 0);
 #define PW_X(name, type, dims, units, long_name)                                              \
@@ -227,7 +317,7 @@ class StepsWriter {
       shape.push_back(d);                                                                    \
       chunk.push_back(d);                                                                    \
     }                                                                                        \
-    Handle d = h5::create_dataset<type>(group_, #name, shape, chunk, compress);              \
+    Handle d = make(#name, h5::file_type<type>(), shape, type{}, chunk, compress);          \
     h5::describe(d, units, long_name);                                                       \
     h5::attach(d, design_, 0);                                                               \
     const auto dn = split_words(dims);                                                       \
@@ -253,12 +343,12 @@ class StepsWriter {
                                                    "parameter key (core/parameters.hpp), one per column of design_values");
     Handle derived = h5::write_string_coordinate(group_, "derived", {std::begin(kDerivedNames), std::end(kDerivedNames)},
                                                  "derived value: clearance h, swing height Delta (lift), link 2 a2, b2, I2");
-    design_values_ = h5::create_dataset<double>(group_, "design_values", {K, P}, {chunk_k, P});
+    design_values_ = make("design_values", H5T_IEEE_F64LE, {K, P}, double{}, {chunk_k, P}, false);
     h5::describe(design_values_, "1",
                  "value of each parameter key for the stored design, as evaluated (the unit of column k is "
                  "line k of parameter_units); NaN: derived, not set");
     h5::set_attr(design_values_, "parameter_units", join_lines(units));
-    derived_values_ = h5::create_dataset<double>(group_, "derived_values", {K, D}, {chunk_k, D});
+    derived_values_ = make("derived_values", H5T_IEEE_F64LE, {K, D}, double{}, {chunk_k, D}, false);
     h5::describe(derived_values_, "1",
                  "values derived for the stored design by make_model: h = rho - d, lift Delta, a2, b2, I2 "
                  "(units: line k of derived_units)");
@@ -270,11 +360,51 @@ class StepsWriter {
     if (!grid_.empty()) {
       const hsize_t d = grid_.size();
       Handle axis_dim = h5::write_string_coordinate(group_, "axis_dim", keys, "sweep axis (coordinate key)");
-      grid_index_ = h5::create_dataset<std::int64_t>(group_, "grid_index", {K, d}, {chunk_k, d});
+      grid_index_ = make("grid_index", H5T_STD_I64LE, {K, d}, std::int64_t{}, {chunk_k, d}, false);
       h5::describe(grid_index_, "1", "multi-index of the design along each coordinate");
       h5::attach(grid_index_, design_, 0);
       h5::attach(grid_index_, axis_dim, 1);
     }
+  }
+
+  // The datasets in final_trajectory_arrays order (direct mode).
+  std::vector<hid_t> stacked_datasets() const {
+    std::vector<hid_t> v{design_, speed_};
+    for (const auto& a : arrays_) v.push_back(a);
+    v.push_back(design_values_);
+    v.push_back(derived_values_);
+    v.push_back(grid_index_);
+    return v;
+  }
+
+  // Stores encoded chunks (direct mode), each verified against its own Fletcher32 first.
+  void store(const std::vector<EncodedChunkRun>& runs) {
+    const std::vector<hid_t> ds = stacked_datasets();
+    const auto& layout = chunker_->arrays();
+    for (std::size_t a = 0; a < runs.size(); ++a) {
+      std::vector<hsize_t> offset(h5::shape(ds[a]).size(), 0);
+      for (std::size_t k = 0; k < runs[a].chunks.size(); ++k) {
+        const EncodedChunk& c = runs[a].chunks[k];
+        if (c.bytes.empty()) continue;  // an empty open chunk
+        if (!chunk_checksum_ok(c.bytes))
+          throw std::runtime_error(layout[a].name + ": an encoded chunk fails its Fletcher32 checksum");
+        offset[0] = (runs[a].first_chunk + k) * layout[a].chunk_rows;
+        write_encoded_chunk(ds[a], offset, c);
+      }
+    }
+  }
+
+  void set_runner(EncodeRunner r) { runner_ = std::move(r); }
+
+  // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows).
+  void append_encoded(const EncodedSteps& e) {
+    if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
+    if (e.first_row != next_) throw std::runtime_error("encoded steps out of order");
+    if (next_ + e.n_rows > K_) throw std::logic_error("more trajectories than announced");
+    store(e.runs);
+    next_ += e.n_rows;
+    saved_open_ = e.open;
+    chunker_synced_ = false;
   }
 
   void append(const StackedSteps& s) {
@@ -282,6 +412,15 @@ class StepsWriter {
     if (k == 0) return;
     if (next_ + k > K_) throw std::logic_error("more trajectories than announced");
     if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
+    if (chunker_) {  // encode (runner's threads), then store
+      sync_chunker();
+      std::vector<std::int64_t> gi;
+      const std::size_t tasks = chunker_->add(trajectory_rows(s, next_, meta_, gi));
+      runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { chunker_->encode(t, scratch); });
+      store(chunker_->take());
+      next_ += k;
+      return;
+    }
     std::vector<std::int64_t> design(s.design.begin(), s.design.end());
     h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
     h5::write_box<double>(speed_, {next_}, {k}, s.speed.data());
@@ -313,11 +452,35 @@ class StepsWriter {
     next_ += k;
   }
 
-  void finish() const {
+  void finish() {
     if (next_ != K_) throw std::logic_error("fewer trajectories written than announced");
+    if (!chunker_) return;
+    // the edge chunks: the open rows, zero-padded, with the final pipeline
+    sync_chunker();
+    const std::vector<EncodedChunk> edge = chunker_->encode_open();
+    std::vector<EncodedChunkRun> runs(edge.size());
+    for (std::size_t a = 0; a < edge.size(); ++a) {
+      runs[a].first_chunk = chunker_->open_chunk(a);
+      if (chunker_->open_rows(a) > 0) runs[a].chunks.push_back(edge[a]);
+    }
+    store(runs);
   }
 
  private:
+  // After encoded steps: the chunker continues from their saved open chunks.
+  void sync_chunker() {
+    if (chunker_synced_) return;
+    chunker_->restore(next_, saved_open_.empty() ? std::vector<EncodedChunk>(chunker_->arrays().size()) : saved_open_,
+                      saved_open_codec());
+    chunker_synced_ = true;
+  }
+
+  SweepMeta meta_;
+  ChunkCodec codec_;
+  std::unique_ptr<StackedChunker> chunker_;
+  EncodeRunner runner_ = serial_encode_runner();
+  std::vector<EncodedChunk> saved_open_;
+  bool chunker_synced_ = true;
   hsize_t K_ = 0, next_ = 0;
   int ns_ = 0;
   std::vector<hsize_t> grid_;
@@ -376,10 +539,12 @@ struct PartialWriter::Impl {
   FieldSet fields;
   Handle design;
   std::unique_ptr<StepsWriter> steps;
+  bool encoded = false;  // steps come encoded (EncodedSteps), kept as they are
 };
 
 PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, const SweepPart& part, bool chunk_file,
-                             const std::vector<std::uint64_t>& chunks, std::uint64_t n_rows, std::uint64_t n_steps)
+                             const std::vector<std::uint64_t>& chunks, std::uint64_t n_rows, std::uint64_t n_steps,
+                             bool encoded)
     : impl_(new Impl) {
   try {
     auto& I = *impl_;
@@ -387,6 +552,7 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
     I.meta = meta;
     I.chunks = chunks;
     I.n_rows = n_rows;
+    I.encoded = encoded;
     write_common_attributes(file, "sweep_partial", job);
     meta_attributes(file, meta, part);
     h5::set_attr(file, "part", chunk_file ? "chunk" : "shard");
@@ -401,7 +567,9 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
     h5::set_scale(I.design, "design");
     I.fields.create(file, {hsize_t(n_rows)});
     I.fields.attach({hid_t(I.design)});
-    if (meta.trajectories != "none")
+    if (I.encoded) {
+      h5::set_attr<std::uint64_t>(file, "n_steps", n_steps);
+    } else if (meta.trajectories != "none")
       I.steps = std::make_unique<StepsWriter>(file, n_steps, meta.n_samples, std::vector<hsize_t>{},
                                               std::vector<std::string>{},
                                               meta.trajectories == "best" ? "steps of each chunk's best designs"
@@ -423,7 +591,12 @@ void PartialWriter::write_chunk(const ChunkResult& c) {
   for (hsize_t i = 0; i < n; ++i) design[i] = std::int64_t(c.begin + i);
   h5::write_box<std::int64_t>(I.design, {I.row}, {n}, design.data());
   I.fields.write({I.n_rows}, I.row, c.columns);
-  if (I.steps) I.steps->append(c.steps);
+  if (I.encoded) {
+    if (!c.encoded || I.chunks.size() != 1) throw std::logic_error("encoded steps: one chunk with its encoded steps");
+    write_encoded_steps(I.file, final_trajectory_arrays(I.meta), *c.encoded);
+  } else if (I.steps) {
+    I.steps->append(c.steps);
+  }
   I.chunk_seconds.push_back(c.compute_seconds);
   I.row += n;
 }
@@ -450,7 +623,8 @@ void write_chunk_file(const std::string& path, const Job& job, const SweepMeta& 
   try {
     f = h5::create_file(tmp);
     {
-      PartialWriter w(f, job, meta, part, true, {chunk.chunk}, chunk.columns.size(), chunk.steps.count());
+      PartialWriter w(f, job, meta, part, true, {chunk.chunk}, chunk.columns.size(), chunk.step_count(),
+                      chunk.encoded.has_value());
       w.write_chunk(chunk);
       SweepTiming t;
       t.compute_seconds = chunk.compute_seconds;
@@ -497,7 +671,9 @@ PartialInfo read_partial_open(hid_t f) {
     s.n_rows = sh.empty() ? 0 : sh[0];
   }
   if (rows != s.n_rows) throw std::runtime_error("the rows do not match the chunks held");
-  s.n_steps = read_step_index(f).size();
+  s.encoded_steps = has_encoded_steps(f);
+  if (s.encoded_steps && (!s.chunk_file || s.chunks.size() != 1)) throw std::runtime_error("encoded steps outside a chunk file");
+  s.n_steps = s.encoded_steps ? h5::get_attr<std::uint64_t>(f, "n_steps").value_or(0) : read_step_index(f).size();
   s.pipewalker_version = h5::get_attr_string(f, "pipewalker_version").value_or("");
   s.job_text = h5::get_attr_string(f, "job_text").value_or("");
   s.job_path = h5::get_attr_string(f, "job_path").value_or("");
@@ -541,7 +717,7 @@ PartialReader::PartialReader(const std::string& path) : impl_(new Impl) {
       impl_->fields.check_length(impl_->info.n_rows);
       impl_->design = h5::open_dataset(impl_->file, "design");
       impl_->step_design = read_step_index(impl_->file);
-      if (impl_->info.meta.trajectories != "none" && !h5::exists(impl_->file, "trajectories"))
+      if (impl_->info.meta.trajectories != "none" && !impl_->info.encoded_steps && !h5::exists(impl_->file, "trajectories"))
         throw std::runtime_error("no /trajectories");
       for (std::size_t i = 1; i < impl_->step_design.size(); ++i)
         if (impl_->step_design[i] <= impl_->step_design[i - 1])
@@ -582,6 +758,7 @@ void PartialReader::read_rows(std::uint64_t row, std::uint64_t n, std::uint64_t 
 
 void PartialReader::read_steps(std::uint64_t lo, std::uint64_t hi, StackedSteps& steps) {
   auto& I = *impl_;
+  if (I.info.encoded_steps) throw std::logic_error("read_steps of a chunk file with encoded steps");
   const auto& d = I.step_design;
   const auto b = std::lower_bound(d.begin(), d.end(), std::int64_t(lo));
   const auto e = std::lower_bound(d.begin(), d.end(), std::int64_t(hi));
@@ -600,13 +777,35 @@ void PartialReader::read_steps(std::uint64_t lo, std::uint64_t hi, StackedSteps&
 }
 
 std::uint64_t PartialReader::count_steps(std::uint64_t lo, std::uint64_t hi) const {
+  if (impl_->info.encoded_steps) return impl_->info.n_steps;  // one chunk's
   const auto& d = impl_->step_design;
   return std::uint64_t(std::lower_bound(d.begin(), d.end(), std::int64_t(hi)) -
                        std::lower_bound(d.begin(), d.end(), std::int64_t(lo)));
 }
 
-void PartialReader::verify(std::uint64_t chunk_size) {
+EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
+  auto& I = *impl_;
+  if (!I.info.encoded_steps) throw std::logic_error("read_encoded of a file without encoded steps");
+  try {
+    EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta));
+    if (e.n_rows != I.info.n_steps) throw std::runtime_error("encoded steps hold " + std::to_string(e.n_rows) + " steps, expected " + std::to_string(I.info.n_steps));
+    return e;
+  } catch (const h5::H5Error& ex) {
+    throw DamagedFile(I.path, ex.what());
+  } catch (const std::runtime_error& ex) {
+    throw DamagedFile(I.path, ex.what());
+  }
+}
+
+void PartialReader::verify(std::uint64_t chunk_size, const SweepMeta& meta) {
   const auto& info = impl_->info;
+  if (info.encoded_steps) {
+    SweepColumns cols;
+    const std::uint64_t c = info.chunks.at(0), b = c * chunk_size, e = std::min(info.meta.n_designs, b + chunk_size);
+    read_rows(0, e - b, b, cols);
+    read_encoded(meta);
+    return;
+  }
   std::uint64_t row = 0;
   SweepColumns cols;
   StackedSteps steps;
@@ -628,6 +827,7 @@ struct SweepFileWriter::Impl {
   std::vector<hsize_t> shape;
   FieldSet fields;
   std::unique_ptr<StepsWriter> steps;
+  EncodeRunner runner;
 };
 
 SweepFileWriter::SweepFileWriter(hid_t file, const Job& job, const SweepMeta& meta) : impl_(new Impl) {
@@ -660,7 +860,18 @@ void SweepFileWriter::begin_steps(std::uint64_t count) {
       impl_->file, count, m.n_samples, impl_->shape, axis_keys(m),
       m.trajectories == "best" ? "steps at speed V of the designs of highest V (V descending)"
                                : "steps at speed V of every design with a step (V > 0)",
-      true);
+      true, &m);
+  if (impl_->runner) impl_->steps->set_runner(impl_->runner);
+}
+
+void SweepFileWriter::write_encoded_steps(const EncodedSteps& steps) {
+  if (!impl_->steps) throw std::logic_error("write_encoded_steps before begin_steps");
+  impl_->steps->append_encoded(steps);
+}
+
+void SweepFileWriter::set_encode_runner(EncodeRunner runner) {
+  impl_->runner = std::move(runner);
+  if (impl_->steps) impl_->steps->set_runner(impl_->runner);
 }
 
 void SweepFileWriter::write_steps(const StackedSteps& steps) {

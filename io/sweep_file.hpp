@@ -8,12 +8,15 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "io/encoded_steps.hpp"
 #include "io/hdf5.hpp"
 #include "io/job.hpp"
+#include "io/stacked_chunks.hpp"
 #include "io/sweep_fields.hpp"
 
 namespace pw {
@@ -46,7 +49,27 @@ struct SweepMeta {
   int best = 0;                  // K of "best"
   int n_samples = 0;             // rows of a stored step (solver.samples + 1)
   double v_max = 0.0;            // largest solver.v_max of any design: bound for V, V_exact
+  TrajectoryPrecision precision = TrajectoryPrecision::Float64;      // of stored step arrays
+  TrajectoryCompression compression = TrajectoryCompression::Gzip;  // of the final /trajectories
 };
+
+// ---- the final file's /trajectories: HDF5 chunks of many designs, written directly -----------
+//
+// Every array of a final file's /trajectories is chunked over whole designs (io/stacked_chunks.hpp:
+// trajectory_chunk_rows designs per chunk for the step arrays, 4096 for the per-design ones) and
+// its chunks are encoded outside HDF5 (shuffle, deflate or LZ4, Fletcher32) and stored with
+// H5Dwrite_chunk. The arrays, in the order of trajectory_arrays (io/encoded_steps.hpp):
+std::vector<StackedArray> final_trajectory_arrays(const SweepMeta& meta);
+// Their pipeline: shuffle, deflate level 1 (libdeflate) or LZ4, Fletcher32.
+ChunkCodec final_trajectory_codec(const SweepMeta& meta);
+// The rows of `steps` (stored rows first_row.. of the file) in that order; grid_index is computed
+// into `grid_index` (kept alive by the caller with `steps`).
+StackedRows trajectory_rows(const StackedSteps& steps, std::uint64_t first_row, const SweepMeta& meta,
+                            std::vector<std::int64_t>& grid_index);
+// Runs `tasks` encode tasks (task index, the thread's scratch); the sweep passes one on its TBB
+// arena. The default runs them in turn.
+using EncodeRunner = std::function<void(std::size_t tasks, const std::function<void(std::size_t, ChunkScratch&)>& task)>;
+EncodeRunner serial_encode_runner();
 
 std::string fingerprint_hex(std::uint64_t fingerprint);  // 16 hex digits
 
@@ -76,6 +99,7 @@ struct PartialInfo {
   std::vector<double> chunk_compute_seconds;
   std::uint64_t n_rows = 0;             // designs held
   std::uint64_t n_steps = 0;            // steps held
+  bool encoded_steps = false;           // a chunk file holding its steps encoded (EncodedSteps)
   int threads = 1;
   std::string pipewalker_version, job_text, job_path, job_overrides;
 };
@@ -85,15 +109,21 @@ struct ChunkResult {
   std::uint64_t chunk = 0, begin = 0;
   SweepColumns columns;
   StackedSteps steps;  // "all": every design with a step; "best": the chunk's best; ascending index
+  // Instead of `steps` (a whole run's "all" chunk files): the final file's chunks of its steps,
+  // encoded by the workers (and steps then left empty).
+  std::optional<EncodedSteps> encoded;
   double compute_seconds = 0.0;
+  std::uint64_t step_count() const { return encoded ? encoded->n_rows : steps.count(); }
 };
 
 // Writes a partial file into `file` (created by the caller) for `chunks` holding `n_rows`
 // designs and `n_steps` steps.
 class PartialWriter {
  public:
+  // `encoded`: a chunk file whose steps come encoded (ChunkResult::encoded), stored as they are.
   PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, const SweepPart& part, bool chunk_file,
-                const std::vector<std::uint64_t>& chunks, std::uint64_t n_rows, std::uint64_t n_steps);
+                const std::vector<std::uint64_t>& chunks, std::uint64_t n_rows, std::uint64_t n_steps,
+                bool encoded = false);
   ~PartialWriter();
   PartialWriter(const PartialWriter&) = delete;
   PartialWriter& operator=(const PartialWriter&) = delete;
@@ -129,8 +159,12 @@ class PartialReader {
   // Appends the stored steps of designs in [design_begin, design_end), verified.
   void read_steps(std::uint64_t design_begin, std::uint64_t design_end, StackedSteps& steps);
   std::uint64_t count_steps(std::uint64_t design_begin, std::uint64_t design_end) const;
-  // Reads everything once (rows, steps) and throws DamagedFile at the first problem.
-  void verify(std::uint64_t chunk_size);
+  // A chunk file's encoded steps (info().encoded_steps), verified against `meta`'s arrays
+  // (structure, every chunk's Fletcher32); throws DamagedFile.
+  EncodedSteps read_encoded(const SweepMeta& meta);
+  // Reads everything once (rows, steps) and throws DamagedFile at the first problem; encoded
+  // steps are checked against `meta`'s arrays.
+  void verify(std::uint64_t chunk_size, const SweepMeta& meta);
 
  private:
   struct Impl;
@@ -150,9 +184,12 @@ class SweepFileWriter {
 
   // Writes the designs [begin, begin + columns.size()).
   void write(std::uint64_t begin, const SweepColumns& columns);
-  // Creates /trajectories for `count` steps; then appends steps (in order).
+  // Creates /trajectories for `count` steps; then appends steps (in order), encoded with
+  // `runner` (set_encode_runner), or chunks already encoded (the workers'), verified first.
   void begin_steps(std::uint64_t count);
   void write_steps(const StackedSteps& steps);
+  void write_encoded_steps(const EncodedSteps& steps);
+  void set_encode_runner(EncodeRunner runner);
   void finish(const SweepTiming& timing);
 
  private:

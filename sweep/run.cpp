@@ -33,6 +33,7 @@
 #include "io/sweep_file.hpp"
 #include "sweep/design_set.hpp"
 #include "sweep/progress.hpp"
+#include "sweep/trajectory_encoder.hpp"
 
 namespace pw {
 namespace fs = std::filesystem;
@@ -62,7 +63,23 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   m.best = job.output.trajectories == TrajectoryOutput::Best ? job.output.best : 0;
   m.n_samples = job.design.solver.samples + 1;
   m.v_max = set.v_max();
+  m.precision = job.output.precision;
+  m.compression = job.output.compression;
   return m;
+}
+
+// An encode runner on `threads` TBB threads (the final file's trajectory chunks).
+EncodeRunner tbb_encode_runner(int threads) {
+  auto arena = std::make_shared<tbb::task_arena>(threads);
+  auto scratch = std::make_shared<tbb::enumerable_thread_specific<ChunkScratch>>();
+  return [arena, scratch](std::size_t tasks, const std::function<void(std::size_t, ChunkScratch&)>& task) {
+    arena->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        ChunkScratch& s = scratch->local();
+        for (std::size_t t = r.begin(); t != r.end(); ++t) task(t, s);
+      });
+    });
+  };
 }
 
 ChunkPlan plan_of(const SweepMeta& m) {
@@ -277,6 +294,7 @@ struct ChunkSource {
     std::uint64_t row = 0;
   };
   ChunkPlan plan;
+  const SweepMeta* meta = nullptr;  // the run's (the arrays of encoded steps)
   std::vector<std::unique_ptr<PartialReader>> readers;
   std::map<std::uint64_t, Where> where;
 
@@ -303,7 +321,11 @@ struct ChunkSource {
     out.begin = plan.begin(c);
     w.reader->read_rows(w.row, plan.end(c) - plan.begin(c), plan.begin(c), out.columns);
     out.steps.clear();
-    w.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
+    out.encoded.reset();
+    if (w.reader->info().encoded_steps)
+      out.encoded = w.reader->read_encoded(*meta);
+    else
+      w.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
     out.compute_seconds = compute_seconds(c);
   }
 };
@@ -329,6 +351,7 @@ void assemble_final(const std::string& out, const Job& job, const SweepMeta& met
   const auto traj = job.output.trajectories;
   write_file_atomically(out, true, [&](hid_t f) {
     SweepFileWriter w(f, job, meta);
+    w.set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
     if (traj == TrajectoryOutput::All) {
       std::uint64_t count = 0;
       for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
@@ -341,7 +364,8 @@ void assemble_final(const std::string& out, const Job& job, const SweepMeta& met
       if (stop && stop->load()) throw Stopped{};
       src.read(c, r);
       w.write(plan.begin(c), r.columns);
-      if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
+      if (traj == TrajectoryOutput::All && r.encoded) w.write_encoded_steps(*r.encoded);  // copied, not recompressed
+      else if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
       if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
     }
     if (traj == TrajectoryOutput::Best) {
@@ -447,6 +471,10 @@ std::string summary_line(const SweepSummary& s) {
                 static_cast<unsigned long long>(s.computed), s.compute_seconds, s.designs_per_second, s.threads,
                 s.threads == 1 ? "" : "s", s.write_seconds, share);
   std::string line = buf;
+  if (s.encode_seconds > 0) {
+    std::snprintf(buf, sizeof buf, "; trajectories compressed by the workers in %.3g s", s.encode_seconds);
+    line += buf;
+  }
   if (s.chunk_write_seconds > 0) {
     std::snprintf(buf, sizeof buf, "; chunk files %.3g s, in the background", s.chunk_write_seconds);
     line += buf;
@@ -561,7 +589,7 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
           info.meta.n_designs != r.meta.n_designs || info.meta.chunk_size != r.meta.chunk_size ||
           info.meta.trajectories != r.meta.trajectories || info.meta.n_samples != r.meta.n_samples)
         throw DamagedFile(p, "it is not chunk " + std::to_string(c) + " of this run");
-      reader->verify(r.meta.chunk_size);
+      reader->verify(r.meta.chunk_size, r.meta);
       sum.skipped += r.plan.end(c) - r.plan.begin(c);
       resumed_compute += info.chunk_compute_seconds.at(0);
       src.add(std::move(reader));
@@ -587,6 +615,16 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);
   Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet);
   Evaluator ev{job, set, arena, workspaces, opt.stop, progress};
+  // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
+  // chunks right here, on the same threads; the chunk file keeps the encoded bytes. The chunks
+  // are computed in order, so each one's first stored row is known: the steps of the chunks
+  // before it (computed now or by an earlier run).
+  std::optional<TrajectoryEncoder> encoder;
+  if (r.part.whole() && job.output.trajectories == TrajectoryOutput::All)
+    encoder.emplace(final_trajectory_arrays(r.meta), final_trajectory_codec(r.meta), arena);
+  std::map<std::uint64_t, std::uint64_t> steps_of;  // chunk -> its steps
+  for (const auto& [c, w] : src.where) steps_of[c] = src.steps_in(c);
+  std::optional<std::uint64_t> last_encoded;
   // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
   ChunkResult buf[2];
   int cur = 0;
@@ -608,6 +646,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
       break;
     }
     ChunkResult& b = buf[cur];
+    b.encoded.reset();
     const double t0 = now_seconds();
     const bool done = ev.run(r.plan.begin(c), r.plan.end(c), b);
     const double t1 = now_seconds();
@@ -615,6 +654,23 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     if (!done) {
       complete = false;
       break;
+    }
+    if (encoder) {
+      std::uint64_t first_row = 0;
+      for (std::uint64_t k = 0; k < c; ++k) first_row += steps_of.at(k);  // every earlier chunk is done
+      if (!(last_encoded && *last_encoded + 1 == c)) {  // continue from the chunk before's open rows
+        if (c == 0)
+          encoder->restore(0, {});
+        else
+          encoder->restore(first_row, src.where.at(c - 1).reader->read_encoded(r.meta).open);
+      }
+      if (encoder->next_row() != first_row) throw std::logic_error("trajectory rows out of step");
+      std::vector<std::int64_t> grid_index;
+      b.encoded = encoder->encode(trajectory_rows(b.steps, first_row, r.meta, grid_index));
+      steps_of[c] = b.steps.count();
+      b.steps.clear();
+      last_encoded = c;
+      sum.encode_seconds += now_seconds() - t1;
     }
     b.chunk = c;
     b.compute_seconds = t1 - t0;
@@ -650,6 +706,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
 
   ChunkSource src;
   src.plan = r.plan;
+  src.meta = &r.meta;
   double resumed_compute = 0.0;
   const std::vector<std::uint64_t> todo = reuse_finished_chunks(r, src, sum, resumed_compute);
   sum.chunks_total = r.chunks.size();
@@ -788,6 +845,7 @@ SweepSummary merge_shards(const MergeOptions& opt) {
 
   ChunkSource src;
   src.plan = plan;
+  src.meta = &meta;
   SweepTiming timing;
   for (std::size_t i = 0; i < infos.size(); ++i) {
     const PartialInfo& s = infos[i];

@@ -47,6 +47,7 @@ struct SweepSummary {
   std::uint64_t skipped = 0;          // designs reused from chunks of an earlier run
   std::uint64_t chunks_done = 0, chunks_total = 0;
   double compute_seconds = 0.0;       // this run's evaluation time
+  double encode_seconds = 0.0;        // compressing trajectories in the workers ("all"), after each chunk
   double write_seconds = 0.0;         // time the run spent writing: waiting for chunk files, assembly
   double chunk_write_seconds = 0.0;   // chunk files written in the background (overlaps computing)
   double run_seconds = 0.0;
