@@ -92,7 +92,6 @@ std::vector<StackedArray> trajectory_arrays(int n_samples, std::size_t n_paramet
   const std::uint64_t R = trajectory_chunk_rows(ns * 8 * 3 * 8);  // reaction, the widest, at float64
   const std::uint64_t S = kSmallArrayChunkRows;
   return {
-      {"design", 1, StackedType::I64, S},
       {"speed", 1, StackedType::F64, S},
       {"t", ns, f, R},
       {"q", ns * 16, f, R},
@@ -116,6 +115,8 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
   Id g(H5Gcreate2(loc, kGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create group encoded_steps");
   set_u64(g, "first_row", s.first_row);
   set_u64(g, "n_rows", s.n_rows);
+  if (s.design.size() != s.n_rows) throw std::logic_error("encoded steps: one design index per row expected");
+  write_vector(g, "design", s.design);
   for (std::size_t a = 0; a < arrays.size(); ++a) {
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> sizes;
@@ -142,6 +143,10 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
   s.first_row = get_u64(g, "first_row");
   s.n_rows = get_u64(g, "n_rows");
   const std::uint64_t end = s.first_row + s.n_rows;
+  s.design = read_vector<std::uint64_t>(g, "design");
+  if (s.design.size() != s.n_rows) throw std::runtime_error("encoded steps: " + std::to_string(s.design.size()) + " design indices for " + std::to_string(s.n_rows) + " rows");
+  for (std::size_t i = 1; i < s.design.size(); ++i)
+    if (s.design[i] <= s.design[i - 1]) throw std::runtime_error("encoded steps: design indices not ascending");
   for (const StackedArray& arr : arrays) {
     const std::string& n = arr.name;
     const auto bytes = read_vector<std::uint8_t>(g, n + ".bytes");

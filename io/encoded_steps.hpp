@@ -6,7 +6,7 @@
 // copying them (checksums verified) with direct chunk writes — nothing is compressed twice.
 // Layout in the chunk file: group `encoded_steps` with attributes `first_row`, `n_rows` (the
 // stored designs before this chunk and the ones it adds) and for each stacked array `<name>`
-// three datasets: `<name>.bytes` (uint8: the completed chunks' bytes, then the open chunk's),
+// three datasets (besides `design`, the rows' design indices): `<name>.bytes` (uint8: the completed chunks' bytes, then the open chunk's),
 // `<name>.sizes` (uint64: bytes of each completed chunk, then of the open chunk, 0 if none) and
 // `<name>.masks` (uint32: filter masks, same order), `<name>.sizes` with attribute `first_chunk`.
 // Every dataset is chunked with Fletcher32, and each stored chunk carries its own Fletcher32.
@@ -27,6 +27,7 @@ struct EncodedSteps {
   std::uint64_t n_rows = 0;             // stored designs this chunk adds
   std::vector<EncodedChunkRun> runs;    // per stacked array: the chunks these rows completed
   std::vector<EncodedChunk> open;       // per stacked array: the open chunk after them (saved_open_codec)
+  std::vector<std::uint64_t> design;    // [n_rows] the design index of each row (written as it is)
   std::uint64_t stored_bytes() const;   // of the completed chunks
 };
 
@@ -38,11 +39,12 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
 // is wrong.
 EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays);
 
-// The stacked arrays of a final file's /trajectories, in this order: design (int64), speed, t, q,
+// The stacked arrays of a final file's /trajectories, in this order: speed, t, q,
 // qdot, qddot, torque, foot, reaction, supporting (uint8), design_values (n_parameters
 // columns), derived_values (5), grid_index (grid_rank columns, int64). The step arrays hold
 // trajectory_chunk_rows designs per chunk, stored as float32 when `float32`; the small per-design
-// ones 4096 (their chunks stay under 1.5 MB).
+// ones 4096 (their chunks stay under 1.5 MB). (`design`, the dimension scale, is not among them:
+// it keeps a fixed size, so that readers see a fixed dimension, and is written by HDF5 itself.)
 std::vector<StackedArray> trajectory_arrays(int n_samples, std::size_t n_parameters, std::size_t grid_rank, bool float32);
 inline constexpr std::uint64_t kSmallArrayChunkRows = 4096;
 

@@ -55,7 +55,7 @@ StackedRows trajectory_rows(const StackedSteps& s, std::uint64_t first_row, cons
   StackedRows rows;
   rows.first = first_row;
   rows.count = k;
-  rows.data = {s.design.data(), s.speed.data()};  // design: uint64 < 2^63, the bytes of int64
+  rows.data = {s.speed.data()};
 #define PW_X(name, ...) rows.data.push_back(s.name.data());
   PW_STEP_ARRAYS(PW_X)
 #undef PW_X
@@ -302,7 +302,7 @@ class StepsWriter {
       return create_direct_dataset(group_, name, t, dims, it->chunk_rows, it->codec(codec_));
     };
     (void)f32;
-    design_ = make("design", H5T_STD_I64LE, {K}, std::int64_t{}, {chunk_k}, false);
+    design_ = h5::create_dataset<std::int64_t>(group_, "design", {K}, {chunk_k});  // fixed size: a fixed dimension
     h5::describe(design_, "1", "index of the stored design in the sweep (C order over the coordinates)");
     h5::set_scale(design_, "design");
     scales_ = write_step_scales(group_, n_samples);
@@ -369,7 +369,7 @@ class StepsWriter {
 
   // The datasets in final_trajectory_arrays order (direct mode).
   std::vector<hid_t> stacked_datasets() const {
-    std::vector<hid_t> v{design_, speed_};
+    std::vector<hid_t> v{speed_};
     for (const auto& a : arrays_) v.push_back(a);
     v.push_back(design_values_);
     v.push_back(derived_values_);
@@ -401,6 +401,10 @@ class StepsWriter {
     if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
     if (e.first_row != next_) throw std::runtime_error("encoded steps out of order");
     if (next_ + e.n_rows > K_) throw std::logic_error("more trajectories than announced");
+    if (e.n_rows > 0) {
+      std::vector<std::int64_t> design(e.design.begin(), e.design.end());
+      h5::write_box<std::int64_t>(design_, {next_}, {e.n_rows}, design.data());
+    }
     store(e.runs);
     next_ += e.n_rows;
     saved_open_ = e.open;
@@ -414,6 +418,8 @@ class StepsWriter {
     if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
     if (chunker_) {  // encode (runner's threads), then store
       sync_chunker();
+      std::vector<std::int64_t> design(s.design.begin(), s.design.end());
+      h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
       std::vector<std::int64_t> gi;
       const std::size_t tasks = chunker_->add(trajectory_rows(s, next_, meta_, gi));
       runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { chunker_->encode(t, scratch); });

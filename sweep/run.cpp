@@ -667,6 +667,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
       if (encoder->next_row() != first_row) throw std::logic_error("trajectory rows out of step");
       std::vector<std::int64_t> grid_index;
       b.encoded = encoder->encode(trajectory_rows(b.steps, first_row, r.meta, grid_index));
+      b.encoded->design = b.steps.design;
       steps_of[c] = b.steps.count();
       b.steps.clear();
       last_encoded = c;

@@ -193,6 +193,7 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   e.n_rows = 75;
   e.runs = c.take();
   e.open = c.encode_open(saved_open_codec());
+  e.design.assign(r.design.begin() + 45, r.design.end());
   ASSERT_EQ(e.runs[0].first_chunk, 1u);
   ASSERT_EQ(e.runs[0].chunks.size(), 2u);  // q chunks 1, 2 (rows 32..95); 96..119 open
   ASSERT_EQ(e.runs[2].chunks.size(), 1u);  // design chunk 0 (rows 0..63)
@@ -205,6 +206,7 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   const EncodedSteps back = read_encoded_steps(file, c.arrays());
   EXPECT_EQ(back.first_row, 45u);
   EXPECT_EQ(back.n_rows, 75u);
+  EXPECT_EQ(back.design, e.design);
   for (std::size_t a = 0; a < 3; ++a) {
     EXPECT_EQ(back.runs[a].first_chunk, e.runs[a].first_chunk);
     ASSERT_EQ(back.runs[a].chunks.size(), e.runs[a].chunks.size());
