@@ -12,7 +12,7 @@
 // Every dataset is chunked with Fletcher32, and each stored chunk carries its own Fletcher32.
 #pragma once
 
-#include <hdf5.h>
+#include "io/hdf5.hpp"  // the HDF5 C API (the one layer)
 
 #include <cstdint>
 #include <string>

@@ -23,7 +23,7 @@
 // chunks and verifies their checksums as usual.
 #pragma once
 
-#include <hdf5.h>
+#include "io/hdf5.hpp"  // the HDF5 C API (the one layer)
 
 #include <cstddef>
 #include <cstdint>

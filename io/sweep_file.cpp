@@ -711,17 +711,28 @@ struct PartialReader::Impl {
   FieldSet fields;
   Handle design;
   std::vector<std::int64_t> step_design;
+  // Opens the file (again, after release()).
+  void open() {
+    if (file.valid()) return;
+    file = h5::open_file(path);
+    fields.open(file);
+    fields.check_length(info.n_rows);
+    design = h5::open_dataset(file, "design");
+  }
 };
+
+void PartialReader::release() {
+  impl_->fields = FieldSet{};
+  impl_->design.reset();
+  impl_->file.reset();
+}
 
 PartialReader::PartialReader(const std::string& path) : impl_(new Impl) {
   try {
     impl_->path = path;
     impl_->info = read_partial_info(path);
     try {
-      impl_->file = h5::open_file(path);
-      impl_->fields.open(impl_->file);
-      impl_->fields.check_length(impl_->info.n_rows);
-      impl_->design = h5::open_dataset(impl_->file, "design");
+      impl_->open();
       impl_->step_design = read_step_index(impl_->file);
       if (impl_->info.meta.trajectories != "none" && !impl_->info.encoded_steps && !h5::exists(impl_->file, "trajectories"))
         throw std::runtime_error("no /trajectories");
@@ -746,6 +757,7 @@ const std::string& PartialReader::path() const { return impl_->path; }
 void PartialReader::read_rows(std::uint64_t row, std::uint64_t n, std::uint64_t first_design, SweepColumns& columns) {
   auto& I = *impl_;
   try {
+    I.open();
     if (row + n > I.info.n_rows) throw std::runtime_error("rows out of range");
     I.fields.read({hsize_t(I.info.n_rows)}, row, n, columns);
     std::vector<std::int64_t> design(n);
@@ -771,6 +783,7 @@ void PartialReader::read_steps(std::uint64_t lo, std::uint64_t hi, StackedSteps&
   if (b == e) return;
   StackedSteps got;
   try {
+    I.open();
     Handle g = h5::open_group(I.file, "trajectories");
     read_steps_rows(g, hsize_t(b - d.begin()), hsize_t(e - b), I.info.meta.n_samples, got);
   } catch (const h5::H5Error& ex) {
@@ -793,6 +806,7 @@ EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
   auto& I = *impl_;
   if (!I.info.encoded_steps) throw std::logic_error("read_encoded of a file without encoded steps");
   try {
+    I.open();
     EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta));
     if (e.n_rows != I.info.n_steps) throw std::runtime_error("encoded steps hold " + std::to_string(e.n_rows) + " steps, expected " + std::to_string(I.info.n_steps));
     return e;

@@ -153,6 +153,9 @@ class PartialReader {
   PartialReader& operator=(const PartialReader&) = delete;
   const PartialInfo& info() const;
   const std::string& path() const;
+  // Closes the file until the next read (a run holds hundreds of chunk files: HDF5's caches of
+  // each open file would add up).
+  void release();
   // Rows [row, row + n), verified (checksums, domains, design indices = first_design..); throws
   // DamagedFile.
   void read_rows(std::uint64_t row, std::uint64_t n, std::uint64_t first_design, SweepColumns& columns);

@@ -299,6 +299,7 @@ struct ChunkSource {
   std::map<std::uint64_t, Where> where;
 
   void add(std::unique_ptr<PartialReader> r) {
+    if (r->info().chunk_file) r->release();  // reopened when read
     std::uint64_t row = 0;
     for (std::uint64_t c : r->info().chunks) {
       where[c] = {r.get(), row};
@@ -326,6 +327,7 @@ struct ChunkSource {
       out.encoded = w.reader->read_encoded(*meta);
     else
       w.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
+    if (w.reader->info().chunk_file) w.reader->release();
     out.compute_seconds = compute_seconds(c);
   }
 };

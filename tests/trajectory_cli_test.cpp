@@ -311,6 +311,48 @@ TEST_F(TrajectoryCli, KilledAllSweepResumesToTheUninterruptedFile) {
   expect_same_datasets(ref, out);
 }
 
+// A chunk file whose encoded trajectory bytes were damaged on disk is named and computed again
+// by --resume, and the file is the uninterrupted one's.
+TEST_F(TrajectoryCli, ADamagedEncodedChunkIsComputedAgainOnResume) {
+  const std::string job = file("all.toml", kAll), ref = path("ref.h5"), out = path("d.h5");
+  ASSERT_EQ(run({"sweep", job, "-o", ref, "-q"}).code, 0);
+  // an interrupted run's chunk files: SIGKILL once chunk 1's file is there
+  pid_t pid = start({"sweep", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt");
+  const std::string first = out + ".chunks/chunk-00000001.h5";
+  const auto t0 = Clock::now();
+  while (!fs::exists(first) && Clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  const int code = wait_code(pid);
+  if (code == 0) GTEST_SKIP() << "the sweep finished before it could be killed";
+  ASSERT_TRUE(fs::exists(first));
+  // flip one byte inside the stored chunk of encoded_steps/q.bytes (its HDF5 chunk's address)
+  const std::string script = file("damage.py", R"(
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    info = f["encoded_steps/q.bytes"].id.get_chunk_info(0)
+with open(sys.argv[1], "r+b") as f:
+    f.seek(info.byte_offset + info.size // 2)
+    b = f.read(1)
+    f.seek(info.byte_offset + info.size // 2)
+    f.write(bytes([b[0] ^ 0x20]))
+print("damaged")
+)");
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + first + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  std::string text;
+  std::size_t k;
+  while ((k = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, k);
+  ASSERT_EQ(pclose(p), 0) << text;
+  Result r = run({"sweep", job, "-o", out, "--resume"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("chunk-00000001.h5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("computing chunk 1 again"), std::string::npos) << r.err;
+  expect_same_datasets(ref, out);
+}
+
 TEST_F(TrajectoryCli, Float32IsAnExplicitOptionAndStoresRoundedValues) {
   const std::string job = file("all.toml", kAll);
   ASSERT_EQ(run({"sweep", job, "-o", path("f64.h5"), "-q"}).code, 0);
