@@ -129,7 +129,7 @@ std::map<std::string, std::string> datasets(const std::string& path) {
     H5 ds{H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose};
     H5 type{H5Dget_type(ds), H5Tclose};
     std::string key = "shape";
-    for (auto d : dims_of(loc, name)) key += " " + std::to_string(d);
+    for (auto d : dims_of(loc, name)) key.append(" ").append(std::to_string(d));
     key.append(" type ").append(std::to_string(H5Tget_class(type))).append("/").append(std::to_string(H5Tget_size(type))).append(" ");
     key.append(read_raw(loc, name));
     m[name] = std::move(key);
@@ -256,9 +256,9 @@ TEST_F(TrajectoryCli, FourShardsOfAnAllSweepMergeIntoTheOneMachineFile) {
   const std::string job = file("all.toml", kAll);
   ASSERT_EQ(run({"sweep", job, "-o", path("one.h5"), "-q"}).code, 0);
   std::vector<std::string> args{"merge", path("merged.h5")};
-  for (int k : {2, 4, 1, 3}) {
-    const std::string s = path("s" + std::to_string(k) + ".h5");
-    Result r = run({"sweep", job, "--shard", std::to_string(k) + "/4", "-o", s, "-q"});
+  for (const char* k : {"2", "4", "1", "3"}) {
+    const std::string s = path(std::string("s") + k + ".h5");
+    Result r = run({"sweep", job, "--shard", std::string(k) + "/4", "-o", s, "-q"});
     ASSERT_EQ(r.code, 0) << r.err;
     args.push_back(s);
   }
