@@ -107,6 +107,11 @@ std::vector<StackedArray> trajectory_arrays(int n_samples, std::size_t n_paramet
   };
 }
 
+std::vector<std::uint64_t> read_encoded_design(hid_t loc) {
+  Id g(H5Gopen2(loc, kGroup, H5P_DEFAULT), H5Gclose, "open group encoded_steps");
+  return read_vector<std::uint64_t>(g, "design");
+}
+
 bool has_encoded_steps(hid_t loc) { return H5Lexists(loc, kGroup, H5P_DEFAULT) > 0; }
 
 void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& s) {

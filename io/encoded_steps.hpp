@@ -48,6 +48,9 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
 std::vector<StackedArray> trajectory_arrays(int n_samples, std::size_t n_parameters, std::size_t grid_rank, bool float32);
 inline constexpr std::uint64_t kSmallArrayChunkRows = 4096;
 
+// The design index of each row held in `encoded_steps` (checksummed; ascending checked on read).
+std::vector<std::uint64_t> read_encoded_design(hid_t loc);
+
 // True if `loc` has an `encoded_steps` group.
 bool has_encoded_steps(hid_t loc);
 

@@ -1,6 +1,8 @@
 // pipewalker/io/sweep_file.cpp — final and partial sweep files on the C layer (io/hdf5.hpp).
 #include "io/sweep_file.hpp"
 
+#include "io/output_safety.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -647,7 +649,7 @@ void write_chunk_file(const std::string& path, const Job& job, const SweepMeta& 
     throw;
   }
   try {
-    commit_file(tmp, path);
+    commit_file(tmp, path, true);  // in the run's locked chunk directory: a stale chunk is replaced
   } catch (...) {
     std::remove(tmp.c_str());
     throw;
@@ -688,20 +690,27 @@ PartialInfo read_partial_open(hid_t f) {
 }
 }  // namespace
 
-PartialInfo read_partial_info(const std::string& path) {
-  auto f = h5::try_open_file(path);
-  if (!f) throw DamagedFile(path, "cannot open it as an HDF5 file");
-  const std::string kind = h5::get_attr_string(*f, "kind").value_or("");
+namespace {
+// Checks kind and completeness of an open file and reads its description.
+PartialInfo read_partial_checked(hid_t f, const std::string& path) {
+  const std::string kind = h5::get_attr_string(f, "kind").value_or("");
   if (kind != "sweep_partial")
     throw InputError("'" + path + "' is not a partial sweep file (kind \"" + kind + "\", expected \"sweep_partial\")");
-  if (h5::get_attr_string(*f, "complete") != "yes") throw DamagedFile(path, "unfinished (no complete = yes)");
+  if (h5::get_attr_string(f, "complete") != "yes") throw DamagedFile(path, "unfinished (no complete = yes)");
   try {
-    return read_partial_open(*f);
+    return read_partial_open(f);
   } catch (const h5::H5Error& e) {
     throw DamagedFile(path, e.what());
   } catch (const std::runtime_error& e) {
     throw DamagedFile(path, e.what());
   }
+}
+}  // namespace
+
+PartialInfo read_partial_info(const std::string& path) {
+  auto f = h5::try_open_file(path);
+  if (!f) throw DamagedFile(path, "cannot open it as an HDF5 file");
+  return read_partial_checked(*f, path);
 }
 
 struct PartialReader::Impl {
@@ -711,29 +720,22 @@ struct PartialReader::Impl {
   FieldSet fields;
   Handle design;
   std::vector<std::int64_t> step_design;
-  // Opens the file (again, after release()).
-  void open() {
-    if (file.valid()) return;
-    file = h5::open_file(path);
-    fields.open(file);
-    fields.check_length(info.n_rows);
-    design = h5::open_dataset(file, "design");
-  }
 };
-
-void PartialReader::release() {
-  impl_->fields = FieldSet{};
-  impl_->design.reset();
-  impl_->file.reset();
-}
 
 PartialReader::PartialReader(const std::string& path) : impl_(new Impl) {
   try {
     impl_->path = path;
-    impl_->info = read_partial_info(path);
+    auto f = h5::try_open_file(path);
+    if (!f) throw DamagedFile(path, "cannot open it as an HDF5 file");
+    impl_->file = std::move(*f);
+    impl_->info = read_partial_checked(impl_->file, path);
     try {
-      impl_->open();
+      impl_->fields.open(impl_->file);
+      impl_->fields.check_length(impl_->info.n_rows);
+      impl_->design = h5::open_dataset(impl_->file, "design");
       impl_->step_design = read_step_index(impl_->file);
+      if (impl_->info.encoded_steps)
+        for (std::uint64_t d : read_encoded_design(impl_->file)) impl_->step_design.push_back(std::int64_t(d));
       if (impl_->info.meta.trajectories != "none" && !impl_->info.encoded_steps && !h5::exists(impl_->file, "trajectories"))
         throw std::runtime_error("no /trajectories");
       for (std::size_t i = 1; i < impl_->step_design.size(); ++i)
@@ -757,7 +759,6 @@ const std::string& PartialReader::path() const { return impl_->path; }
 void PartialReader::read_rows(std::uint64_t row, std::uint64_t n, std::uint64_t first_design, SweepColumns& columns) {
   auto& I = *impl_;
   try {
-    I.open();
     if (row + n > I.info.n_rows) throw std::runtime_error("rows out of range");
     I.fields.read({hsize_t(I.info.n_rows)}, row, n, columns);
     std::vector<std::int64_t> design(n);
@@ -783,7 +784,6 @@ void PartialReader::read_steps(std::uint64_t lo, std::uint64_t hi, StackedSteps&
   if (b == e) return;
   StackedSteps got;
   try {
-    I.open();
     Handle g = h5::open_group(I.file, "trajectories");
     read_steps_rows(g, hsize_t(b - d.begin()), hsize_t(e - b), I.info.meta.n_samples, got);
   } catch (const h5::H5Error& ex) {
@@ -806,7 +806,6 @@ EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
   auto& I = *impl_;
   if (!I.info.encoded_steps) throw std::logic_error("read_encoded of a file without encoded steps");
   try {
-    I.open();
     EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta));
     if (e.n_rows != I.info.n_steps) throw std::runtime_error("encoded steps hold " + std::to_string(e.n_rows) + " steps, expected " + std::to_string(I.info.n_steps));
     return e;
@@ -815,6 +814,10 @@ EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
   } catch (const std::runtime_error& ex) {
     throw DamagedFile(I.path, ex.what());
   }
+}
+
+std::vector<std::uint64_t> PartialReader::step_designs() const {
+  return std::vector<std::uint64_t>(impl_->step_design.begin(), impl_->step_design.end());
 }
 
 void PartialReader::verify(std::uint64_t chunk_size, const SweepMeta& meta) {

@@ -153,15 +153,13 @@ class PartialReader {
   PartialReader& operator=(const PartialReader&) = delete;
   const PartialInfo& info() const;
   const std::string& path() const;
-  // Closes the file until the next read (a run holds hundreds of chunk files: HDF5's caches of
-  // each open file would add up).
-  void release();
   // Rows [row, row + n), verified (checksums, domains, design indices = first_design..); throws
   // DamagedFile.
   void read_rows(std::uint64_t row, std::uint64_t n, std::uint64_t first_design, SweepColumns& columns);
   // Appends the stored steps of designs in [design_begin, design_end), verified.
   void read_steps(std::uint64_t design_begin, std::uint64_t design_end, StackedSteps& steps);
   std::uint64_t count_steps(std::uint64_t design_begin, std::uint64_t design_end) const;
+  std::vector<std::uint64_t> step_designs() const;  // design index of every stored step
   // A chunk file's encoded steps (info().encoded_steps), verified against `meta`'s arrays
   // (structure, every chunk's Fletcher32); throws DamagedFile.
   EncodedSteps read_encoded(const SweepMeta& meta);
