@@ -187,9 +187,11 @@ void run_optimize(const OptimizeCliOptions& o) {
     rec.start_V_exact.push_back(s.ok ? s.start_value : std::nan(""));
     rec.end_V_exact.push_back(s.ok ? s.value : std::nan(""));
     rec.start_evaluations.push_back(s.evaluations);
-    for (double h : s.history) {
-      rec.history_V_exact.push_back(h);
+    for (std::size_t e = 0; e < s.history.size(); ++e) {
+      rec.history_V_exact.push_back(s.history[e]);
       rec.history_start.push_back(static_cast<std::int64_t>(i));
+      // the path of every evaluation: its design vector (empty rows never: one per value)
+      rec.history_points.push_back(e < s.history_x.size() ? s.history_x[e] : nan_point);
     }
   }
   write_optimize_file(out, o.force, job, rec, model, step.get());
@@ -200,9 +202,6 @@ void run_optimize(const OptimizeCliOptions& o) {
     j["V_exact"] = r.V_exact;
     j["V"] = r.V;
     j["point"] = json_point(vars, best.summary.x);
-    ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};
-    for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
-    j["units"] = std::move(units);
     j["evaluations"] = ref.evaluations();
     j["seconds"] = ref.seconds;
     if (has_binding(r.binding))
@@ -230,6 +229,9 @@ void run_optimize(const OptimizeCliOptions& o) {
                       {"message", s.message}});
     }
     j["starts"] = std::move(list);
+    ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};  // last: the values come first
+    for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
+    j["units"] = std::move(units);
     std::printf("%s\n", j.dump().c_str());
     return;
   }
