@@ -36,6 +36,7 @@
 #include "sweep/design_set.hpp"
 #include "sweep/manifest.hpp"
 #include "sweep/progress.hpp"
+#include "sweep/trajectory_encoder.hpp"
 
 namespace pw {
 namespace fs = std::filesystem;
@@ -65,7 +66,23 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   m.best = job.output.trajectories == TrajectoryOutput::Best ? job.output.best : 0;
   m.n_samples = job.design.solver.samples + 1;
   m.v_max = set.v_max();
+  m.precision = job.output.precision;
+  m.compression = job.output.compression;
   return m;
+}
+
+// An encode runner on `threads` TBB threads (the final file's trajectory chunks).
+EncodeRunner tbb_encode_runner(int threads) {
+  auto arena = std::make_shared<tbb::task_arena>(threads);
+  auto scratch = std::make_shared<tbb::enumerable_thread_specific<ChunkScratch>>();
+  return [arena, scratch](std::size_t tasks, const std::function<void(std::size_t, ChunkScratch&)>& task) {
+    arena->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        ChunkScratch& s = scratch->local();
+        for (std::size_t t = r.begin(); t != r.end(); ++t) task(t, s);
+      });
+    });
+  };
 }
 
 ChunkPlan plan_of(const SweepMeta& m) {
@@ -240,6 +257,7 @@ struct ChunkSource {
     double seconds = 0.0;
   };
   ChunkPlan plan;
+  const SweepMeta* meta = nullptr;  // the run's (the arrays of encoded steps)
   std::vector<File> files;
   std::map<std::uint64_t, Where> where;
 
@@ -269,7 +287,7 @@ struct ChunkSource {
     f.path = path;
     f.chunks = {c.chunk};
     f.chunk_seconds = {c.compute_seconds};
-    f.step_design = c.steps.design;
+    f.step_design = c.encoded ? c.encoded->design : c.steps.design;
     add(std::move(f));
   }
   std::uint64_t steps_in(std::uint64_t c) const {
@@ -277,6 +295,10 @@ struct ChunkSource {
     return std::uint64_t(std::lower_bound(d.begin(), d.end(), plan.end(c)) - std::lower_bound(d.begin(), d.end(), plan.begin(c)));
   }
   double compute_seconds(std::uint64_t c) const { return where.at(c).seconds; }
+  // The open trajectory chunks saved with chunk c's encoded steps (verified).
+  std::vector<EncodedChunk> saved_open(std::uint64_t c) const {
+    return PartialReader(files[where.at(c).file].path).read_encoded(*meta).open;
+  }
   // Chunk c, verified (DamagedFile naming the file otherwise).
   void read(std::uint64_t c, ChunkResult& out) {
     const Where& w = where.at(c);
@@ -287,7 +309,11 @@ struct ChunkSource {
     f.reader->read_rows(w.row, plan.end(c) - plan.begin(c), plan.begin(c), out.columns);
     out.steps.clear();
     out.steps.n_samples = f.reader->info().meta.n_samples;
-    f.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
+    out.encoded.reset();
+    if (f.reader->info().encoded_steps)
+      out.encoded = f.reader->read_encoded(*meta);
+    else
+      f.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
     out.compute_seconds = w.seconds;
     if (!f.keep_open) f.reader.reset();
   }
@@ -314,6 +340,7 @@ void assemble_final(const std::string& out, const Job& job, const SweepMeta& met
   const auto traj = job.output.trajectories;
   write_file_atomically(out, replace, [&](hid_t f) {  // without --force: never over a file that appeared
     SweepFileWriter w(f, job, meta);
+    w.set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
     if (traj == TrajectoryOutput::All) {
       std::uint64_t count = 0;
       for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
@@ -326,7 +353,8 @@ void assemble_final(const std::string& out, const Job& job, const SweepMeta& met
       if (stop && stop->load()) throw Stopped{};
       src.read(c, r);
       w.write(plan.begin(c), r.columns);
-      if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
+      if (traj == TrajectoryOutput::All && r.encoded) w.write_encoded_steps(*r.encoded);  // copied, not recompressed
+      else if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
       if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
     }
     if (traj == TrajectoryOutput::Best) {
@@ -432,6 +460,10 @@ std::string summary_line(const SweepSummary& s) {
                 static_cast<unsigned long long>(s.computed), s.compute_seconds, s.designs_per_second, s.threads,
                 s.threads == 1 ? "" : "s", s.write_seconds, share);
   std::string line = buf;
+  if (s.encode_seconds > 0) {
+    std::snprintf(buf, sizeof buf, "; trajectories compressed by the workers in %.3g s", s.encode_seconds);
+    line += buf;
+  }
   if (s.chunk_write_seconds > 0) {
     std::snprintf(buf, sizeof buf, "; chunk files %.3g s, in the background", s.chunk_write_seconds);
     line += buf;
@@ -570,7 +602,7 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
           info.meta.n_designs != r.meta.n_designs || info.meta.chunk_size != r.meta.chunk_size ||
           info.meta.trajectories != r.meta.trajectories || info.meta.n_samples != r.meta.n_samples)
         throw DamagedFile(p, "it is not chunk " + std::to_string(c) + " of this run");
-      reader->verify(r.meta.chunk_size);
+      reader->verify(r.meta.chunk_size, r.meta);
       sum.skipped += r.plan.end(c) - r.plan.begin(c);
       resumed_compute += info.chunk_compute_seconds.at(0);
       src.add(std::move(reader), false);
@@ -597,6 +629,16 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   const ProgressStart start{sum.n_designs, r.chunks.size(), r.chunks.size() - todo.size(), threads};
   Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet, start);
   Evaluator ev{job, set, arena, workspaces, opt.stop, progress};
+  // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
+  // chunks right here, on the same threads; the chunk file keeps the encoded bytes. The chunks
+  // are computed in order, so each one's first stored row is known: the steps of the chunks
+  // before it (computed now or by an earlier run).
+  std::optional<TrajectoryEncoder> encoder;
+  if (r.part.whole() && job.output.trajectories == TrajectoryOutput::All)
+    encoder.emplace(final_trajectory_arrays(r.meta), final_trajectory_codec(r.meta), arena);
+  std::map<std::uint64_t, std::uint64_t> steps_of;  // chunk -> its steps
+  for (const auto& [c, w] : src.where) steps_of[c] = src.steps_in(c);
+  std::optional<std::uint64_t> last_encoded;
   // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
   ChunkResult buf[2];
   int cur = 0;
@@ -618,6 +660,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
       break;
     }
     ChunkResult& b = buf[cur];
+    b.encoded.reset();
     const double t0 = now_seconds();
     const bool done = ev.run(r.plan.begin(c), r.plan.end(c), b);
     const double t1 = now_seconds();
@@ -625,6 +668,24 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     if (!done) {
       complete = false;
       break;
+    }
+    if (encoder) {
+      std::uint64_t first_row = 0;
+      for (std::uint64_t k = 0; k < c; ++k) first_row += steps_of.at(k);  // every earlier chunk is done
+      if (!(last_encoded && *last_encoded + 1 == c)) {  // continue from the chunk before's open rows
+        if (c == 0)
+          encoder->restore(0, {});
+        else
+          encoder->restore(first_row, src.saved_open(c - 1));
+      }
+      if (encoder->next_row() != first_row) throw std::logic_error("trajectory rows out of step");
+      std::vector<std::int64_t> grid_index;
+      b.encoded = encoder->encode(trajectory_rows(b.steps, first_row, r.meta, grid_index));
+      b.encoded->design = b.steps.design;
+      steps_of[c] = b.steps.count();
+      b.steps.clear();
+      last_encoded = c;
+      sum.encode_seconds += now_seconds() - t1;
     }
     b.chunk = c;
     b.compute_seconds = t1 - t0;
@@ -669,6 +730,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
 
   ChunkSource src;
   src.plan = r.plan;
+  src.meta = &r.meta;
   double resumed_compute = 0.0;
   const std::vector<std::uint64_t> todo = reuse_finished_chunks(r, src, sum, resumed_compute);
   sum.chunks_total = r.chunks.size();
@@ -812,6 +874,7 @@ SweepSummary merge_shards(const MergeOptions& opt) {
 
   ChunkSource src;
   src.plan = plan;
+  src.meta = &meta;
   SweepTiming timing;
   for (std::size_t i = 0; i < infos.size(); ++i) {
     const PartialInfo& s = infos[i];
