@@ -35,6 +35,8 @@ const std::string kSmall = R"(
 axes = [ { key = "robot.l2", values = [0.13, 0.15, 0.17] }, { key = "gait.s", values = [0.2, 0.3] } ]
 )";
 const std::string kLong = R"(
+[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
 [solver]
 samples = 20
 [sweep]

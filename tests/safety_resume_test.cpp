@@ -40,6 +40,8 @@ trajectories = "all"
 )";
 // ~290k cheap designs: several seconds at -j 2.
 const std::string kLong = R"(
+[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
 [solver]
 samples = 20
 [sweep]

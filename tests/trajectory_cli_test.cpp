@@ -183,7 +183,7 @@ class TrajectoryCli : public ::testing::Test {
 // The design of these sweeps (simulate's job) and the grid over it: 41 x 41 = 1681 designs in
 // 7 chunks of 256; of the 21-sample steps (reaction: 4032 bytes a design) 256 fill an HDF5 chunk,
 // so the stored designs (about half) fill HDF5 chunks across chunks of the grid, with an edge.
-const std::string kDesign = "[solver]\nsamples = 20\n";
+const std::string kDesign = "[gait]\ntau_ratio = 0.05\n[solver]\nsamples = 20\n";  // tau 0.05: 20 samples resolve it
 const std::string kAll = kDesign + R"(
 [sweep]
 axes = [

@@ -13,7 +13,9 @@ import numpy as np
 import pwtest
 import pipewalker_results as pr
 
-JOB = """[solver]
+JOB = """[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
+[solver]
 samples = 20
 [sweep]
 axes = [

@@ -20,6 +20,8 @@ import pwtest  # noqa: E402
 EXE = pwtest.executable()
 # About ten chunks of 2048 designs, a couple of seconds on two threads.
 JOB = """
+[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
 [solver]
 samples = 20
 [sweep]

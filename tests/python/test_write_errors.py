@@ -18,6 +18,8 @@ import pwtest  # noqa: E402
 EXE = pwtest.executable()
 PAPER = os.path.join(pwtest.SOURCE_DIR, "configs", "paper")
 JOB = """
+[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
 [solver]
 samples = 20
 [sweep]
