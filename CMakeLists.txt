@@ -18,6 +18,7 @@ find_package(NLopt REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX HL)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Random (Sobol), Boost.Math (normal quantile)
 
 # Warnings for the project's own targets only.
 add_library(pipewalker_warnings INTERFACE)

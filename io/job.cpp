@@ -10,12 +10,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <set>
 #include <string_view>
 
 #include <toml++/toml.h>
 
 #include "core/parameters.hpp"
+#include "io/study_parse.hpp"
 
 namespace pw {
 namespace {
@@ -116,6 +118,7 @@ const std::vector<std::string>& known_keys() {
     for (const auto& p : parameter_table())
       if (!has_index(p.key)) add(p.key);
     for (auto s : kSpecialKeys) add(s);
+    for (auto s : study::keys()) add(s);  // [sweep] sampling/points/zip, [sensitivity]
     return k;
   }();
   return keys;
@@ -222,14 +225,17 @@ class JobParser {
     toml::node& v = *doc.get("v");
     if (key.rfind("optimize.", 0) == 0) job_.optimize.present = true;
     if (key.rfind("sweep.", 0) == 0) sweep_seen_ = true;
+    if (key.rfind("sensitivity.", 0) == 0) job_.sensitivity.present = true;
     apply_key(key, v, v.source());
   }
 
   void finish() {
     set_key_.clear();
-    if (sweep_seen_ && job_.sweep.axes.empty())
+    study::finish(study_context(), job_);
+    if (sweep_seen_ && !job_.sweep.present())
       throw InputError(job_.path + ": [sweep]: expected a non-empty 'axes' array of "
-                       "{ key = ..., values = [...] } or { key = ..., from = ..., to = ..., step = ... }");
+                       "{ key = ..., values = [...] } or { key = ..., from = ..., to = ..., step = ... }"
+                       " (or sampling = { ... } with axes { key, lower, upper }, or points = ...)");
     auto& opt = job_.optimize;
     if (opt.present) {
       if (opt.variables.empty())
@@ -264,6 +270,12 @@ class JobParser {
     return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
   }
 
+  // What io/study_spec.cpp needs to name places and find files next to the job.
+  study::Context study_context() const {
+    return {[this](const toml::source_region& r, std::string_view key) { return where(r, key); },
+            std::filesystem::path(job_.path).parent_path().string()};
+  }
+
   // "FILE:LINE:COL: KEY" in a file, "--set KEY" for an override.
   std::string where(const toml::source_region& r, std::string_view key) const {
     if (!set_key_.empty()) {
@@ -295,6 +307,7 @@ class JobParser {
       std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (prefix.empty() && key == "optimize") job_.optimize.present = true;
       if (prefix.empty() && key == "sweep") sweep_seen_ = true;
+      if (prefix.empty() && key == "sensitivity") job_.sensitivity.present = true;
       if (is_known_key(key) || find_parameter(key)) {
         apply_key(key, v, k.source());
       } else if (is_known_table(key)) {
@@ -380,6 +393,8 @@ class JobParser {
       job_.design.solver.mode = choice(n, key, {"exact", "scan"}) == "exact" ? SpeedMode::Exact : SpeedMode::Scan;
     } else if (key == "sweep.axes") {
       apply_axes(n, key);
+    } else if (study::owns_key(key)) {
+      study::apply_key(study_context(), key, n, job_);
     } else if (key.rfind("output.", 0) == 0) {
       apply_output(key, n);
     } else if (key.rfind("optimize.", 0) == 0) {
@@ -505,11 +520,20 @@ class JobParser {
     const auto& arr = array(n, key, "an array of axes { key = ..., values = [...] } or { key = ..., from, to, step }");
     auto& axes = job_.sweep.axes;
     axes.clear();
+    job_.sweep.bounded.clear();
     for (std::size_t i = 0; i < arr.size(); ++i) {
       std::string ak = key + "[" + std::to_string(i) + "]";
       if (!arr[i].is_table()) fail(arr[i], ak, "expected { key = ..., values = [...] } or { key = ..., from, to, step }, " + got(arr[i]));
       const auto& t = *arr[i].as_table();
-      check_fields(t, ak, {"key", "values", "from", "to", "step"});
+      if (t.contains("lower") || t.contains("upper")) {  // a sampled axis (io/study_spec.cpp)
+        BoundedParameter b = study::bounded_axis(study_context(), t, ak, arr[i]);
+        for (const auto& other : job_.sweep.bounded)
+          if (keys_overlap(other.key, b.key)) fail(arr[i], ak, "'" + b.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");
+        if (job_.sweep.bounded.empty()) job_.sweep.bounded_where = where(arr[i].source(), ak);
+        job_.sweep.bounded.push_back(std::move(b));
+        continue;
+      }
+      check_fields(t, ak, {"key", "values", "from", "to", "step", "lower", "upper"});
       if (!t.contains("key")) fail(arr[i], ak, "missing field 'key'");
       SweepAxis axis;
       axis.key = string(*t.get("key"), ak + ".key");
@@ -606,6 +630,11 @@ std::uint64_t job_fingerprint(const Job& job) {
   for (std::size_t i = 0; i < job.overrides.size(); ++i) {
     if (i) h = fnv1a(h, "\n");
     h = fnv1a(h, job.overrides[i]);
+  }
+  if (const auto& p = job.sweep.points; p && !p->resolved_path.empty()) {  // a CSV: its designs count
+    h = fnv1a(h, std::string_view("\0points\0", 8));
+    for (const auto& k : p->keys) h = fnv1a(h, k + ",");
+    h = fnv1a(h, std::string_view(reinterpret_cast<const char*>(p->values.data()), p->values.size() * sizeof(double)));
   }
   return h;
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/design.hpp"
+#include "io/study_spec.hpp"
 
 namespace pw {
 
@@ -30,9 +31,18 @@ struct SweepAxis {
   std::vector<double> values; // the resolved grid values, in order
 };
 
+// A sweep is one of: a grid (axes, optionally with one group of zipped axes that vary together
+// as one more grid dimension after the axes); a sampled set (sampling with bounded axes); or a
+// list of points. io/study_spec.hpp has the parts; job parsing checks they fit together.
 struct SweepSpec {
   std::vector<SweepAxis> axes;  // Cartesian product in this order; last axis varies fastest
-  bool present() const { return !axes.empty(); }
+  std::vector<SweepAxis> zip;   // equal lengths; design k of the zip takes value k of each
+  std::vector<BoundedParameter> bounded;  // sampled axes { key, lower, upper }
+  std::optional<SamplingSpec> sampling;
+  std::optional<PointList> points;
+  std::string sampling_where, points_where, zip_where, bounded_where;  // "FILE:LINE:COL: KEY", for messages
+  bool present() const { return !axes.empty() || !zip.empty() || sampling.has_value() || points.has_value(); }
+  bool is_grid() const { return !sampling && !points; }
 };
 
 enum class TrajectoryOutput { None, Best, All };
@@ -67,6 +77,7 @@ struct Job {
   SweepSpec sweep;
   OutputSpec output;
   OptimizeSpec optimize;
+  SensitivitySpec sensitivity;
 };
 
 // Reads and validates a job file, applying `overrides` ("KEY=VALUE", VALUE in TOML syntax) after
@@ -77,7 +88,8 @@ Job load_job(const std::string& path, const std::vector<std::string>& overrides 
 Job parse_job(const std::string& text, const std::string& path,
               const std::vector<std::string>& overrides = {});
 
-// Canonical fingerprint of a job's content (text + overrides), for resume and merge checks.
+// Canonical fingerprint of a job's content (text + overrides + the designs of a points CSV, which
+// lives outside the job text), for resume and merge checks.
 std::uint64_t job_fingerprint(const Job& job);
 
 }  // namespace pw

@@ -1,7 +1,8 @@
-# pipewalker::sweep — grids of designs evaluated in parallel (oneTBB), chunked, resumable.
+# pipewalker::sweep — grids and sampled sets of designs evaluated in parallel (oneTBB), chunked,
+# resumable; sampling (Boost.Random) and sensitivity analysis.
 file(GLOB sweep_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pipewalker_sweep ${sweep_sources})
 add_library(pipewalker::sweep ALIAS pipewalker_sweep)
 target_link_libraries(pipewalker_sweep
-  PUBLIC pipewalker::core pipewalker::io TBB::tbb
+  PUBLIC pipewalker::core pipewalker::io TBB::tbb Boost::headers
   PRIVATE pipewalker::warnings)

@@ -3,6 +3,7 @@ pipewalker_add_test(io_tests
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/job_file_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/step_file_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/study_spec_test.cpp
   LIBS pipewalker::io)
 
 if(TARGET pipewalker)

@@ -3,6 +3,10 @@ if(TARGET pipewalker::sweep)
   pipewalker_add_test(sweep_grid_tests
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_grid_test.cpp
     LIBS pipewalker::sweep)
+  # Sampling (Sobol/LHS/random) and the sensitivity estimators: known answers, no robot.
+  pipewalker_add_test(sampling_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/sampling_test.cpp ${CMAKE_CURRENT_LIST_DIR}/sensitivity_test.cpp
+    LIBS pipewalker::sweep)
 endif()
 
 if(TARGET pipewalker AND TARGET pipewalker::sweep)

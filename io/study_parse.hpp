@@ -1,0 +1,40 @@
+// pipewalker/io/study_parse.hpp — io/-internal: the job parser's hook for the tables of
+// io/study_spec.hpp ([sweep] sampling / points / zip / bounded axes, [sensitivity]).
+// io/job.cpp calls these for the keys they own; they throw InputError naming FILE:LINE:COL and
+// the key.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include <toml++/toml.h>
+
+#include "io/job.hpp"
+
+namespace pw::study {
+
+// What the job parser lends: how to name a place ("FILE:LINE:COL: KEY" or "--set KEY"), and the
+// directory relative paths in the job are resolved against.
+struct Context {
+  std::function<std::string(const toml::source_region&, std::string_view key)> where;
+  std::string job_dir;
+};
+
+// The keys handled here ("sweep.sampling", "sweep.points", "sweep.zip", "sensitivity.*").
+bool owns_key(std::string_view key);
+// Every key handled here, for the job parser's list of known keys.
+std::span<const std::string_view> keys();
+
+// Applies one owned key to the job.
+void apply_key(const Context& ctx, const std::string& key, const toml::node& value, Job& job);
+
+// One [sweep] axes entry of the form { key, lower, upper } (a sampled axis).
+BoundedParameter bounded_axis(const Context& ctx, const toml::table& t, const std::string& key_label,
+                              const toml::node& where_node);
+
+// Checks that the [sweep] parts fit together (grid axes with zip; bounded axes with sampling;
+// points alone) and the [sensitivity] table is complete. Throws InputError.
+void finish(const Context& ctx, Job& job);
+
+}  // namespace pw::study

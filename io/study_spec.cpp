@@ -1,0 +1,489 @@
+// pipewalker/io/study_spec.cpp — enum words, the points CSV reader, and the job-file tables of
+// sampled sweeps, point lists, zipped axes and [sensitivity]; see io/study_spec.hpp.
+#include "io/study_spec.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include "core/parameters.hpp"
+#include "io/job.hpp"
+#include "io/study_parse.hpp"
+
+namespace pw {
+
+// ---- enum words: the only place they are spelled ----------------------------------------------
+
+namespace {
+
+template <class E, std::size_t N>
+std::string_view word_of(const std::array<std::string_view, N>& words, E e) {
+  return words[static_cast<std::size_t>(e)];
+}
+template <class E, std::size_t N>
+std::optional<E> enum_of(const std::array<std::string_view, N>& words, std::string_view s) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (words[i] == s) return static_cast<E>(i);
+  return std::nullopt;
+}
+
+constexpr std::array<std::string_view, 3> kSamplingWords = {"sobol", "lhs", "random"};
+constexpr std::array<std::string_view, 2> kScrambleWords = {"none", "shift"};
+constexpr std::array<std::string_view, 2> kSensitivityMethodWords = {"sobol", "morris"};
+constexpr std::array<std::string_view, 3> kSensitivityOutputWords = {"V", "V_feasible", "feasible"};
+
+}  // namespace
+
+std::string_view ToString(SamplingMethod m) { return word_of(kSamplingWords, m); }
+std::string_view ToString(SobolScramble s) { return word_of(kScrambleWords, s); }
+std::string_view ToString(SensitivityMethod m) { return word_of(kSensitivityMethodWords, m); }
+std::string_view ToString(SensitivityOutput o) { return word_of(kSensitivityOutputWords, o); }
+std::optional<SamplingMethod> StringToSamplingMethod(std::string_view s) { return enum_of<SamplingMethod>(kSamplingWords, s); }
+std::optional<SobolScramble> StringToSobolScramble(std::string_view s) { return enum_of<SobolScramble>(kScrambleWords, s); }
+std::optional<SensitivityMethod> StringToSensitivityMethod(std::string_view s) {
+  return enum_of<SensitivityMethod>(kSensitivityMethodWords, s);
+}
+std::optional<SensitivityOutput> StringToSensitivityOutput(std::string_view s) {
+  return enum_of<SensitivityOutput>(kSensitivityOutputWords, s);
+}
+std::span<const std::string_view> SamplingMethodWords() { return kSamplingWords; }
+std::span<const std::string_view> SobolScrambleWords() { return kScrambleWords; }
+std::span<const std::string_view> SensitivityMethodWords() { return kSensitivityMethodWords; }
+std::span<const std::string_view> SensitivityOutputWords() { return kSensitivityOutputWords; }
+
+namespace {
+
+std::string fmt_num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string one_of(std::span<const std::string_view> words) {
+  std::string s;
+  for (auto w : words) s += (s.empty() ? "\"" : ", \"") + std::string(w) + "\"";
+  return s;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'gait.s'?)" for the nearest parameter key, or "".
+std::string nearest_parameter(std::string_view key) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const auto& p : parameter_table()) {
+    std::size_t d = edit_distance(key, p.key);
+    if (d < best_d) best_d = d, best = std::string(p.key);
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
+bool keys_overlap(std::string_view a, std::string_view b) {
+  if (a == b) return true;
+  auto has_index = [](std::string_view k) { return k.find('[') != std::string_view::npos; };
+  return base_key(a) == base_key(b) && (!has_index(a) || !has_index(b));
+}
+
+bool integer_rule(ValueRule r) { return r == ValueRule::Sign || r == ValueRule::PositiveInteger; }
+
+std::string trim(std::string_view s) {
+  auto b = s.find_first_not_of(" \t\r");
+  auto e = s.find_last_not_of(" \t\r");
+  return b == std::string_view::npos ? std::string() : std::string(s.substr(b, e - b + 1));
+}
+
+}  // namespace
+
+// ---- points CSV --------------------------------------------------------------------------------
+
+PointList parse_points_csv(const std::string& text, const std::string& path) {
+  PointList pl;
+  pl.source = path;
+  pl.resolved_path = path;
+  std::vector<const ParameterSpec*> specs;
+  std::size_t line_no = 0, pos = 0;
+  bool header = false;
+  while (pos <= text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    std::string_view line(text.data() + pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    std::vector<std::string> fields;
+    for (std::size_t p = 0;;) {
+      std::size_t c = t.find(',', p);
+      fields.push_back(trim(std::string_view(t).substr(p, c == std::string::npos ? std::string::npos : c - p)));
+      if (c == std::string::npos) break;
+      p = c + 1;
+    }
+    const std::string at = path + ":" + std::to_string(line_no);
+    if (!header) {
+      header = true;
+      for (std::size_t k = 0; k < fields.size(); ++k) {
+        std::string key = fields[k];
+        if (key.size() >= 2 && key.front() == '"' && key.back() == '"') key = key.substr(1, key.size() - 2);
+        if (key.empty()) throw InputError(at + ": column " + std::to_string(k + 1) + ": empty key in the header");
+        const ParameterSpec* spec = find_parameter(key);
+        if (!spec)
+          throw InputError(at + ": column " + std::to_string(k + 1) + ": unknown key '" + key + "'" + nearest_parameter(key) +
+                           "; the header names numeric parameters, e.g. robot.l2, gait.s, gait.x2[1]");
+        for (const auto& other : pl.keys)
+          if (keys_overlap(other, key))
+            throw InputError(at + ": column " + std::to_string(k + 1) + ": '" + key + "' overlaps column '" + other + "'");
+        pl.keys.push_back(key);
+        specs.push_back(spec);
+      }
+      continue;
+    }
+    if (fields.size() != pl.keys.size())
+      throw InputError(at + ": expected " + std::to_string(pl.keys.size()) + " values (one per header key), got " +
+                       std::to_string(fields.size()));
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      const std::string& f = fields[k];
+      const std::string& key = pl.keys[k];
+      errno = 0;
+      char* end = nullptr;
+      const double x = f.empty() ? 0.0 : std::strtod(f.c_str(), &end);
+      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE || !std::isfinite(x))
+        throw InputError(at + ": " + key + ": expected a finite number, got '" + f + "'");
+      if (integer_rule(specs[k]->rule) && x != std::floor(x))
+        throw InputError(at + ": " + key + ": expected " + std::string(describe_rule(specs[k]->rule)) +
+                         " (an integer), got " + f);
+      if (auto why = check_value(*specs[k], x)) throw InputError(at + ": " + key + ": " + *why + ", got " + f);
+      pl.values.push_back(x);
+    }
+  }
+  if (!header) throw InputError(path + ": empty points file: expected a header line naming the keys, then one design per row");
+  if (pl.size() == 0) throw InputError(path + ": no designs: expected one row of numbers per design after the header");
+  return pl;
+}
+
+PointList read_points_csv(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError("cannot open points file '" + path + "': " + std::strerror(errno));
+  std::string text;
+  char buf[65536];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool bad = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (bad) throw InputError("cannot read points file '" + path + "': " + std::strerror(err));
+  return parse_points_csv(text, path);
+}
+
+// ---- the job-file tables -----------------------------------------------------------------------
+
+namespace study {
+namespace {
+
+constexpr std::array<std::string_view, 11> kKeys = {
+    "sweep.sampling",         "sweep.points",         "sweep.zip",
+    "sensitivity.method",     "sensitivity.n",        "sensitivity.seed",
+    "sensitivity.bootstrap",  "sensitivity.parameters", "sensitivity.output",
+    "sensitivity.levels",     "sensitivity.confidence",
+};
+
+std::string got(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "got a table";
+    case toml::node_type::array: return "got an array";
+    case toml::node_type::string: return "got a string \"" + *n.value_exact<std::string>() + "\"";
+    case toml::node_type::integer: return "got an integer " + std::to_string(*n.value_exact<std::int64_t>());
+    case toml::node_type::floating_point: return "got a float " + fmt_num(*n.value_exact<double>());
+    case toml::node_type::boolean: return *n.value_exact<bool>() ? "got a boolean true" : "got a boolean false";
+    default: return "got another type";
+  }
+}
+
+struct P {  // typed accessors over one context
+  const Context& ctx;
+
+  [[noreturn]] void fail(const toml::node& n, std::string_view key, const std::string& what) const {
+    throw InputError(ctx.where(n.source(), key) + ": " + what);
+  }
+  double number(const toml::node& n, std::string_view key) const {
+    double x;
+    if (auto i = n.value_exact<std::int64_t>()) x = double(*i);
+    else if (auto d = n.value_exact<double>()) x = *d;
+    else fail(n, key, "expected a number, " + got(n));
+    if (!std::isfinite(x)) fail(n, key, "expected a finite number, got " + fmt_num(x));
+    return x;
+  }
+  std::int64_t integer(const toml::node& n, std::string_view key, std::int64_t min_value) const {
+    auto i = n.value_exact<std::int64_t>();
+    if (!i) fail(n, key, "expected an integer >= " + std::to_string(min_value) + ", " + got(n));
+    if (*i < min_value) fail(n, key, "expected an integer >= " + std::to_string(min_value) + ", got " + std::to_string(*i));
+    return *i;
+  }
+  std::string string(const toml::node& n, std::string_view key) const {
+    auto s = n.value_exact<std::string>();
+    if (!s) fail(n, key, "expected a string, " + got(n));
+    return *s;
+  }
+  template <class E>
+  E word(const toml::node& n, std::string_view key, std::optional<E> (*to)(std::string_view),
+         std::span<const std::string_view> words) const {
+    const std::string s = string(n, key);
+    if (auto e = to(s)) return *e;
+    fail(n, key, "expected one of " + one_of(words) + ", got \"" + s + "\"");
+  }
+  const toml::table& table(const toml::node& n, std::string_view key, std::string_view what) const {
+    if (!n.is_table()) fail(n, key, "expected " + std::string(what) + ", " + got(n));
+    return *n.as_table();
+  }
+  const toml::array& array(const toml::node& n, std::string_view key, std::string_view what) const {
+    if (!n.is_array()) fail(n, key, "expected " + std::string(what) + ", " + got(n));
+    return *n.as_array();
+  }
+  void fields(const toml::table& t, std::string_view key, std::initializer_list<std::string_view> allowed) const {
+    for (auto&& [k, v] : t)
+      if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end()) {
+        std::string list;
+        for (auto f : allowed) list += (list.empty() ? "" : ", ") + std::string(f);
+        throw InputError(ctx.where(k.source(), key) + ": unknown field '" + std::string(k.str()) + "' (expected " + list + ")");
+      }
+  }
+  const ParameterSpec& parameter(const toml::node& n, std::string_view key, const std::string& name) const {
+    const ParameterSpec* spec = find_parameter(name);
+    if (!spec) fail(n, key, "unknown parameter '" + name + "'" + nearest_parameter(name));
+    return *spec;
+  }
+  double value(const ParameterSpec& spec, const toml::node& n, std::string_view key) const {
+    double x;
+    if (integer_rule(spec.rule)) {
+      auto i = n.value_exact<std::int64_t>();
+      if (!i) fail(n, key, "expected " + std::string(describe_rule(spec.rule)) + " (an integer), " + got(n));
+      x = double(*i);
+    } else {
+      x = number(n, key);
+    }
+    if (auto why = check_value(spec, x)) fail(n, key, *why + ", got " + fmt_num(x));
+    return x;
+  }
+  BoundedParameter bounded(const toml::table& t, const std::string& label, const toml::node& at) const {
+    fields(t, label, {"key", "lower", "upper"});
+    for (auto f : {"key", "lower", "upper"})
+      if (!t.contains(f)) fail(at, label, std::string("missing field '") + f + "' (expected { key = ..., lower = ..., upper = ... })");
+    BoundedParameter b;
+    b.key = string(*t.get("key"), label + ".key");
+    const std::string named = label + " (" + b.key + ")";
+    const ParameterSpec& spec = parameter(*t.get("key"), named + ".key", b.key);
+    if (integer_rule(spec.rule)) fail(*t.get("key"), named + ".key", "'" + b.key + "' takes whole numbers: it cannot be sampled between bounds");
+    b.lower = value(spec, *t.get("lower"), named + ".lower");
+    b.upper = value(spec, *t.get("upper"), named + ".upper");
+    if (!(b.lower < b.upper))
+      fail(at, named, "expected lower < upper, got lower = " + fmt_num(b.lower) + ", upper = " + fmt_num(b.upper));
+    return b;
+  }
+};
+
+std::uint64_t count(const P& p, const toml::node& n, const std::string& key) {
+  return static_cast<std::uint64_t>(std::min<std::int64_t>(p.integer(n, key, 2), std::int64_t(1) << 40));
+}
+
+void apply_sampling(const P& p, const std::string& key, const toml::node& n, SweepSpec& sweep) {
+  const auto& t = p.table(n, key, "{ method = \"sobol\" | \"lhs\" | \"random\", n = ..., seed = ... }");
+  p.fields(t, key, {"method", "n", "seed", "scramble"});
+  SamplingSpec s;
+  if (!t.contains("method")) p.fail(n, key, "missing field 'method' (expected one of " + one_of(SamplingMethodWords()) + ")");
+  if (!t.contains("n")) p.fail(n, key, "missing field 'n' (the number of points, >= 2)");
+  s.method = p.word(*t.get("method"), key + ".method", &StringToSamplingMethod, SamplingMethodWords());
+  s.n = count(p, *t.get("n"), key + ".n");
+  if (s.n > 100'000'000) p.fail(*t.get("n"), key + ".n", "more than 10^8 points");
+  if (t.contains("seed")) s.seed = std::uint64_t(p.integer(*t.get("seed"), key + ".seed", 0));
+  if (t.contains("scramble")) {
+    if (s.method != SamplingMethod::Sobol) p.fail(*t.get("scramble"), key + ".scramble", "only method = \"sobol\" is scrambled");
+    s.scramble = p.word(*t.get("scramble"), key + ".scramble", &StringToSobolScramble, SobolScrambleWords());
+  }
+  sweep.sampling = s;
+  sweep.sampling_where = p.ctx.where(n.source(), key);
+}
+
+// points = "designs.csv" | [ { robot.l2 = 0.2, gait.s = 0.1 }, ... ]
+void flatten(const P& p, const toml::table& t, const std::string& prefix, const std::string& label,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
+  std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+  for (auto&& [k, v] : t) entries.emplace_back(&k, &v);
+  std::stable_sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
+    const auto &a = x.first->source().begin, &b = y.first->source().begin;
+    return a.line != b.line ? a.line < b.line : a.column < b.column;
+  });
+  for (const auto& [k, v] : entries) {
+    std::string key = prefix.empty() ? std::string(k->str()) : prefix + "." + std::string(k->str());
+    if (v->is_table() && !find_parameter(key)) flatten(p, *v->as_table(), key, label, out);
+    else out.emplace_back(key, v);
+  }
+}
+
+void apply_points(const P& p, const std::string& key, const toml::node& n, SweepSpec& sweep) {
+  sweep.points_where = p.ctx.where(n.source(), key);
+  if (n.is_string()) {
+    const std::string file = p.string(n, key);
+    if (file.empty()) p.fail(n, key, "expected a CSV file name");
+    std::filesystem::path path(file);
+    if (path.is_relative() && !p.ctx.job_dir.empty()) path = std::filesystem::path(p.ctx.job_dir) / path;
+    PointList pl = read_points_csv(path.string());
+    pl.source = file;
+    pl.resolved_path = path.string();
+    sweep.points = std::move(pl);
+    return;
+  }
+  const auto& arr = p.array(n, key, "a CSV file name, or an inline list [ { robot.l2 = ..., gait.s = ... }, ... ]");
+  if (arr.empty()) p.fail(n, key, "expected at least one design");
+  PointList pl;
+  pl.source = "inline";
+  for (std::size_t r = 0; r < arr.size(); ++r) {
+    const std::string rk = key + "[" + std::to_string(r) + "]";
+    const auto& t = p.table(arr[r], rk, "a design { KEY = VALUE, ... }");
+    std::vector<std::pair<std::string, const toml::node*>> kv;
+    flatten(p, t, "", rk, kv);
+    if (r == 0) {
+      for (const auto& [k, v] : kv) {
+        p.parameter(*v, rk + "." + k, k);
+        for (const auto& other : pl.keys)
+          if (keys_overlap(other, k)) p.fail(*v, rk + "." + k, "'" + k + "' overlaps '" + other + "'");
+        pl.keys.push_back(k);
+      }
+      if (pl.keys.empty()) p.fail(arr[r], rk, "expected at least one KEY = VALUE");
+    }
+    if (kv.size() != pl.keys.size()) p.fail(arr[r], rk, "expected the same keys as the first design (" + std::to_string(pl.keys.size()) + ")");
+    for (std::size_t c = 0; c < pl.keys.size(); ++c) {
+      auto it = std::find_if(kv.begin(), kv.end(), [&](const auto& e) { return e.first == pl.keys[c]; });
+      if (it == kv.end()) p.fail(arr[r], rk, "missing '" + pl.keys[c] + "' (every design names the first design's keys)");
+      pl.values.push_back(p.value(*find_parameter(pl.keys[c]), *it->second, rk + "." + pl.keys[c]));
+    }
+  }
+  sweep.points = std::move(pl);
+}
+
+void apply_zip(const P& p, const std::string& key, const toml::node& n, SweepSpec& sweep) {
+  const auto& arr = p.array(n, key, "an array of axes { key = ..., values = [...] } that vary together");
+  if (arr.size() < 2) p.fail(n, key, "expected at least two axes that vary together");
+  sweep.zip.clear();
+  sweep.zip_where = p.ctx.where(n.source(), key);
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    std::string ak = key + "[" + std::to_string(i) + "]";
+    const auto& t = p.table(arr[i], ak, "{ key = ..., values = [...] }");
+    p.fields(t, ak, {"key", "values"});
+    if (!t.contains("key") || !t.contains("values")) p.fail(arr[i], ak, "expected { key = ..., values = [...] }");
+    SweepAxis axis;
+    axis.key = p.string(*t.get("key"), ak + ".key");
+    ak += " (" + axis.key + ")";
+    const ParameterSpec& spec = p.parameter(*t.get("key"), ak + ".key", axis.key);
+    for (const auto& other : sweep.zip)
+      if (keys_overlap(other.key, axis.key)) p.fail(*t.get("key"), ak + ".key", "'" + axis.key + "' overlaps zipped axis '" + other.key + "'");
+    const auto& vals = p.array(*t.get("values"), ak + ".values", "an array of numbers");
+    if (vals.empty()) p.fail(*t.get("values"), ak + ".values", "expected at least one value");
+    for (std::size_t j = 0; j < vals.size(); ++j) axis.values.push_back(p.value(spec, vals[j], ak + ".values"));
+    if (!sweep.zip.empty() && axis.values.size() != sweep.zip[0].values.size())
+      p.fail(*t.get("values"), ak + ".values",
+             "zipped axes vary together: expected " + std::to_string(sweep.zip[0].values.size()) + " values (as " +
+                 sweep.zip[0].key + "), got " + std::to_string(axis.values.size()));
+    sweep.zip.push_back(std::move(axis));
+  }
+}
+
+void apply_sensitivity(const P& p, const std::string& key, const toml::node& n, SensitivitySpec& s) {
+  s.present = true;
+  if (key == "sensitivity.method") {
+    s.method = p.word(n, key, &StringToSensitivityMethod, SensitivityMethodWords());
+  } else if (key == "sensitivity.n") {
+    s.n = count(p, n, key);
+    if (s.n > 10'000'000) p.fail(n, key, "more than 10^7 base samples");
+  } else if (key == "sensitivity.seed") {
+    s.seed = std::uint64_t(p.integer(n, key, 0));
+  } else if (key == "sensitivity.bootstrap") {
+    s.bootstrap = int(std::min<std::int64_t>(p.integer(n, key, 0), 1'000'000));
+    if (s.bootstrap == 1) p.fail(n, key, "expected 0 (no intervals) or at least 2 resamples, got 1");
+  } else if (key == "sensitivity.confidence") {
+    s.confidence = p.number(n, key);
+    if (!(s.confidence > 0 && s.confidence < 1)) p.fail(n, key, "expected a level in (0, 1), e.g. 0.95, got " + fmt_num(s.confidence));
+  } else if (key == "sensitivity.levels") {
+    s.levels = int(std::min<std::int64_t>(p.integer(n, key, 2), 1000));
+    if (s.levels % 2) p.fail(n, key, "expected an even number of levels, got " + std::to_string(s.levels));
+  } else if (key == "sensitivity.output") {
+    s.output = p.word(n, key, &StringToSensitivityOutput, SensitivityOutputWords());
+  } else if (key == "sensitivity.parameters") {
+    const auto& arr = p.array(n, key, "an array of { key = ..., lower = ..., upper = ... }");
+    s.parameters.clear();
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const std::string vk = key + "[" + std::to_string(i) + "]";
+      BoundedParameter b = p.bounded(p.table(arr[i], vk, "{ key = ..., lower = ..., upper = ... }"), vk, arr[i]);
+      for (const auto& other : s.parameters)
+        if (keys_overlap(other.key, b.key)) p.fail(arr[i], vk, "'" + b.key + "' overlaps parameter '" + other.key + "'");
+      s.parameters.push_back(std::move(b));
+    }
+    s.parameters_where = p.ctx.where(n.source(), key);
+  }
+}
+
+}  // namespace
+
+bool owns_key(std::string_view key) { return std::find(kKeys.begin(), kKeys.end(), key) != kKeys.end(); }
+std::span<const std::string_view> keys() { return kKeys; }
+
+void apply_key(const Context& ctx, const std::string& key, const toml::node& value, Job& job) {
+  const P p{ctx};
+  if (key == "sweep.sampling") apply_sampling(p, key, value, job.sweep);
+  else if (key == "sweep.points") apply_points(p, key, value, job.sweep);
+  else if (key == "sweep.zip") apply_zip(p, key, value, job.sweep);
+  else apply_sensitivity(p, key, value, job.sensitivity);
+}
+
+BoundedParameter bounded_axis(const Context& ctx, const toml::table& t, const std::string& key_label,
+                              const toml::node& where_node) {
+  return P{ctx}.bounded(t, key_label, where_node);
+}
+
+void finish(const Context&, Job& job) {
+  SweepSpec& sw = job.sweep;
+  const std::string& path = job.path;
+  if (sw.sampling) {
+    if (!sw.axes.empty())
+      throw InputError(sw.sampling_where + ": with sampling every axis is { key, lower, upper }; '" + sw.axes[0].key +
+                       "' lists values (a grid axis)");
+    if (sw.bounded.empty())
+      throw InputError(sw.sampling_where + ": sampling needs axes with bounds: [sweep] axes = [{ key = ..., lower = ..., upper = ... }, ...]");
+    if (!sw.zip.empty()) throw InputError(sw.zip_where + ": zip is for grids; it cannot be combined with sampling");
+    if (sw.points) throw InputError(sw.points_where + ": give either sampling or points, not both");
+  } else if (!sw.bounded.empty()) {
+    throw InputError(sw.bounded_where + ": an axis { key, lower, upper } (" + sw.bounded[0].key +
+                     ") is sampled: add [sweep] sampling = { method = \"sobol\" | \"lhs\" | \"random\", n = ..., seed = ... }");
+  }
+  if (sw.points) {
+    if (!sw.axes.empty() || !sw.zip.empty())
+      throw InputError(sw.points_where + ": points list whole designs; they cannot be combined with axes or zip");
+  }
+  for (const auto& z : sw.zip)
+    for (const auto& a : sw.axes)
+      if (keys_overlap(z.key, a.key))
+        throw InputError(sw.zip_where + ": zipped '" + z.key + "' overlaps axis '" + a.key + "' (each parameter at most once)");
+  auto& s = job.sensitivity;
+  if (s.present && s.parameters.empty())
+    throw InputError(path + ": [sensitivity]: expected a non-empty 'parameters' array of { key = ..., lower = ..., upper = ... }");
+}
+
+}  // namespace study
+}  // namespace pw

@@ -1,0 +1,237 @@
+// io/study_spec: [sweep] sampling / points / zip and [sensitivity] in job files, the points
+// CSV reader, enum words; bad input names the file, line and key.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "io/job.hpp"
+#include "io/study_spec.hpp"
+
+namespace pw {
+namespace {
+
+std::string parse_error(const std::string& text, const std::string& path = "job.toml") {
+  try {
+    parse_job(text, path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_HAS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
+
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    path = std::filesystem::temp_directory_path() / ("pw_study_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name) << text;
+    return (path / name).string();
+  }
+};
+
+TEST(StudySpec, EnumWordsRoundTrip) {
+  for (auto w : SamplingMethodWords()) EXPECT_EQ(ToString(*StringToSamplingMethod(w)), w);
+  for (auto w : SobolScrambleWords()) EXPECT_EQ(ToString(*StringToSobolScramble(w)), w);
+  for (auto w : SensitivityMethodWords()) EXPECT_EQ(ToString(*StringToSensitivityMethod(w)), w);
+  for (auto w : SensitivityOutputWords()) EXPECT_EQ(ToString(*StringToSensitivityOutput(w)), w);
+  EXPECT_FALSE(StringToSamplingMethod("Sobol"));
+  EXPECT_EQ(ToString(SensitivityOutput::VFeasible), "V_feasible");
+}
+
+TEST(StudySpec, SampledSweep) {
+  const Job job = parse_job(R"(
+[sweep]
+sampling = { method = "lhs", n = 64, seed = 7 }
+axes = [ { key = "gait.s", lower = 0.05, upper = 0.45 }, { key = "gait.x2[1]", lower = -0.1, upper = 0.1 } ]
+)", "job.toml");
+  ASSERT_TRUE(job.sweep.sampling);
+  EXPECT_FALSE(job.sweep.is_grid());
+  EXPECT_EQ(job.sweep.sampling->method, SamplingMethod::Lhs);
+  EXPECT_EQ(job.sweep.sampling->n, 64u);
+  EXPECT_EQ(job.sweep.sampling->seed, 7u);
+  ASSERT_EQ(job.sweep.bounded.size(), 2u);
+  EXPECT_EQ(job.sweep.bounded[1].key, "gait.x2[1]");
+  EXPECT_EQ(job.sweep.bounded[0].upper, 0.45);
+  EXPECT_TRUE(job.sweep.axes.empty());
+}
+
+TEST(StudySpec, SampledSweepErrorsNameFileLineAndKey) {
+  const std::string head = "[sweep]\nsampling = { method = \"sobol\", n = 16 }\n";
+  auto e = parse_error(head + "axes = [ { key = \"gait.s\", lower = 0.3, upper = 0.3 } ]\n");
+  EXPECT_HAS(e, "job.toml:3:");
+  EXPECT_HAS(e, "gait.s");
+  EXPECT_HAS(e, "lower < upper");
+  e = parse_error(head + "axes = [ { key = \"gait.ss\", lower = 0.1, upper = 0.3 } ]\n");
+  EXPECT_HAS(e, "job.toml:3:");
+  EXPECT_HAS(e, "unknown parameter 'gait.ss'");
+  EXPECT_HAS(e, "did you mean 'gait.s'");
+  e = parse_error("[sweep]\nsampling = { method = \"sobol\", n = 1 }\naxes = [ { key = \"gait.s\", lower = 0.1, upper = 0.3 } ]\n");
+  EXPECT_HAS(e, "job.toml:2:");
+  EXPECT_HAS(e, "sweep.sampling.n");
+  EXPECT_HAS(e, ">= 2");
+  e = parse_error("[sweep]\nsampling = { method = \"halton\", n = 8 }\n");
+  EXPECT_HAS(e, "expected one of \"sobol\", \"lhs\", \"random\"");
+  e = parse_error("[sweep]\nsampling = { method = \"lhs\", n = 8, scramble = \"none\" }\n");
+  EXPECT_HAS(e, "only method = \"sobol\"");
+  e = parse_error("[sweep]\naxes = [ { key = \"gait.s\", lower = 0.1, upper = 0.3 } ]\n");
+  EXPECT_HAS(e, "add [sweep] sampling");
+  e = parse_error(head + "axes = [ { key = \"gait.s\", values = [0.1] } ]\n");
+  EXPECT_HAS(e, "every axis is { key, lower, upper }");
+  e = parse_error(head + "axes = [ { key = \"solver.samples\", lower = 10, upper = 20 } ]\n");
+  EXPECT_HAS(e, "whole numbers");
+  e = parse_error(head + "axes = [ { key = \"gait.s\", lower = -0.1, upper = 0.3 } ]\n");
+  EXPECT_HAS(e, "gait.s");
+  EXPECT_HAS(e, "lower");
+}
+
+TEST(StudySpec, PointsCsvRelativeToJobFile) {
+  TempDir dir;
+  dir.write("designs.csv", "# designs\nrobot.l2, gait.s\n0.20, 0.1\n\n0.21,0.12\n");
+  const std::string job_path = dir.write("job.toml", "[sweep]\npoints = \"designs.csv\"\n");
+  const Job job = load_job(job_path);
+  ASSERT_TRUE(job.sweep.points);
+  const PointList& p = *job.sweep.points;
+  EXPECT_EQ(p.keys, (std::vector<std::string>{"robot.l2", "gait.s"}));
+  EXPECT_EQ(p.values, (std::vector<double>{0.20, 0.1, 0.21, 0.12}));
+  EXPECT_EQ(p.size(), 2u);
+  EXPECT_EQ(p.source, "designs.csv");
+  // The CSV's designs are part of the job's fingerprint.
+  const auto fp = job_fingerprint(job);
+  dir.write("designs.csv", "robot.l2, gait.s\n0.20, 0.1\n0.21,0.13\n");
+  EXPECT_NE(job_fingerprint(load_job(job_path)), fp);
+}
+
+TEST(StudySpec, PointsCsvErrors) {
+  TempDir dir;
+  dir.write("a.csv", "robot.l2,gait.ss\n0.2,0.1\n");
+  std::string job = dir.write("job.toml", "[sweep]\npoints = \"a.csv\"\n");
+  auto err = [&] {
+    try {
+      load_job(job);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto e = err();
+  EXPECT_HAS(e, "a.csv:1: column 2: unknown key 'gait.ss'");
+  EXPECT_HAS(e, "did you mean 'gait.s'");
+  dir.write("a.csv", "robot.l2,gait.s\n0.2,0.1\n0.2,abc\n");
+  e = err();
+  EXPECT_HAS(e, "a.csv:3: gait.s: expected a finite number, got 'abc'");
+  dir.write("a.csv", "robot.l2,gait.s\n0.2\n");
+  EXPECT_HAS(err(), "a.csv:2: expected 2 values");
+  dir.write("a.csv", "robot.l2,gait.s\n-0.2,0.1\n");
+  EXPECT_HAS(err(), "a.csv:2: robot.l2: must be");
+  dir.write("a.csv", "robot.l2,robot.l2\n0.2,0.1\n");
+  EXPECT_HAS(err(), "overlaps");
+  dir.write("a.csv", "robot.l2\n");
+  EXPECT_HAS(err(), "no designs");
+  std::filesystem::remove(dir.path / "a.csv");
+  EXPECT_HAS(err(), "cannot open points file");
+}
+
+TEST(StudySpec, InlinePointsRefuseAnotherKey) {
+  const auto e = parse_error(R"([sweep]
+points = [ { robot.l2 = 0.2, gait.s = 0.1 }, { "gait.x2[1]" = 0.0, robot.l2 = 0.2 } ]
+)");
+  EXPECT_HAS(e, "job.toml:2:");
+  EXPECT_HAS(e, "missing 'gait.s'");
+}
+
+TEST(StudySpec, InlinePointsAcceptsAnyOrderOfTheSameKeys) {
+  const Job job = parse_job(R"(
+[sweep]
+points = [ { robot.l2 = 0.2, gait.s = 0.1 }, { gait.s = 0.12, robot.l2 = 0.21 } ]
+)", "job.toml");
+  ASSERT_TRUE(job.sweep.points);
+  EXPECT_EQ(job.sweep.points->keys, (std::vector<std::string>{"robot.l2", "gait.s"}));
+  EXPECT_EQ(job.sweep.points->values, (std::vector<double>{0.2, 0.1, 0.21, 0.12}));
+  auto e = parse_error("[sweep]\npoints = [ { robot.l2 = 0.2 }, { robot.l2 = 0.2, gait.s = 0.1 } ]\n");
+  EXPECT_HAS(e, "job.toml:2:");
+  EXPECT_HAS(e, "same keys");
+  e = parse_error("[sweep]\npoints = [ { robot.l22 = 0.2 } ]\n");
+  EXPECT_HAS(e, "unknown parameter 'robot.l22'");
+  e = parse_error("[sweep]\npoints = [ { robot.l2 = \"x\" } ]\n");
+  EXPECT_HAS(e, "sweep.points[0].robot.l2");
+  e = parse_error("[sweep]\npoints = [ { robot.l2 = 0.2 } ]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n");
+  EXPECT_HAS(e, "cannot be combined");
+}
+
+TEST(StudySpec, Zip) {
+  const Job job = parse_job(R"(
+[sweep]
+axes = [ { key = "gait.s", values = [0.1, 0.2, 0.3] } ]
+zip = [ { key = "robot.l1", values = [0.17, 0.18] }, { key = "robot.l2", values = [0.15, 0.16] } ]
+)", "job.toml");
+  ASSERT_EQ(job.sweep.zip.size(), 2u);
+  EXPECT_TRUE(job.sweep.is_grid());
+  EXPECT_EQ(job.sweep.zip[1].values, (std::vector<double>{0.15, 0.16}));
+  auto e = parse_error("[sweep]\nzip = [ { key = \"robot.l1\", values = [0.17, 0.18] }, { key = \"robot.l2\", values = [0.15] } ]\n");
+  EXPECT_HAS(e, "job.toml:2:");
+  EXPECT_HAS(e, "robot.l2");
+  EXPECT_HAS(e, "expected 2 values");
+  e = parse_error("[sweep]\naxes = [ { key = \"robot.l1\", values = [0.1] } ]\n"
+                  "zip = [ { key = \"robot.l1\", values = [0.17] }, { key = \"robot.l2\", values = [0.15] } ]\n");
+  EXPECT_HAS(e, "overlaps axis 'robot.l1'");
+}
+
+TEST(StudySpec, SensitivityTable) {
+  const Job job = parse_job(R"(
+[sensitivity]
+method = "morris"
+n = 50
+seed = 3
+bootstrap = 200
+levels = 6
+output = "V_feasible"
+parameters = [ { key = "robot.l2", lower = 0.12, upper = 0.2 }, { key = "pipe.roll", lower = -0.7, upper = 0.7 } ]
+)", "job.toml");
+  const auto& s = job.sensitivity;
+  EXPECT_TRUE(s.present);
+  EXPECT_EQ(s.method, SensitivityMethod::Morris);
+  EXPECT_EQ(s.n, 50u);
+  EXPECT_EQ(s.levels, 6);
+  EXPECT_EQ(s.output, SensitivityOutput::VFeasible);
+  ASSERT_EQ(s.parameters.size(), 2u);
+  EXPECT_EQ(s.parameters[1].lower, -0.7);
+  const Job dflt = parse_job("[sensitivity]\nparameters = [ { key = \"gait.s\", lower = 0.1, upper = 0.2 } ]\n", "job.toml");
+  EXPECT_EQ(dflt.sensitivity.method, SensitivityMethod::Sobol);
+  EXPECT_EQ(dflt.sensitivity.output, SensitivityOutput::V);
+
+  auto e = parse_error("[sensitivity]\nn = 1\n");
+  EXPECT_HAS(e, "job.toml:2:");
+  EXPECT_HAS(e, "sensitivity.n");
+  e = parse_error("[sensitivity]\nmethod = \"fast\"\n");
+  EXPECT_HAS(e, "expected one of \"sobol\", \"morris\"");
+  e = parse_error("[sensitivity]\noutput = \"speed\"\n");
+  EXPECT_HAS(e, "expected one of \"V\", \"V_feasible\", \"feasible\"");
+  e = parse_error("[sensitivity]\nmethod = \"sobol\"\n");
+  EXPECT_HAS(e, "non-empty 'parameters'");
+  e = parse_error("[sensitivity]\nparameters = [ { key = \"pipe.roll\", lower = 0.7, upper = -0.7 } ]\n");
+  EXPECT_HAS(e, "job.toml:2:");
+  EXPECT_HAS(e, "pipe.roll");
+  EXPECT_HAS(e, "lower < upper");
+  e = parse_error("[sensitivity]\nparameters = [ { key = \"pipe.rol\", lower = 0, upper = 1 } ]\n");
+  EXPECT_HAS(e, "unknown parameter 'pipe.rol'");
+  e = parse_error("[sensitivity]\nparameters = [ { key = \"gait.x2\", lower = 0, upper = 0.1 }, { key = \"gait.x2[1]\", lower = 0, upper = 0.1 } ]\n");
+  EXPECT_HAS(e, "overlaps");
+  e = parse_error("[sensitivity]\nlevels = 5\n");
+  EXPECT_HAS(e, "even");
+  e = parse_error("[sensitivity]\nsamples = 5\n");
+  EXPECT_HAS(e, "unknown key");
+}
+
+}  // namespace
+}  // namespace pw
