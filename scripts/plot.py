@@ -7,6 +7,7 @@ Run with Debian's /usr/bin/python3 (h5py, xarray, h5netcdf, matplotlib, pillow).
   scripts/plot.py envelope step.h5            # a simulate file, an optimize file, or a sweep
   scripts/plot.py animate step.h5 -o robot.gif
   scripts/plot.py all results/paper/table2.h5 --outdir plots/
+  scripts/plot.py sensitivity results/sensitivity.h5 -o sensitivity.png
 
 A STEP argument may be a `pipewalker simulate` file, an optimize file (its /optimum/step) or a
 sweep file with stored trajectories (--design picks one; default the first stored, i.e. the
@@ -91,6 +92,11 @@ def cmd_animate(args):
     _wrote(pr.animate(_step(args), out, stride=args.stride, fps=args.fps, dpi=args.dpi or 90))
 
 
+def cmd_sensitivity(args):
+    fig = pr.sensitivity(args.file)
+    _wrote(pr.save(fig, args.output or _default_output(args.file, "sensitivity"), dpi=args.dpi))
+
+
 def cmd_all(args):
     os.makedirs(args.outdir, exist_ok=True)
     out = lambda name: os.path.join(args.outdir, name)  # noqa: E731
@@ -164,6 +170,10 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--stride", type=int, default=1, help="every N-th sample as a frame (default 1)")
     c.add_argument("--fps", type=float, default=None, help="frames per second (default: real time, 5..30)")
     step_options(c)
+
+    c = add("sensitivity", cmd_sensitivity, "sensitivity indices with their confidence intervals as a bar chart",
+            "OUT.h5 file of `pipewalker sensitivity`")
+    c.add_argument("-o", "--output", help="PNG to write (default NAME.sensitivity.png)")
 
     c = add("all", cmd_all, "heatmap, best and, for the stored best design (and --step), envelope, "
             "reactions and animation", "SWEEP.h5 sweep file")

@@ -14,7 +14,7 @@ import xarray as xr
 
 __all__ = [
     "open_sweep", "open_step", "open_optimum", "open_any_step", "list_designs", "design_step",
-    "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "LEG_PLANE",
+    "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "LEG_PLANE", "open_sensitivity",
 ]
 
 # Label tables of the integer code datasets, used when a file lacks flag_values/flag_meanings.
@@ -383,3 +383,21 @@ def open_any_step(path, group=None, design=None) -> xr.Dataset:
     if kind == "sweep":
         return design_step(path, design)
     return open_step(path, group or "/")
+
+
+def open_sensitivity(path) -> xr.Dataset:
+    """The /sensitivity group of a `pipewalker sensitivity` file (io/HDF5_LAYOUT.md) over the
+    dimension `parameter` (the keys): S1, S1_conf, ST, ST_conf (method "sobol") or mu, mu_star,
+    mu_star_conf, sigma ("morris"), lower, upper; attributes method, output, n, evaluations,
+    feasible_fraction, ..."""
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(path)
+    with h5py.File(path, "r") as f:
+        if "sensitivity" not in f:
+            raise LookupError(f"{path}: no /sensitivity group (not a `pipewalker sensitivity` file)")
+        g = f["sensitivity"]
+        keys = [k.decode() if isinstance(k, bytes) else str(k) for k in g["parameter"][()]]
+        data = {name: xr.Variable(("parameter",), obj[()], attrs=_clean_attrs(obj.attrs))
+                for name, obj in g.items() if isinstance(obj, h5py.Dataset) and name != "parameter"}
+        return xr.Dataset(data, coords={"parameter": keys}, attrs=_clean_attrs(g.attrs))

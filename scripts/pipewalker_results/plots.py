@@ -4,7 +4,8 @@ it works the same in a notebook and on a headless machine); `save(fig, path)` wr
 Artists carry gids, so what a figure shows can be read back (the tests do):
 heatmap: image "V", patch "infeasible" (a unit square per cell); best: line "best-V", lines "best-<key>"; envelope: lines
 "phase:<leg>:<joint>", "qdot:<leg>:<joint>", "torque:<leg>:<joint>", patches "envelope:<joint>",
-marker "binding"; reactions: lines "reaction:<F|N|Phi>:<leg>", "friction:<leg>".
+marker "binding"; reactions: lines "reaction:<F|N|Phi>:<leg>", "friction:<leg>"; sensitivity:
+bar containers "S1", "ST" (or "mu_star"), one bar per parameter in ranked order.
 """
 from __future__ import annotations
 
@@ -19,10 +20,10 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, PathPatch, Polygon
 from matplotlib.path import Path
 
-from .data import design_params, open_any_step, open_sweep, sweep_axes
+from .data import design_params, open_any_step, open_sensitivity, open_sweep, sweep_axes
 from .model import binding_point, drive, envelope_polygon, psi
 
-__all__ = ["heatmap", "best", "envelope", "reactions", "save", "axis_label", "STYLE",
+__all__ = ["heatmap", "best", "envelope", "reactions", "sensitivity", "save", "axis_label", "STYLE",
            "CONDITION_LETTERS", "LEG_COLORS"]
 
 STYLE = {"font.size": 11, "axes.titlesize": 12, "axes.labelsize": 11, "legend.fontsize": 9.5,
@@ -478,4 +479,41 @@ def reactions(step, legs=None, title=None) -> Figure:
     for ax in axes[:3]:
         ax.tick_params(labelbottom=False)
     fig.suptitle(title or _step_title(step, "Support reactions (4.9)-(4.22), leg frames"))
+    return fig
+
+
+@styled
+def sensitivity(ds, title=None) -> Figure:
+    """Sensitivity indices with their confidence intervals as bars, parameters ranked by the
+    total index ST (Sobol: S1 and ST side by side) or by mu* (Morris, with sigma as a second
+    bar). `ds`: open_sensitivity's Dataset or a file path."""
+    ds = ds if isinstance(ds, xr.Dataset) else open_sensitivity(ds)
+    method = str(ds.attrs.get("method", "sobol"))
+    keys = [str(k) for k in ds["parameter"].values]
+    first, second = (("S1", "ST") if method == "sobol" else ("mu_star", "sigma"))
+    order = np.argsort(-np.nan_to_num(ds[second if method == "sobol" else first].values, nan=-np.inf),
+                       kind="stable")
+    x = np.arange(len(keys))
+    fig = _figure(figsize=(max(6.0, 1.3 * len(keys) + 2.5), 4.6))
+    ax = fig.add_subplot()
+    width = 0.38
+    conf = (lambda n: np.nan_to_num(ds[n + "_conf"].values[order], nan=0.0) if n + "_conf" in ds else None)
+    labels = {"S1": "first order S1", "ST": "total ST", "mu_star": "mu*", "sigma": "sigma"}
+    for k, (name, color) in enumerate(((first, "tab:blue"), (second, "tab:orange"))):
+        bars = ax.bar(x + (k - 0.5) * width, ds[name].values[order], width, yerr=conf(name), capsize=4,
+                      color=color, label=labels[name] + (" (± CI)" if conf(name) is not None else ""))
+        bars.set_gid(name)
+    ax.set_xticks(x, [axis_label(ds, keys[i]) if keys[i] in ds.variables else _NICE.get(keys[i].split("[")[0], keys[i])
+                      for i in order], rotation=15, ha="right")
+    ax.axhline(0, color="0.3", lw=0.8)
+    ax.grid(axis="y", alpha=0.3)
+    out = ds.attrs.get("output", "V")
+    level = ds.attrs.get("confidence", 0.95)
+    ax.set_ylabel("Sobol index" if method == "sobol" else f"elementary effect of {out} (unit-scaled)")
+    ax.legend(loc="upper right")
+    n_eval = ds.attrs.get("evaluations", "?")
+    ax.set_title(title or f"{'Sobol indices' if method == 'sobol' else 'Morris effects'} of {out} "
+                 f"({n_eval} evaluations, {100 * float(level):.0f} % intervals)")
+    if method == "sobol":
+        ax.set_ylim(min(0.0, float(np.nanmin(ds[first].values)) - 0.05), 1.05)
     return fig
