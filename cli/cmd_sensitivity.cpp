@@ -1,0 +1,94 @@
+// pipewalker sensitivity JOB.toml [-o OUT.h5] [--json] [-j N] [--resume] [--force] [--quiet]
+//                       [--set KEY=VALUE]... — global sensitivity of V over the job's
+// [sensitivity] parameters: Sobol indices (Saltelli sampling; S1 Saltelli 2010, ST Jansen 1999)
+// or Morris elementary effects, with bootstrap confidence intervals.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "cli/json.hpp"
+#include "io/job.hpp"
+#include "sweep/sensitivity_run.hpp"
+#include "sweep/sensitivity_study.hpp"
+
+namespace pw::cli {
+namespace {
+
+struct SensitivityCliOptions {
+  std::string job, output;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool json = false, resume = false, force = false, quiet = false;
+};
+
+std::string json_result(const SensitivityResult& r) {
+  std::string s = "{\"output\": " + json_string(ToString(r.output));
+  s += ", \"method\": " + json_string(ToString(r.method));
+  s += ", \"parameters\": {";
+  bool first = true;
+  for (std::size_t i : r.ranking()) {
+    s += (first ? "" : ", ") + json_string(r.parameters[i].key) + ": {";
+    first = false;
+    if (r.method == SensitivityMethod::Sobol) {
+      s += "\"S1\": " + json_number(r.sobol.S1[i]) + ", \"S1_conf\": " + json_number(r.sobol.S1_conf[i]) +
+           ", \"ST\": " + json_number(r.sobol.ST[i]) + ", \"ST_conf\": " + json_number(r.sobol.ST_conf[i]);
+    } else {
+      s += "\"mu_star\": " + json_number(r.morris.mu_star[i]) + ", \"mu_star_conf\": " +
+           json_number(r.morris.mu_star_conf[i]) + ", \"mu\": " + json_number(r.morris.mu[i]) +
+           ", \"sigma\": " + json_number(r.morris.sigma[i]);
+    }
+    s += ", \"lower\": " + json_number(r.parameters[i].lower) + ", \"upper\": " + json_number(r.parameters[i].upper) + "}";
+  }
+  s += "}, \"evaluations\": " + std::to_string(r.evaluations);
+  s += ", \"feasible_fraction\": " + json_number(r.feasible_fraction) + "}";
+  return s;
+}
+
+void run(const SensitivityCliOptions& o) {
+  const Job job = load_job(o.job, o.sets);
+  SensitivityRunOptions opt;
+  opt.output = o.output;
+  opt.threads = o.threads;
+  opt.resume = o.resume;
+  opt.force = o.force;
+  opt.quiet = o.quiet;
+  const SensitivityRun run = run_sensitivity(job, opt);
+  if (run.interrupted) {
+    set_exit_code(130);
+    return;
+  }
+  const SensitivityResult& r = run.result;
+  if (o.json) {
+    std::printf("%s\n", json_result(r).c_str());
+    return;
+  }
+  std::printf("%s indices of %s over %zu parameters: %llu evaluations, %.1f %% of the designs walk\n",
+              r.method == SensitivityMethod::Sobol ? "Sobol" : "Morris", std::string(ToString(r.output)).c_str(),
+              r.parameters.size(), static_cast<unsigned long long>(r.evaluations), 100 * r.feasible_fraction);
+  std::printf("%s", sensitivity_table(r).c_str());
+  if (!run.output.empty()) std::printf("wrote %s\n", run.output.c_str());
+}
+
+const CommandRegistration registration(35, "sensitivity", [](CLI::App& app) {
+  auto o = std::make_shared<SensitivityCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sensitivity", "Which parameters matter for V, and how much: Sobol indices or Morris effects over [sensitivity]");
+  cmd->add_option("job", o->job, "Job file (TOML) with a [sensitivity] table")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "Output HDF5 file: samples, V and the indices (default: [output] file, else results/<job stem>.h5)");
+  cmd->add_flag("--json", o->json, "Print the indices as JSON");
+  cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd->add_flag("--resume", o->resume, "Continue an interrupted run of this job, reusing its finished chunks");
+  cmd->add_flag("--force", o->force, "Overwrite an existing output / discard an interrupted run");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary on stderr");
+  cmd->add_option("--set", o->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  cmd->callback([o] { run(*o); });
+});
+
+}  // namespace
+}  // namespace pw::cli
