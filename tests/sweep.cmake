@@ -28,3 +28,11 @@ if(TARGET pipewalker AND TARGET pipewalker::sweep)
   add_test(NAME sweep_xarray_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/sweep_xarray_test.py ${_xr_file})
   set_tests_properties(sweep_xarray_test PROPERTIES FIXTURES_REQUIRED sweep_xarray_file)
 endif()
+
+# Sampled / listed sweeps and `pipewalker sensitivity` end to end.
+if(TARGET pipewalker AND TARGET pipewalker::sweep)
+  pipewalker_add_test(study_cli_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/study_cli_test.cpp
+    LIBS pipewalker::core pipewalker::hdf5)
+  add_dependencies(study_cli_tests pipewalker)
+endif()
