@@ -107,6 +107,7 @@ void write_sensitivity_group(hid_t loc, const SensitivityTable& t) {
   Id param(H5Dcreate2(g, "parameter", stype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "create parameter");
   check(H5Dwrite(param, stype, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "write parameter");
   describe(param, "1", "parameter key (core/parameters.hpp)");
+  attr_string(param, "_Encoding", "utf-8");  // xarray decodes to str
   check(H5DSset_scale(param, "parameter"), "set scale parameter");
 
   auto column = [&](const std::string& name, const std::vector<double>& v, const std::string& units,
