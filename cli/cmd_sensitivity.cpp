@@ -3,13 +3,15 @@
 // [sensitivity] parameters: Sobol indices (Saltelli sampling; S1 Saltelli 2010, ST Jansen 1999)
 // or Morris elementary effects, with bootstrap confidence intervals.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/commands.hpp"
-#include "cli/json.hpp"
 #include "io/job.hpp"
 #include "sweep/sensitivity_run.hpp"
 #include "sweep/sensitivity_study.hpp"
@@ -24,27 +26,36 @@ struct SensitivityCliOptions {
   bool json = false, resume = false, force = false, quiet = false;
 };
 
+// {"output", "method", "parameters": {KEY: {S1, S1_conf, ST, ST_conf | mu_star, ...}} ranked,
+// "evaluations", "feasible_fraction"} (nlohmann-json: shortest round-trip numbers, NaN as null).
 std::string json_result(const SensitivityResult& r) {
-  std::string s = "{\"output\": " + json_string(ToString(r.output));
-  s += ", \"method\": " + json_string(ToString(r.method));
-  s += ", \"parameters\": {";
-  bool first = true;
+  using nlohmann::ordered_json;
+  auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
+  ordered_json j;
+  j["output"] = std::string(ToString(r.output));
+  j["method"] = std::string(ToString(r.method));
+  ordered_json params = ordered_json::object();
   for (std::size_t i : r.ranking()) {
-    s += (first ? "" : ", ") + json_string(r.parameters[i].key) + ": {";
-    first = false;
+    ordered_json p;
     if (r.method == SensitivityMethod::Sobol) {
-      s += "\"S1\": " + json_number(r.sobol.S1[i]) + ", \"S1_conf\": " + json_number(r.sobol.S1_conf[i]) +
-           ", \"ST\": " + json_number(r.sobol.ST[i]) + ", \"ST_conf\": " + json_number(r.sobol.ST_conf[i]);
+      p["S1"] = num(r.sobol.S1[i]);
+      p["S1_conf"] = num(r.sobol.S1_conf[i]);
+      p["ST"] = num(r.sobol.ST[i]);
+      p["ST_conf"] = num(r.sobol.ST_conf[i]);
     } else {
-      s += "\"mu_star\": " + json_number(r.morris.mu_star[i]) + ", \"mu_star_conf\": " +
-           json_number(r.morris.mu_star_conf[i]) + ", \"mu\": " + json_number(r.morris.mu[i]) +
-           ", \"sigma\": " + json_number(r.morris.sigma[i]);
+      p["mu_star"] = num(r.morris.mu_star[i]);
+      p["mu_star_conf"] = num(r.morris.mu_star_conf[i]);
+      p["mu"] = num(r.morris.mu[i]);
+      p["sigma"] = num(r.morris.sigma[i]);
     }
-    s += ", \"lower\": " + json_number(r.parameters[i].lower) + ", \"upper\": " + json_number(r.parameters[i].upper) + "}";
+    p["lower"] = r.parameters[i].lower;
+    p["upper"] = r.parameters[i].upper;
+    params[r.parameters[i].key] = p;
   }
-  s += "}, \"evaluations\": " + std::to_string(r.evaluations);
-  s += ", \"feasible_fraction\": " + json_number(r.feasible_fraction) + "}";
-  return s;
+  j["parameters"] = params;
+  j["evaluations"] = r.evaluations;
+  j["feasible_fraction"] = num(r.feasible_fraction);
+  return j.dump();
 }
 
 void run(const SensitivityCliOptions& o) {

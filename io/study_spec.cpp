@@ -198,11 +198,11 @@ PointList read_points_csv(const std::string& path) {
 namespace study {
 namespace {
 
-constexpr std::array<std::string_view, 11> kKeys = {
+constexpr std::array<std::string_view, 12> kKeys = {
     "sweep.sampling",         "sweep.points",         "sweep.zip",
     "sensitivity.method",     "sensitivity.n",        "sensitivity.seed",
     "sensitivity.bootstrap",  "sensitivity.parameters", "sensitivity.output",
-    "sensitivity.levels",     "sensitivity.confidence",
+    "sensitivity.levels",     "sensitivity.confidence", "sensitivity.scramble",
 };
 
 std::string got(const toml::node& n) {
@@ -423,6 +423,8 @@ void apply_sensitivity(const P& p, const std::string& key, const toml::node& n, 
   } else if (key == "sensitivity.levels") {
     s.levels = int(std::min<std::int64_t>(p.integer(n, key, 2), 1000));
     if (s.levels % 2) p.fail(n, key, "expected an even number of levels, got " + std::to_string(s.levels));
+  } else if (key == "sensitivity.scramble") {
+    s.scramble = p.word(n, key, &StringToSobolScramble, SobolScrambleWords());
   } else if (key == "sensitivity.output") {
     s.output = p.word(n, key, &StringToSensitivityOutput, SensitivityOutputWords());
   } else if (key == "sensitivity.parameters") {

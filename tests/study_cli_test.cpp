@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 
@@ -83,12 +84,19 @@ TEST_F(StudyCli, SensitivityJsonShapeAndThreadIndependence) {
   const auto two = run_pipewalker(dir, "sensitivity '" + job + "' --json -j 2 -q -o '" + path("b.h5") + "'");
   ASSERT_EQ(two.code, 0) << two.err;
   EXPECT_EQ(one.out, two.out);
-  EXPECT_HAS(one.out, "\"output\": \"V\"");
-  for (const char* key : {"\"robot.l2\": {\"S1\": ", "\"gait.s\": {\"S1\": ", "\"gait.x2\": {\"S1\": ", "\"S1_conf\": ",
-                          "\"ST\": ", "\"ST_conf\": "})
-    EXPECT_HAS(one.out, key);
-  EXPECT_EQ(pw_test::json_value(one.out, "evaluations"), 64 * 5);
-  const double f = pw_test::json_value(one.out, "feasible_fraction");
+  const auto j = nlohmann::ordered_json::parse(one.out);  // keeps the printed order
+  EXPECT_EQ(j["output"], "V");
+  ASSERT_EQ(j["parameters"].size(), 3u);
+  for (const char* key : {"robot.l2", "gait.s", "gait.x2"})
+    for (const char* field : {"S1", "S1_conf", "ST", "ST_conf"}) EXPECT_TRUE(j["parameters"][key][field].is_number()) << key << field;
+  // Ranked by ST, largest first (ordered as printed).
+  double last = 2;
+  for (const auto& [key, v] : j["parameters"].items()) {
+    EXPECT_LE(v["ST"].get<double>(), last) << key;
+    last = v["ST"].get<double>();
+  }
+  EXPECT_EQ(j["evaluations"], 64 * 5);
+  const double f = j["feasible_fraction"].get<double>();
   EXPECT_GT(f, 0.1);
   EXPECT_LT(f, 0.9);
   // The table: a header and one row per parameter, ranked by ST.
