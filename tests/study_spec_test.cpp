@@ -235,3 +235,26 @@ parameters = [ { key = "robot.l2", lower = 0.12, upper = 0.2 }, { key = "pipe.ro
 
 }  // namespace
 }  // namespace pw
+
+namespace pw {
+namespace {
+
+TEST(StudySpec, StudySettingsAreInTheFingerprint) {
+  const std::string base = "[sensitivity]\nn = 64\nparameters = [ { key = \"gait.s\", lower = 0.1, upper = 0.2 } ]\n";
+  const auto fp = job_fingerprint(parse_job(base, "a.toml"));
+  EXPECT_EQ(job_fingerprint(parse_job("# a comment\n" + base, "b.toml")), fp);
+  EXPECT_NE(job_fingerprint(parse_job(base, "a.toml", {"sensitivity.n=128"})), fp);
+  EXPECT_NE(job_fingerprint(parse_job(base, "a.toml", {"sensitivity.seed=1"})), fp);
+  EXPECT_NE(job_fingerprint(parse_job(base, "a.toml", {"sensitivity.parameters=[{key=\"gait.s\",lower=0.1,upper=0.3}]"})), fp);
+  const std::string sampled =
+      "[sweep]\nsampling = { method = \"lhs\", n = 8, seed = 1 }\naxes = [ { key = \"gait.s\", lower = 0.1, upper = 0.2 } ]\n";
+  const auto fs = job_fingerprint(parse_job(sampled, "s.toml"));
+  EXPECT_NE(job_fingerprint(parse_job(sampled, "s.toml", {"sweep.sampling={method=\"lhs\",n=8,seed=2}"})), fs);
+  EXPECT_NE(job_fingerprint(parse_job(sampled, "s.toml", {"sweep.sampling={method=\"random\",n=8,seed=1}"})), fs);
+  const std::string zipped = "[sweep]\nzip = [ { key = \"robot.l1\", values = [0.17, 0.18] }, { key = \"robot.l2\", values = [0.15, 0.16] } ]\n";
+  EXPECT_NE(job_fingerprint(parse_job(zipped, "z.toml")),
+            job_fingerprint(parse_job(zipped, "z.toml", {"sweep.zip=[{key=\"robot.l1\",values=[0.17,0.18]},{key=\"robot.l2\",values=[0.15,0.17]}]"})));
+}
+
+}  // namespace
+}  // namespace pw
