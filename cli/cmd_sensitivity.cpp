@@ -2,7 +2,12 @@
 //                       [--set KEY=VALUE]... — global sensitivity of V over the job's
 // [sensitivity] parameters: Sobol indices (Saltelli sampling; S1 Saltelli 2010, ST Jansen 1999)
 // or Morris elementary effects, with bootstrap confidence intervals.
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
+#include <csignal>
+#include <tuple>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -13,6 +18,7 @@
 
 #include "cli/commands.hpp"
 #include "io/job.hpp"
+#include "sweep/run.hpp"
 #include "sweep/sensitivity_run.hpp"
 #include "sweep/sensitivity_study.hpp"
 
@@ -22,9 +28,27 @@ namespace {
 struct SensitivityCliOptions {
   std::string job, output;
   std::vector<std::string> sets;
+  std::string shard;
   int threads = 0;
   bool json = false, resume = false, force = false, quiet = false;
 };
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};  // the first stopping signal, for the exit code 128 + signal
+
+extern "C" void on_sensitivity_signal(int sig) {
+  if (g_stop.load()) _exit(128 + sig);  // second signal: stop now (finished chunks are on disk)
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+void install_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sensitivity_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 // {"output", "method", "parameters": {KEY: {S1, S1_conf, ST, ST_conf | mu_star, ...}} ranked,
 // "evaluations", "feasible_fraction"} (nlohmann-json: shortest round-trip numbers, NaN as null).
@@ -59,16 +83,35 @@ std::string json_result(const SensitivityResult& r) {
 }
 
 void run(const SensitivityCliOptions& o) {
-  const Job job = load_job(o.job, o.sets);
-  SensitivityRunOptions opt;
+  SweepOptions opt;
   opt.output = o.output;
   opt.threads = o.threads;
   opt.resume = o.resume;
   opt.force = o.force;
   opt.quiet = o.quiet;
+  if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
+  opt.validate();
+  const Job job = load_job(o.job, o.sets);
+  refuse_overrides_of_axes(job);
+  opt.stop = &g_stop;
+  install_handlers();
   const SensitivityRun run = run_sensitivity(job, opt);
-  if (run.interrupted) {
-    set_exit_code(130);
+  const SweepSummary& s = run.sweep;
+  if (s.interrupted) {
+    std::fprintf(stderr,
+                 "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
+                 "  continue with: pipewalker sensitivity %s --resume\n",
+                 static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
+                 chunk_directory(s.output).c_str(), o.job.c_str());
+    const int sig = g_signal.load();
+    set_exit_code(128 + (sig > 0 ? sig : SIGINT));
+    return;
+  }
+  if (!o.quiet && (s.computed > 0 || s.skipped > 0)) std::fprintf(stderr, "%s\n", summary_line(s).c_str());
+  if (!run.have_result) {  // a shard
+    std::printf("wrote %s (shard %s; merge the shards with pipewalker merge, then read the indices with "
+                "pipewalker sensitivity %s -o MERGED.h5 --resume)\n",
+                s.output.c_str(), o.shard.c_str(), o.job.c_str());
     return;
   }
   const SensitivityResult& r = run.result;
@@ -80,7 +123,7 @@ void run(const SensitivityCliOptions& o) {
               r.method == SensitivityMethod::Sobol ? "Sobol" : "Morris", std::string(ToString(r.output)).c_str(),
               r.parameters.size(), static_cast<unsigned long long>(r.evaluations), 100 * r.feasible_fraction);
   std::printf("%s", sensitivity_table(r).c_str());
-  if (!run.output.empty()) std::printf("wrote %s\n", run.output.c_str());
+  std::printf("wrote %s\n", s.output.c_str());
 }
 
 const CommandRegistration registration(35, "sensitivity", [](CLI::App& app) {
@@ -95,6 +138,8 @@ const CommandRegistration registration(35, "sensitivity", [](CLI::App& app) {
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run of this job, reusing its finished chunks");
   cmd->add_flag("--force", o->force, "Overwrite an existing output / discard an interrupted run");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary on stderr");
+  cmd->add_option("--shard", o->shard, "Compute only shard K of N (merge the shards with pipewalker merge)")
+      ->type_name("K/N");
   cmd->add_option("--set", o->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <hdf5.h>
+#include "io/hdf5.hpp"
 
 namespace pw {
 

@@ -63,6 +63,12 @@ std::vector<std::string> split_lines(const std::string& s) {
   return out;
 }
 
+}  // namespace
+
+bool is_index_coordinate(std::string_view key) { return key == "design" || key == "zip"; }
+
+namespace {
+
 std::vector<std::string> axis_keys(const SweepMeta& m) {
   std::vector<std::string> keys;
   for (const auto& a : m.axes) keys.push_back(a.key);
@@ -87,6 +93,7 @@ void meta_attributes(hid_t root, const SweepMeta& m, const SweepPart& part) {
   h5::set_attr<std::int32_t>(root, "n_samples", m.n_samples);
   h5::set_attr<double>(root, "v_max", m.v_max);
   h5::set_attr(root, "shard", part.text());
+  for (const auto& [name, value] : m.attributes) h5::set_attr(root, name.c_str(), value);
 }
 
 void timing_attributes(hid_t root, const SweepTiming& t) {
@@ -127,7 +134,16 @@ SweepMeta read_meta(hid_t f, SweepPart& part) {
   part = *p;
   std::uint64_t n = 1;
   for (const auto& key : split_lines(need_s("axes"))) {
-    m.axes.push_back({key, h5::read_all<double>(f, key)});
+    if (key == "design") {  // a point-by-point set's index: 0..n-1 (a partial file's `design` holds its rows)
+      std::vector<double> idx(m.n_designs);
+      for (std::uint64_t i = 0; i < m.n_designs; ++i) idx[i] = double(i);
+      m.axes.push_back({key, std::move(idx)});
+    } else if (is_index_coordinate(key)) {
+      const auto v = h5::read_all<std::int64_t>(f, key);
+      m.axes.push_back({key, std::vector<double>(v.begin(), v.end())});
+    } else {
+      m.axes.push_back({key, h5::read_all<double>(f, key)});
+    }
     n *= m.axes.back().values.size();
   }
   if (m.axes.empty()) throw std::runtime_error("no axes");
@@ -137,15 +153,44 @@ SweepMeta read_meta(hid_t f, SweepPart& part) {
   return m;
 }
 
-// Axis coordinates as dimension scales; returns their handles in order.
-std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m) {
+// Axis coordinates as dimension scales; returns their handles in order. Partial files leave out
+// `design` (their own `design` is the rows' index). Final files also get the coordinate
+// variables, attached to their index coordinate (CF: listed in each field's `coordinates`).
+std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partial = false) {
   std::vector<Handle> scales;
   for (const auto& a : m.axes) {
+    if (is_index_coordinate(a.key)) {
+      if (partial && a.key == "design") continue;
+      std::vector<std::int64_t> idx(a.values.begin(), a.values.end());
+      scales.push_back(h5::write_coordinate<std::int64_t>(
+          loc, a.key, idx, "1",
+          a.key == "design" ? "index of the design (rows of the sampled set or point list)"
+                            : "index along the zipped axes (entry k of every zipped key)"));
+      continue;
+    }
     const ParameterSpec* p = find_parameter(a.key);
     scales.push_back(h5::write_coordinate<double>(loc, a.key, a.values, p ? p->unit : "1",
                                                   p ? p->description : std::string_view(a.key)));
   }
+  if (partial) return scales;
+  for (const auto& v : m.variables) {
+    std::size_t k = 0;
+    while (k < m.axes.size() && m.axes[k].key != v.over) ++k;
+    if (k == m.axes.size() || m.axes[k].values.size() != v.values.size())
+      throw std::logic_error("coordinate variable " + v.key + " is not over a coordinate of the sweep");
+    const ParameterSpec* p = find_parameter(v.key);
+    Handle d = h5::write_dataset<double>(loc, v.key, {hsize_t(v.values.size())}, v.values.data(), p ? p->unit : "1",
+                                         p ? p->description : std::string_view(v.key));
+    h5::attach(d, scales[k], 0);
+  }
   return scales;
+}
+
+// CF `coordinates` of the per-design fields: the coordinate variables' keys.
+std::string coordinate_variables(const SweepMeta& m) {
+  std::string s;
+  for (const auto& v : m.variables) s += (s.empty() ? "" : " ") + v.key;
+  return s;
 }
 
 // ---- the per-design datasets, from PW_DESIGN_FIELDS -------------------------------------------
@@ -394,7 +439,7 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
       h5::set_attr<std::int32_t>(file, "shard_index", part.shard_index);
       h5::set_attr<std::int32_t>(file, "shard_count", part.shard_count);
     }
-    write_axis_scales(file, meta);
+    write_axis_scales(file, meta, true);
     Handle cds = h5::write_coordinate<std::uint64_t>(file, "chunk", chunks, "1", "chunks of the sweep held by this file");
     I.design = h5::create_dataset<std::int64_t>(file, "design", {hsize_t(n_rows)});
     h5::describe(I.design, "1", "index of each row's design in the sweep (C order over the coordinates)");
@@ -642,6 +687,8 @@ SweepFileWriter::SweepFileWriter(hid_t file, const Job& job, const SweepMeta& me
     std::vector<hid_t> ids;
     for (const auto& s : scales) ids.push_back(s);
     impl_->fields.attach(ids);
+    if (const std::string cv = coordinate_variables(meta); !cv.empty())
+      for (const auto& d : impl_->fields.ds) h5::set_attr(d, "coordinates", cv);
   } catch (...) {
     delete impl_;
     throw;

@@ -36,6 +36,18 @@ struct AxisColumn {
   std::vector<double> values;
 };
 
+// Coordinates named `design` or `zip` are index coordinates (0..n-1, written as int64): `design`
+// is the one dimension of a sampled set or point list, `zip` the grid dimension of zipped axes.
+bool is_index_coordinate(std::string_view key);
+
+// A variable over one index coordinate: each varied key of a sampled set / point list over
+// `design`, each zipped key over `zip`; the exact doubles the designs were evaluated with.
+struct CoordinateVariable {
+  std::string key;             // parameter key, e.g. "gait.s"
+  std::string over;            // "design" or "zip"
+  std::vector<double> values;  // one per entry of `over`
+};
+
 // What every sweep file (final, partial) records about its job and design set.
 struct SweepMeta {
   std::uint64_t fingerprint = 0;
@@ -46,6 +58,9 @@ struct SweepMeta {
   int best = 0;                  // K of "best"
   int n_samples = 0;             // rows of a stored step (solver.samples + 1)
   double v_max = 0.0;            // largest solver.v_max of any design: bound for V, V_exact
+  // Beyond the grid (final files only; partial files rebuild them from the job):
+  std::vector<CoordinateVariable> variables;
+  std::vector<std::pair<std::string, std::string>> attributes;  // extra root attributes (design_set, ...)
 };
 
 std::string fingerprint_hex(std::uint64_t fingerprint);  // 16 hex digits

@@ -10,12 +10,73 @@ std::vector<AxisColumn> GridDesignSet::coordinates() const {
   return c;
 }
 
+std::vector<CoordinateVariable> GridDesignSet::variables() const {
+  std::vector<CoordinateVariable> v;
+  for (const auto& z : grid_.zipped()) v.push_back({z.key, "zip", z.values});
+  return v;
+}
+
 double GridDesignSet::v_max() const {
   double v = base_.solver.v_max;
   for (const auto& a : grid_.axes())
     if (a.key == "solver.v_max")
       for (double x : a.values) v = std::max(v, x);
+  for (const auto& z : grid_.zipped())
+    if (z.key == "solver.v_max")
+      for (double x : z.values) v = std::max(v, x);
   return v;
+}
+
+std::vector<AxisColumn> PointDesignSet::coordinates() const {
+  std::vector<double> index(points_.size());
+  for (std::uint64_t i = 0; i < points_.size(); ++i) index[i] = double(i);
+  return {{"design", std::move(index)}};
+}
+
+double PointDesignSet::v_max() const {
+  double v = base_.solver.v_max;
+  for (std::size_t k = 0; k < points_.rank(); ++k)
+    if (points_.keys[k] == "solver.v_max")
+      for (std::uint64_t i = 0; i < points_.size(); ++i) v = std::max(v, points_.value(i, k));
+  return v;
+}
+
+std::vector<CoordinateVariable> PointDesignSet::variables() const {
+  std::vector<CoordinateVariable> out;
+  const std::size_t k = points_.rank();
+  for (std::size_t j = 0; j < k; ++j) {
+    CoordinateVariable v{points_.keys[j], "design", std::vector<double>(points_.size())};
+    for (std::uint64_t i = 0; i < points_.size(); ++i) v.values[i] = points_.value(i, j);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+std::unique_ptr<DesignSet> make_design_set(const Job& job) {
+  const SweepSpec& sw = job.sweep;
+  if (sw.sampling) {
+    const SamplingSpec& s = *sw.sampling;
+    return std::make_unique<PointDesignSet>(
+        job.design, sweep_points(sw, job.path),
+        std::vector<std::pair<std::string, std::string>>{{"design_set", "sampling"},
+                                                         {"sampling_method", std::string(ToString(s.method))},
+                                                         {"sampling_seed", std::to_string(s.seed)},
+                                                         {"sampling_scramble", std::string(ToString(s.scramble))}});
+  }
+  if (sw.points)
+    return std::make_unique<PointDesignSet>(
+        job.design, sweep_points(sw, job.path),
+        std::vector<std::pair<std::string, std::string>>{{"design_set", "points"}, {"points_source", sw.points->source}});
+  if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw));
+  if (job.sensitivity.present) {
+    const SensitivitySpec& s = job.sensitivity;
+    return std::make_unique<PointDesignSet>(
+        job.design, sensitivity_points(s),
+        std::vector<std::pair<std::string, std::string>>{{"design_set", "sensitivity"},
+                                                         {"sensitivity_method", std::string(ToString(s.method))}});
+  }
+  throw InputError(job.path + ": no [sweep] axes: nothing to sweep (expected [sweep] axes = [{ key = ..., values = [...] }, ...], "
+                   "sampling = { ... } with axes { key, lower, upper }, points = ..., or a [sensitivity] table)");
 }
 
 }  // namespace pw

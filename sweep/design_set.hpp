@@ -8,11 +8,14 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/design.hpp"
 #include "io/sweep_file.hpp"
+#include "sweep/design_points.hpp"
 #include "sweep/grid.hpp"
 
 namespace pw {
@@ -30,6 +33,10 @@ class DesignSet {
   virtual double v_max() const = 0;
   // True when the set varies `key` (or an element of the array it names).
   virtual bool varies(std::string_view key) const = 0;
+  // Variables over an index coordinate (`design`, `zip`): the exact values designs take.
+  virtual std::vector<CoordinateVariable> variables() const { return {}; }
+  // Extra root attributes describing the set (design_set, sampling_method, ...).
+  virtual std::vector<std::pair<std::string, std::string>> attributes() const { return {}; }
 };
 
 // The full-factorial grid of the job's [sweep] axes over the job's design.
@@ -41,11 +48,37 @@ class GridDesignSet final : public DesignSet {
   std::vector<AxisColumn> coordinates() const override;
   double v_max() const override;
   bool varies(std::string_view key) const override { return grid_.sweeps(key); }
+  std::vector<CoordinateVariable> variables() const override;
   const SweepGrid& grid() const { return grid_; }
 
  private:
   Design base_;
   SweepGrid grid_;
 };
+
+// Designs given point by point (sweep/design_points.hpp): a sampled set, a point list or a
+// sensitivity study's designs. One coordinate `design` (0..n-1), each varied key a variable.
+class PointDesignSet final : public DesignSet {
+ public:
+  PointDesignSet(const Design& base, PointSet points, std::vector<std::pair<std::string, std::string>> attributes)
+      : base_(base), points_(std::move(points)), attributes_(std::move(attributes)) {}
+  std::uint64_t count() const override { return points_.size(); }
+  Design design_at(std::uint64_t index) const override { return pw::design_at(base_, points_, index); }
+  std::vector<AxisColumn> coordinates() const override;
+  double v_max() const override;
+  bool varies(std::string_view key) const override { return points_.varies(key); }
+  std::vector<CoordinateVariable> variables() const override;
+  std::vector<std::pair<std::string, std::string>> attributes() const override { return attributes_; }
+  const PointSet& points() const { return points_; }
+
+ private:
+  Design base_;
+  PointSet points_;
+  std::vector<std::pair<std::string, std::string>> attributes_;
+};
+
+// The design set of a job: its [sweep] grid (with zip), sampled set or point list, or without
+// [sweep] the designs of its [sensitivity] study. Throws InputError when there is none.
+std::unique_ptr<DesignSet> make_design_set(const Job& job);
 
 }  // namespace pw

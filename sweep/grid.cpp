@@ -30,7 +30,7 @@ std::string fmt(double v) {
 }  // namespace
 
 SweepGrid::SweepGrid(const SweepSpec& spec) {
-  if (spec.axes.empty()) throw InputError("[sweep]: no axes given");
+  if (spec.axes.empty() && spec.zip.empty()) throw InputError("[sweep]: no axes given");
   for (const auto& a : spec.axes) {
     const ParameterSpec* p = find_parameter(a.key);
     if (!p) throw InputError("[sweep] axis \"" + a.key + "\": unknown parameter key");
@@ -52,6 +52,29 @@ SweepGrid::SweepGrid(const SweepSpec& spec) {
       throw InputError("[sweep]: grid too large");
     size_ *= n;
     shape_.push_back(n);
+  }
+  // Zipped axes: one more dimension `zip` (last, fastest); entry k sets value k of every member.
+  if (!spec.zip.empty()) {
+    const std::size_t m = spec.zip.front().values.size();
+    for (const auto& a : spec.zip) {
+      const ParameterSpec* p = find_parameter(a.key);
+      if (!p) throw InputError("[sweep] zip \"" + a.key + "\": unknown parameter key");
+      if (a.values.size() != m || m == 0)
+        throw InputError("[sweep] zip \"" + a.key + "\": zipped axes need the same number of values (" + std::to_string(m) + ")");
+      for (const auto& prev : axes_)
+        if (overlaps(prev.key, a.key)) throw InputError("[sweep] zip \"" + a.key + "\" overlaps axis \"" + prev.key + "\"");
+      for (const auto& prev : zip_)
+        if (overlaps(prev.key, a.key)) throw InputError("[sweep] zip \"" + a.key + "\" overlaps zipped \"" + prev.key + "\"");
+      for (double v : a.values)
+        if (auto why = check_value(*p, v)) throw InputError("[sweep] zip \"" + a.key + "\": value " + fmt(v) + " " + *why);
+      zip_.push_back({a.key, p, a.values});
+    }
+    std::vector<double> index(m);
+    for (std::size_t k = 0; k < m; ++k) index[k] = double(k);
+    axes_.push_back({"zip", nullptr, std::move(index)});
+    if (size_ > std::numeric_limits<std::uint64_t>::max() / m / 64) throw InputError("[sweep]: grid too large");
+    size_ *= m;
+    shape_.push_back(m);
   }
   strides_.assign(shape_.size(), 1);
   for (std::size_t k = shape_.size(); k-- > 1;) strides_[k - 1] = strides_[k] * shape_[k];
@@ -78,13 +101,19 @@ std::uint64_t SweepGrid::ravel(std::span<const std::uint64_t> index) const {
 
 void SweepGrid::apply(Design& design, std::uint64_t linear) const {
   for (std::size_t k = 0; k < shape_.size(); ++k) {
-    axes_[k].spec->set(design, axes_[k].values[linear / strides_[k]]);
+    const std::uint64_t i = linear / strides_[k];
+    if (axes_[k].spec) {
+      axes_[k].spec->set(design, axes_[k].values[i]);
+    } else {  // the zip dimension
+      for (const auto& z : zip_) z.spec->set(design, z.values[i]);
+    }
     linear %= strides_[k];
   }
 }
 
 bool SweepGrid::sweeps(std::string_view key) const {
-  return std::any_of(axes_.begin(), axes_.end(), [&](const GridAxis& a) { return overlaps(a.key, key); });
+  return std::any_of(axes_.begin(), axes_.end(), [&](const GridAxis& a) { return a.spec && overlaps(a.key, key); }) ||
+         std::any_of(zip_.begin(), zip_.end(), [&](const GridAxis& a) { return overlaps(a.key, key); });
 }
 
 Design design_at(const Design& base, const SweepGrid& grid, std::uint64_t linear) {

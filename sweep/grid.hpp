@@ -28,7 +28,10 @@ class SweepGrid {
   // Throws InputError.
   explicit SweepGrid(const SweepSpec& spec);
 
+  // The grid's dimensions; with [sweep] zip the last is `zip` (spec nullptr, values 0..m-1).
   const std::vector<GridAxis>& axes() const { return axes_; }
+  // The zipped axes (entry k of the `zip` dimension sets value k of each); empty without zip.
+  const std::vector<GridAxis>& zipped() const { return zip_; }
   std::size_t rank() const { return axes_.size(); }
   const std::vector<std::uint64_t>& shape() const { return shape_; }
   std::uint64_t size() const { return size_; }
@@ -46,6 +49,7 @@ class SweepGrid {
 
  private:
   std::vector<GridAxis> axes_;
+  std::vector<GridAxis> zip_;
   std::vector<std::uint64_t> shape_;
   std::vector<std::uint64_t> strides_;
   std::uint64_t size_ = 1;

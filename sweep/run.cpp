@@ -33,6 +33,7 @@
 #include "io/sweep_file.hpp"
 #include "sweep/design_set.hpp"
 #include "sweep/progress.hpp"
+#include "sweep/sensitivity_study.hpp"
 
 namespace pw {
 namespace fs = std::filesystem;
@@ -62,6 +63,8 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   m.best = job.output.trajectories == TrajectoryOutput::Best ? job.output.best : 0;
   m.n_samples = job.design.solver.samples + 1;
   m.v_max = set.v_max();
+  m.variables = set.variables();
+  m.attributes = set.attributes();
   return m;
 }
 
@@ -323,10 +326,17 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
 }
 
 // Writes the final sweep file from every chunk in `src`: copies, never recomputes.
-void assemble_final(const std::string& out, const Job& job, const SweepMeta& meta, ChunkSource& src,
-                    SweepTiming timing, double t_start_write, const std::atomic<bool>* stop) {
+// A sensitivity study's designs (design_set "sensitivity") also get the /sensitivity group,
+// analysed from the statuses and V as they are copied; when the analysis fails (an output without
+// variance) the file is written without it and the reason returned.
+std::string assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
+                           ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop) {
   const ChunkPlan plan = plan_of(meta);
   const auto traj = job.output.trajectories;
+  const auto* study = job.sensitivity.present && !job.sweep.present() ? dynamic_cast<const PointDesignSet*>(&set) : nullptr;
+  std::vector<std::int8_t> status;
+  std::vector<double> V;
+  std::string analysis_error;
   write_file_atomically(out, true, [&](hid_t f) {
     SweepFileWriter w(f, job, meta);
     if (traj == TrajectoryOutput::All) {
@@ -341,6 +351,10 @@ void assemble_final(const std::string& out, const Job& job, const SweepMeta& met
       if (stop && stop->load()) throw Stopped{};
       src.read(c, r);
       w.write(plan.begin(c), r.columns);
+      if (study) {
+        status.insert(status.end(), r.columns.status.begin(), r.columns.status.end());
+        V.insert(V.end(), r.columns.V.begin(), r.columns.V.end());
+      }
       if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
       if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
     }
@@ -348,10 +362,19 @@ void assemble_final(const std::string& out, const Job& job, const SweepMeta& met
       w.begin_steps(best.count());
       w.write_steps(best);
     }
+    if (study) {
+      try {
+        const SensitivityResult res = analyse_sensitivity(job.sensitivity, study->points(), status, V);
+        write_sensitivity_group(f, to_table(job.sensitivity, res));
+      } catch (const InputError& e) {
+        analysis_error = e.what();
+      }
+    }
     timing.write_seconds += now_seconds() - t_start_write;
     timing.run_seconds += now_seconds() - t_start_write;
     w.finish(timing);
   });
+  return analysis_error;
 }
 
 // Writes a shard file holding `chunks` from `src`.
@@ -427,6 +450,17 @@ std::string default_sweep_output(const Job& job, int k, int n) {
 }
 
 std::string chunk_directory(const std::string& output) { return output + ".chunks"; }
+
+std::unique_ptr<DesignSet> check_sweep_design_set(const Job& job) {
+  std::unique_ptr<DesignSet> set = make_design_set(job);
+  if (job.output.trajectories != TrajectoryOutput::None && set->varies("solver.samples"))
+    throw InputError(job.path + ": [output] trajectories = \"" + trajectories_name(job.output.trajectories) +
+                     "\" needs one sample count: do not vary solver.samples");
+  if (job.output.trajectories == TrajectoryOutput::Best && job.output.best < 1)
+    throw InputError(job.path + ": [output] best: expected an integer >= 1");
+  if (set->count() == 0) throw InputError(job.path + ": [sweep]: no designs");
+  return set;
+}
 
 SweepGrid check_sweep_job(const Job& job) {
   if (!job.sweep.present())
@@ -637,7 +671,8 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
 SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const double t_run = now_seconds();
   opt.validate();
-  const GridDesignSet set(job.design, check_sweep_job(job));
+  const std::unique_ptr<DesignSet> set_ptr = check_sweep_design_set(job);
+  const DesignSet& set = *set_ptr;
   const RunPlan r = plan_run(job, set, opt);
   SweepSummary sum;
   sum.output = r.out;
@@ -677,7 +712,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   timing.designs_per_second = total_compute > 0 ? double(sum.n_designs) / total_compute : 0.0;
   try {
     if (r.part.whole())
-      assemble_final(r.out, job, r.meta, src, timing, t_write, opt.stop);
+      sum.analysis_error = assemble_final(r.out, job, set, r.meta, src, timing, t_write, opt.stop);
     else
       assemble_shard(r.out, job, r.meta, r.part, r.chunks, src, timing, t_write, opt.stop);
   } catch (const Stopped&) {  // chunks kept: --resume assembles again
@@ -780,8 +815,8 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   const Job job = parse_job(first.job_text, first.job_path, split_overrides(first.job_overrides));
   if (job_fingerprint(job) != first.meta.fingerprint)
     throw InputError("'" + opt.shards[0] + "': stored job does not reproduce its fingerprint");
-  const GridDesignSet set(job.design, check_sweep_job(job));
-  const SweepMeta meta = make_meta(job, set);
+  const std::unique_ptr<DesignSet> set = check_sweep_design_set(job);
+  const SweepMeta meta = make_meta(job, *set);
   const ChunkPlan plan = plan_of(meta);
   if (meta.n_chunks != first.meta.n_chunks || meta.chunk_size != first.meta.chunk_size)
     throw InputError("'" + opt.shards[0] + "' was cut into chunks differently (another pipewalker version?)");
@@ -810,7 +845,7 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   timing.designs_per_second = timing.compute_seconds > 0 ? double(meta.n_designs) / timing.compute_seconds : 0.0;
   // Every shard's data is verified as it is copied: a damaged shard refuses the merge (exit 2).
   try {
-    assemble_final(opt.output, job, meta, src, timing, t_write, nullptr);
+    sum.analysis_error = assemble_final(opt.output, job, *set, meta, src, timing, t_write, nullptr);
   } catch (const DamagedFile& e) {
     throw InputError(std::string("merge refused: ") + e.what());
   }

@@ -8,10 +8,12 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "io/job.hpp"
+#include "sweep/design_set.hpp"
 #include "sweep/grid.hpp"
 
 namespace pw {
@@ -53,10 +55,13 @@ struct SweepSummary {
   double designs_per_second = 0.0;    // computed / compute_seconds
   int threads = 1;
   bool interrupted = false;           // stopped early; resume with --resume
+  std::string analysis_error;         // a [sensitivity] study whose indices could not be computed (file written without them)
 };
 
 // Checks the job for a sweep (axes, trajectory output), throws InputError before any work.
 SweepGrid check_sweep_job(const Job& job);
+// The same for any design set (grid with zip, sampled set, point list, [sensitivity] designs).
+std::unique_ptr<DesignSet> check_sweep_design_set(const Job& job);
 
 SweepSummary run_sweep(const Job& job, const SweepOptions& options);
 

@@ -1,31 +1,25 @@
 // pipewalker/sweep/sensitivity_run.hpp — `pipewalker sensitivity`: the [sensitivity] study's
-// designs evaluated on the sweep machinery, then analysed (sweep/sensitivity_study.hpp).
+// designs (Saltelli's or Morris's) evaluated by run_sweep as a design set, so the run is
+// chunked, resumable and shardable like any sweep; the final file carries the /sensitivity
+// group (written at assembly, also by `pipewalker merge`), read back here.
 #pragma once
 
-#include <atomic>
 #include <string>
 
 #include "io/job.hpp"
+#include "sweep/run.hpp"
 #include "sweep/sensitivity_study.hpp"
 
 namespace pw {
 
-struct SensitivityRunOptions {
-  std::string output;   // empty: default_sweep_output(job)
-  int threads = 0;      // 0: all cores
-  bool resume = false, force = false, quiet = false;
-  const std::atomic<bool>* stop = nullptr;
-};
-
 struct SensitivityRun {
   SensitivityResult result;
-  std::string output;        // the file written ("" when none)
-  bool interrupted = false;
-  double compute_seconds = 0, run_seconds = 0;
+  SweepSummary sweep;       // output, designs, timing (interrupted: resume with --resume)
+  bool have_result = false; // false for an interrupted run or a shard
 };
 
-// Throws InputError for a job without [sensitivity] or with a [sweep] table (the study's designs
-// are its own), and for an output without variance.
-SensitivityRun run_sensitivity(const Job& job, const SensitivityRunOptions& options);
+// Throws InputError for a job without [sensitivity], or with a [sweep] table (the study makes
+// its own designs), and when the indices cannot be computed (the file is still written).
+SensitivityRun run_sensitivity(const Job& job, const SweepOptions& options);
 
 }  // namespace pw
