@@ -33,6 +33,6 @@ endif()
 if(TARGET pipewalker AND TARGET pipewalker::sweep)
   pipewalker_add_test(study_cli_tests
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/study_cli_test.cpp
-    LIBS pipewalker::core pipewalker::hdf5 nlohmann_json::nlohmann_json)
+    LIBS pipewalker::core pipewalker::io nlohmann_json::nlohmann_json)
   add_dependencies(study_cli_tests pipewalker)
 endif()
