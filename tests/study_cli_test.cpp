@@ -265,7 +265,11 @@ pid_t start(const std::vector<std::string>& args, const fs::path& err) {
 
 TEST_F(StudyCli, SensitivityResumesAfterKill9AndShardsMergeToTheSameFile) {
   // 4096 base samples x 6 = 24,576 designs in 16 chunks.
-  const std::string job = write("study.toml", std::string(kSmallStudy).replace(std::string(kSmallStudy).find("n = 64"), 6, "n = 4096"));
+  std::string text = kSmallStudy;
+  const auto at = text.find("n = 64\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 6, "n = 4096");
+  const std::string job = write("study.toml", text);
   const auto ref = run_pipewalker(dir, "sensitivity '" + job + "' --json -q -j 2 -o '" + path("ref.h5") + "'");
   ASSERT_EQ(ref.code, 0) << ref.err;
   // kill -9 once the first chunk is on disk, then --resume.
@@ -280,7 +284,9 @@ TEST_F(StudyCli, SensitivityResumesAfterKill9AndShardsMergeToTheSameFile) {
   const bool killed = WIFSIGNALED(status);
   const auto resumed = run_pipewalker(dir, "sensitivity '" + job + "' --json -j 2 --resume -o '" + out + "'");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
-  if (killed) EXPECT_HAS(resumed.err, "reused from an earlier run");
+  if (killed) {
+    EXPECT_HAS(resumed.err, "reused from an earlier run");
+  }
   EXPECT_EQ(resumed.out, ref.out);
   expect_same_datasets(path("ref.h5"), out);
   // A finished file: --resume prints its indices without computing.

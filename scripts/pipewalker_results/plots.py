@@ -502,7 +502,8 @@ def sensitivity(ds, title=None) -> Figure:
     for k, (name, color) in enumerate(((first, "tab:blue"), (second, "tab:orange"))):
         bars = ax.bar(x + (k - 0.5) * width, ds[name].values[order], width, yerr=conf(name), capsize=4,
                       color=color, label=labels[name] + (" (± CI)" if conf(name) is not None else ""))
-        bars.set_gid(name)
+        for patch in bars:
+            patch.set_gid(name)
     ax.set_xticks(x, [axis_label(ds, keys[i]) if keys[i] in ds.variables else _NICE.get(keys[i].split("[")[0], keys[i])
                       for i in order], rotation=15, ha="right")
     ax.axhline(0, color="0.3", lw=0.8)

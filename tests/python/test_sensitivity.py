@@ -70,11 +70,13 @@ class SensitivityFileTest(unittest.TestCase):
         ds = pr.open_sensitivity(OUT)
         fig = pr.sensitivity(ds)
         ax = fig.axes[0]
-        st = [b for b in ax.containers if b.get_label() and "total" in b.get_label()]
-        heights = [p.get_height() for c in ax.containers if getattr(c, "get_gid", lambda: None)() == "ST" for p in c]
+        heights = [p.get_height() for p in ax.patches if p.get_gid() == "ST"]
         order = np.argsort(-ds["ST"].values, kind="stable")
-        np.testing.assert_array_equal(heights, ds["ST"].values[order])
-        self.assertTrue(st)
+        np.testing.assert_array_equal(heights, ds["ST"].values[order])  # ranked by ST
+        s1 = [p.get_height() for p in ax.patches if p.get_gid() == "S1"]
+        np.testing.assert_array_equal(s1, ds["S1"].values[order])
+        # error bars: the intervals' half-widths
+        self.assertEqual(len([c for c in ax.containers if c.__class__.__name__ == "BarContainer"]), 2)
         labels = [t.get_text() for t in ax.get_xticklabels()]
         self.assertEqual(len(labels), 4)
 
