@@ -12,7 +12,11 @@
 namespace pw {
 namespace {
 
-SweepSpec spec(std::vector<SweepAxis> axes) { return SweepSpec{std::move(axes)}; }
+SweepSpec spec(std::vector<SweepAxis> axes) {
+  SweepSpec s;
+  s.axes = std::move(axes);
+  return s;
+}
 
 TEST(SweepGrid, CartesianProductLastAxisFastest) {
   SweepGrid g(spec({{"gait.s", {0.1, 0.2}}, {"gait.x2", {0.01, 0.02, 0.03}}, {"robot.l2", {0.15, 0.17}}}));
