@@ -52,7 +52,7 @@ std::vector<CoordinateVariable> PointDesignSet::variables() const {
   return out;
 }
 
-std::unique_ptr<DesignSet> make_design_set(const Job& job) {
+std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<bool>* stop) {
   const SweepSpec& sw = job.sweep;
   if (sw.sampling) {
     const SamplingSpec& s = *sw.sampling;
@@ -67,7 +67,7 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job) {
     return std::make_unique<PointDesignSet>(
         job.design, sweep_points(sw, job.path),
         std::vector<std::pair<std::string, std::string>>{{"design_set", "points"}, {"points_source", sw.points->source}});
-  if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw));
+  if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw, stop));
   if (job.sensitivity.present) {
     const SensitivitySpec& s = job.sensitivity;
     return std::make_unique<PointDesignSet>(

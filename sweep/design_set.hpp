@@ -6,6 +6,7 @@
 // auxiliary variables) plugs in by implementing the same interface.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -79,6 +80,6 @@ class PointDesignSet final : public DesignSet {
 
 // The design set of a job: its [sweep] grid (with zip), sampled set or point list, or without
 // [sweep] the designs of its [sensitivity] study. Throws InputError when there is none.
-std::unique_ptr<DesignSet> make_design_set(const Job& job);
+std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace pw

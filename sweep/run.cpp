@@ -436,8 +436,8 @@ std::string default_sweep_output(const Job& job, int k, int n) {
 
 std::string chunk_directory(const std::string& output) { return output + ".chunks"; }
 
-std::unique_ptr<DesignSet> check_sweep_design_set(const Job& job) {
-  std::unique_ptr<DesignSet> set = make_design_set(job);
+std::unique_ptr<DesignSet> check_sweep_design_set(const Job& job, const std::atomic<bool>* stop) {
+  std::unique_ptr<DesignSet> set = make_design_set(job, stop);
   if (job.output.trajectories != TrajectoryOutput::None && set->varies("solver.samples"))
     throw InputError(job.path + ": [output] trajectories = \"" + trajectories_name(job.output.trajectories) +
                      "\" needs one sample count: do not vary solver.samples");
@@ -447,10 +447,10 @@ std::unique_ptr<DesignSet> check_sweep_design_set(const Job& job) {
   return set;
 }
 
-SweepGrid check_sweep_job(const Job& job) {
+SweepGrid check_sweep_job(const Job& job, const std::atomic<bool>* stop) {
   if (!job.sweep.present())
     throw InputError(job.path + ": no [sweep] axes: nothing to sweep (expected [sweep] axes = [{ key = ..., values = [...] }, ...])");
-  SweepGrid grid(job.sweep);
+  SweepGrid grid(job.sweep, stop);
   if (job.output.trajectories != TrajectoryOutput::None && grid.sweeps("solver.samples"))
     throw InputError(job.path + ": [output] trajectories = \"" + trajectories_name(job.output.trajectories) +
                      "\" needs one sample count: do not sweep solver.samples");
@@ -468,6 +468,10 @@ std::string summary_line(const SweepSummary& s) {
   std::string line = buf;
   if (s.chunk_write_seconds > 0) {
     std::snprintf(buf, sizeof buf, "; chunk files %.3g s, in the background", s.chunk_write_seconds);
+    line += buf;
+  }
+  if (s.prepare_seconds >= 0.0005) {
+    std::snprintf(buf, sizeof buf, "; preparing %.3g s", s.prepare_seconds);
     line += buf;
   }
   if (s.skipped > 0) line += "; " + std::to_string(s.skipped) + " designs reused from an earlier run";
@@ -677,10 +681,18 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
 SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const double t_run = now_seconds();
   opt.validate();
-  const std::unique_ptr<DesignSet> set_ptr = check_sweep_design_set(job);
-  const DesignSet& set = *set_ptr;
-  const RunPlan r = plan_run(job, set, opt);
   SweepSummary sum;
+  std::unique_ptr<DesignSet> prepared;
+  try {  // a 10^7-point axis takes a while to check: the stop flag is honoured meanwhile
+    prepared = check_sweep_design_set(job, opt.stop);
+  } catch (const PreparationStopped&) {
+    sum.interrupted = true;
+    sum.output = opt.output;
+    sum.prepare_seconds = sum.run_seconds = now_seconds() - t_run;
+    return sum;
+  }
+  const DesignSet& set = *prepared;
+  const RunPlan r = plan_run(job, set, opt);
   sum.output = r.out;
 
   if (output_already_done(r, opt, sum)) {
@@ -698,6 +710,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
 
   const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
   sum.threads = threads;
+  sum.prepare_seconds = now_seconds() - t_run;
   const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum);
   sum.chunks_done = src.where.size();
   sum.designs_per_second = sum.compute_seconds > 0 ? double(sum.computed) / sum.compute_seconds : 0.0;
