@@ -89,6 +89,7 @@ std::vector<std::vector<std::string>> long_form(const SweepFileContents& f) {
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> head;
   for (const auto& a : f.axes) head.push_back(a.key);
+  for (const auto& v : f.variables) head.push_back(v.key);
   for (const char* h : {"V", "V_exact", "status", "binding_leg", "binding_joint", "binding_condition", "binding_phase"})
     head.emplace_back(h);
   rows.push_back(head);
@@ -98,6 +99,9 @@ std::vector<std::vector<std::string>> long_form(const SweepFileContents& f) {
   for (std::size_t k = 0; k < c.size(); ++k) {
     std::vector<std::string> r;
     for (std::size_t j = 0; j < d; ++j) r.push_back(num(f.axes[j].values[idx[j]]));
+    for (const auto& v : f.variables)  // the value at the index along its coordinate
+      for (std::size_t j = 0; j < d; ++j)
+        if (f.axes[j].key == v.over) r.push_back(num(v.values[idx[j]]));
     r.push_back(opt(c.V[k]));
     r.push_back(opt(c.V_exact[k]));
     r.push_back(word(status, c.status[k]));
@@ -126,7 +130,18 @@ void run(const ReportOptions& o) {
     return;
   }
   std::vector<std::vector<std::string>> rows;
-  if (d == 1) {
+  if (d == 1 && f.axes[0].key == "design") {  // a sampled set or point list: each design's values
+    std::vector<std::string> head{"design"};
+    for (const auto& v : f.variables) head.push_back(v.key);
+    head.push_back("V");
+    rows.push_back(head);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<std::string> r{std::to_string(i)};
+      for (const auto& v : f.variables) r.push_back(num(v.values[i]));
+      r.push_back(v3(V[i]));
+      rows.push_back(r);
+    }
+  } else if (d == 1) {
     rows.push_back({f.axes[0].key, "V"});
     for (std::size_t i = 0; i < n; ++i) rows.push_back({num(f.axes[0].values[i]), v3(V[i])});
   } else if (d == 2) {

@@ -755,6 +755,20 @@ SweepFileContents read_sweep_file(const std::string& path, const std::string& ro
     fs.open(*f);
     fs.check_length(meta.n_designs);
     fs.read(grid_shape(meta), 0, meta.n_designs, c.columns);
+    // Coordinate variables: named by the fields' CF `coordinates`, each over an index coordinate.
+    const std::string cv = h5::get_attr_string(Handle(h5::open_dataset(*f, "V")), "coordinates").value_or("");
+    for (std::size_t p = 0; p < cv.size();) {
+      std::size_t q = cv.find(' ', p);
+      if (q == std::string::npos) q = cv.size();
+      if (q > p) {
+        CoordinateVariable v{cv.substr(p, q - p), "", h5::read_all<double>(*f, cv.substr(p, q - p))};
+        for (const auto& a : meta.axes)
+          if (is_index_coordinate(a.key) && a.values.size() == v.values.size()) v.over = a.key;
+        if (v.over.empty()) throw std::runtime_error("coordinate variable " + v.key + " is not over design or zip");
+        c.variables.push_back(std::move(v));
+      }
+      p = q + 1;
+    }
   } catch (const h5::H5Error& e) {
     throw DamagedFile(path, e.what());
   } catch (const std::runtime_error& e) {

@@ -182,6 +182,7 @@ struct SweepFileContents {
   std::string kind;
   SweepPart part;
   std::vector<AxisColumn> axes;
+  std::vector<CoordinateVariable> variables;  // sampled sets, point lists, zip: the varied keys
   SweepColumns columns;  // every design, C order
 };
 // Reads and verifies (checksums, domains) a final sweep file; throws InputError / DamagedFile.

@@ -202,6 +202,11 @@ TEST_F(StudyCli, SampledSweepVEqualsSpeedAtTheStoredValues) {
     }
   }
   EXPECT_GT(feasible, 0);
+  // report: one row per design with the values it was evaluated with.
+  const auto rep = run_pipewalker(dir, "report '" + path("s.h5") + "' --csv");
+  ASSERT_EQ(rep.code, 0) << rep.err;
+  EXPECT_EQ(rep.out.rfind("design,robot.l2,gait.s,gait.x2[0],pipe.roll,V,V_exact,status", 0), 0u) << rep.out.substr(0, 200);
+  EXPECT_HAS(rep.out, "\n0," + g17(l2[0]).substr(0, 6));
 }
 
 TEST_F(StudyCli, SampledSweepIdenticalAcrossThreadsShardsAndResume) {
