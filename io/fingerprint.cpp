@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "core/parameters.hpp"
 
@@ -70,6 +71,44 @@ JobFingerprint resolved_fingerprint(const Job& job, int format_version, std::str
     std::string values = "[";
     for (std::size_t k = 0; k < a.values.size(); ++k) values += (k ? ", " : "") + shortest(a.values[k]);
     line(t, "sweep.axes[" + std::to_string(i) + "]", "{ key = " + quoted(a.key) + ", values = " + values + "] }");
+  }
+  // Sweeps beyond the grid, and [sensitivity] (io/study_spec.hpp).
+  auto axis_values = [&](const SweepAxis& a) {
+    std::string values = "[";
+    for (std::size_t k = 0; k < a.values.size(); ++k) values += (k ? ", " : "") + shortest(a.values[k]);
+    return "{ key = " + quoted(a.key) + ", values = " + values + "] }";
+  };
+  auto bounded = [&](const BoundedParameter& b) {
+    return "{ key = " + quoted(b.key) + ", lower = " + shortest(b.lower) + ", upper = " + shortest(b.upper) + " }";
+  };
+  for (std::size_t i = 0; i < job.sweep.zip.size(); ++i)
+    line(t, "sweep.zip[" + std::to_string(i) + "]", axis_values(job.sweep.zip[i]));
+  if (const auto& s = job.sweep.sampling) {
+    line(t, "sweep.sampling", "{ method = " + quoted(ToString(s->method)) + ", n = " + std::to_string(s->n) +
+                                  ", seed = " + std::to_string(s->seed) + ", scramble = " + quoted(ToString(s->scramble)) + " }");
+    for (std::size_t i = 0; i < job.sweep.bounded.size(); ++i)
+      line(t, "sweep.axes[" + std::to_string(i) + "]", bounded(job.sweep.bounded[i]));
+  }
+  if (const auto& p = job.sweep.points) {  // the designs themselves (a CSV lives outside the job text)
+    std::string keys = "[";
+    for (std::size_t k = 0; k < p->keys.size(); ++k) keys += (k ? ", " : "") + quoted(p->keys[k]);
+    std::string values;
+    for (double v : p->values) values += shortest(v) + ",";
+    char hex[20];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fingerprint_hash(values)));
+    line(t, "sweep.points", "{ keys = " + keys + "], n = " + std::to_string(p->size()) + ", values_fnv1a = " + quoted(hex) + " }");
+  }
+  if (const auto& s = job.sensitivity; s.present) {
+    line(t, "sensitivity.method", quoted(ToString(s.method)));
+    line(t, "sensitivity.n", std::to_string(s.n));
+    line(t, "sensitivity.seed", std::to_string(s.seed));
+    line(t, "sensitivity.bootstrap", std::to_string(s.bootstrap));
+    line(t, "sensitivity.confidence", shortest(s.confidence));
+    line(t, "sensitivity.levels", std::to_string(s.levels));
+    line(t, "sensitivity.scramble", quoted(ToString(s.scramble)));
+    line(t, "sensitivity.output", quoted(ToString(s.output)));
+    for (std::size_t i = 0; i < s.parameters.size(); ++i)
+      line(t, "sensitivity.parameters[" + std::to_string(i) + "]", bounded(s.parameters[i]));
   }
   const auto tr = job.output.trajectories;
   line(t, "output.trajectories", quoted(tr == TrajectoryOutput::None ? "none" : tr == TrajectoryOutput::Best ? "best" : "all"));

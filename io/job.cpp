@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <set>
 #include <string_view>
 
@@ -18,6 +19,7 @@
 #include "core/parameters.hpp"
 #include "core/speed_limit.hpp"
 #include "io/fingerprint.hpp"
+#include "io/study_parse.hpp"
 
 namespace pw {
 
@@ -130,6 +132,7 @@ const std::vector<std::string>& known_keys() {
     for (const auto& p : parameter_table())
       if (!has_index(p.key)) add(p.key);
     for (auto s : kSpecialKeys) add(s);
+    for (auto s : study::keys()) add(s);  // [sweep] sampling/points/zip, [sensitivity]
     return k;
   }();
   return keys;
@@ -239,6 +242,7 @@ class JobParser {
     toml::node& v = *doc.get("v");
     if (key.rfind("optimize.", 0) == 0) job_.optimize.present = true;
     if (key.rfind("sweep.", 0) == 0) sweep_seen_ = true;
+    if (key.rfind("sensitivity.", 0) == 0) job_.sensitivity.present = true;
     apply_key(key, v, v.source());
   }
 
@@ -257,9 +261,11 @@ class JobParser {
           find_parameter(ax.key)->set(d, v);
           check_settings(d, job_.path + ": [sweep] " + ax.key + " = " + fmt_num(v));
         }
-    if (sweep_seen_ && job_.sweep.axes.empty())
+    study::finish(study_context(), job_);
+    if (sweep_seen_ && !job_.sweep.present())
       throw InputError(job_.path + ": [sweep]: expected a non-empty 'axes' array of "
-                       "{ key = ..., values = [...] } or { key = ..., from = ..., to = ..., step = ... }");
+                       "{ key = ..., values = [...] } or { key = ..., from = ..., to = ..., step = ... }"
+                       " (or sampling = { ... } with axes { key, lower, upper }, or points = ...)");
     auto& opt = job_.optimize;
     if (opt.present) {
       if (opt.variables.empty())
@@ -294,6 +300,12 @@ class JobParser {
     return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
   }
 
+  // What io/study_spec.cpp needs to name places and find files next to the job.
+  study::Context study_context() const {
+    return {[this](const toml::source_region& r, std::string_view key) { return where(r, key); },
+            std::filesystem::path(job_.path).parent_path().string()};
+  }
+
   // "FILE:LINE:COL: KEY" in a file, "--set KEY" for an override.
   std::string where(const toml::source_region& r, std::string_view key) const {
     if (!set_key_.empty()) {
@@ -325,6 +337,7 @@ class JobParser {
       std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (prefix.empty() && key == "optimize") job_.optimize.present = true;
       if (prefix.empty() && key == "sweep") sweep_seen_ = true;
+      if (prefix.empty() && key == "sensitivity") job_.sensitivity.present = true;
       if (is_known_key(key) || find_parameter(key)) {
         apply_key(key, v, k.source());
       } else if (is_known_table(key)) {
@@ -410,6 +423,8 @@ class JobParser {
       job_.design.solver.mode = choice(n, key, {"exact", "scan"}) == "exact" ? SpeedMode::Exact : SpeedMode::Scan;
     } else if (key == "sweep.axes") {
       apply_axes(n, key);
+    } else if (study::owns_key(key)) {
+      study::apply_key(study_context(), key, n, job_);
     } else if (key.rfind("output.", 0) == 0) {
       apply_output(key, n);
     } else if (key.rfind("optimize.", 0) == 0) {
@@ -541,11 +556,20 @@ class JobParser {
     const auto& arr = array(n, key, "an array of axes { key = ..., values = [...] } or { key = ..., from, to, step }");
     auto& axes = job_.sweep.axes;
     axes.clear();
+    job_.sweep.bounded.clear();
     for (std::size_t i = 0; i < arr.size(); ++i) {
       std::string ak = key + "[" + std::to_string(i) + "]";
       if (!arr[i].is_table()) fail(arr[i], ak, "expected { key = ..., values = [...] } or { key = ..., from, to, step }, " + got(arr[i]));
       const auto& t = *arr[i].as_table();
-      check_fields(t, ak, {"key", "values", "from", "to", "step"});
+      if (t.contains("lower") || t.contains("upper")) {  // a sampled axis (io/study_spec.cpp)
+        BoundedParameter b = study::bounded_axis(study_context(), t, ak, arr[i]);
+        for (const auto& other : job_.sweep.bounded)
+          if (keys_overlap(other.key, b.key)) fail(arr[i], ak, "'" + b.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");
+        if (job_.sweep.bounded.empty()) job_.sweep.bounded_where = where(arr[i].source(), ak);
+        job_.sweep.bounded.push_back(std::move(b));
+        continue;
+      }
+      check_fields(t, ak, {"key", "values", "from", "to", "step", "lower", "upper"});
       if (!t.contains("key")) fail(arr[i], ak, "missing field 'key'");
       SweepAxis axis;
       axis.key = string(*t.get("key"), ak + ".key");
@@ -663,6 +687,20 @@ void refuse_overrides_of_axes(const Job& job) {
         throw InputError("--set " + key + ": '" + a.key + "' is a [sweep] axis of " + job.path +
                          " (every design takes its value from the axis, so the --set would be ignored); drop "
                          "the --set, or replace the axes with --set 'sweep.axes=[...]'");
+  }
+  // The same for the other ways a sweep varies a key: zipped axes, sampled axes, point lists.
+  std::vector<std::string> varied;
+  for (const auto& a : job.sweep.zip) varied.push_back(a.key);
+  for (const auto& b : job.sweep.bounded) varied.push_back(b.key);
+  if (job.sweep.points) varied.insert(varied.end(), job.sweep.points->keys.begin(), job.sweep.points->keys.end());
+  for (const auto& o : job.overrides) {
+    std::string key = o.substr(0, o.find('='));
+    const auto b = key.find_first_not_of(" 	"), e = key.find_last_not_of(" 	");
+    key = b == std::string::npos ? std::string() : key.substr(b, e - b + 1);
+    for (const auto& v : varied)
+      if (keys_overlap(key, v))
+        throw InputError("--set " + key + ": '" + v + "' is varied by the [sweep] of " + job.path +
+                         " (every design takes its value from the sweep, so the --set would be ignored)");
   }
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/design.hpp"
+#include "io/study_spec.hpp"
 
 namespace pw {
 
@@ -31,9 +32,18 @@ struct SweepAxis {
   std::vector<double> values; // the resolved grid values, in order
 };
 
+// A sweep is one of: a grid (axes, optionally with one group of zipped axes that vary together
+// as one more grid dimension after the axes); a sampled set (sampling with bounded axes); or a
+// list of points. io/study_spec.hpp has the parts; job parsing checks they fit together.
 struct SweepSpec {
   std::vector<SweepAxis> axes;  // Cartesian product in this order; last axis varies fastest
-  bool present() const { return !axes.empty(); }
+  std::vector<SweepAxis> zip;   // equal lengths; design k of the zip takes value k of each
+  std::vector<BoundedParameter> bounded;  // sampled axes { key, lower, upper }
+  std::optional<SamplingSpec> sampling;
+  std::optional<PointList> points;
+  std::string sampling_where, points_where, zip_where, bounded_where;  // "FILE:LINE:COL: KEY", for messages
+  bool present() const { return !axes.empty() || !zip.empty() || sampling.has_value() || points.has_value(); }
+  bool is_grid() const { return !sampling && !points; }
 };
 
 enum class TrajectoryOutput { None, Best, All };
@@ -80,6 +90,7 @@ struct Job {
   SweepSpec sweep;
   OutputSpec output;
   OptimizeSpec optimize;
+  SensitivitySpec sensitivity;
 };
 
 // Reads and validates a job file, applying `overrides` ("KEY=VALUE", VALUE in TOML syntax) after
@@ -91,7 +102,8 @@ Job parse_job(const std::string& text, const std::string& path,
               const std::vector<std::string>& overrides = {});
 
 // Fingerprint of the resolved job (io/fingerprint.hpp: every value after defaults and --set,
-// plus the file format and pipewalker versions), for resume and merge checks.
+// the study settings including a points CSV's designs, plus the file format and pipewalker
+// versions), for resume and merge checks.
 std::uint64_t job_fingerprint(const Job& job);
 
 // For a sweep: refuses (InputError) a --set of a key that is one of the job's sweep axes, whose

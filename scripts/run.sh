@@ -24,6 +24,11 @@ if [ -f configs/paper/optimum.toml ]; then
   "$pw" optimize configs/paper/optimum.toml --from "$out/table3.h5" -o "$out/optimum.h5" --force
 fi
 
+# Which parameters matter for V over the paper's design space (Sobol indices; README).
+"$pw" sensitivity configs/paper/sensitivity.toml -o "$out/sensitivity.h5" --force --quiet
+"$pw" sensitivity configs/paper/sensitivity.toml -o "$out/sensitivity-walking.h5" --force --quiet \
+  --set 'sensitivity.output="V_feasible"'
+
 # Pictures: Table 2 as a heat map, Table 3's best V against l2, Example 1's joints against the
 # drive envelope (Fig. 4), its support reactions, and the robot walking.
 if [ -f scripts/plot.py ]; then
@@ -31,6 +36,8 @@ if [ -f scripts/plot.py ]; then
   /usr/bin/python3 scripts/plot.py best "$out/table3.h5" -o "$out/table3-best.png"
   /usr/bin/python3 scripts/plot.py envelope "$out/example1-step.h5" -o "$out/example1-envelope.png"
   /usr/bin/python3 scripts/plot.py reactions "$out/example1-step.h5" -o "$out/example1-reactions.png"
+  /usr/bin/python3 scripts/plot.py sensitivity "$out/sensitivity.h5" -o "$out/sensitivity.png"
+  /usr/bin/python3 scripts/plot.py sensitivity "$out/sensitivity-walking.h5" -o "$out/sensitivity-walking.png"
   /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk.gif"
   /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk-small.gif" --dpi 45 --stride 3
 fi

@@ -3,6 +3,10 @@ if(TARGET pipewalker::sweep)
   pipewalker_add_test(sweep_grid_tests
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_grid_test.cpp
     LIBS pipewalker::sweep)
+  # Sampling (Sobol/LHS/random) and the sensitivity estimators: known answers, no robot.
+  pipewalker_add_test(sampling_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/sampling_test.cpp ${CMAKE_CURRENT_LIST_DIR}/sensitivity_test.cpp
+    LIBS pipewalker::sweep)
 endif()
 
 if(TARGET pipewalker AND TARGET pipewalker::sweep)
@@ -23,4 +27,12 @@ if(TARGET pipewalker AND TARGET pipewalker::sweep)
   set_tests_properties(sweep_xarray_setup PROPERTIES FIXTURES_SETUP sweep_xarray_file)
   add_test(NAME sweep_xarray_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/sweep_xarray_test.py ${_xr_file})
   set_tests_properties(sweep_xarray_test PROPERTIES FIXTURES_REQUIRED sweep_xarray_file)
+endif()
+
+# Sampled / listed sweeps and `pipewalker sensitivity` end to end.
+if(TARGET pipewalker AND TARGET pipewalker::sweep)
+  pipewalker_add_test(study_cli_tests
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/study_cli_test.cpp
+    LIBS pipewalker::core pipewalker::io nlohmann_json::nlohmann_json)
+  add_dependencies(study_cli_tests pipewalker)
 endif()

@@ -1,0 +1,150 @@
+// pipewalker sensitivity JOB.toml [-o OUT.h5] [--json] [-j N] [--resume] [--force] [--quiet]
+//                       [--set KEY=VALUE]... — global sensitivity of V over the job's
+// [sensitivity] parameters: Sobol indices (Saltelli sampling; S1 Saltelli 2010, ST Jansen 1999)
+// or Morris elementary effects, with bootstrap confidence intervals.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <tuple>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "io/job.hpp"
+#include "sweep/run.hpp"
+#include "sweep/sensitivity_run.hpp"
+#include "sweep/sensitivity_study.hpp"
+
+namespace pw::cli {
+namespace {
+
+struct SensitivityCliOptions {
+  std::string job, output;
+  std::vector<std::string> sets;
+  std::string shard;
+  int threads = 0;
+  bool json = false, resume = false, force = false, quiet = false;
+};
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};  // the first stopping signal, for the exit code 128 + signal
+
+extern "C" void on_sensitivity_signal(int sig) {
+  if (g_stop.load()) _exit(128 + sig);  // second signal: stop now (finished chunks are on disk)
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+void install_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sensitivity_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// {"output", "method", "parameters": {KEY: {S1, S1_conf, ST, ST_conf | mu_star, ...}} ranked,
+// "evaluations", "feasible_fraction"} (nlohmann-json: shortest round-trip numbers, NaN as null).
+std::string json_result(const SensitivityResult& r) {
+  using nlohmann::ordered_json;
+  auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
+  ordered_json j;
+  j["output"] = std::string(ToString(r.output));
+  j["method"] = std::string(ToString(r.method));
+  ordered_json params = ordered_json::object();
+  for (std::size_t i : r.ranking()) {
+    ordered_json p;
+    if (r.method == SensitivityMethod::Sobol) {
+      p["S1"] = num(r.sobol.S1[i]);
+      p["S1_conf"] = num(r.sobol.S1_conf[i]);
+      p["ST"] = num(r.sobol.ST[i]);
+      p["ST_conf"] = num(r.sobol.ST_conf[i]);
+    } else {
+      p["mu_star"] = num(r.morris.mu_star[i]);
+      p["mu_star_conf"] = num(r.morris.mu_star_conf[i]);
+      p["mu"] = num(r.morris.mu[i]);
+      p["sigma"] = num(r.morris.sigma[i]);
+    }
+    p["lower"] = r.parameters[i].lower;
+    p["upper"] = r.parameters[i].upper;
+    params[r.parameters[i].key] = p;
+  }
+  j["parameters"] = params;
+  j["evaluations"] = r.evaluations;
+  j["feasible_fraction"] = num(r.feasible_fraction);
+  return j.dump();
+}
+
+void run(const SensitivityCliOptions& o) {
+  SweepOptions opt;
+  opt.output = o.output;
+  opt.threads = o.threads;
+  opt.resume = o.resume;
+  opt.force = o.force;
+  opt.quiet = o.quiet;
+  if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
+  opt.validate();
+  const Job job = load_job(o.job, o.sets);
+  refuse_overrides_of_axes(job);
+  opt.stop = &g_stop;
+  install_handlers();
+  const SensitivityRun run = run_sensitivity(job, opt);
+  const SweepSummary& s = run.sweep;
+  if (s.interrupted) {
+    std::fprintf(stderr,
+                 "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
+                 "  continue with: pipewalker sensitivity %s --resume\n",
+                 static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
+                 chunk_directory(s.output).c_str(), o.job.c_str());
+    const int sig = g_signal.load();
+    set_exit_code(128 + (sig > 0 ? sig : SIGINT));
+    return;
+  }
+  if (!o.quiet && (s.computed > 0 || s.skipped > 0)) std::fprintf(stderr, "%s\n", summary_line(s).c_str());
+  if (!run.have_result) {  // a shard
+    std::printf("wrote %s (shard %s; merge the shards with pipewalker merge, then read the indices with "
+                "pipewalker sensitivity %s -o MERGED.h5 --resume)\n",
+                s.output.c_str(), o.shard.c_str(), o.job.c_str());
+    return;
+  }
+  const SensitivityResult& r = run.result;
+  if (o.json) {
+    std::printf("%s\n", json_result(r).c_str());
+    return;
+  }
+  std::printf("%s indices of %s over %zu parameters: %llu evaluations, %.1f %% of the designs walk\n",
+              r.method == SensitivityMethod::Sobol ? "Sobol" : "Morris", std::string(ToString(r.output)).c_str(),
+              r.parameters.size(), static_cast<unsigned long long>(r.evaluations), 100 * r.feasible_fraction);
+  std::printf("%s", sensitivity_table(r).c_str());
+  std::printf("wrote %s\n", s.output.c_str());
+}
+
+const CommandRegistration registration(35, "sensitivity", [](CLI::App& app) {
+  auto o = std::make_shared<SensitivityCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sensitivity", "Which parameters matter for V, and how much: Sobol indices or Morris effects over [sensitivity]");
+  cmd->add_option("job", o->job, "Job file (TOML) with a [sensitivity] table")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "Output HDF5 file: samples, V and the indices (default: [output] file, else results/<job stem>.h5)");
+  cmd->add_flag("--json", o->json, "Print the indices as JSON");
+  cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd->add_flag("--resume", o->resume, "Continue an interrupted run of this job, reusing its finished chunks");
+  cmd->add_flag("--force", o->force, "Overwrite an existing output / discard an interrupted run");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary on stderr");
+  cmd->add_option("--shard", o->shard, "Compute only shard K of N (merge the shards with pipewalker merge)")
+      ->type_name("K/N");
+  cmd->add_option("--set", o->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  cmd->callback([o] { run(*o); });
+});
+
+}  // namespace
+}  // namespace pw::cli

@@ -1,0 +1,95 @@
+// pipewalker/io/sensitivity_file.cpp — the /sensitivity group, through the one HDF5 layer
+// (io/hdf5.hpp); see io/sensitivity_file.hpp and io/HDF5_LAYOUT.md.
+#include "io/sensitivity_file.hpp"
+
+#include <stdexcept>
+
+#include "io/hdf5.hpp"
+#include "io/job.hpp"
+
+namespace pw {
+
+const SensitivityColumn* SensitivityTable::column(const std::string& name) const {
+  for (const auto& c : columns)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+void write_sensitivity_group(hid_t loc, const SensitivityTable& t) {
+  h5::Handle g = h5::create_group(loc, "sensitivity");
+  const std::size_t d = t.keys.size();
+  h5::Handle param = h5::write_string_coordinate(g, "parameter", t.keys, "parameter key (core/parameters.hpp)");
+  auto column = [&](const std::string& name, const std::vector<double>& v, const std::string& units,
+                    const std::string& description) {
+    if (v.size() != d) throw std::logic_error("sensitivity column " + name + " has the wrong length");
+    h5::Handle ds = h5::write_dataset<double>(g, name, {hsize_t(d)}, v.data(), units, description);
+    h5::attach(ds, param, 0);
+  };
+  std::string bound_units = d ? t.units[0] : "1";
+  for (std::size_t i = 1; i < d; ++i)
+    if (t.units[i] != bound_units) bound_units = "1";  // mixed: see units_of_bounds
+  column("lower", t.lower, bound_units, "lower bound of the parameter (unit: line k of units_of_bounds)");
+  column("upper", t.upper, bound_units, "upper bound of the parameter (unit: line k of units_of_bounds)");
+  for (const auto& c : t.columns) column(c.name, c.values, c.units, c.description);
+  std::string unit_list;
+  for (std::size_t i = 0; i < d; ++i) unit_list += (i ? "\n" : "") + t.units[i];
+  h5::set_attr(g, "units_of_bounds", unit_list);
+  h5::set_attr(g, "method", t.method);
+  h5::set_attr(g, "output", t.output);
+  h5::set_attr(g, "scramble", t.scramble);
+  h5::set_attr<std::uint64_t>(g, "n", t.n);
+  h5::set_attr<std::uint64_t>(g, "seed", t.seed);
+  h5::set_attr<std::uint64_t>(g, "evaluations", t.evaluations);
+  h5::set_attr<std::uint64_t>(g, "used", t.used);
+  h5::set_attr<std::int32_t>(g, "bootstrap", t.bootstrap);
+  h5::set_attr<std::int32_t>(g, "levels", t.levels);
+  h5::set_attr<double>(g, "confidence", t.confidence);
+  h5::set_attr<double>(g, "feasible_fraction", t.feasible_fraction);
+  h5::set_attr<double>(g, "output_mean", t.output_mean);
+  h5::set_attr<double>(g, "output_variance", t.output_variance);
+}
+
+SensitivityTable read_sensitivity_group(const std::string& path) {
+  auto f = h5::try_open_file(path);
+  if (!f) throw InputError("'" + path + "' is not a readable HDF5 file");
+  if (!h5::exists(*f, "sensitivity"))
+    throw InputError("'" + path + "' has no /sensitivity group (not a file of `pipewalker sensitivity`)");
+  try {
+    h5::Handle g = h5::open_group(*f, "sensitivity");
+    SensitivityTable t;
+    t.method = h5::get_attr_string(g, "method").value_or("");
+    t.output = h5::get_attr_string(g, "output").value_or("");
+    t.scramble = h5::get_attr_string(g, "scramble").value_or("");
+    t.n = h5::get_attr<std::uint64_t>(g, "n").value_or(0);
+    t.seed = h5::get_attr<std::uint64_t>(g, "seed").value_or(0);
+    t.evaluations = h5::get_attr<std::uint64_t>(g, "evaluations").value_or(0);
+    t.used = h5::get_attr<std::uint64_t>(g, "used").value_or(0);
+    t.bootstrap = h5::get_attr<std::int32_t>(g, "bootstrap").value_or(0);
+    t.levels = h5::get_attr<std::int32_t>(g, "levels").value_or(0);
+    t.confidence = h5::get_attr<double>(g, "confidence").value_or(0);
+    t.feasible_fraction = h5::get_attr<double>(g, "feasible_fraction").value_or(0);
+    t.output_mean = h5::get_attr<double>(g, "output_mean").value_or(0);
+    t.output_variance = h5::get_attr<double>(g, "output_variance").value_or(0);
+    t.keys = h5::read_strings(g, "parameter");
+    t.lower = h5::read_all<double>(g, "lower");
+    t.upper = h5::read_all<double>(g, "upper");
+#define PW_NAME(NAME, DESCRIPTION) #NAME,
+    const char* const sobol[] = {PW_SOBOL_COLUMNS(PW_NAME)};
+    const char* const morris[] = {PW_MORRIS_COLUMNS(PW_NAME)};
+#undef PW_NAME
+    for (const char* name : t.method == "morris" ? morris : sobol) {
+      SensitivityColumn c;
+      c.name = name;
+      c.values = h5::read_all<double>(g, name);
+      if (c.values.size() != t.keys.size()) throw InputError("'" + path + "': /sensitivity/" + c.name + " has the wrong length");
+      t.columns.push_back(std::move(c));
+    }
+    if (t.lower.size() != t.keys.size() || t.upper.size() != t.keys.size())
+      throw InputError("'" + path + "': /sensitivity bounds have the wrong length");
+    return t;
+  } catch (const h5::H5Error& e) {
+    throw InputError("'" + path + "': damaged /sensitivity group: " + e.what());
+  }
+}
+
+}  // namespace pw

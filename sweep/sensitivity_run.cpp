@@ -1,0 +1,25 @@
+// pipewalker/sweep/sensitivity_run.cpp — see sweep/sensitivity_run.hpp.
+#include "sweep/sensitivity_run.hpp"
+
+#include "io/sensitivity_file.hpp"
+
+namespace pw {
+
+SensitivityRun run_sensitivity(const Job& job, const SweepOptions& options) {
+  if (!job.sensitivity.present)
+    throw InputError(job.path + ": no [sensitivity] table (expected method, n, seed, bootstrap, output and "
+                     "parameters = [{ key = ..., lower = ..., upper = ... }, ...])");
+  if (job.sweep.present())
+    throw InputError(job.path + ": [sweep]: a sensitivity study makes its own designs from [sensitivity] parameters; "
+                     "remove the [sweep] table");
+  SensitivityRun run;
+  run.sweep = run_sweep(job, options);
+  if (run.sweep.interrupted || options.sharded()) return run;
+  if (!run.sweep.analysis_error.empty())
+    throw InputError(run.sweep.analysis_error + "; the designs' results are in '" + run.sweep.output + "'");
+  run.result = from_table(read_sensitivity_group(run.sweep.output));
+  run.have_result = true;
+  return run;
+}
+
+}  // namespace pw
