@@ -8,9 +8,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries also go into the Python module (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(PIPEWALKER_BUILD_TESTS "Build the tests" ON)
 option(PIPEWALKER_BUILD_BENCH "Build the benchmarks" ON)
+option(PIPEWALKER_BUILD_PYTHON "Build the Python module (pybind11) into build/python" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
@@ -40,6 +43,9 @@ foreach(dir io sweep optim cli)
     add_subdirectory(${dir})
   endif()
 endforeach()
+if(PIPEWALKER_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PIPEWALKER_BUILD_TESTS)
   enable_testing()

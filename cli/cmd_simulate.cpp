@@ -7,10 +7,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "core/drive_limits.hpp"
-#include "core/gait.hpp"
-#include "core/model.hpp"
-#include "core/step.hpp"
+#include "cli/runs.hpp"
 #include "io/job.hpp"
 #include "io/step_file.hpp"
 
@@ -26,38 +23,13 @@ struct SimulateOptions {
 };
 
 void run_simulate(const SimulateOptions& o) {
-  if (!std::isfinite(o.speed) || o.speed <= 0.0) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", o.speed);
-    throw InputError(std::string("--speed: expected a positive, finite speed in m/s, got ") + buf);
-  }
+  check_simulate_speed(o.speed);  // before reading the job
   const Job job = load_job(o.job, o.sets);
-  const Model model = make_model(job.design);
-
-  const GaitCheck gait = check_gait(model);
-  if (!gait.feasible)
-    std::fprintf(stderr, "pipewalker: warning: the gait is infeasible (%s); simulating anyway\n", gait.condition.c_str());
-
-  const StepTrajectory step = simulate_step(model, o.speed);
-  if (!step.ok) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", o.speed);
-    throw InputError(o.job + ": cannot simulate at v = " + buf + " m/s: " + step.problem);
-  }
-
-  const LimitsCheck limits = check_limits(model, step);
-  if (!limits.ok && limits.leg >= 0)
-    std::fprintf(stderr, "pipewalker: warning: drive limits broken at v = %g m/s: leg %d %s, %s, at t/T = %.4g\n",
-                 o.speed, limits.leg + 1, limits.joint == 0 ? "hip" : "knee",
-                 std::string(condition_name(static_cast<LimitCondition>(limits.condition))).c_str(),
-                 double(limits.sample) / double(model.design.solver.samples));
-
-  write_file_atomically(o.output, o.force, [&](H5::H5File& file) {
-    write_common_attributes(file, "step", job);
-    write_step(file, model, step);
-  });
-  std::printf("wrote %s: one step at v = %g m/s, T = %.6g s, %d samples\n", o.output.c_str(), o.speed, step.period,
-              step.n_samples);
+  const SimulateRun run = simulate_job(job, o.speed);
+  for (const auto& w : run.warnings) std::fprintf(stderr, "pipewalker: warning: %s\n", w.c_str());
+  write_step_file(o.output, o.force, job, run.model, run.step);
+  std::printf("wrote %s: one step at v = %g m/s, T = %.6g s, %d samples\n", o.output.c_str(), o.speed, run.step.period,
+              run.step.n_samples);
 }
 
 const CommandRegistration registration(20, "simulate", [](CLI::App& app) {

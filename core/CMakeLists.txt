@@ -10,6 +10,8 @@ add_library(pipewalker_core
   step.cpp
   speed_limit.cpp
   polynomial.cpp
+  body_frame.cpp
+  limit_use.cpp
 )
 add_library(pipewalker::core ALIAS pipewalker_core)
 target_include_directories(pipewalker_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 // check_value); only the non-numeric keys (gait.lift strings, solver.kappa, solver.mode) and
 // the study tables ([sweep], [output], [optimize]) are handled here.
 #include "io/job.hpp"
+#include "io/job_keys.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -87,24 +88,7 @@ int array_length(std::string_view key) {
 
 bool integer_rule(ValueRule r) { return r == ValueRule::Sign || r == ValueRule::PositiveInteger; }
 
-// Keys handled here rather than through the parameter table.
-constexpr std::string_view kSpecialKeys[] = {
-    "title",
-    "gait.lift",
-    "solver.kappa",
-    "solver.mode",
-    "sweep.axes",
-    "output.file",
-    "output.trajectories",
-    "output.best",
-    "optimize.method",
-    "optimize.variables",
-    "optimize.best",
-    "optimize.starts",
-    "optimize.xtol_rel",
-    "optimize.ftol_rel",
-    "optimize.max_evaluations",
-};
+// Keys handled here rather than through the parameter table: io/job_keys.cpp (special_keys).
 
 // Every key a job may set, in job-file order (array element forms left out).
 const std::vector<std::string>& known_keys() {
@@ -115,7 +99,7 @@ const std::vector<std::string>& known_keys() {
     };
     for (const auto& p : parameter_table())
       if (!has_index(p.key)) add(p.key);
-    for (auto s : kSpecialKeys) add(s);
+    for (const auto& s : special_keys()) add(s.key);
     return k;
   }();
   return keys;

@@ -343,4 +343,11 @@ void commit_file(const std::string& tmp, const std::string& path) {
   fsync_path(dir.empty() ? "." : dir.string(), true);
 }
 
+void write_step_file(const std::string& path, bool force, const Job& job, const Model& model, const StepTrajectory& step) {
+  write_file_atomically(path, force, [&](H5::H5File& file) {
+    write_common_attributes(file, "step", job);
+    write_step(file, model, step);
+  });
+}
+
 }  // namespace pw

@@ -33,6 +33,10 @@ void write_design_attributes(H5::H5Object& object, const Model& model);
 // job_fingerprint (16 hex digits), created_utc.
 void write_common_attributes(H5::H5File& file, std::string_view kind, const Job& job);
 
+// A whole "step" file (what `pipewalker simulate` writes): the common attributes and the step
+// at the root, atomically (refuses an existing `path` unless force).
+void write_step_file(const std::string& path, bool force, const Job& job, const Model& model, const StepTrajectory& step);
+
 // Creates `path + ".part-<pid>"`, calls fill, closes and renames it to `path`. Refuses an
 // existing `path` unless force (InputError); removes the partial file if anything throws.
 // HDF5 C++ exceptions (not std::exception) are rethrown as std::runtime_error.

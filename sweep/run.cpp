@@ -30,6 +30,7 @@
 #include "core/step.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_file.hpp"
+#include "sweep/evaluate.hpp"
 #include "sweep/progress.hpp"
 
 namespace pw {
@@ -195,20 +196,11 @@ struct Evaluator {
             }
             SpeedWorkspace& ws = workspaces.local();
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
-              const Model model = make_model(design_at(job.design, grid, begin + i));
-              const SpeedResult s = max_speed(model, ws, {.margins = false, .explain = false});
-              const bool bound = s.feasible && s.binding.leg >= 0 && s.binding.condition != LimitCondition::None;
-              const double nan = std::nan("");
-              c.V[i] = s.feasible ? s.V : nan;
-              c.V_exact[i] = s.feasible && std::isfinite(s.V_exact) ? s.V_exact : nan;
-              c.feasible[i] = s.feasible ? 1 : 0;
-              c.status[i] = static_cast<std::int8_t>(s.status);
-              c.binding_leg[i] = static_cast<std::int8_t>(bound ? s.binding.leg + 1 : 0);
-              c.binding_joint[i] = static_cast<std::int8_t>(bound ? s.binding.joint : -1);
-              c.binding_condition[i] = static_cast<std::int8_t>(bound ? int(s.binding.condition) : 0);
-              c.binding_phase[i] = bound ? s.binding.phase : nan;
+              const Design design = design_at(job.design, grid, begin + i);
+              const SpeedResult s = sweep_evaluate(design, ws);
+              record_result(c, i, s);
               if (steps && s.feasible && s.V > 0 && std::isfinite(s.V))
-                traj[i] = std::make_unique<StepTrajectory>(simulate_step(model, s.V));
+                traj[i] = std::make_unique<StepTrajectory>(simulate_step(make_model(design), s.V));
             }
             progress.add(r.size());
           },

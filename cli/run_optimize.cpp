@@ -1,0 +1,271 @@
+// optimize_job: `pipewalker optimize` without its command line (cli/runs.hpp) — refine V_exact over
+// the job's [optimize] variables with NLopt, from the best designs of a sweep file or the job's
+// listed starts, and write /optimum (io/HDF5_LAYOUT.md).
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/json.hpp"
+#include "cli/runs.hpp"
+#include "core/drive_limits.hpp"
+#include "core/model.hpp"
+#include "core/parameters.hpp"
+#include "core/speed_limit.hpp"
+#include "core/step.hpp"
+#include "io/job.hpp"
+#include "io/optimize_file.hpp"
+#include "optim/nlopt_adapter.hpp"
+#include "optim/objective.hpp"
+#include "optim/refine.hpp"
+
+namespace pw::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void appendf(std::string& out, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+void appendf(std::string& out, const char* fmt, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  out += buf;
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// %.17g so that values round-trip; null for NaN/inf.
+
+std::string json_point(const std::vector<optim::Variable>& vars, const std::vector<double>& x) {
+  if (x.size() != vars.size()) return "null";
+  std::string s = "{";
+  for (std::size_t i = 0; i < vars.size(); ++i) s += (i ? ", " : "") + json_string(vars[i].key) + ": " + json_number(x[i]);
+  return s + "}";
+}
+
+std::string text_point(const std::vector<optim::Variable>& vars, const std::vector<double>& x) {
+  std::string s;
+  for (std::size_t i = 0; i < vars.size() && i < x.size(); ++i) s += (i ? ", " : "") + vars[i].key + " = " + num(x[i]);
+  return s;
+}
+
+bool has_binding(const BindingLimit& b) { return b.leg >= 0 && b.condition != LimitCondition::None; }
+const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
+
+// -o, else [output] file, else results/<job stem>.h5.
+std::string output_path(const OptimizeRequest& o, const Job& job) {
+  if (!o.output.empty()) return o.output;
+  if (!job.output.file.empty()) return job.output.file;
+  return (fs::path("results") / (fs::path(job.path).stem().string() + ".h5")).string();
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+// The starts: the best designs of --from (sweep axes that are not variables fix the start's
+// other parameters; variables that are not axes take the job's values), else [optimize] starts,
+// else the job's own design.
+std::vector<optim::Start> make_starts(const OptimizeRequest& o, const Job& job,
+                                      const std::vector<optim::Variable>& vars, std::string& described) {
+  std::vector<optim::Start> starts;
+  if (!o.from.empty()) {
+    const SweepBest best = read_sweep_best(o.from, job.optimize.best);
+    if (best.designs.empty()) throw InputError(o.from + ": no feasible design in the sweep to start from");
+    std::vector<const ParameterSpec*> axis_specs;
+    for (const auto& key : best.axes) {
+      const ParameterSpec* spec = find_parameter(key);
+      if (!spec) throw InputError(o.from + ": unknown sweep axis '" + key + "'");
+      axis_specs.push_back(spec);
+    }
+    for (const auto& d : best.designs) {
+      optim::Start s;
+      s.base = job.design;
+      for (std::size_t a = 0; a < best.axes.size(); ++a) axis_specs[a]->set(s.base, d.axis_values[a]);
+      for (const auto& v : vars) s.x.push_back(find_parameter(v.key)->get(s.base));
+      s.origin = "sweep design " + std::to_string(d.index) + ", V = " + num(d.V) + " m/s";
+      starts.push_back(std::move(s));
+    }
+    std::string fixed;
+    for (const auto& key : best.axes) {
+      bool is_var = false;
+      for (const auto& v : vars) is_var = is_var || v.key == key;
+      if (!is_var) fixed += (fixed.empty() ? "" : ", ") + key;
+    }
+    described = std::to_string(starts.size()) + " best of " + o.from + " (" + std::to_string(best.n_designs) +
+                " designs)" + (fixed.empty() ? "" : "; fixed at each start's grid values: " + fixed);
+  } else if (!job.optimize.starts.empty()) {
+    for (std::size_t i = 0; i < job.optimize.starts.size(); ++i)
+      starts.push_back({job.design, job.optimize.starts[i], "starts[" + std::to_string(i) + "]"});
+    described = std::to_string(starts.size()) + " from [optimize] starts";
+  } else {
+    optim::Start s{job.design, {}, "the job's design"};
+    for (const auto& v : vars) s.x.push_back(find_parameter(v.key)->get(job.design));
+    starts.push_back(std::move(s));
+    described = "1: the job's design (no --from, no [optimize] starts)";
+  }
+  return starts;
+}
+
+}  // namespace
+
+OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
+  OptimizeRun run;
+  std::string& text = run.text;
+  const OptimizeSpec& spec = job.optimize;
+  if (!spec.present) throw InputError(job.path + ": no [optimize] table (variables, method, starts)");
+
+  std::vector<optim::Variable> vars;
+  for (const auto& v : spec.variables) vars.push_back({v.key, v.lower, v.upper});
+  try {
+    (void)optim::make_speed_objective(job.design, vars);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(job.path + ": [optimize] variables: " + e.what());
+  }
+  optim::Options options;
+  const auto method = optim::parse_method(spec.method);
+  if (!method) throw InputError(job.path + ": [optimize] method: unknown method '" + spec.method + "'");
+  options.method = *method;
+  options.xtol_rel = spec.xtol_rel;
+  options.ftol_rel = spec.ftol_rel;
+  options.max_evaluations = spec.max_evaluations;
+  if (auto why = options.invalid()) throw InputError(job.path + ": [optimize]: " + *why);
+
+  const std::string out = output_path(o, job);
+  if (!o.from.empty() && same_file(o.from, out))
+    throw InputError("output '" + out + "' is the sweep file given to --from; choose another with -o");
+  std::error_code ec;
+  if (fs::exists(out, ec) && !o.force) throw InputError("output '" + out + "' exists; use --force to overwrite");
+
+  std::string described;
+  const std::vector<optim::Start> starts = make_starts(o, job, vars, described);
+  const optim::Refinement ref = optim::refine(vars, starts, options);
+
+  // Every start refused or failed: nothing to report.
+  if (ref.best < 0) {
+    std::string why;
+    for (std::size_t i = 0; i < ref.starts.size(); ++i)
+      why += "\n  start " + std::to_string(i + 1) + " (" + starts[i].origin + "): " + ref.starts[i].summary.message;
+    throw InputError(job.path + ": no start could be refined:" + why);
+  }
+  const optim::StartOutcome& best = ref.starts[static_cast<std::size_t>(ref.best)];
+  const SpeedResult& r = best.end_result;
+  const Model model = make_model(best.end_design);
+
+  // The step at the optimum's speed V (V = 0 when the design cannot move: no step).
+  std::unique_ptr<StepTrajectory> step;
+  if (r.V > 0.0) {
+    step = std::make_unique<StepTrajectory>(simulate_step(model, r.V));
+    if (!step->ok) {
+      std::string w;
+      appendf(w, "cannot simulate the optimum at V = %g m/s: %s", r.V, step->problem.c_str());
+      run.warnings.push_back(w);
+      step.reset();
+    } else if (const LimitsCheck lim = check_limits(model, *step); !lim.ok) {
+      std::string w;
+      appendf(w, "a drive limit is broken at V = %g m/s (leg %d, %s)", r.V, lim.leg + 1, lim.joint == 0 ? "hip" : "knee");
+      run.warnings.push_back(w);
+    }
+  }
+
+  OptimumRecord rec;
+  rec.method = std::string(optim::method_name(options.method));
+  for (const auto& v : vars) {
+    rec.variables.push_back(v.key);
+    rec.units.push_back(std::string(find_parameter(v.key)->unit));
+  }
+  rec.point = best.summary.x;
+  rec.V_exact = r.V_exact;
+  rec.V = r.V;
+  rec.evaluations = ref.evaluations();
+  rec.seconds = ref.seconds;
+  rec.binding = r.binding;
+  rec.starts_from = o.from.empty() ? "job" : o.from;
+  const std::vector<double> nan_point(vars.size(), std::nan(""));
+  for (std::size_t i = 0; i < ref.starts.size(); ++i) {
+    const auto& s = ref.starts[i].summary;
+    rec.start_points.push_back(starts[i].x);
+    rec.end_points.push_back(s.ok ? s.x : nan_point);
+    rec.start_V_exact.push_back(s.ok ? s.start_value : std::nan(""));
+    rec.end_V_exact.push_back(s.ok ? s.value : std::nan(""));
+    rec.start_evaluations.push_back(s.evaluations);
+    for (double h : s.history) {
+      rec.history_V_exact.push_back(h);
+      rec.history_start.push_back(static_cast<std::int64_t>(i));
+    }
+  }
+  write_optimize_file(out, o.force, job, rec, model, step.get());
+
+  {
+    std::string& js = run.json;
+    js = "{\"V_exact\": " + json_number(r.V_exact) + ", \"V\": " + json_number(r.V);
+    js += ", \"point\": " + json_point(vars, best.summary.x);
+    js += ", \"evaluations\": " + std::to_string(ref.evaluations());
+    js += ", \"seconds\": " + json_number(ref.seconds);
+    if (has_binding(r.binding))
+      js += ", \"binding\": {\"leg\": " + std::to_string(r.binding.leg + 1) + ", \"joint\": " +
+            json_string(joint_name(r.binding.joint)) + ", \"condition\": " +
+            json_string(condition_name(r.binding.condition)) + ", \"phase\": " + json_number(r.binding.phase) + "}";
+    else
+      js += ", \"binding\": null";
+    js += ", \"method\": " + json_string(rec.method) + ", \"best_start\": " + std::to_string(ref.best);
+    js += ", \"output\": " + json_string(out) + ", \"starts\": [";
+    for (std::size_t i = 0; i < ref.starts.size(); ++i) {
+      const auto& s = ref.starts[i].summary;
+      js += std::string(i ? ", " : "") + "{\"origin\": " + json_string(starts[i].origin);
+      js += ", \"start\": " + json_point(vars, starts[i].x) + ", \"end\": " + (s.ok ? json_point(vars, s.x) : "null");
+      js += ", \"start_V_exact\": " + (s.ok ? json_number(s.start_value) : "null");
+      js += ", \"end_V_exact\": " + (s.ok ? json_number(s.value) : "null");
+      js += ", \"evaluations\": " + std::to_string(s.evaluations) + ", \"seconds\": " + json_number(s.seconds);
+      js += ", \"exit_reason\": " + json_string(s.exit_reason) + ", \"message\": " + json_string(s.message) + "}";
+    }
+    js += "]}\n";
+  }
+
+  appendf(text, "job        %s\n", job.path.c_str());
+  appendf(text, "method     %s (xtol_rel %g, ftol_rel %g, at most %d evaluations per start)\n", rec.method.c_str(),
+              options.xtol_rel, options.ftol_rel, options.max_evaluations);
+  std::string vtext;
+  for (const auto& v : vars)
+    vtext += (vtext.empty() ? "" : ", ") + v.key + " in [" + num(v.lower) + ", " + num(v.upper) + "] " +
+             std::string(find_parameter(v.key)->unit);
+  appendf(text, "variables  %s\n", vtext.c_str());
+  appendf(text, "starts     %s\n", described.c_str());
+  for (std::size_t i = 0; i < ref.starts.size(); ++i) {
+    const auto& s = ref.starts[i].summary;
+    appendf(text, "\nstart %zu (%s)\n", i + 1, starts[i].origin.c_str());
+    if (!s.ok) {
+      appendf(text, "  refused  %s\n", s.message.c_str());
+      continue;
+    }
+    appendf(text, "  from     %s: V_exact %.6f m/s\n", text_point(vars, s.x0).c_str(), s.start_value);
+    appendf(text, "  to       %s: V_exact %.6f m/s\n", text_point(vars, s.x).c_str(), s.value);
+    appendf(text, "  %d evaluations (%d infeasible), %d runs, %.3f s, %s\n", s.evaluations, s.infeasible_evaluations,
+                s.runs, s.seconds, s.exit_reason.c_str());
+    if (!s.message.empty()) appendf(text, "  note     %s\n", s.message.c_str());
+  }
+  appendf(text, "\nbest       start %d: V_exact = %.6f m/s, V = %.6g m/s\n", ref.best + 1, r.V_exact, r.V);
+  for (std::size_t i = 0; i < vars.size(); ++i)
+    appendf(text, "  %-12s %.6f %s\n", vars[i].key.c_str(), best.summary.x[i], std::string(find_parameter(vars[i].key)->unit).c_str());
+  if (has_binding(r.binding))
+    appendf(text, "binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint),
+                std::string(condition_name(r.binding.condition)).c_str(), r.binding.phase);
+  appendf(text, "total      %ld evaluations, %.3f s\n", ref.evaluations(), ref.seconds);
+  appendf(text, "wrote %s\n", out.c_str());
+  run.output = out;
+  return run;
+}
+
+}  // namespace pw::cli

@@ -1,0 +1,44 @@
+// simulate_job: one step of a job's design at a given speed (cli/runs.hpp).
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "cli/runs.hpp"
+#include "core/drive_limits.hpp"
+#include "core/gait.hpp"
+
+namespace pw::cli {
+
+void check_simulate_speed(double speed) {
+  char v[64];
+  std::snprintf(v, sizeof v, "%g", speed);
+  if (!std::isfinite(speed) || speed <= 0.0)
+    throw InputError(std::string("--speed: expected a positive, finite speed in m/s, got ") + v);
+}
+
+SimulateRun simulate_job(const Job& job, double speed) {
+  check_simulate_speed(speed);
+  char v[64];
+  std::snprintf(v, sizeof v, "%g", speed);
+  SimulateRun run{make_model(job.design), {}, {}};
+  const Model& model = run.model;
+
+  const GaitCheck gait = check_gait(model);
+  if (!gait.feasible) run.warnings.push_back("the gait is infeasible (" + gait.condition + "); simulating anyway");
+
+  run.step = simulate_step(model, speed);
+  if (!run.step.ok) throw InputError(job.path + ": cannot simulate at v = " + v + " m/s: " + run.step.problem);
+
+  const LimitsCheck limits = check_limits(model, run.step);
+  if (!limits.ok && limits.leg >= 0) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "drive limits broken at v = %g m/s: leg %d %s, %s, at t/T = %.4g", speed,
+                  limits.leg + 1, limits.joint == 0 ? "hip" : "knee",
+                  std::string(condition_name(static_cast<LimitCondition>(limits.condition))).c_str(),
+                  double(limits.sample) / double(model.design.solver.samples));
+    run.warnings.push_back(buf);
+  }
+  return run;
+}
+
+}  // namespace pw::cli

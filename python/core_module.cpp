@@ -1,0 +1,306 @@
+// pipewalker/python/core_module.cpp — the compiled part of the Python module (`pipewalker._core`).
+//
+// Thin bindings of the libraries the executable uses: job files (io/), V of one design and the
+// JSON `speed --json` prints (cli/runs.hpp), design lists evaluated like a sweep on TBB threads
+// with the GIL released (sweep/evaluate.hpp), a step written by the same writer as `simulate`,
+// the sweep and the optimiser, the key table, and the geometry and envelope use the plots need
+// (core/body_frame.hpp, core/limit_use.hpp). pipewalker/__init__.py shapes the results.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "cli/runs.hpp"
+#include "core/body_frame.hpp"
+#include "core/drive_limits.hpp"
+#include "core/limit_use.hpp"
+#include "core/model.hpp"
+#include "core/parameters.hpp"
+#include "core/speed_limit.hpp"
+#include "core/step.hpp"
+#include "io/job.hpp"
+#include "io/job_keys.hpp"
+#include "io/step_file.hpp"
+#include "sweep/evaluate.hpp"
+#include "sweep/run.hpp"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A private directory for files written only to be read back (removed with what it holds).
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string templ = (fs::temp_directory_path() / "pipewalker-py-XXXXXX").string();
+    if (!::mkdtemp(templ.data())) throw std::runtime_error("cannot create a temporary directory in " + fs::temp_directory_path().string());
+    path_ = templ;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+std::string speed_json_of(const pw::Job& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const pw::Model model = pw::make_model(job.design);
+  const pw::SpeedResult r = pw::max_speed(model);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return pw::cli::speed_json(model, r, seconds);
+}
+
+// Design list -> {field: array}; the field names are the sweep file's (io/HDF5_LAYOUT.md).
+py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, const std::vector<Array>& arrays,
+                    int threads) {
+  pw::DesignList list;
+  list.keys = keys;
+  for (const auto& a : arrays) {
+    if (a.ndim() != 1) throw pw::InputError("speed_many: expected 1-D arrays of values, got " + std::to_string(a.ndim()) + "-D");
+    list.values.emplace_back(a.data(), a.data() + a.shape(0));
+  }
+  pw::SweepColumns c;
+  {
+    py::gil_scoped_release release;
+    pw::check_design_list(list);
+    pw::evaluate_design_list(job.design, list, threads, c);
+  }
+  auto out = [](const auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  };
+  py::dict d;
+  d["V"] = out(c.V);
+  d["V_exact"] = out(c.V_exact);
+  d["feasible"] = out(c.feasible);
+  d["status"] = out(c.status);
+  d["binding_leg"] = out(c.binding_leg);
+  d["binding_joint"] = out(c.binding_joint);
+  d["binding_condition"] = out(c.binding_condition);
+  d["binding_phase"] = out(c.binding_phase);
+  return d;
+}
+
+// One step at `speed`, written by the writer `pipewalker simulate` uses, as the file's bytes.
+py::tuple simulate_file(const pw::Job& job, double speed) {
+  std::string data;
+  std::vector<std::string> warnings;
+  {
+    py::gil_scoped_release release;
+    const pw::cli::SimulateRun run = pw::cli::simulate_job(job, speed);
+    warnings = run.warnings;
+    ScratchDir dir;
+    const std::string path = dir.file("step.h5");
+    pw::write_step_file(path, false, job, run.model, run.step);
+    std::ifstream in(path, std::ios::binary);
+    data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return py::make_tuple(py::bytes(data), warnings);
+}
+
+py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet) {
+  pw::SweepOptions opt;
+  opt.output = output;
+  opt.resume = resume;
+  opt.force = force;
+  opt.threads = threads;
+  opt.quiet = quiet;
+  opt.validate();
+  pw::SweepSummary s;
+  {
+    py::gil_scoped_release release;
+    s = pw::run_sweep(job, opt);
+  }
+  py::dict d;
+  d["output"] = s.output;
+  d["n_designs"] = s.n_designs;
+  d["computed"] = s.computed;
+  d["skipped"] = s.skipped;
+  d["compute_seconds"] = s.compute_seconds;
+  d["write_seconds"] = s.write_seconds;
+  d["run_seconds"] = s.run_seconds;
+  d["designs_per_second"] = s.designs_per_second;
+  d["threads"] = s.threads;
+  d["interrupted"] = s.interrupted;
+  d["summary"] = pw::summary_line(s);
+  return d;
+}
+
+py::dict optimize(const pw::Job& job, const std::string& from, const std::string& output, bool force) {
+  pw::cli::OptimizeRun run;
+  {
+    py::gil_scoped_release release;
+    run = pw::cli::optimize_job(job, {from, output, force});
+  }
+  py::dict d;
+  d["output"] = run.output;
+  d["json"] = run.json;
+  d["text"] = run.text;
+  d["warnings"] = run.warnings;
+  return d;
+}
+
+py::list keys() {
+  py::list out;
+  for (const auto& k : pw::job_keys()) {
+    py::dict d;
+    d["key"] = k.key;
+    d["unit"] = k.unit;
+    d["default"] = k.default_value;
+    d["description"] = k.description;
+    d["table"] = k.table;
+    d["numeric"] = k.numeric;
+    out.append(d);
+  }
+  return out;
+}
+
+// q[n][8][2] -> hip (8, 3), knee (n, 8, 3), foot (n, 8, 3) in S [m].
+py::tuple leg_points(const pw::Job& job, const Array& q) {
+  if (q.ndim() != 3 || q.shape(1) != pw::kLegs || q.shape(2) != 2)
+    throw pw::InputError("leg_points: expected q of shape (samples, 8, 2)");
+  const pw::Model model = pw::make_model(job.design);
+  const auto n = q.shape(0);
+  Array hip({py::ssize_t(pw::kLegs), py::ssize_t(3)}), knee({n, py::ssize_t(pw::kLegs), py::ssize_t(3)}),
+      foot({n, py::ssize_t(pw::kLegs), py::ssize_t(3)});
+  auto Q = q.unchecked<3>();
+  auto H = hip.mutable_unchecked<2>();
+  auto K = knee.mutable_unchecked<3>();
+  auto F = foot.mutable_unchecked<3>();
+  for (int i = 0; i < pw::kLegs; ++i) {
+    const pw::Vec3 a = pw::hip_position(model, i);
+    for (int k = 0; k < 3; ++k) H(i, k) = a[std::size_t(k)];
+  }
+  for (py::ssize_t s = 0; s < n; ++s)
+    for (int i = 0; i < pw::kLegs; ++i) {
+      const pw::LegPoints p = pw::leg_points(model, i, Q(s, i, 0), Q(s, i, 1));
+      for (int k = 0; k < 3; ++k) {
+        K(s, i, k) = p.knee[std::size_t(k)];
+        F(s, i, k) = p.foot[std::size_t(k)];
+      }
+    }
+  return py::make_tuple(hip, knee, foot);
+}
+
+// (qdot, M) of one joint, any equal shapes -> use, condition code.
+py::tuple limit_use(const pw::Job& job, int joint, const Array& qdot, const Array& torque) {
+  if (joint != 0 && joint != 1) throw pw::InputError("joint: expected 0 (hip) or 1 (knee)");
+  if (qdot.size() != torque.size()) throw pw::InputError("limit_use: qdot and torque differ in size");
+  const pw::DriveLimits& dl = pw::joint_drive(job.design, joint);
+  std::vector<py::ssize_t> shape(qdot.shape(), qdot.shape() + qdot.ndim());
+  Array use(shape);
+  py::array_t<std::int8_t> cond(shape);
+  const double* w = qdot.data();
+  const double* m = torque.data();
+  double* u = use.mutable_data();
+  std::int8_t* c = cond.mutable_data();
+  for (py::ssize_t i = 0; i < qdot.size(); ++i) {
+    const pw::LimitUse x = pw::limit_use(dl, w[i], m[i]);
+    u[i] = x.use;
+    c[i] = static_cast<std::int8_t>(x.condition);
+  }
+  return py::make_tuple(use, cond);
+}
+
+Array envelope_polygon(const pw::Job& job, int joint) {
+  if (joint != 0 && joint != 1) throw pw::InputError("joint: expected 0 (hip) or 1 (knee)");
+  const auto pts = pw::envelope_polygon(pw::joint_drive(job.design, joint));
+  Array out({py::ssize_t(pts.size()), py::ssize_t(2)});
+  auto o = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    o(py::ssize_t(i), 0) = pts[i][0];
+    o(py::ssize_t(i), 1) = pts[i][1];
+  }
+  return out;
+}
+
+// The sample/leg/joint of largest envelope use of a step given as qdot, torque (samples, 8, 2).
+py::dict closest_limit(const pw::Job& job, const Array& qdot, const Array& torque, int leg, int joint) {
+  if (qdot.ndim() != 3 || qdot.shape(1) != pw::kLegs || qdot.shape(2) != 2 || torque.size() != qdot.size())
+    throw pw::InputError("closest_limit: expected qdot and torque of shape (samples, 8, 2)");
+  pw::StepTrajectory step;
+  step.n_samples = static_cast<int>(qdot.shape(0));
+  step.qdot.assign(qdot.data(), qdot.data() + qdot.size());
+  step.torque.assign(torque.data(), torque.data() + torque.size());
+  const pw::ClosestLimit c = pw::closest_limit(pw::make_model(job.design), step, leg, joint);
+  py::dict d;
+  d["sample"] = c.sample;
+  d["leg"] = c.leg;
+  d["joint"] = c.joint;
+  d["use"] = c.at.use;
+  d["condition"] = std::string(pw::condition_name(c.at.condition));
+  return d;
+}
+
+py::dict parameter_values(const pw::Job& job) {
+  py::dict d;
+  for (const auto& p : pw::parameter_table()) d[py::str(std::string(p.key))] = p.get(job.design);
+  return d;
+}
+
+py::tuple parameter_info(const std::string& key) {
+  const pw::ParameterSpec* p = pw::find_parameter(key);
+  if (!p) throw pw::InputError(key + ": unknown parameter (expected a numeric job key, see `pipewalker keys`)");
+  return py::make_tuple(std::string(p->unit), std::string(p->description));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "pipewalker's C++ core (see the package pipewalker)";
+  m.attr("__version__") = PIPEWALKER_VERSION;
+  py::register_exception<pw::InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<pw::Job>(m, "JobData")
+      .def_readonly("path", &pw::Job::path)
+      .def_readonly("text", &pw::Job::text)
+      .def_readonly("overrides", &pw::Job::overrides)
+      .def("fingerprint", [](const pw::Job& j) { return pw::job_fingerprint(j); })
+      .def("has_sweep", [](const pw::Job& j) { return j.sweep.present(); })
+      .def("has_optimize", [](const pw::Job& j) { return j.optimize.present; });
+
+  m.def("load_job", &pw::load_job, py::arg("path"), py::arg("overrides"));
+  m.def("parse_job", &pw::parse_job, py::arg("text"), py::arg("path"), py::arg("overrides"));
+  m.def("speed_json", &speed_json_of, py::arg("job"));
+  m.def("speed_many", &speed_many, py::arg("job"), py::arg("keys"), py::arg("values"), py::arg("threads"));
+  m.def("simulate_file", &simulate_file, py::arg("job"), py::arg("speed"));
+  m.def("sweep", &sweep, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"),
+        py::arg("quiet"));
+  m.def("default_sweep_output", [](const pw::Job& j) { return pw::default_sweep_output(j); });
+  m.def("optimize", &optimize, py::arg("job"), py::arg("start_from"), py::arg("output"), py::arg("force"));
+  m.def("keys", &keys);
+  m.def("parameter_values", &parameter_values, py::arg("job"));
+  m.def("parameter_info", &parameter_info, py::arg("key"));
+  m.def("leg_points", &leg_points, py::arg("job"), py::arg("q"));
+  m.def("limit_use", &limit_use, py::arg("job"), py::arg("joint"), py::arg("qdot"), py::arg("torque"));
+  m.def("envelope_polygon", &envelope_polygon, py::arg("job"), py::arg("joint"));
+  m.def("closest_limit", &closest_limit, py::arg("job"), py::arg("qdot"), py::arg("torque"), py::arg("leg"),
+        py::arg("joint"));
+  m.def("condition_names", [] {
+    py::dict d;
+    for (int c = 0; c <= int(pw::LimitCondition::BrakingLimit); ++c)
+      d[py::int_(c)] = std::string(pw::condition_name(static_cast<pw::LimitCondition>(c)));
+    return d;
+  });
+}

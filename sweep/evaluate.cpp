@@ -1,0 +1,100 @@
+#include "sweep/evaluate.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include "core/model.hpp"
+#include "io/job.hpp"
+
+namespace pw {
+
+SpeedResult sweep_evaluate(const Design& design, SpeedWorkspace& ws) {
+  return max_speed(make_model(design), ws, {.margins = false, .explain = false});
+}
+
+void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
+  const bool bound = s.feasible && s.binding.leg >= 0 && s.binding.condition != LimitCondition::None;
+  const double nan = std::nan("");
+  c.V[i] = s.feasible ? s.V : nan;
+  c.V_exact[i] = s.feasible && std::isfinite(s.V_exact) ? s.V_exact : nan;
+  c.feasible[i] = s.feasible ? 1 : 0;
+  c.status[i] = static_cast<std::int8_t>(s.status);
+  c.binding_leg[i] = static_cast<std::int8_t>(bound ? s.binding.leg + 1 : 0);
+  c.binding_joint[i] = static_cast<std::int8_t>(bound ? s.binding.joint : -1);
+  c.binding_condition[i] = static_cast<std::int8_t>(bound ? int(s.binding.condition) : 0);
+  c.binding_phase[i] = bound ? s.binding.phase : nan;
+}
+
+namespace {
+std::string base_of(const std::string& key) { return key.substr(0, key.find('[')); }
+bool overlap(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  const bool ia = a.find('[') != std::string::npos, ib = b.find('[') != std::string::npos;
+  return base_of(a) == base_of(b) && ia != ib;  // "gait.x2" and "gait.x2[1]"
+}
+}  // namespace
+
+void check_design_list(const DesignList& list) {
+  if (list.keys.size() != list.values.size()) throw InputError("design list: one array of values per key");
+  for (std::size_t k = 0; k < list.keys.size(); ++k) {
+    const std::string& key = list.keys[k];
+    const ParameterSpec* spec = find_parameter(key);
+    if (!spec) throw InputError(key + ": unknown parameter (expected a numeric job key, see `pipewalker keys`)");
+    for (std::size_t j = 0; j < k; ++j)
+      if (overlap(key, list.keys[j]))
+        throw InputError(key + ": overlaps '" + list.keys[j] + "' (each parameter at most once)");
+    if (list.values[k].size() != list.values.front().size())
+      throw InputError(key + ": expected " + std::to_string(list.values.front().size()) + " values (as many as " +
+                       list.keys.front() + "), got " + std::to_string(list.values[k].size()));
+    for (std::size_t i = 0; i < list.values[k].size(); ++i)
+      if (auto why = check_value(*spec, list.values[k][i])) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.17g", list.values[k][i]);
+        throw InputError(key + "[design " + std::to_string(i) + "] = " + buf + ": " + *why + " (expected " +
+                         std::string(describe_rule(spec->rule)) + ")");
+      }
+  }
+}
+
+bool evaluate_design_list(const Design& base, const DesignList& list, int threads, SweepColumns& columns,
+                          const std::atomic<bool>* stop) {
+  check_design_list(list);
+  std::vector<const ParameterSpec*> specs;
+  for (const auto& key : list.keys) specs.push_back(find_parameter(key));
+  const std::size_t n = list.size();
+  columns.resize(n);
+  const int t = threads > 0 ? threads : tbb::info::default_concurrency();
+  std::optional<tbb::global_control> allow;
+  if (t > tbb::info::default_concurrency()) allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(t));
+  tbb::task_arena arena(t);
+  tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
+  std::atomic<bool> aborted{false};
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 16),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          if (aborted.load(std::memory_order_relaxed) || (stop && stop->load(std::memory_order_relaxed))) {
+            aborted.store(true, std::memory_order_relaxed);
+            return;
+          }
+          SpeedWorkspace& ws = workspaces.local();
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            Design d = base;
+            for (std::size_t k = 0; k < specs.size(); ++k) specs[k]->set(d, list.values[k][i]);
+            record_result(columns, i, sweep_evaluate(d, ws));
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  return !aborted.load();
+}
+
+}  // namespace pw
