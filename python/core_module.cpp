@@ -235,6 +235,15 @@ Array envelope_polygon(const pw::Job& job, int joint) {
   return out;
 }
 
+// Psi(w) of (5.6) for joint 0 (hip) or 1 (knee), elementwise.
+Array envelope_psi(const pw::Job& job, int joint, const Array& w) {
+  if (joint != 0 && joint != 1) throw pw::InputError("joint: expected 0 (hip) or 1 (knee)");
+  const pw::DriveLimits& dl = pw::joint_drive(job.design, joint);
+  Array out(std::vector<py::ssize_t>(w.shape(), w.shape() + w.ndim()));
+  for (py::ssize_t i = 0; i < w.size(); ++i) out.mutable_data()[i] = pw::envelope_psi(dl, w.data()[i]);
+  return out;
+}
+
 // The sample/leg/joint of largest envelope use of a step given as qdot, torque (samples, 8, 2).
 py::dict closest_limit(const pw::Job& job, const Array& qdot, const Array& torque, int leg, int joint) {
   if (qdot.ndim() != 3 || qdot.shape(1) != pw::kLegs || qdot.shape(2) != 2 || torque.size() != qdot.size())
@@ -295,6 +304,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("leg_points", &leg_points, py::arg("job"), py::arg("q"));
   m.def("limit_use", &limit_use, py::arg("job"), py::arg("joint"), py::arg("qdot"), py::arg("torque"));
   m.def("envelope_polygon", &envelope_polygon, py::arg("job"), py::arg("joint"));
+  m.def("envelope_psi", &envelope_psi, py::arg("job"), py::arg("joint"), py::arg("w"));
   m.def("closest_limit", &closest_limit, py::arg("job"), py::arg("qdot"), py::arg("torque"), py::arg("leg"),
         py::arg("joint"));
   m.def("condition_names", [] {

@@ -32,7 +32,7 @@ __version__ = _core.__version__
 InputError = _core.InputError
 
 __all__ = ["Job", "speed", "speed_many", "simulate", "sweep", "optimize", "keys", "InputError",
-           "leg_points", "limit_use", "envelope_polygon", "closest_limit", "CONDITION_NAMES",
+           "leg_points", "limit_use", "envelope_polygon", "envelope_psi", "closest_limit", "CONDITION_NAMES", "codes",
            "__version__"]
 
 CONDITION_NAMES = dict(_core.condition_names())  # {0: "none", 1: "speed_limit", ...}
@@ -180,6 +180,17 @@ def _sweep_field_attrs() -> dict:
             return {name: dict(var.attrs) for name, var in ds.data_vars.items() if var.dims == ("gait.s",)}
 
 
+def codes() -> dict:
+    """The integer codes of the sweep files' datasets, {dataset: {code: word}} (status,
+    binding_leg, binding_joint, binding_condition), from their flag_values/flag_meanings."""
+    out = {}
+    for name, attrs in _sweep_field_attrs().items():
+        if "flag_values" in attrs and "flag_meanings" in attrs:
+            values = np.atleast_1d(attrs["flag_values"]).tolist()
+            out[name] = dict(zip((int(v) for v in values), str(attrs["flag_meanings"]).split()))
+    return out
+
+
 def speed_many(job, values: Mapping, threads: int | None = None):
     """V of len(array) designs: design i is `job` with values[key][i] set on every key (numeric
     keys of pipewalker.keys(), e.g. "gait.s", "gait.x2", "gait.x2[2]"; arrays of equal length),
@@ -299,6 +310,13 @@ def envelope_polygon(job: Job, joint) -> np.ndarray:
     """The admissible (q', M) region of joint 0/"hip" or 1/"knee" as a closed polygon (k, 2)."""
     j = {"hip": 0, "knee": 1}.get(joint, joint)
     return _core.envelope_polygon(_as_job(job)._job, int(j))
+
+
+def envelope_psi(job: Job, joint, w) -> np.ndarray:
+    """Psi(w) of (5.6) for joint 0/"hip" or 1/"knee": the torque bound at joint speed w
+    (M <= Psi(q'), M >= -Psi(-q')), elementwise [N m]."""
+    j = {"hip": 0, "knee": 1}.get(joint, joint)
+    return _core.envelope_psi(_as_job(job)._job, int(j), np.ascontiguousarray(w, dtype=float))
 
 
 def closest_limit(step, job: Job | None = None, leg: int | None = None, joint: int | None = None) -> dict:

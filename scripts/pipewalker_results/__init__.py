@@ -9,13 +9,16 @@
     pr.save(pr.envelope(step), "envelope.png"); pr.animate(step, "robot.gif")
 
 Data: open_sweep, open_step, open_optimum, open_any_step, list_designs, design_step,
-sweep_axes, design_params. Figures (each returns a matplotlib Figure): heatmap, best, envelope,
+sweep_axes, design_params. Geometry and drive envelope (computed by the C++ core through the
+module `pipewalker`, build/python): leg_points, hip_positions, drive, psi, envelope_polygon,
+limit_use, binding_point, step_job. Figures (each returns a matplotlib Figure): heatmap, best, envelope,
 reactions, robot_frame; animate writes a GIF/MP4; save writes a figure. Layouts:
 io/HDF5_LAYOUT.md; the model: MODEL.md.
 """
 from .data import (CODE_LABELS, design_params, design_step, file_kind, list_designs, open_any_step,
                    open_optimum, open_step, open_sweep, sweep_axes)
-from .model import Drive, binding_point, drive, envelope_polygon, hip_positions, leg_points, limit_use, psi
+from .geometry import (Drive, binding_point, drive, envelope_polygon, hip_positions, leg_points, limit_use,
+                       pipewalker, psi, step_job)
 from .plots import axis_label, best, envelope, heatmap, reactions, save
 from .animation import animate, robot_frame
 
@@ -23,5 +26,6 @@ __all__ = [
     "open_sweep", "open_step", "open_optimum", "open_any_step", "list_designs", "design_step",
     "sweep_axes", "design_params", "file_kind", "CODE_LABELS",
     "Drive", "drive", "psi", "envelope_polygon", "limit_use", "binding_point", "hip_positions", "leg_points",
+    "pipewalker", "step_job",
     "heatmap", "best", "envelope", "reactions", "robot_frame", "animate", "save", "axis_label",
 ]

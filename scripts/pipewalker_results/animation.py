@@ -20,7 +20,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.patches import Circle, Rectangle
 
 from .data import design_params, open_any_step
-from .model import leg_points
+from .geometry import leg_points
 from .plots import LEG_COLORS, _figure, styled
 
 __all__ = ["robot_frame", "animate", "RobotDrawing"]

@@ -5,41 +5,23 @@ Everything here returns data loaded into memory; the files are closed again.
 from __future__ import annotations
 
 import os
-import tomllib
 import warnings
 
 import h5py
 import numpy as np
 import xarray as xr
 
+from .geometry import _import_pipewalker as _pipewalker
+
 __all__ = [
     "open_sweep", "open_step", "open_optimum", "open_any_step", "list_designs", "design_step",
     "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "LEG_PLANE",
 ]
 
-# Label tables of the integer code datasets, used when a file lacks flag_values/flag_meanings.
-CODE_LABELS = {
-    "status": {0: "feasible", 1: "infeasible", 2: "at_rest", 3: "capped"},
-    "binding_joint": {-1: "none", 0: "hip", 1: "knee"},
-    "binding_condition": {0: "none", 1: "speed_limit", 2: "current_limit", 3: "motor_line",
-                          4: "braking_limit"},
-}
+# Words of the integer code datasets (the C++ writers' flag_values/flag_meanings, through the
+# module), used when a file lacks them.
+CODE_LABELS = _pipewalker().codes()
 LEG_PLANE = np.array([1, 1, 1, 1, 2, 2, 2, 2])  # legs 1-4 in plane pi1 (xy), 5-8 in pi2 (xz)
-
-# Only for sweep files written before /trajectories carried `design_values`/`derived_values`:
-# the defaults of core/design.hpp, overridden by the job text, --set and the axes. Newer files
-# store the values each design was evaluated with; _stored_design reads those instead.
-_DESIGN_DEFAULTS = {
-    "robot.a": 0.4, "robot.b": -0.4, "robot.d": 0.1125, "robot.l1": 0.15, "robot.l2": 0.15,
-    "pipe.radius": 0.375, "pipe.inclination": 0.0, "pipe.roll": 0.0, "env.mu": 1.0, "env.g": 9.81,
-    "gait.s": 0.30, "gait.tau_ratio": 0.025,
-    **{f"gait.x2[{k}]": 0.08 for k in range(4)}, **{f"gait.gamma[{k}]": 1.0 for k in range(4)},
-    "drives.hip.max_speed": 1.363, "drives.hip.current_torque": 43.0,
-    "drives.hip.braking_torque": 68.0, "drives.hip.stall_torque": 276.0,
-    "drives.knee.max_speed": 2.726, "drives.knee.current_torque": 22.0,
-    "drives.knee.braking_torque": 35.0, "drives.knee.stall_torque": 138.0,
-}
-_DESIGN_TABLES = ("robot", "mass", "pipe", "gait", "env", "drives", "solver")
 
 
 def _clean_attrs(attrs) -> dict:
@@ -253,61 +235,6 @@ def _grid_index(ds: xr.Dataset, which) -> int:
     raise TypeError("which: a linear index, a tuple of per-axis indices, or a dict of axis values")
 
 
-def _resolved_design(root_attrs: dict, axis_values: dict) -> dict:
-    """Design values from the defaults, the job text, the --set overrides and the axis values."""
-    values = dict(_DESIGN_DEFAULTS)
-
-    rule = {"rule": "min"}
-
-    def put(key, v):
-        if key == "gait.lift" and isinstance(v, str):  # "min" / "max": 0.5 min|max(h - l1, h - l2)
-            rule["rule"] = v
-            values.pop("gait.lift", None)
-            return
-        if isinstance(v, bool) or not isinstance(v, (int, float, list)):
-            return
-        if isinstance(v, list):
-            for k, e in enumerate(v):
-                put(f"{key}[{k}]", e)
-            return
-        if key in ("gait.x2", "gait.gamma"):
-            for k in range(4):
-                values[f"{key}[{k}]"] = float(v)
-        else:
-            values[key] = float(v)
-
-    def walk(prefix, table):
-        for k, v in table.items():
-            key = f"{prefix}.{k}" if prefix else k
-            if isinstance(v, dict):
-                walk(key, v)
-            else:
-                put(key, v)
-
-    try:
-        job = tomllib.loads(root_attrs.get("job_text", "") or "")
-    except tomllib.TOMLDecodeError:
-        job = {}
-    walk("", {k: v for k, v in job.items() if k in _DESIGN_TABLES})
-    for line in str(root_attrs.get("job_overrides", "") or "").splitlines():
-        if "=" in line:
-            key, text = line.split("=", 1)
-            try:
-                put(key.strip(), tomllib.loads(f"v = {text.strip()}")["v"])
-            except tomllib.TOMLDecodeError:
-                pass
-    for key, v in axis_values.items():
-        put(key, v)
-    values["h"] = values["pipe.radius"] - values["robot.d"]
-    if "gait.lift" in values:
-        values["lift"] = values["gait.lift"]
-    else:
-        h = values["h"]
-        pick = max if rule["rule"] == "max" else min
-        values["lift"] = 0.5 * pick(h - values["robot.l1"], h - values["robot.l2"])
-    return values
-
-
 def _stored_design(group, row: int) -> dict | None:
     """The values stored for trajectory `row` of a sweep's /trajectories (h5py group):
     {key: value} for every parameter key (NaN: derived, not set; whole-array keys such as
@@ -335,7 +262,7 @@ def design_step(path, which=None) -> xr.Dataset:
     `design.<key>`: the values the design was evaluated with (/trajectories/design_values: every
     parameter key, NaN where derived and not set) and the derived `design.h`, `design.lift`,
     `design.a2`, `design.b2`, `design.I2` (/trajectories/derived_values). Files written before
-    those datasets existed get values rebuilt from the job (defaults, job text, --set, axes)."""
+    those datasets existed are refused (ValueError): re-run the sweep."""
     sweep = open_sweep(path)
     with h5py.File(path, "r") as f:
         if "trajectories" not in f:
@@ -366,8 +293,9 @@ def design_step(path, which=None) -> xr.Dataset:
         if name in sweep:
             v = sweep[name].isel(at).values.item()
             attrs[name] = float(v) if isinstance(v, float) else int(v)
-    if design is None:  # a file from before design_values: rebuild from the job
-        design = _resolved_design(sweep.attrs, axis_values)
+    if design is None:
+        raise ValueError(f"{path}: written by an older pipewalker (its /trajectories lack design_values): "
+                         "re-run the sweep with this version to plot its trajectories")
     for key, v in design.items():
         attrs[f"design.{key}"] = v
     step.attrs = attrs

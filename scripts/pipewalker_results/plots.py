@@ -20,7 +20,7 @@ from matplotlib.patches import Patch, PathPatch, Polygon
 from matplotlib.path import Path
 
 from .data import design_params, open_any_step, open_sweep, sweep_axes
-from .model import binding_point, drive, envelope_polygon, psi
+from .geometry import binding_point, drive, envelope_polygon, psi
 
 __all__ = ["heatmap", "best", "envelope", "reactions", "save", "axis_label", "STYLE",
            "CONDITION_LETTERS", "LEG_COLORS"]
@@ -327,14 +327,14 @@ def _step_title(step, what):
             + (f"\n{os.path.basename(src)}" if src else ""))
 
 
-def _zoom(axp, dr, qdot, M, legs, bind):
+def _zoom(axp, dr, polygon, qdot, M, legs, bind):
     """Inset of the phase plane around the step's own (q', M) path, with the envelope's edges."""
     x, y = qdot.ravel(), M.ravel()
     xr_, yr_ = np.ptp(x) or 0.1, np.ptp(y) or 1.0
     if yr_ > 0.4 * max(dr.Mb, dr.Mc):  # the path fills the plane already
         return None
     ins = axp.inset_axes([0.56, 0.05, 0.42, 0.36])
-    ins.add_patch(Polygon(envelope_polygon(dr), closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79", lw=1.6,
+    ins.add_patch(Polygon(polygon, closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79", lw=1.6,
                           zorder=0))
     for leg in legs:
         ins.plot(qdot[:, leg - 1], M[:, leg - 1], "-" if leg <= 4 else "--", color=LEG_COLORS[leg - 1], lw=1.2)
@@ -370,7 +370,8 @@ def envelope(step, legs=None, title=None) -> Figure:
         here = bind if j == bind["joint"] else None
         # phase plane (Fig. 4)
         axp = fig.add_subplot(gs[0, j])
-        poly = Polygon(envelope_polygon(dr), closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79",
+        polygon = envelope_polygon(step, j)
+        poly = Polygon(polygon, closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79",
                        lw=1.8, zorder=0, label="admissible region (5.5)-(5.6)")
         poly.set_gid(f"envelope:{j}")
         axp.add_patch(poly)
@@ -396,7 +397,7 @@ def envelope(step, legs=None, title=None) -> Figure:
                          xytext=(0.98, 0.97), ha="right", va="top", fontsize=9.5,
                          arrowprops=dict(arrowstyle="->", color="0.3", lw=1.0),
                          bbox=dict(boxstyle="round", fc="white", ec="0.5", alpha=0.9))
-        _zoom(axp, dr, qdot[..., j], M[..., j], legs, here)
+        _zoom(axp, dr, polygon, qdot[..., j], M[..., j], legs, here)
         axp.legend(loc="upper left", ncol=2, fontsize=8.5, framealpha=0.9)
         # time series
         axv = fig.add_subplot(gs[1, j])
@@ -415,7 +416,7 @@ def envelope(step, legs=None, title=None) -> Figure:
         lo, hi = M[..., j].min(), M[..., j].max()
         pad = 0.15 * ((hi - lo) or 1.0)
         bl = bind["leg"] - 1
-        upper, lower = psi(dr, qdot[:, bl, j]), -psi(dr, -qdot[:, bl, j])
+        upper, lower = psi(step, j, qdot[:, bl, j]), -psi(step, j, -qdot[:, bl, j])
         axm.plot(t, upper, color="black", lw=1.0, ls="-.", label=f"limits Ψ(q'), -Ψ(-q') of leg {bind['leg']}")
         axm.plot(t, lower, color="black", lw=1.0, ls="-.")
         near_top, near_bottom = upper.min(), lower.max()  # show a limit when it is near the data

@@ -137,12 +137,10 @@ class SweepTest(unittest.TestCase):
                     g[name].dims[0].detach_scale(g["design"])
                     g[name].dims[1].detach_scale(g[scale])
                     del g[name], g[scale]
-            with warnings.catch_warnings():
-                warnings.simplefilter("error")  # h5netcdf still opens the group
-                rebuilt = pr.design_params(pr.design_step(old, int(stored[row])))
-        for key, v in rebuilt.items():
-            self.assertAlmostEqual(v, float(np.atleast_1d(p[key])[0]), places=12, msg=key)
-        self.assertIn("lift", rebuilt)
+            # a file from before design_values is refused with a clear message (no model code
+            # in Python to rebuild the design from the job)
+            with self.assertRaisesRegex(ValueError, "older pipewalker.*re-run the sweep"):
+                pr.design_step(old, int(stored[row]))
 
 
 class StepTest(unittest.TestCase):
@@ -176,7 +174,7 @@ class StepTest(unittest.TestCase):
         p = pr.design_params(st)
         l1, l2, d, rho = p["robot.l1"], p["robot.l2"], p["robot.d"], p["pipe.radius"]
         h = rho - d
-        hips = pr.hip_positions(p)
+        hips = pr.hip_positions(st)
         np.testing.assert_allclose(hips[:, 0], [0.4, 0.4, -0.4, -0.4] * 2)
         np.testing.assert_allclose(np.hypot(hips[:, 1], hips[:, 2]), d)
         q = st["q"].values

@@ -143,7 +143,7 @@ class StepPlotsTest(unittest.TestCase):
         self.assertEqual(star.get_ydata()[0], M[b["sample"], b["leg"] - 1, b["joint"]])
         self.assertLessEqual(b["use"], 1.0 + 1e-9)
         self.assertGreater(b["use"], 0.9)
-        use = np.max([pr.limit_use(pr.drive(STEP, j), qdot[..., j], M[..., j])[0] for j in (0, 1)])
+        use = np.max([pr.limit_use(STEP, j, qdot[..., j], M[..., j])[0] for j in (0, 1)])
         self.assertAlmostEqual(use, b["use"], places=12)
         for ax in fig.axes:
             self.assertIn("[", ax.get_ylabel())
