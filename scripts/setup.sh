@@ -9,7 +9,8 @@ packages=(build-essential cmake pkg-config
   libeigen3-dev libtbb-dev libnlopt-cxx-dev libhdf5-dev libcli11-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-h5py python3-matplotlib python3-xarray python3-h5netcdf python3-pil
-  python3-nbclient python3-nbformat python3-ipykernel)
+  python3-nbclient python3-nbformat python3-ipykernel
+  pybind11-dev python3-pybind11 python3-dev python3-pytest python3-scipy)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,8 @@
 #include "sweep/evaluate.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
 
 #include <tbb/blocked_range.h>
@@ -57,7 +59,10 @@ void check_design_list(const DesignList& list) {
     for (std::size_t i = 0; i < list.values[k].size(); ++i)
       if (auto why = check_value(*spec, list.values[k][i])) {
         char buf[40];
-        std::snprintf(buf, sizeof buf, "%.17g", list.values[k][i]);
+        for (int digits = 1; digits <= 17; ++digits) {  // the shortest text that reads back
+          std::snprintf(buf, sizeof buf, "%.*g", digits, list.values[k][i]);
+          if (std::strtod(buf, nullptr) == list.values[k][i]) break;
+        }
         throw InputError(key + "[design " + std::to_string(i) + "] = " + buf + ": " + *why + " (expected " +
                          std::string(describe_rule(spec->rule)) + ")");
       }
