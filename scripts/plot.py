@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Plots and animations of pipewalker results (HDF5 files of `pipewalker sweep|simulate|optimize`).
 
-Run with Debian's /usr/bin/python3 (h5py, xarray, h5netcdf, matplotlib, pillow). Examples:
+Run with Debian's /usr/bin/python3 (h5py, xarray, h5netcdf, matplotlib, pillow) and the module
+pipewalker (PYTHONPATH=build/python; build/python of the repository is found without it). Examples:
   scripts/plot.py heatmap results/paper/table2.h5 -o table2.png
   scripts/plot.py best results/paper/table3.h5 --reference tests/data/table3.csv
   scripts/plot.py envelope step.h5            # a simulate file, an optimize file, or a sweep

@@ -26,6 +26,8 @@ fi
 
 # Pictures: Table 2 as a heat map, Table 3's best V against l2, Example 1's joints against the
 # drive envelope (Fig. 4), its support reactions, and the robot walking.
+# The plots draw with the Python module (leg positions, drive envelope, binding point).
+export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}"
 if [ -f scripts/plot.py ]; then
   /usr/bin/python3 scripts/plot.py heatmap "$out/table2.h5" -o "$out/table2-heatmap.png"
   /usr/bin/python3 scripts/plot.py best "$out/table3.h5" -o "$out/table3-best.png"

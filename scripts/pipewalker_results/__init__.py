@@ -15,7 +15,7 @@ limit_use, binding_point, step_job. Figures (each returns a matplotlib Figure): 
 reactions, robot_frame; animate writes a GIF/MP4; save writes a figure. Layouts:
 io/HDF5_LAYOUT.md; the model: MODEL.md.
 """
-from .data import (CODE_LABELS, design_params, design_step, file_kind, list_designs, open_any_step,
+from .data import (CODE_LABELS, as_step, design_params, design_step, file_kind, list_designs, open_any_step,
                    open_optimum, open_step, open_sweep, sweep_axes)
 from .geometry import (Drive, binding_point, drive, envelope_polygon, hip_positions, leg_points, limit_use,
                        pipewalker, psi, step_job)
@@ -23,7 +23,7 @@ from .plots import axis_label, best, envelope, heatmap, reactions, save
 from .animation import animate, robot_frame
 
 __all__ = [
-    "open_sweep", "open_step", "open_optimum", "open_any_step", "list_designs", "design_step",
+    "open_sweep", "open_step", "as_step", "open_optimum", "open_any_step", "list_designs", "design_step",
     "sweep_axes", "design_params", "file_kind", "CODE_LABELS",
     "Drive", "drive", "psi", "envelope_polygon", "limit_use", "binding_point", "hip_positions", "leg_points",
     "pipewalker", "step_job",

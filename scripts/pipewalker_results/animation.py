@@ -19,7 +19,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.patches import Circle, Rectangle
 
-from .data import design_params, open_any_step
+from .data import as_step, design_params, open_any_step
 from .geometry import leg_points
 from .plots import LEG_COLORS, _figure, styled
 
@@ -212,7 +212,7 @@ class RobotDrawing:
 
 def robot_frame(step, sample=0) -> "matplotlib.figure.Figure":
     """One picture of the robot at a sample of the step (a Dataset, or a path: open_any_step)."""
-    step = step if isinstance(step, xr.Dataset) else open_any_step(step)
+    step = as_step(step)
     drawing = RobotDrawing(step)
     drawing.update(int(sample))
     return drawing.fig
@@ -222,7 +222,7 @@ def animate(step, path, stride=1, fps=None, dpi=90) -> str:
     """Writes one period of the walk, looping, to `path` (.gif with Pillow, .mp4 with ffmpeg).
     Frames: every `stride`-th sample except the last (= the first: the gait is periodic).
     `fps` default: real time, within 5..30 frames per second. Returns the path."""
-    step = step if isinstance(step, xr.Dataset) else open_any_step(step)
+    step = as_step(step)
     path = os.fspath(path)
     frames = list(range(0, step.sizes["sample"] - 1, max(1, int(stride))))
     if fps is None:

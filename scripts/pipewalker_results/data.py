@@ -14,7 +14,7 @@ import xarray as xr
 from .geometry import _import_pipewalker as _pipewalker
 
 __all__ = [
-    "open_sweep", "open_step", "open_optimum", "open_any_step", "list_designs", "design_step",
+    "open_sweep", "open_step", "as_step", "open_optimum", "open_any_step", "list_designs", "design_step",
     "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "LEG_PLANE",
 ]
 
@@ -139,6 +139,14 @@ def _with_phase(ds: xr.Dataset) -> xr.Dataset:
         labels = str(ds["joint"].attrs.get("labels", "hip knee")).split()
         ds = ds.assign_coords(joint_name=("joint", labels[: ds.sizes["joint"]]))
     return ds
+
+
+def as_step(step) -> xr.Dataset:
+    """A step Dataset as open_step gives it (coordinate `phase`, `joint_name`), from a path (any
+    file, see open_any_step) or a Dataset, e.g. pipewalker.simulate's."""
+    if not isinstance(step, xr.Dataset):
+        return open_any_step(step)
+    return step if "phase" in step.coords else _with_phase(step)
 
 
 def open_optimum(path) -> xr.Dataset:

@@ -19,7 +19,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, PathPatch, Polygon
 from matplotlib.path import Path
 
-from .data import design_params, open_any_step, open_sweep, sweep_axes
+from .data import as_step, design_params, open_any_step, open_sweep, sweep_axes
 from .geometry import binding_point, drive, envelope_polygon, psi
 
 __all__ = ["heatmap", "best", "envelope", "reactions", "save", "axis_label", "STYLE",
@@ -356,7 +356,7 @@ def envelope(step, legs=None, title=None) -> Figure:
     (with a zoom on the path), and q'(t), M(t) with the limits; the point nearest to the envelope
     (the binding one) starred. `step`: a Dataset from open_step/design_step, or a path (any
     file, see open_any_step)."""
-    step = step if isinstance(step, xr.Dataset) else open_any_step(step)
+    step = as_step(step)
     legs = list(legs or range(1, 9))
     qdot = step["qdot"].transpose("sample", "leg", "joint").values
     M = step["torque"].transpose("sample", "leg", "joint").values
@@ -442,7 +442,7 @@ def envelope(step, legs=None, title=None) -> Figure:
 def reactions(step, legs=None, title=None) -> Figure:
     """Wall reactions on the feet over one step, leg frames: along the pipe F, normal N, across
     Phi, and the friction use sqrt(F^2 + Phi^2) / (mu N) of the supporting legs (<= 1)."""
-    step = step if isinstance(step, xr.Dataset) else open_any_step(step)
+    step = as_step(step)
     legs = list(legs or range(1, 9))
     R = step["reaction"].transpose("sample", "leg", "component").values
     sup = step["supporting"].transpose("sample", "leg").values.astype(bool)

@@ -52,13 +52,20 @@ class NotebookTest(unittest.TestCase):
         outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
         self.assertFalse([o for o in outputs if o.output_type == "error"])
         pngs = [o for o in outputs if "image/png" in o.get("data", {})]
-        self.assertGreaterEqual(len(pngs), 6)  # heat map, best, envelope, reactions, frame, envelope
+        self.assertGreaterEqual(len(pngs), 9)  # grid, best design: envelope, frame; heat map, best, envelope, reactions, envelope
         gifs = [o for o in outputs if "image/gif" in o.get("data", {})]
         self.assertEqual(len(gifs), 1)
         pwtest.check_image(self, os.path.join(out, "table2_heatmap.png"))
         self.assertGreater(pwtest.check_image(self, os.path.join(out, "example1_robot.gif"), kind="GIF")["n_frames"], 5)
         text = json.dumps([o.get("text", "") for o in outputs])
         self.assertIn("V = ", text)
+        # the module's parts: a design in memory, a speed_many grid, scipy's refinement
+        self.assertIn("speed_many: 3721 designs", text)
+        self.assertIn("refined by scipy", text)
+        import re
+        m = re.search(r"V_exact = ([0-9.]+) m/s \(grid: ([0-9.]+)\)", text)
+        self.assertIsNotNone(m, "no scipy result printed")
+        self.assertGreaterEqual(float(m.group(1)), float(m.group(2)))  # refined, not worse
         # the notebook in the repository stays without outputs (nothing executed is committed)
         stored = nbformat.read(pwtest.NOTEBOOK, as_version=4)
         self.assertFalse([c for c in stored.cells if c.cell_type == "code" and c.get("outputs")])
