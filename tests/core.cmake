@@ -8,4 +8,6 @@ pipewalker_add_test(core_tests
     ${CMAKE_CURRENT_LIST_DIR}/speed_limit_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/paper_tables_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/parameters_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/body_frame_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/limit_use_test.cpp
   LIBS pipewalker::core)
