@@ -9,7 +9,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
 #include <unistd.h>
+
+#include <atomic>
 
 #include <chrono>
 #include <cmath>
@@ -119,6 +122,31 @@ py::tuple simulate_file(const pw::Job& job, double speed) {
   return py::make_tuple(py::bytes(data), warnings);
 }
 
+// Ctrl-C during a sweep (the GIL released, Python's handler cannot run): stop between blocks of
+// designs as the executable does; finished chunks stay for resume.
+std::atomic<bool> g_sweep_stop{false};
+extern "C" void on_sweep_signal(int) { g_sweep_stop.store(true); }
+
+class SigintToStop {
+ public:
+  SigintToStop() {
+    g_sweep_stop.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_sweep_signal;
+    sigemptyset(&sa.sa_mask);
+    installed_ = ::sigaction(SIGINT, &sa, &previous_) == 0;
+  }
+  ~SigintToStop() {
+    if (installed_) ::sigaction(SIGINT, &previous_, nullptr);
+  }
+  SigintToStop(const SigintToStop&) = delete;
+  SigintToStop& operator=(const SigintToStop&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+  bool installed_ = false;
+};
+
 py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet) {
   pw::SweepOptions opt;
   opt.output = output;
@@ -127,9 +155,11 @@ py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool 
   opt.threads = threads;
   opt.quiet = quiet;
   opt.validate();
+  opt.stop = &g_sweep_stop;
   pw::SweepSummary s;
   {
     py::gil_scoped_release release;
+    SigintToStop on_ctrl_c;
     s = pw::run_sweep(job, opt);
   }
   py::dict d;
@@ -143,6 +173,9 @@ py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool 
   d["designs_per_second"] = s.designs_per_second;
   d["threads"] = s.threads;
   d["interrupted"] = s.interrupted;
+  d["chunks_done"] = s.chunks_done;
+  d["chunks_total"] = s.chunks_total;
+  d["chunk_directory"] = pw::chunk_directory(s.output);
   d["summary"] = pw::summary_line(s);
   return d;
 }

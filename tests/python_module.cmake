@@ -22,6 +22,10 @@ add_test(NAME python_module
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties(python_module PROPERTIES ENVIRONMENT "${pw_module_env}" TIMEOUT 600 LABELS python)
 
+# A fresh clone configures with the module; this build's module imports with a clean
+# environment (CI's tree is a fresh clone after the README's setup). The script's --full also
+# builds the clone's module (minutes: by hand).
 add_test(NAME python_module_fresh_clone
-  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/python_module_fresh_clone.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(python_module_fresh_clone PROPERTIES TIMEOUT 900 LABELS python RUN_SERIAL TRUE)
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/python_module_fresh_clone.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(python_module_fresh_clone PROPERTIES
+  TIMEOUT 300 LABELS python)

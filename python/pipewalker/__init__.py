@@ -248,7 +248,8 @@ def sweep(job, output=None, resume: bool = False, threads: int | None = None, fo
     summary = _core.sweep(job._job, "" if output is None else os.fspath(output), bool(resume), bool(force),
                           0 if threads is None else int(threads), bool(quiet))
     if summary["interrupted"]:
-        raise RuntimeError(f"sweep interrupted; finished chunks kept, resume with resume=True")
+        raise KeyboardInterrupt(f"sweep interrupted: {summary['chunks_done']} of {summary['chunks_total']} chunks "
+                                f"done, kept in {summary['chunk_directory']}; continue with resume=True")
     ds = _open_result(summary["output"], "sweep")
     ds.attrs["run_summary"] = summary["summary"]
     return ds

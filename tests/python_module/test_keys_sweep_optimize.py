@@ -61,3 +61,37 @@ def test_optimize_in_process_equals_the_cli(pw, tmp_path):
         for name in opt.data_vars:
             np.testing.assert_array_equal(ds[name].values, opt[name].values, err_msg=name)
     assert ds.attrs["V_exact"] == ref["V_exact"]
+
+
+def test_ctrl_c_stops_a_sweep_and_resume_finishes_it(pw, tmp_path):
+    """SIGINT while pw.sweep computes (GIL released): KeyboardInterrupt naming the kept chunks;
+    resume=True reuses them and gives the file an uninterrupted CLI run writes."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    job = tmp_path / "big.toml"
+    job.write_text('[sweep]\naxes = [ { key = "gait.s", from = 0.02, to = 0.46, step = 0.0005 },\n'
+                   '  { key = "gait.x2", from = -0.15, to = 0.18, step = 0.001 } ]\n')  # 881 x 331
+    out = tmp_path / "py.h5"
+    script = (f"import pipewalker as pw\ntry:\n    pw.sweep(pw.Job({str(job)!r}), output={str(out)!r}, threads=1)\n"
+              f"    print('FINISHED')\nexcept KeyboardInterrupt as e:\n    print('INTERRUPTED', e)\n")
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True,
+                             env={**os.environ})
+    chunks = tmp_path / "py.h5.chunks"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (chunks.is_dir() and any(p.name.startswith("chunk-") for p in chunks.iterdir())):
+        time.sleep(0.02)
+    child.send_signal(signal.SIGINT)
+    stdout, _ = child.communicate(timeout=300)
+    assert child.returncode == 0, stdout
+    if "FINISHED" in stdout:
+        pytest.skip("the sweep finished before the signal arrived")
+    assert "INTERRUPTED" in stdout and "resume=True" in stdout and str(chunks) in stdout, stdout
+    assert not out.exists() and chunks.is_dir()
+    ds = pw.sweep(pw.Job(job), output=out, resume=True, threads=2)
+    assert not chunks.exists()
+    cli("sweep", job, "-o", tmp_path / "cli.h5", "--quiet")
+    with xr.open_dataset(tmp_path / "cli.h5", engine="h5netcdf") as ref:
+        for name in ref.data_vars:
+            np.testing.assert_array_equal(ds[name].values, ref[name].values, err_msg=name)
