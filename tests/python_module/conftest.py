@@ -18,9 +18,9 @@ EXE = os.environ.get("PIPEWALKER_EXE") or os.path.join(SOURCE_DIR, "build", "bin
 CONFIGS = os.path.join(SOURCE_DIR, "configs", "paper")
 DATA = os.path.join(SOURCE_DIR, "tests", "data")
 
-# At least this many tests must run: a collection that finds nothing (pytest exit code 5) or
-# loses a file fails instead of passing quietly.
-MIN_TESTS = 20
+# Under ctest (PIPEWALKER_MIN_TESTS set) at least that many tests must run: a collection that
+# finds nothing (pytest exit code 5) or loses a file fails instead of passing quietly.
+MIN_TESTS = int(os.environ.get("PIPEWALKER_MIN_TESTS", "0"))
 
 
 def pytest_collection_finish(session):
