@@ -47,12 +47,9 @@ void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r
 
 void run_speed(const SpeedOptions& o) {
   const Job job = load_job(o.job, o.sets);
-  const auto t0 = std::chrono::steady_clock::now();
-  const Model model = make_model(job.design);
-  const SpeedResult r = max_speed(model);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (o.json) std::fputs(speed_json(model, r, seconds).c_str(), stdout);
-  else print_human(o, model, r, seconds);
+  const SpeedRun run = speed_job(job);
+  if (o.json) std::fputs(speed_json(run.model, run.result, run.seconds).c_str(), stdout);
+  else print_human(o, run.model, run.result, run.seconds);
   // An infeasible design is an answer, not an error: exit 0.
 }
 

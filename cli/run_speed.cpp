@@ -1,5 +1,6 @@
 // speed_json: the object `pipewalker speed --json` prints (cli/runs.hpp).
 #include <array>
+#include <chrono>
 #include <string>
 
 #include "cli/json.hpp"
@@ -23,6 +24,14 @@ const char* kappa_name(KappaRule k) { return k == KappaRule::Quarter ? "quarter"
 const char* mode_name(SpeedMode m) { return m == SpeedMode::Exact ? "exact" : "scan"; }
 
 }  // namespace
+
+SpeedRun speed_job(const Job& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SpeedRun run{make_model(job.design), {}, 0.0};
+  run.result = max_speed(run.model);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
 
 std::string speed_json(const Model& model, const SpeedResult& r, double seconds) {
   const bool has_binding = r.binding.leg >= 0 && r.binding.condition != LimitCondition::None;

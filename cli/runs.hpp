@@ -14,6 +14,14 @@
 
 namespace pw::cli {
 
+// `speed`: V of the job's design (make_model + max_speed with margins), timed.
+struct SpeedRun {
+  Model model;
+  SpeedResult result;
+  double seconds = 0.0;  // model and V
+};
+SpeedRun speed_job(const Job& job);
+
 // `speed --json`: one JSON object (V, V_exact, feasible, status, condition, binding, mode,
 // kappa, seconds, margins), ending in a newline.
 std::string speed_json(const Model& model, const SpeedResult& result, double seconds);

@@ -65,11 +65,8 @@ class ScratchDir {
 };
 
 std::string speed_json_of(const pw::Job& job) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const pw::Model model = pw::make_model(job.design);
-  const pw::SpeedResult r = pw::max_speed(model);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return pw::cli::speed_json(model, r, seconds);
+  const pw::cli::SpeedRun run = pw::cli::speed_job(job);  // what `pipewalker speed --json` prints
+  return pw::cli::speed_json(run.model, run.result, run.seconds);
 }
 
 // Design list -> {field: array}; the field names are the sweep file's (io/HDF5_LAYOUT.md).
