@@ -63,8 +63,7 @@ void check_design_list(const DesignList& list) {
           std::snprintf(buf, sizeof buf, "%.*g", digits, list.values[k][i]);
           if (std::strtod(buf, nullptr) == list.values[k][i]) break;
         }
-        throw InputError(key + "[design " + std::to_string(i) + "] = " + buf + ": " + *why + " (expected " +
-                         std::string(describe_rule(spec->rule)) + ")");
+        throw InputError(key + "[design " + std::to_string(i) + "] = " + buf + ": " + *why);
       }
   }
 }

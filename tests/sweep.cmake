@@ -1,7 +1,7 @@
 # sweep: the grid and chunks (unit), and `pipewalker sweep/merge/report` end to end.
 if(TARGET pipewalker::sweep)
   pipewalker_add_test(sweep_grid_tests
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_grid_test.cpp
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_grid_test.cpp ${CMAKE_CURRENT_LIST_DIR}/sweep_evaluate_test.cpp
     LIBS pipewalker::sweep)
 endif()
 
