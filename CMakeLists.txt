@@ -18,9 +18,10 @@ option(PIPEWALKER_BUILD_PYTHON "Build the Python module (pybind11) into build/py
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(NLopt REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C CXX HL)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings for the project's own targets only.
 add_library(pipewalker_warnings INTERFACE)

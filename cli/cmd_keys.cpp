@@ -5,8 +5,9 @@
 #include <string>
 
 #include "cli/commands.hpp"
-#include "cli/json.hpp"
 #include "io/job_keys.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace pw::cli {
 namespace {
@@ -17,15 +18,11 @@ void run_keys(bool json) {
     std::fputs(format_job_keys(keys).c_str(), stdout);
     return;
   }
-  std::string s = "[";
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    const auto& k = keys[i];
-    s += std::string(i ? ",\n " : "") + "{\"key\": " + json_string(k.key) + ", \"unit\": " + json_string(k.unit) +
-         ", \"default\": " + json_string(k.default_value) + ", \"description\": " + json_string(k.description) +
-         ", \"table\": " + json_string(k.table) + ", \"numeric\": " + (k.numeric ? "true" : "false") + "}";
-  }
-  s += "]\n";
-  std::fputs(s.c_str(), stdout);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const auto& k : keys)
+    list.push_back({{"key", k.key}, {"unit", k.unit}, {"default", k.default_value}, {"description", k.description},
+                    {"table", k.table}, {"numeric", k.numeric}});
+  std::printf("%s\n", list.dump().c_str());
 }
 
 const CommandRegistration registration(5, "keys", [](CLI::App& app) {

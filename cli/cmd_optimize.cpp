@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/runs.hpp"
+#include "cli/shell.hpp"
 #include "io/job.hpp"
 
 namespace pw::cli {
@@ -32,9 +33,10 @@ void run_optimize(const OptimizeCliOptions& o) {
 const CommandRegistration registration(60, "optimize", [](CLI::App& app) {
   auto opts = std::make_shared<OptimizeCliOptions>();
   CLI::App* cmd = app.add_subcommand("optimize", "Refine the best design with NLopt on the exact V (the job's [optimize])");
-  cmd->add_option("job", opts->job, "Job file (TOML) with an [optimize] table")->required();
-  cmd->add_option("--from", opts->from, "Sweep file (HDF5): start from its best [optimize] best designs");
-  cmd->add_option("-o,--output", opts->output, "Output HDF5 file (default: [output] file, else results/<job stem>.h5)");
+  cmd->add_option("job", opts->job, "Job file (TOML) with an [optimize] table")->required()->check(refuse_empty);
+  cmd->add_option("--from", opts->from, "Sweep file (HDF5): start from its best [optimize] best designs")->check(refuse_empty);
+  cmd->add_option("-o,--output", opts->output, "Output HDF5 file (default: [output] file, else results/<job stem>.h5)")
+      ->check(refuse_empty);
   cmd->add_flag("--force", opts->force, "Overwrite an existing output file");
   cmd->add_flag("--json", opts->json, "Print one JSON object instead of text");
   cmd->add_option("--set", opts->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")

@@ -8,7 +8,9 @@
 
 #include "cli/commands.hpp"
 #include "cli/runs.hpp"
+#include "cli/shell.hpp"
 #include "io/job.hpp"
+#include "io/output_safety.hpp"
 #include "io/step_file.hpp"
 
 namespace pw::cli {
@@ -25,6 +27,8 @@ struct SimulateOptions {
 void run_simulate(const SimulateOptions& o) {
   check_simulate_speed(o.speed);  // before reading the job
   const Job job = load_job(o.job, o.sets);
+  check_output_path(o.output, {{"job file", o.job}}, "output");
+  remove_stale_part_files(o.output);
   const SimulateRun run = simulate_job(job, o.speed);
   for (const auto& w : run.warnings) std::fprintf(stderr, "pipewalker: warning: %s\n", w.c_str());
   write_step_file(o.output, o.force, job, run.model, run.step);
@@ -35,9 +39,9 @@ void run_simulate(const SimulateOptions& o) {
 const CommandRegistration registration(20, "simulate", [](CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate one step of a design at a given speed and write it to HDF5");
-  cmd->add_option("job", opts->job, "Job file (TOML)")->required();
+  cmd->add_option("job", opts->job, "Job file (TOML)")->required()->check(refuse_empty);
   cmd->add_option("--speed", opts->speed, "Walking speed v [m/s], > 0")->required();
-  cmd->add_option("-o,--output", opts->output, "Output HDF5 file")->required();
+  cmd->add_option("-o,--output", opts->output, "Output HDF5 file")->required()->check(refuse_empty);
   cmd->add_flag("--force", opts->force, "Overwrite an existing output file");
   cmd->add_option("--set", opts->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
       ->allow_extra_args(false)

@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/runs.hpp"
+#include "cli/shell.hpp"
 #include "core/drive_limits.hpp"
 #include "core/model.hpp"
 #include "core/speed_limit.hpp"
@@ -56,7 +57,7 @@ void run_speed(const SpeedOptions& o) {
 const CommandRegistration registration(10, "speed", [](CLI::App& app) {
   auto opts = std::make_shared<SpeedOptions>();
   CLI::App* cmd = app.add_subcommand("speed", "Maximum admissible speed V of one design (exact or scan mode)");
-  cmd->add_option("job", opts->job, "Job file (TOML)")->required();
+  cmd->add_option("job", opts->job, "Job file (TOML)")->required()->check(refuse_empty);
   cmd->add_option("--set", opts->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");

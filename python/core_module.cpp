@@ -33,7 +33,9 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/job_keys.hpp"
+#include "io/output_safety.hpp"
 #include "io/step_file.hpp"
+#include "io/sweep_fields.hpp"
 #include "sweep/evaluate.hpp"
 #include "sweep/run.hpp"
 
@@ -69,7 +71,7 @@ std::string speed_json_of(const pw::Job& job) {
   return pw::cli::speed_json(run.model, run.result, run.seconds);
 }
 
-// Design list -> {field: array}; the field names are the sweep file's (io/HDF5_LAYOUT.md).
+// Design list -> {field: array}, the fields of the sweep files (io/sweep_fields.hpp).
 py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, const std::vector<Array>& arrays,
                     int threads) {
   pw::DesignList list;
@@ -90,15 +92,10 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
     std::copy(v.begin(), v.end(), a.mutable_data());
     return a;
   };
-  py::dict d;
-  d["V"] = out(c.V);
-  d["V_exact"] = out(c.V_exact);
-  d["feasible"] = out(c.feasible);
-  d["status"] = out(c.status);
-  d["binding_leg"] = out(c.binding_leg);
-  d["binding_joint"] = out(c.binding_joint);
-  d["binding_condition"] = out(c.binding_condition);
-  d["binding_phase"] = out(c.binding_phase);
+  py::dict d;  // one entry per field of io/sweep_fields.hpp
+#define PW_X(name, ...) d[#name] = out(c.name);
+  PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
   return d;
 }
 
@@ -152,6 +149,11 @@ py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool 
   opt.threads = threads;
   opt.quiet = quiet;
   opt.validate();
+  // What `pipewalker sweep` checks before computing (cli/cmd_sweep.cpp).
+  pw::refuse_overrides_of_axes(job);
+  const std::string out = output.empty() ? pw::default_sweep_output(job) : output;
+  pw::check_output_path(out, {{"job file", job.path}}, "output");
+  pw::remove_stale_part_files(out);
   opt.stop = &g_sweep_stop;
   pw::SweepSummary s;
   {

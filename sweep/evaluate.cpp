@@ -18,8 +18,8 @@
 
 namespace pw {
 
-SpeedResult sweep_evaluate(const Design& design, SpeedWorkspace& ws) {
-  return max_speed(make_model(design), ws, {.margins = false, .explain = false});
+SpeedResult sweep_evaluate(const Model& model, SpeedWorkspace& ws) {
+  return max_speed(model, ws, {.margins = false, .explain = false});
 }
 
 void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
@@ -93,7 +93,7 @@ bool evaluate_design_list(const Design& base, const DesignList& list, int thread
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
             Design d = base;
             for (std::size_t k = 0; k < specs.size(); ++k) specs[k]->set(d, list.values[k][i]);
-            record_result(columns, i, sweep_evaluate(d, ws));
+            record_result(columns, i, sweep_evaluate(make_model(d), ws));
           }
         },
         tbb::simple_partitioner());

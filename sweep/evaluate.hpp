@@ -19,7 +19,7 @@ namespace pw {
 
 // V, V_exact, status and the binding limit of one design, as a sweep computes them (no margins,
 // no words for a broken gait condition).
-SpeedResult sweep_evaluate(const Design& design, SpeedWorkspace& ws);
+SpeedResult sweep_evaluate(const Model& model, SpeedWorkspace& ws);
 
 // Row i of `columns` from a result (codes of io/HDF5_LAYOUT.md, "A sweep").
 void record_result(SweepColumns& columns, std::size_t i, const SpeedResult& result);

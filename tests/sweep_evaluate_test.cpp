@@ -6,6 +6,7 @@
 
 #include <cstring>
 
+#include "core/model.hpp"
 #include "io/job.hpp"
 #include "sweep/grid.hpp"
 
@@ -35,7 +36,7 @@ TEST(EvaluateDesignList, EqualsTheSweepsEvaluationForAnyThreadCount) {
   for (const auto& a : grid.axes()) list.keys.push_back(a.key);
   list.values.assign(grid.rank(), {});
   for (std::uint64_t i = 0; i < grid.size(); ++i) {
-    record_result(ref, i, sweep_evaluate(design_at(job.design, grid, i), ws));
+    record_result(ref, i, sweep_evaluate(make_model(design_at(job.design, grid, i)), ws));
     const auto idx = grid.unravel(i);
     for (std::size_t k = 0; k < grid.rank(); ++k) list.values[k].push_back(grid.axes()[k].values[idx[k]]);
   }

@@ -167,17 +167,25 @@ def keys() -> list[dict]:
     return [dict(k) for k in _keys()]
 
 
-@functools.lru_cache(maxsize=1)
 def _sweep_field_attrs() -> dict:
-    """The attributes of every per-design dataset of a sweep file, from a one-design sweep the
-    C++ writes (so they follow the file layout): {name: attrs}."""
+    """The attributes of every per-design dataset of a sweep file: {name: attrs}."""
+    return _sweep_template(("gait.s",), (0.3,))[0]
+
+
+@functools.lru_cache(maxsize=64)
+def _sweep_template(keys: tuple, values: tuple):
+    """({field: attrs}, {key: attrs}) of a one-design sweep over `keys` (at `values`) that the
+    C++ writes: the attributes follow the sweep file layout, whatever it is."""
     import xarray as xr
-    job = Job(text='[sweep]\naxes = [{ key = "gait.s", values = [0.3] }]\n')
+    axes = ", ".join(f"{{ key = {json.dumps(k)}, values = [{_toml(v, k)}] }}" for k, v in zip(keys, values))
+    job = Job(text=f"[sweep]\naxes = [{axes}]\n")
     with tempfile.TemporaryDirectory(prefix="pipewalker-py-") as tmp:
         out = os.path.join(tmp, "template.h5")
         _core.sweep(job._job, out, False, False, 1, True)
         with xr.open_dataset(out, engine="h5netcdf") as ds:
-            return {name: dict(var.attrs) for name, var in ds.data_vars.items() if var.dims == ("gait.s",)}
+            fields = {name: dict(var.attrs) for name, var in ds.data_vars.items() if var.dims == tuple(keys)}
+            coords = {k: dict(ds[k].attrs) for k in keys}
+    return fields, coords
 
 
 def codes() -> dict:
@@ -208,15 +216,13 @@ def speed_many(job, values: Mapping, threads: int | None = None):
         if a.ndim != 1:
             raise InputError(f"{k}: expected a 1-D array of values, got shape {a.shape}")
     fields = _core.speed_many(job._job, names, arrays, 0 if threads is None else int(threads))
-    templ = _sweep_field_attrs()
-    data = {name: ("design", fields[name], templ.get(name, {})) for name in templ if name in fields}
-    missing = [name for name in templ if name not in fields]
-    if missing:
-        warnings.warn(f"speed_many: the sweep file has fields the module does not fill: {missing}")
-    coords = {}
-    for k, a in zip(names, arrays):
-        unit, description = _core.parameter_info(k)
-        coords[k] = ("design", a, {"units": unit, "description": description})
+    n = arrays[0].size if arrays else 0
+    if n:
+        templ, coord_attrs = _sweep_template(tuple(names), tuple(float(a[0]) for a in arrays))
+    else:
+        templ, coord_attrs = _sweep_field_attrs(), {}
+    data = {name: ("design", fields[name], templ.get(name, {})) for name in fields}
+    coords = {k: ("design", a, coord_attrs.get(k, {})) for k, a in zip(names, arrays)}
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(pipewalker_version=__version__, kind="speed_many", job_path=job.path,
                     job_fingerprint=f"{job._job.fingerprint():016x}")

@@ -76,8 +76,8 @@ def test_attributes_and_coordinates_from_the_sweep_file(pw, swept):
     for a in axes:
         assert a in ds.coords and ds[a].dims == ("design",)
         np.testing.assert_array_equal(ds[a].values, values[a])
+        assert same_attrs(ds[a].attrs, ref[a].attrs), a
         assert ds[a].attrs["units"] == ref[a].attrs["units"]
-        assert ds[a].attrs["description"] == ref[a].attrs["description"]
     assert ds.attrs["pipewalker_version"] == pw.__version__
 
 
