@@ -209,9 +209,6 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     j["V_exact"] = r.V_exact;
     j["V"] = r.V;
     j["point"] = json_point(vars, best.summary.x);
-    ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};
-    for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
-    j["units"] = std::move(units);
     j["evaluations"] = ref.evaluations();
     j["seconds"] = ref.seconds;
     if (has_binding(r.binding))
@@ -239,6 +236,9 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
                       {"message", s.message}});
     }
     j["starts"] = std::move(list);
+    ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};  // last: the values come first
+    for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
+    j["units"] = std::move(units);
     run.json = j.dump() + "\n";
   }
 
