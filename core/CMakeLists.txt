@@ -16,6 +16,8 @@ add_library(pipewalker_core
   speed_limit.cpp
   polynomial.cpp
   build_info.cpp
+  body_frame.cpp
+  limit_use.cpp
 )
 add_library(pipewalker::core ALIAS pipewalker_core)
 target_include_directories(pipewalker_core PUBLIC ${PROJECT_SOURCE_DIR})

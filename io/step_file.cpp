@@ -211,4 +211,11 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
   }
 }
 
+void write_step_file(const std::string& path, bool force, const Job& job, const Model& model, const StepTrajectory& step) {
+  write_file_atomically(path, force, [&](hid_t file) {
+    write_common_attributes(file, "step", job);
+    write_step(file, model, step);
+  });
+}
+
 }  // namespace pw

@@ -47,6 +47,10 @@ void write_design_attributes(hid_t object, const Model& model);
 // io/fingerprint.hpp), job_resolved (its canonical text), created_utc.
 void write_common_attributes(hid_t file, std::string_view kind, const Job& job);
 
+// A whole "step" file (what `pipewalker simulate` writes): the common attributes and the step
+// at the root, atomically (refuses an existing `path` unless force).
+void write_step_file(const std::string& path, bool force, const Job& job, const Model& model, const StepTrajectory& step);
+
 // Creates `path + ".part-<pid>"`, calls fill, closes it (a failed close is a failed write) and
 // moves it to `path` with commit_file (io/output_safety.hpp): without force, a `path` that
 // exists at the start (InputError) or appeared meanwhile (OutputExistsError) is never replaced.

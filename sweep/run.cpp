@@ -34,6 +34,7 @@
 #include "io/fingerprint.hpp"
 #include "io/output_safety.hpp"
 #include "sweep/design_set.hpp"
+#include "sweep/evaluate.hpp"
 #include "sweep/manifest.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/trajectory_encoder.hpp"
@@ -198,18 +199,9 @@ struct Evaluator {
             SpeedWorkspace& ws = workspaces.local();
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
               Model model = make_model(set.design_at(begin + i));
-              const SpeedResult s = max_speed(model, ws, {.margins = false, .explain = false, .stop = stop});
+              const SpeedResult s = sweep_evaluate(model, ws, stop);
               if (s.interrupted) return aborted.store(true, std::memory_order_relaxed);  // scan stopped mid-design
-              const bool bound = s.feasible && s.binding.leg >= 0 && s.binding.condition != LimitCondition::None;
-              const double nan = std::nan("");
-              c.V[i] = s.feasible ? s.V : nan;
-              c.V_exact[i] = s.feasible && std::isfinite(s.V_exact) ? s.V_exact : nan;
-              c.feasible[i] = s.feasible ? 1 : 0;
-              c.status[i] = static_cast<std::int8_t>(s.status);
-              c.binding_leg[i] = static_cast<std::int8_t>(bound ? s.binding.leg + 1 : 0);
-              c.binding_joint[i] = static_cast<std::int8_t>(bound ? s.binding.joint : -1);
-              c.binding_condition[i] = static_cast<std::int8_t>(bound ? int(s.binding.condition) : 0);
-              c.binding_phase[i] = bound ? s.binding.phase : nan;
+              record_result(c, i, s);
               if (all && s.feasible && s.V > 0 && std::isfinite(s.V)) {
                 StepTrajectory step = simulate_step(model, s.V);
                 kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});

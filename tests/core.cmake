@@ -9,6 +9,8 @@ pipewalker_add_test(core_tests
     ${CMAKE_CURRENT_LIST_DIR}/paper_tables_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/speed_regression_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/parameters_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/body_frame_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/limit_use_test.cpp
   LIBS pipewalker::core)
 target_sources(core_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/speed_honesty_test.cpp)
 

@@ -20,8 +20,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, PathPatch, Polygon
 from matplotlib.path import Path
 
-from .data import design_params, open_any_step, open_sensitivity, open_sweep, sweep_axes
-from .model import binding_point, drive, envelope_polygon, psi
+from .data import as_step, design_params, open_any_step, open_sensitivity, open_sweep, sweep_axes
+from .geometry import binding_point, drive, envelope_polygon, psi
 
 __all__ = ["heatmap", "best", "envelope", "reactions", "sensitivity", "save", "axis_label", "STYLE",
            "CONDITION_LETTERS", "LEG_COLORS"]
@@ -328,14 +328,14 @@ def _step_title(step, what):
             + (f"\n{os.path.basename(src)}" if src else ""))
 
 
-def _zoom(axp, dr, qdot, M, legs, bind):
+def _zoom(axp, dr, polygon, qdot, M, legs, bind):
     """Inset of the phase plane around the step's own (q', M) path, with the envelope's edges."""
     x, y = qdot.ravel(), M.ravel()
     xr_, yr_ = np.ptp(x) or 0.1, np.ptp(y) or 1.0
     if yr_ > 0.4 * max(dr.Mb, dr.Mc):  # the path fills the plane already
         return None
     ins = axp.inset_axes([0.56, 0.05, 0.42, 0.36])
-    ins.add_patch(Polygon(envelope_polygon(dr), closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79", lw=1.6,
+    ins.add_patch(Polygon(polygon, closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79", lw=1.6,
                           zorder=0))
     for leg in legs:
         ins.plot(qdot[:, leg - 1], M[:, leg - 1], "-" if leg <= 4 else "--", color=LEG_COLORS[leg - 1], lw=1.2)
@@ -357,7 +357,7 @@ def envelope(step, legs=None, title=None) -> Figure:
     (with a zoom on the path), and q'(t), M(t) with the limits; the point nearest to the envelope
     (the binding one) starred. `step`: a Dataset from open_step/design_step, or a path (any
     file, see open_any_step)."""
-    step = step if isinstance(step, xr.Dataset) else open_any_step(step)
+    step = as_step(step)
     legs = list(legs or range(1, 9))
     qdot = step["qdot"].transpose("sample", "leg", "joint").values
     M = step["torque"].transpose("sample", "leg", "joint").values
@@ -371,7 +371,8 @@ def envelope(step, legs=None, title=None) -> Figure:
         here = bind if j == bind["joint"] else None
         # phase plane (Fig. 4)
         axp = fig.add_subplot(gs[0, j])
-        poly = Polygon(envelope_polygon(dr), closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79",
+        polygon = envelope_polygon(step, j)
+        poly = Polygon(polygon, closed=True, facecolor="#e8f1fa", edgecolor="#1f4e79",
                        lw=1.8, zorder=0, label="admissible region (5.5)-(5.6)")
         poly.set_gid(f"envelope:{j}")
         axp.add_patch(poly)
@@ -397,7 +398,7 @@ def envelope(step, legs=None, title=None) -> Figure:
                          xytext=(0.98, 0.97), ha="right", va="top", fontsize=9.5,
                          arrowprops=dict(arrowstyle="->", color="0.3", lw=1.0),
                          bbox=dict(boxstyle="round", fc="white", ec="0.5", alpha=0.9))
-        _zoom(axp, dr, qdot[..., j], M[..., j], legs, here)
+        _zoom(axp, dr, polygon, qdot[..., j], M[..., j], legs, here)
         axp.legend(loc="upper left", ncol=2, fontsize=8.5, framealpha=0.9)
         # time series
         axv = fig.add_subplot(gs[1, j])
@@ -416,7 +417,7 @@ def envelope(step, legs=None, title=None) -> Figure:
         lo, hi = M[..., j].min(), M[..., j].max()
         pad = 0.15 * ((hi - lo) or 1.0)
         bl = bind["leg"] - 1
-        upper, lower = psi(dr, qdot[:, bl, j]), -psi(dr, -qdot[:, bl, j])
+        upper, lower = psi(step, j, qdot[:, bl, j]), -psi(step, j, -qdot[:, bl, j])
         axm.plot(t, upper, color="black", lw=1.0, ls="-.", label=f"limits Ψ(q'), -Ψ(-q') of leg {bind['leg']}")
         axm.plot(t, lower, color="black", lw=1.0, ls="-.")
         near_top, near_bottom = upper.min(), lower.max()  # show a limit when it is near the data
@@ -442,7 +443,7 @@ def envelope(step, legs=None, title=None) -> Figure:
 def reactions(step, legs=None, title=None) -> Figure:
     """Wall reactions on the feet over one step, leg frames: along the pipe F, normal N, across
     Phi, and the friction use sqrt(F^2 + Phi^2) / (mu N) of the supporting legs (<= 1)."""
-    step = step if isinstance(step, xr.Dataset) else open_any_step(step)
+    step = as_step(step)
     legs = list(legs or range(1, 9))
     R = step["reaction"].transpose("sample", "leg", "component").values
     sup = step["supporting"].transpose("sample", "leg").values.astype(bool)

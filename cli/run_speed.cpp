@@ -1,0 +1,65 @@
+// speed_json: the object `pipewalker speed --json` prints (cli/runs.hpp).
+#include <array>
+#include <chrono>
+#include <string>
+
+#include "cli/runs.hpp"
+#include "core/drive_limits.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace pw::cli {
+namespace {
+
+// Per-joint margins at V_exact as a named object: legs 1..8, each with its hip and knee value.
+nlohmann::ordered_json json_margins(const std::array<std::array<double, 2>, kLegs>& m, const char* units,
+                                    const char* description) {
+  nlohmann::ordered_json legs = nlohmann::ordered_json::array();
+  for (int i = 0; i < kLegs; ++i) legs.push_back({{"leg", i + 1}, {"hip", m[i][0]}, {"knee", m[i][1]}});
+  return {{"units", units}, {"description", description}, {"legs", std::move(legs)}};
+}
+
+const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
+const char* kappa_name(KappaRule k) { return k == KappaRule::Quarter ? "quarter" : "minmax"; }
+const char* mode_name(SpeedMode m) { return m == SpeedMode::Exact ? "exact" : "scan"; }
+
+}  // namespace
+
+SpeedRun speed_job(const Job& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SpeedRun run{make_model(job.design), {}, 0.0};
+  run.result = max_speed(run.model);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+// One JSON object (nlohmann-json: numbers in their shortest round-trip form, NaN as null).
+std::string speed_json(const Model& model, const SpeedResult& r, double seconds) {
+  using nlohmann::ordered_json;
+  const bool has_binding = r.binding.leg >= 0 && r.binding.condition != LimitCondition::None;
+  ordered_json j;
+  j["V"] = r.feasible ? ordered_json(r.V) : ordered_json(nullptr);
+  j["V_exact"] = r.feasible ? ordered_json(r.V_exact) : ordered_json(nullptr);
+  j["feasible"] = r.feasible;
+  j["status"] = std::string(status_name(r.status));
+  j["condition"] = r.feasible || r.condition.empty() ? ordered_json(nullptr) : ordered_json(r.condition);
+  if (has_binding)
+    j["binding"] = {{"leg", r.binding.leg + 1},
+                    {"joint", joint_name(r.binding.joint)},
+                    {"condition", std::string(condition_name(r.binding.condition))},
+                    {"phase", r.binding.phase}};
+  else
+    j["binding"] = nullptr;
+  j["mode"] = mode_name(model.design.solver.mode);
+  j["kappa"] = kappa_name(model.design.solver.kappa);
+  j["seconds"] = seconds;
+  if (r.feasible)
+    j["margins"] = {{"speed", json_margins(r.speed_margin, "rad/s", "no-load speed w0 minus |q'|, at V_exact (5.5)")},
+                    {"torque", json_margins(r.torque_margin, "N m", "torque slack to the nearest drive limit, at V_exact (5.6)")}};
+  else
+    j["margins"] = nullptr;
+  j["units"] = {{"V", "m/s"}, {"V_exact", "m/s"}, {"seconds", "s"}};  // last: the values come first
+  return j.dump() + "\n";
+}
+
+}  // namespace pw::cli
