@@ -112,6 +112,6 @@ def test_scan_mode(pw):
 
 
 def test_defaults_job_is_example1(pw):
-    """pw.Job() (no file) is the defaults: the paper's Example 1 with MODEL.md's corrections."""
+    """pw.Job() (no file) is the defaults: the paper's Example 1 with docs/MODEL.md's corrections."""
     assert strip_seconds(pw.speed(pw.Job())) == strip_seconds(pw.speed(pw.Job(os.path.join(CONFIGS, "example1.toml"))))
     assert pw.speed()["V"] == 0.079
