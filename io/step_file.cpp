@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "core/build_info.hpp"
 #include "core/parameters.hpp"
 #include "io/fingerprint.hpp"
 #include "io/output_safety.hpp"
@@ -110,6 +111,7 @@ void write_step(hid_t group, const Model& model, const StepTrajectory& step) {
 void write_common_attributes(hid_t file, std::string_view kind, const Job& job) {
   h5::set_attr(file, "Conventions", "CF-1.10");
   h5::set_attr(file, "pipewalker_version", PIPEWALKER_VERSION);
+  h5::set_attr(file, "instruction_set", build_instruction_set());  // shards of other builds can be told apart
   h5::set_attr(file, "kind", kind);
   h5::set_attr(file, "job_text", job.text);
   h5::set_attr(file, "job_path", job.path);

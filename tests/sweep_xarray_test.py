@@ -101,6 +101,7 @@ def main(path):
     assert list(ds.status.attrs["flag_meanings"].split())[:4] == ["feasible", "infeasible", "at_rest", "capped"]
     # CF: Conventions, units and long_name on every variable; every dataset checksummed.
     assert f.attrs["Conventions"] == "CF-1.10"
+    assert str(f.attrs["instruction_set"]).split()[0] in ("x86-64", "aarch64", "unknown")  # which build computed it
     for name, var in ds.variables.items():
         assert "units" in var.attrs and var.attrs.get("long_name"), name
     checked = []
