@@ -147,6 +147,38 @@ class Verified(unittest.TestCase):
                 self.assertEqual(r.stderr.count("is damaged"), 1, r.stderr)
                 self.assertEqual(datasets(out), datasets(self.ref))
 
+    def test_kills_damage_and_resumes_end_in_the_uninterrupted_file(self):
+        """kill -9 at random moments, bytes flipped in finished chunks between runs, and -j
+        switching between 1 and 2 on every resume: the finished file equals the uninterrupted
+        run's, dataset for dataset."""
+        import random
+        rng = random.Random(20261215)  # the same chaos on every run of the test
+        out = os.path.join(self.dir, "chaos.h5")
+        chunks = out + ".chunks"
+        flipped = 0
+        for attempt in range(12):
+            args = ["sweep", self.job, "-o", out, "-q", "-j", str(1 + attempt % 2)]
+            if attempt:
+                args.append("--resume")
+            proc = subprocess.Popen([EXE, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            time.sleep(rng.uniform(0.05, 0.6))
+            if proc.poll() is not None:  # finished before the kill
+                break
+            proc.send_signal(signal.SIGKILL)
+            proc.wait()
+            done = sorted(p for p in os.listdir(chunks) if p.startswith("chunk-") and p.endswith(".h5")) \
+                if os.path.isdir(chunks) else []
+            if done:  # damage a finished chunk: the next run must not use it
+                flip_chunk_bytes(os.path.join(chunks, rng.choice(done)), rng.choice(["V", "status"]))
+                flipped += 1
+        r = run("sweep", self.job, "-o", out, "-q", "-j", "2", "--resume")
+        if not os.path.exists(out) or r.returncode != 0:
+            self.fail(f"the last resume did not finish: {r.returncode} {r.stderr}")
+        self.assertGreater(flipped, 0, "no chunk was ever damaged: the test proved nothing")
+        self.assertEqual(datasets(out), datasets(self.ref))
+        self.assertFalse(os.path.exists(chunks))
+        self.assertEqual([p for p in os.listdir(self.dir) if p.startswith("chaos.h5.part-")], [])
+
     def test_merge_refuses_a_damaged_shard(self):
         s1, s2 = (os.path.join(self.dir, f"s{k}.h5") for k in (1, 2))
         for k, s in ((1, s1), (2, s2)):
