@@ -686,4 +686,13 @@ void refuse_overrides_of_axes(const Job& job) {
   }
 }
 
+namespace study {
+std::string nearest_parameter(std::string_view key) {
+  std::vector<std::string> keys;
+  for (const auto& p : parameter_table()) keys.emplace_back(p.key);
+  const std::string near = closest(key, keys);
+  return near.empty() ? std::string() : " (did you mean '" + near + "'?)";
+}
+}  // namespace study
+
 }  // namespace pw

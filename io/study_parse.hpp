@@ -26,6 +26,10 @@ bool owns_key(std::string_view key);
 // Every key handled here, for the job parser's list of known keys.
 std::span<const std::string_view> keys();
 
+// " (did you mean 'gait.s'?)" for the numeric parameter key nearest a mistyped one, or ""
+// (io/job.cpp: the job parser's own suggestion rule).
+std::string nearest_parameter(std::string_view key);
+
 // Applies one owned key to the job.
 void apply_key(const Context& ctx, const std::string& key, const toml::node& value, Job& job);
 

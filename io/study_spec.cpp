@@ -70,31 +70,6 @@ std::string one_of(std::span<const std::string_view> words) {
   return s;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// " (did you mean 'gait.s'?)" for the nearest parameter key, or "".
-std::string nearest_parameter(std::string_view key) {
-  std::string best;
-  std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
-  for (const auto& p : parameter_table()) {
-    std::size_t d = edit_distance(key, p.key);
-    if (d < best_d) best_d = d, best = std::string(p.key);
-  }
-  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
-}
 
 std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
 bool keys_overlap(std::string_view a, std::string_view b) {
@@ -146,7 +121,7 @@ PointList parse_points_csv(const std::string& text, const std::string& path) {
         if (key.empty()) throw InputError(at + ": column " + std::to_string(k + 1) + ": empty key in the header");
         const ParameterSpec* spec = find_parameter(key);
         if (!spec)
-          throw InputError(at + ": column " + std::to_string(k + 1) + ": unknown key '" + key + "'" + nearest_parameter(key) +
+          throw InputError(at + ": column " + std::to_string(k + 1) + ": unknown key '" + key + "'" + study::nearest_parameter(key) +
                            "; the header names numeric parameters, e.g. robot.l2, gait.s, gait.x2[1]");
         for (const auto& other : pl.keys)
           if (keys_overlap(other, key))
@@ -267,7 +242,7 @@ struct P {  // typed accessors over one context
   }
   const ParameterSpec& parameter(const toml::node& n, std::string_view key, const std::string& name) const {
     const ParameterSpec* spec = find_parameter(name);
-    if (!spec) fail(n, key, "unknown parameter '" + name + "'" + nearest_parameter(name));
+    if (!spec) fail(n, key, "unknown parameter '" + name + "'" + study::nearest_parameter(name));
     return *spec;
   }
   double value(const ParameterSpec& spec, const toml::node& n, std::string_view key) const {
