@@ -24,8 +24,8 @@ struct SpeedOptions {
 };
 
 const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
-const char* kappa_name(KappaRule k) { return k == KappaRule::Quarter ? "quarter" : "minmax"; }
-const char* mode_name(SpeedMode m) { return m == SpeedMode::Exact ? "exact" : "scan"; }
+const char* kappa_name(KappaRule k) { return kappa_rule_name(k).data(); }
+const char* mode_name(SpeedMode m) { return speed_mode_name(m).data(); }
 
 void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r, double seconds) {
   std::printf("job        %s\n", o.job.c_str());

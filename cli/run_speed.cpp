@@ -20,8 +20,8 @@ nlohmann::ordered_json json_margins(const std::array<std::array<double, 2>, kLeg
 }
 
 const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
-const char* kappa_name(KappaRule k) { return k == KappaRule::Quarter ? "quarter" : "minmax"; }
-const char* mode_name(SpeedMode m) { return m == SpeedMode::Exact ? "exact" : "scan"; }
+const char* kappa_name(KappaRule k) { return kappa_rule_name(k).data(); }
+const char* mode_name(SpeedMode m) { return speed_mode_name(m).data(); }
 
 }  // namespace
 

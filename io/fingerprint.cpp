@@ -56,16 +56,14 @@ JobFingerprint resolved_fingerprint(const Job& job, int format_version, std::str
   for (const auto& p : parameter_table()) {
     if (is_whole_array_row(p.key)) continue;
     if (p.key == "gait.lift") {
-      line(t, p.key, d.lift_rule == LiftRule::Fixed        ? shortest(d.lift_value)
-                     : d.lift_rule == LiftRule::HalfMinClearance ? quoted("min")
-                                                                 : quoted("max"));
+      line(t, p.key, d.lift_rule == LiftRule::Fixed ? shortest(d.lift_value) : quoted(lift_rule_name(d.lift_rule)));
       continue;
     }
     const double v = p.get(d);
     line(t, p.key, std::isnan(v) ? quoted("default") : shortest(v));
   }
-  line(t, "solver.kappa", quoted(d.solver.kappa == KappaRule::Quarter ? "quarter" : "minmax"));
-  line(t, "solver.mode", quoted(d.solver.mode == SpeedMode::Exact ? "exact" : "scan"));
+  line(t, "solver.kappa", quoted(kappa_rule_name(d.solver.kappa)));
+  line(t, "solver.mode", quoted(speed_mode_name(d.solver.mode)));
   for (std::size_t i = 0; i < job.sweep.axes.size(); ++i) {
     const auto& a = job.sweep.axes[i];
     std::string values = "[";

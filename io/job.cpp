@@ -365,6 +365,19 @@ class JobParser {
     fail(n, key, "expected one of " + list + ", got \"" + s + "\"");
   }
 
+  // The enum whose word (core/design.hpp's lists: the first `count` words) the string names.
+  template <class E, std::size_t N>
+  E word(const toml::node& n, std::string_view key, const std::array<std::string_view, N>& words,
+         std::size_t count = N) const {
+    const std::string s = string(n, key);
+    std::string list;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (s == words[i]) return static_cast<E>(i);
+      list += (list.empty() ? "\"" : ", \"") + std::string(words[i]) + "\"";
+    }
+    fail(n, key, "expected one of " + list + ", got \"" + s + "\"");
+  }
+
   const toml::array& array(const toml::node& n, std::string_view key, std::string_view what) const {
     if (!n.is_array()) fail(n, key, "expected " + std::string(what) + ", " + got(n));
     return *n.as_array();
@@ -400,9 +413,9 @@ class JobParser {
     } else if (key == "gait.lift") {
       apply_lift(n, key);
     } else if (key == "solver.kappa") {
-      job_.design.solver.kappa = choice(n, key, {"quarter", "minmax"}) == "quarter" ? KappaRule::Quarter : KappaRule::MinMax;
+      job_.design.solver.kappa = word<KappaRule>(n, key, kKappaRuleWords);
     } else if (key == "solver.mode") {
-      job_.design.solver.mode = choice(n, key, {"exact", "scan"}) == "exact" ? SpeedMode::Exact : SpeedMode::Scan;
+      job_.design.solver.mode = word<SpeedMode>(n, key, kSpeedModeWords);
     } else if (key == "sweep.axes") {
       apply_axes(n, key);
     } else if (study::owns_key(key)) {
@@ -441,7 +454,7 @@ class JobParser {
   // or "max" (0.5 max(h-l1, h-l2), as printed in (3.11)'s text).
   void apply_lift(const toml::node& n, const std::string& key) {
     if (n.is_string()) {
-      job_.design.lift_rule = choice(n, key, {"min", "max"}) == "min" ? LiftRule::HalfMinClearance : LiftRule::HalfMaxClearance;
+      job_.design.lift_rule = word<LiftRule>(n, key, kLiftRuleWords, 2);  // "fixed" is a number
       return;
     }
     if (!n.is_number()) fail(n, key, "expected a number [m] or \"min\" or \"max\", " + got(n));

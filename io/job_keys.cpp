@@ -62,9 +62,9 @@ std::string special_default(std::string_view key) {
   const OutputSpec out{};
   const OptimizeSpec opt{};
   const Design d{};
-  if (key == "gait.lift") return quoted(d.lift_rule == LiftRule::HalfMaxClearance ? "max" : "min");
-  if (key == "solver.kappa") return quoted(d.solver.kappa == KappaRule::Quarter ? "quarter" : "minmax");
-  if (key == "solver.mode") return quoted(d.solver.mode == SpeedMode::Exact ? "exact" : "scan");
+  if (key == "gait.lift") return quoted(lift_rule_name(d.lift_rule));
+  if (key == "solver.kappa") return quoted(kappa_rule_name(d.solver.kappa));
+  if (key == "solver.mode") return quoted(speed_mode_name(d.solver.mode));
   if (key == "output.trajectories")
     return quoted(out.trajectories == TrajectoryOutput::None ? "none"
                   : out.trajectories == TrajectoryOutput::Best ? "best" : "all");

@@ -63,7 +63,7 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   m.chunk_size = plan.chunk_size;
   m.n_chunks = plan.n_chunks;
   m.axes = set.coordinates();
-  m.mode = job.design.solver.mode == SpeedMode::Exact ? "exact" : "scan";
+  m.mode = std::string(speed_mode_name(job.design.solver.mode));
   m.trajectories = trajectories_name(job.output.trajectories);
   m.best = job.output.trajectories == TrajectoryOutput::Best ? job.output.best : 0;
   m.n_samples = job.design.solver.samples + 1;
