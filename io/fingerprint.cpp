@@ -109,7 +109,7 @@ JobFingerprint resolved_fingerprint(const Job& job, int format_version, std::str
       line(t, "sensitivity.parameters[" + std::to_string(i) + "]", bounded(s.parameters[i]));
   }
   const auto tr = job.output.trajectories;
-  line(t, "output.trajectories", quoted(tr == TrajectoryOutput::None ? "none" : tr == TrajectoryOutput::Best ? "best" : "all"));
+  line(t, "output.trajectories", quoted(trajectory_output_name(tr)));
   line(t, "output.best", std::to_string(job.output.best));
   line(t, "output.precision", quoted(precision_name(job.output.precision)));
   line(t, "output.compression", quoted(compression_name(job.output.compression)));

@@ -468,8 +468,10 @@ class JobParser {
       out.file = string(n, key);
       if (out.file.empty()) fail(n, key, "expected a non-empty file name");
     } else if (key == "output.trajectories") {
-      auto s = choice(n, key, {"none", "best", "all"});
-      out.trajectories = s == "none" ? TrajectoryOutput::None : s == "best" ? TrajectoryOutput::Best : TrajectoryOutput::All;
+      const auto s = choice(n, key, {kTrajectoryOutputWords[0], kTrajectoryOutputWords[1], kTrajectoryOutputWords[2]});
+      out.trajectories = s == kTrajectoryOutputWords[0]   ? TrajectoryOutput::None
+                         : s == kTrajectoryOutputWords[1] ? TrajectoryOutput::Best
+                                                          : TrajectoryOutput::All;
     } else if (key == "output.best") {
       out.best = static_cast<int>(std::min<std::int64_t>(integer(n, key, 1), 1 << 30));
     } else if (key == "output.precision") {

@@ -47,6 +47,8 @@ struct SweepSpec {
 };
 
 enum class TrajectoryOutput { None, Best, All };
+inline constexpr const char* kTrajectoryOutputWords[] = {"none", "best", "all"};  // by value: the one spelling
+inline const char* trajectory_output_name(TrajectoryOutput t) { return kTrajectoryOutputWords[int(t)]; }
 
 // How stored trajectories are written: [output] precision ("float64" default, "float32") and
 // compression ("gzip" default: every HDF5 reader has it; "lz4": faster, needs the H5Z-LZ4 plugin

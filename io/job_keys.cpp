@@ -66,8 +66,7 @@ std::string special_default(std::string_view key) {
   if (key == "solver.kappa") return quoted(kappa_rule_name(d.solver.kappa));
   if (key == "solver.mode") return quoted(speed_mode_name(d.solver.mode));
   if (key == "output.trajectories")
-    return quoted(out.trajectories == TrajectoryOutput::None ? "none"
-                  : out.trajectories == TrajectoryOutput::Best ? "best" : "all");
+    return quoted(trajectory_output_name(out.trajectories));
   if (key == "output.best") return std::to_string(out.best);
   if (key == "output.precision") return quoted(precision_name(out.precision));
   if (key == "output.compression") return quoted(compression_name(out.compression));

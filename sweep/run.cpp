@@ -50,7 +50,7 @@ double now_seconds() {
 }
 
 const char* trajectories_name(TrajectoryOutput t) {
-  return t == TrajectoryOutput::None ? "none" : t == TrajectoryOutput::Best ? "best" : "all";
+  return trajectory_output_name(t);
 }
 
 std::string shard_text(int k, int n) { return n > 0 ? std::to_string(k) + "/" + std::to_string(n) : "1/1"; }
