@@ -8,7 +8,7 @@ target_link_libraries(pipewalker_commands PUBLIC pipewalker::io pipewalker::core
 
 # The `pipewalker` executable: main.cpp plus one cmd_<name>.cpp per subcommand (self-registering).
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(pipewalker main.cpp ${command_sources})
+add_executable(pipewalker main.cpp stop_signal.cpp ${command_sources})
 target_link_libraries(pipewalker PRIVATE pipewalker::commands pipewalker::io pipewalker::core CLI11::CLI11
                       nlohmann_json::nlohmann_json
                       pipewalker::warnings)

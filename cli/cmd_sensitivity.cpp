@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/stop_signal.hpp"
 #include "io/job.hpp"
 #include "sweep/run.hpp"
 #include "sweep/sensitivity_run.hpp"
@@ -33,22 +34,6 @@ struct SensitivityCliOptions {
   bool json = false, resume = false, force = false, quiet = false;
 };
 
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};  // the first stopping signal, for the exit code 128 + signal
-
-extern "C" void on_sensitivity_signal(int sig) {
-  if (g_stop.load()) _exit(128 + sig);  // second signal: stop now (finished chunks are on disk)
-  g_signal.store(sig);
-  g_stop.store(true);
-}
-
-void install_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_sensitivity_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 // {"output", "method", "parameters": {KEY: {S1, S1_conf, ST, ST_conf | mu_star, ...}} ranked,
 // "evaluations", "feasible_fraction"} (nlohmann-json: shortest round-trip numbers, NaN as null).
@@ -93,8 +78,7 @@ void run(const SensitivityCliOptions& o) {
   opt.validate();
   const Job job = load_job(o.job, o.sets);
   refuse_overrides_of_axes(job);
-  opt.stop = &g_stop;
-  install_handlers();
+  opt.stop = &install_stop_handlers();
   const SensitivityRun run = run_sensitivity(job, opt);
   const SweepSummary& s = run.sweep;
   if (s.interrupted) {
@@ -103,7 +87,7 @@ void run(const SensitivityCliOptions& o) {
                  "  continue with: pipewalker sensitivity %s --resume\n",
                  static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
                  chunk_directory(s.output).c_str(), o.job.c_str());
-    const int sig = g_signal.load();
+    const int sig = stop_signal();
     set_exit_code(128 + (sig > 0 ? sig : SIGINT));
     return;
   }

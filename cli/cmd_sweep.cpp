@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
+#include "cli/stop_signal.hpp"
 #include "cli/shell.hpp"
 #include "io/job.hpp"
 #include "io/output_safety.hpp"
@@ -24,23 +25,6 @@ struct SweepCliOptions {
   bool resume = false, force = false, quiet = false;
 };
 
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};  // the first stopping signal, for the exit code 128 + signal
-static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
-
-extern "C" void on_signal(int sig) {
-  if (g_stop.load()) _exit(128 + sig);  // second signal: stop now (finished chunks are on disk)
-  g_signal.store(sig);
-  g_stop.store(true);
-}
-
-void install_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 // The command that continues this run, every word shell-quoted.
 std::string resume_command(const SweepCliOptions& o) {
@@ -67,8 +51,7 @@ void run(const SweepCliOptions& o) {
   const std::string out = o.output.empty() ? default_sweep_output(job, opt.shard_index, opt.shard_count) : o.output;
   check_output_path(out, {{"job file", o.job}}, "output");
   remove_stale_part_files(out);
-  opt.stop = &g_stop;
-  install_handlers();
+  opt.stop = &install_stop_handlers();
   const SweepSummary s = run_sweep(job, opt);
   if (s.interrupted) {
     std::fprintf(stderr,
@@ -76,7 +59,7 @@ void run(const SweepCliOptions& o) {
                  "  continue with: %s\n",
                  static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
                  chunk_directory(s.output).c_str(), resume_command(o).c_str());
-    const int sig = g_signal.load();
+    const int sig = stop_signal();
     set_exit_code(128 + (sig > 0 ? sig : SIGINT));  // 130 for SIGINT, 143 for SIGTERM
     return;
   }
