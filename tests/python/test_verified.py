@@ -161,7 +161,16 @@ class Verified(unittest.TestCase):
             if attempt:
                 args.append("--resume")
             proc = subprocess.Popen([EXE, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            time.sleep(rng.uniform(0.05, 0.6))
+            # Killed once 1-2 more chunk files than before exist (whatever the machine's speed),
+            # a random fraction of a chunk's time later.
+            have = len([p for p in os.listdir(chunks) if p.startswith("chunk-")]) if os.path.isdir(chunks) else 0
+            target = have + rng.randint(1, 2)
+            t0 = time.time()
+            while proc.poll() is None and time.time() - t0 < 30:
+                if os.path.isdir(chunks) and len([p for p in os.listdir(chunks) if p.startswith("chunk-")]) >= target:
+                    break
+                time.sleep(0.001)
+            time.sleep(rng.uniform(0.0, 0.02))
             if proc.poll() is not None:  # finished before the kill
                 break
             proc.send_signal(signal.SIGKILL)
