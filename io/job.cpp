@@ -21,6 +21,7 @@
 #include "core/speed_limit.hpp"
 #include "io/fingerprint.hpp"
 #include "io/study_parse.hpp"
+#include "io/toml_read.hpp"
 
 namespace pw {
 
@@ -38,36 +39,8 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Small helpers
 
-std::string fmt_num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-std::string_view type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
-  }
-}
-
-// "got ..." for a wrong-type message: the type, and the value for short scalars.
-std::string got(const toml::node& n) {
-  std::string s = "got " + std::string(type_name(n));
-  if (auto v = n.value_exact<std::string>()) s += " \"" + *v + "\"";
-  else if (auto i = n.value_exact<std::int64_t>()) s += " " + std::to_string(*i);
-  else if (auto d = n.value_exact<double>()) s += " " + fmt_num(*d);
-  else if (auto b = n.value_exact<bool>()) s += *b ? " true" : " false";
-  return s;
-}
+// The typed readers of one TOML value (io/toml_read.hpp), shared with io/study_spec.cpp.
+using namespace toml_read;
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -99,8 +72,6 @@ int array_length(std::string_view key) {
   while (find_parameter(std::string(key) + "[" + std::to_string(n) + "]")) ++n;
   return n;
 }
-
-bool integer_rule(ValueRule r) { return r == ValueRule::Sign || r == ValueRule::PositiveInteger; }
 
 // Keys handled here rather than through the parameter table: io/job_keys.cpp (special_keys).
 
@@ -193,7 +164,8 @@ std::string not_numeric_parameter(std::string_view key) {
 
 class JobParser {
  public:
-  explicit JobParser(Job& job) : job_(job) {}
+  explicit JobParser(Job& job)
+      : job_(job), fail_([this](const toml::source_region& r, std::string_view key) { return where(r, key); }) {}
 
   void apply_file(const toml::table& root) {
     set_key_.clear();
@@ -241,7 +213,7 @@ class JobParser {
         for (double v : ax.values) {
           Design d = job_.design;
           find_parameter(ax.key)->set(d, v);
-          check_settings(d, job_.path + ": [sweep] " + ax.key + " = " + fmt_num(v));
+          check_settings(d, job_.path + ": [sweep] " + ax.key + " = " + number_text(v));
         }
     study::finish(study_context(), job_);
     if (sweep_seen_ && !job_.sweep.present())
@@ -263,8 +235,8 @@ class JobParser {
           const auto& var = opt.variables[i];
           if (p[i] < var.lower || p[i] > var.upper)
             throw InputError(starts_where_ + ": start " + std::to_string(s + 1) + ": " + var.key +
-                             " = " + fmt_num(p[i]) + " is outside [" + fmt_num(var.lower) + ", " +
-                             fmt_num(var.upper) + "]");
+                             " = " + number_text(p[i]) + " is outside [" + number_text(var.lower) + ", " +
+                             number_text(var.upper) + "]");
         }
       }
     }
@@ -272,6 +244,7 @@ class JobParser {
 
  private:
   Job& job_;
+  const Fail fail_;      // names the place with where(): the one fail of every message below
   std::string set_key_;  // the override being applied, empty while reading the file
   bool sweep_seen_ = false;
   std::string starts_where_;
@@ -284,8 +257,7 @@ class JobParser {
 
   // What io/study_spec.cpp needs to name places and find files next to the job.
   study::Context study_context() const {
-    return {[this](const toml::source_region& r, std::string_view key) { return where(r, key); },
-            std::filesystem::path(job_.path).parent_path().string()};
+    return {fail_, std::filesystem::path(job_.path).parent_path().string()};
   }
 
   // "FILE:LINE:COL: KEY" in a file, "--set KEY" for an override.
@@ -300,20 +272,8 @@ class JobParser {
     return w + ": " + std::string(key);
   }
 
-  [[noreturn]] void fail(const toml::node& n, std::string_view key, const std::string& what) const {
-    throw InputError(where(n.source(), key) + ": " + what);
-  }
-
   void walk(const toml::table& t, const std::string& prefix) {
-    // toml++ iterates keys alphabetically; walk them in file order so that the first problem in
-    // the file is the one reported.
-    std::vector<std::pair<const toml::key*, const toml::node*>> entries;
-    for (auto&& [k, v] : t) entries.emplace_back(&k, &v);
-    std::stable_sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
-      const auto &a = x.first->source().begin, &b = y.first->source().begin;
-      return a.line != b.line ? a.line < b.line : a.column < b.column;
-    });
-    for (const auto& [kp, vp] : entries) {
+    for (const auto& [kp, vp] : in_file_order(t)) {  // the first problem in the file is the one reported
       const toml::key& k = *kp;
       const toml::node& v = *vp;
       std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
@@ -323,78 +283,13 @@ class JobParser {
       if (is_known_key(key) || find_parameter(key)) {
         apply_key(key, v, k.source());
       } else if (is_known_table(key)) {
-        if (!v.is_table()) fail(v, key, "expected a table, " + got(v));
+        if (!v.is_table()) fail_(v, key, "expected a table, " + got(v));
         walk(*v.as_table(), key);
       } else {
         throw InputError(where(k.source(), key) + ": unknown " + (v.is_table() ? "table " : "key ") +
                          unknown_key_hint(key, v.is_table()));
       }
     }
-  }
-
-  // --- typed accessors --------------------------------------------------------------------
-
-  double number(const toml::node& n, std::string_view key) const {
-    double x;
-    if (auto i = n.value_exact<std::int64_t>()) x = static_cast<double>(*i);
-    else if (auto d = n.value_exact<double>()) x = *d;
-    else fail(n, key, "expected a number, " + got(n));
-    if (!std::isfinite(x)) fail(n, key, "expected a finite number, got " + fmt_num(x));
-    return x;
-  }
-
-  std::int64_t integer(const toml::node& n, std::string_view key, std::int64_t min_value) const {
-    auto i = n.value_exact<std::int64_t>();
-    if (!i) fail(n, key, "expected an integer >= " + std::to_string(min_value) + ", " + got(n));
-    if (*i < min_value) fail(n, key, "expected an integer >= " + std::to_string(min_value) + ", got " + std::to_string(*i));
-    return *i;
-  }
-
-  std::string string(const toml::node& n, std::string_view key) const {
-    auto s = n.value_exact<std::string>();
-    if (!s) fail(n, key, "expected a string, " + got(n));
-    return *s;
-  }
-
-  std::string choice(const toml::node& n, std::string_view key, std::initializer_list<std::string_view> options) const {
-    std::string s = string(n, key);
-    for (auto o : options)
-      if (s == o) return s;
-    std::string list;
-    for (auto o : options) list += (list.empty() ? "\"" : ", \"") + std::string(o) + "\"";
-    fail(n, key, "expected one of " + list + ", got \"" + s + "\"");
-  }
-
-  // The enum whose word (core/design.hpp's lists: the first `count` words) the string names.
-  template <class E, std::size_t N>
-  E word(const toml::node& n, std::string_view key, const std::array<std::string_view, N>& words,
-         std::size_t count = N) const {
-    const std::string s = string(n, key);
-    std::string list;
-    for (std::size_t i = 0; i < count; ++i) {
-      if (s == words[i]) return static_cast<E>(i);
-      list += (list.empty() ? "\"" : ", \"") + std::string(words[i]) + "\"";
-    }
-    fail(n, key, "expected one of " + list + ", got \"" + s + "\"");
-  }
-
-  const toml::array& array(const toml::node& n, std::string_view key, std::string_view what) const {
-    if (!n.is_array()) fail(n, key, "expected " + std::string(what) + ", " + got(n));
-    return *n.as_array();
-  }
-
-  // A value for a numeric parameter, checked against the table's rule.
-  double parameter_value(const ParameterSpec& spec, const toml::node& n, std::string_view key) const {
-    double x;
-    if (integer_rule(spec.rule)) {
-      auto i = n.value_exact<std::int64_t>();
-      if (!i) fail(n, key, "expected " + std::string(describe_rule(spec.rule)) + " (an integer), " + got(n));
-      x = static_cast<double>(*i);
-    } else {
-      x = number(n, key);
-    }
-    if (auto why = check_value(spec, x)) fail(n, key, *why + ", got " + fmt_num(x));
-    return x;
   }
 
   const ParameterSpec& numeric_spec(const std::string& key, const toml::source_region& key_region) const {
@@ -409,13 +304,13 @@ class JobParser {
 
   void apply_key(const std::string& key, const toml::node& n, const toml::source_region& key_region) {
     if (key == "title") {
-      string(n, key);
+      string(fail_, n, key);
     } else if (key == "gait.lift") {
       apply_lift(n, key);
     } else if (key == "solver.kappa") {
-      job_.design.solver.kappa = word<KappaRule>(n, key, kKappaRuleWords);
+      job_.design.solver.kappa = word<KappaRule>(fail_, n, key, kKappaRuleWords);
     } else if (key == "solver.mode") {
-      job_.design.solver.mode = word<SpeedMode>(n, key, kSpeedModeWords);
+      job_.design.solver.mode = word<SpeedMode>(fail_, n, key, kSpeedModeWords);
     } else if (key == "sweep.axes") {
       apply_axes(n, key);
     } else if (study::owns_key(key)) {
@@ -436,50 +331,45 @@ class JobParser {
       // One value per pair (1,2), (3,4), (5,6), (7,8).
       const auto& arr = *n.as_array();
       if (static_cast<int>(arr.size()) != len)
-        fail(n, key, "expected a number or an array of exactly " + std::to_string(len) + " numbers, got an array of " +
+        fail_(n, key, "expected a number or an array of exactly " + std::to_string(len) + " numbers, got an array of " +
                          std::to_string(arr.size()));
       for (int k = 0; k < len; ++k) {
         std::string ek = key + "[" + std::to_string(k) + "]";
         const ParameterSpec* es = find_parameter(ek);
-        es->set(job_.design, parameter_value(*es, arr[static_cast<std::size_t>(k)], ek));
+        es->set(job_.design, parameter_value(fail_, *es, arr[static_cast<std::size_t>(k)], ek));
       }
       return;
     }
     if (len > 0 && !n.is_number())
-      fail(n, key, "expected a number or an array of exactly " + std::to_string(len) + " numbers, " + got(n));
-    spec.set(job_.design, parameter_value(spec, n, key));
+      fail_(n, key, "expected a number or an array of exactly " + std::to_string(len) + " numbers, " + got(n));
+    spec.set(job_.design, parameter_value(fail_, spec, n, key));
   }
 
   // gait.lift: a number [m] (Delta fixed), "min" (0.5 min(h-l1, h-l2), docs/MODEL.md#swing-height)
   // or "max" (0.5 max(h-l1, h-l2), as printed in (3.11)'s text).
   void apply_lift(const toml::node& n, const std::string& key) {
     if (n.is_string()) {
-      job_.design.lift_rule = word<LiftRule>(n, key, kLiftRuleWords, 2);  // "fixed" is a number
+      job_.design.lift_rule = word<LiftRule>(fail_, n, key, std::span(kLiftRuleWords).first(2));  // "fixed" is a number
       return;
     }
-    if (!n.is_number()) fail(n, key, "expected a number [m] or \"min\" or \"max\", " + got(n));
+    if (!n.is_number()) fail_(n, key, "expected a number [m] or \"min\" or \"max\", " + got(n));
     const ParameterSpec& spec = numeric_spec(key, n.source());  // the table's row sets Fixed
-    spec.set(job_.design, parameter_value(spec, n, key));
+    spec.set(job_.design, parameter_value(fail_, spec, n, key));
   }
 
   void apply_output(const std::string& key, const toml::node& n) {
     auto& out = job_.output;
     if (key == "output.file") {
-      out.file = string(n, key);
-      if (out.file.empty()) fail(n, key, "expected a non-empty file name");
+      out.file = string(fail_, n, key);
+      if (out.file.empty()) fail_(n, key, "expected a non-empty file name");
     } else if (key == "output.trajectories") {
-      const auto s = choice(n, key, {kTrajectoryOutputWords[0], kTrajectoryOutputWords[1], kTrajectoryOutputWords[2]});
-      out.trajectories = s == kTrajectoryOutputWords[0]   ? TrajectoryOutput::None
-                         : s == kTrajectoryOutputWords[1] ? TrajectoryOutput::Best
-                                                          : TrajectoryOutput::All;
+      out.trajectories = word<TrajectoryOutput>(fail_, n, key, kTrajectoryOutputWords);
     } else if (key == "output.best") {
-      out.best = static_cast<int>(std::min<std::int64_t>(integer(n, key, 1), 1 << 30));
+      out.best = static_cast<int>(std::min<std::int64_t>(integer(fail_, n, key, 1), 1 << 30));
     } else if (key == "output.precision") {
-      const auto s = choice(n, key, {kPrecisionWords[0], kPrecisionWords[1]});
-      out.precision = s == kPrecisionWords[1] ? TrajectoryPrecision::Float32 : TrajectoryPrecision::Float64;
+      out.precision = word<TrajectoryPrecision>(fail_, n, key, kPrecisionWords);
     } else if (key == "output.compression") {
-      const auto s = choice(n, key, {kCompressionWords[0], kCompressionWords[1]});
-      out.compression = s == kCompressionWords[1] ? TrajectoryCompression::Lz4 : TrajectoryCompression::Gzip;
+      out.compression = word<TrajectoryCompression>(fail_, n, key, kCompressionWords);
     }
   }
 
@@ -487,127 +377,117 @@ class JobParser {
     auto& opt = job_.optimize;
     opt.present = true;
     if (key == "optimize.method") {
-      opt.method = choice(n, key, {"cobyla", "neldermead", "bobyqa", "sbplx"});
+      static constexpr std::array<std::string_view, 4> kMethods{"cobyla", "neldermead", "bobyqa", "sbplx"};
+      opt.method = std::string(kMethods[choice(fail_, n, key, kMethods)]);  // optim/nlopt_adapter.cpp: method_name
     } else if (key == "optimize.best") {
-      opt.best = static_cast<int>(std::min<std::int64_t>(integer(n, key, 1), 1 << 30));
+      opt.best = static_cast<int>(std::min<std::int64_t>(integer(fail_, n, key, 1), 1 << 30));
     } else if (key == "optimize.max_evaluations") {
-      opt.max_evaluations = static_cast<int>(std::min<std::int64_t>(integer(n, key, 1), 1 << 30));
+      opt.max_evaluations = static_cast<int>(std::min<std::int64_t>(integer(fail_, n, key, 1), 1 << 30));
     } else if (key == "optimize.xtol_rel" || key == "optimize.ftol_rel") {
-      double x = number(n, key);
-      if (x < 0) fail(n, key, "expected a number >= 0, got " + fmt_num(x));
+      double x = number(fail_, n, key);
+      if (x < 0) fail_(n, key, "expected a number >= 0, got " + number_text(x));
       (key == "optimize.xtol_rel" ? opt.xtol_rel : opt.ftol_rel) = x;
     } else if (key == "optimize.variables") {
       apply_variables(n, key);
     } else if (key == "optimize.starts") {
       starts_where_ = where(n.source(), key);
-      const auto& arr = array(n, key, "an array of points (arrays of numbers, one per variable)");
+      const auto& arr = array(fail_, n, key, "an array of points (arrays of numbers, one per variable)");
       opt.starts.clear();
       for (std::size_t s = 0; s < arr.size(); ++s) {
         std::string sk = key + "[" + std::to_string(s) + "]";
-        const auto& p = array(arr[s], sk, "an array of numbers (one per variable)");
+        const auto& p = array(fail_, arr[s], sk, "an array of numbers (one per variable)");
         std::vector<double> point;
-        for (std::size_t i = 0; i < p.size(); ++i) point.push_back(number(p[i], sk + "[" + std::to_string(i) + "]"));
+        for (std::size_t i = 0; i < p.size(); ++i) point.push_back(number(fail_, p[i], sk + "[" + std::to_string(i) + "]"));
         opt.starts.push_back(std::move(point));
       }
     }
   }
 
-  // Allowed fields of an inline table; anything else is refused.
-  void check_fields(const toml::table& t, const std::string& key, std::initializer_list<std::string_view> fields) const {
-    for (auto&& [k, v] : t) {
-      if (std::find(fields.begin(), fields.end(), k.str()) == fields.end()) {
-        std::string list;
-        for (auto f : fields) list += (list.empty() ? "" : ", ") + std::string(f);
-        throw InputError(where(k.source(), key) + ": unknown field '" + std::string(k.str()) + "' (expected " + list + ")");
-      }
-    }
-  }
-
   void apply_variables(const toml::node& n, const std::string& key) {
-    const auto& arr = array(n, key, "an array of { key = ..., lower = ..., upper = ... }");
+    const auto& arr = array(fail_, n, key, "an array of { key = ..., lower = ..., upper = ... }");
     auto& vars = job_.optimize.variables;
     vars.clear();
     for (std::size_t i = 0; i < arr.size(); ++i) {
       std::string vk = key + "[" + std::to_string(i) + "]";
-      if (!arr[i].is_table()) fail(arr[i], vk, "expected { key = ..., lower = ..., upper = ... }, " + got(arr[i]));
+      if (!arr[i].is_table()) fail_(arr[i], vk, "expected { key = ..., lower = ..., upper = ... }, " + got(arr[i]));
       const auto& t = *arr[i].as_table();
-      check_fields(t, vk, {"key", "lower", "upper"});
+      fields(fail_, t, vk, {"key", "lower", "upper"});
       for (auto f : {"key", "lower", "upper"})
-        if (!t.contains(f)) fail(arr[i], vk, std::string("missing field '") + f + "'");
+        if (!t.contains(f)) fail_(arr[i], vk, std::string("missing field '") + f + "'");
       OptimizeVariable var;
-      var.key = string(*t.get("key"), vk + ".key");
+      var.key = string(fail_, *t.get("key"), vk + ".key");
       const ParameterSpec* spec = find_parameter(var.key);
       if (!spec)  // a whole-array key ("gait.x2") is one variable setting all four pairs
-        fail(*t.get("key"), vk + ".key", not_numeric_parameter(var.key));
-      var.lower = parameter_value(*spec, *t.get("lower"), vk + ".lower");
-      var.upper = parameter_value(*spec, *t.get("upper"), vk + ".upper");
+        fail_(*t.get("key"), vk + ".key", not_numeric_parameter(var.key));
+      var.lower = parameter_value(fail_, *spec, *t.get("lower"), vk + ".lower");
+      var.upper = parameter_value(fail_, *spec, *t.get("upper"), vk + ".upper");
       if (!(var.lower < var.upper))
-        fail(arr[i], vk, "expected lower < upper, got [" + fmt_num(var.lower) + ", " + fmt_num(var.upper) + "]");
+        fail_(arr[i], vk, "expected lower < upper, got [" + number_text(var.lower) + ", " + number_text(var.upper) + "]");
       for (const auto& other : vars)
-        if (keys_overlap(other.key, var.key)) fail(arr[i], vk, "'" + var.key + "' overlaps variable '" + other.key + "'");
+        if (keys_overlap(other.key, var.key)) fail_(arr[i], vk, "'" + var.key + "' overlaps variable '" + other.key + "'");
       vars.push_back(var);
     }
   }
 
   void apply_axes(const toml::node& n, const std::string& key) {
-    const auto& arr = array(n, key, "an array of axes { key = ..., values = [...] } or { key = ..., from, to, step }");
+    const auto& arr = array(fail_, n, key, "an array of axes { key = ..., values = [...] } or { key = ..., from, to, step }");
     auto& axes = job_.sweep.axes;
     axes.clear();
     job_.sweep.bounded.clear();
     for (std::size_t i = 0; i < arr.size(); ++i) {
       std::string ak = key + "[" + std::to_string(i) + "]";
-      if (!arr[i].is_table()) fail(arr[i], ak, "expected { key = ..., values = [...] } or { key = ..., from, to, step }, " + got(arr[i]));
+      if (!arr[i].is_table()) fail_(arr[i], ak, "expected { key = ..., values = [...] } or { key = ..., from, to, step }, " + got(arr[i]));
       const auto& t = *arr[i].as_table();
       if (t.contains("lower") || t.contains("upper")) {  // a sampled axis (io/study_spec.cpp)
         BoundedParameter b = study::bounded_axis(study_context(), t, ak, arr[i]);
         for (const auto& other : job_.sweep.bounded)
-          if (keys_overlap(other.key, b.key)) fail(arr[i], ak, "'" + b.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");
+          if (keys_overlap(other.key, b.key)) fail_(arr[i], ak, "'" + b.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");
         if (job_.sweep.bounded.empty()) job_.sweep.bounded_where = where(arr[i].source(), ak);
         job_.sweep.bounded.push_back(std::move(b));
         continue;
       }
-      check_fields(t, ak, {"key", "values", "from", "to", "step", "lower", "upper"});
-      if (!t.contains("key")) fail(arr[i], ak, "missing field 'key'");
+      fields(fail_, t, ak, {"key", "values", "from", "to", "step", "lower", "upper"});
+      if (!t.contains("key")) fail_(arr[i], ak, "missing field 'key'");
       SweepAxis axis;
-      axis.key = string(*t.get("key"), ak + ".key");
+      axis.key = string(fail_, *t.get("key"), ak + ".key");
       ak += " (" + axis.key + ")";  // name the parameter in every message about this axis
       const ParameterSpec* spec = find_parameter(axis.key);
-      if (!spec) fail(*t.get("key"), ak + ".key", not_numeric_parameter(axis.key));
+      if (!spec) fail_(*t.get("key"), ak + ".key", not_numeric_parameter(axis.key));
       for (const auto& other : axes)
         if (keys_overlap(other.key, axis.key))
-          fail(*t.get("key"), ak + ".key", "'" + axis.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");
+          fail_(*t.get("key"), ak + ".key", "'" + axis.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");
 
       bool has_values = t.contains("values");
       bool has_range = t.contains("from") || t.contains("to") || t.contains("step");
       if (has_values == has_range)
-        fail(arr[i], ak, has_values ? "give either 'values' or 'from', 'to', 'step', not both"
+        fail_(arr[i], ak, has_values ? "give either 'values' or 'from', 'to', 'step', not both"
                                     : "expected 'values = [...]' or 'from', 'to' and 'step'");
       if (has_values) {
-        const auto& vals = array(*t.get("values"), ak + ".values", "an array of numbers");
-        if (vals.empty()) fail(*t.get("values"), ak + ".values", "expected at least one value");
+        const auto& vals = array(fail_, *t.get("values"), ak + ".values", "an array of numbers");
+        if (vals.empty()) fail_(*t.get("values"), ak + ".values", "expected at least one value");
         for (std::size_t j = 0; j < vals.size(); ++j) {
-          const double v = parameter_value(*spec, vals[j], axis.key);
+          const double v = parameter_value(fail_, *spec, vals[j], axis.key);
           for (std::size_t k = 0; k < axis.values.size(); ++k)
             if (axis.values[k] == v)
-              fail(vals[j], ak + ".values[" + std::to_string(j) + "]",
-                   "value " + fmt_num(v) + " appears twice (also values[" + std::to_string(k) + "])");
+              fail_(vals[j], ak + ".values[" + std::to_string(j) + "]",
+                   "value " + number_text(v) + " appears twice (also values[" + std::to_string(k) + "])");
           axis.values.push_back(v);
         }
       } else {
         for (auto f : {"from", "to", "step"})
-          if (!t.contains(f)) fail(arr[i], ak, std::string("missing field '") + f + "' of the range");
-        double from = number(*t.get("from"), ak + ".from");
-        double to = number(*t.get("to"), ak + ".to");
-        double step = number(*t.get("step"), ak + ".step");
+          if (!t.contains(f)) fail_(arr[i], ak, std::string("missing field '") + f + "' of the range");
+        double from = number(fail_, *t.get("from"), ak + ".from");
+        double to = number(fail_, *t.get("to"), ak + ".to");
+        double step = number(fail_, *t.get("step"), ak + ".step");
         const toml::node& sn = *t.get("step");
-        if (step == 0) fail(sn, ak + ".step", "must not be 0");
+        if (step == 0) fail_(sn, ak + ".step", "must not be 0");
         if ((to - from) * step < 0)
-          fail(sn, ak + ".step", "step " + fmt_num(step) + " has the wrong sign for from = " + fmt_num(from) +
-                                     " to = " + fmt_num(to) + " (empty range)");
+          fail_(sn, ak + ".step", "step " + number_text(step) + " has the wrong sign for from = " + number_text(from) +
+                                     " to = " + number_text(to) + " (empty range)");
         axis.values = resolve_range(from, to, step);
-        if (axis.values.size() > 10'000'000) fail(sn, ak + ".step", "range has more than 10^7 points");
+        if (axis.values.size() > 10'000'000) fail_(sn, ak + ".step", "range has more than 10^7 points");
         for (double v : axis.values)
-          if (auto why = check_value(*spec, v)) fail(arr[i], axis.key, *why + ", got " + fmt_num(v) + " in the range");
+          if (auto why = check_value(*spec, v)) fail_(arr[i], axis.key, *why + ", got " + number_text(v) + " in the range");
       }
       axes.push_back(std::move(axis));
     }

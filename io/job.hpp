@@ -8,10 +8,12 @@
 // and what was expected; the CLI turns it into exit code 2.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/design.hpp"
@@ -47,18 +49,19 @@ struct SweepSpec {
 };
 
 enum class TrajectoryOutput { None, Best, All };
-inline constexpr const char* kTrajectoryOutputWords[] = {"none", "best", "all"};  // by value: the one spelling
-inline const char* trajectory_output_name(TrajectoryOutput t) { return kTrajectoryOutputWords[int(t)]; }
+inline constexpr std::array<std::string_view, 3> kTrajectoryOutputWords{"none", "best", "all"};  // by value: the one spelling
+inline const char* trajectory_output_name(TrajectoryOutput t) { return kTrajectoryOutputWords[std::size_t(t)].data(); }
 
 // How stored trajectories are written: [output] precision ("float64" default, "float32") and
 // compression ("gzip" default: every HDF5 reader has it; "lz4": faster, needs the H5Z-LZ4 plugin
 // to read, e.g. Debian's hdf5-filter-plugin or Python's hdf5plugin). The words live here only.
 enum class TrajectoryPrecision { Float64, Float32 };
 enum class TrajectoryCompression { Gzip, Lz4 };
-inline constexpr const char* kPrecisionWords[] = {"float64", "float32"};
-inline constexpr const char* kCompressionWords[] = {"gzip", "lz4"};
-inline const char* precision_name(TrajectoryPrecision p) { return kPrecisionWords[int(p)]; }
-inline const char* compression_name(TrajectoryCompression c) { return kCompressionWords[int(c)]; }
+inline constexpr std::array<std::string_view, 2> kPrecisionWords{"float64", "float32"};
+inline constexpr std::array<std::string_view, 2> kCompressionWords{"gzip", "lz4"};
+// (The words are literals: .data() is NUL-terminated.)
+inline const char* precision_name(TrajectoryPrecision p) { return kPrecisionWords[std::size_t(p)].data(); }
+inline const char* compression_name(TrajectoryCompression c) { return kCompressionWords[std::size_t(c)].data(); }
 
 struct OutputSpec {
   std::string file;  // empty: default under results/ named after the job file

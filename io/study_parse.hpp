@@ -4,21 +4,22 @@
 // the key.
 #pragma once
 
-#include <functional>
 #include <string>
 #include <string_view>
 
 #include <toml++/toml.h>
 
 #include "io/job.hpp"
+#include "io/toml_read.hpp"
 
 namespace pw::study {
 
-// What the job parser lends: how to name a place ("FILE:LINE:COL: KEY" or "--set KEY"), and the
-// directory relative paths in the job are resolved against.
+// What the job parser lends: its fail (naming a place "FILE:LINE:COL: KEY" or "--set KEY"), and
+// the directory relative paths in the job are resolved against.
 struct Context {
-  std::function<std::string(const toml::source_region&, std::string_view key)> where;
+  toml_read::Fail fail;
   std::string job_dir;
+  std::string where(const toml::source_region& r, std::string_view key) const { return fail.where()(r, key); }
 };
 
 // The keys handled here ("sweep.sampling", "sweep.points", "sweep.zip", "sensitivity.*").

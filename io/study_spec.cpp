@@ -58,17 +58,8 @@ std::span<const std::string_view> SensitivityOutputWords() { return kSensitivity
 
 namespace {
 
-std::string fmt_num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-std::string one_of(std::span<const std::string_view> words) {
-  std::string s;
-  for (auto w : words) s += (s.empty() ? "\"" : ", \"") + std::string(w) + "\"";
-  return s;
-}
+// The typed readers of one TOML value (io/toml_read.hpp), shared with the job parser.
+using namespace toml_read;
 
 
 std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
@@ -77,8 +68,6 @@ bool keys_overlap(std::string_view a, std::string_view b) {
   auto has_index = [](std::string_view k) { return k.find('[') != std::string_view::npos; };
   return base_key(a) == base_key(b) && (!has_index(a) || !has_index(b));
 }
-
-bool integer_rule(ValueRule r) { return r == ValueRule::Sign || r == ValueRule::PositiveInteger; }
 
 std::string trim(std::string_view s) {
   auto b = s.find_first_not_of(" \t\r");
@@ -180,239 +169,161 @@ constexpr std::array<std::string_view, 12> kKeys = {
     "sensitivity.levels",     "sensitivity.confidence", "sensitivity.scramble",
 };
 
-std::string got(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "got a table";
-    case toml::node_type::array: return "got an array";
-    case toml::node_type::string: return "got a string \"" + *n.value_exact<std::string>() + "\"";
-    case toml::node_type::integer: return "got an integer " + std::to_string(*n.value_exact<std::int64_t>());
-    case toml::node_type::floating_point: return "got a float " + fmt_num(*n.value_exact<double>());
-    case toml::node_type::boolean: return *n.value_exact<bool>() ? "got a boolean true" : "got a boolean false";
-    default: return "got another type";
-  }
+const ParameterSpec& parameter(const Context& c, const toml::node& n, std::string_view key, const std::string& name) {
+  const ParameterSpec* spec = find_parameter(name);
+  if (!spec) c.fail(n, key, "unknown parameter '" + name + "'" + study::nearest_parameter(name));
+  return *spec;
 }
 
-struct P {  // typed accessors over one context
-  const Context& ctx;
-
-  [[noreturn]] void fail(const toml::node& n, std::string_view key, const std::string& what) const {
-    throw InputError(ctx.where(n.source(), key) + ": " + what);
-  }
-  double number(const toml::node& n, std::string_view key) const {
-    double x;
-    if (auto i = n.value_exact<std::int64_t>()) x = double(*i);
-    else if (auto d = n.value_exact<double>()) x = *d;
-    else fail(n, key, "expected a number, " + got(n));
-    if (!std::isfinite(x)) fail(n, key, "expected a finite number, got " + fmt_num(x));
-    return x;
-  }
-  std::int64_t integer(const toml::node& n, std::string_view key, std::int64_t min_value) const {
-    auto i = n.value_exact<std::int64_t>();
-    if (!i) fail(n, key, "expected an integer >= " + std::to_string(min_value) + ", " + got(n));
-    if (*i < min_value) fail(n, key, "expected an integer >= " + std::to_string(min_value) + ", got " + std::to_string(*i));
-    return *i;
-  }
-  std::string string(const toml::node& n, std::string_view key) const {
-    auto s = n.value_exact<std::string>();
-    if (!s) fail(n, key, "expected a string, " + got(n));
-    return *s;
-  }
-  template <class E>
-  E word(const toml::node& n, std::string_view key, std::optional<E> (*to)(std::string_view),
-         std::span<const std::string_view> words) const {
-    const std::string s = string(n, key);
-    if (auto e = to(s)) return *e;
-    fail(n, key, "expected one of " + one_of(words) + ", got \"" + s + "\"");
-  }
-  const toml::table& table(const toml::node& n, std::string_view key, std::string_view what) const {
-    if (!n.is_table()) fail(n, key, "expected " + std::string(what) + ", " + got(n));
-    return *n.as_table();
-  }
-  const toml::array& array(const toml::node& n, std::string_view key, std::string_view what) const {
-    if (!n.is_array()) fail(n, key, "expected " + std::string(what) + ", " + got(n));
-    return *n.as_array();
-  }
-  void fields(const toml::table& t, std::string_view key, std::initializer_list<std::string_view> allowed) const {
-    for (auto&& [k, v] : t)
-      if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end()) {
-        std::string list;
-        for (auto f : allowed) list += (list.empty() ? "" : ", ") + std::string(f);
-        throw InputError(ctx.where(k.source(), key) + ": unknown field '" + std::string(k.str()) + "' (expected " + list + ")");
-      }
-  }
-  const ParameterSpec& parameter(const toml::node& n, std::string_view key, const std::string& name) const {
-    const ParameterSpec* spec = find_parameter(name);
-    if (!spec) fail(n, key, "unknown parameter '" + name + "'" + study::nearest_parameter(name));
-    return *spec;
-  }
-  double value(const ParameterSpec& spec, const toml::node& n, std::string_view key) const {
-    double x;
-    if (integer_rule(spec.rule)) {
-      auto i = n.value_exact<std::int64_t>();
-      if (!i) fail(n, key, "expected " + std::string(describe_rule(spec.rule)) + " (an integer), " + got(n));
-      x = double(*i);
-    } else {
-      x = number(n, key);
-    }
-    if (auto why = check_value(spec, x)) fail(n, key, *why + ", got " + fmt_num(x));
-    return x;
-  }
-  BoundedParameter bounded(const toml::table& t, const std::string& label, const toml::node& at) const {
-    fields(t, label, {"key", "lower", "upper"});
-    for (auto f : {"key", "lower", "upper"})
-      if (!t.contains(f)) fail(at, label, std::string("missing field '") + f + "' (expected { key = ..., lower = ..., upper = ... })");
-    BoundedParameter b;
-    b.key = string(*t.get("key"), label + ".key");
-    const std::string named = label + " (" + b.key + ")";
-    const ParameterSpec& spec = parameter(*t.get("key"), named + ".key", b.key);
-    if (integer_rule(spec.rule)) fail(*t.get("key"), named + ".key", "'" + b.key + "' takes whole numbers: it cannot be sampled between bounds");
-    b.lower = value(spec, *t.get("lower"), named + ".lower");
-    b.upper = value(spec, *t.get("upper"), named + ".upper");
-    if (!(b.lower < b.upper))
-      fail(at, named, "expected lower < upper, got lower = " + fmt_num(b.lower) + ", upper = " + fmt_num(b.upper));
-    return b;
-  }
-};
-
-std::uint64_t count(const P& p, const toml::node& n, const std::string& key) {
-  return static_cast<std::uint64_t>(std::min<std::int64_t>(p.integer(n, key, 2), std::int64_t(1) << 40));
+// { key, lower, upper } over a numeric parameter that takes any number between its bounds.
+BoundedParameter bounded(const Context& c, const toml::table& t, const std::string& label, const toml::node& at) {
+  fields(c.fail, t, label, {"key", "lower", "upper"});
+  for (auto f : {"key", "lower", "upper"})
+    if (!t.contains(f)) c.fail(at, label, std::string("missing field '") + f + "' (expected { key = ..., lower = ..., upper = ... })");
+  BoundedParameter b;
+  b.key = string(c.fail, *t.get("key"), label + ".key");
+  const std::string named = label + " (" + b.key + ")";
+  const ParameterSpec& spec = parameter(c, *t.get("key"), named + ".key", b.key);
+  if (integer_rule(spec.rule)) c.fail(*t.get("key"), named + ".key", "'" + b.key + "' takes whole numbers: it cannot be sampled between bounds");
+  b.lower = parameter_value(c.fail, spec, *t.get("lower"), named + ".lower");
+  b.upper = parameter_value(c.fail, spec, *t.get("upper"), named + ".upper");
+  if (!(b.lower < b.upper))
+    c.fail(at, named, "expected lower < upper, got lower = " + number_text(b.lower) + ", upper = " + number_text(b.upper));
+  return b;
 }
 
-void apply_sampling(const P& p, const std::string& key, const toml::node& n, SweepSpec& sweep) {
-  const auto& t = p.table(n, key, "{ method = \"sobol\" | \"lhs\" | \"random\", n = ..., seed = ... }");
-  p.fields(t, key, {"method", "n", "seed", "scramble"});
+std::uint64_t count(const Context& c, const toml::node& n, const std::string& key) {
+  return static_cast<std::uint64_t>(std::min<std::int64_t>(integer(c.fail, n, key, 2), std::int64_t(1) << 40));
+}
+
+void apply_sampling(const Context& c, const std::string& key, const toml::node& n, SweepSpec& sweep) {
+  const auto& t = table(c.fail, n, key, "{ method = \"sobol\" | \"lhs\" | \"random\", n = ..., seed = ... }");
+  fields(c.fail, t, key, {"method", "n", "seed", "scramble"});
   SamplingSpec s;
-  if (!t.contains("method")) p.fail(n, key, "missing field 'method' (expected one of " + one_of(SamplingMethodWords()) + ")");
-  if (!t.contains("n")) p.fail(n, key, "missing field 'n' (the number of points, >= 2)");
-  s.method = p.word(*t.get("method"), key + ".method", &StringToSamplingMethod, SamplingMethodWords());
-  s.n = count(p, *t.get("n"), key + ".n");
-  if (s.n > 100'000'000) p.fail(*t.get("n"), key + ".n", "more than 10^8 points");
-  if (t.contains("seed")) s.seed = std::uint64_t(p.integer(*t.get("seed"), key + ".seed", 0));
+  if (!t.contains("method")) c.fail(n, key, "missing field 'method' (expected one of " + quoted_list(SamplingMethodWords()) + ")");
+  if (!t.contains("n")) c.fail(n, key, "missing field 'n' (the number of points, >= 2)");
+  s.method = word<SamplingMethod>(c.fail, *t.get("method"), key + ".method", SamplingMethodWords());
+  s.n = count(c, *t.get("n"), key + ".n");
+  if (s.n > 100'000'000) c.fail(*t.get("n"), key + ".n", "more than 10^8 points");
+  if (t.contains("seed")) s.seed = std::uint64_t(integer(c.fail, *t.get("seed"), key + ".seed", 0));
   if (t.contains("scramble")) {
-    if (s.method != SamplingMethod::Sobol) p.fail(*t.get("scramble"), key + ".scramble", "only method = \"sobol\" is scrambled");
-    s.scramble = p.word(*t.get("scramble"), key + ".scramble", &StringToSobolScramble, SobolScrambleWords());
+    if (s.method != SamplingMethod::Sobol) c.fail(*t.get("scramble"), key + ".scramble", "only method = \"sobol\" is scrambled");
+    s.scramble = word<SobolScramble>(c.fail, *t.get("scramble"), key + ".scramble", SobolScrambleWords());
   }
   sweep.sampling = s;
-  sweep.sampling_where = p.ctx.where(n.source(), key);
+  sweep.sampling_where = c.where(n.source(), key);
 }
 
 // points = "designs.csv" | [ { robot.l2 = 0.2, gait.s = 0.1 }, ... ]
-void flatten(const P& p, const toml::table& t, const std::string& prefix, const std::string& label,
-             std::vector<std::pair<std::string, const toml::node*>>& out) {
-  std::vector<std::pair<const toml::key*, const toml::node*>> entries;
-  for (auto&& [k, v] : t) entries.emplace_back(&k, &v);
-  std::stable_sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
-    const auto &a = x.first->source().begin, &b = y.first->source().begin;
-    return a.line != b.line ? a.line < b.line : a.column < b.column;
-  });
-  for (const auto& [k, v] : entries) {
+void flatten(const toml::table& t, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [k, v] : in_file_order(t)) {
     std::string key = prefix.empty() ? std::string(k->str()) : prefix + "." + std::string(k->str());
-    if (v->is_table() && !find_parameter(key)) flatten(p, *v->as_table(), key, label, out);
+    if (v->is_table() && !find_parameter(key)) flatten(*v->as_table(), key, out);
     else out.emplace_back(key, v);
   }
 }
 
-void apply_points(const P& p, const std::string& key, const toml::node& n, SweepSpec& sweep) {
-  sweep.points_where = p.ctx.where(n.source(), key);
+void apply_points(const Context& c, const std::string& key, const toml::node& n, SweepSpec& sweep) {
+  sweep.points_where = c.where(n.source(), key);
   if (n.is_string()) {
-    const std::string file = p.string(n, key);
-    if (file.empty()) p.fail(n, key, "expected a CSV file name");
+    const std::string file = string(c.fail, n, key);
+    if (file.empty()) c.fail(n, key, "expected a CSV file name");
     std::filesystem::path path(file);
-    if (path.is_relative() && !p.ctx.job_dir.empty()) path = std::filesystem::path(p.ctx.job_dir) / path;
+    if (path.is_relative() && !c.job_dir.empty()) path = std::filesystem::path(c.job_dir) / path;
     PointList pl = read_points_csv(path.string());
     pl.source = file;
     pl.resolved_path = path.string();
     sweep.points = std::move(pl);
     return;
   }
-  const auto& arr = p.array(n, key, "a CSV file name, or an inline list [ { robot.l2 = ..., gait.s = ... }, ... ]");
-  if (arr.empty()) p.fail(n, key, "expected at least one design");
+  const auto& arr = array(c.fail, n, key, "a CSV file name, or an inline list [ { robot.l2 = ..., gait.s = ... }, ... ]");
+  if (arr.empty()) c.fail(n, key, "expected at least one design");
   PointList pl;
   pl.source = "inline";
   for (std::size_t r = 0; r < arr.size(); ++r) {
     const std::string rk = key + "[" + std::to_string(r) + "]";
-    const auto& t = p.table(arr[r], rk, "a design { KEY = VALUE, ... }");
+    const auto& t = table(c.fail, arr[r], rk, "a design { KEY = VALUE, ... }");
     std::vector<std::pair<std::string, const toml::node*>> kv;
-    flatten(p, t, "", rk, kv);
+    flatten(t, "", kv);
     if (r == 0) {
       for (const auto& [k, v] : kv) {
-        p.parameter(*v, rk + "." + k, k);
+        parameter(c, *v, rk + "." + k, k);
         for (const auto& other : pl.keys)
-          if (keys_overlap(other, k)) p.fail(*v, rk + "." + k, "'" + k + "' overlaps '" + other + "'");
+          if (keys_overlap(other, k)) c.fail(*v, rk + "." + k, "'" + k + "' overlaps '" + other + "'");
         pl.keys.push_back(k);
       }
-      if (pl.keys.empty()) p.fail(arr[r], rk, "expected at least one KEY = VALUE");
+      if (pl.keys.empty()) c.fail(arr[r], rk, "expected at least one KEY = VALUE");
     }
-    if (kv.size() != pl.keys.size()) p.fail(arr[r], rk, "expected the same keys as the first design (" + std::to_string(pl.keys.size()) + ")");
-    for (std::size_t c = 0; c < pl.keys.size(); ++c) {
-      auto it = std::find_if(kv.begin(), kv.end(), [&](const auto& e) { return e.first == pl.keys[c]; });
-      if (it == kv.end()) p.fail(arr[r], rk, "missing '" + pl.keys[c] + "' (every design names the first design's keys)");
-      pl.values.push_back(p.value(*find_parameter(pl.keys[c]), *it->second, rk + "." + pl.keys[c]));
+    if (kv.size() != pl.keys.size()) c.fail(arr[r], rk, "expected the same keys as the first design (" + std::to_string(pl.keys.size()) + ")");
+    for (std::size_t col = 0; col < pl.keys.size(); ++col) {
+      auto it = std::find_if(kv.begin(), kv.end(), [&](const auto& e) { return e.first == pl.keys[col]; });
+      if (it == kv.end()) c.fail(arr[r], rk, "missing '" + pl.keys[col] + "' (every design names the first design's keys)");
+      pl.values.push_back(parameter_value(c.fail, *find_parameter(pl.keys[col]), *it->second, rk + "." + pl.keys[col]));
     }
   }
   sweep.points = std::move(pl);
 }
 
-void apply_zip(const P& p, const std::string& key, const toml::node& n, SweepSpec& sweep) {
-  const auto& arr = p.array(n, key, "an array of axes { key = ..., values = [...] } that vary together");
-  if (arr.size() < 2) p.fail(n, key, "expected at least two axes that vary together");
+void apply_zip(const Context& c, const std::string& key, const toml::node& n, SweepSpec& sweep) {
+  const auto& arr = array(c.fail, n, key, "an array of axes { key = ..., values = [...] } that vary together");
+  if (arr.size() < 2) c.fail(n, key, "expected at least two axes that vary together");
   sweep.zip.clear();
-  sweep.zip_where = p.ctx.where(n.source(), key);
+  sweep.zip_where = c.where(n.source(), key);
   for (std::size_t i = 0; i < arr.size(); ++i) {
     std::string ak = key + "[" + std::to_string(i) + "]";
-    const auto& t = p.table(arr[i], ak, "{ key = ..., values = [...] }");
-    p.fields(t, ak, {"key", "values"});
-    if (!t.contains("key") || !t.contains("values")) p.fail(arr[i], ak, "expected { key = ..., values = [...] }");
+    const auto& t = table(c.fail, arr[i], ak, "{ key = ..., values = [...] }");
+    fields(c.fail, t, ak, {"key", "values"});
+    if (!t.contains("key") || !t.contains("values")) c.fail(arr[i], ak, "expected { key = ..., values = [...] }");
     SweepAxis axis;
-    axis.key = p.string(*t.get("key"), ak + ".key");
+    axis.key = string(c.fail, *t.get("key"), ak + ".key");
     ak += " (" + axis.key + ")";
-    const ParameterSpec& spec = p.parameter(*t.get("key"), ak + ".key", axis.key);
+    const ParameterSpec& spec = parameter(c, *t.get("key"), ak + ".key", axis.key);
     for (const auto& other : sweep.zip)
-      if (keys_overlap(other.key, axis.key)) p.fail(*t.get("key"), ak + ".key", "'" + axis.key + "' overlaps zipped axis '" + other.key + "'");
-    const auto& vals = p.array(*t.get("values"), ak + ".values", "an array of numbers");
-    if (vals.empty()) p.fail(*t.get("values"), ak + ".values", "expected at least one value");
-    for (std::size_t j = 0; j < vals.size(); ++j) axis.values.push_back(p.value(spec, vals[j], ak + ".values"));
+      if (keys_overlap(other.key, axis.key)) c.fail(*t.get("key"), ak + ".key", "'" + axis.key + "' overlaps zipped axis '" + other.key + "'");
+    const auto& vals = array(c.fail, *t.get("values"), ak + ".values", "an array of numbers");
+    if (vals.empty()) c.fail(*t.get("values"), ak + ".values", "expected at least one value");
+    for (std::size_t j = 0; j < vals.size(); ++j) axis.values.push_back(parameter_value(c.fail, spec, vals[j], ak + ".values"));
     if (!sweep.zip.empty() && axis.values.size() != sweep.zip[0].values.size())
-      p.fail(*t.get("values"), ak + ".values",
+      c.fail(*t.get("values"), ak + ".values",
              "zipped axes vary together: expected " + std::to_string(sweep.zip[0].values.size()) + " values (as " +
                  sweep.zip[0].key + "), got " + std::to_string(axis.values.size()));
     sweep.zip.push_back(std::move(axis));
   }
 }
 
-void apply_sensitivity(const P& p, const std::string& key, const toml::node& n, SensitivitySpec& s) {
+void apply_sensitivity(const Context& c, const std::string& key, const toml::node& n, SensitivitySpec& s) {
   s.present = true;
   if (key == "sensitivity.method") {
-    s.method = p.word(n, key, &StringToSensitivityMethod, SensitivityMethodWords());
+    s.method = word<SensitivityMethod>(c.fail, n, key, SensitivityMethodWords());
   } else if (key == "sensitivity.n") {
-    s.n = count(p, n, key);
-    if (s.n > 10'000'000) p.fail(n, key, "more than 10^7 base samples");
+    s.n = count(c, n, key);
+    if (s.n > 10'000'000) c.fail(n, key, "more than 10^7 base samples");
   } else if (key == "sensitivity.seed") {
-    s.seed = std::uint64_t(p.integer(n, key, 0));
+    s.seed = std::uint64_t(integer(c.fail, n, key, 0));
   } else if (key == "sensitivity.bootstrap") {
-    s.bootstrap = int(std::min<std::int64_t>(p.integer(n, key, 0), 1'000'000));
-    if (s.bootstrap == 1) p.fail(n, key, "expected 0 (no intervals) or at least 2 resamples, got 1");
+    s.bootstrap = int(std::min<std::int64_t>(integer(c.fail, n, key, 0), 1'000'000));
+    if (s.bootstrap == 1) c.fail(n, key, "expected 0 (no intervals) or at least 2 resamples, got 1");
   } else if (key == "sensitivity.confidence") {
-    s.confidence = p.number(n, key);
-    if (!(s.confidence > 0 && s.confidence < 1)) p.fail(n, key, "expected a level in (0, 1), e.g. 0.95, got " + fmt_num(s.confidence));
+    s.confidence = number(c.fail, n, key);
+    if (!(s.confidence > 0 && s.confidence < 1)) c.fail(n, key, "expected a level in (0, 1), e.g. 0.95, got " + number_text(s.confidence));
   } else if (key == "sensitivity.levels") {
-    s.levels = int(std::min<std::int64_t>(p.integer(n, key, 2), 1000));
-    if (s.levels % 2) p.fail(n, key, "expected an even number of levels, got " + std::to_string(s.levels));
+    s.levels = int(std::min<std::int64_t>(integer(c.fail, n, key, 2), 1000));
+    if (s.levels % 2) c.fail(n, key, "expected an even number of levels, got " + std::to_string(s.levels));
   } else if (key == "sensitivity.scramble") {
-    s.scramble = p.word(n, key, &StringToSobolScramble, SobolScrambleWords());
+    s.scramble = word<SobolScramble>(c.fail, n, key, SobolScrambleWords());
   } else if (key == "sensitivity.output") {
-    s.output = p.word(n, key, &StringToSensitivityOutput, SensitivityOutputWords());
+    s.output = word<SensitivityOutput>(c.fail, n, key, SensitivityOutputWords());
   } else if (key == "sensitivity.parameters") {
-    const auto& arr = p.array(n, key, "an array of { key = ..., lower = ..., upper = ... }");
+    const auto& arr = array(c.fail, n, key, "an array of { key = ..., lower = ..., upper = ... }");
     s.parameters.clear();
     for (std::size_t i = 0; i < arr.size(); ++i) {
       const std::string vk = key + "[" + std::to_string(i) + "]";
-      BoundedParameter b = p.bounded(p.table(arr[i], vk, "{ key = ..., lower = ..., upper = ... }"), vk, arr[i]);
+      BoundedParameter b = bounded(c, table(c.fail, arr[i], vk, "{ key = ..., lower = ..., upper = ... }"), vk, arr[i]);
       for (const auto& other : s.parameters)
-        if (keys_overlap(other.key, b.key)) p.fail(arr[i], vk, "'" + b.key + "' overlaps parameter '" + other.key + "'");
+        if (keys_overlap(other.key, b.key)) c.fail(arr[i], vk, "'" + b.key + "' overlaps parameter '" + other.key + "'");
       s.parameters.push_back(std::move(b));
     }
-    s.parameters_where = p.ctx.where(n.source(), key);
+    s.parameters_where = c.where(n.source(), key);
   }
 }
 
@@ -422,16 +333,15 @@ bool owns_key(std::string_view key) { return std::find(kKeys.begin(), kKeys.end(
 std::span<const std::string_view> keys() { return kKeys; }
 
 void apply_key(const Context& ctx, const std::string& key, const toml::node& value, Job& job) {
-  const P p{ctx};
-  if (key == "sweep.sampling") apply_sampling(p, key, value, job.sweep);
-  else if (key == "sweep.points") apply_points(p, key, value, job.sweep);
-  else if (key == "sweep.zip") apply_zip(p, key, value, job.sweep);
-  else apply_sensitivity(p, key, value, job.sensitivity);
+  if (key == "sweep.sampling") apply_sampling(ctx, key, value, job.sweep);
+  else if (key == "sweep.points") apply_points(ctx, key, value, job.sweep);
+  else if (key == "sweep.zip") apply_zip(ctx, key, value, job.sweep);
+  else apply_sensitivity(ctx, key, value, job.sensitivity);
 }
 
 BoundedParameter bounded_axis(const Context& ctx, const toml::table& t, const std::string& key_label,
                               const toml::node& where_node) {
-  return P{ctx}.bounded(t, key_label, where_node);
+  return bounded(ctx, t, key_label, where_node);
 }
 
 void finish(const Context&, Job& job) {

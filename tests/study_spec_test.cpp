@@ -258,3 +258,39 @@ TEST(StudySpec, StudySettingsAreInTheFingerprint) {
 
 }  // namespace
 }  // namespace pw
+
+namespace pw {
+namespace {
+
+// What follows "KEY: " in a parse error.
+std::string said_after(const std::string& message, const std::string& key) {
+  const auto at = message.find(key + ": ");
+  return at == std::string::npos ? "(no '" + key + ": ' in) " + message : message.substr(at + key.size() + 2);
+}
+
+// The study tables (io/study_spec.cpp) and the job parser (io/job.cpp) read values with one set of
+// readers (io/toml_read.hpp): the same mistake gets the same words, whichever table it is in.
+TEST(StudySpec, TheStudyTablesSayWhatTheJobParserSaysForTheSameMistake) {
+  for (const std::string bad : {"1979-05-27", "07:32:00", "1979-05-27T07:32:00Z", "\"x\"", "2.5", "true", "[1]", "{ a = 1 }"}) {
+    SCOPED_TRACE(bad);
+    // An integer >= 1 (job) and >= 2 (study): the same words after the bound.
+    const std::string job_int = said_after(parse_error("[output]\nbest = " + bad + "\n"), "output.best");
+    const std::string study_int = said_after(parse_error("[sensitivity]\nlevels = " + bad + "\n"), "sensitivity.levels");
+    ASSERT_EQ(job_int.rfind("expected an integer >= 1, got ", 0), 0u) << job_int;
+    EXPECT_EQ("expected an integer >= 2" + job_int.substr(job_int.find(',')), study_int);
+    // A number.
+    if (bad != "2.5")
+      EXPECT_EQ(said_after(parse_error("[optimize]\nxtol_rel = " + bad + "\n"), "optimize.xtol_rel"),
+                said_after(parse_error("[sensitivity]\nconfidence = " + bad + "\n"), "sensitivity.confidence"));
+    // A string (a word).
+    if (bad != "\"x\"")
+      EXPECT_EQ(said_after(parse_error("[output]\ncompression = " + bad + "\n"), "output.compression"),
+                said_after(parse_error("[sensitivity]\nmethod = " + bad + "\n"), "sensitivity.method"));
+  }
+  // Dates name their type in both (the study tables said "got another type").
+  EXPECT_HAS(parse_error("[sensitivity]\nseed = 1979-05-27\n"), "sensitivity.seed: expected an integer >= 0, got a date");
+  EXPECT_HAS(parse_error("[sensitivity]\nbootstrap = 07:32:00\n"), "expected an integer >= 0, got a time");
+}
+
+}  // namespace
+}  // namespace pw
