@@ -85,7 +85,7 @@ const std::vector<std::string>& known_keys() {
     for (const auto& p : parameter_table())
       if (!has_index(p.key)) add(p.key);
     for (const auto& s : special_keys()) add(s.key);
-    for (auto s : study::keys()) add(s);  // [sweep] sampling/points/zip, [sensitivity]
+    for (const auto& s : study::keys()) add(s.key);  // [sweep] sampling/points/zip, [sensitivity]
     return k;
   }();
   return keys;

@@ -8,9 +8,14 @@
 #include "core/design.hpp"
 #include "core/parameters.hpp"
 #include "io/job.hpp"
+#include "io/study_parse.hpp"
+#include "io/toml_read.hpp"
 
 namespace pw {
 namespace {
+
+using toml_read::quoted;
+using toml_read::toml_text;
 
 constexpr std::array<SpecialKey, 17> kSpecial{{
     {"title", "", "free text naming the job (stored in outputs)"},
@@ -38,20 +43,6 @@ constexpr std::array<SpecialKey, 17> kSpecial{{
     {"optimize.max_evaluations", "1", "evaluations per start, at most"},
 }};
 
-// Shortest text that reads back as the same double.
-std::string number_text(double v) {
-  char buf[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML: a float stays a float
-  return s;
-}
-
-std::string quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
-
 std::string table_of(std::string_view key) {
   const auto dot = key.find('.');
   return dot == std::string_view::npos ? std::string() : std::string(key.substr(0, dot));
@@ -72,10 +63,17 @@ std::string special_default(std::string_view key) {
   if (key == "output.compression") return quoted(compression_name(out.compression));
   if (key == "optimize.method") return quoted(opt.method);
   if (key == "optimize.best") return std::to_string(opt.best);
-  if (key == "optimize.xtol_rel") return number_text(opt.xtol_rel);
-  if (key == "optimize.ftol_rel") return number_text(opt.ftol_rel);
+  if (key == "optimize.xtol_rel") return toml_text(opt.xtol_rel);
+  if (key == "optimize.ftol_rel") return toml_text(opt.ftol_rel);
   if (key == "optimize.max_evaluations") return std::to_string(opt.max_evaluations);
   return "";
+}
+
+// The keys of the study tables in `table` (io/study_spec.cpp's table of them).
+void add_study_keys(std::vector<JobKey>& keys, std::string_view table) {
+  for (const auto& k : study::keys())
+    if (table_of(k.key) == table)
+      keys.push_back({std::string(k.key), std::string(k.unit), k.default_value, k.description, std::string(table), false});
 }
 
 }  // namespace
@@ -91,7 +89,7 @@ std::vector<JobKey> job_keys() {
     k.unit = p.unit;
     const double v = p.get(d);
     const bool integer = p.rule == ValueRule::Sign || p.rule == ValueRule::PositiveInteger;
-    if (std::isfinite(v)) k.default_value = integer ? std::to_string(static_cast<long long>(v)) : number_text(v);
+    if (std::isfinite(v)) k.default_value = integer ? std::to_string(static_cast<long long>(v)) : toml_text(v);
     k.description = std::string(p.description) + "; " + std::string(describe_rule(p.rule));
     if (p.key == "gait.x2" || p.key == "gait.gamma") k.description += ", or an array of 4 (pairs (1,2) .. (7,8))";
     k.table = table_of(p.key);
@@ -107,7 +105,9 @@ std::vector<JobKey> job_keys() {
     }
     keys.push_back({std::string(s.key), std::string(s.unit), special_default(s.key), std::string(s.description),
                     table_of(s.key), false});
+    if (s.key == "sweep.axes") add_study_keys(keys, "sweep");  // the other ways of a [sweep]
   }
+  add_study_keys(keys, "sensitivity");
   return keys;
 }
 

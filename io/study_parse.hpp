@@ -4,6 +4,7 @@
 // the key.
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -22,10 +23,18 @@ struct Context {
   std::string where(const toml::source_region& r, std::string_view key) const { return fail.where()(r, key); }
 };
 
-// The keys handled here ("sweep.sampling", "sweep.points", "sweep.zip", "sensitivity.*").
+// One key handled here ("sweep.sampling", "sweep.points", "sweep.zip", "sensitivity.*"): the
+// table of them is the one place they are defined; the job parser's known keys and
+// `pipewalker keys` (io/job_keys.cpp) come from it.
+struct Key {
+  std::string_view key;
+  std::string_view unit;       // "1" for counts and levels, "" when not a quantity
+  std::string default_value;   // TOML text from the spec's initialiser; "" none (see description)
+  std::string description;     // one line, with what is allowed
+  void (*apply)(const Context& ctx, const std::string& key, const toml::node& value, Job& job);
+};
+std::span<const Key> keys();
 bool owns_key(std::string_view key);
-// Every key handled here, for the job parser's list of known keys.
-std::span<const std::string_view> keys();
 
 // " (did you mean 'gait.s'?)" for the numeric parameter key nearest a mistyped one, or ""
 // (io/job.cpp: the job parser's own suggestion rule).

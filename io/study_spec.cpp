@@ -162,13 +162,6 @@ PointList read_points_csv(const std::string& path) {
 namespace study {
 namespace {
 
-constexpr std::array<std::string_view, 12> kKeys = {
-    "sweep.sampling",         "sweep.points",         "sweep.zip",
-    "sensitivity.method",     "sensitivity.n",        "sensitivity.seed",
-    "sensitivity.bootstrap",  "sensitivity.parameters", "sensitivity.output",
-    "sensitivity.levels",     "sensitivity.confidence", "sensitivity.scramble",
-};
-
 const ParameterSpec& parameter(const Context& c, const toml::node& n, std::string_view key, const std::string& name) {
   const ParameterSpec* spec = find_parameter(name);
   if (!spec) c.fail(n, key, "unknown parameter '" + name + "'" + study::nearest_parameter(name));
@@ -291,52 +284,118 @@ void apply_zip(const Context& c, const std::string& key, const toml::node& n, Sw
   }
 }
 
-void apply_sensitivity(const Context& c, const std::string& key, const toml::node& n, SensitivitySpec& s) {
-  s.present = true;
-  if (key == "sensitivity.method") {
-    s.method = word<SensitivityMethod>(c.fail, n, key, SensitivityMethodWords());
-  } else if (key == "sensitivity.n") {
-    s.n = count(c, n, key);
-    if (s.n > 10'000'000) c.fail(n, key, "more than 10^7 base samples");
-  } else if (key == "sensitivity.seed") {
-    s.seed = std::uint64_t(integer(c.fail, n, key, 0));
-  } else if (key == "sensitivity.bootstrap") {
-    s.bootstrap = int(std::min<std::int64_t>(integer(c.fail, n, key, 0), 1'000'000));
-    if (s.bootstrap == 1) c.fail(n, key, "expected 0 (no intervals) or at least 2 resamples, got 1");
-  } else if (key == "sensitivity.confidence") {
-    s.confidence = number(c.fail, n, key);
-    if (!(s.confidence > 0 && s.confidence < 1)) c.fail(n, key, "expected a level in (0, 1), e.g. 0.95, got " + number_text(s.confidence));
-  } else if (key == "sensitivity.levels") {
-    s.levels = int(std::min<std::int64_t>(integer(c.fail, n, key, 2), 1000));
-    if (s.levels % 2) c.fail(n, key, "expected an even number of levels, got " + std::to_string(s.levels));
-  } else if (key == "sensitivity.scramble") {
-    s.scramble = word<SobolScramble>(c.fail, n, key, SobolScrambleWords());
-  } else if (key == "sensitivity.output") {
-    s.output = word<SensitivityOutput>(c.fail, n, key, SensitivityOutputWords());
-  } else if (key == "sensitivity.parameters") {
-    const auto& arr = array(c.fail, n, key, "an array of { key = ..., lower = ..., upper = ... }");
-    s.parameters.clear();
-    for (std::size_t i = 0; i < arr.size(); ++i) {
-      const std::string vk = key + "[" + std::to_string(i) + "]";
-      BoundedParameter b = bounded(c, table(c.fail, arr[i], vk, "{ key = ..., lower = ..., upper = ... }"), vk, arr[i]);
-      for (const auto& other : s.parameters)
-        if (keys_overlap(other.key, b.key)) c.fail(arr[i], vk, "'" + b.key + "' overlaps parameter '" + other.key + "'");
-      s.parameters.push_back(std::move(b));
-    }
-    s.parameters_where = c.where(n.source(), key);
+// ---- [sensitivity], one key at a time ----
+
+SensitivitySpec& sensitivity(Job& job) {
+  job.sensitivity.present = true;
+  return job.sensitivity;
+}
+
+void apply_parameters(const Context& c, const std::string& key, const toml::node& n, SensitivitySpec& s) {
+  const auto& arr = array(c.fail, n, key, "an array of { key = ..., lower = ..., upper = ... }");
+  s.parameters.clear();
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string vk = key + "[" + std::to_string(i) + "]";
+    BoundedParameter b = bounded(c, table(c.fail, arr[i], vk, "{ key = ..., lower = ..., upper = ... }"), vk, arr[i]);
+    for (const auto& other : s.parameters)
+      if (keys_overlap(other.key, b.key)) c.fail(arr[i], vk, "'" + b.key + "' overlaps parameter '" + other.key + "'");
+    s.parameters.push_back(std::move(b));
   }
+  s.parameters_where = c.where(n.source(), key);
+}
+
+std::string or_list(std::span<const std::string_view> words) { return "one of " + quoted_list(words); }
+
+// The keys of the study tables: the only list of them. The job parser knows them from here,
+// applies them through `apply`, and `pipewalker keys` / pw.keys() list them with these units,
+// defaults (from the specs' initialisers) and descriptions.
+std::vector<Key> make_keys() {
+  const SamplingSpec sa{};
+  const SensitivitySpec se{};
+  using C = const Context&;
+  using K = const std::string&;
+  using N = const toml::node&;
+  return {
+      {"sweep.sampling", "", "",
+       "a sampled set instead of a grid: { method = M, n = N, seed = S, scramble = W }; method " +
+           or_list(SamplingMethodWords()) + "; n points (an integer >= 2); seed (default " + std::to_string(sa.seed) +
+           "); scramble (sobol only) " + or_list(SobolScrambleWords()) + " (default " + quoted(ToString(sa.scramble)) +
+           "); every axis then { key = K, lower = A, upper = B }",
+       [](C c, K k, N n, Job& j) { apply_sampling(c, k, n, j.sweep); }},
+      {"sweep.points", "", "",
+       "a list of designs instead of a grid: a CSV file (relative to the job file; a header naming numeric keys, "
+       "one design per row) or an inline array [ { KEY = VALUE, ... }, ... ]",
+       [](C c, K k, N n, Job& j) { apply_points(c, k, n, j.sweep); }},
+      {"sweep.zip", "", "",
+       "axes that vary together, one more grid dimension after the axes: array of { key = K, values = [...] }, "
+       "all of one length",
+       [](C c, K k, N n, Job& j) { apply_zip(c, k, n, j.sweep); }},
+      {"sensitivity.method", "", quoted(ToString(se.method)),
+       "pipewalker sensitivity: " + or_list(SensitivityMethodWords()) +
+           " (sobol: Saltelli sampling, first-order S1 and total ST indices; morris: elementary effects mu*, mu, sigma)",
+       [](C c, K k, N n, Job& j) { sensitivity(j).method = word<SensitivityMethod>(c.fail, n, k, SensitivityMethodWords()); }},
+      {"sensitivity.n", "1", std::to_string(se.n),
+       "sobol: base samples N (N (d + 2) designs); morris: trajectories r (r (d + 1) designs); an integer >= 2, at most 10^7",
+       [](C c, K k, N n, Job& j) {
+         auto& s = sensitivity(j);
+         s.n = count(c, n, k);
+         if (s.n > 10'000'000) c.fail(n, k, "more than 10^7 base samples");
+       }},
+      {"sensitivity.seed", "1", std::to_string(se.seed), "seed of the samples (and of the bootstrap); an integer >= 0",
+       [](C c, K k, N n, Job& j) { sensitivity(j).seed = std::uint64_t(integer(c.fail, n, k, 0)); }},
+      {"sensitivity.bootstrap", "1", std::to_string(se.bootstrap),
+       "bootstrap resamples for the confidence intervals: 0 (no intervals) or an integer >= 2",
+       [](C c, K k, N n, Job& j) {
+         auto& s = sensitivity(j);
+         s.bootstrap = int(std::min<std::int64_t>(integer(c.fail, n, k, 0), 1'000'000));
+         if (s.bootstrap == 1) c.fail(n, k, "expected 0 (no intervals) or at least 2 resamples, got 1");
+       }},
+      {"sensitivity.confidence", "1", toml_text(se.confidence), "level of the confidence intervals, in (0, 1)",
+       [](C c, K k, N n, Job& j) {
+         auto& s = sensitivity(j);
+         s.confidence = number(c.fail, n, k);
+         if (!(s.confidence > 0 && s.confidence < 1))
+           c.fail(n, k, "expected a level in (0, 1), e.g. 0.95, got " + number_text(s.confidence));
+       }},
+      {"sensitivity.levels", "1", std::to_string(se.levels), "morris: grid levels p; an even integer >= 2",
+       [](C c, K k, N n, Job& j) {
+         auto& s = sensitivity(j);
+         s.levels = int(std::min<std::int64_t>(integer(c.fail, n, k, 2), 1000));
+         if (s.levels % 2) c.fail(n, k, "expected an even number of levels, got " + std::to_string(s.levels));
+       }},
+      {"sensitivity.scramble", "", quoted(ToString(se.scramble)),
+       "sobol: scrambling of the Sobol sequence, " + or_list(SobolScrambleWords()),
+       [](C c, K k, N n, Job& j) { sensitivity(j).scramble = word<SobolScramble>(c.fail, n, k, SobolScrambleWords()); }},
+      {"sensitivity.output", "", quoted(ToString(se.output)),
+       "what is analysed: " + or_list(SensitivityOutputWords()) +
+           " (V with designs that cannot walk counted as 0; V over walking designs only; the 0/1 indicator of a "
+           "walking design)",
+       [](C c, K k, N n, Job& j) { sensitivity(j).output = word<SensitivityOutput>(c.fail, n, k, SensitivityOutputWords()); }},
+      {"sensitivity.parameters", "", "",
+       "the parameters analysed (required): array of { key = K, lower = A, upper = B } over numeric keys that take "
+       "any number",
+       [](C c, K k, N n, Job& j) { apply_parameters(c, k, n, sensitivity(j)); }},
+  };
+}
+
+const Key* find_key(std::string_view key) {
+  for (const auto& k : keys())
+    if (k.key == key) return &k;
+  return nullptr;
 }
 
 }  // namespace
 
-bool owns_key(std::string_view key) { return std::find(kKeys.begin(), kKeys.end(), key) != kKeys.end(); }
-std::span<const std::string_view> keys() { return kKeys; }
+std::span<const Key> keys() {
+  static const std::vector<Key> table = make_keys();
+  return table;
+}
+bool owns_key(std::string_view key) { return find_key(key) != nullptr; }
 
 void apply_key(const Context& ctx, const std::string& key, const toml::node& value, Job& job) {
-  if (key == "sweep.sampling") apply_sampling(ctx, key, value, job.sweep);
-  else if (key == "sweep.points") apply_points(ctx, key, value, job.sweep);
-  else if (key == "sweep.zip") apply_zip(ctx, key, value, job.sweep);
-  else apply_sensitivity(ctx, key, value, job.sensitivity);
+  const Key* k = find_key(key);
+  if (!k) throw std::logic_error("io/study_spec: '" + key + "' is not a key of the study tables");
+  k->apply(ctx, key, value, job);
 }
 
 BoundedParameter bounded_axis(const Context& ctx, const toml::table& t, const std::string& key_label,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "io/job.hpp"
 
@@ -17,6 +18,17 @@ std::string number_text(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
+}
+
+std::string toml_text(double v) {
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML: a float stays a float
+  return s;
 }
 
 namespace {
@@ -44,6 +56,12 @@ std::string got(const toml::node& n) {
   else if (auto d = n.value_exact<double>()) s.append(" ").append(number_text(*d));
   else if (auto b = n.value_exact<bool>()) s.append(*b ? " true" : " false");
   return s;
+}
+
+std::string quoted(std::string_view word) {
+  std::string q = "\"";  // (appended piecewise: GCC 12 warns falsely on "\"" + std::string)
+  q.append(word).append("\"");
+  return q;
 }
 
 std::string quoted_list(std::span<const std::string_view> words) {

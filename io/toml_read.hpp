@@ -41,9 +41,13 @@ class Fail {
 
 // A number as messages print it (%.10g).
 std::string number_text(double v);
+// The shortest TOML text that reads back as v, a float staying a float ("0.95", "2.0", "1e-06").
+std::string toml_text(double v);
 // "got ..." for a wrong-type message: the type, and the value for short scalars
 // ("got a string \"x\"", "got an integer 3", "got a table").
 std::string got(const toml::node& n);
+// "\"word\"": a word as TOML text (and as messages quote it).
+std::string quoted(std::string_view word);
 // "\"a\", \"b\", \"c\"" for "expected one of ..." messages.
 std::string quoted_list(std::span<const std::string_view> words);
 

@@ -4,6 +4,7 @@ pipewalker_add_test(io_tests
     ${CMAKE_CURRENT_LIST_DIR}/job_file_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/step_file_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/study_spec_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/job_keys_test.cpp
   LIBS pipewalker::io)
 
 if(TARGET pipewalker)
