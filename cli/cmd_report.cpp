@@ -3,7 +3,8 @@
 //   3 axes: for each value of the first axis, the best V over the other two and where (Table 3).
 //   More axes: one row per design, saying so. --csv, any number of axes: the long form, one row
 //   per design: axis values, V, V_exact, status, binding leg, joint, condition and phase (empty
-//   where none), quoted as RFC 4180 asks.
+//   where none), quoted as RFC 4180 asks. A file computed by builds for different instruction
+//   sets (a merge of such shards) says so in a first line (with --csv: on stderr).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -128,6 +129,13 @@ void run(const ReportOptions& o) {
   std::size_t n = 1;
   for (const auto& a : f.axes) n *= a.values.size();
   if (d == 0 || V.size() != n) throw InputError(o.file + ": V does not match the axes");
+  // Shards of builds for different instruction sets merged (or chunks of one resumed with another
+  // build): the values agree within 1e-12 relative, not bit for bit. Said before the table (on
+  // stderr with --csv, which stays the table alone).
+  if (f.instruction_set.find(", ") != std::string::npos)
+    std::fprintf(o.csv ? stderr : stdout,
+                 "computed by builds for different instruction sets: %s (results agree within 1e-12 relative, not bit for bit)\n",
+                 f.instruction_set.c_str());
   if (o.csv) {
     print_csv(long_form(f));
     return;

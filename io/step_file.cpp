@@ -105,10 +105,11 @@ void write_step(hid_t group, const Model& model, const StepTrajectory& step) {
 
 // --- file -----------------------------------------------------------------------------------------
 
-void write_common_attributes(hid_t file, std::string_view kind, const Job& job) {
+void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set) {
   h5::set_attr(file, "Conventions", "CF-1.10");
   h5::set_attr(file, "pipewalker_version", PIPEWALKER_VERSION);
-  h5::set_attr(file, "instruction_set", build_instruction_set());  // shards of other builds can be told apart
+  // Shards of other builds can be told apart; a merge of them lists every build.
+  h5::set_attr(file, "instruction_set", instruction_set.empty() ? build_instruction_set() : instruction_set);
   h5::set_attr(file, "kind", kind);
   h5::set_attr(file, "job_text", job.text);
   h5::set_attr(file, "job_path", job.path);

@@ -42,10 +42,12 @@ StepScales write_step_scales(hid_t loc, int n_samples);
 // string settings (`design.solver.kappa`, `design.solver.mode`, `design.gait.lift_rule`).
 void write_design_attributes(hid_t object, const Model& model);
 
-// Root attributes of every file: Conventions ("CF-1.10"), pipewalker_version, format_version,
-// kind, job_text, job_path, job_overrides, job_fingerprint (16 hex digits of the resolved job,
-// io/fingerprint.hpp), job_resolved (its canonical text), created_utc.
-void write_common_attributes(hid_t file, std::string_view kind, const Job& job);
+// Root attributes of every file: Conventions ("CF-1.10"), pipewalker_version, instruction_set
+// (`instruction_set` as handed over: the builds that computed the results; empty: this build's,
+// core/build_info.hpp), format_version, kind, job_text, job_path, job_overrides, job_fingerprint
+// (16 hex digits of the resolved job, io/fingerprint.hpp), job_resolved (its canonical text),
+// created_utc.
+void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set = {});
 
 // A whole "step" file (what `pipewalker simulate` writes): the common attributes and the step
 // at the root, atomically (refuses an existing `path` unless force).

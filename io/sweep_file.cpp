@@ -179,6 +179,7 @@ SweepMeta read_meta(hid_t f, SweepPart& part) {
   m.best = h5::get_attr<std::int32_t>(f, "best").value_or(0);
   m.n_samples = h5::get_attr<std::int32_t>(f, "n_samples").value_or(0);
   m.v_max = h5::get_attr<double>(f, "v_max").value_or(std::numeric_limits<double>::infinity());
+  m.instruction_set = h5::get_attr_string(f, "instruction_set").value_or("");
   const auto p = SweepPart::parse(need_s("shard"));
   if (!p) throw std::runtime_error("root attribute 'shard' is not \"whole\" or K/N");
   part = *p;
@@ -606,7 +607,7 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
     I.chunks = chunks;
     I.n_rows = n_rows;
     I.encoded = encoded;
-    write_common_attributes(file, "sweep_partial", job);
+    write_common_attributes(file, "sweep_partial", job, meta.instruction_set);
     meta_attributes(file, meta, part);
     h5::set_attr(file, "part", chunk_file ? "chunk" : "shard");
     if (!part.whole()) {
@@ -902,7 +903,7 @@ SweepFileWriter::SweepFileWriter(hid_t file, const Job& job, const SweepMeta& me
   try {
     impl_->meta = meta;
     impl_->file = file;
-    write_common_attributes(file, "sweep", job);
+    write_common_attributes(file, "sweep", job, meta.instruction_set);
     meta_attributes(file, meta, SweepPart{});
     impl_->shape = grid_shape(meta);
     std::vector<Handle> scales = write_axis_scales(file, meta);
@@ -970,6 +971,7 @@ SweepFileContents read_sweep_file(const std::string& path, const std::string& ro
   try {
     meta = read_meta(*f, c.part);
     c.axes = meta.axes;
+    c.instruction_set = meta.instruction_set;
     FieldSet fs;
     fs.open(*f);
     fs.check_length(meta.n_designs);
@@ -1006,6 +1008,33 @@ std::optional<std::string> read_root_string_attribute(const std::string& path, c
   } catch (const h5::H5Error&) {
     return std::nullopt;
   }
+}
+
+std::optional<FileVersions> read_file_versions(const std::string& path) {
+  auto f = h5::try_open_file(path);
+  if (!f) return std::nullopt;
+  FileVersions v;
+  try {
+    v.pipewalker_version = h5::get_attr_string(*f, "pipewalker_version").value_or("");
+    v.format_version = h5::get_attr<std::int32_t>(*f, "format_version").value_or(0);
+  } catch (const h5::H5Error&) {  // an attribute of another type: as good as missing
+  }
+  return v;
+}
+
+std::string join_instruction_sets(const std::vector<std::string>& lists) {
+  std::vector<std::string> distinct;
+  for (const auto& list : lists)
+    for (std::size_t p = 0; p <= list.size();) {
+      std::size_t q = list.find(", ", p);
+      if (q == std::string::npos) q = list.size();
+      const std::string one = list.substr(p, q - p);
+      if (!one.empty() && std::find(distinct.begin(), distinct.end(), one) == distinct.end()) distinct.push_back(one);
+      p = q + 2;
+    }
+  std::string joined;
+  for (const auto& one : distinct) joined += (joined.empty() ? "" : ", ") + one;
+  return joined;
 }
 
 }  // namespace pw

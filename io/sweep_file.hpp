@@ -63,6 +63,9 @@ struct SweepMeta {
   double v_max = 0.0;            // largest solver.v_max of any design: bound for V, V_exact
   TrajectoryPrecision precision = TrajectoryPrecision::Float64;      // of stored step arrays
   TrajectoryCompression compression = TrajectoryCompression::Gzip;  // of the final /trajectories
+  // The builds that computed the designs (core/build_info.hpp): the distinct values, ", "-joined
+  // (a merge of shards of different builds, "x86-64 sse2, x86-64 avx2 fma"); empty: this build.
+  std::string instruction_set;
   // Beyond the grid (final files only; partial files rebuild them from the job):
   std::vector<CoordinateVariable> variables;
   std::vector<std::pair<std::string, std::string>> attributes;  // extra root attributes (design_set, ...)
@@ -218,6 +221,7 @@ class SweepFileWriter {
 struct SweepFileContents {
   std::string kind;
   SweepPart part;
+  std::string instruction_set;  // the builds that computed it (SweepMeta::instruction_set)
   std::vector<AxisColumn> axes;
   std::vector<CoordinateVariable> variables;  // sampled sets, point lists, zip: the varied keys
   SweepColumns columns;  // every design, C order
@@ -228,5 +232,17 @@ SweepFileContents read_sweep_file(const std::string& path, const std::string& ro
 
 // Root string attribute of any file, or nullopt.
 std::optional<std::string> read_root_string_attribute(const std::string& path, const std::string& name);
+
+// The versions a pipewalker file records (root attributes pipewalker_version, format_version;
+// "" / 0 where missing), or nullopt for a file HDF5 cannot open.
+struct FileVersions {
+  std::string pipewalker_version;
+  int format_version = 0;
+};
+std::optional<FileVersions> read_file_versions(const std::string& path);
+
+// The distinct instruction sets of `lists` (each one value or a ", "-joined list), in order of
+// first appearance, ", "-joined: what a file assembled from files of these builds records.
+std::string join_instruction_sets(const std::vector<std::string>& lists);
 
 }  // namespace pw

@@ -26,6 +26,7 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
+#include "core/build_info.hpp"
 #include "core/model.hpp"
 #include "core/speed_limit.hpp"
 #include "core/step.hpp"
@@ -243,6 +244,7 @@ struct ChunkSource {
     std::vector<std::uint64_t> chunks;
     std::vector<double> chunk_seconds;
     std::vector<std::uint64_t> step_design;  // design index of each stored step, ascending
+    std::string instruction_set;             // of the build(s) that computed its chunks
     bool keep_open = false;
     std::unique_ptr<PartialReader> reader;
   };
@@ -273,6 +275,7 @@ struct ChunkSource {
     f.chunk_seconds = r->info().chunk_compute_seconds;
     f.keep_open = keep_open;
     f.step_design = r->step_designs();
+    f.instruction_set = r->info().meta.instruction_set;
     if (keep_open) f.reader = std::move(r);
     add(std::move(f));
   }
@@ -283,7 +286,14 @@ struct ChunkSource {
     f.chunks = {c.chunk};
     f.chunk_seconds = {c.compute_seconds};
     f.step_design = c.encoded ? c.encoded->design : c.steps.design;
+    f.instruction_set = build_instruction_set();
     add(std::move(f));
+  }
+  // The builds that computed the chunks held, in chunk order (io/sweep_file.hpp: SweepMeta).
+  std::string instruction_sets() const {
+    std::vector<std::string> lists;
+    for (const auto& [c, w] : where) lists.push_back(files[w.file].instruction_set);
+    return join_instruction_sets(lists);
   }
   std::uint64_t steps_in(std::uint64_t c) const {
     const auto& d = files[where.at(c).file].step_design;
@@ -314,6 +324,16 @@ struct ChunkSource {
   }
 };
 
+// `meta` as a file assembled from `src` records it: with the builds that computed the chunks when
+// they are not (only) this one (shards or chunks of other builds); `scratch` holds such a copy.
+const SweepMeta& with_builds(const SweepMeta& meta, const ChunkSource& src, SweepMeta& scratch) {
+  const std::string builds = src.instruction_sets();
+  if (builds.empty() || builds == build_instruction_set()) return meta;
+  scratch = meta;
+  scratch.instruction_set = builds;
+  return scratch;
+}
+
 // Keeps the best `k` steps offered (V descending, then index), as "best" stores them.
 void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
   StackedSteps all = best;
@@ -341,8 +361,10 @@ std::string assemble_final(const std::string& out, const Job& job, const DesignS
   std::vector<std::int8_t> status;
   std::vector<double> V;
   std::string analysis_error;
+  SweepMeta scratch;
+  const SweepMeta& written = with_builds(meta, src, scratch);
   write_file_atomically(out, replace, [&](hid_t f) {  // without --force: never over a file that appeared
-    SweepFileWriter w(f, job, meta);
+    SweepFileWriter w(f, job, written);
     w.set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
     if (traj == TrajectoryOutput::All) {
       std::uint64_t count = 0;
@@ -393,8 +415,10 @@ void assemble_shard(const std::string& out, const Job& job, const SweepMeta& met
     n_rows += plan.end(c) - plan.begin(c);
     n_steps += src.steps_in(c);
   }
+  SweepMeta scratch;
+  const SweepMeta& written = with_builds(meta, src, scratch);
   write_file_atomically(out, replace, [&](hid_t f) {
-    PartialWriter w(f, job, meta, part, false, chunks, n_rows, n_steps);
+    PartialWriter w(f, job, written, part, false, chunks, n_rows, n_steps);
     ChunkResult r;
     for (std::uint64_t c : chunks) {
       if (stop && stop->load()) throw Stopped{};
@@ -844,8 +868,21 @@ SweepSummary merge_shards(const MergeOptions& opt) {
       continue;
     }
     try {
-      PartialInfo info = read_partial_info(p);
-      require_same_version(p, info.pipewalker_version, kFileFormatVersion, "merge");  // names both versions
+      // Another pipewalker version or file format is refused naming both, also when it cannot
+      // be read as this version's shard at all.
+      const auto versions = read_file_versions(p);
+      const auto same_versions = [&] {
+        if (versions && !versions->pipewalker_version.empty())
+          require_same_version(p, versions->pipewalker_version, versions->format_version, "merge");
+      };
+      PartialInfo info;
+      try {
+        info = read_partial_info(p);
+      } catch (const InputError&) {
+        same_versions();
+        throw;
+      }
+      same_versions();
       if (info.chunk_file || info.part.whole())
         problems.push_back("'" + p + "' is not a shard file (" + (info.chunk_file ? "a chunk file" : "a whole sweep") + ")");
       else

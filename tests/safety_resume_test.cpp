@@ -287,3 +287,93 @@ TEST_F(SafetyResume, DamagedOrMissingManifest) {
 }
 
 }  // namespace
+
+// ---- merge: format versions and instruction sets of the shards ---------------------------------
+
+namespace {
+
+// 260 designs: two chunks, so shards 1/2 and 2/2 each hold one.
+const std::string kTwoChunks = R"(
+[sweep]
+axes = [ { key = "robot.l2", from = 0.13, to = 0.25, step = 0.01 }, { key = "gait.s", from = 0.02, to = 0.40, step = 0.02 } ]
+)";
+
+// Runs Python (h5py) on the files in `dir`; its stdout, trimmed.
+std::string h5py(const fs::path& dir, const std::string& code) {
+  const std::string cmd = "cd '" + dir.string() + "' && /usr/bin/python3 -c \"import h5py, numpy as np\n" + code + "\"";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return "(popen failed)";
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  if (pclose(p) != 0) return "(python failed: " + out + ")";
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+// A shard of another file format version is refused naming the file and both format versions,
+// exit 2, nothing written; also when this version cannot read it as a shard at all.
+TEST_F(SafetyResume, AShardOfAnotherFormatVersionIsRefusedNamingBoth) {
+  write("a.toml", kSmall);
+  ASSERT_EQ(run("sweep a.toml -q --shard 1/2 -o s1.h5").code, 0);
+  ASSERT_EQ(run("sweep a.toml -q --shard 2/2 -o s2.h5").code, 0);
+  const std::string mine = h5py(dir_, "print(int(h5py.File('s1.h5').attrs['format_version']))");
+  ASSERT_EQ(mine.find_first_not_of("0123456789"), std::string::npos) << mine;
+  const std::string other = std::to_string(std::stoi(mine) + 1);
+  ASSERT_EQ(h5py(dir_, "h5py.File('s2.h5', 'r+').attrs['format_version'] = np.int32(" + other + ")"), "");
+  auto m = run("merge m.h5 s1.h5 s2.h5 -q");
+  EXPECT_EQ(m.code, 2) << m.err;
+  EXPECT_NE(m.err.find("s2.h5' was written by pipewalker " PIPEWALKER_VERSION " (file format " + other + ")"),
+            std::string::npos)
+      << m.err;
+  EXPECT_NE(m.err.find("this is pipewalker " PIPEWALKER_VERSION " (file format " + mine + ")"), std::string::npos) << m.err;
+  EXPECT_EQ(m.err.find("s1.h5'"), std::string::npos) << "the good shard is not blamed\n" << m.err;
+  EXPECT_FALSE(fs::exists(path("m.h5")));
+  // Of a layout this version cannot read (here: no `design`): still the versions, not "damaged".
+  ASSERT_EQ(h5py(dir_, "del h5py.File('s2.h5', 'r+')['design']"), "");
+  m = run("merge m.h5 s1.h5 s2.h5 -q");
+  EXPECT_EQ(m.code, 2) << m.err;
+  EXPECT_NE(m.err.find("(file format " + other + ")"), std::string::npos) << m.err;
+  EXPECT_FALSE(fs::exists(path("m.h5")));
+}
+
+// Shards of builds for different instruction sets merge (their results agree within 1e-12), and
+// the merged file says so: its instruction_set lists the distinct values, and report shows it.
+TEST_F(SafetyResume, ShardsOfBuildsForOtherInstructionSetsMergeAndSaySo) {
+  write("b.toml", kTwoChunks);
+  ASSERT_EQ(run("sweep b.toml -q --shard 1/2 -o s1.h5").code, 0);
+  ASSERT_EQ(run("sweep b.toml -q --shard 2/2 -o s2.h5").code, 0);
+  ASSERT_EQ(h5py(dir_, "print(len(h5py.File('s1.h5')['chunk']), len(h5py.File('s2.h5')['chunk']))"), "1 1");
+  const std::string mine = h5py(dir_, "print(h5py.File('s1.h5').attrs['instruction_set'])");
+  ASSERT_FALSE(mine.empty());
+  // One build: the merged file names it alone, and report adds nothing to its table.
+  ASSERT_EQ(run("merge same.h5 s1.h5 s2.h5 -q").code, 0);
+  EXPECT_EQ(h5py(dir_, "print(h5py.File('same.h5').attrs['instruction_set'])"), mine);
+  const auto plain = run("report same.h5");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_EQ(plain.out.find("instruction set"), std::string::npos) << plain.out;
+
+  const std::string other = mine == "x86-64 avx2 fma" ? "x86-64 sse2" : "x86-64 avx2 fma";
+  ASSERT_EQ(h5py(dir_, "h5py.File('s2.h5', 'r+').attrs['instruction_set'] = '" + other + "'"), "");
+  const auto m = run("merge m.h5 s2.h5 s1.h5 -q");  // shards in any order: the list is in chunk order
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_EQ(h5py(dir_, "print(h5py.File('m.h5').attrs['instruction_set'])"), mine + ", " + other);
+  EXPECT_EQ(h5py(dir_, "a, b = h5py.File('m.h5')['V'][()], h5py.File('same.h5')['V'][()]\nprint((np.isnan(a) == np.isnan(b)).all() and (a[~np.isnan(a)] == b[~np.isnan(b)]).all())"),
+            "True");
+  const std::string said = "computed by builds for different instruction sets: " + mine + ", " + other;
+  const auto r = run("report m.h5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')).rfind(said, 0), 0u) << r.out.substr(0, 300);
+  EXPECT_EQ(r.out.substr(r.out.find('\n') + 1), plain.out) << "the table itself is unchanged";
+  const auto csv = run("report m.h5 --csv");
+  ASSERT_EQ(csv.code, 0) << csv.err;
+  EXPECT_EQ(csv.out, run("report same.h5 --csv").out) << "--csv stays the table alone";
+  EXPECT_NE(csv.err.find(said), std::string::npos) << csv.err;
+  // A shard that is itself of two builds (a resumed run): each value once.
+  ASSERT_EQ(h5py(dir_, "h5py.File('s1.h5', 'r+').attrs['instruction_set'] = '" + other + ", " + mine + "'"), "");
+  ASSERT_EQ(run("merge m2.h5 s1.h5 s2.h5 -q").code, 0);
+  EXPECT_EQ(h5py(dir_, "print(h5py.File('m2.h5').attrs['instruction_set'])"), other + ", " + mine);
+}
