@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -112,7 +113,7 @@ void create_owned_directory(const std::string& dir) {
     fs::create_directories(parent, ec);
     if (ec) throw InputError("cannot create directory '" + parent.string() + "': " + ec.message());
   }
-  const std::string tmp = dir + ".new-" + std::to_string(::getpid());
+  const std::string tmp = dir + ".new-" + this_host() + "-" + std::to_string(::getpid());  // never another host's
   fs::remove_all(tmp, ec);
   if (::mkdir(tmp.c_str(), 0777) != 0) throw InputError("cannot create directory '" + tmp + "': " + os_error(errno));
   try {
@@ -189,19 +190,44 @@ void remove_owned_directory(const std::string& dir) {
 
 // --- partial files -------------------------------------------------------------------------------
 
-std::string part_file_path(const std::string& output) { return output + ".part-" + std::to_string(::getpid()); }
+std::string this_host() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "unknown";
+  std::string host = buf;
+  for (char& ch : host)  // a file name on any file system: letters, digits, '.', '-', '_'
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-' && ch != '_') ch = '_';
+  return host;
+}
+
+std::string part_file_path(const std::string& output) {
+  return output + ".part-" + this_host() + "-" + std::to_string(::getpid());
+}
+
+namespace {
+// The PID of a part-file suffix ("HOST-PID", or the old "PID" taken as this host's) when it is a
+// part file of this host, else 0 (another host's, or not a part-file name).
+long pid_of_this_host(const std::string& suffix, const std::string& host) {
+  auto pid_of = [](const std::string& digits) -> long {
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return 0;
+    return std::stol(digits);
+  };
+  const auto dash = suffix.rfind('-');
+  if (dash == std::string::npos) return pid_of(suffix);  // old format: no host
+  return suffix.compare(0, dash, host) == 0 && dash == host.size() ? pid_of(suffix.substr(dash + 1)) : 0;
+}
+}  // namespace
 
 std::vector<std::string> remove_stale_part_files(const std::string& output) {
   std::vector<std::string> removed;
   const fs::path dir = directory_of(output);
   const std::string prefix = fs::path(output).filename().string() + ".part-";
+  const std::string host = this_host();
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
     if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string digits = name.substr(prefix.size());
-    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long pid = std::stol(digits);
+    // Only this host's PIDs can be asked about: another host's part file is never removed.
+    const long pid = pid_of_this_host(name.substr(prefix.size()), host);
     if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask)
     std::error_code rec;

@@ -6,8 +6,9 @@
 // replace a file that appeared meanwhile unless replacing was asked for: renameat2 with
 // RENAME_NOREPLACE (link() + unlink() where the file system lacks it) instead of a check followed by
 // rename(). Directories pipewalker makes (OUT.chunks) carry a marker file; one without it — or a
-// symlink whose target lacks it — is never emptied or removed. Partial files OUT.part-PID of
-// processes that no longer exist are removed by the next run for the same output.
+// symlink whose target lacks it — is never emptied or removed. Partial files OUT.part-HOST-PID of
+// processes of this host that no longer exist are removed by the next run for the same output
+// (on a shared file system another host's part file is never removed: its PID cannot be asked).
 // Every refusal is an InputError (exit 2) naming the path.
 #pragma once
 
@@ -68,11 +69,16 @@ void remove_owned_directory(const std::string& dir);
 
 // --- partial files ---------------------------------------------------------------------------
 
-// The partial file of this process for `output`: OUTPUT.part-<pid>.
+// This host's name as part-file names carry it (gethostname; characters other than letters,
+// digits, '.', '-', '_' as '_'; "unknown" when there is none).
+std::string this_host();
+
+// The partial file of this process for `output`: OUTPUT.part-<host>-<pid>.
 std::string part_file_path(const std::string& output);
 
-// Removes OUTPUT.part-PID files whose process PID no longer exists; never a live process's.
-// Returns the paths removed.
+// Removes OUTPUT.part-HOST-PID files of this host whose process PID no longer exists; never a
+// live process's, never another host's. Part files of older versions, OUTPUT.part-PID (no host),
+// are taken as this host's. Returns the paths removed.
 std::vector<std::string> remove_stale_part_files(const std::string& output);
 
 }  // namespace pw

@@ -53,7 +53,7 @@ void write_common_attributes(hid_t file, std::string_view kind, const Job& job, 
 // at the root, atomically (refuses an existing `path` unless force).
 void write_step_file(const std::string& path, bool force, const Job& job, const Model& model, const StepTrajectory& step);
 
-// Creates `path + ".part-<pid>"`, calls fill, closes it (a failed close is a failed write) and
+// Creates `path + ".part-<host>-<pid>"` (part_file_path), calls fill, closes it (a failed close is a failed write) and
 // moves it to `path` with commit_file (io/output_safety.hpp): without force, a `path` that
 // exists at the start (InputError) or appeared meanwhile (OutputExistsError) is never replaced.
 // Removes the partial file if anything throws. HDF5 errors become WriteError naming `path`.

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -174,7 +175,56 @@ TEST_F(Safety, StalePartFilesOfDeadProcessesOnly) {
   EXPECT_TRUE(fs::exists(path("out.h5.part-" + std::to_string(::getpid()))));
   EXPECT_TRUE(fs::exists(path("other.h5.part-" + std::to_string(dead))));
   EXPECT_TRUE(fs::exists(path("out.h5.part-x1")));
-  EXPECT_EQ(part_file_path(out), out + ".part-" + std::to_string(::getpid()));
+}
+
+// On a shared file system (a cluster) a part file names its host: the cleanup removes only part
+// files of this host whose PID is gone, never another host's (its PID means nothing here, and
+// that run may be writing); part files of older versions (no host) are cleaned up as before.
+TEST_F(Safety, PartFilesNameTheirHostAndOnlyThisHostsDeadOnesAreRemoved) {
+  const std::string out = path("out.h5");
+  char buf[256] = {};
+  ASSERT_EQ(::gethostname(buf, sizeof buf - 1), 0);
+  const std::string host = this_host();
+  if (std::string(buf).find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-_") ==
+      std::string::npos) {
+    EXPECT_EQ(host, buf);
+  }
+  EXPECT_EQ(part_file_path(out), out + ".part-" + host + "-" + std::to_string(::getpid()));
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const pid_t alive = fork();
+  if (alive == 0) {
+    ::pause();
+    _exit(0);
+  }
+  const std::string d = std::to_string(dead), a = std::to_string(alive);
+  const std::string other = host == "node-b.cluster" ? "node-a.cluster" : "node-b.cluster";
+  const std::vector<std::string> kept = {
+      "out.h5.part-" + host + "-" + a,             // this host, alive
+      "out.h5.part-" + host + "-" + std::to_string(::getpid()),  // this process
+      "out.h5.part-" + other + "-" + d,            // another host: its PID cannot be asked here
+      "out.h5.part-" + other + "-" + a,
+      "out.h5.part-" + host + "x-" + d,            // a host whose name only starts like this one's
+      "out.h5.part-x" + host + "-" + d,
+      "out.h5.part--" + d,                         // no host named
+      "out.h5.part-" + host + "-",                 // no PID
+      "out.h5.part-" + host + "-" + d + "x",
+      "out.h5.part-" + a,                          // old format (no host), alive
+  };
+  const std::vector<std::string> gone = {"out.h5.part-" + host + "-" + d, "out.h5.part-" + d /* old format, dead */};
+  for (const auto& n : kept) write(n, "kept");
+  for (const auto& n : gone) write(n, "gone");
+  auto removed = remove_stale_part_files(out);
+  ::kill(alive, SIGKILL);
+  ::waitpid(alive, nullptr, 0);
+  std::sort(removed.begin(), removed.end());
+  std::vector<std::string> want;
+  for (const auto& n : gone) want.push_back(path(n));
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(removed, want);
+  for (const auto& n : gone) EXPECT_FALSE(fs::exists(path(n))) << n;
+  for (const auto& n : kept) EXPECT_TRUE(fs::exists(path(n))) << n;
 }
 
 // ---- the fingerprint -----------------------------------------------------------------------------
