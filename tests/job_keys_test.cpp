@@ -50,7 +50,9 @@ TEST(JobKeys, ListEveryKeyOfTheStudyTables) {
   }
   for (const auto& k : job_keys()) {
     EXPECT_FALSE(k.description.empty()) << k.key;
-    if (k.table == "sweep" || k.table == "sensitivity") EXPECT_FALSE(k.numeric) << k.key;
+    if (k.table == "sweep" || k.table == "sensitivity") {
+      EXPECT_FALSE(k.numeric) << k.key;
+    }
   }
   // In job-file order: the other ways of a [sweep] right after sweep.axes.
   const auto keys = job_keys();
@@ -83,10 +85,18 @@ TEST(JobKeys, ListedDefaultsAreTheParsersDefaults) {
   // And the study keys' defaults are the ones the parser starts from.
   const Job dflt = parse_job(base, "job.toml");
   for (const auto& k : job_keys()) {
-    if (k.key == "sensitivity.n") EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.n));
-    if (k.key == "sensitivity.bootstrap") EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.bootstrap));
-    if (k.key == "sensitivity.levels") EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.levels));
-    if (k.key == "sensitivity.output") EXPECT_EQ(k.default_value, "\"" + std::string(ToString(dflt.sensitivity.output)) + "\"");
+    if (k.key == "sensitivity.n") {
+      EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.n));
+    }
+    if (k.key == "sensitivity.bootstrap") {
+      EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.bootstrap));
+    }
+    if (k.key == "sensitivity.levels") {
+      EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.levels));
+    }
+    if (k.key == "sensitivity.output") {
+      EXPECT_EQ(k.default_value, "\"" + std::string(ToString(dflt.sensitivity.output)) + "\"");
+    }
   }
 }
 

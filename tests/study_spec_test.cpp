@@ -279,13 +279,15 @@ TEST(StudySpec, TheStudyTablesSayWhatTheJobParserSaysForTheSameMistake) {
     ASSERT_EQ(job_int.rfind("expected an integer >= 1, got ", 0), 0u) << job_int;
     EXPECT_EQ("expected an integer >= 2" + job_int.substr(job_int.find(',')), study_int);
     // A number.
-    if (bad != "2.5")
+    if (bad != "2.5") {
       EXPECT_EQ(said_after(parse_error("[optimize]\nxtol_rel = " + bad + "\n"), "optimize.xtol_rel"),
                 said_after(parse_error("[sensitivity]\nconfidence = " + bad + "\n"), "sensitivity.confidence"));
+    }
     // A string (a word).
-    if (bad != "\"x\"")
+    if (bad != "\"x\"") {
       EXPECT_EQ(said_after(parse_error("[output]\ncompression = " + bad + "\n"), "output.compression"),
                 said_after(parse_error("[sensitivity]\nmethod = " + bad + "\n"), "sensitivity.method"));
+    }
   }
   // Dates name their type in both (the study tables said "got another type").
   EXPECT_HAS(parse_error("[sensitivity]\nseed = 1979-05-27\n"), "sensitivity.seed: expected an integer >= 0, got a date");
