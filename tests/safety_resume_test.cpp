@@ -377,3 +377,18 @@ TEST_F(SafetyResume, ShardsOfBuildsForOtherInstructionSetsMergeAndSaySo) {
   ASSERT_EQ(run("merge m2.h5 s1.h5 s2.h5 -q").code, 0);
   EXPECT_EQ(h5py(dir_, "print(h5py.File('m2.h5').attrs['instruction_set'])"), other + ", " + mine);
 }
+
+// The same for a run resumed by a build for another instruction set: the chunks the first build
+// computed are reused, and the final file names both builds (first the reused chunks').
+TEST_F(SafetyResume, AResumeByAnotherBuildNamesBothBuilds) {
+  write("long.toml", kLong);
+  interrupted_run(path("long.toml"), path("r.h5"));
+  const std::string chunk = "r.h5.chunks/chunk-00000000.h5";
+  ASSERT_TRUE(fs::exists(path(chunk)));
+  const std::string mine = h5py(dir_, "print(h5py.File('" + chunk + "').attrs['instruction_set'])");
+  const std::string other = mine == "x86-64 avx2 fma" ? "x86-64 sse2" : "x86-64 avx2 fma";
+  ASSERT_EQ(h5py(dir_, "h5py.File('" + chunk + "', 'r+').attrs['instruction_set'] = '" + other + "'"), "");
+  const auto r = run("sweep long.toml -q -j 2 -o r.h5 --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(h5py(dir_, "print(h5py.File('r.h5').attrs['instruction_set'])"), other + ", " + mine);
+}
