@@ -19,8 +19,11 @@ def test_keys(pw):
     assert pw.keys() == ref
     by_key = {k["key"]: k for k in ref}
     for key in ("robot.l2", "gait.x2", "gait.x2[3]", "solver.kappa", "gait.lift", "output.trajectories",
-                "optimize.method", "sweep.axes"):
+                "optimize.method", "sweep.axes", "sweep.sampling", "sweep.points", "sweep.zip",
+                "sensitivity.method", "sensitivity.parameters"):
         assert key in by_key and by_key[key]["description"], key
+    assert by_key["sensitivity.n"]["default"] == "1024" and by_key["sensitivity.output"]["default"] == '"V"'
+    assert by_key["sensitivity.confidence"]["default"] == "0.95" and by_key["sensitivity.n"]["table"] == "sensitivity"
     assert by_key["robot.l2"]["unit"] == "m" and float(by_key["robot.l2"]["default"]) == pw.Job()["robot.l2"]
     assert by_key["drives.knee.max_speed"]["default"] == "2.726"
     assert by_key["solver.kappa"]["default"] == '"quarter"'
