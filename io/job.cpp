@@ -166,6 +166,8 @@ class JobParser {
  public:
   explicit JobParser(Job& job)
       : job_(job), fail_([this](const toml::source_region& r, std::string_view key) { return where(r, key); }) {}
+  JobParser(const JobParser&) = delete;  // fail_ names places through this object
+  JobParser& operator=(const JobParser&) = delete;
 
   void apply_file(const toml::table& root) {
     set_key_.clear();

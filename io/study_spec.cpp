@@ -61,7 +61,6 @@ namespace {
 // The typed readers of one TOML value (io/toml_read.hpp), shared with the job parser.
 using namespace toml_read;
 
-
 std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
 bool keys_overlap(std::string_view a, std::string_view b) {
   if (a == b) return true;
