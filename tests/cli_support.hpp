@@ -1,23 +1,50 @@
-// Shared by the tests that run the built `pipewalker` executable.
+// Shared by the tests that run the built `pipewalker` executable: a scratch directory per test,
+// running the CLI (through a shell, or fork/exec in the background), waiting for it, killing it,
+// and the long job the interruption tests stop.
 #pragma once
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <random>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 namespace pw_test {
 
 inline const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
 
+// ~290k cheap designs: several seconds at -j 2 (the sweep the interruption tests stop).
+inline const std::string kLongSweep = R"(
+[gait]
+tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
+[solver]
+samples = 20
+[sweep]
+axes = [
+  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
+  { key = "gait.s", from = 0.02, to = 0.40, step = 0.005 },
+  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.005 },
+]
+)";
+
 struct CliResult {
-  int code = -1;  // exit code, -1 if killed by a signal
+  int code = -1;  // exit code; run_pipewalker: -1 if killed by a signal; run_argv: 128 + signal
   std::string out, err;
+  double seconds = 0;  // wall time (run_argv)
 };
 
 inline std::string slurp(const std::filesystem::path& p) {
@@ -27,14 +54,27 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-// Runs `pipewalker ARGS` (ARGS already shell-quoted) in `cwd` (empty: here), capturing stdout and
-// stderr; `scratch` is a directory for the captured stderr.
-inline CliResult run_pipewalker(const std::filesystem::path& scratch, const std::string& args,
-                                const std::filesystem::path& cwd = {}) {
-  const std::filesystem::path err = scratch / "stderr.txt";
-  std::string cmd = "'" + kExe + "' " + args + " 2>'" + err.string() + "'";
-  if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && " + cmd;
-  CliResult r;
+// `s` as one shell word.
+inline std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// `x` with 17 significant digits (reads back as the same double).
+inline std::string g17(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// Runs the shell command `cmd`, returning its exit status (-1 if killed by a signal) and stdout.
+struct ShellResult {
+  int code = -1;
+  std::string out;
+};
+inline ShellResult read_command(const std::string& cmd) {
+  ShellResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -42,9 +82,107 @@ inline CliResult run_pipewalker(const std::filesystem::path& scratch, const std:
   while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+// The same with stderr into the output.
+inline ShellResult run_shell(const std::string& cmd) { return read_command(cmd + " 2>&1"); }
+
+// Runs `pipewalker ARGS` (ARGS already shell-quoted) in `cwd` (empty: here), capturing stdout and
+// stderr; `scratch` is a directory for the captured stderr.
+inline CliResult run_pipewalker(const std::filesystem::path& scratch, const std::string& args,
+                                const std::filesystem::path& cwd = {}) {
+  const std::filesystem::path err = scratch / "stderr.txt";
+  std::string cmd = "'" + kExe + "' " + args + " 2>'" + err.string() + "'";
+  if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && " + cmd;
+  const ShellResult s = read_command(cmd);
+  CliResult r;
+  r.code = s.code;
+  r.out = s.out;
   r.err = slurp(err);
   std::filesystem::remove(err);
   return r;
+}
+
+// Starts `pipewalker ARGS...` (no shell) in `cwd` (empty: here) with stdin from /dev/null and
+// stdout, stderr into the files `out`, `err`; returns its pid.
+inline pid_t start_pipewalker(const std::vector<std::string>& args, const std::filesystem::path& out,
+                              const std::filesystem::path& err, const std::filesystem::path& cwd = {}) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
+    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    const int devnull = open("/dev/null", O_RDONLY);
+    dup2(devnull, 0);
+    std::vector<char*> argv{const_cast<char*>(kExe.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(kExe.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for `pid`: its exit code, or 128 + the signal that killed it.
+inline int wait_code(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+// Runs `pipewalker ARGS...` (no shell) in `cwd` to the end, stdout and stderr through files in
+// `scratch`: exit code (128 + signal), output, wall time.
+inline CliResult run_argv(const std::filesystem::path& scratch, const std::vector<std::string>& args,
+                          const std::filesystem::path& cwd = {}) {
+  const std::filesystem::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const auto t0 = std::chrono::steady_clock::now();
+  CliResult r;
+  r.code = wait_code(start_pipewalker(args, out, err, cwd));
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+// Waits until `file` exists (a run's progress, e.g. its first chunk file), at most `limit`.
+inline void wait_for_file(const std::string& file, std::chrono::seconds limit = std::chrono::seconds(30),
+                          std::chrono::milliseconds poll = std::chrono::milliseconds(20)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!std::filesystem::exists(file) && std::chrono::steady_clock::now() - t0 < limit) std::this_thread::sleep_for(poll);
+}
+
+// Runs `args` (writing `out`) and SIGKILLs it at a random moment in [lo, hi) seconds, `kills`
+// times, every run after a kill with --resume. A run that finishes before its kill (the machine
+// got faster) is checked to have succeeded and thrown away (`out` and its chunk directory), and
+// the kills start over, sooner. Returns the kills done (`kills` unless `attempts` ran out).
+inline int sigkill_at_random_moments(const std::vector<std::string>& args, const std::string& out,
+                                     const std::filesystem::path& scratch, int kills, int attempts, double lo,
+                                     double hi) {
+  std::mt19937 rng(std::random_device{}());
+  int killed = 0;
+  for (int attempt = 0; killed < kills && attempt < attempts; ++attempt) {
+    std::vector<std::string> a = args;
+    if (killed > 0) a.push_back("--resume");
+    const pid_t pid = start_pipewalker(a, scratch / "o.txt", scratch / "e.txt");
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::uniform_real_distribution<double>(lo, hi)(rng)));
+    kill(pid, SIGKILL);
+    const int code = wait_code(pid);
+    if (code == 128 + SIGKILL) {
+      ++killed;
+      continue;
+    }
+    EXPECT_EQ(code, 0) << slurp(scratch / "e.txt");  // finished before the kill
+    std::filesystem::remove(out);
+    std::filesystem::remove_all(out + ".chunks");
+    killed = 0;
+    lo *= 0.5;
+    hi *= 0.5;
+  }
+  return killed;
 }
 
 // The number after the first "key": in a JSON text, NaN if absent.
@@ -56,5 +194,36 @@ inline double json_value(const std::string& json, const std::string& key) {
   while (p < json.size() && json[p] == ' ') ++p;
   return std::strtod(json.c_str() + p, nullptr);
 }
+
+// A test with its own scratch directory, TMP/<prefix><pid>_<test name>, made empty before the
+// test and removed after it (kept after a failure with `keep_on_failure`, to look into).
+class ScratchTest : public ::testing::Test {
+ protected:
+  explicit ScratchTest(std::string prefix, bool keep_on_failure = false)
+      : prefix_(std::move(prefix)), keep_on_failure_(keep_on_failure) {}
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           (prefix_ + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!(keep_on_failure_ && HasFailure())) std::filesystem::remove_all(dir_);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  // Writes `text` to NAME in the scratch directory (its directories made); returns the path.
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = dir_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  std::filesystem::path dir_;
+
+ private:
+  std::string prefix_;
+  bool keep_on_failure_;
+};
 
 }  // namespace pw_test

@@ -29,24 +29,11 @@ const std::string kAsPrinted = PIPEWALKER_SOURCE_DIR "/configs/paper/as-printed.
 
 using Result = pw_test::CliResult;
 
-class CliTest : public ::testing::Test {
+class CliTest : public pw_test::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pw_cli_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
+  CliTest() : ScratchTest("pw_cli_test_") {}
   // Runs `pipewalker ARGS` (ARGS already shell-quoted), capturing stdout and stderr.
   Result run(const std::string& args) const { return pw_test::run_pipewalker(dir_, args); }
-
-  std::string write_job(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
 
   std::vector<std::string> files() const {
     std::vector<std::string> out;
@@ -54,11 +41,9 @@ class CliTest : public ::testing::Test {
     std::sort(out.begin(), out.end());
     return out;
   }
-
-  fs::path dir_;
 };
 
-std::string q(const std::string& s) { return "'" + s + "'"; }
+const auto& q = pw_test::shell_quote;
 
 // Minimal JSON access: the text after "key": up to the next ',' or '}' (top-level keys only
 // appear once and before nested objects in our output, so a plain search suffices).
@@ -198,7 +183,7 @@ TEST_F(CliTest, BadInputExitsWith2AndNamesTheProblem) {
       {"", "--set 'solver.kappa=\"half\"'", "--set solver.kappa"},
   };
   for (const auto& c : cases) {
-    const std::string job = c.job_text.empty() ? kExample1 : write_job("bad.toml", c.job_text);
+    const std::string job = c.job_text.empty() ? kExample1 : write("bad.toml", c.job_text);
     Result r = run("speed " + q(job) + " " + c.args);
     EXPECT_EQ(r.code, 2) << c.job_text << c.args << "\n" << r.out << r.err;
     EXPECT_NE(r.err.find(c.must_contain), std::string::npos) << c.job_text << c.args << "\n" << r.err;
@@ -273,7 +258,7 @@ TEST_F(CliTest, SimulateRefusals) {
   Result u = run("simulate " + q(kExample1) + " --speed 0.05 -o " + q(out) + " --set robot.l2=0.05");
   EXPECT_EQ(u.code, 2) << u.err;
   EXPECT_NE(u.err.find("(1.6)"), std::string::npos) << u.err;
-  Result bad = run("simulate " + q(write_job("bad.toml", "robot.l2 = 0\n")) + " --speed 0.05 -o " + q(out));
+  Result bad = run("simulate " + q(write("bad.toml", "robot.l2 = 0\n")) + " --speed 0.05 -o " + q(out));
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("bad.toml"), std::string::npos) << bad.err;
   EXPECT_EQ(files(), std::vector<std::string>{"bad.toml"});  // no output, no partial file

@@ -10,17 +10,10 @@ namespace {
 
 const std::string kExample1 = PIPEWALKER_SOURCE_DIR "/configs/paper/example1.toml";
 
-class HonestCli : public ::testing::Test {
+class HonestCli : public pw_test::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("pw_honest_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  HonestCli() : ScratchTest("pw_honest_") {}
   pw_test::CliResult run(const std::string& args) const { return pw_test::run_pipewalker(dir_, args); }
-  std::filesystem::path dir_;
 };
 
 TEST_F(HonestCli, TooFewSamplesAreRefusedWithTheReason) {

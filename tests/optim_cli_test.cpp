@@ -70,18 +70,10 @@ void write_fake_sweep(const std::string& path, const std::vector<double>& V) {
   });
 }
 
-class OptimizeCli : public ::testing::Test {
+class OptimizeCli : public pw_test::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pw_optim_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
+  OptimizeCli() : ScratchTest("pw_optim_cli_") {}
   CliRun run(const std::string& args, const fs::path& cwd = {}) const { return pw_test::run_pipewalker(dir_, args, cwd); }
-  fs::path dir_;
 };
 
 TEST_F(OptimizeCli, PaperProblemJsonAndFile) {

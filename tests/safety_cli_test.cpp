@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using pw_test::kExe;
 using pw_test::slurp;
+using pw_test::wait_code;
 
 const std::string kExample1 = PIPEWALKER_SOURCE_DIR "/configs/paper/example1.toml";
 
@@ -34,70 +35,25 @@ const std::string kSmall = R"(
 [sweep]
 axes = [ { key = "robot.l2", values = [0.13, 0.15, 0.17] }, { key = "gait.s", values = [0.2, 0.3] } ]
 )";
-const std::string kLong = R"(
-[gait]
-tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
-[solver]
-samples = 20
-[sweep]
-axes = [
-  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
-  { key = "gait.s", from = 0.02, to = 0.40, step = 0.005 },
-  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.005 },
-]
-)";
+const std::string& kLong = pw_test::kLongSweep;
 
-// `s` as one shell word.
-std::string q(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+const auto& q = pw_test::shell_quote;
 
-class SafetyCli : public ::testing::Test {
+class SafetyCli : public pw_test::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pw-safety-cli-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  SafetyCli() : ScratchTest("pw-safety-cli-") {}
   void TearDown() override {
     for (const auto& m : mounts_) ::umount(m.c_str());
-    fs::remove_all(dir_);
+    ScratchTest::TearDown();
   }
 
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    fs::create_directories(fs::path(path(name)).parent_path());
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
   // `pipewalker ARGS` (shell-quoted words) in the scratch directory.
   pw_test::CliResult run(const std::string& args) const { return pw_test::run_pipewalker(dir_, args, dir_); }
 
-  // `pipewalker ARGS...` in the background, stdout and stderr to files; returns the pid.
+  // `pipewalker ARGS...` in the background in the scratch directory, stdout and stderr to
+  // TAG.out, TAG.err; returns the pid.
   pid_t start(const std::vector<std::string>& args, const std::string& tag) const {
-    const std::string out = path(tag + ".out"), err = path(tag + ".err");
-    const pid_t pid = fork();
-    if (pid == 0) {
-      if (chdir(dir_.c_str()) != 0) _exit(127);
-      const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(o, 1);
-      dup2(e, 2);
-      std::vector<char*> argv{const_cast<char*>(kExe.c_str())};
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(kExe.c_str(), argv.data());
-      _exit(127);
-    }
-    return pid;
-  }
-  static int wait_code(pid_t pid) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+    return pw_test::start_pipewalker(args, path(tag + ".out"), path(tag + ".err"), dir_);
   }
 
   // A read-only tmpfs at NAME; false where mounting is impossible (never under CI=true).
@@ -112,7 +68,6 @@ class SafetyCli : public ::testing::Test {
     return false;
   }
 
-  fs::path dir_;
   std::vector<std::string> mounts_;
 };
 
@@ -200,9 +155,7 @@ TEST_F(SafetyCli, SigtermExits143AndTheHintRunsAsPrinted) {
   const std::string j = write("my jobs/it's long.toml", kLong);
   const std::string out = path("out dir/res $1.h5");
   const pid_t pid = start({"sweep", j, "-o", out, "-j", "2", "--set", "solver.dv = 0.001"}, "run");
-  const auto t0 = Clock::now();
-  while (!fs::exists(out + ".chunks/chunk-00000000.h5") && Clock::now() - t0 < std::chrono::seconds(30))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5");
   kill(pid, SIGTERM);
   const int code = wait_code(pid);
   const std::string err = slurp(path("run.err"));

@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using pw_test::kExe;
 using pw_test::slurp;
+using pw_test::wait_code;
 
 const std::string kSmall = R"(# a small study
 [sweep]
@@ -38,65 +39,21 @@ axes = [ { key = "gait.s", from = 0.02, to = 0.30, step = 0.012 }, { key = "gait
 [output]
 trajectories = "all"
 )";
-// ~290k cheap designs: several seconds at -j 2.
-const std::string kLong = R"(
-[gait]
-tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
-[solver]
-samples = 20
-[sweep]
-axes = [
-  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
-  { key = "gait.s", from = 0.02, to = 0.40, step = 0.005 },
-  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.005 },
-]
-)";
+const std::string& kLong = pw_test::kLongSweep;  // ~290k cheap designs: several seconds at -j 2
 
-class SafetyResume : public ::testing::Test {
+class SafetyResume : public pw_test::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pw-safety-resume-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
+  SafetyResume() : ScratchTest("pw-safety-resume-") {}
   pw_test::CliResult run(const std::string& args) const { return pw_test::run_pipewalker(dir_, args, dir_); }
-
+  // `pipewalker ARGS...` in the background in the scratch directory, stdout and stderr to
+  // TAG.out, TAG.err; returns the pid.
   pid_t start(const std::vector<std::string>& args, const std::string& tag) const {
-    const std::string out = path(tag + ".out"), err = path(tag + ".err");
-    const pid_t pid = fork();
-    if (pid == 0) {
-      if (chdir(dir_.c_str()) != 0) _exit(127);
-      const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(o, 1);
-      dup2(e, 2);
-      std::vector<char*> argv{const_cast<char*>(kExe.c_str())};
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(kExe.c_str(), argv.data());
-      _exit(127);
-    }
-    return pid;
-  }
-  static int wait_code(pid_t pid) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+    return pw_test::start_pipewalker(args, path(tag + ".out"), path(tag + ".err"), dir_);
   }
   // An interrupted run of JOB into OUT: started, stopped by SIGINT after its first chunk.
   void interrupted_run(const std::string& job, const std::string& out) const {
     const pid_t pid = start({"sweep", job, "-o", out, "-q", "-j", "2"}, "bg");
-    const auto t0 = Clock::now();
-    while (!fs::exists(out + ".chunks/chunk-00000000.h5") && Clock::now() - t0 < std::chrono::seconds(30))
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5");
     kill(pid, SIGINT);
     ASSERT_EQ(wait_code(pid), 130) << slurp(path("bg.err"));
     ASSERT_TRUE(fs::exists(out + ".chunks/MANIFEST"));
@@ -107,7 +64,6 @@ class SafetyResume : public ::testing::Test {
       if (e.path().filename().string().find(".part-") != std::string::npos) v.push_back(e.path().string());
     return v;
   }
-  fs::path dir_;
 };
 
 // mkdir res.h5.chunks; echo x > res.h5.chunks/notes.txt; sweep -o res.h5 --resume (or --force):

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "h5_dump.hpp"
 #include "h5_read.hpp"
 
 namespace {
@@ -27,58 +28,13 @@ namespace {
 namespace fs = std::filesystem;
 using pw_test::run_pipewalker;
 
-class StudyCli : public ::testing::Test {
+using pw_test::expect_same_datasets;
+using pw_test::g17;
+
+class StudyCli : public pw_test::ScratchTest {
  protected:
-  fs::path dir;
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("pw_study_cli_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
-  std::string path(const std::string& name) const { return (dir / name).string(); }
+  StudyCli() : ScratchTest("pw_study_cli_") {}
 };
-
-// Every dataset of a file (recursively): name -> shape, type and raw bytes.
-std::map<std::string, std::string> datasets(const std::string& path) {
-  std::map<std::string, std::string> out;
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return out;
-  auto cb = [](hid_t loc, const char* name, const H5O_info_t* info, void* data) -> herr_t {
-    if (info->type != H5O_TYPE_DATASET) return 0;
-    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
-    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
-    hid_t type = H5Dget_type(ds);
-    hid_t space = H5Dget_space(ds);
-    const std::size_t n = std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type);
-    std::string bytes(n, '\0');
-    if (n) H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
-    m[name] = std::to_string(H5Tget_class(type)) + "/" + std::to_string(H5Tget_size(type)) + ":" + bytes;
-    H5Sclose(space);
-    H5Tclose(type);
-    H5Dclose(ds);
-    return 0;
-  };
-  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, cb, &out, H5O_INFO_BASIC);
-  H5Fclose(f);
-  return out;
-}
-
-void expect_same_datasets(const std::string& a, const std::string& b) {
-  const auto da = datasets(a), db = datasets(b);
-  ASSERT_FALSE(da.empty()) << a;
-  ASSERT_EQ(da.size(), db.size()) << a << " vs " << b;
-  for (const auto& [name, bytes] : da) {
-    auto it = db.find(name);
-    ASSERT_NE(it, db.end()) << name << " missing in " << b;
-    EXPECT_TRUE(it->second == bytes) << name << " differs between " << a << " and " << b;
-  }
-}
 
 std::vector<double> doubles(const std::string& file, const std::string& name) {
   auto f = pw::h5::open_file(file);
@@ -120,7 +76,7 @@ TEST_F(StudyCli, BadInputExits2WithFileLineAndKey) {
   write("bad-num.csv", "robot.l2,gait.s\n0.2,0.1\n0.2,0.1x\n");
   for (const auto& c : cases) {
     const std::string job = write("bad.toml", c.text);
-    const auto r = run_pipewalker(dir, c.command + " '" + job + "' -o '" + path("bad.h5") + "'");
+    const auto r = run_pipewalker(dir_, c.command + " '" + job + "' -o '" + path("bad.h5") + "'");
     EXPECT_EQ(r.code, 2) << c.what << ": " << r.err;
     EXPECT_HAS(r.err, c.expect);
     EXPECT_FALSE(fs::exists(path("bad.h5"))) << c.what;
@@ -130,9 +86,9 @@ TEST_F(StudyCli, BadInputExits2WithFileLineAndKey) {
 
 TEST_F(StudyCli, SensitivityJsonShapeAndThreadIndependence) {
   const std::string job = write("study.toml", kSmallStudy);
-  const auto one = run_pipewalker(dir, "sensitivity '" + job + "' --json -j 1 -q -o '" + path("a.h5") + "'");
+  const auto one = run_pipewalker(dir_, "sensitivity '" + job + "' --json -j 1 -q -o '" + path("a.h5") + "'");
   ASSERT_EQ(one.code, 0) << one.err;
-  const auto two = run_pipewalker(dir, "sensitivity '" + job + "' --json -j 2 -q -o '" + path("b.h5") + "'");
+  const auto two = run_pipewalker(dir_, "sensitivity '" + job + "' --json -j 2 -q -o '" + path("b.h5") + "'");
   ASSERT_EQ(two.code, 0) << two.err;
   EXPECT_EQ(one.out, two.out);
   const auto j = nlohmann::ordered_json::parse(one.out);  // keeps the printed order
@@ -151,7 +107,7 @@ TEST_F(StudyCli, SensitivityJsonShapeAndThreadIndependence) {
   EXPECT_GT(f, 0.1);
   EXPECT_LT(f, 0.9);
   // The table: a header and one row per parameter, ranked by ST.
-  const auto table = run_pipewalker(dir, "sensitivity '" + job + "' -q -o '" + path("c.h5") + "'");
+  const auto table = run_pipewalker(dir_, "sensitivity '" + job + "' -q -o '" + path("c.h5") + "'");
   ASSERT_EQ(table.code, 0) << table.err;
   EXPECT_HAS(table.out, "parameter");
   EXPECT_HAS(table.out, "S1 conf");
@@ -165,15 +121,9 @@ axes = [ { key = "robot.l2", lower = 0.13, upper = 0.25 }, { key = "gait.s", low
          { key = "gait.x2[0]", lower = -0.21, upper = 0.21 }, { key = "pipe.roll", lower = -0.7, upper = 0.7 } ]
 )";
 
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
 TEST_F(StudyCli, SampledSweepVEqualsSpeedAtTheStoredValues) {
   const std::string job = write("sampled.toml", kSampled);
-  const auto r = run_pipewalker(dir, "sweep '" + job + "' -q -o '" + path("s.h5") + "'");
+  const auto r = run_pipewalker(dir_, "sweep '" + job + "' -q -o '" + path("s.h5") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   auto f = pw::h5::open_file(path("s.h5"));
   EXPECT_EQ(pw_test::attr_string(f, "design_set"), "sampling");
@@ -190,7 +140,7 @@ TEST_F(StudyCli, SampledSweepVEqualsSpeedAtTheStoredValues) {
   // Designs spread over the set, feasible and not: `speed` at the stored doubles gives the same V.
   int feasible = 0;
   for (std::size_t i : {0, 1, 2, 3, 57, 123, 299, 300, 451, 599}) {
-    const auto sp = run_pipewalker(dir, "speed '" + job + "' --json --set robot.l2=" + g17(l2[i]) + " --set gait.s=" +
+    const auto sp = run_pipewalker(dir_, "speed '" + job + "' --json --set robot.l2=" + g17(l2[i]) + " --set gait.s=" +
                                             g17(s[i]) + " --set 'gait.x2[0]=" + g17(x2[i]) + "' --set pipe.roll=" + g17(roll[i]));
     ASSERT_EQ(sp.code, 0) << sp.err;
     const auto j = nlohmann::json::parse(sp.out);
@@ -203,7 +153,7 @@ TEST_F(StudyCli, SampledSweepVEqualsSpeedAtTheStoredValues) {
   }
   EXPECT_GT(feasible, 0);
   // report: one row per design with the values it was evaluated with.
-  const auto rep = run_pipewalker(dir, "report '" + path("s.h5") + "' --csv");
+  const auto rep = run_pipewalker(dir_, "report '" + path("s.h5") + "' --csv");
   ASSERT_EQ(rep.code, 0) << rep.err;
   EXPECT_EQ(rep.out.rfind("design,robot.l2,gait.s,gait.x2[0],pipe.roll,V,V_exact,status", 0), 0u) << rep.out.substr(0, 200);
   EXPECT_HAS(rep.out, "\n0," + g17(l2[0]).substr(0, 6));
@@ -211,17 +161,17 @@ TEST_F(StudyCli, SampledSweepVEqualsSpeedAtTheStoredValues) {
 
 TEST_F(StudyCli, SampledSweepIdenticalAcrossThreadsShardsAndResume) {
   const std::string job = write("sampled.toml", kSampled);
-  ASSERT_EQ(run_pipewalker(dir, "sweep '" + job + "' -q -j 1 -o '" + path("a.h5") + "'").code, 0);
-  ASSERT_EQ(run_pipewalker(dir, "sweep '" + job + "' -q -j 2 -o '" + path("b.h5") + "'").code, 0);
+  ASSERT_EQ(run_pipewalker(dir_, "sweep '" + job + "' -q -j 1 -o '" + path("a.h5") + "'").code, 0);
+  ASSERT_EQ(run_pipewalker(dir_, "sweep '" + job + "' -q -j 2 -o '" + path("b.h5") + "'").code, 0);
   expect_same_datasets(path("a.h5"), path("b.h5"));
   std::string shards;
   for (int k = 1; k <= 3; ++k) {
     const std::string sh = path("sh" + std::to_string(k) + ".h5");
-    const auto r = run_pipewalker(dir, "sweep '" + job + "' -q --shard " + std::to_string(k) + "/3 -o '" + sh + "'");
+    const auto r = run_pipewalker(dir_, "sweep '" + job + "' -q --shard " + std::to_string(k) + "/3 -o '" + sh + "'");
     ASSERT_EQ(r.code, 0) << r.err;
     shards += " '" + sh + "'";
   }
-  const auto m = run_pipewalker(dir, "merge '" + path("m.h5") + "'" + shards);
+  const auto m = run_pipewalker(dir_, "merge '" + path("m.h5") + "'" + shards);
   ASSERT_EQ(m.code, 0) << m.err;
   expect_same_datasets(path("a.h5"), path("m.h5"));
 }
@@ -229,7 +179,7 @@ TEST_F(StudyCli, SampledSweepIdenticalAcrossThreadsShardsAndResume) {
 TEST_F(StudyCli, PointsCsvAndZip) {
   write("designs.csv", "robot.l2,gait.s,gait.x2\n0.15,0.30,0.08\n0.25,0.12,0.15\n0.21,0.2,0.0\n");
   const std::string job = write("points.toml", "[sweep]\npoints = \"designs.csv\"\n");
-  auto r = run_pipewalker(dir, "sweep '" + job + "' -q -o '" + path("p.h5") + "'");
+  auto r = run_pipewalker(dir_, "sweep '" + job + "' -q -o '" + path("p.h5") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto V = doubles(path("p.h5"), "V");
   ASSERT_EQ(V.size(), 3u);
@@ -241,7 +191,7 @@ TEST_F(StudyCli, PointsCsvAndZip) {
 axes = [ { key = "gait.x2", values = [0.08, 0.15] } ]
 zip = [ { key = "robot.l2", values = [0.15, 0.25] }, { key = "gait.s", values = [0.30, 0.12] } ]
 )");
-  r = run_pipewalker(dir, "sweep '" + zj + "' -q -o '" + path("z.h5") + "'");
+  r = run_pipewalker(dir_, "sweep '" + zj + "' -q -o '" + path("z.h5") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   auto f = pw::h5::open_file(path("z.h5"));
   EXPECT_EQ(pw_test::dims_of(f, "V"), (std::vector<hsize_t>{2, 2}));
@@ -251,23 +201,6 @@ zip = [ { key = "robot.l2", values = [0.15, 0.25] }, { key = "gait.s", values = 
   EXPECT_NEAR(Vz[3], 0.244, 1e-12);  // x2 = 0.15, zip 1: Table 3's best
 }
 
-pid_t start(const std::vector<std::string>& args, const fs::path& err) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int devnull = open("/dev/null", O_RDWR);
-    dup2(devnull, 0);
-    dup2(devnull, 1);
-    dup2(e, 2);
-    std::vector<char*> argv{const_cast<char*>(pw_test::kExe.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(pw_test::kExe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 TEST_F(StudyCli, SensitivityResumesAfterKill9AndShardsMergeToTheSameFile) {
   // 4096 base samples x 6 = 24,576 designs in 16 chunks.
   std::string text = kSmallStudy;
@@ -275,19 +208,15 @@ TEST_F(StudyCli, SensitivityResumesAfterKill9AndShardsMergeToTheSameFile) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 6, "n = 4096");
   const std::string job = write("study.toml", text);
-  const auto ref = run_pipewalker(dir, "sensitivity '" + job + "' --json -q -j 2 -o '" + path("ref.h5") + "'");
+  const auto ref = run_pipewalker(dir_, "sensitivity '" + job + "' --json -q -j 2 -o '" + path("ref.h5") + "'");
   ASSERT_EQ(ref.code, 0) << ref.err;
   // kill -9 once the first chunk is on disk, then --resume.
   const std::string out = path("k.h5");
-  pid_t pid = start({"sensitivity", job, "-o", out, "-q", "-j", "1"}, dir / "e.txt");
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(out + ".chunks/chunk-00000000.h5") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  pid_t pid = pw_test::start_pipewalker({"sensitivity", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt");
+  pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5", std::chrono::seconds(60), std::chrono::milliseconds(5));
   kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  const bool killed = WIFSIGNALED(status);
-  const auto resumed = run_pipewalker(dir, "sensitivity '" + job + "' --json -j 2 --resume -o '" + out + "'");
+  const bool killed = pw_test::wait_code(pid) > 128;
+  const auto resumed = run_pipewalker(dir_, "sensitivity '" + job + "' --json -j 2 --resume -o '" + out + "'");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   if (killed) {
     EXPECT_HAS(resumed.err, "reused from an earlier run");
@@ -295,20 +224,20 @@ TEST_F(StudyCli, SensitivityResumesAfterKill9AndShardsMergeToTheSameFile) {
   EXPECT_EQ(resumed.out, ref.out);
   expect_same_datasets(path("ref.h5"), out);
   // A finished file: --resume prints its indices without computing.
-  const auto again = run_pipewalker(dir, "sensitivity '" + job + "' --json --resume -o '" + out + "'");
+  const auto again = run_pipewalker(dir_, "sensitivity '" + job + "' --json --resume -o '" + out + "'");
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(again.out, ref.out);
   // Shards and merge: the merged file carries the same /sensitivity group.
   std::string shards;
   for (int k = 1; k <= 2; ++k) {
     const std::string sh = path("s" + std::to_string(k) + ".h5");
-    const auto r = run_pipewalker(dir, "sensitivity '" + job + "' -q --shard " + std::to_string(k) + "/2 -o '" + sh + "'");
+    const auto r = run_pipewalker(dir_, "sensitivity '" + job + "' -q --shard " + std::to_string(k) + "/2 -o '" + sh + "'");
     ASSERT_EQ(r.code, 0) << r.err;
     shards += " '" + sh + "'";
   }
-  ASSERT_EQ(run_pipewalker(dir, "merge '" + path("m.h5") + "'" + shards).code, 0);
+  ASSERT_EQ(run_pipewalker(dir_, "merge '" + path("m.h5") + "'" + shards).code, 0);
   expect_same_datasets(path("ref.h5"), path("m.h5"));
-  const auto merged = run_pipewalker(dir, "sensitivity '" + job + "' --json --resume -o '" + path("m.h5") + "'");
+  const auto merged = run_pipewalker(dir_, "sensitivity '" + job + "' --json --resume -o '" + path("m.h5") + "'");
   ASSERT_EQ(merged.code, 0) << merged.err;
   EXPECT_EQ(merged.out, ref.out);
 }

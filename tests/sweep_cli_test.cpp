@@ -23,171 +23,34 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
 #include "core/model.hpp"
 #include "core/parameters.hpp"
+#include "h5_dump.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using pw_test::datasets;
+using pw_test::expect_same_datasets;
+using pw_test::root_attributes;
+using pw_test::slurp;
+using pw_test::start_pipewalker;
+using pw_test::wait_code;
+using Result = pw_test::CliResult;
 
-const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
 const std::string kPaper = PIPEWALKER_SOURCE_DIR "/configs/paper";
 const std::string kData = PIPEWALKER_TEST_DATA;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// ---- processes -----------------------------------------------------------------------------
-
-struct Result {
-  int code = -1;  // exit code, or 128 + signal
-  std::string out, err;
-  double seconds = 0;
-};
-
-pid_t start(const std::vector<std::string>& args, const fs::path& out, const fs::path& err, const fs::path& cwd = {}) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
-    int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(o, 1);
-    dup2(e, 2);
-    int devnull = open("/dev/null", O_RDONLY);
-    dup2(devnull, 0);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(kExe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(kExe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_code(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
-}
-
-// ---- HDF5 comparison -------------------------------------------------------------------------
-
-// Every dataset of a file: path -> shape, type size and raw bytes.
-std::map<std::string, std::string> datasets(const std::string& path) {
-  std::map<std::string, std::string> out;
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return out;
-  auto cb = [](hid_t loc, const char* name, const H5O_info_t* info, void* data) -> herr_t {
-    if (info->type != H5O_TYPE_DATASET) return 0;
-    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
-    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
-    hid_t type = H5Dget_type(ds);
-    hid_t space = H5Dget_space(ds);
-    int rank = H5Sget_simple_extent_ndims(space);
-    std::vector<hsize_t> dims(std::size_t(std::max(rank, 0)));
-    H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-    std::string key = "shape";
-    for (auto d : dims) key += " " + std::to_string(d);
-    const std::size_t n = std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type);
-    std::string bytes(n, '\0');
-    if (n) H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
-    key += " type " + std::to_string(H5Tget_class(type)) + "/" + std::to_string(H5Tget_size(type)) + "/" +
-           std::to_string(H5Tget_sign(type)) + " ";
-    m[name] = key + bytes;
-    H5Sclose(space);
-    H5Tclose(type);
-    H5Dclose(ds);
-    return 0;
-  };
-  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, cb, &out, H5O_INFO_BASIC);
-  H5Fclose(f);
-  return out;
-}
-
-// Root attributes as text (strings read as strings, numbers as raw bytes).
-std::map<std::string, std::string> root_attributes(const std::string& path) {
-  std::map<std::string, std::string> out;
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return out;
-  auto cb = [](hid_t loc, const char* name, const H5A_info_t*, void* data) -> herr_t {
-    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    hid_t type = H5Aget_type(a);
-    if (H5Tget_class(type) == H5T_STRING && H5Tis_variable_str(type) > 0) {
-      char* s = nullptr;
-      hid_t mt = H5Tcopy(type);
-      H5Aread(a, mt, &s);
-      m[name] = s ? s : "";
-      H5free_memory(s);
-      H5Tclose(mt);
-    } else {
-      hid_t space = H5Aget_space(a);
-      std::string bytes(std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type), '\0');
-      H5Aread(a, type, bytes.data());
-      m[name] = bytes;
-      H5Sclose(space);
-    }
-    H5Tclose(type);
-    H5Aclose(a);
-    return 0;
-  };
-  H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_INC, nullptr, cb, &out);
-  H5Fclose(f);
-  return out;
-}
-
-void expect_same_datasets(const std::string& a, const std::string& b) {
-  const auto da = datasets(a), db = datasets(b);
-  ASSERT_FALSE(da.empty()) << a;
-  std::vector<std::string> na, nb;
-  for (const auto& [k, v] : da) na.push_back(k);
-  for (const auto& [k, v] : db) nb.push_back(k);
-  ASSERT_EQ(na, nb) << a << " vs " << b;
-  for (const auto& [k, v] : da) EXPECT_TRUE(v == db.at(k)) << "dataset " << k << " differs: " << a << " vs " << b;
-}
-
 // ---- fixture ---------------------------------------------------------------------------------
 
-class SweepCli : public ::testing::Test {
+class SweepCli : public pw_test::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pw_sweep_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
+  SweepCli() : ScratchTest("pw_sweep_test_", true) {}
   Result run(const std::vector<std::string>& args, const fs::path& cwd = {}) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const auto t0 = Clock::now();
-    Result r;
-    r.code = wait_code(start(args, out, err, cwd));
-    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return pw_test::run_argv(dir_, args, cwd);
   }
-
-  std::string job(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
 };
 
 // 5 x 20 x 41 = 4100 cheap designs (9 chunks of 512).
@@ -205,7 +68,7 @@ axes = [
 )";
 
 TEST_F(SweepCli, OneAndTwoThreadsWriteIdenticalDatasets) {
-  const std::string j = job("grid.toml", kGrid + "[output]\ntrajectories = \"all\"\n");
+  const std::string j = write("grid.toml", kGrid + "[output]\ntrajectories = \"all\"\n");
   Result r1 = run({"sweep", j, "-o", path("j1.h5"), "-j", "1", "--quiet"});
   ASSERT_EQ(r1.code, 0) << r1.err;
   Result r2 = run({"sweep", j, "-o", path("j2.h5"), "-j", "2"});
@@ -219,12 +82,12 @@ TEST_F(SweepCli, OneAndTwoThreadsWriteIdenticalDatasets) {
 }
 
 TEST_F(SweepCli, DefaultOutputIsUnderResultsOfTheCurrentDirectory) {
-  const std::string j = job("jobs/mine.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, 0.2] } ]\n");
+  const std::string j = write("jobs/mine.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, 0.2] } ]\n");
   Result r = run({"sweep", j, "-q"}, dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "results" / "mine.h5"));
   // [output] file is used, -o wins over it.
-  const std::string k = job("jobs/named.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n"
+  const std::string k = write("jobs/named.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n"
                                                "[output]\nfile = \"elsewhere/named-out.h5\"\n");
   ASSERT_EQ(run({"sweep", k, "-q"}, dir_).code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "named-out.h5"));
@@ -236,7 +99,7 @@ TEST_F(SweepCli, DefaultOutputIsUnderResultsOfTheCurrentDirectory) {
 }
 
 TEST_F(SweepCli, ExistingOutputIsRefusedWithoutForce) {
-  const std::string j = job("t.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, 0.2] } ]\n");
+  const std::string j = write("t.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, 0.2] } ]\n");
   ASSERT_EQ(run({"sweep", j, "-o", path("o.h5"), "-q"}).code, 0);
   const std::string before = slurp(path("o.h5"));
   Result r = run({"sweep", j, "-o", path("o.h5")});
@@ -262,7 +125,7 @@ TEST_F(SweepCli, BadJobsAreRefusedBeforeAnyWork) {
       {"no sweep", "[gait]\ns = 0.2\n"},
   };
   for (const auto& [what, text] : cases) {
-    const std::string j = job("bad.toml", text);
+    const std::string j = write("bad.toml", text);
     Result r = run({"sweep", j, "-o", path("bad.h5")});
     EXPECT_EQ(r.code, 2) << what << ": " << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << what << ": " << r.err;
@@ -270,7 +133,7 @@ TEST_F(SweepCli, BadJobsAreRefusedBeforeAnyWork) {
     EXPECT_FALSE(fs::exists(path("bad.h5.chunks"))) << what;
   }
   // Bad options too.
-  const std::string ok = job("ok.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n");
+  const std::string ok = write("ok.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1] } ]\n");
   for (std::vector<std::string> args : {std::vector<std::string>{"--shard", "5/4"}, {"--shard", "x"}, {"-j", "0"}}) {
     std::vector<std::string> a{"sweep", ok, "-o", path("bad.h5")};
     a.insert(a.end(), args.begin(), args.end());
@@ -353,7 +216,7 @@ TEST_F(SweepCli, ReportPrintsTable2InThePapersLayout) {
 }
 
 TEST_F(SweepCli, ReportOneAndThreeAxes) {
-  const std::string one = job("one.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.06, 0.30, 0.9] } ]\n");
+  const std::string one = write("one.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.06, 0.30, 0.9] } ]\n");
   ASSERT_EQ(run({"sweep", one, "-o", path("one.h5"), "-q"}).code, 0);
   Result r = run({"report", path("one.h5")});
   ASSERT_EQ(r.code, 0);
@@ -415,7 +278,7 @@ bool same_value(double a, double b) { return (std::isnan(a) && std::isnan(b)) ||
 }  // namespace
 
 TEST_F(SweepCli, TrajectoriesCarryTheValuesEachDesignWasEvaluatedWith) {
-  const std::string j = job("values.toml", R"(
+  const std::string j = write("values.toml", R"(
 [robot]
 d = 0.11
 a2 = 0.07
@@ -511,7 +374,7 @@ trajectories = "all"
 // ---- shards and merge ----------------------------------------------------------------------
 
 TEST_F(SweepCli, FourShardsMergeIntoTheOneMachineFile) {
-  const std::string j = job("grid.toml", kGrid + "[output]\ntrajectories = \"best\"\nbest = 5\n");
+  const std::string j = write("grid.toml", kGrid + "[output]\ntrajectories = \"best\"\nbest = 5\n");
   ASSERT_EQ(run({"sweep", j, "-o", path("one.h5"), "-q"}).code, 0);
   std::vector<std::string> shards;
   for (int k : {3, 1, 4, 2}) {
@@ -565,24 +428,12 @@ TEST_F(SweepCli, FourShardsMergeIntoTheOneMachineFile) {
 
 // ---- interruption ----------------------------------------------------------------------------
 
-// ~290k cheap designs: several seconds at -j 2.
-const std::string kLong = R"(
-[gait]
-tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
-[solver]
-samples = 20
-[sweep]
-axes = [
-  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
-  { key = "gait.s", from = 0.02, to = 0.40, step = 0.005 },
-  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.005 },
-]
-)";
+const std::string& kLong = pw_test::kLongSweep;
 
 // One test (one reference run): SIGKILL three times, then SIGINT, each resumed.
 class SweepInterrupt : public SweepCli {
  protected:
-  std::string long_job() const { return job("long.toml", kLong); }  // same text: same fingerprint
+  std::string long_job() const { return write("long.toml", kLong); }  // same text: same fingerprint
   std::string ref() const { return path("ref.h5"); }
   double make_reference() const {
     Result r = run({"sweep", long_job(), "-o", ref(), "-q", "-j", "2"});
@@ -608,30 +459,9 @@ TEST_F(SweepInterrupt, SigkillAndSigintThenResumeGiveTheUninterruptedFile) {
 
 void SweepInterrupt::sigkills(double ref_seconds) const {
   const std::string j = long_job(), out = path("k.h5");
-  std::mt19937 rng(std::random_device{}());
-  // Kill times relative to the reference run; a run that finishes first (the machine got faster)
-  // is thrown away and the kills start over, sooner.
-  double lo = 0.15 * ref_seconds, hi = 0.45 * ref_seconds;
-  std::vector<std::string> args{"sweep", j, "-o", out, "-q", "-j", "2"};
-  int killed = 0;
-  for (int attempt = 0; killed < 3 && attempt < 12; ++attempt) {
-    std::vector<std::string> a = args;
-    if (killed > 0) a.push_back("--resume");
-    pid_t pid = start(a, dir_ / "o.txt", dir_ / "e.txt");
-    std::this_thread::sleep_for(std::chrono::duration<double>(std::uniform_real_distribution<double>(lo, hi)(rng)));
-    kill(pid, SIGKILL);
-    const int code = wait_code(pid);
-    if (code == 128 + SIGKILL) {
-      ++killed;
-      continue;
-    }
-    EXPECT_EQ(code, 0) << slurp(dir_ / "e.txt");  // finished before the kill
-    fs::remove(out);
-    fs::remove_all(out + ".chunks");
-    killed = 0;
-    lo *= 0.5;
-    hi *= 0.5;
-  }
+  // Kill times relative to the reference run (sooner where a run finishes first).
+  const int killed = pw_test::sigkill_at_random_moments({"sweep", j, "-o", out, "-q", "-j", "2"}, out, dir_, 3, 12,
+                                                        0.15 * ref_seconds, 0.45 * ref_seconds);
   ASSERT_EQ(killed, 3);
   std::size_t chunk_files = 0;
   if (fs::exists(out + ".chunks"))
@@ -647,11 +477,9 @@ void SweepInterrupt::sigkills(double ref_seconds) const {
 
 void SweepInterrupt::sigint() const {
   const std::string j = long_job(), out = path("i.h5");
-  pid_t pid = start({"sweep", j, "-o", out, "-j", "2"}, dir_ / "o.txt", dir_ / "e.txt");
+  pid_t pid = start_pipewalker({"sweep", j, "-o", out, "-j", "2"}, dir_ / "o.txt", dir_ / "e.txt");
   // Wait for a first finished chunk, then interrupt.
-  const auto t_start = Clock::now();
-  while (!fs::exists(out + ".chunks/chunk-00000000.h5") && Clock::now() - t_start < std::chrono::seconds(30))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5");
   // A second run on the same output while this one works: refused.
   Result busy = run({"sweep", j, "-o", out, "-q", "--resume"});
   EXPECT_EQ(busy.code, 2);
@@ -678,7 +506,7 @@ void SweepInterrupt::sigint() const {
   // Resuming with another job: refused.
   std::string changed = kLong;
   changed.replace(changed.find("samples = 20"), 12, "samples = 21");
-  const std::string other = job("other.toml", changed);
+  const std::string other = write("other.toml", changed);
   Result wrong = run({"sweep", other, "-o", out, "-q", "--resume"});
   EXPECT_EQ(wrong.code, 2);
   EXPECT_NE(wrong.err.find("different job"), std::string::npos) << wrong.err;
@@ -700,7 +528,7 @@ namespace {
 
 // An interrupted merge (SIGTERM while it writes) leaves neither its output nor a partial file.
 TEST_F(SweepCli, InterruptedMergeLeavesNoPartialFile) {
-  const std::string j = job("traj.toml", R"(
+  const std::string j = write("traj.toml", R"(
 [sweep]
 axes = [ { key = "gait.s", from = 0.02, to = 0.30, step = 0.008 }, { key = "gait.x2", from = -0.10, to = 0.12, step = 0.008 } ]
 [output]
@@ -714,7 +542,7 @@ trajectories = "all"
   Result full = run({"merge", out, path("s1.h5"), path("s2.h5"), "-q"});
   ASSERT_EQ(full.code, 0) << full.err;
   fs::remove(out);
-  pid_t pid = start({"merge", out, path("s1.h5"), path("s2.h5"), "-q"}, dir_ / "o.txt", dir_ / "e.txt");
+  pid_t pid = start_pipewalker({"merge", out, path("s1.h5"), path("s2.h5"), "-q"}, dir_ / "o.txt", dir_ / "e.txt");
   std::this_thread::sleep_for(std::chrono::duration<double>(0.4 * full.seconds));
   kill(pid, SIGTERM);
   const int code = wait_code(pid);

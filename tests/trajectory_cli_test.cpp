@@ -24,50 +24,20 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
+#include "h5_dump.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-const std::string kExe = PIPEWALKER_BINARY_DIR "/bin/pipewalker";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-pid_t start(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(o, 1);
-    dup2(e, 2);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(kExe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(kExe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_code(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
-}
-
-struct Result {
-  int code = -1;
-  std::string err;
-  double seconds = 0;
-};
+using pw_test::expect_same_datasets;
+using pw_test::g17;
+using pw_test::slurp;
+using pw_test::start_pipewalker;
+using pw_test::wait_code;
+using Result = pw_test::CliResult;
 
 // ---- HDF5 --------------------------------------------------------------------------------------
 
@@ -118,66 +88,16 @@ std::vector<T> as(const std::string& bytes) {
   return v;
 }
 
-// Every dataset of a file: name -> shape, type and values (through HDF5, checksums verified).
-std::map<std::string, std::string> datasets(const std::string& path) {
-  std::map<std::string, std::string> out;
-  H5 f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
-  if (f.id < 0) return out;
-  auto cb = [](hid_t loc, const char* name, const H5O_info_t* info, void* data) -> herr_t {
-    if (info->type != H5O_TYPE_DATASET) return 0;
-    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
-    H5 ds{H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose};
-    H5 type{H5Dget_type(ds), H5Tclose};
-    std::string key = "shape";
-    for (auto d : dims_of(loc, name)) key.append(" ").append(std::to_string(d));
-    key.append(" type ").append(std::to_string(H5Tget_class(type))).append("/").append(std::to_string(H5Tget_size(type))).append(" ");
-    key.append(read_raw(loc, name));
-    m[name] = std::move(key);
-    return 0;
-  };
-  H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, cb, &out, H5O_INFO_BASIC);
-  return out;
-}
-
-void expect_same_datasets(const std::string& a, const std::string& b) {
-  const auto da = datasets(a), db = datasets(b);
-  ASSERT_FALSE(da.empty()) << a;
-  ASSERT_FALSE(db.empty()) << b;
-  std::vector<std::string> na, nb;
-  for (const auto& [k, v] : da) na.push_back(k);
-  for (const auto& [k, v] : db) nb.push_back(k);
-  ASSERT_EQ(na, nb) << a << " vs " << b;
-  for (const auto& [k, v] : da) EXPECT_TRUE(v == db.at(k)) << "dataset " << k << " differs: " << a << " vs " << b;
-}
-
 const char* kStepArrays[] = {"t", "q", "qdot", "qddot", "torque", "foot", "reaction", "supporting"};
 
-class TrajectoryCli : public ::testing::Test {
+class TrajectoryCli : public pw_test::ScratchTest {
  protected:
+  TrajectoryCli() : ScratchTest("pw_traj_cli_", true) {}
   void SetUp() override {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    dir_ = fs::temp_directory_path() / ("pw_traj_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchTest::SetUp();
   }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  Result run(const std::vector<std::string>& args) const {
-    const auto t0 = Clock::now();
-    Result r;
-    r.code = wait_code(start(args, dir_ / "stdout.txt", dir_ / "stderr.txt"));
-    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    r.err = slurp(dir_ / "stderr.txt");
-    return r;
-  }
-  std::string file(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  Result run(const std::vector<std::string>& args) const { return pw_test::run_argv(dir_, args); }
 };
 
 // The design of these sweeps (simulate's job) and the grid over it: 41 x 41 = 1681 designs in
@@ -194,14 +114,8 @@ axes = [
 trajectories = "all"
 )";
 
-std::string g17(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 TEST_F(TrajectoryCli, StoredDesignsEqualSimulateAtTheirSpeedBitForBit) {
-  const std::string job = file("all.toml", kAll), design = file("design.toml", kDesign);
+  const std::string job = write("all.toml", kAll), design = write("design.toml", kDesign);
   const std::string out = path("all.h5");
   Result r = run({"sweep", job, "-o", out, "-q"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -253,7 +167,7 @@ TEST_F(TrajectoryCli, StoredDesignsEqualSimulateAtTheirSpeedBitForBit) {
 }
 
 TEST_F(TrajectoryCli, FourShardsOfAnAllSweepMergeIntoTheOneMachineFile) {
-  const std::string job = file("all.toml", kAll);
+  const std::string job = write("all.toml", kAll);
   ASSERT_EQ(run({"sweep", job, "-o", path("one.h5"), "-q"}).code, 0);
   std::vector<std::string> args{"merge", path("merged.h5")};
   for (const char* k : {"2", "4", "1", "3"}) {
@@ -280,30 +194,11 @@ trajectories = "all"
 )";
 
 TEST_F(TrajectoryCli, KilledAllSweepResumesToTheUninterruptedFile) {
-  const std::string job = file("long.toml", kLongAll), ref = path("ref.h5"), out = path("k.h5");
+  const std::string job = write("long.toml", kLongAll), ref = path("ref.h5"), out = path("k.h5");
   Result r0 = run({"sweep", job, "-o", ref, "-q", "-j", "2"});
   ASSERT_EQ(r0.code, 0) << r0.err;
-  std::mt19937 rng(std::random_device{}());
-  double lo = 0.2 * r0.seconds, hi = 0.6 * r0.seconds;
-  int killed = 0;
-  for (int attempt = 0; killed < 2 && attempt < 10; ++attempt) {
-    std::vector<std::string> a{"sweep", job, "-o", out, "-q", "-j", "2"};
-    if (killed > 0) a.push_back("--resume");
-    pid_t pid = start(a, dir_ / "o.txt", dir_ / "e.txt");
-    std::this_thread::sleep_for(std::chrono::duration<double>(std::uniform_real_distribution<double>(lo, hi)(rng)));
-    kill(pid, SIGKILL);
-    const int code = wait_code(pid);
-    if (code == 128 + SIGKILL) {
-      ++killed;
-      continue;
-    }
-    ASSERT_EQ(code, 0) << slurp(dir_ / "e.txt");  // finished first: start over, sooner
-    fs::remove(out);
-    fs::remove_all(out + ".chunks");
-    killed = 0;
-    lo *= 0.5;
-    hi *= 0.5;
-  }
+  const int killed = pw_test::sigkill_at_random_moments({"sweep", job, "-o", out, "-q", "-j", "2"}, out, dir_, 2, 10,
+                                                        0.2 * r0.seconds, 0.6 * r0.seconds);
   ASSERT_EQ(killed, 2);
   Result r = run({"sweep", job, "-o", out, "-j", "2", "--resume"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -314,20 +209,18 @@ TEST_F(TrajectoryCli, KilledAllSweepResumesToTheUninterruptedFile) {
 // A chunk file whose encoded trajectory bytes were damaged on disk is named and computed again
 // by --resume, and the file is the uninterrupted one's.
 TEST_F(TrajectoryCli, ADamagedEncodedChunkIsComputedAgainOnResume) {
-  const std::string job = file("all.toml", kAll), ref = path("ref.h5"), out = path("d.h5");
+  const std::string job = write("all.toml", kAll), ref = path("ref.h5"), out = path("d.h5");
   ASSERT_EQ(run({"sweep", job, "-o", ref, "-q"}).code, 0);
   // an interrupted run's chunk files: SIGKILL once chunk 1's file is there
-  pid_t pid = start({"sweep", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt");
+  pid_t pid = start_pipewalker({"sweep", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt");
   const std::string first = out + ".chunks/chunk-00000001.h5";
-  const auto t0 = Clock::now();
-  while (!fs::exists(first) && Clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  pw_test::wait_for_file(first, std::chrono::seconds(60), std::chrono::milliseconds(5));
   kill(pid, SIGKILL);
   const int code = wait_code(pid);
   if (code == 0) GTEST_SKIP() << "the sweep finished before it could be killed";
   ASSERT_TRUE(fs::exists(first));
   // flip one byte inside the stored chunk of encoded_steps/q.bytes (its HDF5 chunk's address)
-  const std::string script = file("damage.py", R"(
+  const std::string script = write("damage.py", R"(
 import sys, h5py
 with h5py.File(sys.argv[1], "r") as f:
     info = f["encoded_steps/q.bytes"].id.get_chunk_info(0)
@@ -338,14 +231,8 @@ with open(sys.argv[1], "r+b") as f:
     f.write(bytes([b[0] ^ 0x20]))
 print("damaged")
 )");
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + first + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char buf[4096];
-  std::string text;
-  std::size_t k;
-  while ((k = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, k);
-  ASSERT_EQ(pclose(p), 0) << text;
+  const auto damaged = pw_test::run_shell("/usr/bin/python3 " + pw_test::shell_quote(script) + " " + pw_test::shell_quote(first));
+  ASSERT_EQ(damaged.code, 0) << damaged.out;
   Result r = run({"sweep", job, "-o", out, "--resume"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("chunk-00000001.h5"), std::string::npos) << r.err;
@@ -354,7 +241,7 @@ print("damaged")
 }
 
 TEST_F(TrajectoryCli, Float32IsAnExplicitOptionAndStoresRoundedValues) {
-  const std::string job = file("all.toml", kAll);
+  const std::string job = write("all.toml", kAll);
   ASSERT_EQ(run({"sweep", job, "-o", path("f64.h5"), "-q"}).code, 0);
   Result r = run({"sweep", job, "-o", path("f32.h5"), "-q", "--set", "output.precision=\"float32\""});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -384,7 +271,7 @@ TEST_F(TrajectoryCli, Float32IsAnExplicitOptionAndStoresRoundedValues) {
 }
 
 TEST_F(TrajectoryCli, Lz4OptionReadsBackThroughHdf5AndPythonsHdf5plugin) {
-  const std::string job = file("all.toml", kAll);
+  const std::string job = write("all.toml", kAll);
   ASSERT_EQ(run({"sweep", job, "-o", path("gz.h5"), "-q"}).code, 0);
   Result r = run({"sweep", job, "-o", path("lz4.h5"), "-q", "--set", "output.compression=\"lz4\""});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -396,7 +283,7 @@ TEST_F(TrajectoryCli, Lz4OptionReadsBackThroughHdf5AndPythonsHdf5plugin) {
   std::size_t n = 8;
   EXPECT_EQ(H5Pget_filter2(dcpl, 1, &flags, &n, cd, 0, nullptr, nullptr), 32004);
   // Python: h5py with hdf5plugin reads the same numbers
-  const std::string script = file("read.py", R"(
+  const std::string script = write("read.py", R"(
 import sys, h5py, numpy as np, hdf5plugin
 with h5py.File(sys.argv[1]) as a, h5py.File(sys.argv[2]) as b:
     for name in ("q", "torque", "reaction", "supporting"):
@@ -404,15 +291,10 @@ with h5py.File(sys.argv[1]) as a, h5py.File(sys.argv[2]) as b:
         assert x.dtype == y.dtype and np.array_equal(x.view(np.uint8), y.view(np.uint8)), name
 print("same")
 )");
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + path("gz.h5") + "' '" + path("lz4.h5") + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char buf[4096];
-  std::string text;
-  std::size_t k;
-  while ((k = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, k);
-  EXPECT_EQ(pclose(p), 0) << text;
-  EXPECT_NE(text.find("same"), std::string::npos) << text;
+  const auto py = pw_test::run_shell("/usr/bin/python3 " + pw_test::shell_quote(script) + " " + pw_test::shell_quote(path("gz.h5")) +
+                                     " " + pw_test::shell_quote(path("lz4.h5")));
+  EXPECT_EQ(py.code, 0) << py.out;
+  EXPECT_NE(py.out.find("same"), std::string::npos) << py.out;
 }
 
 }  // namespace
