@@ -1,9 +1,9 @@
-# pipewalker::commands — what the speed, simulate and optimize commands compute (cli/runs.hpp),
-# shared by the executable and the Python module (python/).
-add_library(pipewalker_commands STATIC run_speed.cpp run_simulate.cpp run_optimize.cpp)
+# pipewalker::commands — what the speed, simulate, sweep and optimize commands compute
+# (cli/runs.hpp), shared by the executable and the Python module (python/).
+add_library(pipewalker_commands STATIC run_speed.cpp run_simulate.cpp run_sweep.cpp run_optimize.cpp)
 add_library(pipewalker::commands ALIAS pipewalker_commands)
 set_target_properties(pipewalker_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(pipewalker_commands PUBLIC pipewalker::io pipewalker::core pipewalker::optim
+target_link_libraries(pipewalker_commands PUBLIC pipewalker::sweep pipewalker::io pipewalker::core pipewalker::optim
                       PRIVATE nlohmann_json::nlohmann_json pipewalker::warnings)
 
 # The `pipewalker` executable: main.cpp plus one cmd_<name>.cpp per subcommand (self-registering).

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/runs.hpp"
 #include "cli/stop_signal.hpp"
 #include "io/job.hpp"
 #include "sweep/run.hpp"
@@ -77,7 +78,7 @@ void run(const SensitivityCliOptions& o) {
   if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
   opt.validate();
   const Job job = load_job(o.job, o.sets);
-  refuse_overrides_of_axes(job);
+  check_sweep_output(job, opt);  // the output refused before any computing, as for sweep
   opt.stop = &install_stop_handlers();
   const SensitivityRun run = run_sensitivity(job, opt);
   const SweepSummary& s = run.sweep;

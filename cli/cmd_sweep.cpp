@@ -9,10 +9,10 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
+#include "cli/runs.hpp"
 #include "cli/stop_signal.hpp"
 #include "cli/shell.hpp"
 #include "io/job.hpp"
-#include "io/output_safety.hpp"
 #include "sweep/run.hpp"
 
 namespace pw::cli {
@@ -44,15 +44,10 @@ void run(const SweepCliOptions& o) {
   opt.force = o.force;
   opt.quiet = o.quiet;
   if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
-  opt.validate();
+  opt.validate();  // before reading the job
   const Job job = load_job(o.job, o.sets);
-  refuse_overrides_of_axes(job);
-  // The output, checked before any computing; partial files of dead runs for it removed.
-  const std::string out = o.output.empty() ? default_sweep_output(job, opt.shard_index, opt.shard_count) : o.output;
-  check_output_path(out, {{"job file", o.job}}, "output");
-  remove_stale_part_files(out);
   opt.stop = &install_stop_handlers();
-  const SweepSummary s = run_sweep(job, opt);
+  const SweepSummary s = sweep_job(job, opt);  // the output checked before any computing (as pw.sweep)
   if (s.interrupted) {
     std::fprintf(stderr,
                  "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"

@@ -1,4 +1,4 @@
-// pipewalker/cli/runs.hpp — what the `speed`, `simulate` and `optimize` commands compute, apart
+// pipewalker/cli/runs.hpp — what the `speed`, `simulate`, `sweep` and `optimize` commands compute, apart
 // from their command lines: the executable and the Python module (python/) call the same code,
 // so both give the same results, files and messages.
 #pragma once
@@ -11,6 +11,7 @@
 #include "core/speed_limit.hpp"
 #include "core/step.hpp"
 #include "io/job.hpp"
+#include "sweep/run.hpp"
 
 namespace pw::cli {
 
@@ -36,6 +37,14 @@ struct SimulateRun {
 SimulateRun simulate_job(const Job& job, double speed);
 // The check of `speed` alone (InputError "--speed: expected a positive, finite speed ...").
 void check_simulate_speed(double speed);
+
+// `sweep` (and `sensitivity`), before any computing: `options` valid, no --set of an axis key,
+// and the output (options.output, else the job's default for its shard) neither empty, nor a
+// directory or ending in '/', nor the job file (even with --force), and in a writable directory;
+// partial files of dead runs for it removed. Returns the output path; throws InputError.
+std::string check_sweep_output(const Job& job, const SweepOptions& options);
+// `sweep`: check_sweep_output, then run_sweep.
+SweepSummary sweep_job(const Job& job, const SweepOptions& options);
 
 // `optimize`: refine V_exact over the job's [optimize] variables, from the best designs of the
 // sweep file `from` (or the job's starts), write /optimum into `output` (default: [output] file,

@@ -33,7 +33,6 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/job_keys.hpp"
-#include "io/output_safety.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_fields.hpp"
 #include "sweep/evaluate.hpp"
@@ -148,18 +147,12 @@ py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool 
   opt.force = force;
   opt.threads = threads;
   opt.quiet = quiet;
-  opt.validate();
-  // What `pipewalker sweep` checks before computing (cli/cmd_sweep.cpp).
-  pw::refuse_overrides_of_axes(job);
-  const std::string out = output.empty() ? pw::default_sweep_output(job) : output;
-  pw::check_output_path(out, {{"job file", job.path}}, "output");
-  pw::remove_stale_part_files(out);
   opt.stop = &g_sweep_stop;
   pw::SweepSummary s;
   {
     py::gil_scoped_release release;
     SigintToStop on_ctrl_c;
-    s = pw::run_sweep(job, opt);
+    s = pw::cli::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (cli/run_sweep.cpp)
   }
   py::dict d;
   d["output"] = s.output;

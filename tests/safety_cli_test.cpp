@@ -36,6 +36,14 @@ const std::string kSmall = R"(
 axes = [ { key = "robot.l2", values = [0.13, 0.15, 0.17] }, { key = "gait.s", values = [0.2, 0.3] } ]
 )";
 const std::string& kLong = pw_test::kLongSweep;
+// A small sensitivity study (24 designs).
+const std::string kStudy = R"([sensitivity]
+method = "sobol"
+n = 8
+seed = 3
+bootstrap = 10
+parameters = [ { key = "gait.s", lower = 0.06, upper = 0.48 } ]
+)";
 
 const auto& q = pw_test::shell_quote;
 
@@ -95,6 +103,15 @@ TEST_F(SafetyCli, OutputEqualToAnInputIsRefused) {
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("job file"), std::string::npos) << args << "\n" << r.err;
     EXPECT_EQ(slurp(j), kSmall) << args;
+  }
+  // sensitivity: the same check as sweep (it used to overwrite its job file with --force).
+  const std::string study = write("study.toml", kStudy);
+  for (const std::string args : {"sensitivity study.toml -q -o study.toml --force", "sensitivity study.toml -q -o study.toml",
+                                 "sensitivity study.toml -q -o sub/ --force"}) {
+    const auto r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(args.find("sub/") != std::string::npos ? "'sub/'" : "job file"), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(slurp(study), kStudy) << args;
   }
   const std::string opt_text = slurp(opt);
   const auto ro = run("optimize opt.toml -o opt.toml --force");

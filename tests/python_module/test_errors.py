@@ -49,3 +49,38 @@ def test_sweep_without_axes(pw, tmp_path):
         pw.sweep(pw.Job(EXAMPLE1), output=tmp_path / "x.h5")
     assert str(info.value) == cli_error("sweep", EXAMPLE1, "-o", tmp_path / "x.h5")
     assert not (tmp_path / "x.h5").exists()
+
+
+SMALL_SWEEP = """[sweep]
+axes = [ { key = "robot.l2", values = [0.13, 0.15] }, { key = "gait.s", values = [0.2, 0.3] } ]
+"""
+
+
+@pytest.mark.parametrize("force", [False, True])
+def test_sweep_refuses_its_job_file_as_output(pw, tmp_path, force):
+    job = tmp_path / "j.toml"
+    job.write_text(SMALL_SWEEP)
+    args = ["sweep", job, "-o", job] + (["--force"] if force else [])
+    expected = cli_error(*args)
+    assert "job file" in expected
+    with pytest.raises(ValueError) as info:
+        pw.sweep(pw.Job(job), output=job, force=force)
+    assert str(info.value) == expected
+    assert isinstance(info.value, pw.InputError)
+    assert job.read_text() == SMALL_SWEEP
+    assert not (tmp_path / "j.toml.chunks").exists()
+
+
+@pytest.mark.parametrize("name", ["sub", "sub/", "new/"])
+def test_sweep_refuses_a_directory_as_output(pw, tmp_path, name):
+    job = tmp_path / "j.toml"
+    job.write_text(SMALL_SWEEP)
+    (tmp_path / "sub").mkdir()
+    output = str(tmp_path / name) + ("/" if name.endswith("/") else "")
+    expected = cli_error("sweep", job, "-o", output)
+    assert f"'{output}'" in expected
+    with pytest.raises(ValueError) as info:
+        pw.sweep(pw.Job(job), output=output)
+    assert str(info.value) == expected
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["j.toml", "sub"]
+    assert list((tmp_path / "sub").iterdir()) == []

@@ -1,0 +1,23 @@
+// sweep_job: what `pipewalker sweep` (and `sensitivity`) and Python's pw.sweep check before any
+// computing, then the run (cli/runs.hpp).
+#include "cli/runs.hpp"
+#include "io/output_safety.hpp"
+
+namespace pw::cli {
+
+std::string check_sweep_output(const Job& job, const SweepOptions& options) {
+  options.validate();
+  refuse_overrides_of_axes(job);
+  const std::string out =
+      options.output.empty() ? default_sweep_output(job, options.shard_index, options.shard_count) : options.output;
+  check_output_path(out, {{"job file", job.path}}, "output");  // never the job file, even with --force
+  remove_stale_part_files(out);
+  return out;
+}
+
+SweepSummary sweep_job(const Job& job, const SweepOptions& options) {
+  check_sweep_output(job, options);
+  return run_sweep(job, options);
+}
+
+}  // namespace pw::cli
