@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/parameters.hpp"
 #include "io/step_file.hpp"
@@ -318,6 +319,22 @@ Handle create_direct_dataset(hid_t loc, const std::string& name, hid_t type, con
   return d;
 }
 
+// A partial file's step arrays (PW_STEP_ARRAYS order) as stacked arrays: one design per chunk,
+// in the stored types (float64, uint8 for supporting).
+std::vector<StackedArray> partial_step_arrays(int n_samples) {
+  std::vector<StackedArray> v;
+#define PW_X(name, type, dims, units, long_name)                                                  \
+  {                                                                                              \
+    std::size_t n = 1;                                                                           \
+    for (auto d : step_array_shape(StepArrayInfo{#name, #type, dims, units, long_name}, n_samples)) \
+      n *= std::size_t(d);                                                                       \
+    v.push_back({#name, n, std::is_same_v<type, double> ? StackedType::F64 : StackedType::U8, 1}); \
+  }
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  return v;
+}
+
 class StepsWriter {
  public:
   // `grid`: the design set's shape, for grid_index (final files); empty for partial files.
@@ -443,6 +460,24 @@ class StepsWriter {
 
   void set_runner(EncodeRunner r) { runner_ = std::move(r); }
 
+  // A partial file's step arrays (one design per chunk, Fletcher32 only): from now on their
+  // chunks are encoded by `runner` (the workers) and stored with direct chunk writes. The
+  // datasets stay as created (same chunks, same filter); each chunk holds the bytes HDF5 would
+  // write, so the file's content is the same.
+  void encode_step_arrays_with(EncodeRunner runner) {
+    if (chunker_) throw std::logic_error("encode_step_arrays_with: a final file's arrays are direct already");
+    std::vector<StackedArray> layout = partial_step_arrays(ns_);
+    ChunkCodec codec;
+    codec.shuffle = false;
+    codec.compression = ChunkCompression::None;
+    codec.fletcher32 = true;
+    for (std::size_t a = 0; a < layout.size(); ++a)
+      if (!chunk_pipeline_matches(arrays_[a], layout[a].codec(codec)))
+        throw std::logic_error(layout[a].name + ": filter pipeline differs from the chunk codec's");
+    step_chunker_ = std::make_unique<StackedChunker>(std::move(layout), codec);
+    runner_ = std::move(runner);
+  }
+
   // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows).
   void append_encoded(const EncodedSteps& e) {
     if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
@@ -477,7 +512,25 @@ class StepsWriter {
     std::vector<std::int64_t> design(s.design.begin(), s.design.end());
     h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
     h5::write_box<double>(speed_, {next_}, {k}, s.speed.data());
-    std::size_t i = 0;
+    if (step_chunker_) {  // encoded on the runner's threads, stored as they are
+      StackedRows rows;
+      rows.first = next_;
+      rows.count = k;
+#define PW_X(name, ...) rows.data.push_back(s.name.data());
+      PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+      const std::size_t tasks = step_chunker_->add(rows);
+      runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { step_chunker_->encode(t, scratch); });
+      const std::vector<EncodedChunkRun> runs = step_chunker_->take();
+      for (std::size_t a = 0; a < runs.size(); ++a) {
+        std::vector<hsize_t> offset(h5::shape(arrays_[a]).size(), 0);
+        for (std::size_t j = 0; j < runs[a].chunks.size(); ++j) {
+          offset[0] = runs[a].first_chunk + j;  // one design per chunk
+          write_encoded_chunk(arrays_[a], offset, runs[a].chunks[j]);
+        }
+      }
+    } else {
+      std::size_t i = 0;
 #define PW_X(name, type, ...)                                                          \
   {                                                                                   \
     std::vector<hsize_t> shape = h5::shape(arrays_[i]), start(shape.size(), 0);       \
@@ -486,8 +539,9 @@ class StepsWriter {
     h5::write_box<type>(arrays_[i], start, shape, s.name.data());                     \
     ++i;                                                                              \
   }
-    PW_STEP_ARRAYS(PW_X)
+      PW_STEP_ARRAYS(PW_X)
 #undef PW_X
+    }
     h5::write_box<double>(design_values_, {next_, 0}, {k, hsize_t(parameter_count())}, s.design_values.data());
     h5::write_box<double>(derived_values_, {next_, 0}, {k, hsize_t(kDerivedCount)}, s.derived_values.data());
     if (!grid_.empty()) {
@@ -531,6 +585,7 @@ class StepsWriter {
   SweepMeta meta_;
   ChunkCodec codec_;
   std::unique_ptr<StackedChunker> chunker_;
+  std::unique_ptr<StackedChunker> step_chunker_;  // a partial file's step arrays, encoded by runner_
   EncodeRunner runner_ = serial_encode_runner();
   std::vector<EncodedChunk> saved_open_;
   bool chunker_synced_ = true;
@@ -635,6 +690,11 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
 }
 
 PartialWriter::~PartialWriter() { delete impl_; }
+
+void PartialWriter::set_encode_runner(EncodeRunner runner) {
+  if (!impl_->steps) throw std::logic_error("set_encode_runner: a partial file without raw steps");
+  impl_->steps->encode_step_arrays_with(std::move(runner));
+}
 
 void PartialWriter::write_chunk(const ChunkResult& c) {
   auto& I = *impl_;
@@ -827,17 +887,27 @@ void PartialReader::read_steps(std::uint64_t lo, std::uint64_t hi, StackedSteps&
   const auto b = std::lower_bound(d.begin(), d.end(), std::int64_t(lo));
   const auto e = std::lower_bound(d.begin(), d.end(), std::int64_t(hi));
   if (b == e) return;
-  StackedSteps got;
+  // Into `steps` itself when it is empty (a chunk at a time: its buffers are reused, nothing
+  // copied twice); else into a scratch set appended after it is verified.
+  const bool in_place = steps.count() == 0;
+  StackedSteps scratch;
+  StackedSteps& got = in_place ? steps : scratch;
   try {
-    Handle g = h5::open_group(I.file, "trajectories");
-    read_steps_rows(g, hsize_t(b - d.begin()), hsize_t(e - b), I.info.meta.n_samples, got);
-  } catch (const h5::H5Error& ex) {
-    throw DamagedFile(I.path, ex.what());
-  } catch (const std::runtime_error& ex) {
-    throw DamagedFile(I.path, ex.what());
+    try {
+      Handle g = h5::open_group(I.file, "trajectories");
+      read_steps_rows(g, hsize_t(b - d.begin()), hsize_t(e - b), I.info.meta.n_samples, got);
+    } catch (const h5::H5Error& ex) {
+      throw DamagedFile(I.path, ex.what());
+    } catch (const std::runtime_error& ex) {
+      throw DamagedFile(I.path, ex.what());
+    }
+    if (auto why = check_steps(got, I.info.meta.n_designs, I.info.meta.v_max, true)) throw DamagedFile(I.path, *why);
+  } catch (...) {
+    if (in_place) steps.clear();  // nothing unverified handed over
+    throw;
   }
-  if (auto why = check_steps(got, I.info.meta.n_designs, I.info.meta.v_max, true)) throw DamagedFile(I.path, *why);
-  for (std::size_t i = 0; i < got.count(); ++i) steps.append(got, i);
+  if (!in_place)
+    for (std::size_t i = 0; i < got.count(); ++i) steps.append(got, i);
 }
 
 std::uint64_t PartialReader::count_steps(std::uint64_t lo, std::uint64_t hi) const {

@@ -142,6 +142,10 @@ class PartialWriter {
   ~PartialWriter();
   PartialWriter(const PartialWriter&) = delete;
   PartialWriter& operator=(const PartialWriter&) = delete;
+  // From now on the step arrays' chunks (one design each) are encoded by `runner` (the workers)
+  // and stored with direct chunk writes: the same datasets, chunks and bytes as HDF5's own
+  // pipeline, at the speed of the threads. A file with raw steps only (not `encoded`).
+  void set_encode_runner(EncodeRunner runner);
   // Appends one chunk (chunks in the order given to the constructor).
   void write_chunk(const ChunkResult& chunk);
   void finish(const SweepTiming& timing);  // last: marks the file complete

@@ -395,6 +395,9 @@ void assemble_shard(const std::string& out, const Job& job, const SweepMeta& met
   }
   write_file_atomically(out, replace, [&](hid_t f) {
     PartialWriter w(f, job, meta, part, false, chunks, n_rows, n_steps);
+    // "all": the steps' chunks encoded on every core, the writer only stores them (as for a
+    // whole run's final file); the shard's datasets and bytes are those of HDF5's own pipeline.
+    if (job.output.trajectories == TrajectoryOutput::All) w.set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
     ChunkResult r;
     for (std::uint64_t c : chunks) {
       if (stop && stop->load()) throw Stopped{};
