@@ -3,11 +3,13 @@
 # compute time, write time, MB/s of file data, designs/s, peak memory, and the time to read one
 # design's trajectory back with scripts/pipewalker_results.
 #
-#   bench/trajectory_write.sh [-n SIDE] [-k] BINARY [BINARY...]
+#   bench/trajectory_write.sh [-n SIDE] [-s K/N] [-r REPEATS] [-k] BINARY [BINARY...]
 #
 # The grid is SIDE x SIDE designs (gait.s x gait.x2; default 201: 40,401 designs, about half of
 # them with a step). Each binary runs the same job once, in turn, into a scratch directory
-# (removed at the end unless -k). Figures per binary:
+# (removed at the end unless -k); -r REPEATS runs the whole list that many times (alternating
+# the binaries, so that a busy machine slows each alike). -s K/N: shard K of N of the sweep
+# (`sweep --shard K/N`: a shard file; "read 1" is left out). Figures per binary:
 #   wall        the run's elapsed time (/usr/bin/time), s
 #   compute     the file's compute_seconds (evaluation time summed over chunks), s
 #   compress    trajectory compression in the worker threads, s (the summary line's "compressed
@@ -24,16 +26,23 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 side=201
 keep=0
-while getopts "n:k" o; do
+shard=""
+repeats=1
+usage="usage: $0 [-n SIDE] [-s K/N] [-r REPEATS] [-k] BINARY [BINARY...]"
+while getopts "n:s:r:k" o; do
   case "$o" in
     n) side="$OPTARG" ;;
+    s) shard="$OPTARG" ;;
+    r) repeats="$OPTARG" ;;
     k) keep=1 ;;
-    *) echo "usage: $0 [-n SIDE] [-k] BINARY [BINARY...]" >&2; exit 2 ;;
+    *) echo "$usage" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
-(($# >= 1)) || { echo "usage: $0 [-n SIDE] [-k] BINARY [BINARY...]" >&2; exit 2; }
+(($# >= 1)) || { echo "$usage" >&2; exit 2; }
 [[ "$side" =~ ^[0-9]+$ ]] && ((side >= 2)) || { echo "$0: -n SIDE must be an integer >= 2" >&2; exit 2; }
+[[ "$repeats" =~ ^[0-9]+$ ]] && ((repeats >= 1)) || { echo "$0: -r REPEATS must be an integer >= 1" >&2; exit 2; }
+[ -z "$shard" ] || [[ "$shard" =~ ^[0-9]+/[0-9]+$ ]] || { echo "$0: -s K/N expected, got '$shard'" >&2; exit 2; }
 for b in "$@"; do [ -x "$b" ] || { echo "$0: '$b' is not an executable" >&2; exit 2; }; done
 
 work="$(mktemp -d "${TMPDIR:-/tmp}/pw_traj_bench.XXXXXX")"
@@ -55,13 +64,15 @@ trajectories = "all"
 """)
 EOF
 
-echo "trajectories = \"all\" sweep of $((side * side)) designs ($side x $side), $(nproc) cores, $(date -u +%FT%TZ)"
+echo "trajectories = \"all\" sweep of $((side * side)) designs ($side x $side)${shard:+, shard $shard}, $(nproc) cores, $(date -u +%FT%TZ)"
 printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1"
 i=0
+for _ in $(seq "$repeats"); do
 for b in "$@"; do
   i=$((i + 1))
   out="$work/out$i.h5"
-  /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force >/dev/null 2>"$work/err$i"
+  /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force ${shard:+--shard "$shard"} \
+    >/dev/null 2>"$work/err$i"
   read -r wall rss_kb <"$work/time$i"
   PYTHONPATH="$here/scripts" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" <<'EOF'
 import os, re, subprocess, sys, h5py
@@ -70,18 +81,23 @@ m = re.search(r"compressed by the workers in ([0-9.e+-]+) s", open(sys.argv[5]).
 compress = float(m.group(1)) if m else 0.0
 with h5py.File(out, "r") as f:
     a = f.attrs
-    n = int(a["n_designs"]); compute = float(a["compute_seconds"]); write = float(a["write_seconds"])
+    shard = a["kind"] == "sweep_partial"
+    n = int(f["design"].shape[0]) if shard else int(a["n_designs"])  # designs in this file
+    compute = float(a["compute_seconds"]); write = float(a["write_seconds"])
     stored = f["trajectories/design"][()]
     pick = int(stored[len(stored) * 2 // 3])
 size_mb = os.path.getsize(out) / 1e6
-# one design read back in a fresh interpreter (imports excluded from the timing)
-code = ("import time, pipewalker_results as r; t=time.perf_counter(); "
-        f"s=r.design_step({out!r}, {pick}); s['q'].values; print(time.perf_counter()-t)")
-read1 = float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                             env=dict(os.environ)).stdout.split()[-1])
+# one design read back in a fresh interpreter (imports excluded from the timing); not for shards
+read1 = "-"
+if not shard:
+    code = ("import time, pipewalker_results as r; t=time.perf_counter(); "
+            f"s=r.design_step({out!r}, {pick}); s['q'].values; print(time.perf_counter()-t)")
+    read1 = "%.3f" % float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                                          env=dict(os.environ)).stdout.split()[-1])
 name = b if len(b) <= 28 else "..." + b[-25:]
 print(f"{name:<28} {wall:8.2f} {compute:8.2f} {compress:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
-      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:7.3f}")
+      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7}")
 EOF
   rm -f "$out"
+done
 done

@@ -205,11 +205,22 @@ void StackedSteps::select(const std::vector<std::size_t>& keep) {
   *this = std::move(out);
 }
 
-std::optional<std::string> check_steps(const StackedSteps& s, std::uint64_t n_designs, double v_max, bool ascending) {
+std::optional<std::string> check_step_rows(const StackedSteps& s, std::uint64_t n_designs, double v_max, bool ascending) {
   const std::size_t k = s.count();
   if (s.speed.size() != k || s.design_values.size() != k * parameter_count() ||
       s.derived_values.size() != k * kDerivedCount)
     return std::string("trajectory sizes are inconsistent");
+  for (std::size_t i = 0; i < k; ++i) {
+    if (s.design[i] >= n_designs) return "trajectory design index " + std::to_string(s.design[i]) + " out of range";
+    if (ascending && i > 0 && s.design[i] <= s.design[i - 1]) return std::string("trajectory design indices not ascending");
+    if (!(s.speed[i] >= 0.0 && s.speed[i] <= v_max)) return "trajectory speed out of range at step " + std::to_string(i);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> check_steps(const StackedSteps& s, std::uint64_t n_designs, double v_max, bool ascending) {
+  const std::size_t k = s.count();
+  if (auto why = check_step_rows(s, n_designs, v_max, ascending)) return why;
   for (const StepArrayInfo& a : step_arrays()) {
     std::uint64_t per = 1;
     for (auto d : step_array_shape(a, s.n_samples)) per *= d;
@@ -219,11 +230,6 @@ std::optional<std::string> check_steps(const StackedSteps& s, std::uint64_t n_de
     PW_STEP_ARRAYS(PW_X)
 #undef PW_X
     if (have != k * per) return "trajectory array " + std::string(a.name) + " has the wrong size";
-  }
-  for (std::size_t i = 0; i < k; ++i) {
-    if (s.design[i] >= n_designs) return "trajectory design index " + std::to_string(s.design[i]) + " out of range";
-    if (ascending && i > 0 && s.design[i] <= s.design[i - 1]) return std::string("trajectory design indices not ascending");
-    if (!(s.speed[i] >= 0.0 && s.speed[i] <= v_max)) return "trajectory speed out of range at step " + std::to_string(i);
   }
   for (auto b : s.supporting)
     if (b > 1) return std::string("trajectory supporting is not 0/1");

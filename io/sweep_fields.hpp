@@ -130,5 +130,7 @@ struct StackedSteps {
 // Why `s` is not valid (design index >= n_designs or not ascending when `ascending`, speed
 // outside [0, v_max], supporting not 0/1, sizes inconsistent), or nullopt.
 std::optional<std::string> check_steps(const StackedSteps& s, std::uint64_t n_designs, double v_max, bool ascending);
+// The same for all but the step arrays (their sizes and values not looked at).
+std::optional<std::string> check_step_rows(const StackedSteps& s, std::uint64_t n_designs, double v_max, bool ascending);
 
 }  // namespace pw

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <type_traits>
 
@@ -460,22 +461,25 @@ class StepsWriter {
 
   void set_runner(EncodeRunner r) { runner_ = std::move(r); }
 
-  // A partial file's step arrays (one design per chunk, Fletcher32 only): from now on their
-  // chunks are encoded by `runner` (the workers) and stored with direct chunk writes. The
-  // datasets stay as created (same chunks, same filter); each chunk holds the bytes HDF5 would
-  // write, so the file's content is the same.
-  void encode_step_arrays_with(EncodeRunner runner) {
-    if (chunker_) throw std::logic_error("encode_step_arrays_with: a final file's arrays are direct already");
-    std::vector<StackedArray> layout = partial_step_arrays(ns_);
-    ChunkCodec codec;
-    codec.shuffle = false;
-    codec.compression = ChunkCompression::None;
-    codec.fletcher32 = true;
-    for (std::size_t a = 0; a < layout.size(); ++a)
-      if (!chunk_pipeline_matches(arrays_[a], layout[a].codec(codec)))
-        throw std::logic_error(layout[a].name + ": filter pipeline differs from the chunk codec's");
-    step_chunker_ = std::make_unique<StackedChunker>(std::move(layout), codec);
-    runner_ = std::move(runner);
+  // A partial file's steps with their step arrays' chunks as another partial file stores them
+  // (verified by the reader): the chunks copied as they are (H5Dwrite_chunk), the rest written.
+  void append_stored(const StoredSteps& st) {
+    const StackedSteps& s = st.rows;
+    const hsize_t k = s.count();
+    if (k == 0) return;
+    if (chunker_ || !grid_.empty()) throw std::logic_error("stored step chunks are a partial file's");
+    if (next_ + k > K_) throw std::logic_error("more trajectories than announced");
+    if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
+    if (st.chunks.size() != arrays_.size()) throw std::logic_error("stored steps: one chunk list per step array");
+    for (std::size_t a = 0; a < arrays_.size(); ++a) {
+      if (st.chunks[a].size() != k) throw std::logic_error("stored steps: one chunk per step");
+      std::vector<hsize_t> offset(h5::shape(arrays_[a]).size(), 0);
+      for (hsize_t j = 0; j < k; ++j) {
+        offset[0] = next_ + j;  // one design per chunk
+        write_encoded_chunk(arrays_[a], offset, st.chunks[a][j]);
+      }
+    }
+    write_rows(s);
   }
 
   // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows).
@@ -509,28 +513,7 @@ class StepsWriter {
       next_ += k;
       return;
     }
-    std::vector<std::int64_t> design(s.design.begin(), s.design.end());
-    h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
-    h5::write_box<double>(speed_, {next_}, {k}, s.speed.data());
-    if (step_chunker_) {  // encoded on the runner's threads, stored as they are
-      StackedRows rows;
-      rows.first = next_;
-      rows.count = k;
-#define PW_X(name, ...) rows.data.push_back(s.name.data());
-      PW_STEP_ARRAYS(PW_X)
-#undef PW_X
-      const std::size_t tasks = step_chunker_->add(rows);
-      runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { step_chunker_->encode(t, scratch); });
-      const std::vector<EncodedChunkRun> runs = step_chunker_->take();
-      for (std::size_t a = 0; a < runs.size(); ++a) {
-        std::vector<hsize_t> offset(h5::shape(arrays_[a]).size(), 0);
-        for (std::size_t j = 0; j < runs[a].chunks.size(); ++j) {
-          offset[0] = runs[a].first_chunk + j;  // one design per chunk
-          write_encoded_chunk(arrays_[a], offset, runs[a].chunks[j]);
-        }
-      }
-    } else {
-      std::size_t i = 0;
+    std::size_t i = 0;
 #define PW_X(name, type, ...)                                                          \
   {                                                                                   \
     std::vector<hsize_t> shape = h5::shape(arrays_[i]), start(shape.size(), 0);       \
@@ -539,9 +522,18 @@ class StepsWriter {
     h5::write_box<type>(arrays_[i], start, shape, s.name.data());                     \
     ++i;                                                                              \
   }
-      PW_STEP_ARRAYS(PW_X)
+    PW_STEP_ARRAYS(PW_X)
 #undef PW_X
-    }
+    write_rows(s);
+  }
+
+  // All of steps [next_, next_ + s.count()) but the step arrays: design, speed, design_values,
+  // derived_values, grid_index; then next_ moves past them.
+  void write_rows(const StackedSteps& s) {
+    const hsize_t k = s.count();
+    std::vector<std::int64_t> design(s.design.begin(), s.design.end());
+    h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
+    h5::write_box<double>(speed_, {next_}, {k}, s.speed.data());
     h5::write_box<double>(design_values_, {next_, 0}, {k, hsize_t(parameter_count())}, s.design_values.data());
     h5::write_box<double>(derived_values_, {next_, 0}, {k, hsize_t(kDerivedCount)}, s.derived_values.data());
     if (!grid_.empty()) {
@@ -585,7 +577,6 @@ class StepsWriter {
   SweepMeta meta_;
   ChunkCodec codec_;
   std::unique_ptr<StackedChunker> chunker_;
-  std::unique_ptr<StackedChunker> step_chunker_;  // a partial file's step arrays, encoded by runner_
   EncodeRunner runner_ = serial_encode_runner();
   std::vector<EncodedChunk> saved_open_;
   bool chunker_synced_ = true;
@@ -597,8 +588,9 @@ class StepsWriter {
   std::vector<Handle> arrays_;
 };
 
-// Reads steps [i0, i0 + k) of a /trajectories group.
-void read_steps_rows(hid_t g, hsize_t i0, hsize_t k, int n_samples, StackedSteps& out) {
+// Reads steps [i0, i0 + k) of a /trajectories group (without `step_arrays`: all but the step
+// arrays).
+void read_steps_rows(hid_t g, hsize_t i0, hsize_t k, int n_samples, StackedSteps& out, bool step_arrays = true) {
   if (k == 0) return;
   if (out.count() == 0) out.n_samples = n_samples;
   std::vector<std::int64_t> design(k);
@@ -620,7 +612,8 @@ void read_steps_rows(hid_t g, hsize_t i0, hsize_t k, int n_samples, StackedSteps
     h5::read_box(hid_t(ds), start, shape, vec.data() + old);
   };
   grow(out.speed, "speed");
-#define PW_X(name, ...) grow(out.name, #name);
+#define PW_X(name, ...) \
+  if (step_arrays) grow(out.name, #name);
   PW_STEP_ARRAYS(PW_X)
 #undef PW_X
   grow(out.design_values, "design_values");
@@ -691,11 +684,6 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
 
 PartialWriter::~PartialWriter() { delete impl_; }
 
-void PartialWriter::set_encode_runner(EncodeRunner runner) {
-  if (!impl_->steps) throw std::logic_error("set_encode_runner: a partial file without raw steps");
-  impl_->steps->encode_step_arrays_with(std::move(runner));
-}
-
 void PartialWriter::write_chunk(const ChunkResult& c) {
   auto& I = *impl_;
   const hsize_t n = c.columns.size();
@@ -707,6 +695,8 @@ void PartialWriter::write_chunk(const ChunkResult& c) {
   if (I.encoded) {
     if (!c.encoded || I.chunks.size() != 1) throw std::logic_error("encoded steps: one chunk with its encoded steps");
     write_encoded_steps(I.file, final_trajectory_arrays(I.meta), *c.encoded);
+  } else if (I.steps && c.stored) {
+    I.steps->append_stored(*c.stored);
   } else if (I.steps) {
     I.steps->append(c.steps);
   }
@@ -908,6 +898,70 @@ void PartialReader::read_steps(std::uint64_t lo, std::uint64_t hi, StackedSteps&
   }
   if (!in_place)
     for (std::size_t i = 0; i < got.count(); ++i) steps.append(got, i);
+}
+
+void PartialReader::read_stored_steps(std::uint64_t lo, std::uint64_t hi, StoredSteps& out, const EncodeRunner& runner) {
+  auto& I = *impl_;
+  if (I.info.encoded_steps) throw std::logic_error("read_stored_steps of a chunk file with encoded steps");
+  const std::vector<StackedArray> layout = partial_step_arrays(I.info.meta.n_samples);
+  out.rows.clear();
+  out.rows.n_samples = I.info.meta.n_samples;
+  out.chunks.assign(layout.size(), {});
+  const auto& d = I.step_design;
+  const auto b = std::lower_bound(d.begin(), d.end(), std::int64_t(lo));
+  const auto e = std::lower_bound(d.begin(), d.end(), std::int64_t(hi));
+  if (b == e) return;
+  const hsize_t i0 = hsize_t(b - d.begin()), k = hsize_t(e - b);
+  auto damaged = [&](const std::string& why) {
+    out.rows.clear();
+    out.chunks.assign(layout.size(), {});
+    return DamagedFile(I.path, why);
+  };
+  try {
+    Handle g = h5::open_group(I.file, "trajectories");
+    read_steps_rows(g, i0, k, I.info.meta.n_samples, out.rows, false);
+    for (std::size_t a = 0; a < layout.size(); ++a) {
+      Handle ds = h5::open_dataset(g, layout[a].name);
+      std::vector<hsize_t> shape = h5::shape(ds), offset(shape.size(), 0);
+      hsize_t per = 1;
+      for (std::size_t r = 1; r < shape.size(); ++r) per *= shape[r];
+      if (shape.empty() || shape[0] < i0 + k || per != layout[a].row_values)
+        throw std::runtime_error("trajectory array " + layout[a].name + " has the wrong shape");
+      out.chunks[a].reserve(std::size_t(k));
+      for (hsize_t j = 0; j < k; ++j) {
+        offset[0] = i0 + j;
+        out.chunks[a].push_back(read_encoded_chunk(ds, offset));
+      }
+    }
+  } catch (const h5::H5Error& ex) {
+    throw damaged(ex.what());
+  } catch (const std::runtime_error& ex) {
+    throw damaged(ex.what());
+  }
+  if (auto why = check_step_rows(out.rows, I.info.meta.n_designs, I.info.meta.v_max, true)) throw damaged(*why);
+  // Every chunk: all filters applied, its size, its Fletcher32, supporting 0/1; on the workers.
+  std::mutex m;
+  std::string problem;
+  runner(std::size_t(k), [&](std::size_t j, ChunkScratch&) {
+    for (std::size_t a = 0; a < layout.size(); ++a) {
+      const EncodedChunk& c = out.chunks[a][j];
+      const std::size_t raw = layout[a].row_bytes();
+      std::string why;
+      if (c.filter_mask != 0 || c.bytes.size() != raw + 4)
+        why = "trajectory array " + layout[a].name + ": a stored chunk of the wrong size";
+      else if (!chunk_checksum_ok(c.bytes))
+        why = "trajectory array " + layout[a].name + ": a chunk fails its Fletcher32 checksum";
+      else if (layout[a].type == StackedType::U8 &&
+               std::any_of(c.bytes.begin(), c.bytes.begin() + std::ptrdiff_t(raw), [](std::uint8_t v) { return v > 1; }))
+        why = "trajectory " + layout[a].name + " is not 0/1";
+      if (!why.empty()) {
+        std::lock_guard<std::mutex> lock(m);
+        if (problem.empty()) problem = why + " (step " + std::to_string(i0 + j) + ")";
+        return;
+      }
+    }
+  });
+  if (!problem.empty()) throw damaged(problem);
 }
 
 std::uint64_t PartialReader::count_steps(std::uint64_t lo, std::uint64_t hi) const {

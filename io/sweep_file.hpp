@@ -119,6 +119,15 @@ struct PartialInfo {
   std::string pipewalker_version, job_text, job_path, job_overrides;
 };
 
+// A partial file's steps with their step arrays as stored: per array (PW_STEP_ARRAYS order) one
+// HDF5 chunk per step (one design a chunk, Fletcher32), copied from file to file without decoding
+// (a shard assembled from its chunk files: the two have the same step datasets).
+struct StoredSteps {
+  StackedSteps rows;  // design, speed, design_values, derived_values (the step arrays empty)
+  std::vector<std::vector<EncodedChunk>> chunks;  // [array][step]
+  std::uint64_t count() const { return rows.count(); }
+};
+
 // One chunk of results as the evaluator hands it over.
 struct ChunkResult {
   std::uint64_t chunk = 0, begin = 0;
@@ -127,8 +136,10 @@ struct ChunkResult {
   // Instead of `steps` (a whole run's "all" chunk files): the final file's chunks of its steps,
   // encoded by the workers (and steps then left empty).
   std::optional<EncodedSteps> encoded;
+  // Instead of `steps` (a shard's chunks read back from its chunk files): the steps as stored.
+  std::optional<StoredSteps> stored;
   double compute_seconds = 0.0;
-  std::uint64_t step_count() const { return encoded ? encoded->n_rows : steps.count(); }
+  std::uint64_t step_count() const { return encoded ? encoded->n_rows : stored ? stored->count() : steps.count(); }
 };
 
 // Writes a partial file into `file` (created by the caller) for `chunks` holding `n_rows`
@@ -142,11 +153,8 @@ class PartialWriter {
   ~PartialWriter();
   PartialWriter(const PartialWriter&) = delete;
   PartialWriter& operator=(const PartialWriter&) = delete;
-  // From now on the step arrays' chunks (one design each) are encoded by `runner` (the workers)
-  // and stored with direct chunk writes: the same datasets, chunks and bytes as HDF5's own
-  // pipeline, at the speed of the threads. A file with raw steps only (not `encoded`).
-  void set_encode_runner(EncodeRunner runner);
-  // Appends one chunk (chunks in the order given to the constructor).
+  // Appends one chunk (chunks in the order given to the constructor); its `stored` steps are
+  // copied chunk by chunk (H5Dwrite_chunk), as they are.
   void write_chunk(const ChunkResult& chunk);
   void finish(const SweepTiming& timing);  // last: marks the file complete
 
@@ -177,6 +185,12 @@ class PartialReader {
   void read_rows(std::uint64_t row, std::uint64_t n, std::uint64_t first_design, SweepColumns& columns);
   // Appends the stored steps of designs in [design_begin, design_end), verified.
   void read_steps(std::uint64_t design_begin, std::uint64_t design_end, StackedSteps& steps);
+  // The same steps with their step arrays' chunks as stored (H5Dread_chunk, not decoded), into
+  // `steps` (replaced). Verified as read_steps verifies: the rows' domains and order, and every
+  // chunk's size, Fletcher32 and (supporting) 0/1 values, the chunks' checks run as `runner`'s
+  // tasks (the worker threads). Throws DamagedFile (and `steps` is left empty).
+  void read_stored_steps(std::uint64_t design_begin, std::uint64_t design_end, StoredSteps& steps,
+                         const EncodeRunner& runner);
   std::uint64_t count_steps(std::uint64_t design_begin, std::uint64_t design_end) const;
   std::vector<std::uint64_t> step_designs() const;  // design index of every stored step
   // A chunk file's encoded steps (info().encoded_steps), verified against `meta`'s arrays

@@ -253,6 +253,10 @@ struct ChunkSource {
   };
   ChunkPlan plan;
   const SweepMeta* meta = nullptr;  // the run's (the arrays of encoded steps)
+  // Raw steps read as stored (StoredSteps, for a shard file: the chunks copied, not decoded),
+  // their chunks verified on `verify_runner`'s threads.
+  bool stored_steps = false;
+  EncodeRunner verify_runner = serial_encode_runner();
   std::vector<File> files;
   std::map<std::uint64_t, Where> where;
 
@@ -305,10 +309,15 @@ struct ChunkSource {
     out.steps.clear();
     out.steps.n_samples = f.reader->info().meta.n_samples;
     out.encoded.reset();
-    if (f.reader->info().encoded_steps)
+    out.stored.reset();
+    if (f.reader->info().encoded_steps) {
       out.encoded = f.reader->read_encoded(*meta);
-    else
+    } else if (stored_steps) {
+      out.stored.emplace();
+      f.reader->read_stored_steps(plan.begin(c), plan.end(c), *out.stored, verify_runner);
+    } else {
       f.reader->read_steps(plan.begin(c), plan.end(c), out.steps);
+    }
     out.compute_seconds = w.seconds;
     if (!f.keep_open) f.reader.reset();
   }
@@ -388,6 +397,12 @@ void assemble_shard(const std::string& out, const Job& job, const SweepMeta& met
                     const std::vector<std::uint64_t>& chunks, ChunkSource& src, SweepTiming timing,
                     double t_start_write, const std::atomic<bool>* stop, bool replace) {
   const ChunkPlan plan = plan_of(meta);
+  // "all": the chunk files' step chunks are the shard's (one design a chunk, Fletcher32): they
+  // are copied as stored, their checksums verified on every core; the writer only moves bytes.
+  if (job.output.trajectories == TrajectoryOutput::All) {
+    src.stored_steps = true;
+    src.verify_runner = tbb_encode_runner(tbb::info::default_concurrency());
+  }
   std::uint64_t n_rows = 0, n_steps = 0;
   for (std::uint64_t c : chunks) {
     n_rows += plan.end(c) - plan.begin(c);
@@ -395,9 +410,6 @@ void assemble_shard(const std::string& out, const Job& job, const SweepMeta& met
   }
   write_file_atomically(out, replace, [&](hid_t f) {
     PartialWriter w(f, job, meta, part, false, chunks, n_rows, n_steps);
-    // "all": the steps' chunks encoded on every core, the writer only stores them (as for a
-    // whole run's final file); the shard's datasets and bytes are those of HDF5's own pipeline.
-    if (job.output.trajectories == TrajectoryOutput::All) w.set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
     ChunkResult r;
     for (std::uint64_t c : chunks) {
       if (stop && stop->load()) throw Stopped{};

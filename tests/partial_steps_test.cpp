@@ -1,7 +1,8 @@
-// io/sweep_file's partial files (shards) with trajectories "all": the step arrays' chunks (one
-// design each, Fletcher32) encoded by worker threads and stored by direct chunk write give the
-// file HDF5's own pipeline writes — the same datasets, creation properties, values and stored
-// chunk bytes — and read back verified.
+// io/sweep_file's partial files (shards) with trajectories "all": a shard whose step arrays'
+// chunks (one design each, Fletcher32) are copied as stored from its chunk files (H5Dread_chunk,
+// checksums verified on worker threads, H5Dwrite_chunk) is the file HDF5's own pipeline writes —
+// the same datasets, creation properties, values and stored chunk bytes; damaged chunks are
+// refused.
 #include <unistd.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <functional>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -89,7 +91,7 @@ ChunkResult chunk_of(std::uint64_t c) {
   return r;
 }
 
-// Encode tasks on two threads (the workers' stand-in).
+// Tasks on two threads (the workers' stand-in).
 EncodeRunner two_threads() {
   return [](std::size_t tasks, const std::function<void(std::size_t, ChunkScratch&)>& task) {
     auto half = [&](std::size_t from) {
@@ -102,19 +104,46 @@ EncodeRunner two_threads() {
   };
 }
 
-// A shard file of the three chunks; `runner`: encoded by it, else HDF5's pipeline.
-void write_shard(const std::string& path, const Job& job, const SweepMeta& meta, EncodeRunner runner) {
-  std::vector<ChunkResult> chunks;
+// The chunk files of a shard 1/1 run: chunk-c.h5 in `dir` for c = 0, 1, 2.
+std::vector<std::string> write_chunk_files(const std::string& dir, const Job& job, const SweepMeta& meta) {
+  std::vector<std::string> paths;
+  for (std::uint64_t c = 0; c < 3; ++c) {
+    paths.push_back(dir + "/chunk-" + std::to_string(c) + ".h5");
+    ChunkResult r = chunk_of(c);
+    r.compute_seconds = 0.5;
+    write_chunk_file(paths.back(), job, meta, SweepPart{1, 1}, r);
+  }
+  return paths;
+}
+
+// The shard file assembled from the chunk files: steps decoded (HDF5's pipeline both ways), or
+// copied as stored (`runner` verifying the chunks).
+void write_shard(const std::string& path, const Job& job, const SweepMeta& meta, const std::vector<std::string>& chunk_files,
+                 EncodeRunner runner) {
   std::uint64_t rows = 0, steps = 0;
   for (std::uint64_t c = 0; c < 3; ++c) {
-    chunks.push_back(chunk_of(c));
-    rows += chunks.back().columns.size();
-    steps += chunks.back().steps.count();
+    const ChunkResult r = chunk_of(c);
+    rows += r.columns.size();
+    steps += r.steps.count();
   }
   write_file_atomically(path, true, [&](hid_t f) {
     PartialWriter w(f, job, meta, SweepPart{1, 1}, false, {0, 1, 2}, rows, steps);
-    if (runner) w.set_encode_runner(runner);
-    for (const auto& c : chunks) w.write_chunk(c);
+    for (std::uint64_t c = 0; c < 3; ++c) {
+      PartialReader reader(chunk_files[c]);
+      ChunkResult r;
+      r.chunk = c;
+      r.begin = 128 * c;
+      const std::uint64_t end = std::min<std::uint64_t>(kDesigns, r.begin + 128);
+      reader.read_rows(0, end - r.begin, r.begin, r.columns);
+      if (runner) {
+        r.stored.emplace();
+        reader.read_stored_steps(r.begin, end, *r.stored, runner);
+      } else {
+        reader.read_steps(r.begin, end, r.steps);
+      }
+      r.compute_seconds = 0.5;
+      w.write_chunk(r);
+    }
     SweepTiming timing;
     timing.threads = 2;
     timing.compute_seconds = 1.5;
@@ -155,11 +184,12 @@ class PartialSteps : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(PartialSteps, WorkerEncodedStepArraysAreTheFileHdf5Writes) {
+TEST_F(PartialSteps, StepChunksCopiedAsStoredAreTheFileHdf5Writes) {
   const Job job = parse_job("", "fake.toml");
   const SweepMeta meta = meta_of(job);
-  write_shard(path("hdf5.h5"), job, meta, nullptr);
-  write_shard(path("workers.h5"), job, meta, two_threads());
+  const auto chunk_files = write_chunk_files(dir_.string(), job, meta);
+  write_shard(path("hdf5.h5"), job, meta, chunk_files, nullptr);
+  write_shard(path("workers.h5"), job, meta, chunk_files, two_threads());
   // The same datasets, shapes, types and values (read through HDF5, checksums verified).
   pw_test::expect_same_datasets(path("hdf5.h5"), path("workers.h5"));
   EXPECT_EQ(pw_test::root_attributes(path("hdf5.h5")).size(), pw_test::root_attributes(path("workers.h5")).size());
@@ -194,6 +224,7 @@ TEST_F(PartialSteps, WorkerEncodedStepArraysAreTheFileHdf5Writes) {
 
   // Read back as a shard is read (verified): the steps given.
   PartialReader r(path("workers.h5"));
+  EXPECT_EQ(r.info().n_steps, 100u);
   r.verify(meta.chunk_size, meta);
   StackedSteps got;
   r.read_steps(128, 256, got);
@@ -204,19 +235,69 @@ TEST_F(PartialSteps, WorkerEncodedStepArraysAreTheFileHdf5Writes) {
   EXPECT_EQ(got.reaction, want.steps.reaction);
 }
 
-// A step that fails its checks is not handed over, also when read into an empty set in place.
-TEST_F(PartialSteps, AStepOutsideItsDomainIsRefusedAndNothingHandedOver) {
+// A step that fails its checks is not handed over: out of its domain, a chunk failing its
+// Fletcher32, a supporting value that is not 0/1 under a valid checksum.
+TEST_F(PartialSteps, DamagedStepsAreRefusedAndNothingHandedOver) {
   const Job job = parse_job("", "fake.toml");
   SweepMeta meta = meta_of(job);
-  write_shard(path("s.h5"), job, meta, two_threads());
+  const auto good = write_chunk_files(dir_.string(), job, meta);
+  StoredSteps stored;
+  PartialReader(good[1]).read_stored_steps(128, 256, stored, two_threads());
+  ASSERT_EQ(stored.count(), chunk_of(1).steps.count());
+  ASSERT_EQ(stored.chunks.size(), 8u);
+
   meta.v_max = 0.05;  // below some stored speeds: those steps are out of their domain
-  const std::string bad = path("bad.h5");
-  write_shard(bad, job, meta, two_threads());
-  PartialReader r(bad);
-  StackedSteps got;
-  EXPECT_THROW(r.read_steps(0, 128, got), DamagedFile);
-  EXPECT_EQ(got.count(), 0u);
-  EXPECT_TRUE(got.q.empty());
+  fs::create_directories(path("slow"));
+  const auto slow = write_chunk_files(path("slow"), job, meta);
+  {
+    PartialReader r(slow[0]);
+    StackedSteps got;
+    EXPECT_THROW(r.read_steps(0, 128, got), DamagedFile);
+    EXPECT_EQ(got.count(), 0u);
+    EXPECT_TRUE(got.q.empty());
+    EXPECT_THROW(r.read_stored_steps(0, 128, stored, two_threads()), DamagedFile);
+    EXPECT_EQ(stored.count(), 0u);
+  }
+
+  // One byte of a q chunk flipped (its checksum left), one supporting value 2 (checksum redone).
+  auto rewrite = [&](const std::string& file, const char* name, std::size_t byte, bool keep_checksum) {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t ds = H5Dopen2(f, (std::string("trajectories/") + name).c_str(), H5P_DEFAULT);
+    std::vector<hsize_t> offset(h5::shape(ds).size(), 0);
+    offset[0] = 3;
+    EncodedChunk c = read_encoded_chunk(ds, offset);
+    if (keep_checksum) {
+      c.bytes[byte] ^= 0x10;
+    } else {
+      std::vector<std::uint8_t> raw(c.bytes.begin(), c.bytes.end() - 4);
+      raw[byte] = 2;
+      ChunkCodec codec;
+      codec.element_size = 1;
+      codec.shuffle = false;
+      codec.compression = ChunkCompression::None;
+      c = encode_chunk(codec, raw);
+    }
+    write_encoded_chunk(ds, offset, c);
+    H5Dclose(ds);
+    H5Fclose(f);
+  };
+  rewrite(good[1], "q", 100, true);
+  rewrite(good[2], "supporting", 17, false);
+  for (const auto& [file, lo, words] : std::vector<std::tuple<std::string, std::uint64_t, std::string>>{
+           {good[1], 128, "Fletcher32"}, {good[2], 256, "not 0/1"}}) {
+    SCOPED_TRACE(file);
+    PartialReader r(file);
+    try {
+      r.read_stored_steps(lo, lo + 128, stored, two_threads());
+      ADD_FAILURE() << "not refused";
+    } catch (const DamagedFile& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(stored.count(), 0u);
+    StackedSteps got;
+    EXPECT_THROW(r.read_steps(lo, lo + 128, got), DamagedFile);  // HDF5's read refuses them too
+  }
 }
 
 }  // namespace
