@@ -23,6 +23,14 @@ EXAMPLE1_SPEED = 0.079
 sys.path.insert(0, SCRIPTS_DIR)
 
 
+def cheap_sweep(axes: str, output: str = "") -> str:
+    """A job of cheap designs (20-sample steps) over `axes` (the lines inside `axes = [ ... ]`),
+    with `output` (an [output] table's lines) after it."""
+    text = ("[gait]\ntau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)\n"
+            "[solver]\nsamples = 20\n[sweep]\naxes = [\n" + axes + "]\n")
+    return text + ("[output]\n" + output if output else "")
+
+
 def executable() -> str:
     exe = os.environ.get("PIPEWALKER_EXE")
     if exe:

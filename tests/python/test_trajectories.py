@@ -13,18 +13,9 @@ import numpy as np
 import pwtest
 import pipewalker_results as pr
 
-JOB = """[gait]
-tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
-[solver]
-samples = 20
-[sweep]
-axes = [
-  { key = "gait.s", from = 0.10, to = 0.40, step = 0.0075 },
+JOB = pwtest.cheap_sweep("""  { key = "gait.s", from = 0.10, to = 0.40, step = 0.0075 },
   { key = "gait.x2", from = -0.15, to = 0.15, step = 0.0075 },
-]
-[output]
-trajectories = "all"
-"""
+""", 'trajectories = "all"\n')
 ARRAYS = ("t", "q", "qdot", "qddot", "torque", "foot", "reaction", "supporting")
 
 

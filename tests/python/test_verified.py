@@ -19,21 +19,10 @@ import pwtest  # noqa: E402
 
 EXE = pwtest.executable()
 # About ten chunks of 2048 designs, a couple of seconds on two threads.
-JOB = """
-[gait]
-tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
-[solver]
-samples = 20
-[sweep]
-axes = [
-  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.004 },
+JOB = pwtest.cheap_sweep("""  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.004 },
   { key = "gait.s", from = 0.02, to = 0.40, step = 0.01 },
   { key = "gait.x2", from = -0.15, to = 0.15, step = 0.02 },
-]
-[output]
-trajectories = "best"
-best = 3
-"""
+""", 'trajectories = "best"\nbest = 3\n')
 TIMING = {"created_utc", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second", "threads"}
 
 

@@ -17,18 +17,10 @@ import pwtest  # noqa: E402
 
 EXE = pwtest.executable()
 PAPER = os.path.join(pwtest.SOURCE_DIR, "configs", "paper")
-JOB = """
-[gait]
-tau_ratio = 0.05   # 20 samples resolve the safety interval (solver.samples >= 1 / tau1)
-[solver]
-samples = 20
-[sweep]
-axes = [
-  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
+JOB = pwtest.cheap_sweep("""  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
   { key = "gait.s", from = 0.02, to = 0.40, step = 0.01 },
   { key = "gait.x2", from = -0.15, to = 0.15, step = 0.01 },
-]
-"""
+""")
 
 
 def run(*args):
