@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include "cli_support.hpp"  // pw_test::ScratchTest
 #include "h5_dump.hpp"
 #include "io/fingerprint.hpp"
 #include "io/hdf5_chunk_codec.hpp"
@@ -172,16 +173,9 @@ std::string layout_of(hid_t file, const std::string& name) {
   return out;
 }
 
-class PartialSteps : public ::testing::Test {
+class PartialSteps : public pw_test::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pw_partial_steps_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  PartialSteps() : ScratchTest("pw_partial_steps_") {}
 };
 
 TEST_F(PartialSteps, StepChunksCopiedAsStoredAreTheFileHdf5Writes) {
