@@ -18,6 +18,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/runs.hpp"
+#include "cli/shell.hpp"
 #include "cli/stop_signal.hpp"
 #include "io/job.hpp"
 #include "sweep/run.hpp"
@@ -85,9 +86,10 @@ void run(const SensitivityCliOptions& o) {
   if (s.interrupted) {
     std::fprintf(stderr,
                  "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
-                 "  continue with: pipewalker sensitivity %s --resume\n",
+                 "  continue with: %s\n",
                  static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
-                 chunk_directory(s.output).c_str(), o.job.c_str());
+                 chunk_directory(s.output).c_str(),
+                 resume_command("sensitivity", o.job, o.sets, o.output, o.shard, o.force).c_str());
     const int sig = stop_signal();
     set_exit_code(128 + (sig > 0 ? sig : SIGINT));
     return;
@@ -115,16 +117,18 @@ const CommandRegistration registration(35, "sensitivity", [](CLI::App& app) {
   auto o = std::make_shared<SensitivityCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sensitivity", "Which parameters matter for V, and how much: Sobol indices or Morris effects over [sensitivity]");
-  cmd->add_option("job", o->job, "Job file (TOML) with a [sensitivity] table")->required();
+  cmd->add_option("job", o->job, "Job file (TOML) with a [sensitivity] table")->required()->check(refuse_empty);
   cmd->add_option("-o,--output", o->output,
-                  "Output HDF5 file: samples, V and the indices (default: [output] file, else results/<job stem>.h5)");
+                  "Output HDF5 file: samples, V and the indices (default: [output] file, else results/<job stem>.h5)")
+      ->check(refuse_empty);
   cmd->add_flag("--json", o->json, "Print the indices as JSON");
   cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run of this job, reusing its finished chunks");
   cmd->add_flag("--force", o->force, "Overwrite an existing output / discard an interrupted run");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary on stderr");
   cmd->add_option("--shard", o->shard, "Compute only shard K of N (merge the shards with pipewalker merge)")
-      ->type_name("K/N");
+      ->type_name("K/N")
+      ->check(refuse_empty);
   cmd->add_option("--set", o->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");

@@ -26,16 +26,6 @@ struct SweepCliOptions {
 };
 
 
-// The command that continues this run, every word shell-quoted.
-std::string resume_command(const SweepCliOptions& o) {
-  std::string s = "pipewalker sweep " + shell_quote(o.job);
-  for (const auto& v : o.sets) s += " --set " + shell_quote(v);
-  if (!o.output.empty()) s += " -o " + shell_quote(o.output);
-  if (!o.shard.empty()) s += " --shard " + shell_quote(o.shard);
-  if (o.force) s += " --force";  // still needed to replace an existing output
-  return s + " --resume";
-}
-
 void run(const SweepCliOptions& o) {
   SweepOptions opt;
   opt.output = o.output;
@@ -53,7 +43,8 @@ void run(const SweepCliOptions& o) {
                  "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
                  "  continue with: %s\n",
                  static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
-                 chunk_directory(s.output).c_str(), resume_command(o).c_str());
+                 chunk_directory(s.output).c_str(),
+                 resume_command("sweep", o.job, o.sets, o.output, o.shard, o.force).c_str());
     const int sig = stop_signal();
     set_exit_code(128 + (sig > 0 ? sig : SIGINT));  // 130 for SIGINT, 143 for SIGTERM
     return;

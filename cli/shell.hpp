@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace pw::cli {
 
@@ -18,6 +19,19 @@ inline std::string shell_quote(std::string_view s) {
     else out += c;
   }
   return out + "'";
+}
+
+// The command that continues an interrupted `pipewalker COMMAND JOB ...` run as it was given:
+// every --set, -o and --shard, --force (still needed to replace an existing output), then
+// --resume; every word shell-quoted.
+inline std::string resume_command(std::string_view command, const std::string& job, const std::vector<std::string>& sets,
+                                  const std::string& output, const std::string& shard, bool force) {
+  std::string s = "pipewalker " + std::string(command) + " " + shell_quote(job);
+  for (const auto& v : sets) s += " --set " + shell_quote(v);
+  if (!output.empty()) s += " -o " + shell_quote(output);
+  if (!shard.empty()) s += " --shard " + shell_quote(shard);
+  if (force) s += " --force";
+  return s + " --resume";
 }
 
 // CLI11 check for options that must not be empty ("-o ''" is refused, not taken for the default).

@@ -44,6 +44,19 @@ seed = 3
 bootstrap = 10
 parameters = [ { key = "gait.s", lower = 0.06, upper = 0.48 } ]
 )";
+// A study of 65,536 x 5 = 327,680 cheap designs (many chunks; a second or more at -j 2).
+const std::string kLongStudy = R"([gait]
+tau_ratio = 0.05
+[solver]
+samples = 20
+[sensitivity]
+method = "sobol"
+n = 65536
+seed = 3
+bootstrap = 10
+parameters = [ { key = "robot.l2", lower = 0.13, upper = 0.25 }, { key = "gait.s", lower = 0.06, upper = 0.48 },
+               { key = "gait.x2", lower = -0.21, upper = 0.21 } ]
+)";
 
 const auto& q = pw_test::shell_quote;
 
@@ -76,6 +89,8 @@ class SafetyCli : public pw_test::ScratchTest {
     return false;
   }
 
+  void sigterm_then_hint(const std::string& command, const std::string& job_text);
+
   std::vector<std::string> mounts_;
 };
 
@@ -84,7 +99,8 @@ TEST_F(SafetyCli, EmptyOptionValuesAreRefused) {
   const std::string j = write("j.toml", kSmall);
   for (const std::string args : {"sweep j.toml -o ''", "sweep j.toml --shard ''", "sweep j.toml --shard '' -o x.h5",
                                  "simulate j.toml --speed 0.05 -o ''", "merge '' a.h5", "optimize j.toml -o ''",
-                                 "optimize j.toml --from '' -o x.h5", "speed ''"}) {
+                                 "optimize j.toml --from '' -o x.h5", "speed ''", "sensitivity j.toml -o ''",
+                                 "sensitivity j.toml --shard ''", "sensitivity ''"}) {
     const auto r = run(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("empty"), std::string::npos) << args << "\n" << r.err;
@@ -167,28 +183,35 @@ TEST_F(SafetyCli, ReadOnlyDirectoryIsRefusedWithTheReason) {
   }
 }
 
-// SIGTERM stops a sweep with 143 (SIGINT: 130); the hint's command, quoted, resumes it as is.
-TEST_F(SafetyCli, SigtermExits143AndTheHintRunsAsPrinted) {
-  const std::string j = write("my jobs/it's long.toml", kLong);
+// SIGTERM stops a run with 143 (SIGINT: 130); the hint's command, quoted, resumes it as is
+// (its -o, --set and the rest: run by a shell, it finishes that run's output).
+void SafetyCli::sigterm_then_hint(const std::string& command, const std::string& job_text) {
+  const std::string j = write("my jobs/it's long.toml", job_text);
   const std::string out = path("out dir/res $1.h5");
-  const pid_t pid = start({"sweep", j, "-o", out, "-j", "2", "--set", "solver.dv = 0.001"}, "run");
+  const pid_t pid = start({command, j, "-o", out, "-j", "2", "--set", "solver.dv = 0.001"}, "run");
   pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5");
   kill(pid, SIGTERM);
   const int code = wait_code(pid);
   const std::string err = slurp(path("run.err"));
-  if (code == 0) GTEST_SKIP() << "the sweep finished before SIGTERM";
+  if (code == 0) GTEST_SKIP() << "the run finished before SIGTERM";
   EXPECT_EQ(code, 143) << err;
   const auto at = err.find("continue with: ");
   ASSERT_NE(at, std::string::npos) << err;
   const std::string hint = err.substr(at + 15, err.find('\n', at) - at - 15);
   EXPECT_NE(hint.find(q(j)), std::string::npos) << hint;
-  // The printed command, run by a shell with this pipewalker first on PATH, finishes the sweep.
+  EXPECT_NE(hint.find("-o " + q(out)), std::string::npos) << hint;
+  // The printed command, run by a shell with this pipewalker first on PATH, finishes the run.
   const std::string bin = fs::path(kExe).parent_path().string();
   const int rc = std::system(("cd " + q(dir_.string()) + " && PATH=" + q(bin) + ":\"$PATH\" " + hint +
                               " -q -j 2 >/dev/null 2>" + q(path("resume.err")))
                                  .c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 0) << hint << "\n" << slurp(path("resume.err"));
   EXPECT_TRUE(fs::exists(out)) << hint;
+  EXPECT_FALSE(fs::exists(path("results"))) << hint << ": resumed into the default output instead";
 }
+
+TEST_F(SafetyCli, SigtermExits143AndTheHintRunsAsPrinted) { sigterm_then_hint("sweep", kLong); }
+
+TEST_F(SafetyCli, SensitivityHintResumesItsOwnOutput) { sigterm_then_hint("sensitivity", kLongStudy); }
 
 }  // namespace
