@@ -9,10 +9,10 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
+#include "cli/runs.hpp"
 #include "cli/stop_signal.hpp"
 #include "cli/shell.hpp"
 #include "io/job.hpp"
-#include "io/output_safety.hpp"
 #include "sweep/run.hpp"
 
 namespace pw::cli {
@@ -26,16 +26,6 @@ struct SweepCliOptions {
 };
 
 
-// The command that continues this run, every word shell-quoted.
-std::string resume_command(const SweepCliOptions& o) {
-  std::string s = "pipewalker sweep " + shell_quote(o.job);
-  for (const auto& v : o.sets) s += " --set " + shell_quote(v);
-  if (!o.output.empty()) s += " -o " + shell_quote(o.output);
-  if (!o.shard.empty()) s += " --shard " + shell_quote(o.shard);
-  if (o.force) s += " --force";  // still needed to replace an existing output
-  return s + " --resume";
-}
-
 void run(const SweepCliOptions& o) {
   SweepOptions opt;
   opt.output = o.output;
@@ -44,21 +34,17 @@ void run(const SweepCliOptions& o) {
   opt.force = o.force;
   opt.quiet = o.quiet;
   if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
-  opt.validate();
+  opt.validate();  // before reading the job
   const Job job = load_job(o.job, o.sets);
-  refuse_overrides_of_axes(job);
-  // The output, checked before any computing; partial files of dead runs for it removed.
-  const std::string out = o.output.empty() ? default_sweep_output(job, opt.shard_index, opt.shard_count) : o.output;
-  check_output_path(out, {{"job file", o.job}}, "output");
-  remove_stale_part_files(out);
   opt.stop = &install_stop_handlers();
-  const SweepSummary s = run_sweep(job, opt);
+  const SweepSummary s = sweep_job(job, opt);  // the output checked before any computing (as pw.sweep)
   if (s.interrupted) {
     std::fprintf(stderr,
                  "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
                  "  continue with: %s\n",
                  static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
-                 chunk_directory(s.output).c_str(), resume_command(o).c_str());
+                 chunk_directory(s.output).c_str(),
+                 resume_command("sweep", o.job, o.sets, o.output, o.shard, o.force).c_str());
     const int sig = stop_signal();
     set_exit_code(128 + (sig > 0 ? sig : SIGINT));  // 130 for SIGINT, 143 for SIGTERM
     return;

@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/parameters.hpp"
 #include "io/step_file.hpp"
@@ -319,6 +321,22 @@ Handle create_direct_dataset(hid_t loc, const std::string& name, hid_t type, con
   return d;
 }
 
+// A partial file's step arrays (PW_STEP_ARRAYS order) as stacked arrays: one design per chunk,
+// in the stored types (float64, uint8 for supporting).
+std::vector<StackedArray> partial_step_arrays(int n_samples) {
+  std::vector<StackedArray> v;
+#define PW_X(name, type, dims, units, long_name)                                                  \
+  {                                                                                              \
+    std::size_t n = 1;                                                                           \
+    for (auto d : step_array_shape(StepArrayInfo{#name, #type, dims, units, long_name}, n_samples)) \
+      n *= std::size_t(d);                                                                       \
+    v.push_back({#name, n, std::is_same_v<type, double> ? StackedType::F64 : StackedType::U8, 1}); \
+  }
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  return v;
+}
+
 class StepsWriter {
  public:
   // `grid`: the design set's shape, for grid_index (final files); empty for partial files.
@@ -444,6 +462,27 @@ class StepsWriter {
 
   void set_runner(EncodeRunner r) { runner_ = std::move(r); }
 
+  // A partial file's steps with their step arrays' chunks as another partial file stores them
+  // (verified by the reader): the chunks copied as they are (H5Dwrite_chunk), the rest written.
+  void append_stored(const StoredSteps& st) {
+    const StackedSteps& s = st.rows;
+    const hsize_t k = s.count();
+    if (k == 0) return;
+    if (chunker_ || !grid_.empty()) throw std::logic_error("stored step chunks are a partial file's");
+    if (next_ + k > K_) throw std::logic_error("more trajectories than announced");
+    if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
+    if (st.chunks.size() != arrays_.size()) throw std::logic_error("stored steps: one chunk list per step array");
+    for (std::size_t a = 0; a < arrays_.size(); ++a) {
+      if (st.chunks[a].size() != k) throw std::logic_error("stored steps: one chunk per step");
+      std::vector<hsize_t> offset(h5::shape(arrays_[a]).size(), 0);
+      for (hsize_t j = 0; j < k; ++j) {
+        offset[0] = next_ + j;  // one design per chunk
+        write_encoded_chunk(arrays_[a], offset, st.chunks[a][j]);
+      }
+    }
+    write_rows(s);
+  }
+
   // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows).
   void append_encoded(const EncodedSteps& e) {
     if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
@@ -475,9 +514,6 @@ class StepsWriter {
       next_ += k;
       return;
     }
-    std::vector<std::int64_t> design(s.design.begin(), s.design.end());
-    h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
-    h5::write_box<double>(speed_, {next_}, {k}, s.speed.data());
     std::size_t i = 0;
 #define PW_X(name, type, ...)                                                          \
   {                                                                                   \
@@ -489,6 +525,16 @@ class StepsWriter {
   }
     PW_STEP_ARRAYS(PW_X)
 #undef PW_X
+    write_rows(s);
+  }
+
+  // All of steps [next_, next_ + s.count()) but the step arrays: design, speed, design_values,
+  // derived_values, grid_index; then next_ moves past them.
+  void write_rows(const StackedSteps& s) {
+    const hsize_t k = s.count();
+    std::vector<std::int64_t> design(s.design.begin(), s.design.end());
+    h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
+    h5::write_box<double>(speed_, {next_}, {k}, s.speed.data());
     h5::write_box<double>(design_values_, {next_, 0}, {k, hsize_t(parameter_count())}, s.design_values.data());
     h5::write_box<double>(derived_values_, {next_, 0}, {k, hsize_t(kDerivedCount)}, s.derived_values.data());
     if (!grid_.empty()) {
@@ -543,8 +589,9 @@ class StepsWriter {
   std::vector<Handle> arrays_;
 };
 
-// Reads steps [i0, i0 + k) of a /trajectories group.
-void read_steps_rows(hid_t g, hsize_t i0, hsize_t k, int n_samples, StackedSteps& out) {
+// Reads steps [i0, i0 + k) of a /trajectories group (without `step_arrays`: all but the step
+// arrays).
+void read_steps_rows(hid_t g, hsize_t i0, hsize_t k, int n_samples, StackedSteps& out, bool step_arrays = true) {
   if (k == 0) return;
   if (out.count() == 0) out.n_samples = n_samples;
   std::vector<std::int64_t> design(k);
@@ -566,7 +613,8 @@ void read_steps_rows(hid_t g, hsize_t i0, hsize_t k, int n_samples, StackedSteps
     h5::read_box(hid_t(ds), start, shape, vec.data() + old);
   };
   grow(out.speed, "speed");
-#define PW_X(name, ...) grow(out.name, #name);
+#define PW_X(name, ...) \
+  if (step_arrays) grow(out.name, #name);
   PW_STEP_ARRAYS(PW_X)
 #undef PW_X
   grow(out.design_values, "design_values");
@@ -648,6 +696,8 @@ void PartialWriter::write_chunk(const ChunkResult& c) {
   if (I.encoded) {
     if (!c.encoded || I.chunks.size() != 1) throw std::logic_error("encoded steps: one chunk with its encoded steps");
     write_encoded_steps(I.file, final_trajectory_arrays(I.meta), *c.encoded);
+  } else if (I.steps && c.stored) {
+    I.steps->append_stored(*c.stored);
   } else if (I.steps) {
     I.steps->append(c.steps);
   }
@@ -828,17 +878,91 @@ void PartialReader::read_steps(std::uint64_t lo, std::uint64_t hi, StackedSteps&
   const auto b = std::lower_bound(d.begin(), d.end(), std::int64_t(lo));
   const auto e = std::lower_bound(d.begin(), d.end(), std::int64_t(hi));
   if (b == e) return;
-  StackedSteps got;
+  // Into `steps` itself when it is empty (a chunk at a time: its buffers are reused, nothing
+  // copied twice); else into a scratch set appended after it is verified.
+  const bool in_place = steps.count() == 0;
+  StackedSteps scratch;
+  StackedSteps& got = in_place ? steps : scratch;
+  try {
+    try {
+      Handle g = h5::open_group(I.file, "trajectories");
+      read_steps_rows(g, hsize_t(b - d.begin()), hsize_t(e - b), I.info.meta.n_samples, got);
+    } catch (const h5::H5Error& ex) {
+      throw DamagedFile(I.path, ex.what());
+    } catch (const std::runtime_error& ex) {
+      throw DamagedFile(I.path, ex.what());
+    }
+    if (auto why = check_steps(got, I.info.meta.n_designs, I.info.meta.v_max, true)) throw DamagedFile(I.path, *why);
+  } catch (...) {
+    if (in_place) steps.clear();  // nothing unverified handed over
+    throw;
+  }
+  if (!in_place)
+    for (std::size_t i = 0; i < got.count(); ++i) steps.append(got, i);
+}
+
+void PartialReader::read_stored_steps(std::uint64_t lo, std::uint64_t hi, StoredSteps& out, const EncodeRunner& runner) {
+  auto& I = *impl_;
+  if (I.info.encoded_steps) throw std::logic_error("read_stored_steps of a chunk file with encoded steps");
+  const std::vector<StackedArray> layout = partial_step_arrays(I.info.meta.n_samples);
+  out.rows.clear();
+  out.rows.n_samples = I.info.meta.n_samples;
+  out.chunks.assign(layout.size(), {});
+  const auto& d = I.step_design;
+  const auto b = std::lower_bound(d.begin(), d.end(), std::int64_t(lo));
+  const auto e = std::lower_bound(d.begin(), d.end(), std::int64_t(hi));
+  if (b == e) return;
+  const hsize_t i0 = hsize_t(b - d.begin()), k = hsize_t(e - b);
+  auto damaged = [&](const std::string& why) {
+    out.rows.clear();
+    out.chunks.assign(layout.size(), {});
+    return DamagedFile(I.path, why);
+  };
   try {
     Handle g = h5::open_group(I.file, "trajectories");
-    read_steps_rows(g, hsize_t(b - d.begin()), hsize_t(e - b), I.info.meta.n_samples, got);
+    read_steps_rows(g, i0, k, I.info.meta.n_samples, out.rows, false);
+    for (std::size_t a = 0; a < layout.size(); ++a) {
+      Handle ds = h5::open_dataset(g, layout[a].name);
+      std::vector<hsize_t> shape = h5::shape(ds), offset(shape.size(), 0);
+      hsize_t per = 1;
+      for (std::size_t r = 1; r < shape.size(); ++r) per *= shape[r];
+      if (shape.empty() || shape[0] < i0 + k || per != layout[a].row_values)
+        throw std::runtime_error("trajectory array " + layout[a].name + " has the wrong shape");
+      out.chunks[a].reserve(std::size_t(k));
+      for (hsize_t j = 0; j < k; ++j) {
+        offset[0] = i0 + j;
+        out.chunks[a].push_back(read_encoded_chunk(ds, offset));
+      }
+    }
   } catch (const h5::H5Error& ex) {
-    throw DamagedFile(I.path, ex.what());
+    throw damaged(ex.what());
   } catch (const std::runtime_error& ex) {
-    throw DamagedFile(I.path, ex.what());
+    throw damaged(ex.what());
   }
-  if (auto why = check_steps(got, I.info.meta.n_designs, I.info.meta.v_max, true)) throw DamagedFile(I.path, *why);
-  for (std::size_t i = 0; i < got.count(); ++i) steps.append(got, i);
+  if (auto why = check_step_rows(out.rows, I.info.meta.n_designs, I.info.meta.v_max, true)) throw damaged(*why);
+  // Every chunk: all filters applied, its size, its Fletcher32, supporting 0/1; on the workers.
+  std::mutex m;
+  std::string problem;
+  runner(std::size_t(k), [&](std::size_t j, ChunkScratch&) {
+    for (std::size_t a = 0; a < layout.size(); ++a) {
+      const EncodedChunk& c = out.chunks[a][j];
+      const std::size_t raw = layout[a].row_bytes();
+      std::string why;
+      if (c.filter_mask != 0 || c.bytes.size() != raw + 4)
+        why = "trajectory array " + layout[a].name + ": a stored chunk of the wrong size";
+      else if (!chunk_checksum_ok(c.bytes))
+        why = "trajectory array " + layout[a].name + ": a chunk fails its Fletcher32 checksum";
+      else if (layout[a].type == StackedType::U8 &&
+               std::any_of(c.bytes.begin(), c.bytes.begin() + std::ptrdiff_t(raw), [](std::uint8_t v) { return v > 1; }))
+        why = "trajectory " + layout[a].name + " is not 0/1";
+      if (!why.empty()) {
+        std::lock_guard<std::mutex> lock(m);
+        if (problem.empty()) problem = why + " (step " + std::to_string(i0 + j) + ")";
+        return;
+      }
+    }
+  });
+  if (!problem.empty()) throw damaged(problem);
 }
 
 std::uint64_t PartialReader::count_steps(std::uint64_t lo, std::uint64_t hi) const {
