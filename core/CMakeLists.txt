@@ -26,6 +26,9 @@ target_link_libraries(pipewalker_core PRIVATE pipewalker::warnings Eigen3::Eigen
 target_compile_definitions(pipewalker_core PUBLIC PIPEWALKER_VERSION="${PIPEWALKER_VERSION_STRING}")
 # Eigen's own assertions off in the core's inner loops; no -ffast-math anywhere.
 target_compile_definitions(pipewalker_core PRIVATE EIGEN_NO_DEBUG)
+# The exact speed limit's sample loops take square roots; without errno (which only a negative
+# argument would set) the compiler vectorises them. sqrt stays correctly rounded: same bits.
+set_source_files_properties(speed_limit.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(PIPEWALKER_NATIVE)
   target_compile_options(pipewalker_core PRIVATE -march=native -Wno-maybe-uninitialized)
 endif()

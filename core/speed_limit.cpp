@@ -2,7 +2,6 @@
 //
 //   kinematic_pass      foot laws (3.6), (3.10), (3.11) -> (1.5) -> rates -> (2.5), per law  [SoA]
 //   build_statics       per sample: S (4.7), Phi (4.9), nu (4.13), the nu-term of (4.22)    [SoA]
-//   build_joint_table   per pair and joint: the terms of (2.16), aligned to the samples       [SoA]
 //   speed_limit_bound   (5.5) in closed form: the first bound U on u = v/s
 //   screen_quarter      kappa 1/4: which samples can leave the envelope on [0, U]          [SoA]
 //   rest_violation      |M| <= Mc at u = 0
@@ -95,12 +94,23 @@ using detail::Entry;
 using detail::Interval;
 using detail::Run;
 using Mask = Eigen::Array<bool, Eigen::Dynamic, 1>;
-using detail::JointTable;
 using detail::LawTable;
+using detail::PairConstants;
+using detail::Segment;
 using detail::SampleStatics;
 using detail::SpeedScratch;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Plain loops over samples that the compiler vectorises: on x86-64 an AVX2 copy besides the
+// baseline one, picked at load time by the CPU (glibc ifunc). AVX2 without FMA rounds every
+// operation as SSE2 does, so results are bit for bit the same. Builds for the native
+// instruction set (PIPEWALKER_NATIVE) already have the wider vectors.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__AVX2__) && !defined(__clang__)
+#define PW_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define PW_SIMD_CLONES
+#endif
 constexpr double kq = 0.25;  // kappa1 = kappa2 = 1/4 (4.10), (4.12)
 
 SpeedResult infeasible(std::string why) {
@@ -129,19 +139,6 @@ inline double hyp(double a, double b) {
   if (m < 1e150) return std::sqrt(a * a + b * b);
   const double x = a / m, y = b / m;
   return m * std::sqrt(x * x + y * y);
-}
-
-// Pair k reads its law at sample n + N/2 (mod N) when shifted: two contiguous pieces.
-// f(law_begin, out_begin, length) for each piece.
-template <class F>
-void for_pieces(const detail::PairView& pv, int N, F&& f) {
-  if (!pv.shift) {
-    f(0, 0, N + 1);
-    return;
-  }
-  const int h = N / 2;
-  f(h, 0, N - h);   // n = 0 .. N-h-1  ->  n + h
-  f(0, N - h, h + 1);  // n = N-h .. N  ->  n + h - N
 }
 
 // ---- stage 1: the kinematic pass, one law at a time ------------------------------------------
@@ -305,181 +302,267 @@ void plane_runs(SpeedScratch& sc) {
     }
 }
 
+// Segments: the runs, split where shifted pairs wrap (n = N - N/2), so that over each one every
+// pair reads its law at n + offset[k].
+void make_segments(SpeedScratch& sc) {
+  const int N = sc.samples, h = N / 2, wrap = N - h;
+  bool shifted = false;
+  for (const detail::PairView& pv : sc.pairs) shifted = shifted || pv.shift;
+  sc.segments.clear();
+  auto push = [&](int a, int b, int plane) {
+    Segment g{a, b - a, plane, {}};
+    for (int k = 0; k < kPairs; ++k) g.offset[k] = !sc.pairs[k].shift ? 0 : a < wrap ? h : h - N;
+    sc.segments.push_back(g);
+  };
+  for (const Run& r : sc.runs) {
+    const int a = r.start, b = r.start + r.len;
+    if (shifted && a < wrap && wrap < b) {
+      push(a, wrap, r.plane);
+      push(wrap, b, r.plane);
+    } else {
+      push(a, b, r.plane);
+    }
+  }
+}
+
+// Law arrays by joint.
+inline const Array& dq_of(const LawTable& L, int j) { return j == 0 ? L.dq1 : L.dq2; }
+inline const Array& dMx_of(const LawTable& L, int j) { return j == 0 ? L.dMx1 : L.dMx2; }
+inline const Array& dMy_of(const LawTable& L, int j) { return j == 0 ? L.dMy1 : L.dMy2; }
+
+// Law sample that pair k reads at sample n.
+inline int law_index(const SpeedScratch& sc, int k, int n) {
+  if (!sc.pairs[k].shift) return n;
+  const int N = sc.samples, h = N / 2;
+  return n < N - h ? n + h : n + h - N;
+}
+
+// The kappa 1/4 screen's columns: bit 2k + j of fail_mask[n].
+constexpr int column_bit(int k, int j) { return 2 * k + j; }
+inline int failed_columns(const SpeedScratch& sc, int n) { return int(sc.fail_mask[n]); }
+
+inline double dq_at(const SpeedScratch& sc, int k, int j, int n) {
+  return dq_of(sc.laws[sc.pairs[k].law], j)[law_index(sc, k, n)];
+}
+
+// The terms of (2.16) of pair k, joint j at sample n (the scalar stages' view of the laws).
+struct JointAt {
+  double dq, inertial, arm_F, arm_N, grav_x, grav_y;
+};
+inline JointAt joint_at(const SpeedScratch& sc, int k, int j, int n) {
+  const LawTable& L = sc.laws[sc.pairs[k].law];
+  const int i = law_index(sc, k, n);
+  const PairConstants& g = sc.gravity[k];
+  return {dq_of(L, j)[i], L.inertial[j][i], L.arm_F[j][i], L.arm_N[j][i], -g.gx * dMx_of(L, j)[i],
+          -g.gy * dMy_of(L, j)[i]};
+}
+
 // ---- stage 2: per-sample statics (4.7)-(4.22) ------------------------------------------------
 
-// Copies law array `a` of pair k into `out`, aligned to the samples n.
-void aligned(const SpeedScratch& sc, int k, int N, const Array& a, Array& out) {
-  out.resize(N + 1);
-  for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) { std::copy_n(a.data() + l0, len, out.data() + o0); });
+// One segment of the statics, sample by sample: the law arrays each pair reads there [len each]
+// and the segment's plane. The scalar formulas' operation order, so the values are those of
+// core/reactions.
+struct StaticsSegment {
+  const double* Mx[kPairs];     // (2.5) of each pair's foot law
+  const double* Mx_dd[kPairs];  // its d2/dtheta2
+  const double *x_front, *x_rear;  // foot x of the plane's front and rear pairs [m]
+  double sin_alpha, cos_alpha;     // the plane's inclination
+};
+struct StaticsConstants {
+  double g, mass_term, a, b, P, cos_delta, f0;  // mass_term = 4 (m1 + m2) (a + b) of (4.7)
+};
+struct StaticsOut {
+  double *D2, *Phi[4], *N_offset[4], *E0[2];
+};
+
+// Returns the number of samples whose E0 is not finite (the caller recomputes them).
+PW_SIMD_CLONES double statics_segment(const StaticsSegment& in, const StaticsConstants& c, int len, const StaticsOut& out) {
+  const double *__restrict Mx0 = in.Mx[0], *__restrict Mx1 = in.Mx[1], *__restrict Mx2 = in.Mx[2], *__restrict Mx3 = in.Mx[3];
+  const double *__restrict Md0 = in.Mx_dd[0], *__restrict Md1 = in.Mx_dd[1], *__restrict Md2 = in.Mx_dd[2],
+               *__restrict Md3 = in.Mx_dd[3];
+  const double *__restrict xf = in.x_front, *__restrict xr = in.x_rear;
+  double *__restrict D2 = out.D2, *__restrict Phi0 = out.Phi[0], *__restrict Phi1 = out.Phi[1];
+  double *__restrict Phi2 = out.Phi[2], *__restrict Phi3 = out.Phi[3];
+  double *__restrict N0 = out.N_offset[0], *__restrict N1 = out.N_offset[1], *__restrict N2 = out.N_offset[2],
+         *__restrict N3 = out.N_offset[3];
+  double *__restrict E0f = out.E0[0], *__restrict E0r = out.E0[1];
+  const double sa = in.sin_alpha, ca = in.cos_alpha, a = c.a, b = c.b, P = c.P, cdl = c.cos_delta, f0f0 = c.f0 * c.f0;
+  const double grav = c.g, mass_term = c.mass_term;
+  double nonfinite = 0.0;
+#pragma GCC ivdep
+  for (int i = 0; i < len; ++i) {
+    const double sum_Mx = 2.0 * Mx0[i] + 2.0 * Mx1[i] + 2.0 * Mx2[i] + 2.0 * Mx3[i];
+    D2[i] = 2.0 * Md0[i] + 2.0 * Md1[i] + 2.0 * Md2[i] + 2.0 * Md3[i];
+    const double Sv = grav * (sum_Mx + mass_term);  // (4.7)
+    const double num_r = Sv - P * (xr[i] + b);       // S - P (x_rear + b)
+    const double num_f = Sv - P * (xf[i] + a);       // S - P (x_front + a)
+    const double gap = xf[i] - xr[i] + a - b;
+    const double rgap = xr[i] - xf[i] + b - a;
+    // (4.9)
+    const double phi_f = num_r * cdl * sa / (2.0 * rgap), phi_r = num_f * cdl * sa / (2.0 * gap);
+    Phi0[i] = phi_f;
+    Phi1[i] = -phi_f;
+    Phi2[i] = phi_r;
+    Phi3[i] = -phi_r;
+    // (4.13) and the nu-term of (4.22): |X|/2 (1 + (-1)^(i-1) sign X), X = nu P cos(delta)
+    // cos(alpha); for legs 1, 3 (5, 7) it is max(X, 0), for legs 2, 4 (6, 8) max(-X, 0).
+    const double Xf = num_r / (P * gap) * P * cdl * ca, Xr = num_f / (P * rgap) * P * cdl * ca;
+    N0[i] = Xf > 0.0 ? Xf : 0.0;
+    N1[i] = -Xf > 0.0 ? -Xf : 0.0;
+    N2[i] = Xr > 0.0 ? Xr : 0.0;
+    N3[i] = -Xr > 0.0 ? -Xr : 0.0;
+    // kappa 1/4: F = (Q0 + D2 u^2)/4 per pair, N = E(u)/mu + offset, E = sqrt(Phi^2 + F^2).
+    const double ef = std::sqrt(phi_f * phi_f + f0f0), er = std::sqrt(phi_r * phi_r + f0f0);
+    E0f[i] = ef;
+    E0r[i] = er;
+    nonfinite += (std::abs(ef) <= std::numeric_limits<double>::max() ? 0.0 : 1.0) +
+                 (std::abs(er) <= std::numeric_limits<double>::max() ? 0.0 : 1.0);
+  }
+  return nonfinite;
 }
 
 void build_statics(const Model& mo, SpeedScratch& sc) {
   const Design& d = mo.design;
-  const int N = sc.samples, S = N + 1;
+  const int S = sc.samples + 1;
   SampleStatics& st = sc.statics;
-  Array& sum_Mx = sc.tmp[0];
-  Array& xf = sc.tmp[1];  // x of the front pair's foot in the supporting plane
-  Array& xr = sc.tmp[2];
-  Array& t = sc.tmp[3];
-  sum_Mx.setZero(S);
-  st.D2.setZero(S);
-  for (int k = 0; k < kPairs; ++k) {
-    const LawTable& L = sc.laws[sc.pairs[k].law];
-    for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) {
-      sum_Mx.segment(o0, len) += 2.0 * L.Mx.segment(l0, len);  // both legs of a pair: same x-moment (3.2)
-      st.D2.segment(o0, len) += 2.0 * L.Mx_dd.segment(l0, len);
-    });
+  // The supporting plane per sample (pair (1,2) is never shifted), its runs and segments.
+  st.plane = (!sc.laws[sc.pairs[0].law].supporting).cast<int>();
+  plane_runs(sc);
+  make_segments(sc);
+  for (int k = 0; k < kPairs; ++k) sc.gravity[k] = {mo.g_leg[leg_of(k, 0)][0], mo.g_leg[leg_of(k, 0)][1]};
+  st.D2.resize(S);
+  for (int i = 0; i < 4; ++i) {
+    st.Phi[i].resize(S);
+    st.N_offset[i].resize(S);
   }
-  // The supporting plane per sample (pair (1,2) is never shifted), its runs, and per run the
-  // current foot x of the plane's front and rear pairs.
-  {
-    const LawTable& L0 = sc.laws[sc.pairs[0].law];
-    st.plane.resize(S);
-    for (int n = 0; n < S; ++n) st.plane[n] = L0.supporting[n] ? 0 : 1;
-    plane_runs(sc);
-  }
-  const double a = d.a, b = d.b, P = mo.P, cdl = mo.cos_delta;
-  Array& Sv = sc.tmp[4];
-  Array& sa = sc.tmp[5];
-  Array& ca = sc.tmp[6];
-  Array& num_r = sc.tmp[7];  // S - P (x_rear + b)
-  Array& num_f = sc.tmp[8];  // S - P (x_front + a)
-  Array& gap = sc.tmp[9];    // x_front - x_rear + a - b
-  xf.resize(S);
-  xr.resize(S);
-  sa.resize(S);
-  ca.resize(S);
-  for (int pl = 0; pl < 2; ++pl) {
-    const bool used = std::any_of(sc.runs.begin(), sc.runs.end(), [&](const Run& r) { return r.plane == pl; });
-    if (!used) continue;
-    aligned(sc, front_pair(pl), N, sc.laws[sc.pairs[front_pair(pl)].law].x, t);
-    for (const Run& r : sc.runs)
-      if (r.plane == pl) xf.segment(r.start, r.len) = t.segment(r.start, r.len);
-    aligned(sc, rear_pair(pl), N, sc.laws[sc.pairs[rear_pair(pl)].law].x, t);
-    for (const Run& r : sc.runs)
-      if (r.plane == pl) {
-        xr.segment(r.start, r.len) = t.segment(r.start, r.len);
-        sa.segment(r.start, r.len).setConstant(mo.sin_alpha_plane[pl]);
-        ca.segment(r.start, r.len).setConstant(mo.cos_alpha_plane[pl]);
-      }
-  }
-  Sv = d.g * (sum_Mx + 4.0 * (d.m1 + d.m2) * (a + b));  // (4.7)
-  num_r = Sv - P * (xr + b);
-  num_f = Sv - P * (xf + a);
-  gap = xf - xr + a - b;
-  // (4.9)
-  st.Phi[0] = num_r * cdl * sa / (2.0 * (xr - xf + b - a));
-  st.Phi[1] = -st.Phi[0];
-  st.Phi[2] = num_f * cdl * sa / (2.0 * gap);
-  st.Phi[3] = -st.Phi[2];
-  // (4.13) and the nu-term of (4.22): |X|/2 (1 + (-1)^(i-1) sign X), X = nu P cos(delta) cos(alpha);
-  // for legs 1, 3 (5, 7) it is max(X, 0), for legs 2, 4 (6, 8) max(-X, 0).
-  for (int side = 0; side < 2; ++side) {
-    Array& X = sc.tmp[10];
-    if (side == 0) X = num_r / (P * gap) * P * cdl * ca;
-    else X = num_f / (P * (xr - xf + b - a)) * P * cdl * ca;
-    st.N_offset[2 * side] = X.max(0.0);
-    st.N_offset[2 * side + 1] = (-X).max(0.0);
-  }
-  // kappa 1/4: F = (Q0 + D2 u^2)/4 per pair, N = E(u)/mu + offset, E = sqrt(Phi^2 + F^2).
+  st.E0[0].resize(S);
+  st.E0[1].resize(S);
   const double f0 = kq * mo.P * mo.sin_delta;
-  for (int side = 0; side < 2; ++side) {
-    const Array& phi = st.Phi[2 * side];
-    st.E0[side] = (phi * phi + f0 * f0).sqrt();
-    for (int n = 0; n < S; ++n)
-      if (!std::isfinite(st.E0[side][n])) st.E0[side][n] = hyp(phi[n], f0);
-  }
-}
-
-// ---- stage 3: the coefficient table per pair and joint --------------------------------------
-
-// The terms of (2.16) per pair and joint, aligned to the samples n; then, for kappa 1/4, a
-// vector screen at the current bound U: per sample, whether some joint of some pair could leave
-// its envelope on [0, U]. With kappa1 = 1/4, |E(u) - E(0)| <= |D2| u^2 / 4 (E is 1-Lipschitz in
-// F), so the torque stays within M(0) - Klo u^2 .. M(0) + Kup u^2, Kup = B + |C| |D2|/4,
-// Klo = -B + |C| |D2|/4; both legs of a pair share B, C, dq and E, only A differs.
-void build_joint_table(const Model& mo, SpeedScratch& sc) {
-  const int N = sc.samples, S = N + 1;
-  for (int k = 0; k < kPairs; ++k) {
-    const LawTable& L = sc.laws[sc.pairs[k].law];
-    // Gravity: the partner leg's frame mirrors y (G2 = diag(1, -1, -1), ...), (1.1).
-    const double gx = mo.g_leg[leg_of(k, 0)][0], gy = mo.g_leg[leg_of(k, 0)][1];
-    for (int j = 0; j < 2; ++j) {
-      JointTable& J = sc.joints[k][j];
-      const Array& dMx = j == 0 ? L.dMx1 : L.dMx2;
-      const Array& dMy = j == 0 ? L.dMy1 : L.dMy2;
-      const Array& dq = j == 0 ? L.dq1 : L.dq2;
-      const Array* src[4] = {&dq, &L.inertial[j], &L.arm_F[j], &L.arm_N[j]};
-      JointTable::View* dst[4] = {&J.dq, &J.inertial, &J.arm_F, &J.arm_N};
-      for (int f = 0; f < 4; ++f) {
-        const double* data = src[f]->data();
-        if (sc.pairs[k].shift) {
-          aligned(sc, k, N, *src[f], J.own[f]);
-          data = J.own[f].data();
-        }
-        new (dst[f]) JointTable::View(data, S);  // re-seat the view (Eigen's documented idiom)
-      }
-      J.grav_x.resize(S);
-      J.grav_y.resize(S);
-      for_pieces(sc.pairs[k], N, [&](int l0, int o0, int len) {
-        J.grav_x.segment(o0, len) = -gx * dMx.segment(l0, len);
-        J.grav_y.segment(o0, len) = -gy * dMy.segment(l0, len);
-      });
+  const StaticsConstants c{d.g, 4.0 * (d.m1 + d.m2) * (d.a + d.b), d.a, d.b, mo.P, mo.cos_delta, f0};
+  double nonfinite = 0.0;
+  for (const Segment& g : sc.segments) {
+    const int a = g.start;
+    StaticsSegment in{};
+    for (int k = 0; k < kPairs; ++k) {
+      const LawTable& L = sc.laws[sc.pairs[k].law];
+      in.Mx[k] = L.Mx.data() + a + g.offset[k];
+      in.Mx_dd[k] = L.Mx_dd.data() + a + g.offset[k];
     }
+    const int kf = front_pair(g.plane), kr = rear_pair(g.plane);
+    in.x_front = sc.laws[sc.pairs[kf].law].x.data() + a + g.offset[kf];
+    in.x_rear = sc.laws[sc.pairs[kr].law].x.data() + a + g.offset[kr];
+    in.sin_alpha = mo.sin_alpha_plane[g.plane];
+    in.cos_alpha = mo.cos_alpha_plane[g.plane];
+    const StaticsOut out{st.D2.data() + a,
+                         {st.Phi[0].data() + a, st.Phi[1].data() + a, st.Phi[2].data() + a, st.Phi[3].data() + a},
+                         {st.N_offset[0].data() + a, st.N_offset[1].data() + a, st.N_offset[2].data() + a,
+                          st.N_offset[3].data() + a},
+                         {st.E0[0].data() + a, st.E0[1].data() + a}};
+    nonfinite += statics_segment(in, c, g.len, out);
+  }
+  if (nonfinite > 0.0)  // overflow in Phi^2: the scaled hypotenuse
+    for (int side = 0; side < 2; ++side)
+      for (int n = 0; n < S; ++n)
+        if (!std::isfinite(st.E0[side][n])) st.E0[side][n] = hyp(st.Phi[2 * side][n], f0);
+}
+
+// ---- stage 3: the kappa 1/4 screen -----------------------------------------------------------
+
+// The terms of (2.16) per pair and joint are read from the laws in place, segment by segment;
+// for kappa 1/4, a vector screen at the current bound U tells per sample whether some joint of
+// some pair could leave its envelope on [0, U]. With kappa1 = 1/4, |E(u) - E(0)| <= |D2| u^2 / 4
+// (E is 1-Lipschitz in F), so the torque stays within M(0) - Klo u^2 .. M(0) + Kup u^2,
+// Kup = B + |C| |D2|/4, Klo = -B + |C| |D2|/4; both legs of a pair share B, C, dq and E, only A
+// differs.
+// One (pair, joint) column of the screen over a segment: the law's arrays at the pair's offset
+// [len each], its gravity, and its drive's envelope at U.
+struct ScreenColumn {
+  const double *dq, *dMx, *dMy, *inertial, *arm_F, *arm_N;
+  double gx, gy;
+  double M0, slope, Mcb;  // stall torque, motor line slope at U (per |dq|), min(Mc, Mb)
+};
+
+// The kappa 1/4 reaction terms of one side of the supporting plane, per sample [len each]:
+// cEN = E0/mu + the mean nu-term of the side's two legs, ND = half their difference; and
+// kD2 = D2/4, gN = |D2|/(4 mu) for both sides.
+struct ScreenSide {
+  const double *cEN, *ND, *kD2, *gN;
+};
+
+// Adds `bit` to fail[i] where column c may leave its envelope on [0, U] (W = U^2): its torque
+// bounds M(0) + Kup u^2 above and M(0) - Klo u^2 below against min(Mc, Mb, motor line at U);
+// a NaN fails. Compiled twice (AVX2 and the build's baseline, chosen when
+// the program loads): without FMA both give the same bits, so the flags never depend on the CPU.
+template <bool kLoaded>
+PW_SIMD_CLONES void screen_column(const ScreenColumn& c, const ScreenSide& s, int len, double W, double c1, double bit,
+                                  double* __restrict fail) {
+  const double *__restrict dq = c.dq, *__restrict dMx = c.dMx, *__restrict dMy = c.dMy;
+  const double *__restrict inertial = c.inertial, *__restrict arm_F = c.arm_F, *__restrict arm_N = c.arm_N;
+  const double *__restrict cEN = s.cEN, *__restrict ND = s.ND, *__restrict kD2 = s.kD2, *__restrict gN = s.gN;
+  const double gx = c.gx, gy = c.gy, M0 = c.M0, slope = c.slope, Mcb = c.Mcb;
+  for (int i = 0; i < len; ++i) {
+    const double bound = std::min(M0 - slope * std::abs(dq[i]), Mcb);
+    const double grav_x = -gx * dMx[i], grav_y = -gy * dMy[i];
+    double up, down;  // largest torque above and below
+    if constexpr (kLoaded) {
+      const double mid = grav_x + arm_F[i] * c1 + arm_N[i] * cEN[i];
+      const double hd = std::abs(grav_y + arm_N[i] * ND[i]);
+      const double B = inertial[i] + arm_F[i] * kD2[i];
+      const double g = std::abs(arm_N[i]) * gN[i];
+      up = mid + hd + std::max(B + g, 0.0) * W;
+      down = hd - mid + std::max(g - B, 0.0) * W;
+    } else {
+      const double hd = std::abs(grav_y);
+      up = grav_x + hd + std::max(inertial[i], 0.0) * W;
+      down = hd - grav_x - std::min(inertial[i], 0.0) * W;
+    }
+    const bool clear = (bound - up > 0.0) & (bound - down > 0.0);
+    fail[i] += clear ? 0.0 : bit;
   }
 }
 
-// Samples (flag 1) where some entry may break on [0, U], kappa 1/4: the smallest margin of
-// the bounds above against min(Mc, Mb, motor line at U) over the sample's entries.
+// Which columns (pair, joint) may break on [0, U] at which samples, kappa 1/4: per sample the
+// bits 2k + j of fail_mask, and the list of samples with any. Per segment, the side terms once,
+// then each column over the segment's samples.
 void screen_quarter(const Model& mo, SpeedScratch& sc, double U) {
   const SampleStatics& st = sc.statics;
   const int S = sc.samples + 1;
   const double W = U * U, c1 = kq * mo.P * mo.sin_delta, inv_mu = 1.0 / mo.design.mu;
-  Array& margin = sc.tmp[0];
-  Array& kD2 = sc.tmp[1];   // D2 / 4
-  Array& gN = sc.tmp[2];    // |D2| / (4 mu)
-  Array* cE = &sc.tmp[3];   // [2] E0 / mu per side
-  Array* NS = &sc.tmp[5];   // [2] mean nu-term of the side's two legs
-  Array* ND = &sc.tmp[7];   // [2] half their difference
-  margin.setConstant(S, kInf);
+  Array& fail = sc.fail_mask;
+  Array& kD2 = sc.tmp[1];  // D2 / 4
+  Array& gN = sc.tmp[2];   // |D2| / (4 mu)
+  Array* cEN = &sc.tmp[3];  // [2] per side
+  Array* ND = &sc.tmp[5];   // [2]
+  fail.setZero(S);
   kD2 = kq * st.D2;
   gN = (inv_mu * kq) * st.D2.abs();
   for (int side = 0; side < 2; ++side) {
-    cE[side] = inv_mu * st.E0[side];
-    NS[side] = 0.5 * (st.N_offset[2 * side] + st.N_offset[2 * side + 1]);
+    cEN[side] = inv_mu * st.E0[side] + 0.5 * (st.N_offset[2 * side] + st.N_offset[2 * side + 1]);
     ND[side] = 0.5 * (st.N_offset[2 * side] - st.N_offset[2 * side + 1]);
   }
-  for (int k = 0; k < kPairs; ++k) {
-    const int side = int(side_of_pair(k));
-    for (int j = 0; j < 2; ++j) {
-      const JointTable& J = sc.joints[k][j];
-      const DriveLimits& dl = drive_of(mo, j);
-      const double Mcb = std::min(dl.current_torque, dl.braking_torque);
-      const double slope = dl.stall_torque / dl.max_speed * U;
-      for (const Run& r : sc.runs) {
-        const int a = r.start, len = r.len;
-        const auto bound = (dl.stall_torque - slope * J.dq.segment(a, len).abs()).min(Mcb);
-        const auto arm_N = J.arm_N.segment(a, len);
-        if (plane_of_pair(k) == r.plane) {
-          const auto mid = J.grav_x.segment(a, len) + J.arm_F.segment(a, len) * c1 +
-                           arm_N * (cE[side].segment(a, len) + NS[side].segment(a, len));
-          const auto hd = (J.grav_y.segment(a, len) + arm_N * ND[side].segment(a, len)).abs();
-          const auto B = J.inertial.segment(a, len) + J.arm_F.segment(a, len) * kD2.segment(a, len);
-          const auto g = arm_N.abs() * gN.segment(a, len);
-          margin.segment(a, len) = margin.segment(a, len)
-                                       .min(bound - (mid + hd + (B + g).max(0.0) * W))
-                                       .min(bound + (mid - hd - (g - B).max(0.0) * W));
-        } else {
-          const auto hd = J.grav_y.segment(a, len).abs();
-          const auto B = J.inertial.segment(a, len);
-          margin.segment(a, len) = margin.segment(a, len)
-                                       .min(bound - (J.grav_x.segment(a, len) + hd + B.max(0.0) * W))
-                                       .min(bound + (J.grav_x.segment(a, len) - hd + B.min(0.0) * W));
-        }
+  for (const Segment& sg : sc.segments) {
+    const int a = sg.start, len = sg.len;
+    for (int k = 0; k < kPairs; ++k) {
+      const int side = int(side_of_pair(k));
+      const LawTable& L = sc.laws[sc.pairs[k].law];
+      const int o = a + sg.offset[k];
+      const ScreenSide terms{cEN[side].data() + a, ND[side].data() + a, kD2.data() + a, gN.data() + a};
+      for (int j = 0; j < 2; ++j) {
+        const DriveLimits& dl = drive_of(mo, j);
+        const ScreenColumn col{dq_of(L, j).data() + o, dMx_of(L, j).data() + o, dMy_of(L, j).data() + o,
+                               L.inertial[j].data() + o, L.arm_F[j].data() + o, L.arm_N[j].data() + o,
+                               sc.gravity[k].gx, sc.gravity[k].gy,
+                               dl.stall_torque, dl.stall_torque / dl.max_speed * U,
+                               std::min(dl.current_torque, dl.braking_torque)};
+        const double bit = double(1 << column_bit(k, j));
+        if (plane_of_pair(k) == sg.plane) screen_column<true>(col, terms, len, W, c1, bit, fail.data() + a);
+        else screen_column<false>(col, terms, len, W, c1, bit, fail.data() + a);
       }
     }
   }
-  sc.flag = (margin > 0.0).select(Array::Zero(S), Array::Ones(S));  // NaN: flagged
+  sc.flagged.clear();
+  for (int n = 0; n < S; ++n)
+    if (fail[n] != 0.0) sc.flagged.push_back(n);
 }
 
 // E(u) = sqrt(phi^2 + (f0 + f1 u^2)^2): the kappa-1/4 reaction term of one side at sample n.
@@ -647,15 +730,28 @@ void speed_limit_bound(const Model& mo, const SpeedScratch& sc, Candidate& best)
   for (int j = 0; j < 2; ++j) {
     double dq_max = 0.0;
     int n_max = -1, k_max = -1;
-    for (int k = 0; k < kPairs; ++k) {
-      Eigen::Index i;
-      const double m = sc.joints[k][j].dq.abs().maxCoeff(&i);
-      if (m > dq_max || (m == dq_max && m > 0.0 && (i < n_max || (i == n_max && k < k_max)))) {
-        dq_max = m;
-        n_max = int(i);
-        k_max = k;
+    // The largest |dq| (a vector reduction per law: the pairs read every law sample, as
+    // law[N] = law[0]), then its first sample, and the first pair there.
+    for (int l = 0; l < sc.n_laws; ++l) dq_max = std::max(dq_max, dq_of(sc.laws[l], j).abs().maxCoeff());
+    if (dq_max > 0.0)
+      for (int l = 0; l < sc.n_laws; ++l) {
+        const double* dq = dq_of(sc.laws[l], j).data();
+        for (int i = 0; i <= N; ++i) {
+          if (std::abs(dq[i]) != dq_max) continue;
+          for (int k = 0; k < kPairs; ++k) {
+            if (sc.pairs[k].law != l) continue;
+            int n = i;  // the first sample at which pair k reads law sample i
+            if (sc.pairs[k].shift) {
+              if (i == N) continue;  // not read (law[N] = law[0])
+              n = i >= N / 2 ? i - N / 2 : i + (N - N / 2);
+            }
+            if (n_max < 0 || n < n_max || (n == n_max && k < k_max)) {
+              n_max = n;
+              k_max = k;
+            }
+          }
+        }
       }
-    }
     if (n_max >= 0)
       take(best, drive_of(mo, j).max_speed / dq_max, j - 2, n_max, leg_of(k_max, 0), j, LimitCondition::SpeedLimit, N);
   }
@@ -693,12 +789,12 @@ struct QuarterCoefficients {
   double A, B, C;
 };
 inline QuarterCoefficients quarter_coefficients(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l) {
-  const JointTable& J = sc.joints[k][j];
-  const double grav = J.grav_x[n] + (l == 0 ? J.grav_y[n] : -J.grav_y[n]);
-  if (sc.statics.plane[n] != plane_of_pair(k)) return {grav, J.inertial[n], 0.0};
+  const JointAt J = joint_at(sc, k, j, n);
+  const double grav = J.grav_x + (l == 0 ? J.grav_y : -J.grav_y);
+  if (sc.statics.plane[n] != plane_of_pair(k)) return {grav, J.inertial, 0.0};
   const double Q0 = mo.P * mo.sin_delta;
-  return {grav + J.arm_F[n] * kq * Q0 + J.arm_N[n] * sc.statics.N_offset[support_place(k, l)][n],
-          J.inertial[n] + J.arm_F[n] * kq * sc.statics.D2[n], J.arm_N[n] / mo.design.mu};
+  return {grav + J.arm_F * kq * Q0 + J.arm_N * sc.statics.N_offset[support_place(k, l)][n],
+          J.inertial + J.arm_F * kq * sc.statics.D2[n], J.arm_N / mo.design.mu};
 }
 
 inline double torque_quarter(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l, double u) {
@@ -710,11 +806,11 @@ inline double torque_quarter(const Model& mo, const SpeedScratch& sc, int n, int
 
 // Torque of leg l of pair k, joint j at sample n for given minmax forces.
 inline double torque_minmax(const SpeedScratch& sc, int n, int k, int j, int l, double u, const PlaceForces& f) {
-  const JointTable& J = sc.joints[k][j];
-  double M = J.inertial[n] * u * u + (J.grav_x[n] + (l == 0 ? J.grav_y[n] : -J.grav_y[n]));
+  const JointAt J = joint_at(sc, k, j, n);
+  double M = J.inertial * u * u + (J.grav_x + (l == 0 ? J.grav_y : -J.grav_y));
   if (sc.statics.plane[n] == plane_of_pair(k)) {
     const int p = support_place(k, l);
-    M += J.arm_F[n] * f.F[p] + J.arm_N[n] * f.N[p];
+    M += J.arm_F * f.F[p] + J.arm_N * f.N[p];
   }
   return M;
 }
@@ -730,18 +826,29 @@ void torques_at(const Model& mo, const SpeedScratch& sc, int n, double u, bool q
 }
 
 // At rest (u = 0, q' = 0) the envelope is |M| <= Mc: the first violation, if any. `flagged`:
-// only samples the screen flagged can break (kappa 1/4, screen at any U >= 0).
+// only the columns the kappa 1/4 screen failed can break (its bounds hold at u = 0 too).
 std::optional<BindingLimit> rest_violation(const Model& mo, const SpeedScratch& sc, bool quarter, bool flagged) {
   const int N = sc.samples;
-  double M[kLegs][2];
-  for (int n = 0; n <= N; ++n) {
-    if (flagged && sc.flag[n] == 0.0) continue;
-    torques_at(mo, sc, n, 0.0, quarter, M);
+  auto at = [&](int n, int columns) -> std::optional<BindingLimit> {
+    PlaceForces f{};
+    if (!quarter) f = minmax_forces(mo, sc.statics, n, 0.0);
     for (int k = 0; k < kPairs; ++k)
-      for (int j = 0; j < 2; ++j)
-        for (int l = 0; l < 2; ++l)
-          if (!(std::abs(M[leg_of(k, l)][j]) <= drive_of(mo, j).current_torque))
+      for (int j = 0; j < 2; ++j) {
+        if (!(columns >> column_bit(k, j) & 1)) continue;
+        for (int l = 0; l < 2; ++l) {
+          const double M = quarter ? torque_quarter(mo, sc, n, k, j, l, 0.0) : torque_minmax(sc, n, k, j, l, 0.0, f);
+          if (!(std::abs(M) <= drive_of(mo, j).current_torque))
             return BindingLimit{leg_of(k, l), j, LimitCondition::CurrentLimit, n, double(n) / double(N)};
+        }
+      }
+    return std::nullopt;
+  };
+  if (flagged) {
+    for (const int n : sc.flagged)
+      if (auto r = at(n, failed_columns(sc, n))) return r;
+  } else {
+    for (int n = 0; n <= N; ++n)
+      if (auto r = at(n, ~0)) return r;
   }
   return std::nullopt;
 }
@@ -756,16 +863,16 @@ Candidate solve_quarter(const Model& mo, SpeedScratch& sc, Candidate best) {
   const int N = sc.samples;
   const SampleStatics& st = sc.statics;
   sc.entries.clear();
-  for (int n = 0; n <= N; ++n) {
-    if (sc.flag[n] == 0.0) continue;
+  for (const int n : sc.flagged) {
     const double kD = kq * std::abs(st.D2[n]);
+    const int columns = failed_columns(sc, n);
     for (int k = 0; k < kPairs; ++k) {
       const double E0 = st.E0[int(side_of_pair(k))][n];
       for (int j = 0; j < 2; ++j)
-        for (int l = 0; l < 2; ++l) {
+        for (int l = 0; l < 2 && (columns >> column_bit(k, j) & 1); ++l) {
           const QuarterCoefficients c = quarter_coefficients(mo, sc, n, k, j, l);
           const double growth = std::abs(c.C) * kD;
-          const double lb = entry_bound(drive_of(mo, j), sc.joints[k][j].dq[n], c.A + c.C * E0, c.B + growth, growth - c.B);
+          const double lb = entry_bound(drive_of(mo, j), dq_at(sc, k, j, n), c.A + c.C * E0, c.B + growth, growth - c.B);
           if (lb < best.u) sc.entries.push_back({lb, n, k, j, l});
         }
     }
@@ -776,7 +883,7 @@ Candidate solve_quarter(const Model& mo, SpeedScratch& sc, Candidate best) {
     if (!(e.lb < best.u)) break;
     const QuarterCoefficients c = quarter_coefficients(mo, sc, e.n, e.k, e.j, e.l);
     const Reaction r = c.C != 0.0 ? reaction_of(mo, st, e.n, int(side_of_pair(e.k))) : Reaction{};
-    const int nc = joint_conditions(drive_of(mo, e.j), c.A, c.B, c.C, sc.joints[e.k][e.j].dq[e.n], r, conds);
+    const int nc = joint_conditions(drive_of(mo, e.j), c.A, c.B, c.C, dq_at(sc, e.k, e.j, e.n), r, conds);
     for (int m = 0; m < nc; ++m)
       take(best, first_violation(conds[m], best.u), entry_key(e.n, e.k, e.j, e.l, m), e.n, leg_of(e.k, e.l), e.j,
            conds[m].kind, N);
@@ -812,12 +919,12 @@ Candidate solve_minmax(const Model& mo, SpeedScratch& sc, Candidate best) {
     double lb_min = kInf;
     for (int k = 0; k < kPairs; ++k)
       for (int j = 0; j < 2; ++j) {
-        const JointTable& J = sc.joints[k][j];
+        const JointAt J = joint_at(sc, k, j, n);
         const bool loaded = st.plane[n] == plane_of_pair(k);
-        const double K = std::abs(J.inertial[n]) + (loaded ? (std::abs(J.arm_F[n]) + std::abs(J.arm_N[n]) * inv_mu) * hD : 0.0);
+        const double K = std::abs(J.inertial) + (loaded ? (std::abs(J.arm_F) + std::abs(J.arm_N) * inv_mu) * hD : 0.0);
         sc.growth[(std::size_t(n) * kPairs + k) * 2 + j] = K;
         for (int l = 0; l < 2; ++l) {
-          const double lb = entry_bound(drive_of(mo, j), J.dq[n], torque_minmax(sc, n, k, j, l, 0.0, f), K, K);
+          const double lb = entry_bound(drive_of(mo, j), J.dq, torque_minmax(sc, n, k, j, l, 0.0, f), K, K);
           lb_min = std::min(lb_min, lb);
           sc.entries.push_back({lb, n, k, j, l});
         }
@@ -842,7 +949,7 @@ Candidate solve_minmax(const Model& mo, SpeedScratch& sc, Candidate best) {
       ++na;
       const DriveLimits& dl = drive_of(mo, e.j);
       const double K = sc.growth[(std::size_t(n) * kPairs + e.k) * 2 + e.j];
-      L = std::max(L, 2.0 * U * K + dl.stall_torque * std::abs(sc.joints[e.k][e.j].dq[n]) / dl.max_speed);
+      L = std::max(L, 2.0 * U * K + dl.stall_torque * std::abs(dq_at(sc, e.k, e.j, n)) / dl.max_speed);
     }
     L *= 1.0 + 1e-12;  // round-off in the bound itself
     auto slack = [&](double u, int* which, LimitCondition* cond) {
@@ -851,7 +958,7 @@ Candidate solve_minmax(const Model& mo, SpeedScratch& sc, Candidate best) {
       for (int i = 0; i < na; ++i) {
         const int k = active[i][0], j = active[i][1], l = active[i][2];
         const double M = torque_minmax(sc, n, k, j, l, u, f);
-        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * sc.joints[k][j].dq[n], M);
+        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * dq_at(sc, k, j, n), M);
         if (s.torque < h) {
           h = s.torque;
           if (which) *which = i;
@@ -916,7 +1023,7 @@ void fill_margins(const Model& mo, const SpeedScratch& sc, double u, SpeedResult
       for (int j = 0; j < 2; ++j)
         for (int l = 0; l < 2; ++l) {
           const int i = leg_of(k, l);
-          const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * sc.joints[k][j].dq[n], M[i][j]);
+          const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * dq_at(sc, k, j, n), M[i][j]);
           r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
           r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
         }
@@ -937,7 +1044,6 @@ std::optional<SpeedResult> prepare(const Model& mo, SpeedWorkspace& ws, bool exp
   }
   for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l], sc.tmp);
   build_statics(mo, sc);
-  build_joint_table(mo, sc);
   return std::nullopt;
 }
 

@@ -7,8 +7,8 @@
 //  - PairView: where pair k reads its law: law index and a shift of N/2 samples (pairs (5,6),
 //    (7,8) run the law half a period later; with N odd they get laws of their own).
 //  - SampleStatics: the per-sample support problem (4.7)-(4.22), speed-free parts.
-//  - JointTable: per pair k and joint j, the coefficients of M(u) for kappa 1/4 and the raw
-//    terms the "minmax" rule needs.
+//  - Segment: sample ranges over which every pair reads its law at a fixed offset, so the
+//    screens read the law arrays in place (no per-pair copies).
 #pragma once
 
 #include <Eigen/Core>
@@ -56,17 +56,18 @@ struct SampleStatics {
   Array E0[2];
 };
 
-// Aligned to the samples n (from the pair's law). Kappa 1/4: M(u) = A[l] + B u^2 + C E_side(u)
-// with A[l] = grav_x +- grav_y (+ arm_F Q0/4 + arm_N N_offset when loaded), B = inertial
-// (+ arm_F D2/4), C = arm_N / mu (0 when swinging).
-// dq .. arm_N view the law's arrays directly, or (shifted pairs) the table's own copies.
-struct JointTable {
-  using View = Eigen::Map<const Array>;
-  View dq{nullptr, 0};          // dq/dtheta [rad]
-  View inertial{nullptr, 0};    // (2.16): J q'' + Coriolis (in theta)
-  View arm_F{nullptr, 0}, arm_N{nullptr, 0};  // torque per unit F, N
-  Array grav_x, grav_y;         // dPi/dq = grav_x + grav_y (first leg), grav_x - grav_y (second)
-  Array own[4];                 // storage of the views for a shifted pair
+// Where pair k reads its law at sample n: law index n + offset, constant over a Segment.
+// Gravity per pair: dPi/dq = grav_x + grav_y (first leg), grav_x - grav_y (second), with
+// grav_x = -gx dMx, grav_y = -gy dMy (the partner leg's frame mirrors y, (1.1)).
+struct PairConstants {
+  double gx = 0.0, gy = 0.0;  // gravity in the pair's first leg frame [m/s^2]
+};
+
+// Samples [start, start + len): one supporting plane, and every pair reads its law at n +
+// offset[k] (shifted pairs wrap once, at N - N/2; runs end at each change of plane).
+struct Segment {
+  int start, len, plane;
+  std::array<int, kPairs> offset;
 };
 
 struct Run {
@@ -88,9 +89,11 @@ struct SpeedScratch {
   std::array<PairView, kPairs> pairs;
   int bad_sample = -1, bad_pair = -1;
   SampleStatics statics;
-  std::array<std::array<JointTable, 2>, kPairs> joints;  // [pair][joint]
+  std::array<PairConstants, kPairs> gravity;
   std::vector<Run> runs;
-  Array flag;                   // [S] 1: the screen could not clear the sample
+  std::vector<Segment> segments;
+  Array fail_mask;              // [S] kappa 1/4 screen: bit 2k + j set if column (k, j) may break
+  std::vector<int> flagged;     // samples with a nonzero fail_mask, ascending
   std::vector<Entry> entries;
   std::vector<double> growth;   // [S][4][2] minmax growth constants
   std::vector<std::pair<double, int>> order;  // samples by lower bound
