@@ -474,6 +474,14 @@ void build_statics(const Model& mo, SpeedScratch& sc) {
 // (E is 1-Lipschitz in F), so the torque stays within M(0) - Klo u^2 .. M(0) + Kup u^2,
 // Kup = B + |C| |D2|/4, Klo = -B + |C| |D2|/4; both legs of a pair share B, C, dq and E, only A
 // differs.
+// The samples with a nonzero fail mask, ascending.
+void list_flagged(SpeedScratch& sc) {
+  sc.flagged.clear();
+  const int S = sc.samples + 1;
+  for (int n = 0; n < S; ++n)
+    if (sc.fail_mask[n] != 0.0) sc.flagged.push_back(n);
+}
+
 // One (pair, joint) column of the screen over a segment: the law's arrays at the pair's offset
 // [len each], its gravity, and its drive's envelope at U.
 struct ScreenColumn {
@@ -560,9 +568,69 @@ void screen_quarter(const Model& mo, SpeedScratch& sc, double U) {
       }
     }
   }
-  sc.flagged.clear();
-  for (int n = 0; n < S; ++n)
-    if (fail[n] != 0.0) sc.flagged.push_back(n);
+  list_flagged(sc);
+}
+
+// The minmax rule's screen: a column (k, j) of a loaded pair has, per leg l, M(u) within
+// M_l(0) +- K u^2 with K = |inertial| + (|arm_F| + |arm_N| / mu) |D2| / 2 (see solve_minmax);
+// a swinging one K = |inertial|. Reactions at u = 0 from build_rest_forces, by support place.
+struct MinmaxPlaces {
+  const double *F0, *N0, *F1, *N1;  // the pair's two legs' F, N at u = 0 [len each]
+  const double* hD;                 // |D2| / 2
+};
+template <bool kLoaded>
+PW_SIMD_CLONES void screen_minmax_column(const ScreenColumn& c, const MinmaxPlaces& p, int len, double W, double inv_mu,
+                                         double bit, double* __restrict fail) {
+  const double *__restrict dq = c.dq, *__restrict dMx = c.dMx, *__restrict dMy = c.dMy;
+  const double *__restrict inertial = c.inertial, *__restrict arm_F = c.arm_F, *__restrict arm_N = c.arm_N;
+  const double *__restrict F0 = p.F0, *__restrict N0 = p.N0, *__restrict F1 = p.F1, *__restrict N1 = p.N1;
+  const double* __restrict hD = p.hD;
+  const double gx = c.gx, gy = c.gy, M0 = c.M0, slope = c.slope, Mcb = c.Mcb;
+  for (int i = 0; i < len; ++i) {
+    const double bound = std::min(M0 - slope * std::abs(dq[i]), Mcb);
+    const double grav_x = -gx * dMx[i], grav_y = -gy * dMy[i];
+    double m0 = grav_x + grav_y, m1 = grav_x - grav_y, K = std::abs(inertial[i]);
+    if constexpr (kLoaded) {
+      m0 += arm_F[i] * F0[i] + arm_N[i] * N0[i];
+      m1 += arm_F[i] * F1[i] + arm_N[i] * N1[i];
+      K += (std::abs(arm_F[i]) + std::abs(arm_N[i]) * inv_mu) * hD[i];
+    }
+    const double reach = K * W;
+    const bool clear = (bound - (m0 + reach) > 0.0) & (bound + (m0 - reach) > 0.0) & (bound - (m1 + reach) > 0.0) &
+                       (bound + (m1 - reach) > 0.0);
+    fail[i] += clear ? 0.0 : bit;
+  }
+}
+
+void screen_minmax(const Model& mo, SpeedScratch& sc, double U) {
+  const int S = sc.samples + 1;
+  const double W = U * U, inv_mu = 1.0 / mo.design.mu;
+  Array& fail = sc.fail_mask;
+  Array& hD = sc.tmp[1];
+  fail.setZero(S);
+  hD = 0.5 * sc.statics.D2.abs();
+  for (const Segment& sg : sc.segments) {
+    const int a = sg.start, len = sg.len;
+    for (int k = 0; k < kPairs; ++k) {
+      const LawTable& L = sc.laws[sc.pairs[k].law];
+      const int o = a + sg.offset[k];
+      const int p0 = support_place(k, 0), p1 = support_place(k, 1);
+      const MinmaxPlaces places{sc.rest_F[p0].data() + a, sc.rest_N[p0].data() + a, sc.rest_F[p1].data() + a,
+                                sc.rest_N[p1].data() + a, hD.data() + a};
+      for (int j = 0; j < 2; ++j) {
+        const DriveLimits& dl = drive_of(mo, j);
+        const ScreenColumn col{dq_of(L, j).data() + o, dMx_of(L, j).data() + o, dMy_of(L, j).data() + o,
+                               L.inertial[j].data() + o, L.arm_F[j].data() + o, L.arm_N[j].data() + o,
+                               sc.gravity[k].gx, sc.gravity[k].gy,
+                               dl.stall_torque, dl.stall_torque / dl.max_speed * U,
+                               std::min(dl.current_torque, dl.braking_torque)};
+        const double bit = double(1 << column_bit(k, j));
+        if (plane_of_pair(k) == sg.plane) screen_minmax_column<true>(col, places, len, W, inv_mu, bit, fail.data() + a);
+        else screen_minmax_column<false>(col, places, len, W, inv_mu, bit, fail.data() + a);
+      }
+    }
+  }
+  list_flagged(sc);
 }
 
 // E(u) = sqrt(phi^2 + (f0 + f1 u^2)^2): the kappa-1/4 reaction term of one side at sample n.
@@ -779,6 +847,30 @@ PlaceForces minmax_forces(const Model& mo, const SampleStatics& st, int n, doubl
   return f;
 }
 
+// Minmax reactions at u = 0 for every sample (the rest check and the minmax screen share them).
+void build_rest_forces(const Model& mo, SpeedScratch& sc) {
+  const int S = sc.samples + 1;
+  for (int p = 0; p < 4; ++p) {
+    sc.rest_F[p].resize(S);
+    sc.rest_N[p].resize(S);
+  }
+  for (int n = 0; n < S; ++n) {
+    const PlaceForces f = minmax_forces(mo, sc.statics, n, 0.0);
+    for (int p = 0; p < 4; ++p) {
+      sc.rest_F[p][n] = f.F[p];
+      sc.rest_N[p][n] = f.N[p];
+    }
+  }
+}
+inline PlaceForces rest_forces(const SpeedScratch& sc, int n) {
+  PlaceForces f;
+  for (int p = 0; p < 4; ++p) {
+    f.F[p] = sc.rest_F[p][n];
+    f.N[p] = sc.rest_N[p][n];
+  }
+  return f;
+}
+
 // E(u) of side `side` at sample n, kappa 1/4.
 inline Reaction reaction_of(const Model& mo, const SampleStatics& st, int n, int side) {
   return {st.Phi[2 * side][n], kq * mo.P * mo.sin_delta, kq * st.D2[n]};
@@ -826,12 +918,12 @@ void torques_at(const Model& mo, const SpeedScratch& sc, int n, double u, bool q
 }
 
 // At rest (u = 0, q' = 0) the envelope is |M| <= Mc: the first violation, if any. `flagged`:
-// only the columns the kappa 1/4 screen failed can break (its bounds hold at u = 0 too).
+// only the columns the screen failed can break (its bounds hold at u = 0 too).
 std::optional<BindingLimit> rest_violation(const Model& mo, const SpeedScratch& sc, bool quarter, bool flagged) {
   const int N = sc.samples;
   auto at = [&](int n, int columns) -> std::optional<BindingLimit> {
     PlaceForces f{};
-    if (!quarter) f = minmax_forces(mo, sc.statics, n, 0.0);
+    if (!quarter) f = flagged ? rest_forces(sc, n) : minmax_forces(mo, sc.statics, n, 0.0);
     for (int k = 0; k < kPairs; ++k)
       for (int j = 0; j < 2; ++j) {
         if (!(columns >> column_bit(k, j) & 1)) continue;
@@ -908,47 +1000,54 @@ Candidate solve_minmax(const Model& mo, SpeedScratch& sc, Candidate best) {
   const int N = sc.samples;
   const SampleStatics& st = sc.statics;
   const double inv_mu = 1.0 / mo.design.mu;
-  // Per sample: entries with their growth constant and lower bound, smallest bound first.
+  // Per flagged sample: the entries of its failed columns with their growth constant and lower
+  // bound (contiguous, [begin, end)), samples by smallest bound.
   sc.entries.clear();
-  sc.growth.resize(std::size_t(N + 1) * kPairs * 2);
-  std::vector<std::pair<double, int>>& order = sc.order;
+  sc.growth.clear();
+  std::vector<detail::SampleEntries>& order = sc.order;
   order.clear();
-  for (int n = 0; n <= N; ++n) {
-    const PlaceForces f = minmax_forces(mo, st, n, 0.0);
+  for (const int n : sc.flagged) {
+    const PlaceForces f = rest_forces(sc, n);
     const double hD = 0.5 * std::abs(st.D2[n]);
+    const int columns = failed_columns(sc, n);
+    const int begin = int(sc.entries.size());
     double lb_min = kInf;
     for (int k = 0; k < kPairs; ++k)
       for (int j = 0; j < 2; ++j) {
+        if (!(columns >> column_bit(k, j) & 1)) continue;
         const JointAt J = joint_at(sc, k, j, n);
         const bool loaded = st.plane[n] == plane_of_pair(k);
         const double K = std::abs(J.inertial) + (loaded ? (std::abs(J.arm_F) + std::abs(J.arm_N) * inv_mu) * hD : 0.0);
-        sc.growth[(std::size_t(n) * kPairs + k) * 2 + j] = K;
         for (int l = 0; l < 2; ++l) {
           const double lb = entry_bound(drive_of(mo, j), J.dq, torque_minmax(sc, n, k, j, l, 0.0, f), K, K);
           lb_min = std::min(lb_min, lb);
           sc.entries.push_back({lb, n, k, j, l});
+          sc.growth.push_back(K);
         }
       }
-    if (lb_min < best.u) order.emplace_back(lb_min, n);
+    if (lb_min < best.u) order.push_back({lb_min, n, begin, int(sc.entries.size())});
   }
-  std::sort(order.begin(), order.end());
+  std::sort(order.begin(), order.end(), [](const detail::SampleEntries& x, const detail::SampleEntries& y) {
+    return x.lb < y.lb || (x.lb == y.lb && x.n < y.n);
+  });
   std::vector<Interval>& stack = sc.stack;
-  for (const auto& [bound, n] : order) {
-    const double U = best.u;
+  for (const detail::SampleEntries& se : order) {
+    const double bound = se.lb, U = best.u;
+    const int n = se.n;
     if (!(bound < U)) break;
     // Entries that can break below U, and the Lipschitz constant of their smallest slack.
     int active[kPairs * 4][3];
     int na = 0;
     double L = 0.0;
-    for (int i = 0; i < kPairs * 4; ++i) {
-      const Entry& e = sc.entries[std::size_t(n) * kPairs * 4 + i];
+    for (int i = se.begin; i < se.end; ++i) {
+      const Entry& e = sc.entries[std::size_t(i)];
       if (!(e.lb < U)) continue;
       active[na][0] = e.k;
       active[na][1] = e.j;
       active[na][2] = e.l;
       ++na;
       const DriveLimits& dl = drive_of(mo, e.j);
-      const double K = sc.growth[(std::size_t(n) * kPairs + e.k) * 2 + e.j];
+      const double K = sc.growth[std::size_t(i)];
       L = std::max(L, 2.0 * U * K + dl.stall_torque * std::abs(dq_at(sc, e.k, e.j, n)) / dl.max_speed);
     }
     L *= 1.0 + 1e-12;  // round-off in the bound itself
@@ -1096,9 +1195,14 @@ SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, const SpeedOpti
   Candidate best;
   best.u = d.solver.v_max / d.s;  // the cap, in u = v/s
   speed_limit_bound(mo, sc, best);  // (5.5)
-  // Kappa 1/4: the screen at that bound also tells which samples can break at rest.
-  if (quarter) screen_quarter(mo, sc, best.u);
-  if (const auto rest = rest_violation(mo, sc, quarter, quarter)) {
+  // The screen at that bound: which columns can break on [0, U], at rest included.
+  if (quarter) {
+    screen_quarter(mo, sc, best.u);
+  } else {
+    build_rest_forces(mo, sc);
+    screen_minmax(mo, sc, best.u);
+  }
+  if (const auto rest = rest_violation(mo, sc, quarter, true)) {
     r.status = SpeedStatus::AtRest;
     r.V = r.V_exact = 0.0;
     r.binding = *rest;

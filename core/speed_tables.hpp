@@ -78,6 +78,11 @@ struct Entry {
   int n, k, j, l;   // sample, pair, joint, leg of the pair
 };
 
+struct SampleEntries {
+  double lb;              // smallest lower bound of the sample's entries
+  int n, begin, end;      // sample; its entries [begin, end)
+};
+
 struct Interval {
   double a, ha, b, hb;  // [a, b] with h(a), h(b)
 };
@@ -95,8 +100,9 @@ struct SpeedScratch {
   Array fail_mask;              // [S] kappa 1/4 screen: bit 2k + j set if column (k, j) may break
   std::vector<int> flagged;     // samples with a nonzero fail_mask, ascending
   std::vector<Entry> entries;
-  std::vector<double> growth;   // [S][4][2] minmax growth constants
-  std::vector<std::pair<double, int>> order;  // samples by lower bound
+  std::vector<double> growth;   // minmax: growth constant of each entry
+  std::vector<SampleEntries> order;  // minmax: flagged samples by lower bound
+  Array rest_F[4], rest_N[4];   // [S] minmax: reactions at u = 0 by support place [N]
   std::vector<Interval> stack;  // minmax subdivision
   Array tmp[32];
 };
