@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <numbers>
@@ -271,35 +272,69 @@ int compute_law(const Model& mo, int N, LawTable& L, Array* tmp) {
 }
 
 // Motion terms of (2.16) per law sample (gravity apart).
-void compute_motion_terms(const Model& mo, LawTable& L, Array* tmp) {
+struct MotionConstants {
+  double l1, l2, m2, a2, b2, I2;
+  double J11_0, m2l1, two_m2l1;  // I1 + I2 + m2 l1^2, m2 l1, 2 m2 l1
+};
+struct MotionIn {
+  const double *s1, *c1, *s2, *c2, *sp, *cp, *dq1, *dq2, *ddq1, *ddq2;
+};
+struct MotionOut {
+  double *inertial0, *inertial1, *arm_F0, *arm_F1, *arm_N0, *arm_N1;
+};
+// (2.16) per sample in one loop (the former array expressions' operation order).
+PW_SIMD_CLONES void motion_terms(const MotionConstants& k, const MotionIn& in, int S, const MotionOut& out) {
+  const double *__restrict s1 = in.s1, *__restrict c1 = in.c1, *__restrict s2 = in.s2, *__restrict c2 = in.c2;
+  const double *__restrict sp = in.sp, *__restrict cp = in.cp, *__restrict dq1 = in.dq1, *__restrict dq2 = in.dq2;
+  const double *__restrict ddq1 = in.ddq1, *__restrict ddq2 = in.ddq2;
+  double *__restrict in0 = out.inertial0, *__restrict in1 = out.inertial1, *__restrict aF0 = out.arm_F0;
+  double *__restrict aF1 = out.arm_F1, *__restrict aN0 = out.arm_N0, *__restrict aN1 = out.arm_N1;
+  const double l1 = k.l1, l2 = k.l2, a2 = k.a2, b2 = k.b2, I2 = k.I2, J11_0 = k.J11_0, m2l1 = k.m2l1, two_m2l1 = k.two_m2l1;
+#pragma GCC ivdep
+  for (int i = 0; i < S; ++i) {
+    const double c = a2 * c2[i] + b2 * s2[i];
+    const double cd = -a2 * s2[i] + b2 * c2[i];  // dc/dq2
+    const double J11 = J11_0 + two_m2l1 * c, J12 = I2 + m2l1 * c;
+    in0[i] = J11 * ddq1[i] - J12 * ddq2[i] + m2l1 * cd * (2.0 * dq1[i] * dq2[i] - dq2[i] * dq2[i]);
+    in1[i] = I2 * ddq2[i] - J12 * ddq1[i] - m2l1 * cd * dq1[i] * dq1[i];
+    aF0[i] = -(l1 * c1[i] + l2 * cp[i]);
+    aF1[i] = l2 * cp[i];
+    aN0[i] = -(l1 * s1[i] + l2 * sp[i]);
+    aN1[i] = l2 * sp[i];
+  }
+}
+
+// Motion terms of (2.16) per law sample (gravity apart): J q'' + Coriolis in theta, and the
+// arms of F and N, per joint.
+void compute_motion_terms(const Model& mo, LawTable& L) {
   const Design& d = mo.design;
-  const double l1 = d.l1, l2 = d.l2, m2 = d.m2, a2 = mo.a2, b2 = mo.b2, I1 = d.I1, I2 = mo.I2;
-  Array& c = tmp[28];
-  c = a2 * L.c2 + b2 * L.s2;
-  Array& cd = tmp[29];
-  cd = -a2 * L.s2 + b2 * L.c2;  // dc/dq2
-  Array& J11 = tmp[30];
-  J11 = (I1 + I2 + m2 * l1 * l1) + (2.0 * m2 * l1) * c;
-  Array& J12 = tmp[31];
-  J12 = I2 + (m2 * l1) * c;
-  L.inertial[0] = J11 * L.ddq1 - J12 * L.ddq2 + (m2 * l1) * cd * (2.0 * L.dq1 * L.dq2 - L.dq2 * L.dq2);
-  L.inertial[1] = I2 * L.ddq2 - J12 * L.ddq1 - (m2 * l1) * cd * L.dq1 * L.dq1;
-  L.arm_F[0] = -(l1 * L.c1 + l2 * L.cp);
-  L.arm_F[1] = l2 * L.cp;
-  L.arm_N[0] = -(l1 * L.s1 + l2 * L.sp);
-  L.arm_N[1] = l2 * L.sp;
+  const int S = int(L.s1.size());
+  const MotionConstants k{d.l1, d.l2, d.m2, mo.a2, mo.b2, mo.I2,
+                          (d.I1 + mo.I2 + d.m2 * d.l1 * d.l1), d.m2 * d.l1, 2.0 * d.m2 * d.l1};
+  for (int j = 0; j < 2; ++j) {
+    L.inertial[j].resize(S);
+    L.arm_F[j].resize(S);
+    L.arm_N[j].resize(S);
+  }
+  motion_terms(k, {L.s1.data(), L.c1.data(), L.s2.data(), L.c2.data(), L.sp.data(), L.cp.data(), L.dq1.data(),
+                   L.dq2.data(), L.ddq1.data(), L.ddq2.data()},
+               S,
+               {L.inertial[0].data(), L.inertial[1].data(), L.arm_F[0].data(), L.arm_F[1].data(), L.arm_N[0].data(),
+                L.arm_N[1].data()});
 }
 
 // Runs of samples with the same supporting plane (typically three: [0, N/2), [N/2, N), {N}).
 void plane_runs(SpeedScratch& sc) {
   sc.runs.clear();
-  const Eigen::ArrayXi& pl = sc.statics.plane;
-  int start = 0;
-  for (int n = 1; n <= sc.samples + 1; ++n)
-    if (n == sc.samples + 1 || pl[n] != pl[start]) {
-      sc.runs.push_back({start, n - start, pl[start]});
-      start = n;
-    }
+  const bool* sup = sc.laws[sc.pairs[0].law].supporting.data();  // [S] true: legs 1-4 support
+  const int S = sc.samples + 1;
+  for (int start = 0; start < S;) {
+    const bool v = sup[start];
+    const void* next = std::memchr(sup + start, !v, std::size_t(S - start));  // a bool is the byte 0 or 1
+    const int end = next ? int(static_cast<const bool*>(next) - sup) : S;
+    sc.runs.push_back({start, end - start, v ? 0 : 1});
+    start = end;
+  }
 }
 
 // Segments: the runs, split where shifted pairs wrap (n = N - N/2), so that over each one every
@@ -369,10 +404,11 @@ struct StaticsSegment {
   double sin_alpha, cos_alpha;     // the plane's inclination
 };
 struct StaticsConstants {
-  double g, mass_term, a, b, P, cos_delta, f0;  // mass_term = 4 (m1 + m2) (a + b) of (4.7)
+  double g, mass_term, a, b, P, cos_delta, f0, inv_mu;  // mass_term = 4 (m1 + m2) (a + b) of (4.7)
 };
 struct StaticsOut {
   double *D2, *Phi[4], *N_offset[4], *E0[2];
+  double *cEN[2], *ND[2], *kD2, *gN;  // the kappa 1/4 screen's terms (SampleStatics)
 };
 
 // Returns the number of samples whose E0 is not finite (the caller recomputes them).
@@ -386,13 +422,17 @@ PW_SIMD_CLONES double statics_segment(const StaticsSegment& in, const StaticsCon
   double *__restrict N0 = out.N_offset[0], *__restrict N1 = out.N_offset[1], *__restrict N2 = out.N_offset[2],
          *__restrict N3 = out.N_offset[3];
   double *__restrict E0f = out.E0[0], *__restrict E0r = out.E0[1];
+  double *__restrict cENf = out.cEN[0], *__restrict cENr = out.cEN[1], *__restrict NDf = out.ND[0], *__restrict NDr = out.ND[1];
+  double *__restrict kD2 = out.kD2, *__restrict gN = out.gN;
+  const double inv_mu = c.inv_mu, gN_scale = c.inv_mu * kq;
   const double sa = in.sin_alpha, ca = in.cos_alpha, a = c.a, b = c.b, P = c.P, cdl = c.cos_delta, f0f0 = c.f0 * c.f0;
   const double grav = c.g, mass_term = c.mass_term;
   double nonfinite = 0.0;
 #pragma GCC ivdep
   for (int i = 0; i < len; ++i) {
     const double sum_Mx = 2.0 * Mx0[i] + 2.0 * Mx1[i] + 2.0 * Mx2[i] + 2.0 * Mx3[i];
-    D2[i] = 2.0 * Md0[i] + 2.0 * Md1[i] + 2.0 * Md2[i] + 2.0 * Md3[i];
+    const double d2 = 2.0 * Md0[i] + 2.0 * Md1[i] + 2.0 * Md2[i] + 2.0 * Md3[i];
+    D2[i] = d2;
     const double Sv = grav * (sum_Mx + mass_term);  // (4.7)
     const double num_r = Sv - P * (xr[i] + b);       // S - P (x_rear + b)
     const double num_f = Sv - P * (xf[i] + a);       // S - P (x_front + a)
@@ -411,10 +451,17 @@ PW_SIMD_CLONES double statics_segment(const StaticsSegment& in, const StaticsCon
     N1[i] = -Xf > 0.0 ? -Xf : 0.0;
     N2[i] = Xr > 0.0 ? Xr : 0.0;
     N3[i] = -Xr > 0.0 ? -Xr : 0.0;
+    const double n0 = N0[i], n1 = N1[i], n2 = N2[i], n3 = N3[i];  // (as stored: GCC if-converts these)
     // kappa 1/4: F = (Q0 + D2 u^2)/4 per pair, N = E(u)/mu + offset, E = sqrt(Phi^2 + F^2).
     const double ef = std::sqrt(phi_f * phi_f + f0f0), er = std::sqrt(phi_r * phi_r + f0f0);
     E0f[i] = ef;
     E0r[i] = er;
+    cENf[i] = inv_mu * ef + 0.5 * (n0 + n1);
+    cENr[i] = inv_mu * er + 0.5 * (n2 + n3);
+    NDf[i] = 0.5 * (n0 - n1);
+    NDr[i] = 0.5 * (n2 - n3);
+    kD2[i] = kq * d2;
+    gN[i] = gN_scale * std::abs(d2);
     nonfinite += (std::abs(ef) <= std::numeric_limits<double>::max() ? 0.0 : 1.0) +
                  (std::abs(er) <= std::numeric_limits<double>::max() ? 0.0 : 1.0);
   }
@@ -435,10 +482,15 @@ void build_statics(const Model& mo, SpeedScratch& sc) {
     st.Phi[i].resize(S);
     st.N_offset[i].resize(S);
   }
-  st.E0[0].resize(S);
-  st.E0[1].resize(S);
+  for (int side = 0; side < 2; ++side) {
+    st.E0[side].resize(S);
+    st.cEN[side].resize(S);
+    st.ND[side].resize(S);
+  }
+  st.kD2.resize(S);
+  st.gN.resize(S);
   const double f0 = kq * mo.P * mo.sin_delta;
-  const StaticsConstants c{d.g, 4.0 * (d.m1 + d.m2) * (d.a + d.b), d.a, d.b, mo.P, mo.cos_delta, f0};
+  const StaticsConstants c{d.g, 4.0 * (d.m1 + d.m2) * (d.a + d.b), d.a, d.b, mo.P, mo.cos_delta, f0, 1.0 / d.mu};
   double nonfinite = 0.0;
   for (const Segment& g : sc.segments) {
     const int a = g.start;
@@ -457,13 +509,20 @@ void build_statics(const Model& mo, SpeedScratch& sc) {
                          {st.Phi[0].data() + a, st.Phi[1].data() + a, st.Phi[2].data() + a, st.Phi[3].data() + a},
                          {st.N_offset[0].data() + a, st.N_offset[1].data() + a, st.N_offset[2].data() + a,
                           st.N_offset[3].data() + a},
-                         {st.E0[0].data() + a, st.E0[1].data() + a}};
+                         {st.E0[0].data() + a, st.E0[1].data() + a},
+                         {st.cEN[0].data() + a, st.cEN[1].data() + a},
+                         {st.ND[0].data() + a, st.ND[1].data() + a},
+                         st.kD2.data() + a,
+                         st.gN.data() + a};
     nonfinite += statics_segment(in, c, g.len, out);
   }
   if (nonfinite > 0.0)  // overflow in Phi^2: the scaled hypotenuse
     for (int side = 0; side < 2; ++side)
       for (int n = 0; n < S; ++n)
-        if (!std::isfinite(st.E0[side][n])) st.E0[side][n] = hyp(st.Phi[2 * side][n], f0);
+        if (!std::isfinite(st.E0[side][n])) {
+          st.E0[side][n] = hyp(st.Phi[2 * side][n], f0);
+          st.cEN[side][n] = c.inv_mu * st.E0[side][n] + 0.5 * (st.N_offset[2 * side][n] + st.N_offset[2 * side + 1][n]);
+        }
 }
 
 // ---- stage 3: the kappa 1/4 screen -----------------------------------------------------------
@@ -535,26 +594,16 @@ PW_SIMD_CLONES void screen_column(const ScreenColumn& c, const ScreenSide& s, in
 void screen_quarter(const Model& mo, SpeedScratch& sc, double U) {
   const SampleStatics& st = sc.statics;
   const int S = sc.samples + 1;
-  const double W = U * U, c1 = kq * mo.P * mo.sin_delta, inv_mu = 1.0 / mo.design.mu;
+  const double W = U * U, c1 = kq * mo.P * mo.sin_delta;
   Array& fail = sc.fail_mask;
-  Array& kD2 = sc.tmp[1];  // D2 / 4
-  Array& gN = sc.tmp[2];   // |D2| / (4 mu)
-  Array* cEN = &sc.tmp[3];  // [2] per side
-  Array* ND = &sc.tmp[5];   // [2]
   fail.setZero(S);
-  kD2 = kq * st.D2;
-  gN = (inv_mu * kq) * st.D2.abs();
-  for (int side = 0; side < 2; ++side) {
-    cEN[side] = inv_mu * st.E0[side] + 0.5 * (st.N_offset[2 * side] + st.N_offset[2 * side + 1]);
-    ND[side] = 0.5 * (st.N_offset[2 * side] - st.N_offset[2 * side + 1]);
-  }
   for (const Segment& sg : sc.segments) {
     const int a = sg.start, len = sg.len;
     for (int k = 0; k < kPairs; ++k) {
       const int side = int(side_of_pair(k));
       const LawTable& L = sc.laws[sc.pairs[k].law];
       const int o = a + sg.offset[k];
-      const ScreenSide terms{cEN[side].data() + a, ND[side].data() + a, kD2.data() + a, gN.data() + a};
+      const ScreenSide terms{st.cEN[side].data() + a, st.ND[side].data() + a, st.kD2.data() + a, st.gN.data() + a};
       for (int j = 0; j < 2; ++j) {
         const DriveLimits& dl = drive_of(mo, j);
         const ScreenColumn col{dq_of(L, j).data() + o, dMx_of(L, j).data() + o, dMy_of(L, j).data() + o,
@@ -1141,7 +1190,7 @@ std::optional<SpeedResult> prepare(const Model& mo, SpeedWorkspace& ws, bool exp
                   double(sc.bad_sample) / mo.design.solver.samples);
     return infeasible(b);
   }
-  for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l], sc.tmp);
+  for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l]);
   build_statics(mo, sc);
   return std::nullopt;
 }

@@ -54,6 +54,9 @@ struct SampleStatics {
   Array D2;                     // d2(sum of Mx)/dtheta2 [kg m]
   // kappa 1/4 reactions per side: E(u) = sqrt(Phi^2 + (Q(u)/4)^2), E0 = E(0).
   Array E0[2];
+  // The kappa 1/4 screen's terms: per side cEN = E0/mu + the mean nu-term of its two legs, ND
+  // half their difference; kD2 = D2/4, gN = |D2|/(4 mu).
+  Array cEN[2], ND[2], kD2, gN;
 };
 
 // Where pair k reads its law at sample n: law index n + offset, constant over a Segment.
