@@ -384,13 +384,14 @@ inline double dq_at(const SpeedScratch& sc, int k, int j, int n) {
 struct JointAt {
   double dq, inertial, arm_F, arm_N, grav_x, grav_y;
 };
-inline JointAt joint_at(const SpeedScratch& sc, int k, int j, int n) {
+// ... at law sample i (a segment's n + offset[k]).
+inline JointAt joint_at_law(const SpeedScratch& sc, int k, int j, int i) {
   const LawTable& L = sc.laws[sc.pairs[k].law];
-  const int i = law_index(sc, k, n);
   const PairConstants& g = sc.gravity[k];
   return {dq_of(L, j)[i], L.inertial[j][i], L.arm_F[j][i], L.arm_N[j][i], -g.gx * dMx_of(L, j)[i],
           -g.gy * dMy_of(L, j)[i]};
 }
+inline JointAt joint_at(const SpeedScratch& sc, int k, int j, int n) { return joint_at_law(sc, k, j, law_index(sc, k, n)); }
 
 // ---- stage 2: per-sample statics (4.7)-(4.22) ------------------------------------------------
 
@@ -929,25 +930,30 @@ inline Reaction reaction_of(const Model& mo, const SampleStatics& st, int n, int
 struct QuarterCoefficients {
   double A, B, C;
 };
-inline QuarterCoefficients quarter_coefficients(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l) {
-  const JointAt J = joint_at(sc, k, j, n);
+inline QuarterCoefficients quarter_coefficients(const Model& mo, const SpeedScratch& sc, int n, int k, int l,
+                                                const JointAt& J) {
   const double grav = J.grav_x + (l == 0 ? J.grav_y : -J.grav_y);
   if (sc.statics.plane[n] != plane_of_pair(k)) return {grav, J.inertial, 0.0};
   const double Q0 = mo.P * mo.sin_delta;
   return {grav + J.arm_F * kq * Q0 + J.arm_N * sc.statics.N_offset[support_place(k, l)][n],
           J.inertial + J.arm_F * kq * sc.statics.D2[n], J.arm_N / mo.design.mu};
 }
+inline QuarterCoefficients quarter_coefficients(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l) {
+  return quarter_coefficients(mo, sc, n, k, l, joint_at(sc, k, j, n));
+}
 
-inline double torque_quarter(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l, double u) {
-  const QuarterCoefficients c = quarter_coefficients(mo, sc, n, k, j, l);
+inline double torque_quarter(const Model& mo, const SpeedScratch& sc, int n, int k, int l, const JointAt& J, double u) {
+  const QuarterCoefficients c = quarter_coefficients(mo, sc, n, k, l, J);
   double M = c.A + c.B * u * u;
   if (c.C != 0.0) M += c.C * reaction_of(mo, sc.statics, n, int(side_of_pair(k))).at(u);
   return M;
 }
+inline double torque_quarter(const Model& mo, const SpeedScratch& sc, int n, int k, int j, int l, double u) {
+  return torque_quarter(mo, sc, n, k, l, joint_at(sc, k, j, n), u);
+}
 
 // Torque of leg l of pair k, joint j at sample n for given minmax forces.
-inline double torque_minmax(const SpeedScratch& sc, int n, int k, int j, int l, double u, const PlaceForces& f) {
-  const JointAt J = joint_at(sc, k, j, n);
+inline double torque_minmax(const SpeedScratch& sc, int n, int k, int l, const JointAt& J, double u, const PlaceForces& f) {
   double M = J.inertial * u * u + (J.grav_x + (l == 0 ? J.grav_y : -J.grav_y));
   if (sc.statics.plane[n] == plane_of_pair(k)) {
     const int p = support_place(k, l);
@@ -955,15 +961,8 @@ inline double torque_minmax(const SpeedScratch& sc, int n, int k, int j, int l, 
   }
   return M;
 }
-
-// All 16 torques of sample n at u into M[leg][joint], either rule.
-void torques_at(const Model& mo, const SpeedScratch& sc, int n, double u, bool quarter, double (*M)[2]) {
-  PlaceForces f{};
-  if (!quarter) f = minmax_forces(mo, sc.statics, n, u);
-  for (int k = 0; k < kPairs; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int l = 0; l < 2; ++l)
-        M[leg_of(k, l)][j] = quarter ? torque_quarter(mo, sc, n, k, j, l, u) : torque_minmax(sc, n, k, j, l, u, f);
+inline double torque_minmax(const SpeedScratch& sc, int n, int k, int j, int l, double u, const PlaceForces& f) {
+  return torque_minmax(sc, n, k, l, joint_at(sc, k, j, n), u, f);
 }
 
 // At rest (u = 0, q' = 0) the envelope is |M| <= Mc: the first violation, if any. `flagged`:
@@ -1160,22 +1159,25 @@ Candidate solve_minmax(const Model& mo, SpeedScratch& sc, Candidate best) {
 
 // Margins at u for every joint: smallest slack over samples.
 void fill_margins(const Model& mo, const SpeedScratch& sc, double u, SpeedResult& r) {
-  const int N = sc.samples;
   const bool quarter = mo.design.solver.kappa == KappaRule::Quarter;
   for (auto& a : r.speed_margin) a = {kInf, kInf};
   for (auto& a : r.torque_margin) a = {kInf, kInf};
-  double M[kLegs][2];
-  for (int n = 0; n <= N; ++n) {
-    torques_at(mo, sc, n, u, quarter, M);
-    for (int k = 0; k < kPairs; ++k)
-      for (int j = 0; j < 2; ++j)
-        for (int l = 0; l < 2; ++l) {
-          const int i = leg_of(k, l);
-          const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * dq_at(sc, k, j, n), M[i][j]);
-          r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
-          r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
+  for (const Segment& g : sc.segments)
+    for (int n = g.start; n < g.start + g.len; ++n) {
+      PlaceForces f{};
+      if (!quarter) f = minmax_forces(mo, sc.statics, n, u);
+      for (int k = 0; k < kPairs; ++k)
+        for (int j = 0; j < 2; ++j) {
+          const JointAt J = joint_at_law(sc, k, j, n + g.offset[k]);
+          for (int l = 0; l < 2; ++l) {
+            const int i = leg_of(k, l);
+            const double M = quarter ? torque_quarter(mo, sc, n, k, l, J, u) : torque_minmax(sc, n, k, l, J, u, f);
+            const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * J.dq, M);
+            r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
+            r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
+          }
         }
-  }
+    }
 }
 
 // Gait constraints, the kinematic pass and the tables; an infeasible result, or nullopt.
