@@ -22,6 +22,7 @@
 #include "io/fingerprint.hpp"
 #include "io/study_parse.hpp"
 #include "io/toml_read.hpp"
+#include "optim/method.hpp"  // the optimizer's method words (header only, no NLopt)
 
 namespace pw {
 
@@ -379,8 +380,7 @@ class JobParser {
     auto& opt = job_.optimize;
     opt.present = true;
     if (key == "optimize.method") {
-      static constexpr std::array<std::string_view, 4> kMethods{"cobyla", "neldermead", "bobyqa", "sbplx"};
-      opt.method = std::string(kMethods[choice(fail_, n, key, kMethods)]);  // optim/nlopt_adapter.cpp: method_name
+      opt.method = std::string(optim::kMethodWords[choice(fail_, n, key, optim::kMethodWords)]);
     } else if (key == "optimize.best") {
       opt.best = static_cast<int>(std::min<std::int64_t>(integer(fail_, n, key, 1), 1 << 30));
     } else if (key == "optimize.max_evaluations") {

@@ -78,7 +78,7 @@ struct OptimizeVariable {
 
 struct OptimizeSpec {
   bool present = false;
-  std::string method = "cobyla";   // "cobyla", "neldermead", "bobyqa", "sbplx"
+  std::string method = "cobyla";   // one of optim::kMethodWords (optim/method.hpp)
   std::vector<OptimizeVariable> variables;
   int best = 5;                     // starts: the best K designs of a sweep file (--from)
   std::vector<std::vector<double>> starts;  // or listed points, one value per variable

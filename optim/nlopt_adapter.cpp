@@ -166,22 +166,6 @@ std::string fmt_point(const std::vector<double>& x) {
 
 }  // namespace
 
-std::string_view method_name(Method m) {
-  switch (m) {
-    case Method::Cobyla: return "cobyla";
-    case Method::NelderMead: return "neldermead";
-    case Method::Bobyqa: return "bobyqa";
-    case Method::Sbplx: return "sbplx";
-  }
-  return "?";
-}
-
-std::optional<Method> parse_method(std::string_view name) {
-  for (Method m : {Method::Cobyla, Method::NelderMead, Method::Bobyqa, Method::Sbplx})
-    if (method_name(m) == name) return m;
-  return std::nullopt;
-}
-
 std::optional<std::string> Options::invalid() const {
   if (!(std::isfinite(xtol_rel) && xtol_rel >= 0.0)) return "xtol_rel must be a number >= 0";
   if (!(std::isfinite(ftol_rel) && ftol_rel >= 0.0)) return "ftol_rel must be a number >= 0";

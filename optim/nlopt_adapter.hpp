@@ -19,14 +19,10 @@
 #include <string_view>
 #include <vector>
 
+#include "optim/method.hpp"
 #include "optim/objective.hpp"
 
 namespace pw::optim {
-
-enum class Method { Cobyla, NelderMead, Bobyqa, Sbplx };
-
-std::string_view method_name(Method m);                  // "cobyla", "neldermead", "bobyqa", "sbplx"
-std::optional<Method> parse_method(std::string_view name);  // the names above
 
 struct Options {
   Method method = Method::Cobyla;
