@@ -550,6 +550,25 @@ struct ScreenColumn {
   double M0, slope, Mcb;  // stall torque, motor line slope at U (per |dq|), min(Mc, Mb)
 };
 
+// Calls f(k, j, column, loaded) for every (pair, joint) column of segment sg, its envelope at U;
+// `loaded`: the pair is in the supporting plane there.
+template <class F>
+void for_each_column(const Model& mo, const SpeedScratch& sc, const Segment& sg, double U, F&& f) {
+  for (int k = 0; k < kPairs; ++k) {
+    const LawTable& L = sc.laws[sc.pairs[k].law];
+    const int o = sg.start + sg.offset[k];
+    for (int j = 0; j < 2; ++j) {
+      const DriveLimits& dl = drive_of(mo, j);
+      const ScreenColumn col{dq_of(L, j).data() + o, dMx_of(L, j).data() + o, dMy_of(L, j).data() + o,
+                             L.inertial[j].data() + o, L.arm_F[j].data() + o, L.arm_N[j].data() + o,
+                             sc.gravity[k].gx, sc.gravity[k].gy,
+                             dl.stall_torque, dl.stall_torque / dl.max_speed * U,
+                             std::min(dl.current_torque, dl.braking_torque)};
+      f(k, j, col, plane_of_pair(k) == sg.plane);
+    }
+  }
+}
+
 // The kappa 1/4 reaction terms of one side of the supporting plane, per sample [len each]:
 // cEN = E0/mu + the mean nu-term of the side's two legs, ND = half their difference; and
 // kD2 = D2/4, gN = |D2|/(4 mu) for both sides.
@@ -600,23 +619,13 @@ void screen_quarter(const Model& mo, SpeedScratch& sc, double U) {
   fail.setZero(S);
   for (const Segment& sg : sc.segments) {
     const int a = sg.start, len = sg.len;
-    for (int k = 0; k < kPairs; ++k) {
+    for_each_column(mo, sc, sg, U, [&](int k, int j, const ScreenColumn& col, bool loaded) {
       const int side = int(side_of_pair(k));
-      const LawTable& L = sc.laws[sc.pairs[k].law];
-      const int o = a + sg.offset[k];
       const ScreenSide terms{st.cEN[side].data() + a, st.ND[side].data() + a, st.kD2.data() + a, st.gN.data() + a};
-      for (int j = 0; j < 2; ++j) {
-        const DriveLimits& dl = drive_of(mo, j);
-        const ScreenColumn col{dq_of(L, j).data() + o, dMx_of(L, j).data() + o, dMy_of(L, j).data() + o,
-                               L.inertial[j].data() + o, L.arm_F[j].data() + o, L.arm_N[j].data() + o,
-                               sc.gravity[k].gx, sc.gravity[k].gy,
-                               dl.stall_torque, dl.stall_torque / dl.max_speed * U,
-                               std::min(dl.current_torque, dl.braking_torque)};
-        const double bit = double(1 << column_bit(k, j));
-        if (plane_of_pair(k) == sg.plane) screen_column<true>(col, terms, len, W, c1, bit, fail.data() + a);
-        else screen_column<false>(col, terms, len, W, c1, bit, fail.data() + a);
-      }
-    }
+      const double bit = double(1 << column_bit(k, j));
+      if (loaded) screen_column<true>(col, terms, len, W, c1, bit, fail.data() + a);
+      else screen_column<false>(col, terms, len, W, c1, bit, fail.data() + a);
+    });
   }
   list_flagged(sc);
 }
@@ -661,24 +670,14 @@ void screen_minmax(const Model& mo, SpeedScratch& sc, double U) {
   hD = 0.5 * sc.statics.D2.abs();
   for (const Segment& sg : sc.segments) {
     const int a = sg.start, len = sg.len;
-    for (int k = 0; k < kPairs; ++k) {
-      const LawTable& L = sc.laws[sc.pairs[k].law];
-      const int o = a + sg.offset[k];
+    for_each_column(mo, sc, sg, U, [&](int k, int j, const ScreenColumn& col, bool loaded) {
       const int p0 = support_place(k, 0), p1 = support_place(k, 1);
       const MinmaxPlaces places{sc.rest_F[p0].data() + a, sc.rest_N[p0].data() + a, sc.rest_F[p1].data() + a,
                                 sc.rest_N[p1].data() + a, hD.data() + a};
-      for (int j = 0; j < 2; ++j) {
-        const DriveLimits& dl = drive_of(mo, j);
-        const ScreenColumn col{dq_of(L, j).data() + o, dMx_of(L, j).data() + o, dMy_of(L, j).data() + o,
-                               L.inertial[j].data() + o, L.arm_F[j].data() + o, L.arm_N[j].data() + o,
-                               sc.gravity[k].gx, sc.gravity[k].gy,
-                               dl.stall_torque, dl.stall_torque / dl.max_speed * U,
-                               std::min(dl.current_torque, dl.braking_torque)};
-        const double bit = double(1 << column_bit(k, j));
-        if (plane_of_pair(k) == sg.plane) screen_minmax_column<true>(col, places, len, W, inv_mu, bit, fail.data() + a);
-        else screen_minmax_column<false>(col, places, len, W, inv_mu, bit, fail.data() + a);
-      }
-    }
+      const double bit = double(1 << column_bit(k, j));
+      if (loaded) screen_minmax_column<true>(col, places, len, W, inv_mu, bit, fail.data() + a);
+      else screen_minmax_column<false>(col, places, len, W, inv_mu, bit, fail.data() + a);
+    });
   }
   list_flagged(sc);
 }
