@@ -112,6 +112,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 #else
 #define PW_SIMD_CLONES
 #endif
+// The loop's iterations are independent (its pointers never overlap): vectorise without checks.
+#if defined(__clang__)
+#define PW_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define PW_IVDEP _Pragma("GCC ivdep")
+#else
+#define PW_IVDEP
+#endif
 constexpr double kq = 0.25;  // kappa1 = kappa2 = 1/4 (4.10), (4.12)
 
 SpeedResult infeasible(std::string why) {
@@ -290,7 +298,7 @@ PW_SIMD_CLONES void motion_terms(const MotionConstants& k, const MotionIn& in, i
   double *__restrict in0 = out.inertial0, *__restrict in1 = out.inertial1, *__restrict aF0 = out.arm_F0;
   double *__restrict aF1 = out.arm_F1, *__restrict aN0 = out.arm_N0, *__restrict aN1 = out.arm_N1;
   const double l1 = k.l1, l2 = k.l2, a2 = k.a2, b2 = k.b2, I2 = k.I2, J11_0 = k.J11_0, m2l1 = k.m2l1, two_m2l1 = k.two_m2l1;
-#pragma GCC ivdep
+  PW_IVDEP
   for (int i = 0; i < S; ++i) {
     const double c = a2 * c2[i] + b2 * s2[i];
     const double cd = -a2 * s2[i] + b2 * c2[i];  // dc/dq2
@@ -429,7 +437,7 @@ PW_SIMD_CLONES double statics_segment(const StaticsSegment& in, const StaticsCon
   const double sa = in.sin_alpha, ca = in.cos_alpha, a = c.a, b = c.b, P = c.P, cdl = c.cos_delta, f0f0 = c.f0 * c.f0;
   const double grav = c.g, mass_term = c.mass_term;
   double nonfinite = 0.0;
-#pragma GCC ivdep
+  PW_IVDEP
   for (int i = 0; i < len; ++i) {
     const double sum_Mx = 2.0 * Mx0[i] + 2.0 * Mx1[i] + 2.0 * Mx2[i] + 2.0 * Mx3[i];
     const double d2 = 2.0 * Md0[i] + 2.0 * Md1[i] + 2.0 * Md2[i] + 2.0 * Md3[i];
