@@ -1165,26 +1165,126 @@ Candidate solve_minmax(const Model& mo, SpeedScratch& sc, Candidate best) {
 // ---- margins ---------------------------------------------------------------------------------
 
 // Margins at u for every joint: smallest slack over samples.
-void fill_margins(const Model& mo, const SpeedScratch& sc, double u, SpeedResult& r) {
+// One column's slacks at u over a segment, both legs: the envelope (5.5), (5.6) as
+// envelope_slack computes it, sample by sample [len each]. kRule: 0 a swinging pair, 1 a loaded
+// pair under kappa 1/4 (M = A + B u^2 + C E(u)), 2 a loaded pair under minmax (reactions given).
+struct MarginIn {
+  const double *off0, *off1;  // kappa 1/4: nu-terms of the two legs' places; minmax: their F
+  const double *N0, *N1;      // minmax: their N
+  const double *phi, *D2;     // kappa 1/4: the side's Phi, and D2
+};
+struct MarginConstants {
+  double u, c1, f0, mu;              // u; P sin(delta); kq P sin(delta) (kappa 1/4); mu
+  double w0, Mc, Mb, M0;             // the drive
+};
+struct MarginOut {
+  double *speed, *torque0, *torque1;
+};
+inline double slack_torque(double qd, double M, const MarginConstants& k) {
+  const double wu = qd, wl = -qd;
+  const double lu = k.M0 * (1.0 - wu / k.w0), ll = k.M0 * (1.0 - wl / k.w0);
+  const double up = wu < 0.0 ? k.Mb : (lu < k.Mc ? lu : k.Mc);
+  const double lo = wl < 0.0 ? k.Mb : (ll < k.Mc ? ll : k.Mc);
+  const double su = up - M, sl = M + lo;
+  return su <= sl ? su : sl;
+}
+template <int kRule>
+PW_SIMD_CLONES void margin_column(const ScreenColumn& c, const MarginIn& in, const MarginConstants& k, int len,
+                                  const MarginOut& out) {
+  const double *__restrict dq = c.dq, *__restrict dMx = c.dMx, *__restrict dMy = c.dMy;
+  const double *__restrict inertial = c.inertial, *__restrict arm_F = c.arm_F, *__restrict arm_N = c.arm_N;
+  const double *__restrict off0 = in.off0, *__restrict off1 = in.off1, *__restrict N0 = in.N0, *__restrict N1 = in.N1;
+  const double *__restrict phi = in.phi, *__restrict D2 = in.D2;
+  double *__restrict speed = out.speed, *__restrict torque0 = out.torque0, *__restrict torque1 = out.torque1;
+  const double gx = c.gx, gy = c.gy, u = k.u;
+  PW_IVDEP
+  for (int i = 0; i < len; ++i) {
+    const double grav_x = -gx * dMx[i], grav_y = -gy * dMy[i];
+    const double g0 = grav_x + grav_y, g1 = grav_x + (-grav_y);
+    double M0, M1;
+    if constexpr (kRule == 1) {  // quarter_coefficients, torque_quarter
+      const double A0 = g0 + arm_F[i] * kq * k.c1 + arm_N[i] * off0[i];
+      const double A1 = g1 + arm_F[i] * kq * k.c1 + arm_N[i] * off1[i];
+      const double B = inertial[i] + arm_F[i] * kq * D2[i], C = arm_N[i] / k.mu;
+      // E(u) = hyp(Phi, f0 + f1 u^2), f1 = D2/4
+      const double a = std::abs(phi[i]), b = std::abs(k.f0 + (kq * D2[i]) * (u * u));
+      const double m = a < b ? b : a;
+      const double x = a / m, y = b / m;
+      const double E = m < 1e150 ? std::sqrt(a * a + b * b) : m * std::sqrt(x * x + y * y);
+      const double CE = C != 0.0 ? C * E : 0.0;
+      M0 = A0 + B * u * u + CE;
+      M1 = A1 + B * u * u + CE;
+    } else if constexpr (kRule == 2) {  // torque_minmax
+      M0 = inertial[i] * u * u + g0 + (arm_F[i] * off0[i] + arm_N[i] * N0[i]);
+      M1 = inertial[i] * u * u + g1 + (arm_F[i] * off1[i] + arm_N[i] * N1[i]);
+    } else {
+      M0 = inertial[i] * u * u + g0;
+      M1 = inertial[i] * u * u + g1;
+    }
+    const double qd = u * dq[i];
+    speed[i] = k.w0 - std::abs(qd);
+    torque0[i] = slack_torque(qd, M0, k);
+    torque1[i] = slack_torque(qd, M1, k);
+  }
+}
+
+// Margins at u for every joint: smallest slack over samples (the values envelope_slack gives).
+void fill_margins(const Model& mo, SpeedScratch& sc, double u, SpeedResult& r) {
   const bool quarter = mo.design.solver.kappa == KappaRule::Quarter;
+  const SampleStatics& st = sc.statics;
+  const int S = sc.samples + 1;
   for (auto& a : r.speed_margin) a = {kInf, kInf};
   for (auto& a : r.torque_margin) a = {kInf, kInf};
-  for (const Segment& g : sc.segments)
-    for (int n = g.start; n < g.start + g.len; ++n) {
-      PlaceForces f{};
-      if (!quarter) f = minmax_forces(mo, sc.statics, n, u);
-      for (int k = 0; k < kPairs; ++k)
-        for (int j = 0; j < 2; ++j) {
-          const JointAt J = joint_at_law(sc, k, j, n + g.offset[k]);
-          for (int l = 0; l < 2; ++l) {
-            const int i = leg_of(k, l);
-            const double M = quarter ? torque_quarter(mo, sc, n, k, l, J, u) : torque_minmax(sc, n, k, l, J, u, f);
-            const EnvelopeSlack s = envelope_slack(drive_of(mo, j), u * J.dq, M);
-            r.speed_margin[i][j] = std::min(r.speed_margin[i][j], s.speed);
-            r.torque_margin[i][j] = std::min(r.torque_margin[i][j], s.torque);
-          }
-        }
+  // minmax: the reactions at u, per sample and support place.
+  Array* F = &sc.tmp[8];   // [4]
+  Array* Nf = &sc.tmp[12];  // [4]
+  if (!quarter) {
+    for (int p = 0; p < 4; ++p) {
+      F[p].resize(S);
+      Nf[p].resize(S);
     }
+    for (int n = 0; n < S; ++n) {
+      const PlaceForces f = minmax_forces(mo, st, n, u);
+      for (int p = 0; p < 4; ++p) {
+        F[p][n] = f.F[p];
+        Nf[p][n] = f.N[p];
+      }
+    }
+  }
+  Array& speed = sc.tmp[16];
+  Array& t0 = sc.tmp[17];
+  Array& t1 = sc.tmp[18];
+  speed.resize(S);
+  t0.resize(S);
+  t1.resize(S);
+  for (const Segment& sg : sc.segments) {
+    const int a = sg.start, len = sg.len;
+    for_each_column(mo, sc, sg, 0.0, [&](int k, int j, const ScreenColumn& col, bool loaded) {
+      const DriveLimits& dl = drive_of(mo, j);
+      const MarginConstants kc{u, mo.P * mo.sin_delta, kq * mo.P * mo.sin_delta, mo.design.mu,
+                               dl.max_speed, dl.current_torque, dl.braking_torque, dl.stall_torque};
+      const int p0 = support_place(k, 0), p1 = support_place(k, 1), side = int(side_of_pair(k));
+      const MarginOut out{speed.data() + a, t0.data() + a, t1.data() + a};
+      if (!loaded) {
+        margin_column<0>(col, {}, kc, len, out);
+      } else if (quarter) {
+        margin_column<1>(col, {st.N_offset[p0].data() + a, st.N_offset[p1].data() + a, nullptr, nullptr,
+                               st.Phi[2 * side].data() + a, st.D2.data() + a}, kc, len, out);
+      } else {
+        margin_column<2>(col, {F[p0].data() + a, F[p1].data() + a, Nf[p0].data() + a, Nf[p1].data() + a, nullptr, nullptr},
+                         kc, len, out);
+      }
+      // The smallest over samples, in sample order as before.
+      for (int l = 0; l < 2; ++l) {
+        const int i = leg_of(k, l);
+        const double* t = (l == 0 ? t0 : t1).data() + a;
+        for (int n = 0; n < len; ++n) {
+          r.speed_margin[i][j] = std::min(r.speed_margin[i][j], speed[a + n]);
+          r.torque_margin[i][j] = std::min(r.torque_margin[i][j], t[n]);
+        }
+      }
+    });
+  }
 }
 
 // Gait constraints, the kinematic pass and the tables; an infeasible result, or nullopt.
@@ -1285,7 +1385,7 @@ SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, const SpeedOpti
 SpeedResult max_speed_scan(const Model& mo, const SpeedOptions& options) {
   SpeedWorkspace ws;
   if (auto bad = prepare(mo, ws, true)) return *bad;
-  const SpeedScratch& sc = ws.scratch();
+  SpeedScratch& sc = ws.scratch();
   const Design& d = mo.design;
   const bool quarter = d.solver.kappa == KappaRule::Quarter;
   SpeedResult r;
