@@ -1180,38 +1180,42 @@ struct MarginConstants {
 struct MarginOut {
   double *speed, *torque0, *torque1;
 };
-inline double slack_torque(double qd, double M, const MarginConstants& k) {
+inline double slack_torque(double qd, double M, double w0, double Mc, double Mb, double M0) {
   const double wu = qd, wl = -qd;
-  const double lu = k.M0 * (1.0 - wu / k.w0), ll = k.M0 * (1.0 - wl / k.w0);
-  const double up = wu < 0.0 ? k.Mb : (lu < k.Mc ? lu : k.Mc);
-  const double lo = wl < 0.0 ? k.Mb : (ll < k.Mc ? ll : k.Mc);
+  const double lu = M0 * (1.0 - wu / w0), ll = M0 * (1.0 - wl / w0);
+  const double cu = lu < Mc ? lu : Mc, cl = ll < Mc ? ll : Mc;
+  const double up = wu < 0.0 ? Mb : cu, lo = wl < 0.0 ? Mb : cl;
   const double su = up - M, sl = M + lo;
   return su <= sl ? su : sl;
 }
+// Returns the number of samples where E's operands reach 1e150 (kappa 1/4): there hyp() scales
+// them, and the caller recomputes the column on the scalar path.
 template <int kRule>
-PW_SIMD_CLONES void margin_column(const ScreenColumn& c, const MarginIn& in, const MarginConstants& k, int len,
-                                  const MarginOut& out) {
+PW_SIMD_CLONES double margin_column(const ScreenColumn& c, const MarginIn& in, const MarginConstants& k, int len,
+                                    const MarginOut& out) {
   const double *__restrict dq = c.dq, *__restrict dMx = c.dMx, *__restrict dMy = c.dMy;
   const double *__restrict inertial = c.inertial, *__restrict arm_F = c.arm_F, *__restrict arm_N = c.arm_N;
   const double *__restrict off0 = in.off0, *__restrict off1 = in.off1, *__restrict N0 = in.N0, *__restrict N1 = in.N1;
   const double *__restrict phi = in.phi, *__restrict D2 = in.D2;
   double *__restrict speed = out.speed, *__restrict torque0 = out.torque0, *__restrict torque1 = out.torque1;
-  const double gx = c.gx, gy = c.gy, u = k.u;
+  const double gx = c.gx, gy = c.gy, u = k.u, c1 = k.c1, f0 = k.f0, mu = k.mu;
+  const double w0 = k.w0, Mc = k.Mc, Mb = k.Mb, Ms = k.M0;
+  double big = 0.0;
   PW_IVDEP
   for (int i = 0; i < len; ++i) {
     const double grav_x = -gx * dMx[i], grav_y = -gy * dMy[i];
     const double g0 = grav_x + grav_y, g1 = grav_x + (-grav_y);
     double M0, M1;
     if constexpr (kRule == 1) {  // quarter_coefficients, torque_quarter
-      const double A0 = g0 + arm_F[i] * kq * k.c1 + arm_N[i] * off0[i];
-      const double A1 = g1 + arm_F[i] * kq * k.c1 + arm_N[i] * off1[i];
-      const double B = inertial[i] + arm_F[i] * kq * D2[i], C = arm_N[i] / k.mu;
+      const double A0 = g0 + arm_F[i] * kq * c1 + arm_N[i] * off0[i];
+      const double A1 = g1 + arm_F[i] * kq * c1 + arm_N[i] * off1[i];
+      const double B = inertial[i] + arm_F[i] * kq * D2[i], C = arm_N[i] / mu;
       // E(u) = hyp(Phi, f0 + f1 u^2), f1 = D2/4
-      const double a = std::abs(phi[i]), b = std::abs(k.f0 + (kq * D2[i]) * (u * u));
+      const double a = std::abs(phi[i]), b = std::abs(f0 + (kq * D2[i]) * (u * u));
       const double m = a < b ? b : a;
-      const double x = a / m, y = b / m;
-      const double E = m < 1e150 ? std::sqrt(a * a + b * b) : m * std::sqrt(x * x + y * y);
-      const double CE = C != 0.0 ? C * E : 0.0;
+      const double E = std::sqrt(a * a + b * b);  // hyp() below 1e150
+      big += m < 1e150 ? 0.0 : 1.0;
+      const double CE = C * E;  // C = 0: M + 0, the same slacks as torque_quarter's skipped term
       M0 = A0 + B * u * u + CE;
       M1 = A1 + B * u * u + CE;
     } else if constexpr (kRule == 2) {  // torque_minmax
@@ -1222,10 +1226,11 @@ PW_SIMD_CLONES void margin_column(const ScreenColumn& c, const MarginIn& in, con
       M1 = inertial[i] * u * u + g1;
     }
     const double qd = u * dq[i];
-    speed[i] = k.w0 - std::abs(qd);
-    torque0[i] = slack_torque(qd, M0, k);
-    torque1[i] = slack_torque(qd, M1, k);
+    speed[i] = w0 - std::abs(qd);
+    torque0[i] = slack_torque(qd, M0, w0, Mc, Mb, Ms);
+    torque1[i] = slack_torque(qd, M1, w0, Mc, Mb, Ms);
   }
+  return big;
 }
 
 // Margins at u for every joint: smallest slack over samples (the values envelope_slack gives).
@@ -1268,8 +1273,18 @@ void fill_margins(const Model& mo, SpeedScratch& sc, double u, SpeedResult& r) {
       if (!loaded) {
         margin_column<0>(col, {}, kc, len, out);
       } else if (quarter) {
-        margin_column<1>(col, {st.N_offset[p0].data() + a, st.N_offset[p1].data() + a, nullptr, nullptr,
-                               st.Phi[2 * side].data() + a, st.D2.data() + a}, kc, len, out);
+        const double big = margin_column<1>(col, {st.N_offset[p0].data() + a, st.N_offset[p1].data() + a, nullptr,
+                                                  nullptr, st.Phi[2 * side].data() + a, st.D2.data() + a},
+                                            kc, len, out);
+        if (big > 0.0)  // the scalar path (hyp() scales what would overflow)
+          for (int n = a; n < a + len; ++n) {
+            const JointAt J = joint_at_law(sc, k, j, n + sg.offset[k]);
+            const EnvelopeSlack s0 = envelope_slack(dl, u * J.dq, torque_quarter(mo, sc, n, k, 0, J, u));
+            const EnvelopeSlack s1 = envelope_slack(dl, u * J.dq, torque_quarter(mo, sc, n, k, 1, J, u));
+            speed[n] = s0.speed;
+            t0[n] = s0.torque;
+            t1[n] = s1.torque;
+          }
       } else {
         margin_column<2>(col, {F[p0].data() + a, F[p1].data() + a, Nf[p0].data() + a, Nf[p1].data() + a, nullptr, nullptr},
                          kc, len, out);
