@@ -4,7 +4,7 @@ add_library(pipewalker_commands STATIC run_speed.cpp run_simulate.cpp run_sweep.
 add_library(pipewalker::commands ALIAS pipewalker_commands)
 set_target_properties(pipewalker_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(pipewalker_commands PUBLIC pipewalker::sweep pipewalker::io pipewalker::core pipewalker::optim
-                      PRIVATE nlohmann_json::nlohmann_json pipewalker::warnings)
+                      nlohmann_json::nlohmann_json PRIVATE pipewalker::warnings)
 
 # The `pipewalker` executable: main.cpp plus one cmd_<name>.cpp per subcommand (self-registering).
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)

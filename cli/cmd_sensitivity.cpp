@@ -84,14 +84,7 @@ void run(const SensitivityCliOptions& o) {
   const SensitivityRun run = run_sensitivity(job, opt);
   const SweepSummary& s = run.sweep;
   if (s.interrupted) {
-    std::fprintf(stderr,
-                 "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
-                 "  continue with: %s\n",
-                 static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
-                 chunk_directory(s.output).c_str(),
-                 resume_command("sensitivity", o.job, o.sets, o.output, o.shard, o.force).c_str());
-    const int sig = stop_signal();
-    set_exit_code(128 + (sig > 0 ? sig : SIGINT));
+    report_interrupted(s, resume_command("sensitivity", o.job, o.sets, o.output, o.shard, o.force));
     return;
   }
   if (!o.quiet && (s.computed > 0 || s.skipped > 0)) std::fprintf(stderr, "%s\n", summary_line(s).c_str());

@@ -23,9 +23,6 @@ struct SpeedOptions {
   bool json = false;
 };
 
-const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
-const char* kappa_name(KappaRule k) { return kappa_rule_name(k).data(); }
-const char* mode_name(SpeedMode m) { return speed_mode_name(m).data(); }
 
 void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r, double seconds) {
   std::printf("job        %s\n", o.job.c_str());
@@ -38,11 +35,11 @@ void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r
   }
   std::printf("status     %s\n", std::string(status_name(r.status)).c_str());
   if (!r.feasible && !r.condition.empty()) std::printf("condition  %s\n", r.condition.c_str());
-  if (r.binding.leg >= 0 && r.binding.condition != LimitCondition::None)
-    std::printf("binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint),
+  if (r.binding.named())
+    std::printf("binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint).data(),
                 std::string(condition_name(r.binding.condition)).c_str(), r.binding.phase);
-  std::printf("mode       %s (kappa %s, dv %.6g m/s, %d samples)\n", mode_name(model.design.solver.mode),
-              kappa_name(model.design.solver.kappa), model.design.solver.dv, model.design.solver.samples);
+  std::printf("mode       %s (kappa %s, dv %.6g m/s, %d samples)\n", speed_mode_name(model.design.solver.mode).data(),
+              kappa_rule_name(model.design.solver.kappa).data(), model.design.solver.dv, model.design.solver.samples);
   std::printf("time       %.3g s\n", seconds);
 }
 

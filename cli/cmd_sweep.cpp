@@ -39,14 +39,7 @@ void run(const SweepCliOptions& o) {
   opt.stop = &install_stop_handlers();
   const SweepSummary s = sweep_job(job, opt);  // the output checked before any computing (as pw.sweep)
   if (s.interrupted) {
-    std::fprintf(stderr,
-                 "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
-                 "  continue with: %s\n",
-                 static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
-                 chunk_directory(s.output).c_str(),
-                 resume_command("sweep", o.job, o.sets, o.output, o.shard, o.force).c_str());
-    const int sig = stop_signal();
-    set_exit_code(128 + (sig > 0 ? sig : SIGINT));  // 130 for SIGINT, 143 for SIGTERM
+    report_interrupted(s, resume_command("sweep", o.job, o.sets, o.output, o.shard, o.force));
     return;
   }
   if (s.computed == 0 && s.skipped == 0 && s.chunks_total > 0) {

@@ -60,8 +60,6 @@ std::string text_point(const std::vector<optim::Variable>& vars, const std::vect
   return s;
 }
 
-bool has_binding(const BindingLimit& b) { return b.leg >= 0 && b.condition != LimitCondition::None; }
-const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
 
 // -o, else [output] file, else results/<job stem>.h5.
 std::string output_path(const OptimizeRequest& o, const Job& job) {
@@ -170,7 +168,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
       step.reset();
     } else if (const LimitsCheck lim = check_limits(model, *step); !lim.ok) {
       std::string w;
-      appendf(w, "a drive limit is broken at V = %g m/s (leg %d, %s)", r.V, lim.leg + 1, lim.joint == 0 ? "hip" : "knee");
+      appendf(w, "a drive limit is broken at V = %g m/s (leg %d, %s)", r.V, lim.leg + 1, joint_name(lim.joint).data());
       run.warnings.push_back(w);
     }
   }
@@ -213,13 +211,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     j["point"] = json_point(vars, best.summary.x);
     j["evaluations"] = ref.evaluations();
     j["seconds"] = ref.seconds;
-    if (has_binding(r.binding))
-      j["binding"] = {{"leg", r.binding.leg + 1},
-                      {"joint", joint_name(r.binding.joint)},
-                      {"condition", std::string(condition_name(r.binding.condition))},
-                      {"phase", r.binding.phase}};
-    else
-      j["binding"] = nullptr;
+    j["binding"] = binding_json(r.binding);
     j["method"] = rec.method;
     j["best_start"] = ref.best + 1;
     j["output"] = out;
@@ -269,8 +261,8 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   appendf(text, "\nbest       start %d: V_exact = %.6f m/s, V = %.6g m/s\n", ref.best + 1, r.V_exact, r.V);
   for (std::size_t i = 0; i < vars.size(); ++i)
     appendf(text, "  %-12s %.6f %s\n", vars[i].key.c_str(), best.summary.x[i], std::string(find_parameter(vars[i].key)->unit).c_str());
-  if (has_binding(r.binding))
-    appendf(text, "binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint),
+  if (r.binding.named())
+    appendf(text, "binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint).data(),
                 std::string(condition_name(r.binding.condition)).c_str(), r.binding.phase);
   appendf(text, "total      %ld evaluations, %.3f s\n", ref.evaluations(), ref.seconds);
   appendf(text, "wrote %s\n", out.c_str());

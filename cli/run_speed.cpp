@@ -15,13 +15,11 @@ namespace {
 nlohmann::ordered_json json_margins(const std::array<std::array<double, 2>, kLegs>& m, const char* units,
                                     const char* description) {
   nlohmann::ordered_json legs = nlohmann::ordered_json::array();
-  for (int i = 0; i < kLegs; ++i) legs.push_back({{"leg", i + 1}, {"hip", m[i][0]}, {"knee", m[i][1]}});
+  for (int i = 0; i < kLegs; ++i)
+    legs.push_back({{"leg", i + 1}, {std::string(joint_name(0)), m[i][0]}, {std::string(joint_name(1)), m[i][1]}});
   return {{"units", units}, {"description", description}, {"legs", std::move(legs)}};
 }
 
-const char* joint_name(int joint) { return joint == 0 ? "hip" : "knee"; }
-const char* kappa_name(KappaRule k) { return kappa_rule_name(k).data(); }
-const char* mode_name(SpeedMode m) { return speed_mode_name(m).data(); }
 
 }  // namespace
 
@@ -33,25 +31,26 @@ SpeedRun speed_job(const Job& job) {
   return run;
 }
 
+nlohmann::ordered_json binding_json(const BindingLimit& b) {
+  if (!b.named()) return nullptr;
+  return {{"leg", b.leg + 1},
+          {"joint", std::string(joint_name(b.joint))},
+          {"condition", std::string(condition_name(b.condition))},
+          {"phase", b.phase}};
+}
+
 // One JSON object (nlohmann-json: numbers in their shortest round-trip form, NaN as null).
 std::string speed_json(const Model& model, const SpeedResult& r, double seconds) {
   using nlohmann::ordered_json;
-  const bool has_binding = r.binding.leg >= 0 && r.binding.condition != LimitCondition::None;
   ordered_json j;
   j["V"] = r.feasible ? ordered_json(r.V) : ordered_json(nullptr);
   j["V_exact"] = r.feasible ? ordered_json(r.V_exact) : ordered_json(nullptr);
   j["feasible"] = r.feasible;
   j["status"] = std::string(status_name(r.status));
   j["condition"] = r.feasible || r.condition.empty() ? ordered_json(nullptr) : ordered_json(r.condition);
-  if (has_binding)
-    j["binding"] = {{"leg", r.binding.leg + 1},
-                    {"joint", joint_name(r.binding.joint)},
-                    {"condition", std::string(condition_name(r.binding.condition))},
-                    {"phase", r.binding.phase}};
-  else
-    j["binding"] = nullptr;
-  j["mode"] = mode_name(model.design.solver.mode);
-  j["kappa"] = kappa_name(model.design.solver.kappa);
+  j["binding"] = binding_json(r.binding);
+  j["mode"] = std::string(speed_mode_name(model.design.solver.mode));
+  j["kappa"] = std::string(kappa_rule_name(model.design.solver.kappa));
   j["seconds"] = seconds;
   if (r.feasible)
     j["margins"] = {{"speed", json_margins(r.speed_margin, "rad/s", "no-load speed w0 minus |q'|, at V_exact (5.5)")},

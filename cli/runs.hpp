@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ SpeedRun speed_job(const Job& job);
 // `speed --json`: one JSON object (V, V_exact, feasible, status, condition, binding, mode,
 // kappa, seconds, margins), ending in a newline.
 std::string speed_json(const Model& model, const SpeedResult& result, double seconds);
+
+// The binding limit as `speed --json` and `optimize --json` give it: {leg 1..8, joint, condition,
+// phase}, or null when no limit binds.
+nlohmann::ordered_json binding_json(const BindingLimit& b);
 
 // `simulate`: one step of the job's design at `speed` > 0. Throws InputError for a bad speed or a
 // step that leaves the reach; an infeasible gait or a broken drive limit are warnings.

@@ -1,8 +1,12 @@
 #include "cli/stop_signal.hpp"
 
 #include <csignal>
+#include <cstdio>
 
 #include <unistd.h>
+
+#include "cli/commands.hpp"
+#include "sweep/run.hpp"
 
 namespace pw::cli {
 namespace {
@@ -29,5 +33,15 @@ const std::atomic<bool>& install_stop_handlers() {
 }
 
 int stop_signal() { return g_signal.load(); }
+
+void report_interrupted(const SweepSummary& s, const std::string& resume) {
+  std::fprintf(stderr,
+               "pipewalker: interrupted: %llu of %llu chunks done, kept in %s\n"
+               "  continue with: %s\n",
+               static_cast<unsigned long long>(s.chunks_done), static_cast<unsigned long long>(s.chunks_total),
+               chunk_directory(s.output).c_str(), resume.c_str());
+  const int sig = stop_signal();
+  set_exit_code(128 + (sig > 0 ? sig : SIGINT));
+}
 
 }  // namespace pw::cli

@@ -4,6 +4,11 @@
 #pragma once
 
 #include <atomic>
+#include <string>
+
+namespace pw {
+struct SweepSummary;
+}
 
 namespace pw::cli {
 
@@ -11,5 +16,9 @@ namespace pw::cli {
 const std::atomic<bool>& install_stop_handlers();
 // The first stopping signal received (SIGINT, SIGTERM), or 0.
 int stop_signal();
+
+// After a run the signal stopped: says how many chunks are done and kept where, and the command
+// that continues it (`resume`); the exit code becomes 128 + signal (130 SIGINT, 143 SIGTERM).
+void report_interrupted(const SweepSummary& s, const std::string& resume);
 
 }  // namespace pw::cli

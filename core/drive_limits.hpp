@@ -22,6 +22,10 @@ enum class LimitCondition {
 };
 std::string_view condition_name(LimitCondition c);  // "speed_limit", "current_limit", ...
 
+// The joints' words, by joint index (0: hip, q1; 1: knee, q2): the one place they are spelt.
+inline constexpr std::string_view kJointNames[] = {"hip", "knee"};
+constexpr std::string_view joint_name(int joint) { return joint == 0 ? kJointNames[0] : kJointNames[1]; }
+
 // Psi of (5.6) for |w| <= w0.
 double envelope_psi(const DriveLimits& drive, double w);
 

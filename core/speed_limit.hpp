@@ -45,6 +45,7 @@ struct BindingLimit {
   LimitCondition condition = LimitCondition::None;
   int sample = -1;      // n
   double phase = 0.0;   // t/T = n / samples
+  bool named() const { return leg >= 0 && condition != LimitCondition::None; }  // a limit binds
 };
 
 struct SpeedResult {

@@ -72,7 +72,7 @@ void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const
   h5::set_attr<double>(g, "V", r.V);
   h5::set_attr<std::int64_t>(g, "evaluations", r.evaluations);
   h5::set_attr<double>(g, "seconds", r.seconds);
-  const bool bound = r.binding.leg >= 0 && r.binding.condition != LimitCondition::None;
+  const bool bound = r.binding.named();
   h5::set_attr<std::int64_t>(g, "binding_leg", bound ? r.binding.leg + 1 : 0);
   h5::set_attr<std::int64_t>(g, "binding_joint", bound ? r.binding.joint : -1);
   h5::set_attr<std::int64_t>(g, "binding_condition", bound ? static_cast<int>(r.binding.condition) : 0);

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/drive_limits.hpp"
 #include "core/model.hpp"
 #include "core/step.hpp"
 
@@ -41,7 +42,7 @@ FlagTable joint_flags();      // -1 none, 0 hip, 1 knee (kJointLabels)
 FlagTable condition_flags();  // every LimitCondition, words from condition_name
 
 // Labels of the step coordinates (string label coordinates in every file).
-inline constexpr std::string_view kJointLabels[] = {"hip", "knee"};
+inline constexpr const auto& kJointLabels = kJointNames;  // core/drive_limits.hpp
 inline constexpr std::string_view kAxisLabels[] = {"x", "y"};
 inline constexpr std::string_view kComponentLabels[] = {"F", "N", "Phi"};
 

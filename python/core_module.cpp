@@ -332,6 +332,11 @@ PYBIND11_MODULE(_core, m) {
   m.def("envelope_psi", &envelope_psi, py::arg("job"), py::arg("joint"), py::arg("w"));
   m.def("closest_limit", &closest_limit, py::arg("job"), py::arg("qdot"), py::arg("torque"), py::arg("leg"),
         py::arg("joint"));
+  m.def("joint_names", [] {
+    py::list l;
+    for (std::string_view w : pw::kJointNames) l.append(std::string(w));
+    return l;
+  });
   m.def("condition_names", [] {
     py::dict d;
     for (int c = 0; c <= int(pw::LimitCondition::BrakingLimit); ++c)

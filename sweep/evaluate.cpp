@@ -23,7 +23,7 @@ SpeedResult sweep_evaluate(const Model& model, SpeedWorkspace& ws, const std::at
 }
 
 void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
-  const bool bound = s.feasible && s.binding.leg >= 0 && s.binding.condition != LimitCondition::None;
+  const bool bound = s.feasible && s.binding.named();
   const double nan = std::nan("");
   c.V[i] = s.feasible ? s.V : nan;
   c.V_exact[i] = s.feasible && std::isfinite(s.V_exact) ? s.V_exact : nan;

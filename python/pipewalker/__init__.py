@@ -32,10 +32,16 @@ __version__ = _core.__version__
 InputError = _core.InputError
 
 __all__ = ["Job", "speed", "speed_many", "simulate", "sweep", "optimize", "keys", "InputError",
-           "leg_points", "limit_use", "envelope_polygon", "envelope_psi", "closest_limit", "CONDITION_NAMES", "codes",
+           "leg_points", "limit_use", "envelope_polygon", "envelope_psi", "closest_limit", "CONDITION_NAMES", "JOINT_NAMES", "codes",
            "__version__"]
 
 CONDITION_NAMES = dict(_core.condition_names())  # {0: "none", 1: "speed_limit", ...}
+JOINT_NAMES = tuple(_core.joint_names())  # by joint index: ("hip", "knee")
+
+
+def _joint_index(joint) -> int:
+    """A joint given by index (0, 1) or by its name in JOINT_NAMES."""
+    return JOINT_NAMES.index(joint) if isinstance(joint, str) else int(joint)
 
 
 def _toml(value, key) -> str:
@@ -307,23 +313,23 @@ def leg_points(step, job: Job | None = None) -> dict:
 def limit_use(job: Job, joint, qdot, torque):
     """How much of the drive envelope (5.5)-(5.6) points (q', M) of joint 0/"hip" or 1/"knee"
     use (1 on the boundary), and the nearest condition's code (CONDITION_NAMES)."""
-    j = {"hip": 0, "knee": 1}.get(joint, joint)
+    j = _joint_index(joint)
     qdot = np.ascontiguousarray(qdot, dtype=float)
     torque = np.ascontiguousarray(np.broadcast_to(torque, qdot.shape), dtype=float)
-    return _core.limit_use(_as_job(job)._job, int(j), qdot, torque)
+    return _core.limit_use(_as_job(job)._job, j, qdot, torque)
 
 
 def envelope_polygon(job: Job, joint) -> np.ndarray:
     """The admissible (q', M) region of joint 0/"hip" or 1/"knee" as a closed polygon (k, 2)."""
-    j = {"hip": 0, "knee": 1}.get(joint, joint)
-    return _core.envelope_polygon(_as_job(job)._job, int(j))
+    j = _joint_index(joint)
+    return _core.envelope_polygon(_as_job(job)._job, j)
 
 
 def envelope_psi(job: Job, joint, w) -> np.ndarray:
     """Psi(w) of (5.6) for joint 0/"hip" or 1/"knee": the torque bound at joint speed w
     (M <= Psi(q'), M >= -Psi(-q')), elementwise [N m]."""
-    j = {"hip": 0, "knee": 1}.get(joint, joint)
-    return _core.envelope_psi(_as_job(job)._job, int(j), np.ascontiguousarray(w, dtype=float))
+    j = _joint_index(joint)
+    return _core.envelope_psi(_as_job(job)._job, j, np.ascontiguousarray(w, dtype=float))
 
 
 def closest_limit(step, job: Job | None = None, leg: int | None = None, joint: int | None = None) -> dict:

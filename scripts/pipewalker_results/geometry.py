@@ -68,9 +68,10 @@ class Drive:
 
 def drive(step, joint) -> Drive:
     """The drive of joint 0/"hip" or 1/"knee" as the step's design has it."""
-    j = {"hip": 0, "knee": 1}.get(joint, joint)
+    names = pipewalker.JOINT_NAMES  # ("hip", "knee"), from the core
+    j = names.index(joint) if isinstance(joint, str) else int(joint)
     v = step_job(step).values()
-    k = f"drives.{('hip', 'knee')[j]}."
+    k = f"drives.{names[j]}."
     return Drive(j, v[k + "max_speed"], v[k + "current_torque"], v[k + "braking_torque"], v[k + "stall_torque"])
 
 
