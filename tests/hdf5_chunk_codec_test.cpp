@@ -14,22 +14,14 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include "io/hdf5.hpp"
+
 #include "io/hdf5_chunk_codec.hpp"
 
 namespace pw {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Owns an hid_t; closes it with `close`.
-struct Id {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Id() {
-    if (id >= 0) close(id);
-  }
-  operator hid_t() const { return id; }
-};
 
 class ChunkCodecTest : public ::testing::Test {
  protected:
@@ -46,8 +38,8 @@ class ChunkCodecTest : public ::testing::Test {
 // A chunked dataset of `dims` / `chunk` with the codec's pipeline.
 hid_t make_dataset(hid_t file, const char* name, hid_t type, const std::vector<hsize_t>& dims,
                    const std::vector<hsize_t>& chunk, const ChunkCodec& codec) {
-  Id space{H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose};
-  Id dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  h5::Handle space{H5Screate_simple(int(dims.size()), dims.data(), nullptr), "space"};
+  h5::Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), "dcpl"};
   H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
   set_chunk_pipeline(dcpl, codec);
   return H5Dcreate2(file, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
@@ -73,10 +65,10 @@ TEST_F(ChunkCodecTest, EncodesExactlyWhatHdf5StoresForStackedDoubles) {
   const std::vector<double> data = smooth_values(70 * row, 0.2);
   for (int level : {1, 6}) {
     ChunkCodec codec{.element_size = 8, .shuffle = true, .level = level, .fletcher32 = true};
-    Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-    ASSERT_GE(file.id, 0);
-    Id by_hdf5{make_dataset(file, "by_hdf5", H5T_IEEE_F64LE, dims, chunk, codec), H5Dclose};
-    Id direct{make_dataset(file, "direct", H5T_IEEE_F64LE, dims, chunk, codec), H5Dclose};
+    h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
+    ASSERT_TRUE(file.valid());
+    h5::Handle by_hdf5{make_dataset(file, "by_hdf5", H5T_IEEE_F64LE, dims, chunk, codec), "by_hdf5"};
+    h5::Handle direct{make_dataset(file, "direct", H5T_IEEE_F64LE, dims, chunk, codec), "direct"};
     ASSERT_TRUE(chunk_pipeline_matches(by_hdf5, codec));
     ASSERT_GE(H5Dwrite(by_hdf5, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
     for (hsize_t j = 0; j < 3; ++j) {
@@ -98,10 +90,10 @@ TEST_F(ChunkCodecTest, EncodesExactlyWhatHdf5StoresForStackedDoubles) {
     EXPECT_EQ(std::memcmp(back.data(), data.data(), data.size() * sizeof(double)), 0);  // bit for bit
     // one design out of the middle of a chunk (a hyperslab read through the pipeline)
     std::vector<double> one(row);
-    Id fspace{H5Dget_space(direct), H5Sclose};
+    h5::Handle fspace{H5Dget_space(direct), "fspace"};
     const hsize_t start[4] = {37, 0, 0, 0}, count[4] = {1, 101, 8, 2};
     H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-    Id mspace{H5Screate_simple(4, count, nullptr), H5Sclose};
+    h5::Handle mspace{H5Screate_simple(4, count, nullptr), "mspace"};
     ASSERT_GE(H5Dread(direct, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, one.data()), 0);
     EXPECT_EQ(std::memcmp(one.data(), data.data() + 37 * row, row * sizeof(double)), 0);
   }
@@ -109,13 +101,13 @@ TEST_F(ChunkCodecTest, EncodesExactlyWhatHdf5StoresForStackedDoubles) {
 
 TEST_F(ChunkCodecTest, MatchesHdf5ForOddSizesBytesFloatsAndIncompressibleData) {
   std::mt19937_64 rng(7);
-  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
   // uint8 with an odd chunk size: shuffle is a no-op, Fletcher-32 takes an odd last byte
   {
     ChunkCodec codec{.element_size = 1, .shuffle = true, .level = 1, .fletcher32 = true};
     std::vector<std::uint8_t> v(7 * 101 * 3);  // 2121 bytes: odd
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint8_t((i / 13) % 2);
-    Id ds{make_dataset(file, "u8", H5T_STD_U8LE, {7, 101, 3}, {7, 101, 3}, codec), H5Dclose};
+    h5::Handle ds{make_dataset(file, "u8", H5T_STD_U8LE, {7, 101, 3}, {7, 101, 3}, codec), "ds"};
     ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
     const EncodedChunk stored = read_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0});
     EXPECT_EQ(encode_chunk(codec, bytes_of(v)).bytes, stored.bytes);
@@ -126,7 +118,7 @@ TEST_F(ChunkCodecTest, MatchesHdf5ForOddSizesBytesFloatsAndIncompressibleData) {
     std::vector<std::uint32_t> v(1001);
     for (auto& x : v) x = std::uint32_t(rng());
     const std::string name = "rand" + std::to_string(int(codec.compression));
-    Id ds{make_dataset(file, name.c_str(), H5T_STD_U32LE, {1001}, {1001}, codec), H5Dclose};
+    h5::Handle ds{make_dataset(file, name.c_str(), H5T_STD_U32LE, {1001}, {1001}, codec), "ds"};
     ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
     const EncodedChunk stored = read_encoded_chunk(ds, std::vector<hsize_t>{0});
     const EncodedChunk mine = encode_chunk(codec, bytes_of(v));
@@ -138,7 +130,7 @@ TEST_F(ChunkCodecTest, MatchesHdf5ForOddSizesBytesFloatsAndIncompressibleData) {
     ChunkCodec codec{.element_size = 4, .shuffle = true, .level = 1, .fletcher32 = true};
     std::vector<float> v(16 * 101 * 8 * 3);
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(std::cos(0.003 * double(i)));
-    Id ds{make_dataset(file, "f32", H5T_IEEE_F32LE, {16, 101, 8, 3}, {16, 101, 8, 3}, codec), H5Dclose};
+    h5::Handle ds{make_dataset(file, "f32", H5T_IEEE_F32LE, {16, 101, 8, 3}, {16, 101, 8, 3}, codec), "ds"};
     ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
     EXPECT_EQ(encode_chunk(codec, bytes_of(v)).bytes, read_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0, 0}).bytes);
   }
@@ -164,8 +156,8 @@ TEST_F(ChunkCodecTest, AFlippedByteIsDetectedByHdf5AndByDecode) {
     bad.bytes[where] ^= 0x10;
     EXPECT_FALSE(chunk_checksum_ok(bad.bytes)) << where;
     EXPECT_THROW(decode_chunk(codec, bad, data.size() * 8), std::runtime_error) << where;
-    Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-    Id ds{make_dataset(file, "q", H5T_IEEE_F64LE, {32, 101, 8, 2}, {32, 101, 8, 2}, codec), H5Dclose};
+    h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
+    h5::Handle ds{make_dataset(file, "q", H5T_IEEE_F64LE, {32, 101, 8, 2}, {32, 101, 8, 2}, codec), "ds"};
     write_encoded_chunk(ds, std::vector<hsize_t>{0, 0, 0, 0}, bad);
     std::vector<double> back(data.size());
     EXPECT_LT(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0) << where;
@@ -188,12 +180,13 @@ TEST_F(ChunkCodecTest, LibdeflateAndLz4ChunksReadBackThroughHdf5) {
       {.element_size = 8, .compression = ChunkCompression::Deflate, .level = 6, .engine = DeflateEngine::Libdeflate},
       {.element_size = 8, .compression = ChunkCompression::Lz4},
   };
-  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
   int k = 0;
   for (const ChunkCodec& codec : codecs) {
     const std::string name = "ds" + std::to_string(k++);
-    Id ds{make_dataset(file, name.c_str(), H5T_IEEE_F64LE, dims, chunk, codec), H5Dclose};
-    ASSERT_GE(ds.id, 0) << name << ": the filter is not available (LZ4: Debian's hdf5-filter-plugin)";
+    const hid_t id = make_dataset(file, name.c_str(), H5T_IEEE_F64LE, dims, chunk, codec);
+    ASSERT_GE(id, 0) << name << ": the filter is not available (LZ4: Debian's hdf5-filter-plugin)";
+    h5::Handle ds{id, name};
     ASSERT_TRUE(chunk_pipeline_matches(ds, codec)) << name;
     std::vector<EncodedChunk> encoded;
     for (hsize_t j = 0; j < 2; ++j) {
@@ -217,9 +210,9 @@ TEST_F(ChunkCodecTest, LibdeflateAndLz4ChunksReadBackThroughHdf5) {
 }
 
 TEST_F(ChunkCodecTest, PipelineMismatchIsRecognised) {
-  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
   const ChunkCodec gz1{.element_size = 8, .shuffle = true, .level = 1, .fletcher32 = true};
-  Id ds{make_dataset(file, "q", H5T_IEEE_F64LE, {4, 3}, {4, 3}, gz1), H5Dclose};
+  h5::Handle ds{make_dataset(file, "q", H5T_IEEE_F64LE, {4, 3}, {4, 3}, gz1), "ds"};
   EXPECT_TRUE(chunk_pipeline_matches(ds, gz1));
   EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = true, .level = 4}));
   EXPECT_FALSE(chunk_pipeline_matches(ds, ChunkCodec{.element_size = 8, .shuffle = false, .level = 1}));

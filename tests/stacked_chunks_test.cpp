@@ -16,6 +16,8 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include "io/hdf5.hpp"
+
 #include "io/encoded_steps.hpp"
 #include "io/stacked_chunks.hpp"
 
@@ -23,15 +25,6 @@ namespace pw {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Id {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Id() {
-    if (id >= 0) close(id);
-  }
-  operator hid_t() const { return id; }
-};
 
 // K designs of three arrays: q (K, 101, 8, 2) doubles, supporting (K, 101, 8) bytes, design (K)
 // int64; different chunk rows so their chunk boundaries differ.
@@ -89,8 +82,8 @@ hid_t make(hid_t file, const StackedArray& a, hsize_t K, hid_t type, bool direct
   std::vector<hsize_t> dims{K}, chunk{a.chunk_rows};
   if (a.name == "q") dims = {K, 101, 8, 2}, chunk = {a.chunk_rows, 101, 8, 2};
   if (a.name == "supporting") dims = {K, 101, 8}, chunk = {a.chunk_rows, 101, 8};
-  Id space{H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose};
-  Id dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  h5::Handle space{H5Screate_simple(int(dims.size()), dims.data(), nullptr), "space"};
+  h5::Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), "dcpl"};
   H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
   set_chunk_pipeline(dcpl, a.codec(ChunkCodec{}));
   const std::string name = a.name + (direct ? "_direct" : "_hdf5");
@@ -107,14 +100,14 @@ TEST_F(StackedChunksTest, RunsOfAnyLengthReadBackExactlyAndMatchHdf5) {
   EXPECT_EQ(c.open_rows(0), 11u);
   EXPECT_EQ(c.open_rows(2), 11u);
 
-  Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
   const hid_t types[3] = {H5T_IEEE_F64LE, H5T_STD_U8LE, H5T_STD_I64LE};
   const hid_t mem[3] = {H5T_NATIVE_DOUBLE, H5T_NATIVE_UINT8, H5T_NATIVE_INT64};
   const void* src[3] = {r.q.data(), r.supporting.data(), r.design.data()};
   for (std::size_t a = 0; a < 3; ++a) {
     const StackedArray& s = c.arrays()[a];
-    Id direct{make(file, s, 203, types[a], true), H5Dclose};
-    Id by_hdf5{make(file, s, 203, types[a], false), H5Dclose};
+    h5::Handle direct{make(file, s, 203, types[a], true), "direct"};
+    h5::Handle by_hdf5{make(file, s, 203, types[a], false), "by_hdf5"};
     ASSERT_TRUE(chunk_pipeline_matches(direct, s.codec(ChunkCodec{})));
     ASSERT_GE(H5Dwrite(by_hdf5, mem[a], H5S_ALL, H5S_ALL, H5P_DEFAULT, src[a]), 0);
     const std::uint64_t n_chunks = (203 + s.chunk_rows - 1) / s.chunk_rows;
@@ -198,10 +191,10 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   ASSERT_EQ(e.runs[0].chunks.size(), 2u);  // q chunks 1, 2 (rows 32..95); 96..119 open
   ASSERT_EQ(e.runs[2].chunks.size(), 1u);  // design chunk 0 (rows 0..63)
   {
-    Id file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
     write_encoded_steps(file, c.arrays(), e);
   }
-  Id file{H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  h5::Handle file{H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "file"};
   ASSERT_TRUE(has_encoded_steps(file));
   const EncodedSteps back = read_encoded_steps(file, c.arrays());
   EXPECT_EQ(back.first_row, 45u);
@@ -219,11 +212,11 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   bad.runs[0].chunks[1].bytes[100] ^= 0x40;
   const std::string other = path_ + ".bad.h5";
   {
-    Id f{H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    h5::Handle f{H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "f"};
     write_encoded_steps(f, arr, bad);
   }
   {
-    Id f{H5Fopen(other.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    h5::Handle f{H5Fopen(other.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "f"};
     EXPECT_THROW(read_encoded_steps(f, arr), std::runtime_error);
   }
   arr[0].chunk_rows = 16;  // read as another layout
