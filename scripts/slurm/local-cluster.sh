@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # scripts/slurm/local-cluster.sh start|stop|status|restart — a real single-node Slurm on this host.
 #
-# For trying the array-job scripts (and for tests/slurm_test.sh) on one Debian 12 machine:
+# For trying the array-job scripts (and for tests/slurm/slurm_test.sh) on one Debian 12 machine:
 # munged runs as the munge user, slurmctld and slurmd as root, with a minimal slurm.conf for this
 # host's name, CPUs and memory. Needs root and the
 # packages slurm-wlm and munge (apt-get install -y slurm-wlm munge).

@@ -1,5 +1,5 @@
 """Shared set-up of the Python tests: where the executable, the repository and the fixture
-files are. tests/python.cmake sets the environment; run by hand, the defaults are the
+files are. tests/python/CMakeLists.txt sets the environment; run by hand, the defaults are the
 repository this file is in, its first build*/bin/pipewalker, and /tmp/pipewalker-python-tests
 (fixtures are made there on first use)."""
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Shared set-up of the tests of the Python module `pipewalker` (tests/python_module.cmake runs
+"""Shared set-up of the tests of the Python module `pipewalker` (tests/python_module/CMakeLists.txt runs
 them with pytest under ctest). The module comes from PYTHONPATH (build/python), the executable
 from PIPEWALKER_EXE; run by hand from the repository root:
 

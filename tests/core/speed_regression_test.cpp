@@ -16,7 +16,7 @@
 
 #include "core/parameters.hpp"
 #include "core/speed_limit.hpp"
-#include "tests/random_design.hpp"
+#include "tests/core/random_design.hpp"
 
 namespace pw {
 namespace {

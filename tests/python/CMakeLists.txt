@@ -1,13 +1,12 @@
 # Python side (scripts/pipewalker_results, scripts/plot.py, scripts/notebooks): tests on real
 # pipewalker output. Debian's /usr/bin/python3 only (h5py, xarray, h5netcdf, matplotlib, pillow,
 # nbclient, ipykernel); the fixture test runs the executable, the others need its files.
-set(PIPEWALKER_PYTHON /usr/bin/python3)
-if(NOT EXISTS ${PIPEWALKER_PYTHON})
-  message(WARNING "${PIPEWALKER_PYTHON} not found: the Python tests are not registered")
+if(NOT EXISTS ${PIPEWALKER_PYTHON} OR NOT TARGET pipewalker)
+  message(WARNING "${PIPEWALKER_PYTHON} or the executable missing: the Python tests are not registered")
   return()
 endif()
 
-set(pw_py_dir ${CMAKE_CURRENT_LIST_DIR}/python)
+set(pw_py_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(pw_py_env
   PIPEWALKER_EXE=${PROJECT_BINARY_DIR}/bin/pipewalker
   PIPEWALKER_SOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -24,4 +23,12 @@ foreach(name data plots animation cli notebook trajectories sensitivity)
   add_test(NAME python_${name} COMMAND ${PIPEWALKER_PYTHON} ${pw_py_dir}/test_${name}.py)
   set_tests_properties(python_${name} PROPERTIES
     FIXTURES_REQUIRED pipewalker_python_results ENVIRONMENT "${pw_py_env}" TIMEOUT 180 LABELS python)
+endforeach()
+
+# Verified data end to end (h5py), and a full disk: a 1 MiB tmpfs (root; skipped with a message
+# where mounting is impossible, never under CI=true).
+foreach(name verified write_errors)
+  add_test(NAME python_${name} COMMAND ${PIPEWALKER_PYTHON} ${pw_py_dir}/test_${name}.py)
+  set_tests_properties(python_${name} PROPERTIES
+    ENVIRONMENT "PIPEWALKER_EXE=${PROJECT_BINARY_DIR}/bin/pipewalker;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 180)
 endforeach()

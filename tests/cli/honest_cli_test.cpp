@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "tests/cli_support.hpp"
+#include "tests/support/cli_support.hpp"
 
 namespace {
 

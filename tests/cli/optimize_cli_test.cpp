@@ -14,13 +14,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cli_support.hpp"
+#include "tests/support/cli_support.hpp"
 
 #include "io/job.hpp"
 #include "io/optimize_file.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_file.hpp"
-#include "h5_read.hpp"
+#include "tests/support/h5_read.hpp"
 
 namespace {
 

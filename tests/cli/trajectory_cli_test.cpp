@@ -24,8 +24,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cli_support.hpp"
-#include "h5_dump.hpp"
+#include "tests/support/cli_support.hpp"
+#include "tests/support/h5_dump.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tests/slurm_test.sh PIPEWALKER SOURCE_DIR — a real Slurm array job on a single-node cluster.
+# tests/slurm/slurm_test.sh PIPEWALKER SOURCE_DIR — a real Slurm array job on a single-node cluster.
 #
 # Starts scripts/slurm/local-cluster.sh (installing slurm-wlm and munge if missing and possible),
 # runs a small sweep once in one process and as a 4-task array job + dependent merge
@@ -91,7 +91,7 @@ for n in pw-sweep-slurmtest pw-merge-slurmtest; do scancel --name=$n >/dev/null 
 # ---- the job: 19 x 19 x 11 = 3971 designs, scan mode (~10-15 s on one core) -------------------
 job=$tmp/slurmtest.toml
 cat >"$job" <<'EOF'
-# tests/slurm_test.sh: a small sweep, computed once in one process and once as a Slurm array.
+# tests/slurm/slurm_test.sh: a small sweep, computed once in one process and once as a Slurm array.
 title = "slurm array test"
 
 [pipe]

@@ -6,7 +6,7 @@
 #   - BUILD/python (the README's build of this tree: CI's is a fresh clone) imports with a clean
 #     environment and PYTHONPATH=build/python, from a directory that is not the repository.
 # With --full the clone is also built (the module's target) and imported: minutes on 2 cores.
-#   tests/python_module_fresh_clone.sh SRC BUILD [--full]
+#   tests/python_module/fresh_clone.sh SRC BUILD [--full]
 set -euo pipefail
 src="$1"
 build="$2"

@@ -19,9 +19,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cli_support.hpp"
-#include "h5_dump.hpp"
-#include "h5_read.hpp"
+#include "tests/support/cli_support.hpp"
+#include "tests/support/h5_dump.hpp"
+#include "tests/support/h5_read.hpp"
 
 namespace {
 

@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
-#include "cli_support.hpp"  // pw_test::ScratchTest
-#include "h5_dump.hpp"
+#include "tests/support/cli_support.hpp"  // pw_test::ScratchTest
+#include "tests/support/h5_dump.hpp"
 #include "io/fingerprint.hpp"
 #include "io/hdf5_chunk_codec.hpp"
 #include "io/job.hpp"

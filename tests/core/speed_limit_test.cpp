@@ -8,7 +8,7 @@
 
 #include "core/gait.hpp"
 #include "core/step.hpp"
-#include "tests/random_design.hpp"
+#include "tests/core/random_design.hpp"
 
 namespace pw {
 namespace {

@@ -23,10 +23,10 @@
 
 #include <gtest/gtest.h>
 
-#include "cli_support.hpp"
+#include "tests/support/cli_support.hpp"
 #include "core/model.hpp"
 #include "core/parameters.hpp"
-#include "h5_dump.hpp"
+#include "tests/support/h5_dump.hpp"
 
 namespace {
 

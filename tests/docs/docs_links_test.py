@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The repository explains itself: its links and paths stay inside the clone.
 
-Usage: /usr/bin/python3 tests/docs_links_test.py SOURCE_DIR     check a checkout
-       /usr/bin/python3 tests/docs_links_test.py --self-test    check the checker
+Usage: /usr/bin/python3 tests/docs/docs_links_test.py SOURCE_DIR     check a checkout
+       /usr/bin/python3 tests/docs/docs_links_test.py --self-test    check the checker
 
 Checks, over the files git tracks in SOURCE_DIR (every file on disk when it is not a git
 checkout):

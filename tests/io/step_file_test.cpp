@@ -15,7 +15,7 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/step_file.hpp"
-#include "h5_read.hpp"
+#include "tests/support/h5_read.hpp"
 
 namespace pw {
 namespace {

@@ -2,7 +2,7 @@
 # this build (PYTHONPATH=build/python) against this build's executable, and a fresh clone in
 # which the module builds and imports. Debian's /usr/bin/python3 (python3-pytest, -xarray,
 # -h5netcdf, -scipy).
-set(PIPEWALKER_PYTHON /usr/bin/python3)
+
 if(NOT EXISTS ${PIPEWALKER_PYTHON} OR NOT TARGET pipewalker_python)
   message(WARNING "no /usr/bin/python3 or no Python module target: the module's tests are not registered")
   return()
@@ -19,7 +19,7 @@ set(pw_module_env
 # pytest's exit code 5 (nothing collected) fails like any other; conftest.py also fails when
 # fewer tests than expected are collected.
 add_test(NAME python_module
-  COMMAND ${PIPEWALKER_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_LIST_DIR}/python_module
+  COMMAND ${PIPEWALKER_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties(python_module PROPERTIES ENVIRONMENT "${pw_module_env}" TIMEOUT 600 LABELS python)
 
@@ -27,6 +27,5 @@ set_tests_properties(python_module PROPERTIES ENVIRONMENT "${pw_module_env}" TIM
 # environment (CI's tree is a fresh clone after the README's setup). The script's --full also
 # builds the clone's module (minutes: by hand).
 add_test(NAME python_module_fresh_clone
-  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/python_module_fresh_clone.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(python_module_fresh_clone PROPERTIES
-  TIMEOUT 300 LABELS python)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fresh_clone.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(python_module_fresh_clone PROPERTIES TIMEOUT 300 LABELS python)

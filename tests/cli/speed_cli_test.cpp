@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "h5_read.hpp"
+#include "tests/support/h5_read.hpp"
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cli_support.hpp"
+#include "tests/support/cli_support.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """A sweep file opened with xarray (h5netcdf engine): dims, coordinate labels and values
-against h5py. Usage: /usr/bin/python3 tests/sweep_xarray_test.py FILE.h5"""
+against h5py. Usage: /usr/bin/python3 tests/cli/sweep_xarray_test.py FILE.h5"""
 import sys
 import tomllib
 

@@ -396,7 +396,7 @@ TEST(JobFile, OutputAndOptimize) {
   EXPECT_EQ(all.output.trajectories, TrajectoryOutput::All);
 }
 
-// The fingerprint is the resolved job (tests/safety_test.cpp has the details): the path, spaces
+// The fingerprint is the resolved job (tests/io/output_safety_test.cpp has the details): the path, spaces
 // and repeated --set of one value do not count; values do.
 TEST(JobFile, Fingerprint) {
   Job a = parse_job("robot.l2 = 0.2\n", "a.toml");

@@ -1,0 +1,17 @@
+# core: each physics concept against an independent computation, known answers, and the paper's
+# tables (tests/data/).
+pipewalker_add_test(core_tests
+  SOURCES
+    kinematics_test.cpp
+    gait_test.cpp
+    reactions_test.cpp
+    leg_dynamics_test.cpp
+    drive_limits_test.cpp
+    speed_limit_test.cpp
+    speed_honesty_test.cpp
+    paper_tables_test.cpp
+    speed_regression_test.cpp
+    parameters_test.cpp
+    body_frame_test.cpp
+    limit_use_test.cpp
+  LIBS pipewalker::core)

@@ -1,0 +1,14 @@
+# io: job files, the key table, HDF5 files (the field table against io/HDF5_LAYOUT.md, chunk
+# codecs, partial files), output safety and the fingerprint.
+pipewalker_add_test(io_tests
+  SOURCES
+    job_test.cpp
+    job_keys_test.cpp
+    study_spec_test.cpp
+    step_file_test.cpp
+    sweep_fields_test.cpp
+    hdf5_chunk_codec_test.cpp
+    stacked_chunks_test.cpp
+    partial_steps_test.cpp
+    output_safety_test.cpp
+  LIBS pipewalker::io)

@@ -1,0 +1,11 @@
+# sweep: grids and chunks, evaluation, sampling and the sensitivity estimators (known answers, no
+# robot), progress lines, the chunk manifest.
+pipewalker_add_test(sweep_tests
+  SOURCES
+    grid_test.cpp
+    evaluate_test.cpp
+    sampling_test.cpp
+    sensitivity_test.cpp
+    progress_test.cpp
+    manifest_test.cpp
+  LIBS pipewalker::sweep)
