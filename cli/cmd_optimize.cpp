@@ -10,12 +10,14 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "cli/runs.hpp"
+#include "app/optimize.hpp"
 #include "cli/shell.hpp"
 #include "io/job.hpp"
 
 namespace pw::cli {
 namespace {
+
+using namespace pw::app;
 
 struct OptimizeCliOptions {
   std::string job, from, output;

@@ -17,9 +17,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
-#include "cli/runs.hpp"
-#include "cli/shell.hpp"
-#include "cli/stop_signal.hpp"
+#include "app/stop_signal.hpp"
+#include "app/sweep.hpp"
+#include "cli/interrupted.hpp"
+#include "cli/study_options.hpp"
 #include "io/job.hpp"
 #include "sweep/run.hpp"
 #include "sweep/sensitivity_run.hpp"
@@ -27,15 +28,6 @@
 
 namespace pw::cli {
 namespace {
-
-struct SensitivityCliOptions {
-  std::string job, output;
-  std::vector<std::string> sets;
-  std::string shard;
-  int threads = 0;
-  bool json = false, resume = false, force = false, quiet = false;
-};
-
 
 // {"output", "method", "parameters": {KEY: {S1, S1_conf, ST, ST_conf | mu_star, ...}} ranked,
 // "evaluations", "feasible_fraction"} (nlohmann-json: shortest round-trip numbers, NaN as null).
@@ -69,29 +61,22 @@ std::string json_result(const SensitivityResult& r) {
   return j.dump();
 }
 
-void run(const SensitivityCliOptions& o) {
-  SweepOptions opt;
-  opt.output = o.output;
-  opt.threads = o.threads;
-  opt.resume = o.resume;
-  opt.force = o.force;
-  opt.quiet = o.quiet;
-  if (!o.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(o.shard);
-  opt.validate();
+void run(const StudyCliOptions& o) {
+  SweepOptions opt = app::sweep_options(o.request);
   const Job job = load_job(o.job, o.sets);
-  check_sweep_output(job, opt);  // the output refused before any computing, as for sweep
-  opt.stop = &install_stop_handlers();
+  app::check_sweep_output(job, opt);  // the output refused before any computing, as for sweep
+  opt.stop = &app::install_stop_handlers();
   const SensitivityRun run = run_sensitivity(job, opt);
   const SweepSummary& s = run.sweep;
   if (s.interrupted) {
-    report_interrupted(s, resume_command("sensitivity", o.job, o.sets, o.output, o.shard, o.force));
+    report_interrupted(s, resume_command("sensitivity", o));
     return;
   }
-  if (!o.quiet && (s.computed > 0 || s.skipped > 0)) std::fprintf(stderr, "%s\n", summary_line(s).c_str());
+  if (!o.request.quiet && (s.computed > 0 || s.skipped > 0)) std::fprintf(stderr, "%s\n", summary_line(s).c_str());
   if (!run.have_result) {  // a shard
     std::printf("wrote %s (shard %s; merge the shards with pipewalker merge, then read the indices with "
                 "pipewalker sensitivity %s -o MERGED.h5 --resume)\n",
-                s.output.c_str(), o.shard.c_str(), o.job.c_str());
+                s.output.c_str(), o.request.shard.c_str(), o.job.c_str());
     return;
   }
   const SensitivityResult& r = run.result;
@@ -107,24 +92,12 @@ void run(const SensitivityCliOptions& o) {
 }
 
 const CommandRegistration registration(35, "sensitivity", [](CLI::App& app) {
-  auto o = std::make_shared<SensitivityCliOptions>();
+  auto o = std::make_shared<StudyCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sensitivity", "Which parameters matter for V, and how much: Sobol indices or Morris effects over [sensitivity]");
-  cmd->add_option("job", o->job, "Job file (TOML) with a [sensitivity] table")->required()->check(refuse_empty);
-  cmd->add_option("-o,--output", o->output,
-                  "Output HDF5 file: samples, V and the indices (default: [output] file, else results/<job stem>.h5)")
-      ->check(refuse_empty);
-  cmd->add_flag("--json", o->json, "Print the indices as JSON");
-  cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
-  cmd->add_flag("--resume", o->resume, "Continue an interrupted run of this job, reusing its finished chunks");
-  cmd->add_flag("--force", o->force, "Overwrite an existing output / discard an interrupted run");
-  cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary on stderr");
-  cmd->add_option("--shard", o->shard, "Compute only shard K of N (merge the shards with pipewalker merge)")
-      ->type_name("K/N")
-      ->check(refuse_empty);
-  cmd->add_option("--set", o->sets, "Override a job key, KEY=VALUE with VALUE in TOML syntax (repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
+  add_study_options(cmd, *o, "with a [sensitivity] table",
+                    "Output HDF5 file: samples, V and the indices (default: [output] file, else results/<job stem>.h5)",
+                    /*json=*/true);
   cmd->callback([o] { run(*o); });
 });
 

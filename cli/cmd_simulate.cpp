@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "cli/runs.hpp"
+#include "app/simulate.hpp"
 #include "cli/shell.hpp"
 #include "io/job.hpp"
 #include "io/output_safety.hpp"
@@ -15,6 +15,8 @@
 
 namespace pw::cli {
 namespace {
+
+using namespace pw::app;
 
 struct SimulateOptions {
   std::string job;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "cli/runs.hpp"
+#include "app/speed.hpp"
 #include "cli/shell.hpp"
 #include "core/drive_limits.hpp"
 #include "core/model.hpp"
@@ -16,6 +16,8 @@
 
 namespace pw::cli {
 namespace {
+
+using namespace pw::app;
 
 struct SpeedOptions {
   std::string job;

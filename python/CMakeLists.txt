@@ -11,7 +11,7 @@ pybind11_add_module(pipewalker_python MODULE core_module.cpp)
 set_target_properties(pipewalker_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${pw_python_dir})
-target_link_libraries(pipewalker_python PRIVATE pipewalker::commands pipewalker::sweep pipewalker::optim
+target_link_libraries(pipewalker_python PRIVATE pipewalker::app pipewalker::sweep pipewalker::optim
                       pipewalker::io pipewalker::core pipewalker::warnings)
 
 # The pure-Python part, copied next to _core (a change re-runs the copy).

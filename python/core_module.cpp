@@ -1,7 +1,7 @@
 // pipewalker/python/core_module.cpp — the compiled part of the Python module (`pipewalker._core`).
 //
 // Thin bindings of the libraries the executable uses: job files (io/), V of one design and the
-// JSON `speed --json` prints (cli/runs.hpp), design lists evaluated like a sweep on TBB threads
+// JSON `speed --json` prints (app/), design lists evaluated like a sweep on TBB threads
 // with the GIL released (sweep/evaluate.hpp), a step written by the same writer as `simulate`,
 // the sweep and the optimiser, the key table, and the geometry and envelope use the plots need
 // (core/body_frame.hpp, core/limit_use.hpp). pipewalker/__init__.py shapes the results.
@@ -23,7 +23,11 @@
 #include <string>
 #include <vector>
 
-#include "cli/runs.hpp"
+#include "app/optimize.hpp"
+#include "app/simulate.hpp"
+#include "app/speed.hpp"
+#include "app/stop_signal.hpp"
+#include "app/sweep.hpp"
 #include "core/body_frame.hpp"
 #include "core/drive_limits.hpp"
 #include "core/limit_use.hpp"
@@ -66,8 +70,8 @@ class ScratchDir {
 };
 
 std::string speed_json_of(const pw::Job& job) {
-  const pw::cli::SpeedRun run = pw::cli::speed_job(job);  // what `pipewalker speed --json` prints
-  return pw::cli::speed_json(run.model, run.result, run.seconds);
+  const pw::app::SpeedRun run = pw::app::speed_job(job);  // what `pipewalker speed --json` prints
+  return pw::app::speed_json(run.model, run.result, run.seconds);
 }
 
 // Design list -> {field: array}, the fields of the sweep files (io/sweep_fields.hpp).
@@ -104,7 +108,7 @@ py::tuple simulate_file(const pw::Job& job, double speed) {
   std::vector<std::string> warnings;
   {
     py::gil_scoped_release release;
-    const pw::cli::SimulateRun run = pw::cli::simulate_job(job, speed);
+    const pw::app::SimulateRun run = pw::app::simulate_job(job, speed);
     warnings = run.warnings;
     ScratchDir dir;
     const std::string path = dir.file("step.h5");
@@ -116,43 +120,16 @@ py::tuple simulate_file(const pw::Job& job, double speed) {
 }
 
 // Ctrl-C during a sweep (the GIL released, Python's handler cannot run): stop between blocks of
-// designs as the executable does; finished chunks stay for resume.
-std::atomic<bool> g_sweep_stop{false};
-extern "C" void on_sweep_signal(int) { g_sweep_stop.store(true); }
-
-class SigintToStop {
- public:
-  SigintToStop() {
-    g_sweep_stop.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = on_sweep_signal;
-    sigemptyset(&sa.sa_mask);
-    installed_ = ::sigaction(SIGINT, &sa, &previous_) == 0;
-  }
-  ~SigintToStop() {
-    if (installed_) ::sigaction(SIGINT, &previous_, nullptr);
-  }
-  SigintToStop(const SigintToStop&) = delete;
-  SigintToStop& operator=(const SigintToStop&) = delete;
-
- private:
-  struct sigaction previous_ {};
-  bool installed_ = false;
-};
-
+// designs as the executable does (app/stop_signal.hpp); finished chunks stay for resume.
 py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet) {
-  pw::SweepOptions opt;
-  opt.output = output;
-  opt.resume = resume;
-  opt.force = force;
-  opt.threads = threads;
-  opt.quiet = quiet;
-  opt.stop = &g_sweep_stop;
   pw::SweepSummary s;
   {
     py::gil_scoped_release release;
-    SigintToStop on_ctrl_c;
-    s = pw::cli::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (cli/run_sweep.cpp)
+    pw::app::ScopedStopHandler on_ctrl_c;
+    const pw::SweepOptions opt =
+        pw::app::sweep_options({.output = output, .threads = threads, .resume = resume, .force = force, .quiet = quiet,
+                                .stop = &on_ctrl_c.flag()});
+    s = pw::app::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (app/sweep.hpp)
   }
   py::dict d;
   d["output"] = s.output;
@@ -173,10 +150,10 @@ py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool 
 }
 
 py::dict optimize(const pw::Job& job, const std::string& from, const std::string& output, bool force) {
-  pw::cli::OptimizeRun run;
+  pw::app::OptimizeRun run;
   {
     py::gil_scoped_release release;
-    run = pw::cli::optimize_job(job, {from, output, force});
+    run = pw::app::optimize_job(job, {from, output, force});
   }
   py::dict d;
   d["output"] = run.output;

@@ -1,14 +1,14 @@
-// speed_json: the object `pipewalker speed --json` prints (cli/runs.hpp).
+// speed_json: the object `pipewalker speed --json` prints (app/).
 #include <array>
 #include <chrono>
 #include <string>
 
-#include "cli/runs.hpp"
+#include "app/speed.hpp"
 #include "core/drive_limits.hpp"
 
 #include <nlohmann/json.hpp>
 
-namespace pw::cli {
+namespace pw::app {
 namespace {
 
 // Per-joint margins at V_exact as a named object: legs 1..8, each with its hip and knee value.
@@ -61,4 +61,4 @@ std::string speed_json(const Model& model, const SpeedResult& r, double seconds)
   return j.dump() + "\n";
 }
 
-}  // namespace pw::cli
+}  // namespace pw::app

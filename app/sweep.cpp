@@ -1,9 +1,23 @@
-// sweep_job: what `pipewalker sweep` (and `sensitivity`) and Python's pw.sweep check before any
-// computing, then the run (cli/runs.hpp).
-#include "cli/runs.hpp"
+// What `pipewalker sweep` (and `sensitivity`) and Python's pw.sweep check before any computing,
+// then the run (app/sweep.hpp).
+#include "app/sweep.hpp"
+
 #include "io/output_safety.hpp"
 
-namespace pw::cli {
+namespace pw::app {
+
+SweepOptions sweep_options(const SweepRequest& r) {
+  SweepOptions opt;
+  opt.output = r.output;
+  opt.threads = r.threads;
+  opt.resume = r.resume;
+  opt.force = r.force;
+  opt.quiet = r.quiet;
+  opt.stop = r.stop;
+  if (!r.shard.empty()) std::tie(opt.shard_index, opt.shard_count) = parse_shard(r.shard);
+  opt.validate();
+  return opt;
+}
 
 std::string check_sweep_output(const Job& job, const SweepOptions& options) {
   options.validate();
@@ -20,4 +34,4 @@ SweepSummary sweep_job(const Job& job, const SweepOptions& options) {
   return run_sweep(job, options);
 }
 
-}  // namespace pw::cli
+}  // namespace pw::app

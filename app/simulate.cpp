@@ -1,13 +1,13 @@
-// simulate_job: one step of a job's design at a given speed (cli/runs.hpp).
+// simulate_job: one step of a job's design at a given speed (app/).
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include "cli/runs.hpp"
+#include "app/simulate.hpp"
 #include "core/drive_limits.hpp"
 #include "core/gait.hpp"
 
-namespace pw::cli {
+namespace pw::app {
 
 void check_simulate_speed(double speed) {
   char v[64];
@@ -41,4 +41,4 @@ SimulateRun simulate_job(const Job& job, double speed) {
   return run;
 }
 
-}  // namespace pw::cli
+}  // namespace pw::app

@@ -1,4 +1,4 @@
-// optimize_job: `pipewalker optimize` without its command line (cli/runs.hpp) — refine V_exact over
+// optimize_job: `pipewalker optimize` without its command line (app/) — refine V_exact over
 // the job's [optimize] variables with NLopt, from the best designs of a sweep file or the job's
 // listed starts, and write /optimum (io/HDF5_LAYOUT.md).
 #include <cmath>
@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/runs.hpp"
+#include "app/optimize.hpp"
+#include "app/speed.hpp"
 #include "core/drive_limits.hpp"
 #include "core/model.hpp"
 #include "core/parameters.hpp"
@@ -25,7 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace pw::cli {
+namespace pw::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -270,4 +271,4 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   return run;
 }
 
-}  // namespace pw::cli
+}  // namespace pw::app
