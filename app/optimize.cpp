@@ -129,9 +129,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     throw InputError(job.path + ": [optimize] variables: " + e.what());
   }
   optim::Options options;
-  const auto method = optim::parse_method(spec.method);
-  if (!method) throw InputError(job.path + ": [optimize] method: unknown method '" + spec.method + "'");
-  options.method = *method;
+  options.method = spec.method;
   options.xtol_rel = spec.xtol_rel;
   options.ftol_rel = spec.ftol_rel;
   options.max_evaluations = spec.max_evaluations;
@@ -175,7 +173,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   }
 
   OptimumRecord rec;
-  rec.method = std::string(optim::method_name(options.method));
+  rec.method = std::string(word(options.method));
   for (const auto& v : vars) {
     rec.variables.push_back(v.key);
     rec.units.push_back(std::string(find_parameter(v.key)->unit));
@@ -264,7 +262,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     appendf(text, "  %-12s %.6f %s\n", vars[i].key.c_str(), best.summary.x[i], std::string(find_parameter(vars[i].key)->unit).c_str());
   if (r.binding.named())
     appendf(text, "binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint).data(),
-                std::string(condition_name(r.binding.condition)).c_str(), r.binding.phase);
+                std::string(word(r.binding.condition)).c_str(), r.binding.phase);
   appendf(text, "total      %ld evaluations, %.3f s\n", ref.evaluations(), ref.seconds);
   appendf(text, "wrote %s\n", out.c_str());
   run.output = out;

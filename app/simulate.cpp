@@ -34,7 +34,7 @@ SimulateRun simulate_job(const Job& job, double speed) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "drive limits broken at v = %g m/s: leg %d %s, %s, at t/T = %.4g", speed,
                   limits.leg + 1, joint_name(limits.joint).data(),
-                  std::string(condition_name(static_cast<LimitCondition>(limits.condition))).c_str(),
+                  std::string(word(static_cast<LimitCondition>(limits.condition))).c_str(),
                   double(limits.sample) / double(model.design.solver.samples));
     run.warnings.push_back(buf);
   }

@@ -35,7 +35,7 @@ nlohmann::ordered_json binding_json(const BindingLimit& b) {
   if (!b.named()) return nullptr;
   return {{"leg", b.leg + 1},
           {"joint", std::string(joint_name(b.joint))},
-          {"condition", std::string(condition_name(b.condition))},
+          {"condition", std::string(word(b.condition))},
           {"phase", b.phase}};
 }
 
@@ -46,11 +46,11 @@ std::string speed_json(const Model& model, const SpeedResult& r, double seconds)
   j["V"] = r.feasible ? ordered_json(r.V) : ordered_json(nullptr);
   j["V_exact"] = r.feasible ? ordered_json(r.V_exact) : ordered_json(nullptr);
   j["feasible"] = r.feasible;
-  j["status"] = std::string(status_name(r.status));
+  j["status"] = std::string(word(r.status));
   j["condition"] = r.feasible || r.condition.empty() ? ordered_json(nullptr) : ordered_json(r.condition);
   j["binding"] = binding_json(r.binding);
-  j["mode"] = std::string(speed_mode_name(model.design.solver.mode));
-  j["kappa"] = std::string(kappa_rule_name(model.design.solver.kappa));
+  j["mode"] = std::string(word(model.design.solver.mode));
+  j["kappa"] = std::string(word(model.design.solver.kappa));
   j["seconds"] = seconds;
   if (r.feasible)
     j["margins"] = {{"speed", json_margins(r.speed_margin, "rad/s", "no-load speed w0 minus |q'|, at V_exact (5.5)")},

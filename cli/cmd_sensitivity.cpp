@@ -35,8 +35,8 @@ std::string json_result(const SensitivityResult& r) {
   using nlohmann::ordered_json;
   auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
   ordered_json j;
-  j["output"] = std::string(ToString(r.output));
-  j["method"] = std::string(ToString(r.method));
+  j["output"] = std::string(word(r.output));
+  j["method"] = std::string(word(r.method));
   ordered_json params = ordered_json::object();
   for (std::size_t i : r.ranking()) {
     ordered_json p;
@@ -85,7 +85,7 @@ void run(const StudyCliOptions& o) {
     return;
   }
   std::printf("%s indices of %s over %zu parameters: %llu evaluations, %.1f %% of the designs walk\n",
-              r.method == SensitivityMethod::Sobol ? "Sobol" : "Morris", std::string(ToString(r.output)).c_str(),
+              r.method == SensitivityMethod::Sobol ? "Sobol" : "Morris", std::string(word(r.output)).c_str(),
               r.parameters.size(), static_cast<unsigned long long>(r.evaluations), 100 * r.feasible_fraction);
   std::printf("%s", sensitivity_table(r).c_str());
   std::printf("wrote %s\n", s.output.c_str());

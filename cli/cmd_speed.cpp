@@ -35,13 +35,13 @@ void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r
   } else {
     std::printf("V          -  (gait infeasible)\n");
   }
-  std::printf("status     %s\n", std::string(status_name(r.status)).c_str());
+  std::printf("status     %s\n", std::string(word(r.status)).c_str());
   if (!r.feasible && !r.condition.empty()) std::printf("condition  %s\n", r.condition.c_str());
   if (r.binding.named())
     std::printf("binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint).data(),
-                std::string(condition_name(r.binding.condition)).c_str(), r.binding.phase);
-  std::printf("mode       %s (kappa %s, dv %.6g m/s, %d samples)\n", speed_mode_name(model.design.solver.mode).data(),
-              kappa_rule_name(model.design.solver.kappa).data(), model.design.solver.dv, model.design.solver.samples);
+                std::string(word(r.binding.condition)).c_str(), r.binding.phase);
+  std::printf("mode       %s (kappa %s, dv %.6g m/s, %d samples)\n", word(model.design.solver.mode).data(),
+              word(model.design.solver.kappa).data(), model.design.solver.dv, model.design.solver.samples);
   std::printf("time       %.3g s\n", seconds);
 }
 

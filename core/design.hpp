@@ -16,6 +16,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/words.hpp"
+
 namespace pw {
 
 // Drive envelope of one joint, (5.5)-(5.6) and Fig. 4 of the paper.
@@ -46,14 +48,10 @@ enum class LiftRule {
   Fixed,             // Delta = Design::lift_value
 };
 
-// The words of these enums in job files, outputs and messages: spelt here and nowhere else,
-// indexed by the enum's value (each list's literals end in a NUL, so .data() is a C string).
-inline constexpr std::array<std::string_view, 2> kKappaRuleWords{"quarter", "minmax"};
-inline constexpr std::array<std::string_view, 2> kSpeedModeWords{"exact", "scan"};
-inline constexpr std::array<std::string_view, 3> kLiftRuleWords{"min", "max", "fixed"};  // a job writes a number for "fixed"
-inline std::string_view kappa_rule_name(KappaRule k) { return kKappaRuleWords[std::size_t(k)]; }
-inline std::string_view speed_mode_name(SpeedMode m) { return kSpeedModeWords[std::size_t(m)]; }
-inline std::string_view lift_rule_name(LiftRule r) { return kLiftRuleWords[std::size_t(r)]; }
+// The words of these enums in job files, outputs and messages (core/words.hpp).
+PW_ENUM_WORDS(KappaRule, "quarter", "minmax");
+PW_ENUM_WORDS(SpeedMode, "exact", "scan");
+PW_ENUM_WORDS(LiftRule, "min", "max", "fixed");  // a job writes a number for "fixed"
 
 struct SolverSettings {
   double dv = 0.001;        // [m/s] velocity step of the scan; exact mode rounds V_exact down to it

@@ -5,17 +5,6 @@
 
 namespace pw {
 
-std::string_view condition_name(LimitCondition c) {
-  switch (c) {
-    case LimitCondition::None: return "none";
-    case LimitCondition::SpeedLimit: return "speed_limit";
-    case LimitCondition::CurrentLimit: return "current_limit";
-    case LimitCondition::MotorLine: return "motor_line";
-    case LimitCondition::BrakingLimit: return "braking_limit";
-  }
-  return "none";
-}
-
 double envelope_psi(const DriveLimits& dl, double w) {
   // (5.6)
   if (w < 0.0) return dl.braking_torque;

@@ -20,7 +20,7 @@ enum class LimitCondition {
   MotorLine,     // M0 (1 - |q'|/w0) piece of (5.6)
   BrakingLimit,  // Mb piece of (5.6)
 };
-std::string_view condition_name(LimitCondition c);  // "speed_limit", "current_limit", ...
+PW_ENUM_WORDS(LimitCondition, "none", "speed_limit", "current_limit", "motor_line", "braking_limit");
 
 // The joints' words, by joint index (0: hip, q1; 1: knee, q2): the one place they are spelt.
 inline constexpr std::string_view kJointNames[] = {"hip", "knee"};

@@ -40,6 +40,15 @@ std::span<const ParameterSpec> parameter_table();
 // The row for `key`, or nullptr. Accepts "gait.x2" and "gait.x2[k]" for k = 0..3.
 const ParameterSpec* find_parameter(std::string_view key);
 
+// Keys of one parameter: an array element "gait.x2[2]" names part of "gait.x2", so the two
+// overlap (a job may not vary both), while "gait.x2[1]" and "gait.x2[2]" do not. The one rule.
+constexpr std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
+constexpr bool keys_overlap(std::string_view a, std::string_view b) {
+  if (a == b) return true;
+  const bool ia = a.find('[') != std::string_view::npos, ib = b.find('[') != std::string_view::npos;
+  return base_key(a) == base_key(b) && (!ia || !ib);
+}
+
 // No parameter may exceed this magnitude: the solver squares products of parameters, and
 // beyond it they would overflow double (check_value refuses such values, naming the key).
 inline constexpr double kMaxParameterMagnitude = 1e100;

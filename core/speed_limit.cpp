@@ -28,22 +28,6 @@
 
 namespace pw {
 
-// ---- status words ---------------------------------------------------------------------------
-
-namespace {
-constexpr std::string_view kStatusNames[] = {"feasible", "infeasible", "at_rest", "capped", "below_dv"};
-}
-std::span<const std::string_view> status_names() { return kStatusNames; }
-std::string_view status_name(SpeedStatus s) {
-  const int i = int(s);
-  return i >= 0 && i < int(std::size(kStatusNames)) ? kStatusNames[i] : "infeasible";
-}
-std::optional<SpeedStatus> status_from_name(std::string_view name) {
-  for (std::size_t i = 0; i < std::size(kStatusNames); ++i)
-    if (kStatusNames[i] == name) return SpeedStatus(i);
-  return std::nullopt;
-}
-
 // ---- workspace ------------------------------------------------------------------------------
 
 SpeedWorkspace::SpeedWorkspace() : scratch_(std::make_unique<detail::SpeedScratch>()) {}

@@ -34,10 +34,7 @@ enum class SpeedStatus {
   Capped,      // no limit binds below solver.v_max: V = V_exact = v_max
   BelowDv,     // 0 < V_exact < dv: V = 0 (no multiple of dv is admissible), V_exact reported
 };
-// The words of SpeedStatus, in code order: the one place they are spelt.
-std::span<const std::string_view> status_names();       // "feasible", "infeasible", "at_rest", "capped", "below_dv"
-std::string_view status_name(SpeedStatus s);             // ToString
-std::optional<SpeedStatus> status_from_name(std::string_view name);  // StringTo
+PW_ENUM_WORDS(SpeedStatus, "feasible", "infeasible", "at_rest", "capped", "below_dv");
 
 struct BindingLimit {
   int leg = -1;    // 0..7 (legs 1..8)

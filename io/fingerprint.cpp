@@ -56,14 +56,14 @@ JobFingerprint resolved_fingerprint(const Job& job, int format_version, std::str
   for (const auto& p : parameter_table()) {
     if (is_whole_array_row(p.key)) continue;
     if (p.key == "gait.lift") {
-      line(t, p.key, d.lift_rule == LiftRule::Fixed ? shortest(d.lift_value) : quoted(lift_rule_name(d.lift_rule)));
+      line(t, p.key, d.lift_rule == LiftRule::Fixed ? shortest(d.lift_value) : quoted(word(d.lift_rule)));
       continue;
     }
     const double v = p.get(d);
     line(t, p.key, std::isnan(v) ? quoted("default") : shortest(v));
   }
-  line(t, "solver.kappa", quoted(kappa_rule_name(d.solver.kappa)));
-  line(t, "solver.mode", quoted(speed_mode_name(d.solver.mode)));
+  line(t, "solver.kappa", quoted(word(d.solver.kappa)));
+  line(t, "solver.mode", quoted(word(d.solver.mode)));
   for (std::size_t i = 0; i < job.sweep.axes.size(); ++i) {
     const auto& a = job.sweep.axes[i];
     std::string values = "[";
@@ -82,8 +82,8 @@ JobFingerprint resolved_fingerprint(const Job& job, int format_version, std::str
   for (std::size_t i = 0; i < job.sweep.zip.size(); ++i)
     line(t, "sweep.zip[" + std::to_string(i) + "]", axis_values(job.sweep.zip[i]));
   if (const auto& s = job.sweep.sampling) {
-    line(t, "sweep.sampling", "{ method = " + quoted(ToString(s->method)) + ", n = " + std::to_string(s->n) +
-                                  ", seed = " + std::to_string(s->seed) + ", scramble = " + quoted(ToString(s->scramble)) + " }");
+    line(t, "sweep.sampling", "{ method = " + quoted(word(s->method)) + ", n = " + std::to_string(s->n) +
+                                  ", seed = " + std::to_string(s->seed) + ", scramble = " + quoted(word(s->scramble)) + " }");
     for (std::size_t i = 0; i < job.sweep.bounded.size(); ++i)
       line(t, "sweep.axes[" + std::to_string(i) + "]", bounded(job.sweep.bounded[i]));
   }
@@ -97,25 +97,25 @@ JobFingerprint resolved_fingerprint(const Job& job, int format_version, std::str
     line(t, "sweep.points", "{ keys = " + keys + "], n = " + std::to_string(p->size()) + ", values_fnv1a = " + quoted(hex) + " }");
   }
   if (const auto& s = job.sensitivity; s.present) {
-    line(t, "sensitivity.method", quoted(ToString(s.method)));
+    line(t, "sensitivity.method", quoted(word(s.method)));
     line(t, "sensitivity.n", std::to_string(s.n));
     line(t, "sensitivity.seed", std::to_string(s.seed));
     line(t, "sensitivity.bootstrap", std::to_string(s.bootstrap));
     line(t, "sensitivity.confidence", shortest(s.confidence));
     line(t, "sensitivity.levels", std::to_string(s.levels));
-    line(t, "sensitivity.scramble", quoted(ToString(s.scramble)));
-    line(t, "sensitivity.output", quoted(ToString(s.output)));
+    line(t, "sensitivity.scramble", quoted(word(s.scramble)));
+    line(t, "sensitivity.output", quoted(word(s.output)));
     for (std::size_t i = 0; i < s.parameters.size(); ++i)
       line(t, "sensitivity.parameters[" + std::to_string(i) + "]", bounded(s.parameters[i]));
   }
   const auto tr = job.output.trajectories;
-  line(t, "output.trajectories", quoted(trajectory_output_name(tr)));
+  line(t, "output.trajectories", quoted(word(tr).data()));
   line(t, "output.best", std::to_string(job.output.best));
-  line(t, "output.precision", quoted(precision_name(job.output.precision)));
-  line(t, "output.compression", quoted(compression_name(job.output.compression)));
+  line(t, "output.precision", quoted(word(job.output.precision).data()));
+  line(t, "output.compression", quoted(word(job.output.compression).data()));
   const OptimizeSpec& o = job.optimize;
   if (o.present) {
-    line(t, "optimize.method", quoted(o.method));
+    line(t, "optimize.method", quoted(word(o.method)));
     for (std::size_t i = 0; i < o.variables.size(); ++i)
       line(t, "optimize.variables[" + std::to_string(i) + "]",
            "{ key = " + quoted(o.variables[i].key) + ", lower = " + shortest(o.variables[i].lower) +

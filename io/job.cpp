@@ -22,7 +22,6 @@
 #include "io/fingerprint.hpp"
 #include "io/study_parse.hpp"
 #include "io/toml_read.hpp"
-#include "optim/method.hpp"  // the optimizer's method words (header only, no NLopt)
 
 namespace pw {
 
@@ -59,12 +58,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 // Array element keys "gait.x2[2]" name the same parameter as "gait.x2" for overlap purposes.
-std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
 bool has_index(std::string_view key) { return key.find('[') != std::string_view::npos; }
-bool keys_overlap(std::string_view a, std::string_view b) {
-  if (a == b) return true;
-  return base_key(a) == base_key(b) && (!has_index(a) || !has_index(b));
-}
 
 // Number of per-element rows "KEY[k]" of a whole-array parameter key (0 for scalars).
 int array_length(std::string_view key) {
@@ -311,9 +305,9 @@ class JobParser {
     } else if (key == "gait.lift") {
       apply_lift(n, key);
     } else if (key == "solver.kappa") {
-      job_.design.solver.kappa = word<KappaRule>(fail_, n, key, kKappaRuleWords);
+      job_.design.solver.kappa = word<KappaRule>(fail_, n, key, words<KappaRule>());
     } else if (key == "solver.mode") {
-      job_.design.solver.mode = word<SpeedMode>(fail_, n, key, kSpeedModeWords);
+      job_.design.solver.mode = word<SpeedMode>(fail_, n, key, words<SpeedMode>());
     } else if (key == "sweep.axes") {
       apply_axes(n, key);
     } else if (study::owns_key(key)) {
@@ -352,7 +346,7 @@ class JobParser {
   // or "max" (0.5 max(h-l1, h-l2), as printed in (3.11)'s text).
   void apply_lift(const toml::node& n, const std::string& key) {
     if (n.is_string()) {
-      job_.design.lift_rule = word<LiftRule>(fail_, n, key, std::span(kLiftRuleWords).first(2));  // "fixed" is a number
+      job_.design.lift_rule = word<LiftRule>(fail_, n, key, std::span(words<LiftRule>()).first(2));  // "fixed" is a number
       return;
     }
     if (!n.is_number()) fail_(n, key, "expected a number [m] or \"min\" or \"max\", " + got(n));
@@ -366,13 +360,13 @@ class JobParser {
       out.file = string(fail_, n, key);
       if (out.file.empty()) fail_(n, key, "expected a non-empty file name");
     } else if (key == "output.trajectories") {
-      out.trajectories = word<TrajectoryOutput>(fail_, n, key, kTrajectoryOutputWords);
+      out.trajectories = word<TrajectoryOutput>(fail_, n, key, words<TrajectoryOutput>());
     } else if (key == "output.best") {
       out.best = static_cast<int>(std::min<std::int64_t>(integer(fail_, n, key, 1), 1 << 30));
     } else if (key == "output.precision") {
-      out.precision = word<TrajectoryPrecision>(fail_, n, key, kPrecisionWords);
+      out.precision = word<TrajectoryPrecision>(fail_, n, key, words<TrajectoryPrecision>());
     } else if (key == "output.compression") {
-      out.compression = word<TrajectoryCompression>(fail_, n, key, kCompressionWords);
+      out.compression = word<TrajectoryCompression>(fail_, n, key, words<TrajectoryCompression>());
     }
   }
 
@@ -380,7 +374,7 @@ class JobParser {
     auto& opt = job_.optimize;
     opt.present = true;
     if (key == "optimize.method") {
-      opt.method = std::string(optim::kMethodWords[choice(fail_, n, key, optim::kMethodWords)]);
+      opt.method = word<OptimizeMethod>(fail_, n, key, words<OptimizeMethod>());
     } else if (key == "optimize.best") {
       opt.best = static_cast<int>(std::min<std::int64_t>(integer(fail_, n, key, 1), 1 << 30));
     } else if (key == "optimize.max_evaluations") {
@@ -553,35 +547,6 @@ Job load_job(const std::string& path, const std::vector<std::string>& overrides)
 }
 
 std::uint64_t job_fingerprint(const Job& job) { return resolved_fingerprint(job).hash; }
-
-void refuse_overrides_of_axes(const Job& job) {
-  for (const auto& o : job.overrides) {
-    const std::string key = [&] {
-      std::string k = o.substr(0, o.find('='));
-      const auto b = k.find_first_not_of(" \t"), e = k.find_last_not_of(" \t");
-      return b == std::string::npos ? std::string() : k.substr(b, e - b + 1);
-    }();
-    for (const auto& a : job.sweep.axes)
-      if (keys_overlap(key, a.key))
-        throw InputError("--set " + key + ": '" + a.key + "' is a [sweep] axis of " + job.path +
-                         " (every design takes its value from the axis, so the --set would be ignored); drop "
-                         "the --set, or replace the axes with --set 'sweep.axes=[...]'");
-  }
-  // The same for the other ways a sweep varies a key: zipped axes, sampled axes, point lists.
-  std::vector<std::string> varied;
-  for (const auto& a : job.sweep.zip) varied.push_back(a.key);
-  for (const auto& b : job.sweep.bounded) varied.push_back(b.key);
-  if (job.sweep.points) varied.insert(varied.end(), job.sweep.points->keys.begin(), job.sweep.points->keys.end());
-  for (const auto& o : job.overrides) {
-    std::string key = o.substr(0, o.find('='));
-    const auto b = key.find_first_not_of(" 	"), e = key.find_last_not_of(" 	");
-    key = b == std::string::npos ? std::string() : key.substr(b, e - b + 1);
-    for (const auto& v : varied)
-      if (keys_overlap(key, v))
-        throw InputError("--set " + key + ": '" + v + "' is varied by the [sweep] of " + job.path +
-                         " (every design takes its value from the sweep, so the --set would be ignored)");
-  }
-}
 
 namespace study {
 std::string nearest_parameter(std::string_view key) {

@@ -53,15 +53,15 @@ std::string special_default(std::string_view key) {
   const OutputSpec out{};
   const OptimizeSpec opt{};
   const Design d{};
-  if (key == "gait.lift") return quoted(lift_rule_name(d.lift_rule));
-  if (key == "solver.kappa") return quoted(kappa_rule_name(d.solver.kappa));
-  if (key == "solver.mode") return quoted(speed_mode_name(d.solver.mode));
+  if (key == "gait.lift") return quoted(word(d.lift_rule));
+  if (key == "solver.kappa") return quoted(word(d.solver.kappa));
+  if (key == "solver.mode") return quoted(word(d.solver.mode));
   if (key == "output.trajectories")
-    return quoted(trajectory_output_name(out.trajectories));
+    return quoted(word(out.trajectories).data());
   if (key == "output.best") return std::to_string(out.best);
-  if (key == "output.precision") return quoted(precision_name(out.precision));
-  if (key == "output.compression") return quoted(compression_name(out.compression));
-  if (key == "optimize.method") return quoted(opt.method);
+  if (key == "output.precision") return quoted(word(out.precision).data());
+  if (key == "output.compression") return quoted(word(out.compression).data());
+  if (key == "optimize.method") return quoted(word(opt.method));
   if (key == "optimize.best") return std::to_string(opt.best);
   if (key == "optimize.xtol_rel") return toml_text(opt.xtol_rel);
   if (key == "optimize.ftol_rel") return toml_text(opt.ftol_rel);

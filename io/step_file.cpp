@@ -41,9 +41,9 @@ void write_design_attributes(hid_t object, const Model& model) {
   const double derived[kDerivedCount] = {model.h, model.lift, model.a2, model.b2, model.I2};
   for (std::size_t i = 0; i < kDerivedCount; ++i)
     h5::set_attr<double>(object, "design." + std::string(kDerivedNames[i]), derived[i]);
-  h5::set_attr(object, "design.solver.kappa", kappa_rule_name(d.solver.kappa));
-  h5::set_attr(object, "design.solver.mode", speed_mode_name(d.solver.mode));
-  h5::set_attr(object, "design.gait.lift_rule", lift_rule_name(d.lift_rule));
+  h5::set_attr(object, "design.solver.kappa", word(d.solver.kappa));
+  h5::set_attr(object, "design.solver.mode", word(d.solver.mode));
+  h5::set_attr(object, "design.gait.lift_rule", word(d.lift_rule));
 }
 
 hid_t StepScales::of(std::string_view dim) const {

@@ -17,56 +17,11 @@
 
 namespace pw {
 
-// ---- enum words: the only place they are spelled ----------------------------------------------
-
-namespace {
-
-template <class E, std::size_t N>
-std::string_view word_of(const std::array<std::string_view, N>& words, E e) {
-  return words[static_cast<std::size_t>(e)];
-}
-template <class E, std::size_t N>
-std::optional<E> enum_of(const std::array<std::string_view, N>& words, std::string_view s) {
-  for (std::size_t i = 0; i < N; ++i)
-    if (words[i] == s) return static_cast<E>(i);
-  return std::nullopt;
-}
-
-constexpr std::array<std::string_view, 3> kSamplingWords = {"sobol", "lhs", "random"};
-constexpr std::array<std::string_view, 2> kScrambleWords = {"none", "shift"};
-constexpr std::array<std::string_view, 2> kSensitivityMethodWords = {"sobol", "morris"};
-constexpr std::array<std::string_view, 3> kSensitivityOutputWords = {"V", "V_feasible", "feasible"};
-
-}  // namespace
-
-std::string_view ToString(SamplingMethod m) { return word_of(kSamplingWords, m); }
-std::string_view ToString(SobolScramble s) { return word_of(kScrambleWords, s); }
-std::string_view ToString(SensitivityMethod m) { return word_of(kSensitivityMethodWords, m); }
-std::string_view ToString(SensitivityOutput o) { return word_of(kSensitivityOutputWords, o); }
-std::optional<SamplingMethod> StringToSamplingMethod(std::string_view s) { return enum_of<SamplingMethod>(kSamplingWords, s); }
-std::optional<SobolScramble> StringToSobolScramble(std::string_view s) { return enum_of<SobolScramble>(kScrambleWords, s); }
-std::optional<SensitivityMethod> StringToSensitivityMethod(std::string_view s) {
-  return enum_of<SensitivityMethod>(kSensitivityMethodWords, s);
-}
-std::optional<SensitivityOutput> StringToSensitivityOutput(std::string_view s) {
-  return enum_of<SensitivityOutput>(kSensitivityOutputWords, s);
-}
-std::span<const std::string_view> SamplingMethodWords() { return kSamplingWords; }
-std::span<const std::string_view> SobolScrambleWords() { return kScrambleWords; }
-std::span<const std::string_view> SensitivityMethodWords() { return kSensitivityMethodWords; }
-std::span<const std::string_view> SensitivityOutputWords() { return kSensitivityOutputWords; }
-
 namespace {
 
 // The typed readers of one TOML value (io/toml_read.hpp), shared with the job parser.
 using namespace toml_read;
 
-std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
-bool keys_overlap(std::string_view a, std::string_view b) {
-  if (a == b) return true;
-  auto has_index = [](std::string_view k) { return k.find('[') != std::string_view::npos; };
-  return base_key(a) == base_key(b) && (!has_index(a) || !has_index(b));
-}
 
 std::string trim(std::string_view s) {
   auto b = s.find_first_not_of(" \t\r");
@@ -192,15 +147,15 @@ void apply_sampling(const Context& c, const std::string& key, const toml::node& 
   const auto& t = table(c.fail, n, key, "{ method = \"sobol\" | \"lhs\" | \"random\", n = ..., seed = ... }");
   fields(c.fail, t, key, {"method", "n", "seed", "scramble"});
   SamplingSpec s;
-  if (!t.contains("method")) c.fail(n, key, "missing field 'method' (expected one of " + quoted_list(SamplingMethodWords()) + ")");
+  if (!t.contains("method")) c.fail(n, key, "missing field 'method' (expected one of " + quoted_list(words<SamplingMethod>()) + ")");
   if (!t.contains("n")) c.fail(n, key, "missing field 'n' (the number of points, >= 2)");
-  s.method = word<SamplingMethod>(c.fail, *t.get("method"), key + ".method", SamplingMethodWords());
+  s.method = word<SamplingMethod>(c.fail, *t.get("method"), key + ".method", words<SamplingMethod>());
   s.n = count(c, *t.get("n"), key + ".n");
   if (s.n > 100'000'000) c.fail(*t.get("n"), key + ".n", "more than 10^8 points");
   if (t.contains("seed")) s.seed = std::uint64_t(integer(c.fail, *t.get("seed"), key + ".seed", 0));
   if (t.contains("scramble")) {
     if (s.method != SamplingMethod::Sobol) c.fail(*t.get("scramble"), key + ".scramble", "only method = \"sobol\" is scrambled");
-    s.scramble = word<SobolScramble>(c.fail, *t.get("scramble"), key + ".scramble", SobolScrambleWords());
+    s.scramble = word<SobolScramble>(c.fail, *t.get("scramble"), key + ".scramble", words<SobolScramble>());
   }
   sweep.sampling = s;
   sweep.sampling_where = c.where(n.source(), key);
@@ -317,8 +272,8 @@ std::vector<Key> make_keys() {
   return {
       {"sweep.sampling", "", "",
        "a sampled set instead of a grid: { method = M, n = N, seed = S, scramble = W }; method " +
-           or_list(SamplingMethodWords()) + "; n points (an integer >= 2); seed (default " + std::to_string(sa.seed) +
-           "); scramble (sobol only) " + or_list(SobolScrambleWords()) + " (default " + quoted(ToString(sa.scramble)) +
+           or_list(words<SamplingMethod>()) + "; n points (an integer >= 2); seed (default " + std::to_string(sa.seed) +
+           "); scramble (sobol only) " + or_list(words<SobolScramble>()) + " (default " + quoted(word(sa.scramble)) +
            "); every axis then { key = K, lower = A, upper = B }",
        [](C c, K k, N n, Job& j) { apply_sampling(c, k, n, j.sweep); }},
       {"sweep.points", "", "",
@@ -329,10 +284,10 @@ std::vector<Key> make_keys() {
        "axes that vary together, one more grid dimension after the axes: array of { key = K, values = [...] }, "
        "all of one length",
        [](C c, K k, N n, Job& j) { apply_zip(c, k, n, j.sweep); }},
-      {"sensitivity.method", "", quoted(ToString(se.method)),
-       "pipewalker sensitivity: " + or_list(SensitivityMethodWords()) +
+      {"sensitivity.method", "", quoted(word(se.method)),
+       "pipewalker sensitivity: " + or_list(words<SensitivityMethod>()) +
            " (sobol: Saltelli sampling, first-order S1 and total ST indices; morris: elementary effects mu*, mu, sigma)",
-       [](C c, K k, N n, Job& j) { sensitivity(j).method = word<SensitivityMethod>(c.fail, n, k, SensitivityMethodWords()); }},
+       [](C c, K k, N n, Job& j) { sensitivity(j).method = word<SensitivityMethod>(c.fail, n, k, words<SensitivityMethod>()); }},
       {"sensitivity.n", "1", std::to_string(se.n),
        "sobol: base samples N (N (d + 2) designs); morris: trajectories r (r (d + 1) designs); an integer >= 2, at most 10^7",
        [](C c, K k, N n, Job& j) {
@@ -362,14 +317,14 @@ std::vector<Key> make_keys() {
          s.levels = int(std::min<std::int64_t>(integer(c.fail, n, k, 2), 1000));
          if (s.levels % 2) c.fail(n, k, "expected an even number of levels, got " + std::to_string(s.levels));
        }},
-      {"sensitivity.scramble", "", quoted(ToString(se.scramble)),
-       "sobol: scrambling of the Sobol sequence, " + or_list(SobolScrambleWords()),
-       [](C c, K k, N n, Job& j) { sensitivity(j).scramble = word<SobolScramble>(c.fail, n, k, SobolScrambleWords()); }},
-      {"sensitivity.output", "", quoted(ToString(se.output)),
-       "what is analysed: " + or_list(SensitivityOutputWords()) +
+      {"sensitivity.scramble", "", quoted(word(se.scramble)),
+       "sobol: scrambling of the Sobol sequence, " + or_list(words<SobolScramble>()),
+       [](C c, K k, N n, Job& j) { sensitivity(j).scramble = word<SobolScramble>(c.fail, n, k, words<SobolScramble>()); }},
+      {"sensitivity.output", "", quoted(word(se.output)),
+       "what is analysed: " + or_list(words<SensitivityOutput>()) +
            " (V with designs that cannot walk counted as 0; V over walking designs only; the 0/1 indicator of a "
            "walking design)",
-       [](C c, K k, N n, Job& j) { sensitivity(j).output = word<SensitivityOutput>(c.fail, n, k, SensitivityOutputWords()); }},
+       [](C c, K k, N n, Job& j) { sensitivity(j).output = word<SensitivityOutput>(c.fail, n, k, words<SensitivityOutput>()); }},
       {"sensitivity.parameters", "", "",
        "the parameters analysed (required): array of { key = K, lower = A, upper = B } over numeric keys that take "
        "any number",

@@ -21,18 +21,14 @@ std::string FlagTable::meanings_text() const {
 }
 
 namespace {
-// Every value of an enum numbered 0, 1, 2, ...: codes up to the first whose word repeats (the
-// name functions answer out-of-range codes with a word already given). So a value added to the
-// enum and its name function appears here without an edit.
-template <class E, class Name>
-FlagTable enumerate(Name name) {
+// Every value of an enum numbered 0, 1, 2, ... with its word (core/words.hpp): a value added to
+// the enum and its words appears here without an edit.
+template <class E>
+FlagTable enumerate() {
   FlagTable t;
-  std::set<std::string> seen;
-  for (int k = 0; k < 127; ++k) {
-    std::string w(name(static_cast<E>(k)));
-    if (!seen.insert(w).second) break;
-    t.values.push_back(k);
-    t.meanings.push_back(w);
+  for (std::size_t k = 0; k < words<E>().size(); ++k) {
+    t.values.push_back(static_cast<int>(k));
+    t.meanings.emplace_back(words<E>()[k]);
   }
   return t;
 }
@@ -40,7 +36,7 @@ FlagTable enumerate(Name name) {
 
 FlagTable no_flags() { return {}; }
 FlagTable feasible_flags() { return {{0, 1}, {"infeasible", "feasible"}}; }
-FlagTable status_flags() { return enumerate<SpeedStatus>(status_name); }
+FlagTable status_flags() { return enumerate<SpeedStatus>(); }
 FlagTable leg_flags() {
   FlagTable t{{0}, {"none"}};
   for (int i = 1; i <= kLegs; ++i) {
@@ -57,7 +53,7 @@ FlagTable joint_flags() {
   }
   return t;
 }
-FlagTable condition_flags() { return enumerate<LimitCondition>(condition_name); }
+FlagTable condition_flags() { return enumerate<LimitCondition>(); }
 
 std::span<const DesignFieldInfo> design_fields() {
   static const DesignFieldInfo table[] = {

@@ -7,4 +7,4 @@ add_library(pipewalker_optim
 )
 add_library(pipewalker::optim ALIAS pipewalker_optim)
 target_include_directories(pipewalker_optim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pipewalker_optim PUBLIC pipewalker::core PRIVATE NLopt::nlopt TBB::tbb pipewalker::warnings)
+target_link_libraries(pipewalker_optim PUBLIC pipewalker::job pipewalker::core PRIVATE NLopt::nlopt TBB::tbb pipewalker::warnings)

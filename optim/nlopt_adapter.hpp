@@ -19,10 +19,12 @@
 #include <string_view>
 #include <vector>
 
-#include "optim/method.hpp"
+#include "job/optimize_spec.hpp"  // the methods and their words (no NLopt)
 #include "optim/objective.hpp"
 
 namespace pw::optim {
+
+using Method = OptimizeMethod;
 
 struct Options {
   Method method = Method::Cobyla;

@@ -260,7 +260,7 @@ py::dict closest_limit(const pw::Job& job, const Array& qdot, const Array& torqu
   d["leg"] = c.leg;
   d["joint"] = c.joint;
   d["use"] = c.at.use;
-  d["condition"] = std::string(pw::condition_name(c.at.condition));
+  d["condition"] = std::string(pw::word(c.at.condition));
   return d;
 }
 
@@ -317,7 +317,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("condition_names", [] {
     py::dict d;
     for (int c = 0; c <= int(pw::LimitCondition::BrakingLimit); ++c)
-      d[py::int_(c)] = std::string(pw::condition_name(static_cast<pw::LimitCondition>(c)));
+      d[py::int_(c)] = std::string(pw::word(static_cast<pw::LimitCondition>(c)));
     return d;
   });
 }

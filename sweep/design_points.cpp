@@ -7,13 +7,6 @@
 namespace pw {
 namespace {
 
-std::string_view base_key(std::string_view key) { return key.substr(0, key.find('[')); }
-bool keys_overlap(std::string_view a, std::string_view b) {
-  if (a == b) return true;
-  auto indexed = [](std::string_view k) { return k.find('[') != std::string_view::npos; };
-  return base_key(a) == base_key(b) && (!indexed(a) || !indexed(b));
-}
-
 const ParameterSpec* spec_of(const std::string& key) {
   const ParameterSpec* s = find_parameter(key);
   if (!s) throw InputError("unknown parameter '" + key + "'");

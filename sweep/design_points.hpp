@@ -11,7 +11,7 @@
 
 #include "core/design.hpp"
 #include "core/parameters.hpp"
-#include "io/job.hpp"
+#include "job/job.hpp"
 
 namespace pw {
 

@@ -59,9 +59,9 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<boo
     return std::make_unique<PointDesignSet>(
         job.design, sweep_points(sw, job.path),
         std::vector<std::pair<std::string, std::string>>{{"design_set", "sampling"},
-                                                         {"sampling_method", std::string(ToString(s.method))},
+                                                         {"sampling_method", std::string(word(s.method))},
                                                          {"sampling_seed", std::to_string(s.seed)},
-                                                         {"sampling_scramble", std::string(ToString(s.scramble))}});
+                                                         {"sampling_scramble", std::string(word(s.scramble))}});
   }
   if (sw.points)
     return std::make_unique<PointDesignSet>(
@@ -73,7 +73,7 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<boo
     return std::make_unique<PointDesignSet>(
         job.design, sensitivity_points(s),
         std::vector<std::pair<std::string, std::string>>{{"design_set", "sensitivity"},
-                                                         {"sensitivity_method", std::string(ToString(s.method))}});
+                                                         {"sensitivity_method", std::string(word(s.method))}});
   }
   throw InputError(job.path + ": no [sweep] axes: nothing to sweep (expected [sweep] axes = [{ key = ..., values = [...] }, ...], "
                    "sampling = { ... } with axes { key, lower, upper }, points = ..., or a [sensitivity] table)");

@@ -14,7 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/model.hpp"
-#include "io/job.hpp"
+#include "job/job.hpp"
 
 namespace pw {
 
@@ -35,15 +35,6 @@ void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
   c.binding_phase[i] = bound ? s.binding.phase : nan;
 }
 
-namespace {
-std::string base_of(const std::string& key) { return key.substr(0, key.find('[')); }
-bool overlap(const std::string& a, const std::string& b) {
-  if (a == b) return true;
-  const bool ia = a.find('[') != std::string::npos, ib = b.find('[') != std::string::npos;
-  return base_of(a) == base_of(b) && ia != ib;  // "gait.x2" and "gait.x2[1]"
-}
-}  // namespace
-
 void check_design_list(const DesignList& list) {
   if (list.keys.size() != list.values.size()) throw InputError("design list: one array of values per key");
   for (std::size_t k = 0; k < list.keys.size(); ++k) {
@@ -51,7 +42,7 @@ void check_design_list(const DesignList& list) {
     const ParameterSpec* spec = find_parameter(key);
     if (!spec) throw InputError(key + ": unknown parameter (expected a numeric job key, see `pipewalker keys`)");
     for (std::size_t j = 0; j < k; ++j)
-      if (overlap(key, list.keys[j]))
+      if (keys_overlap(key, list.keys[j]))
         throw InputError(key + ": overlaps '" + list.keys[j] + "' (each parameter at most once)");
     if (list.values[k].size() != list.values.front().size())
       throw InputError(key + ": expected " + std::to_string(list.values.front().size()) + " values (as many as " +

@@ -7,19 +7,6 @@
 namespace pw {
 namespace {
 
-// "gait.x2[2]" -> "gait.x2"; other keys unchanged.
-std::string_view array_base(std::string_view key) {
-  auto p = key.find('[');
-  return p == std::string_view::npos ? key : key.substr(0, p);
-}
-
-bool overlaps(std::string_view a, std::string_view b) {
-  if (a == b) return true;
-  if (array_base(a) != array_base(b)) return false;
-  // same array: overlap unless both name (different) single elements
-  return a.find('[') == std::string_view::npos || b.find('[') == std::string_view::npos;
-}
-
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(17);
@@ -39,7 +26,7 @@ SweepGrid::SweepGrid(const SweepSpec& spec, const std::atomic<bool>* stop) {
     if (!p) throw InputError("[sweep] axis \"" + a.key + "\": unknown parameter key");
     if (a.values.empty()) throw InputError("[sweep] axis \"" + a.key + "\": no values (empty range or list)");
     for (const auto& prev : axes_)
-      if (overlaps(prev.key, a.key))
+      if (keys_overlap(prev.key, a.key))
         throw InputError("[sweep] axis \"" + a.key + "\" overlaps axis \"" + prev.key +
                          "\": each parameter may be swept once");
     for (std::size_t i = 0; i < a.values.size(); ++i) {
@@ -80,9 +67,9 @@ SweepGrid::SweepGrid(const SweepSpec& spec, const std::atomic<bool>* stop) {
       if (a.values.size() != m || m == 0)
         throw InputError("[sweep] zip \"" + a.key + "\": zipped axes need the same number of values (" + std::to_string(m) + ")");
       for (const auto& prev : axes_)
-        if (overlaps(prev.key, a.key)) throw InputError("[sweep] zip \"" + a.key + "\" overlaps axis \"" + prev.key + "\"");
+        if (keys_overlap(prev.key, a.key)) throw InputError("[sweep] zip \"" + a.key + "\" overlaps axis \"" + prev.key + "\"");
       for (const auto& prev : zip_)
-        if (overlaps(prev.key, a.key)) throw InputError("[sweep] zip \"" + a.key + "\" overlaps zipped \"" + prev.key + "\"");
+        if (keys_overlap(prev.key, a.key)) throw InputError("[sweep] zip \"" + a.key + "\" overlaps zipped \"" + prev.key + "\"");
       for (double v : a.values)
         if (auto why = check_value(*p, v)) throw InputError("[sweep] zip \"" + a.key + "\": value " + fmt(v) + " " + *why);
       zip_.push_back({a.key, p, a.values});
@@ -130,8 +117,8 @@ void SweepGrid::apply(Design& design, std::uint64_t linear) const {
 }
 
 bool SweepGrid::sweeps(std::string_view key) const {
-  return std::any_of(axes_.begin(), axes_.end(), [&](const GridAxis& a) { return a.spec && overlaps(a.key, key); }) ||
-         std::any_of(zip_.begin(), zip_.end(), [&](const GridAxis& a) { return overlaps(a.key, key); });
+  return std::any_of(axes_.begin(), axes_.end(), [&](const GridAxis& a) { return a.spec && keys_overlap(a.key, key); }) ||
+         std::any_of(zip_.begin(), zip_.end(), [&](const GridAxis& a) { return keys_overlap(a.key, key); });
 }
 
 Design design_at(const Design& base, const SweepGrid& grid, std::uint64_t linear) {

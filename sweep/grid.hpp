@@ -14,7 +14,7 @@
 
 #include "core/design.hpp"
 #include "core/parameters.hpp"
-#include "io/job.hpp"
+#include "job/job.hpp"
 
 namespace pw {
 

@@ -39,7 +39,7 @@
 #include "sweep/manifest.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/trajectory_encoder.hpp"
-#include "sweep/sensitivity_study.hpp"
+#include "sweep/sensitivity_table.hpp"
 
 namespace pw {
 namespace fs = std::filesystem;
@@ -51,7 +51,7 @@ double now_seconds() {
 }
 
 const char* trajectories_name(TrajectoryOutput t) {
-  return trajectory_output_name(t);
+  return word(t).data();
 }
 
 std::string shard_text(int k, int n) { return n > 0 ? std::to_string(k) + "/" + std::to_string(n) : "1/1"; }
@@ -64,7 +64,7 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   m.chunk_size = plan.chunk_size;
   m.n_chunks = plan.n_chunks;
   m.axes = set.coordinates();
-  m.mode = std::string(speed_mode_name(job.design.solver.mode));
+  m.mode = std::string(word(job.design.solver.mode));
   m.trajectories = trajectories_name(job.output.trajectories);
   m.best = job.output.trajectories == TrajectoryOutput::Best ? job.output.best : 0;
   m.n_samples = job.design.solver.samples + 1;

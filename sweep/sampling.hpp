@@ -26,7 +26,7 @@
 #include <span>
 #include <vector>
 
-#include "io/study_spec.hpp"
+#include "job/sweep_spec.hpp"
 
 namespace pw {
 

@@ -1,7 +1,7 @@
 // pipewalker/sweep/sensitivity_run.cpp — see sweep/sensitivity_run.hpp.
 #include "sweep/sensitivity_run.hpp"
 
-#include "io/sensitivity_file.hpp"
+#include "sweep/sensitivity_table.hpp"
 
 namespace pw {
 

@@ -8,8 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/sensitivity_file.hpp"
-#include "io/study_spec.hpp"
+#include "job/sensitivity_spec.hpp"
 #include "sweep/design_points.hpp"
 #include "sweep/sensitivity.hpp"
 
@@ -41,11 +40,6 @@ struct SensitivityResult {
 // InputError when the output has no variance (e.g. no design walks) or too few usable values.
 SensitivityResult analyse_sensitivity(const SensitivitySpec& spec, const PointSet& points,
                                       std::span<const std::int8_t> status, std::span<const double> V);
-
-// The result as the /sensitivity group's table (io/sensitivity_file.hpp).
-SensitivityTable to_table(const SensitivitySpec& spec, const SensitivityResult& r);
-// And back, for a finished file (`--resume` of a complete run prints its indices).
-SensitivityResult from_table(const SensitivityTable& t);
 
 // The ranked table: "parameter  S1  S1 conf  ST  ST conf" (morris: mu*, mu* conf, mu, sigma).
 std::string sensitivity_table(const SensitivityResult& r);

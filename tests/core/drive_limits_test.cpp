@@ -37,7 +37,7 @@ TEST(DriveLimits, SlackNamesTheBindingPiece) {
   EXPECT_FALSE(s.ok());
   s = envelope_slack(kHip, 1.4, 0.0);
   EXPECT_LT(s.speed, 0.0);
-  EXPECT_EQ(condition_name(LimitCondition::MotorLine), "motor_line");
+  EXPECT_EQ(word(LimitCondition::MotorLine), "motor_line");
 }
 
 }  // namespace

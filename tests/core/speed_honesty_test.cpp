@@ -34,7 +34,7 @@ TEST(SpeedHonesty, DvAboveVExactIsBelowDvWithVExactReported) {
   EXPECT_EQ(r.status, SpeedStatus::BelowDv);
   EXPECT_EQ(r.V, 0.0);
   EXPECT_NEAR(r.V_exact, 0.0791560887, 1e-9);
-  EXPECT_EQ(status_name(r.status), "below_dv");
+  EXPECT_EQ(word(r.status), "below_dv");
   // The scan says the same: no multiple of dv is admissible.
   d.solver.mode = SpeedMode::Scan;
   d.solver.dv = 0.1;
@@ -42,14 +42,14 @@ TEST(SpeedHonesty, DvAboveVExactIsBelowDvWithVExactReported) {
 }
 
 TEST(SpeedHonesty, StatusWordsRoundTripFromOneTable) {
-  ASSERT_EQ(status_names().size(), 5u);
-  for (std::size_t i = 0; i < status_names().size(); ++i) {
-    const auto s = status_from_name(status_names()[i]);
+  ASSERT_EQ(words<SpeedStatus>().size(), 5u);
+  for (std::size_t i = 0; i < words<SpeedStatus>().size(); ++i) {
+    const auto s = from_word<SpeedStatus>(words<SpeedStatus>()[i]);
     ASSERT_TRUE(s.has_value());
     EXPECT_EQ(int(*s), int(i));
-    EXPECT_EQ(status_name(*s), status_names()[i]);
+    EXPECT_EQ(word(*s), words<SpeedStatus>()[i]);
   }
-  EXPECT_FALSE(status_from_name("bogus").has_value());
+  EXPECT_FALSE(from_word<SpeedStatus>("bogus").has_value());
 }
 
 // Huge drive limits: V grows as their square root (inertia dominates); never wrong by orders

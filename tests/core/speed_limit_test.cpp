@@ -105,7 +105,7 @@ TEST(SpeedLimit, BindingLimitHasZeroSlackAndLimitsHoldJustBelowAndBreakJustAbove
                                                                     : r.torque_margin[b.leg][b.joint];
     const double scale = b.condition == LimitCondition::SpeedLimit ? drive_limits_scale_speed(d, b.joint)
                                                                     : drive_limits_scale_torque(d, b.joint);
-    EXPECT_NEAR(slack, 0.0, 1e-9 * scale) << condition_name(b.condition);
+    EXPECT_NEAR(slack, 0.0, 1e-9 * scale) << word(b.condition);
     // Every other joint has non-negative margin at V_exact.
     for (int i = 0; i < kLegs; ++i)
       for (int j = 0; j < 2; ++j) {

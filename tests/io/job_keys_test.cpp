@@ -95,7 +95,7 @@ TEST(JobKeys, ListedDefaultsAreTheParsersDefaults) {
       EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.levels));
     }
     if (k.key == "sensitivity.output") {
-      EXPECT_EQ(k.default_value, "\"" + std::string(ToString(dflt.sensitivity.output)) + "\"");
+      EXPECT_EQ(k.default_value, "\"" + std::string(word(dflt.sensitivity.output)) + "\"");
     }
   }
 }

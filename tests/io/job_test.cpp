@@ -381,7 +381,7 @@ TEST(JobFile, OutputAndOptimize) {
   EXPECT_EQ(job.output.best, 3);
   const auto& o = job.optimize;
   EXPECT_TRUE(o.present);
-  EXPECT_EQ(o.method, "sbplx");
+  EXPECT_EQ(o.method, OptimizeMethod::Sbplx);
   ASSERT_EQ(o.variables.size(), 2u);
   EXPECT_EQ(o.variables[0].key, "robot.l2");
   EXPECT_EQ(o.variables[0].lower, 0.13);

@@ -41,12 +41,12 @@ struct TempDir {
 };
 
 TEST(StudySpec, EnumWordsRoundTrip) {
-  for (auto w : SamplingMethodWords()) EXPECT_EQ(ToString(*StringToSamplingMethod(w)), w);
-  for (auto w : SobolScrambleWords()) EXPECT_EQ(ToString(*StringToSobolScramble(w)), w);
-  for (auto w : SensitivityMethodWords()) EXPECT_EQ(ToString(*StringToSensitivityMethod(w)), w);
-  for (auto w : SensitivityOutputWords()) EXPECT_EQ(ToString(*StringToSensitivityOutput(w)), w);
-  EXPECT_FALSE(StringToSamplingMethod("Sobol"));
-  EXPECT_EQ(ToString(SensitivityOutput::VFeasible), "V_feasible");
+  for (auto w : words<SamplingMethod>()) EXPECT_EQ(word(*from_word<SamplingMethod>(w)), w);
+  for (auto w : words<SobolScramble>()) EXPECT_EQ(word(*from_word<SobolScramble>(w)), w);
+  for (auto w : words<SensitivityMethod>()) EXPECT_EQ(word(*from_word<SensitivityMethod>(w)), w);
+  for (auto w : words<SensitivityOutput>()) EXPECT_EQ(word(*from_word<SensitivityOutput>(w)), w);
+  EXPECT_FALSE(from_word<SamplingMethod>("Sobol"));
+  EXPECT_EQ(word(SensitivityOutput::VFeasible), "V_feasible");
 }
 
 TEST(StudySpec, SampledSweep) {

@@ -128,7 +128,7 @@ TEST_P(NloptAdapterMethod, ReachesDiscOptimum) {
     Synthetic p = disc(true);
     const Summary s = maximize(p, start, options_for(GetParam()));
     expect_feasible(p, s);
-    EXPECT_NEAR(s.x[0], kDiscX, 2e-3) << method_name(GetParam()) << " " << s.exit_reason;
+    EXPECT_NEAR(s.x[0], kDiscX, 2e-3) << word(GetParam()) << " " << s.exit_reason;
     EXPECT_NEAR(s.x[1], kDiscY, 2e-3);
     EXPECT_NEAR(s.value, kDiscF, 1e-4);
     EXPECT_GE(s.value, s.start_value);
@@ -139,7 +139,7 @@ TEST_P(NloptAdapterMethod, ReachesParabolaOptimum) {
   Synthetic p = parabola(true);
   const Summary s = maximize(p, {-0.5, -0.5}, options_for(GetParam()));
   expect_feasible(p, s);
-  EXPECT_NEAR(s.x[0], 0.5, 2e-3) << method_name(GetParam()) << " " << s.exit_reason;
+  EXPECT_NEAR(s.x[0], 0.5, 2e-3) << word(GetParam()) << " " << s.exit_reason;
   EXPECT_NEAR(s.x[1], 0.75, 2e-3);
   EXPECT_NEAR(s.value, 1.25, 1e-5);
 }
@@ -148,7 +148,7 @@ TEST_P(NloptAdapterMethod, ReachesInteriorOptimum) {
   Synthetic p = interior();
   const Summary s = maximize(p, {0.9, 0.3, 0.2}, options_for(GetParam()));
   expect_feasible(p, s);
-  EXPECT_NEAR(s.x[0], 0.3, 1e-3) << method_name(GetParam()) << " " << s.exit_reason;
+  EXPECT_NEAR(s.x[0], 0.3, 1e-3) << word(GetParam()) << " " << s.exit_reason;
   EXPECT_NEAR(s.x[1], -0.2, 1e-3);
   EXPECT_NEAR(s.x[2], 0.12, 1e-3);
   EXPECT_NEAR(s.value, 1.0, 1e-6);
@@ -239,7 +239,7 @@ TEST_P(NloptAdapterMethod, StartOutsideBoundsIsClamped) {
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, NloptAdapterMethod,
                          ::testing::Values(Method::Cobyla, Method::NelderMead, Method::Bobyqa, Method::Sbplx),
-                         [](const ::testing::TestParamInfo<Method>& i) { return std::string(method_name(i.param)); });
+                         [](const ::testing::TestParamInfo<Method>& i) { return std::string(word(i.param)); });
 
 TEST(NloptAdapter, OptionsAreValidated) {
   Options o;
@@ -273,8 +273,8 @@ TEST(NloptAdapter, NonFiniteStartIsRefused) {
 
 TEST(NloptAdapter, MethodNames) {
   for (Method m : {Method::Cobyla, Method::NelderMead, Method::Bobyqa, Method::Sbplx})
-    EXPECT_EQ(parse_method(method_name(m)), m);
-  EXPECT_FALSE(parse_method("lbfgs").has_value());
+    EXPECT_EQ(pw::from_word<Method>(word(m)), m);
+  EXPECT_FALSE(pw::from_word<Method>("lbfgs").has_value());
 }
 
 // An exception in the objective stops the solver; the best feasible point so far is reported.

@@ -170,7 +170,7 @@ TEST_P(RefinePaper, ImprovesTable3OptimumAndIsAdmissible) {
   EXPECT_EQ(r.V_exact, s.value);
   expect_admissible(design_at(o, s.x), r.V_exact, r.V);
   std::printf("[ %s ] V_exact %.6f -> %.6f m/s at l2 = %.5f, s = %.5f, x2 = %.5f; %d evaluations, %d runs, %.3f s (%s)\n",
-              std::string(method_name(GetParam())).c_str(), s.start_value, s.value, s.x[0], s.x[1], s.x[2],
+              std::string(word(GetParam())).c_str(), s.start_value, s.value, s.x[0], s.x[1], s.x[2],
               s.evaluations, s.runs, s.seconds, s.exit_reason.c_str());
 }
 
@@ -201,7 +201,7 @@ TEST_P(RefinePaper, EdgeAndOutsideStartsReportFeasiblePoints) {
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, RefinePaper,
                          ::testing::Values(Method::Cobyla, Method::NelderMead, Method::Bobyqa, Method::Sbplx),
-                         [](const ::testing::TestParamInfo<Method>& i) { return std::string(method_name(i.param)); });
+                         [](const ::testing::TestParamInfo<Method>& i) { return std::string(word(i.param)); });
 
 // Several Table 3 rows as starts, refined in parallel; results by index, deterministic.
 TEST(Refine, ParallelStartsAreDeterministic) {

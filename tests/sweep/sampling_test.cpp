@@ -83,8 +83,8 @@ TEST(Sampling, LhsHoldsOnePointPerStratumInEveryDimension) {
 TEST(Sampling, DeterministicAndSeeded) {
   for (auto m : {SamplingMethod::Sobol, SamplingMethod::Lhs, SamplingMethod::Random}) {
     const auto a = unit_points(m, 64, 3, 7), b = unit_points(m, 64, 3, 7), c = unit_points(m, 64, 3, 8);
-    EXPECT_EQ(a, b) << ToString(m);
-    EXPECT_NE(a, c) << ToString(m);
+    EXPECT_EQ(a, b) << word(m);
+    EXPECT_NE(a, c) << word(m);
     for (double x : a) {
       EXPECT_GE(x, 0.0);
       EXPECT_LT(x, 1.0);
@@ -93,7 +93,7 @@ TEST(Sampling, DeterministicAndSeeded) {
   // Random and Sobol: point i depends on i and the seed only (a prefix of a longer set).
   for (auto m : {SamplingMethod::Sobol, SamplingMethod::Random}) {
     const auto a = unit_points(m, 10, 3, 5), b = unit_points(m, 1000, 3, 5);
-    EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin())) << ToString(m);
+    EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin())) << word(m);
   }
 }
 

@@ -1,0 +1,37 @@
+// pipewalker/job/job.cpp — see job/job.hpp.
+#include "job/job.hpp"
+
+#include "core/parameters.hpp"
+
+namespace pw {
+
+void refuse_overrides_of_axes(const Job& job) {
+  for (const auto& o : job.overrides) {
+    const std::string key = [&] {
+      std::string k = o.substr(0, o.find('='));
+      const auto b = k.find_first_not_of(" \t"), e = k.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : k.substr(b, e - b + 1);
+    }();
+    for (const auto& a : job.sweep.axes)
+      if (keys_overlap(key, a.key))
+        throw InputError("--set " + key + ": '" + a.key + "' is a [sweep] axis of " + job.path +
+                         " (every design takes its value from the axis, so the --set would be ignored); drop "
+                         "the --set, or replace the axes with --set 'sweep.axes=[...]'");
+  }
+  // The same for the other ways a sweep varies a key: zipped axes, sampled axes, point lists.
+  std::vector<std::string> varied;
+  for (const auto& a : job.sweep.zip) varied.push_back(a.key);
+  for (const auto& b : job.sweep.bounded) varied.push_back(b.key);
+  if (job.sweep.points) varied.insert(varied.end(), job.sweep.points->keys.begin(), job.sweep.points->keys.end());
+  for (const auto& o : job.overrides) {
+    std::string key = o.substr(0, o.find('='));
+    const auto b = key.find_first_not_of(" 	"), e = key.find_last_not_of(" 	");
+    key = b == std::string::npos ? std::string() : key.substr(b, e - b + 1);
+    for (const auto& v : varied)
+      if (keys_overlap(key, v))
+        throw InputError("--set " + key + ": '" + v + "' is varied by the [sweep] of " + job.path +
+                         " (every design takes its value from the sweep, so the --set would be ignored)");
+  }
+}
+
+}  // namespace pw
