@@ -1,20 +1,28 @@
-// pipewalker keys [--json] — every job key with its unit, default and description
-// (io/job_keys.hpp; the Python module's pw.keys() gives the same table).
+// pipewalker keys [--json | --markdown] — every job key with its unit, default and description
+// (job/keys.hpp; the Python module's pw.keys() gives the same table, docs/KEYS.md is --markdown).
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "cli/commands.hpp"
-#include "io/job_keys.hpp"
+#include "job/keys.hpp"
 
 #include <nlohmann/json.hpp>
 
 namespace pw::cli {
 namespace {
 
-void run_keys(bool json) {
+struct KeysOptions {
+  bool json = false, markdown = false;
+};
+
+void run_keys(const KeysOptions& o) {
   const auto keys = job_keys();
-  if (!json) {
+  if (o.markdown) {
+    std::fputs(job_keys_markdown(keys).c_str(), stdout);
+    return;
+  }
+  if (!o.json) {
     std::fputs(format_job_keys(keys).c_str(), stdout);
     return;
   }
@@ -26,10 +34,11 @@ void run_keys(bool json) {
 }
 
 const CommandRegistration registration(5, "keys", [](CLI::App& app) {
-  auto json = std::make_shared<bool>(false);
+  auto o = std::make_shared<KeysOptions>();
   CLI::App* cmd = app.add_subcommand("keys", "Every job key with its unit, default and description");
-  cmd->add_flag("--json", *json, "Print a JSON array instead of a table");
-  cmd->callback([json] { run_keys(*json); });
+  auto* json = cmd->add_flag("--json", o->json, "Print a JSON array instead of a table");
+  cmd->add_flag("--markdown", o->markdown, "Print a Markdown table (docs/KEYS.md)")->excludes(json);
+  cmd->callback([o] { run_keys(*o); });
 });
 
 }  // namespace

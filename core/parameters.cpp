@@ -121,7 +121,7 @@ std::optional<std::string> check_value(const ParameterSpec& spec, double v) {
       if (v != 1.0 && v != -1.0) return "must be +1 or -1";
       return std::nullopt;
     case ValueRule::PositiveInteger:
-      if (v < 1.0 || v != std::floor(v) || v > 1e7) return "must be a whole number >= 1";
+      if (v < 1.0 || v != std::floor(v) || v > 1e7) return "must be a whole number in [1, 10^7]";
       return std::nullopt;
     case ValueRule::OpenUnitQuarter:
       if (v < 0.0 || v >= 0.25) return "must be in [0, 0.25)";
@@ -136,7 +136,7 @@ std::string_view describe_rule(ValueRule rule) {
     case ValueRule::Positive: return "a positive number";
     case ValueRule::NonNegative: return "a non-negative number";
     case ValueRule::Sign: return "+1 or -1";
-    case ValueRule::PositiveInteger: return "a whole number >= 1";
+    case ValueRule::PositiveInteger: return "a whole number in [1, 10^7]";
     case ValueRule::OpenUnitQuarter: return "a number in [0, 0.25)";
   }
   return "a number";

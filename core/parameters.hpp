@@ -21,7 +21,7 @@ enum class ValueRule {
   Positive,        // finite and > 0
   NonNegative,     // finite and >= 0
   Sign,            // exactly +1 or -1 (knee branch gamma)
-  PositiveInteger, // a whole number >= 1
+  PositiveInteger, // a whole number in [1, 10^7]
   OpenUnitQuarter, // 0 <= x < 1/4 (tau1: the swing must have time to move)
 };
 

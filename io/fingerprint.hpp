@@ -1,12 +1,5 @@
-// pipewalker/io/fingerprint.hpp — what a result was computed from, as text and as a 64-bit hash.
-//
-// The fingerprint is the RESOLVED job, not its text: every design value after defaults and
-// --set (derived values that follow others are "default"), the sweep axes with their values,
-// the solver settings, the output settings that change what is computed (trajectories, best)
-// and the [optimize] settings, plus the file format version and the pipewalker version.
-// Comments, key order and layout of the job file, and where the output goes, do not matter.
-// Numbers are written in their shortest round-trip form, so equal values give equal text.
-// The hash is FNV-1a 64 of the canonical text: stable across platforms and builds.
+// pipewalker/io/fingerprint.hpp — the job's fingerprint (job/fingerprint.hpp) for this build's
+// files, and the version check of a file pipewalker reads back.
 #pragma once
 
 #include <cstdint>
@@ -14,23 +7,18 @@
 #include <string_view>
 
 #include "io/job.hpp"
+#include "job/fingerprint.hpp"
 
 namespace pw {
 
 // Version of the layout of pipewalker's HDF5 files (io/HDF5_LAYOUT.md); part of every fingerprint.
 inline constexpr int kFileFormatVersion = 2;
 
-struct JobFingerprint {
-  std::uint64_t hash = 0;
-  std::string text;  // canonical "key = value" lines, one per setting (stored in files)
-};
-
 // The fingerprint of `job` for files of `format_version`, written by pipewalker `version`.
-JobFingerprint resolved_fingerprint(const Job& job, int format_version = kFileFormatVersion,
-                                    std::string_view version = PIPEWALKER_VERSION);
-
-// FNV-1a 64 of `text`.
-std::uint64_t fingerprint_hash(std::string_view text);
+inline JobFingerprint resolved_fingerprint(const Job& job, int format_version = kFileFormatVersion,
+                                           std::string_view version = PIPEWALKER_VERSION) {
+  return fingerprint_of(job, format_version, version);
+}
 
 // Refuses (InputError, exit 2) a file written by another pipewalker version or in another format
 // version, naming both versions: "'FILE' was written by pipewalker 0.1.0 (format 1); this is

@@ -22,6 +22,7 @@ struct Job {
   std::string path;                    // as given
   std::string text;                    // the job file's full text (stored in outputs)
   std::vector<std::string> overrides;  // --set KEY=VALUE, in order (also stored)
+  std::string title;                   // free text naming the job
   Design design;                       // with overrides applied
   SweepSpec sweep;
   OutputSpec output;

@@ -23,6 +23,7 @@ struct OptimizeSpec {
   std::vector<OptimizeVariable> variables;
   int best = 5;                             // starts: the best K designs of a sweep file (--from)
   std::vector<std::vector<double>> starts;  // or listed points, one value per variable
+  std::string starts_where;                 // "FILE:LINE:COL: optimize.starts", for messages
   double xtol_rel = 1e-6;
   double ftol_rel = 1e-9;
   int max_evaluations = 2000;

@@ -28,7 +28,6 @@ struct SensitivitySpec {
   SobolScramble scramble = SobolScramble::Shift;
   SensitivityOutput output = SensitivityOutput::V;
   std::vector<BoundedParameter> parameters;
-  std::string parameters_where;  // "FILE:LINE:COL: sensitivity.parameters", for messages
 };
 
 }  // namespace pw

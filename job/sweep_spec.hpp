@@ -29,6 +29,9 @@ PW_ENUM_WORDS(SamplingMethod, "sobol", "lhs", "random");
 enum class SobolScramble { None, Shift };
 PW_ENUM_WORDS(SobolScramble, "none", "shift");
 
+// The largest sampled set (and point list) a sweep takes.
+inline constexpr std::uint64_t kMaxSampledPoints = 100'000'000;
+
 // [sweep] sampling = { method, n, seed, scramble } with axes { key, lower, upper }.
 struct SamplingSpec {
   SamplingMethod method = SamplingMethod::Sobol;

@@ -36,7 +36,7 @@
 #include "core/speed_limit.hpp"
 #include "core/step.hpp"
 #include "io/job.hpp"
-#include "io/job_keys.hpp"
+#include "job/keys.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_fields.hpp"
 #include "sweep/evaluate.hpp"

@@ -70,7 +70,7 @@ TEST_F(StudyCli, BadInputExits2WithFileLineAndKey) {
        "[sweep]\nsampling = { method = \"lhs\", n = 0 }\naxes = [ { key = \"gait.s\", lower = 0.1, upper = 0.2 } ]\n",
        "sweep.sampling.n"},
       {"csv unknown column", "sweep", "[sweep]\npoints = \"bad-col.csv\"\n", "bad-col.csv:1: column 2: unknown key 'gait.t'"},
-      {"csv non-number", "sweep", "[sweep]\npoints = \"bad-num.csv\"\n", "bad-num.csv:3: gait.s: expected a finite number, got '0.1x'"},
+      {"csv non-number", "sweep", "[sweep]\npoints = \"bad-num.csv\"\n", "bad-num.csv:3: gait.s: expected a number, got '0.1x'"},
   };
   write("bad-col.csv", "robot.l2,gait.t\n0.2,0.1\n");
   write("bad-num.csv", "robot.l2,gait.s\n0.2,0.1\n0.2,0.1x\n");

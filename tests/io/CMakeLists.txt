@@ -4,7 +4,9 @@ pipewalker_add_test(io_tests
   SOURCES
     job_test.cpp
     job_keys_test.cpp
-    study_spec_test.cpp
+    study_keys_test.cpp
+    points_csv_test.cpp
+    key_table_test.cpp
     step_file_test.cpp
     sweep_fields_test.cpp
     hdf5_chunk_codec_test.cpp

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "io/job.hpp"
-#include "io/job_keys.hpp"
+#include "job/keys.hpp"
 
 namespace pw {
 namespace {

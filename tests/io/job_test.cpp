@@ -206,7 +206,7 @@ TEST(JobFile, Errors) {
       {"[solver]\nmode = 1\n", "solver.mode", "expected a string"},
       {"title = 3\n", "title", "expected a string"},
       {"[output]\ntrajectories = \"some\"\n", "output.trajectories", "\"best\""},
-      {"[output]\nbest = 0\n", "output.best", "integer >= 1"},
+      {"[output]\nbest = 0\n", "output.best", "integer in [1, 2^30], got 0"},
       {"[output]\nfile = 3\n", "output.file", "expected a string"},
       {"[output]\nformat = \"csv\"\n", "output.format", "unknown key"},
       {"[optimize]\nmethod = \"newton\"\nvariables = [{ key = \"robot.l2\", lower = 0.1, upper = 0.2 }]\n",
@@ -225,7 +225,7 @@ TEST(JobFile, Errors) {
       {"[optimize]\nvariables = [{ key = \"robot.l2\", lower = 0.1, upper = 0.2 }]\nstarts = [[0.25]]\n",
        "job.toml:3:", "outside"},
       {"[optimize]\nvariables = [{ key = \"robot.l2\", lower = 0.1, upper = 0.2 }]\nmax_evaluations = -5\n",
-       "optimize.max_evaluations", "integer >= 1"},
+       "optimize.max_evaluations", "integer in [1, 2^30], got -5"},
       {"[optimize]\nvariables = [{ key = \"robot.l2\", lower = 0.1, upper = 0.2 }]\nxtol_rel = -1\n",
        "optimize.xtol_rel", ">= 0"},
   };

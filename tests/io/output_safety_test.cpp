@@ -263,15 +263,18 @@ TEST(Fingerprint, TheResolvedJobNotItsText) {
 
 TEST(Fingerprint, CanonicalTextNamesEverySetting) {
   const JobFingerprint f = resolved_fingerprint(parse_job(kJob, "a.toml"));
+  // Every numeric parameter with a value (whole arrays as arrays; a2, b2, I2 follow l2 unless set).
   for (const auto& p : parameter_table()) {
     const std::string key(p.key);
-    if (key.find('[') == std::string::npos && find_parameter(key + "[0]")) continue;  // whole-array rows
+    if (key.find('[') != std::string::npos || key == "robot.a2" || key == "robot.b2" || key == "mass.I2") continue;
     EXPECT_NE(f.text.find("\n" + key + " = "), std::string::npos) << key;
   }
   for (const char* k : {"format_version = ", "pipewalker_version = \"" PIPEWALKER_VERSION "\"", "solver.kappa = ",
-                        "solver.mode = ", "sweep.axes[0] = ", "output.trajectories = ", "robot.l2 = 0.2\n",
-                        "robot.a2 = \"default\"", "gait.lift = \"min\""})
+                        "solver.mode = ", "sweep.axes = [ { key = \"gait.s\", values = [0.2, 0.3] } ]",
+                        "output.trajectories = ", "robot.l2 = 0.2\n", "gait.x2 = [0.08, 0.08, 0.08, 0.08]",
+                        "gait.lift = \"min\""})
     EXPECT_NE(f.text.find(k), std::string::npos) << k << "\n" << f.text;
+  EXPECT_EQ(f.text.find("robot.a2"), std::string::npos) << f.text;  // unset: follows l2
   EXPECT_EQ(f.hash, fingerprint_hash(f.text));
   EXPECT_EQ(fingerprint_hash(""), 0xcbf29ce484222325ULL);  // FNV-1a 64 offset basis
 }

@@ -1,5 +1,5 @@
-// io/study_spec: [sweep] sampling / points / zip and [sensitivity] in job files, the points
-// CSV reader, enum words; bad input names the file, line and key.
+// The study tables' keys ([sweep] sampling / points / zip and [sensitivity]) in job files, and
+// their enum words; bad input names the file, line and key.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "io/job.hpp"
-#include "io/study_spec.hpp"
+#include "io/points_csv.hpp"
 
 namespace pw {
 namespace {
@@ -79,7 +79,7 @@ TEST(StudySpec, SampledSweepErrorsNameFileLineAndKey) {
   e = parse_error("[sweep]\nsampling = { method = \"sobol\", n = 1 }\naxes = [ { key = \"gait.s\", lower = 0.1, upper = 0.3 } ]\n");
   EXPECT_HAS(e, "job.toml:2:");
   EXPECT_HAS(e, "sweep.sampling.n");
-  EXPECT_HAS(e, ">= 2");
+  EXPECT_HAS(e, "expected an integer in [2, 10^8], got 1");
   e = parse_error("[sweep]\nsampling = { method = \"halton\", n = 8 }\n");
   EXPECT_HAS(e, "expected one of \"sobol\", \"lhs\", \"random\"");
   e = parse_error("[sweep]\nsampling = { method = \"lhs\", n = 8, scramble = \"none\" }\n");
@@ -110,36 +110,6 @@ TEST(StudySpec, PointsCsvRelativeToJobFile) {
   const auto fp = job_fingerprint(job);
   dir.write("designs.csv", "robot.l2, gait.s\n0.20, 0.1\n0.21,0.13\n");
   EXPECT_NE(job_fingerprint(load_job(job_path)), fp);
-}
-
-TEST(StudySpec, PointsCsvErrors) {
-  TempDir dir;
-  dir.write("a.csv", "robot.l2,gait.ss\n0.2,0.1\n");
-  std::string job = dir.write("job.toml", "[sweep]\npoints = \"a.csv\"\n");
-  auto err = [&] {
-    try {
-      load_job(job);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  auto e = err();
-  EXPECT_HAS(e, "a.csv:1: column 2: unknown key 'gait.ss'");
-  EXPECT_HAS(e, "did you mean 'gait.s'");
-  dir.write("a.csv", "robot.l2,gait.s\n0.2,0.1\n0.2,abc\n");
-  e = err();
-  EXPECT_HAS(e, "a.csv:3: gait.s: expected a finite number, got 'abc'");
-  dir.write("a.csv", "robot.l2,gait.s\n0.2\n");
-  EXPECT_HAS(err(), "a.csv:2: expected 2 values");
-  dir.write("a.csv", "robot.l2,gait.s\n-0.2,0.1\n");
-  EXPECT_HAS(err(), "a.csv:2: robot.l2: must be");
-  dir.write("a.csv", "robot.l2,robot.l2\n0.2,0.1\n");
-  EXPECT_HAS(err(), "overlaps");
-  dir.write("a.csv", "robot.l2\n");
-  EXPECT_HAS(err(), "no designs");
-  std::filesystem::remove(dir.path / "a.csv");
-  EXPECT_HAS(err(), "cannot open points file");
 }
 
 TEST(StudySpec, InlinePointsRefuseAnotherKey) {
@@ -273,11 +243,12 @@ std::string said_after(const std::string& message, const std::string& key) {
 TEST(StudySpec, TheStudyTablesSayWhatTheJobParserSaysForTheSameMistake) {
   for (const std::string bad : {"1979-05-27", "07:32:00", "1979-05-27T07:32:00Z", "\"x\"", "2.5", "true", "[1]", "{ a = 1 }"}) {
     SCOPED_TRACE(bad);
-    // An integer >= 1 (job) and >= 2 (study): the same words after the bound.
+    // An integer in [1, 2^30] (job) and an even integer in [2, 1000] (study): each says its rule,
+    // then the same words for what it got.
     const std::string job_int = said_after(parse_error("[output]\nbest = " + bad + "\n"), "output.best");
     const std::string study_int = said_after(parse_error("[sensitivity]\nlevels = " + bad + "\n"), "sensitivity.levels");
-    ASSERT_EQ(job_int.rfind("expected an integer >= 1, got ", 0), 0u) << job_int;
-    EXPECT_EQ("expected an integer >= 2" + job_int.substr(job_int.find(',')), study_int);
+    ASSERT_EQ(job_int.rfind("expected an integer in [1, 2^30], got ", 0), 0u) << job_int;
+    EXPECT_EQ("expected an even integer in [2, 1000]" + job_int.substr(job_int.find(", got")), study_int);
     // A number.
     if (bad != "2.5") {
       EXPECT_EQ(said_after(parse_error("[optimize]\nxtol_rel = " + bad + "\n"), "optimize.xtol_rel"),
@@ -291,7 +262,7 @@ TEST(StudySpec, TheStudyTablesSayWhatTheJobParserSaysForTheSameMistake) {
   }
   // Dates name their type in both (the study tables said "got another type").
   EXPECT_HAS(parse_error("[sensitivity]\nseed = 1979-05-27\n"), "sensitivity.seed: expected an integer >= 0, got a date");
-  EXPECT_HAS(parse_error("[sensitivity]\nbootstrap = 07:32:00\n"), "expected an integer >= 0, got a time");
+  EXPECT_HAS(parse_error("[sensitivity]\nbootstrap = 07:32:00\n"), "expected 0 or an integer in [2, 10^6], got a time");
 }
 
 }  // namespace
