@@ -1,0 +1,271 @@
+// pipewalker/io/steps_writer.hpp — the /trajectories group of a sweep file (internal to the
+// sweep-file sources): a partial file's one design a chunk through HDF5's pipeline, or a final
+// file's chunks of many designs encoded outside HDF5 and written directly (io/stacked_chunks.hpp).
+#pragma once
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/parameters.hpp"
+#include "io/step_file.hpp"
+#include "io/sweep_file_parts.hpp"
+
+namespace pw::sweep_io {
+
+class StepsWriter {
+ public:
+  // `grid`: the design set's shape, for grid_index (final files); empty for partial files.
+  // `direct`: a final file's meta: every array chunked over whole designs and written encoded
+  // (final_trajectory_arrays, final_trajectory_codec); null: HDF5's pipeline, one design a chunk.
+  StepsWriter(hid_t file, std::uint64_t count, int n_samples, const std::vector<hsize_t>& grid,
+              const std::vector<std::string>& keys, const std::string& description, bool compress,
+              const SweepMeta* direct = nullptr)
+      : K_(count), ns_(n_samples), grid_(grid) {
+    group_ = h5::create_group(file, "trajectories");
+    h5::set_attr(group_, "description", description);
+    const hsize_t K = count, chunk_k = std::max<hsize_t>(1, std::min<hsize_t>(K, 4096));
+    std::vector<StackedArray> layout;
+    if (direct) {
+      meta_ = *direct;
+      layout = final_trajectory_arrays(meta_);
+      codec_ = final_trajectory_codec(meta_);
+      chunker_ = std::make_unique<StackedChunker>(layout, codec_);
+    }
+    // the dataset of stacked array `name` (direct) or as before
+    const bool f32 = direct && direct->precision == TrajectoryPrecision::Float32;
+    auto make = [&](const std::string& name, hid_t type, const std::vector<hsize_t>& dims, auto tag,
+                    const std::vector<hsize_t>& chunk, bool z) -> Handle {
+      using T = decltype(tag);
+      if (!direct) return h5::create_dataset<T>(group_, name, dims, chunk, z);
+      const auto it = std::find_if(layout.begin(), layout.end(), [&](const StackedArray& a) { return a.name == name; });
+      if (it == layout.end()) throw std::logic_error("no stacked array " + name);
+      const hid_t t = std::is_same_v<T, double> && it->type == StackedType::F32 ? H5T_IEEE_F32LE : type;
+      return create_direct_dataset(group_, name, t, dims, it->chunk_rows, it->codec(codec_));
+    };
+    (void)f32;
+    design_ = h5::create_dataset<std::int64_t>(group_, "design", {K}, {chunk_k});  // fixed size: a fixed dimension
+    h5::describe(design_, "1", "index of the stored design in the sweep (C order over the coordinates)");
+    h5::set_scale(design_, "design");
+    scales_ = write_step_scales(group_, n_samples);
+    speed_ = make("speed", H5T_IEEE_F64LE, {K}, double{}, {chunk_k}, false);
+    h5::describe(speed_, "m/s", "speed v of the step (the design's V)");
+    h5::attach(speed_, design_, 0);
+#define PW_X(name, type, dims, units, long_name)                                              \
+  {                                                                                          \
+    const StepArrayInfo info{#name, #type, dims, units, long_name};                          \
+    std::vector<hsize_t> shape{K}, chunk{1};                                                 \
+    for (auto d : step_array_shape(info, n_samples)) {                                       \
+      shape.push_back(d);                                                                    \
+      chunk.push_back(d);                                                                    \
+    }                                                                                        \
+    Handle d = make(#name, h5::file_type<type>(), shape, type{}, chunk, compress);          \
+    h5::describe(d, units, long_name);                                                       \
+    h5::attach(d, design_, 0);                                                               \
+    const auto dn = split_words(dims);                                                       \
+    for (unsigned k = 0; k < dn.size(); ++k) h5::attach(d, scales_.of(dn[k]), k + 1);        \
+    if (std::string_view(#name) != "t") h5::set_attr(d, "coordinates", "t");                 \
+    if (std::string_view(#name) == "supporting") {                                           \
+      const std::uint8_t flags[2] = {0, 1};                                                  \
+      h5::set_attr_array<std::uint8_t>(d, "flag_values", flags);                             \
+      h5::set_attr(d, "flag_meanings", "swing support");                                     \
+    }                                                                                        \
+    arrays_.push_back(std::move(d));                                                         \
+  }
+    PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+    // What each stored design was evaluated with.
+    std::vector<std::string> param_keys, units;
+    for (const ParameterSpec& p : parameter_table()) {
+      param_keys.emplace_back(p.key);
+      units.emplace_back(p.unit);
+    }
+    const hsize_t P = param_keys.size(), D = kDerivedCount;
+    Handle parameter = h5::write_string_coordinate(group_, "parameter", param_keys,
+                                                   "parameter key (core/parameters.hpp), one per column of design_values");
+    Handle derived = h5::write_string_coordinate(group_, "derived", {std::begin(kDerivedNames), std::end(kDerivedNames)},
+                                                 "derived value: clearance h, swing height Delta (lift), link 2 a2, b2, I2");
+    design_values_ = make("design_values", H5T_IEEE_F64LE, {K, P}, double{}, {chunk_k, P}, false);
+    h5::describe(design_values_, "1",
+                 "value of each parameter key for the stored design, as evaluated (the unit of column k is "
+                 "line k of parameter_units); NaN: derived, not set");
+    h5::set_attr(design_values_, "parameter_units", join_lines(units));
+    derived_values_ = make("derived_values", H5T_IEEE_F64LE, {K, D}, double{}, {chunk_k, D}, false);
+    h5::describe(derived_values_, "1",
+                 "values derived for the stored design by make_model: h = rho - d, lift Delta, a2, b2, I2 "
+                 "(units: line k of derived_units)");
+    h5::set_attr(derived_values_, "derived_units", join_lines({std::begin(kDerivedUnits), std::end(kDerivedUnits)}));
+    h5::attach(design_values_, design_, 0);
+    h5::attach(design_values_, parameter, 1);
+    h5::attach(derived_values_, design_, 0);
+    h5::attach(derived_values_, derived, 1);
+    if (!grid_.empty()) {
+      const hsize_t d = grid_.size();
+      Handle axis_dim = h5::write_string_coordinate(group_, "axis_dim", keys, "sweep axis (coordinate key)");
+      grid_index_ = make("grid_index", H5T_STD_I64LE, {K, d}, std::int64_t{}, {chunk_k, d}, false);
+      h5::describe(grid_index_, "1", "multi-index of the design along each coordinate");
+      h5::attach(grid_index_, design_, 0);
+      h5::attach(grid_index_, axis_dim, 1);
+    }
+  }
+
+  // The datasets in final_trajectory_arrays order (direct mode).
+  std::vector<hid_t> stacked_datasets() const {
+    std::vector<hid_t> v{speed_};
+    for (const auto& a : arrays_) v.push_back(a);
+    v.push_back(design_values_);
+    v.push_back(derived_values_);
+    v.push_back(grid_index_);
+    return v;
+  }
+
+  // Stores encoded chunks (direct mode), each verified against its own Fletcher32 first.
+  void store(const std::vector<EncodedChunkRun>& runs) {
+    const std::vector<hid_t> ds = stacked_datasets();
+    const auto& layout = chunker_->arrays();
+    for (std::size_t a = 0; a < runs.size(); ++a) {
+      std::vector<hsize_t> offset(h5::shape(ds[a]).size(), 0);
+      for (std::size_t k = 0; k < runs[a].chunks.size(); ++k) {
+        const EncodedChunk& c = runs[a].chunks[k];
+        if (c.bytes.empty()) continue;  // an empty open chunk
+        if (!chunk_checksum_ok(c.bytes))
+          throw std::runtime_error(layout[a].name + ": an encoded chunk fails its Fletcher32 checksum");
+        offset[0] = (runs[a].first_chunk + k) * layout[a].chunk_rows;
+        write_encoded_chunk(ds[a], offset, c);
+      }
+    }
+  }
+
+  void set_runner(EncodeRunner r) { runner_ = std::move(r); }
+
+  // A partial file's steps with their step arrays' chunks as another partial file stores them
+  // (verified by the reader): the chunks copied as they are (H5Dwrite_chunk), the rest written.
+  void append_stored(const StoredSteps& st) {
+    const StackedSteps& s = st.rows;
+    const hsize_t k = s.count();
+    if (k == 0) return;
+    if (chunker_ || !grid_.empty()) throw std::logic_error("stored step chunks are a partial file's");
+    if (next_ + k > K_) throw std::logic_error("more trajectories than announced");
+    if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
+    if (st.chunks.size() != arrays_.size()) throw std::logic_error("stored steps: one chunk list per step array");
+    for (std::size_t a = 0; a < arrays_.size(); ++a) {
+      if (st.chunks[a].size() != k) throw std::logic_error("stored steps: one chunk per step");
+      std::vector<hsize_t> offset(h5::shape(arrays_[a]).size(), 0);
+      for (hsize_t j = 0; j < k; ++j) {
+        offset[0] = next_ + j;  // one design per chunk
+        write_encoded_chunk(arrays_[a], offset, st.chunks[a][j]);
+      }
+    }
+    write_rows(s);
+  }
+
+  // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows).
+  void append_encoded(const EncodedSteps& e) {
+    if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
+    if (e.first_row != next_) throw std::runtime_error("encoded steps out of order");
+    if (next_ + e.n_rows > K_) throw std::logic_error("more trajectories than announced");
+    if (e.n_rows > 0) {
+      std::vector<std::int64_t> design(e.design.begin(), e.design.end());
+      h5::write_box<std::int64_t>(design_, {next_}, {e.n_rows}, design.data());
+    }
+    store(e.runs);
+    next_ += e.n_rows;
+    saved_open_ = e.open;
+    chunker_synced_ = false;
+  }
+
+  void append(const StackedSteps& s) {
+    const hsize_t k = s.count();
+    if (k == 0) return;
+    if (next_ + k > K_) throw std::logic_error("more trajectories than announced");
+    if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
+    if (chunker_) {  // encode (runner's threads), then store
+      sync_chunker();
+      std::vector<std::int64_t> design(s.design.begin(), s.design.end());
+      h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
+      std::vector<std::int64_t> gi;
+      const std::size_t tasks = chunker_->add(trajectory_rows(s, next_, meta_, gi));
+      runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { chunker_->encode(t, scratch); });
+      store(chunker_->take());
+      next_ += k;
+      return;
+    }
+    std::size_t i = 0;
+#define PW_X(name, type, ...)                                                          \
+  {                                                                                   \
+    std::vector<hsize_t> shape = h5::shape(arrays_[i]), start(shape.size(), 0);       \
+    start[0] = next_;                                                                 \
+    shape[0] = k;                                                                     \
+    h5::write_box<type>(arrays_[i], start, shape, s.name.data());                     \
+    ++i;                                                                              \
+  }
+    PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+    write_rows(s);
+  }
+
+  // All of steps [next_, next_ + s.count()) but the step arrays: design, speed, design_values,
+  // derived_values, grid_index; then next_ moves past them.
+  void write_rows(const StackedSteps& s) {
+    const hsize_t k = s.count();
+    std::vector<std::int64_t> design(s.design.begin(), s.design.end());
+    h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
+    h5::write_box<double>(speed_, {next_}, {k}, s.speed.data());
+    h5::write_box<double>(design_values_, {next_, 0}, {k, hsize_t(parameter_count())}, s.design_values.data());
+    h5::write_box<double>(derived_values_, {next_, 0}, {k, hsize_t(kDerivedCount)}, s.derived_values.data());
+    if (!grid_.empty()) {
+      const hsize_t d = grid_.size();
+      std::vector<std::int64_t> gi(k * d);
+      for (hsize_t r = 0; r < k; ++r) {
+        std::uint64_t l = s.design[r];
+        for (hsize_t j = d; j-- > 0;) {
+          gi[r * d + j] = std::int64_t(l % grid_[j]);
+          l /= grid_[j];
+        }
+      }
+      h5::write_box<std::int64_t>(grid_index_, {next_, 0}, {k, d}, gi.data());
+    }
+    next_ += k;
+  }
+
+  void finish() {
+    if (next_ != K_) throw std::logic_error("fewer trajectories written than announced");
+    if (!chunker_) return;
+    // the edge chunks: the open rows, zero-padded, with the final pipeline
+    sync_chunker();
+    const std::vector<EncodedChunk> edge = chunker_->encode_open();
+    std::vector<EncodedChunkRun> runs(edge.size());
+    for (std::size_t a = 0; a < edge.size(); ++a) {
+      runs[a].first_chunk = chunker_->open_chunk(a);
+      if (chunker_->open_rows(a) > 0) runs[a].chunks.push_back(edge[a]);
+    }
+    store(runs);
+  }
+
+ private:
+  // After encoded steps: the chunker continues from their saved open chunks.
+  void sync_chunker() {
+    if (chunker_synced_) return;
+    chunker_->restore(next_, saved_open_.empty() ? std::vector<EncodedChunk>(chunker_->arrays().size()) : saved_open_,
+                      saved_open_codec());
+    chunker_synced_ = true;
+  }
+
+  SweepMeta meta_;
+  ChunkCodec codec_;
+  std::unique_ptr<StackedChunker> chunker_;
+  EncodeRunner runner_ = serial_encode_runner();
+  std::vector<EncodedChunk> saved_open_;
+  bool chunker_synced_ = true;
+  hsize_t K_ = 0, next_ = 0;
+  int ns_ = 0;
+  std::vector<hsize_t> grid_;
+  Handle group_, design_, speed_, design_values_, derived_values_, grid_index_;
+  StepScales scales_;
+  std::vector<Handle> arrays_;
+};
+
+}  // namespace pw::sweep_io

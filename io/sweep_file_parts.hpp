@@ -1,0 +1,125 @@
+// pipewalker/io/sweep_file_parts.hpp — internals shared by the sweep-file sources (not an API):
+// the root attributes every sweep file carries, its coordinates, the per-design datasets from
+// PW_DESIGN_FIELDS (FieldSet), and the pieces of /trajectories (io/steps_writer.hpp writes it).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/hdf5.hpp"
+#include "io/sweep_meta.hpp"
+
+namespace pw::sweep_io {
+
+using h5::Handle;
+
+inline std::string join_lines(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "\n" : "") + v[i];
+  return s;
+}
+
+inline std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> out;
+  if (s.empty()) return out;
+  std::size_t p = 0;
+  while (p <= s.size()) {
+    auto q = s.find('\n', p);
+    if (q == std::string::npos) q = s.size();
+    out.push_back(s.substr(p, q - p));
+    p = q + 1;
+  }
+  return out;
+}
+
+inline std::vector<std::string> axis_keys(const SweepMeta& m) {
+  std::vector<std::string> keys;
+  for (const auto& a : m.axes) keys.push_back(a.key);
+  return keys;
+}
+
+inline std::vector<hsize_t> grid_shape(const SweepMeta& m) {
+  std::vector<hsize_t> s;
+  for (const auto& a : m.axes) s.push_back(a.values.size());
+  return s;
+}
+
+// Root attributes every sweep file shares.
+void meta_attributes(hid_t root, const SweepMeta& m, const SweepPart& part);
+void timing_attributes(hid_t root, const SweepTiming& t);
+// Reads meta attributes; throws std::runtime_error("...") naming what is missing.
+SweepMeta read_meta(hid_t f, SweepPart& part);
+// Axis coordinates as dimension scales; returns their handles in order. Partial files leave out
+// `design` (their own `design` is the rows' index). Final files also get the coordinate
+// variables, attached to their index coordinate (CF: listed in each field's `coordinates`).
+std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partial = false);
+// CF `coordinates` of the per-design fields: the coordinate variables' keys.
+std::string coordinate_variables(const SweepMeta& m);
+
+// ---- the per-design datasets, from PW_DESIGN_FIELDS -------------------------------------------
+
+struct FieldSet {
+  std::vector<Handle> ds;  // in table order
+
+  // dims: the design set's shape (final file) or one flat dimension (partial files).
+  void create(hid_t loc, const std::vector<hsize_t>& dims) {
+    ds.clear();
+#define PW_X(name, type, units, long_name, flags, domain)                        \
+  {                                                                             \
+    Handle d = h5::create_dataset<type>(loc, #name, dims);                      \
+    h5::describe(d, units, long_name);                                          \
+    const FlagTable t = flags();                                                \
+    if (!t.values.empty()) {                                                    \
+      std::vector<type> v(t.values.begin(), t.values.end());                    \
+      h5::set_attr_array<type>(d, "flag_values", v);                            \
+      h5::set_attr(d, "flag_meanings", t.meanings_text());                      \
+    }                                                                           \
+    ds.push_back(std::move(d));                                                 \
+  }
+    PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+  }
+  void open(hid_t loc) {
+    ds.clear();
+    for (const auto& f : design_fields()) ds.push_back(h5::open_dataset(loc, std::string(f.name)));
+  }
+  void attach(const std::vector<hid_t>& scales) {
+    for (const auto& d : ds)
+      for (std::size_t k = 0; k < scales.size(); ++k) h5::attach(d, scales[k], unsigned(k));
+  }
+  void write(const std::vector<hsize_t>& shape, hsize_t begin, const SweepColumns& c) {
+    std::size_t i = 0;
+#define PW_X(name, type, ...) h5::write_linear<type>(ds[i++], shape, begin, c.size(), c.name.data());
+    PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+  }
+  void read(const std::vector<hsize_t>& shape, hsize_t begin, hsize_t n, SweepColumns& c) {
+    c.resize(std::size_t(n));
+    std::size_t i = 0;
+#define PW_X(name, type, ...) h5::read_linear<type>(ds[i++], shape, begin, n, c.name.data());
+    PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+  }
+  void check_length(hsize_t n) const {
+    for (const auto& d : ds) {
+      hsize_t len = 1;
+      for (auto x : h5::shape(d)) len *= x;
+      if (len != n) throw std::runtime_error("a per-design dataset has " + std::to_string(len) + " values, expected " + std::to_string(n));
+    }
+  }
+};
+
+// A dataset whose chunks are written encoded (direct chunk write): chunked over `chunk_rows`
+// whole designs, with `codec`'s pipeline (checked), of file type `type`.
+Handle create_direct_dataset(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& dims,
+                             std::uint64_t chunk_rows, const ChunkCodec& codec);
+// A partial file's step arrays (PW_STEP_ARRAYS order) as stacked arrays: one design per chunk,
+// in the stored types (float64, uint8 for supporting).
+std::vector<StackedArray> partial_step_arrays(int n_samples);
+// Reads steps [i0, i0 + k) of a /trajectories group (without `step_arrays`: all but the step
+// arrays).
+void read_steps_rows(hid_t g, hsize_t i0, hsize_t k, int n_samples, StackedSteps& out, bool step_arrays = true);
+// The `design` index of a /trajectories group (empty without the group).
+std::vector<std::int64_t> read_step_index(hid_t file);
+
+}  // namespace pw::sweep_io

@@ -1,0 +1,161 @@
+// pipewalker/io/sweep_meta.cpp — what every sweep file records: the root attributes, the
+// coordinates, the part and the error of a damaged file.
+#include "io/sweep_meta.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <type_traits>
+
+#include "core/parameters.hpp"
+#include "io/step_file.hpp"
+#include "io/sweep_file_parts.hpp"
+
+namespace pw {
+
+DamagedFile::DamagedFile(const std::string& path, const std::string& why)
+    : InputError("'" + path + "' is damaged: " + why), path_(path) {}
+
+std::string fingerprint_hex(std::uint64_t f) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(f));
+  return buf;
+}
+
+std::string SweepPart::text() const {
+  return whole() ? std::string("whole") : std::to_string(shard_index) + "/" + std::to_string(shard_count);
+}
+
+std::optional<SweepPart> SweepPart::parse(const std::string& t) {
+  if (t == "whole") return SweepPart{};
+  const auto slash = t.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 >= t.size()) return std::nullopt;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (i != slash && (t[i] < '0' || t[i] > '9')) return std::nullopt;
+  if (t.size() > 14) return std::nullopt;
+  SweepPart p{std::stoi(t.substr(0, slash)), std::stoi(t.substr(slash + 1))};
+  if (p.shard_count < 1 || p.shard_index < 1 || p.shard_index > p.shard_count) return std::nullopt;
+  return p;
+}
+
+bool is_index_coordinate(std::string_view key) { return key == "design" || key == "zip"; }
+
+namespace sweep_io {
+
+// Root attributes every sweep file shares.
+void meta_attributes(hid_t root, const SweepMeta& m, const SweepPart& part) {
+  h5::set_attr(root, "axes", join_lines(axis_keys(m)));
+  h5::set_attr<std::uint64_t>(root, "n_designs", m.n_designs);
+  h5::set_attr<std::uint64_t>(root, "chunk_size", m.chunk_size);
+  h5::set_attr<std::uint64_t>(root, "n_chunks", m.n_chunks);
+  h5::set_attr(root, "mode", m.mode);
+  h5::set_attr(root, "trajectories", m.trajectories);
+  h5::set_attr<std::int32_t>(root, "best", m.best);
+  h5::set_attr<std::int32_t>(root, "n_samples", m.n_samples);
+  h5::set_attr<double>(root, "v_max", m.v_max);
+  h5::set_attr(root, "shard", part.text());
+  for (const auto& [name, value] : m.attributes) h5::set_attr(root, name.c_str(), value);
+}
+
+void timing_attributes(hid_t root, const SweepTiming& t) {
+  h5::set_attr<std::int32_t>(root, "threads", t.threads);
+  h5::set_attr<double>(root, "run_seconds", t.run_seconds);
+  h5::set_attr<double>(root, "compute_seconds", t.compute_seconds);
+  h5::set_attr<double>(root, "write_seconds", t.write_seconds);
+  h5::set_attr<double>(root, "designs_per_second", t.designs_per_second);
+}
+
+SweepMeta read_meta(hid_t f, SweepPart& part) {
+  auto need_s = [&](const char* name) {
+    auto v = h5::get_attr_string(f, name);
+    if (!v) throw std::runtime_error(std::string("root attribute '") + name + "' is missing");
+    return *v;
+  };
+  auto need_u = [&](const char* name) {
+    auto v = h5::get_attr<std::uint64_t>(f, name);
+    if (!v) throw std::runtime_error(std::string("root attribute '") + name + "' is missing");
+    return *v;
+  };
+  SweepMeta m;
+  const std::string fp = need_s("job_fingerprint");
+  if (fp.size() != 16 || fp.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw std::runtime_error("job_fingerprint '" + fp + "' is not 16 hex digits");
+  m.fingerprint = std::stoull(fp, nullptr, 16);
+  m.n_designs = need_u("n_designs");
+  m.chunk_size = need_u("chunk_size");
+  m.n_chunks = need_u("n_chunks");
+  m.mode = need_s("mode");
+  m.trajectories = need_s("trajectories");
+  m.best = h5::get_attr<std::int32_t>(f, "best").value_or(0);
+  m.n_samples = h5::get_attr<std::int32_t>(f, "n_samples").value_or(0);
+  m.v_max = h5::get_attr<double>(f, "v_max").value_or(std::numeric_limits<double>::infinity());
+  m.instruction_set = h5::get_attr_string(f, "instruction_set").value_or("");
+  const auto p = SweepPart::parse(need_s("shard"));
+  if (!p) throw std::runtime_error("root attribute 'shard' is not \"whole\" or K/N");
+  part = *p;
+  std::uint64_t n = 1;
+  for (const auto& key : split_lines(need_s("axes"))) {
+    if (key == "design") {  // a point-by-point set's index: 0..n-1 (a partial file's `design` holds its rows)
+      std::vector<double> idx(m.n_designs);
+      for (std::uint64_t i = 0; i < m.n_designs; ++i) idx[i] = double(i);
+      m.axes.push_back({key, std::move(idx)});
+    } else if (is_index_coordinate(key)) {
+      const auto v = h5::read_all<std::int64_t>(f, key);
+      m.axes.push_back({key, std::vector<double>(v.begin(), v.end())});
+    } else {
+      m.axes.push_back({key, h5::read_all<double>(f, key)});
+    }
+    n *= m.axes.back().values.size();
+  }
+  if (m.axes.empty()) throw std::runtime_error("no axes");
+  if (n != m.n_designs) throw std::runtime_error("the coordinates do not span n_designs");
+  if (m.chunk_size == 0 || m.n_chunks != (m.n_designs + m.chunk_size - 1) / m.chunk_size)
+    throw std::runtime_error("chunk_size and n_chunks disagree with n_designs");
+  return m;
+}
+
+std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partial) {
+  std::vector<Handle> scales;
+  for (const auto& a : m.axes) {
+    if (is_index_coordinate(a.key)) {
+      if (partial && a.key == "design") continue;
+      std::vector<std::int64_t> idx(a.values.begin(), a.values.end());
+      scales.push_back(h5::write_coordinate<std::int64_t>(
+          loc, a.key, idx, "1",
+          a.key == "design" ? "index of the design (rows of the sampled set or point list)"
+                            : "index along the zipped axes (entry k of every zipped key)"));
+      continue;
+    }
+    const ParameterSpec* p = find_parameter(a.key);
+    scales.push_back(h5::write_coordinate<double>(loc, a.key, a.values, p ? p->unit : "1",
+                                                  p ? p->description : std::string_view(a.key)));
+  }
+  if (partial) return scales;
+  for (const auto& v : m.variables) {
+    std::size_t k = 0;
+    while (k < m.axes.size() && m.axes[k].key != v.over) ++k;
+    if (k == m.axes.size() || m.axes[k].values.size() != v.values.size())
+      throw std::logic_error("coordinate variable " + v.key + " is not over a coordinate of the sweep");
+    const ParameterSpec* p = find_parameter(v.key);
+    Handle d = h5::write_dataset<double>(loc, v.key, {hsize_t(v.values.size())}, v.values.data(), p ? p->unit : "1",
+                                         p ? p->description : std::string_view(v.key));
+    h5::attach(d, scales[k], 0);
+  }
+  return scales;
+}
+
+// CF `coordinates` of the per-design fields: the coordinate variables' keys.
+std::string coordinate_variables(const SweepMeta& m) {
+  std::string s;
+  for (const auto& v : m.variables) s += (s.empty() ? "" : " ") + v.key;
+  return s;
+}
+
+}  // namespace sweep_io
+}  // namespace pw

@@ -1,0 +1,165 @@
+// pipewalker/sweep/assemble.cpp — stage 5 of a run (and of merge): the output assembled from verified chunk and shard files.
+#include "sweep/run_stages.hpp"
+
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <queue>
+#include <sstream>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include "core/build_info.hpp"
+#include "core/model.hpp"
+#include "core/speed_limit.hpp"
+#include "core/step.hpp"
+#include "io/step_file.hpp"
+#include "io/sweep_file.hpp"
+#include "io/fingerprint.hpp"
+#include "io/output_safety.hpp"
+#include "sweep/design_set.hpp"
+#include "sweep/evaluate.hpp"
+#include "sweep/manifest.hpp"
+#include "sweep/progress.hpp"
+#include "sweep/trajectory_encoder.hpp"
+#include "sweep/sensitivity_table.hpp"
+namespace pw::sweep_run {
+namespace fs = std::filesystem;
+
+namespace {
+
+// `meta` as a file assembled from `src` records it: with the builds that computed the chunks when
+// they are not (only) this one (shards or chunks of other builds); `scratch` holds such a copy.
+const SweepMeta& with_builds(const SweepMeta& meta, const ChunkSource& src, SweepMeta& scratch) {
+  const std::string builds = src.instruction_sets();
+  if (builds.empty() || builds == build_instruction_set()) return meta;
+  scratch = meta;
+  scratch.instruction_set = builds;
+  return scratch;
+}
+
+// Keeps the best `k` steps offered (V descending, then index), as "best" stores them.
+void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
+  StackedSteps all = best;
+  for (std::size_t i = 0; i < offered.count(); ++i) all.append(offered, i);
+  std::vector<std::size_t> order(all.count());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return better(all.speed[a], all.design[a], all.speed[b], all.design[b]);
+  });
+  if (order.size() > k) order.resize(k);
+  all.select(order);
+  best = std::move(all);
+}
+
+}  // namespace
+
+// Writes the final sweep file from every chunk in `src`: copies, never recomputes.
+// A sensitivity study's designs (design_set "sensitivity") also get the /sensitivity group,
+// analysed from the statuses and V as they are copied; when the analysis fails (an output without
+// variance) the file is written without it and the reason returned.
+std::string assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
+                           ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
+                           bool replace) {
+  const ChunkPlan plan = plan_of(meta);
+  const auto traj = job.output.trajectories;
+  const auto* study = job.sensitivity.present && !job.sweep.present() ? dynamic_cast<const PointDesignSet*>(&set) : nullptr;
+  std::vector<std::int8_t> status;
+  std::vector<double> V;
+  std::string analysis_error;
+  SweepMeta scratch;
+  const SweepMeta& written = with_builds(meta, src, scratch);
+  write_file_atomically(out, replace, [&](hid_t f) {  // without --force: never over a file that appeared
+    SweepFileWriter w(f, job, written);
+    w.set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
+    if (traj == TrajectoryOutput::All) {
+      std::uint64_t count = 0;
+      for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
+      w.begin_steps(count);
+    }
+    StackedSteps best;
+    best.n_samples = meta.n_samples;
+    ChunkResult r;
+    for (std::uint64_t c = 0; c < plan.n_chunks; ++c) {
+      if (stop && stop->load()) throw Stopped{};
+      src.read(c, r);
+      w.write(plan.begin(c), r.columns);
+      if (study) {
+        status.insert(status.end(), r.columns.status.begin(), r.columns.status.end());
+        V.insert(V.end(), r.columns.V.begin(), r.columns.V.end());
+      }
+      if (traj == TrajectoryOutput::All && r.encoded) w.write_encoded_steps(*r.encoded);  // copied, not recompressed
+      else if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
+      if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
+    }
+    if (traj == TrajectoryOutput::Best) {
+      w.begin_steps(best.count());
+      w.write_steps(best);
+    }
+    if (study) {
+      try {
+        const SensitivityResult res = analyse_sensitivity(job.sensitivity, study->points(), status, V);
+        write_sensitivity_group(f, to_table(job.sensitivity, res));
+      } catch (const InputError& e) {
+        analysis_error = e.what();
+      }
+    }
+    timing.write_seconds += now_seconds() - t_start_write;
+    timing.run_seconds += now_seconds() - t_start_write;
+    w.finish(timing);
+  });
+  return analysis_error;
+}
+
+// Writes a shard file holding `chunks` from `src`.
+void assemble_shard(const std::string& out, const Job& job, const SweepMeta& meta, const SweepPart& part,
+                    const std::vector<std::uint64_t>& chunks, ChunkSource& src, SweepTiming timing,
+                    double t_start_write, const std::atomic<bool>* stop, bool replace) {
+  const ChunkPlan plan = plan_of(meta);
+  // "all": the chunk files' step chunks are the shard's (one design a chunk, Fletcher32): they
+  // are copied as stored, their checksums verified on every core; the writer only moves bytes.
+  if (job.output.trajectories == TrajectoryOutput::All) {
+    src.stored_steps = true;
+    src.verify_runner = tbb_encode_runner(tbb::info::default_concurrency());
+  }
+  std::uint64_t n_rows = 0, n_steps = 0;
+  for (std::uint64_t c : chunks) {
+    n_rows += plan.end(c) - plan.begin(c);
+    n_steps += src.steps_in(c);
+  }
+  SweepMeta scratch;
+  const SweepMeta& written = with_builds(meta, src, scratch);
+  write_file_atomically(out, replace, [&](hid_t f) {
+    PartialWriter w(f, job, written, part, false, chunks, n_rows, n_steps);
+    ChunkResult r;
+    for (std::uint64_t c : chunks) {
+      if (stop && stop->load()) throw Stopped{};
+      src.read(c, r);
+      w.write_chunk(r);
+    }
+    timing.write_seconds += now_seconds() - t_start_write;
+    timing.run_seconds += now_seconds() - t_start_write;
+    w.finish(timing);
+  });
+}
+
+}  // namespace pw::sweep_run

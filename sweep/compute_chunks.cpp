@@ -1,0 +1,221 @@
+// pipewalker/sweep/compute_chunks.cpp — stage 4 of a run: the chunks evaluated in parallel, each written to its chunk file in the background.
+#include "sweep/run_stages.hpp"
+
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <queue>
+#include <sstream>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include "core/build_info.hpp"
+#include "core/model.hpp"
+#include "core/speed_limit.hpp"
+#include "core/step.hpp"
+#include "io/step_file.hpp"
+#include "io/sweep_file.hpp"
+#include "io/fingerprint.hpp"
+#include "io/output_safety.hpp"
+#include "sweep/design_set.hpp"
+#include "sweep/evaluate.hpp"
+#include "sweep/manifest.hpp"
+#include "sweep/progress.hpp"
+#include "sweep/trajectory_encoder.hpp"
+#include "sweep/sensitivity_table.hpp"
+namespace pw::sweep_run {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Positions of the `k` best designs of `c` (feasible, V > 0 finite), best first.
+std::vector<std::size_t> best_rows(const SweepColumns& c, std::uint64_t begin, std::size_t k) {
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c.feasible[i] && c.V[i] > 0 && std::isfinite(c.V[i])) rows.push_back(i);
+  const std::size_t take = std::min(k, rows.size());
+  std::partial_sort(rows.begin(), rows.begin() + std::ptrdiff_t(take), rows.end(), [&](std::size_t a, std::size_t b) {
+    return better(c.V[a], begin + a, c.V[b], begin + b);
+  });
+  rows.resize(take);
+  return rows;
+}
+
+struct Evaluator {
+  const Job& job;
+  const DesignSet& set;
+  tbb::task_arena& arena;
+  tbb::enumerable_thread_specific<SpeedWorkspace>& workspaces;
+  const std::atomic<bool>* stop;
+  Progress& progress;
+
+  bool stopped() const { return stop && stop->load(std::memory_order_relaxed); }
+
+  // Evaluates [begin, end) into out.columns, and the steps the output keeps ("all": every design
+  // with a step; "best": the chunk's best), each with the model it was evaluated with. Returns
+  // false when stopped before the end.
+  bool run(std::uint64_t begin, std::uint64_t end, ChunkResult& out) {
+    const std::size_t n = std::size_t(end - begin);
+    SweepColumns& c = out.columns;
+    c.resize(n);
+    out.begin = begin;
+    out.steps.clear();
+    out.steps.n_samples = job.design.solver.samples + 1;
+    const bool all = job.output.trajectories == TrajectoryOutput::All;
+    struct Kept {
+      Model model;
+      StepTrajectory step;
+    };
+    std::vector<std::unique_ptr<Kept>> kept(all ? n : 0);
+    std::atomic<bool> aborted{false};
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, n, 16),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            if (aborted.load(std::memory_order_relaxed) || stopped()) {
+              aborted.store(true, std::memory_order_relaxed);
+              return;
+            }
+            SpeedWorkspace& ws = workspaces.local();
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+              Model model = make_model(set.design_at(begin + i));
+              const SpeedResult s = sweep_evaluate(model, ws, stop);
+              if (s.interrupted) return aborted.store(true, std::memory_order_relaxed);  // scan stopped mid-design
+              record_result(c, i, s);
+              if (all && s.feasible && s.V > 0 && std::isfinite(s.V)) {
+                StepTrajectory step = simulate_step(model, s.V);
+                kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});
+              }
+            }
+            progress.add(r.size());
+          },
+          tbb::simple_partitioner());
+    });
+    if (aborted.load()) return false;
+    if (all) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (kept[i]) out.steps.append(begin + i, kept[i]->model, kept[i]->step);
+    } else if (job.output.trajectories == TrajectoryOutput::Best) {
+      // The chunk's best K: the sweep's best K are among the chunks' best, so assembly only
+      // picks from what the chunks hold (stored in ascending index, like "all").
+      std::vector<std::size_t> rows = best_rows(c, begin, std::size_t(std::max(job.output.best, 0)));
+      std::sort(rows.begin(), rows.end());
+      for (std::size_t i : rows) {
+        const Model model = make_model(set.design_at(begin + i));
+        out.steps.append(begin + i, model, simulate_step(model, c.V[i]));
+      }
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+// Stage 4: computes the chunks `todo`, each written to its chunk file in the background while
+// the next is computed. Returns false when stopped.
+bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
+                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum) {
+  std::optional<tbb::global_control> allow;  // only to oversubscribe: -j above the core count
+  if (threads > tbb::info::default_concurrency())
+    allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  tbb::task_arena arena(threads);
+  tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
+  std::uint64_t to_compute = 0;
+  for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);
+  const ProgressStart start{sum.n_designs, r.chunks.size(), r.chunks.size() - todo.size(), threads};
+  Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet, start);
+  Evaluator ev{job, set, arena, workspaces, opt.stop, progress};
+  // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
+  // chunks right here, on the same threads; the chunk file keeps the encoded bytes. The chunks
+  // are computed in order, so each one's first stored row is known: the steps of the chunks
+  // before it (computed now or by an earlier run).
+  std::optional<TrajectoryEncoder> encoder;
+  if (r.part.whole() && job.output.trajectories == TrajectoryOutput::All)
+    encoder.emplace(final_trajectory_arrays(r.meta), final_trajectory_codec(r.meta), arena);
+  std::map<std::uint64_t, std::uint64_t> steps_of;  // chunk -> its steps
+  for (const auto& [c, w] : src.where) steps_of[c] = src.steps_in(c);
+  std::optional<std::uint64_t> last_encoded;
+  // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
+  ChunkResult buf[2];
+  int cur = 0;
+  std::future<double> writing;  // seconds spent writing
+  ChunkResult* pending = nullptr;
+  auto join_write = [&] {
+    if (!writing.valid()) return;
+    const double w0 = now_seconds();
+    sum.chunk_write_seconds += writing.get();  // rethrows a write error
+    sum.write_seconds += now_seconds() - w0;   // the run waited this long
+    src.add_written(chunk_path(r.dir, pending->chunk), *pending);
+    sum.computed += pending->columns.size();
+    pending = nullptr;
+  };
+  bool complete = true;
+  for (std::uint64_t c : todo) {
+    if (ev.stopped()) {
+      complete = false;
+      break;
+    }
+    ChunkResult& b = buf[cur];
+    b.encoded.reset();
+    const double t0 = now_seconds();
+    const bool done = ev.run(r.plan.begin(c), r.plan.end(c), b);
+    const double t1 = now_seconds();
+    sum.compute_seconds += t1 - t0;
+    if (!done) {
+      complete = false;
+      break;
+    }
+    if (encoder) {
+      std::uint64_t first_row = 0;
+      for (std::uint64_t k = 0; k < c; ++k) first_row += steps_of.at(k);  // every earlier chunk is done
+      if (!(last_encoded && *last_encoded + 1 == c)) {  // continue from the chunk before's open rows
+        if (c == 0)
+          encoder->restore(0, {});
+        else
+          encoder->restore(first_row, src.saved_open(c - 1));
+      }
+      if (encoder->next_row() != first_row) throw std::logic_error("trajectory rows out of step");
+      std::vector<std::int64_t> grid_index;
+      b.encoded = encoder->encode(trajectory_rows(b.steps, first_row, r.meta, grid_index));
+      b.encoded->design = b.steps.design;
+      steps_of[c] = b.steps.count();
+      b.steps.clear();
+      last_encoded = c;
+      sum.encode_seconds += now_seconds() - t1;
+    }
+    b.chunk = c;
+    b.compute_seconds = t1 - t0;
+    join_write();
+    pending = &b;
+    writing = std::async(std::launch::async, [&job, &r, &b] {
+      const double w0 = now_seconds();
+      write_chunk_file(chunk_path(r.dir, b.chunk), job, r.meta, r.part, b);
+      return now_seconds() - w0;
+    });
+    cur ^= 1;
+  }
+  join_write();
+  progress.finish();
+  return complete;
+}
+
+}  // namespace pw::sweep_run

@@ -1,0 +1,135 @@
+// pipewalker/sweep/run_stages.hpp — the stages of a sweep run (internal to sweep/: run.cpp,
+// merge.cpp and the stage sources). A run is planned (RunPlan), finds its output and work
+// directory (work_dir.cpp: stages 1-3), computes its chunks (compute_chunks.cpp: stage 4), and
+// assembles the output from the chunk files (assemble.cpp: stage 5) through a ChunkSource
+// (chunk_source.cpp), which merge also assembles from.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/sweep_file.hpp"
+#include "job/job.hpp"
+#include "sweep/design_set.hpp"
+#include "sweep/grid.hpp"
+#include "sweep/run.hpp"
+
+namespace pw::sweep_run {
+
+double now_seconds();
+const char* trajectories_name(TrajectoryOutput t);
+std::string shard_text(int k, int n);  // "K/N", or "1/1" without sharding
+SweepMeta make_meta(const Job& job, const DesignSet& set);
+// An encode runner on `threads` TBB threads (the final file's trajectory chunks).
+EncodeRunner tbb_encode_runner(int threads);
+ChunkPlan plan_of(const SweepMeta& m);
+// Chunks of shard K of N (all chunks without sharding).
+std::vector<std::uint64_t> shard_chunks(const ChunkPlan& plan, int k, int n);
+std::string chunk_path(const std::string& dir, std::uint64_t c);
+
+// The better of two stored designs: higher V, then lower index (the order of "best").
+inline bool better(double va, std::uint64_t ia, double vb, std::uint64_t ib) {
+  return va > vb || (va == vb && ia < ib);
+}
+
+// What a run writes: resolved once, before any work.
+struct RunPlan {
+  SweepMeta meta;
+  ChunkPlan plan;
+  SweepPart part;
+  std::string out, dir, fp;
+  std::vector<std::uint64_t> chunks;  // of this run (its shard's, or all)
+};
+RunPlan plan_run(const Job& job, const DesignSet& set, const SweepOptions& opt);
+
+
+// An exclusive lock on DIR/LOCK for the life of the run: two runs never share a chunk dir.
+class DirLock {
+ public:
+  explicit DirLock(const std::string& dir);  // InputError while another run holds it
+  ~DirLock();
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+
+// Thrown out of an assembly stopped by the stop flag (the partial file is removed).
+struct Stopped {};
+
+// Where each chunk's results are: a partial file (a chunk file or a shard) and its first row.
+// Chunk files are opened one at a time while read (a large sweep has thousands of them); shard
+// files stay open.
+struct ChunkSource {
+  struct File {
+    std::string path;
+    std::vector<std::uint64_t> chunks;
+    std::vector<double> chunk_seconds;
+    std::vector<std::uint64_t> step_design;  // design index of each stored step, ascending
+    std::string instruction_set;             // of the build(s) that computed its chunks
+    bool keep_open = false;
+    std::unique_ptr<PartialReader> reader;
+  };
+  struct Where {
+    std::size_t file = 0;
+    std::uint64_t row = 0;
+    double seconds = 0.0;
+  };
+  ChunkPlan plan;
+  const SweepMeta* meta = nullptr;  // the run's (the arrays of encoded steps)
+  // Raw steps read as stored (StoredSteps, for a shard file: the chunks copied, not decoded),
+  // their chunks verified on `verify_runner`'s threads.
+  bool stored_steps = false;
+  EncodeRunner verify_runner = serial_encode_runner();
+  std::vector<File> files;
+  std::map<std::uint64_t, Where> where;
+
+  void add(File f);
+  // A verified reader (its info read); kept open for shards.
+  void add(std::unique_ptr<PartialReader> r, bool keep_open);
+  // A chunk this run wrote.
+  void add_written(const std::string& path, const ChunkResult& c);
+  // The builds that computed the chunks held, in chunk order (io/sweep_file.hpp: SweepMeta).
+  std::string instruction_sets() const;
+  std::uint64_t steps_in(std::uint64_t c) const;
+  double compute_seconds(std::uint64_t c) const { return where.at(c).seconds; }
+  // The open trajectory chunks saved with chunk c's encoded steps (verified).
+  std::vector<EncodedChunk> saved_open(std::uint64_t c) const;
+  // Chunk c, verified (DamagedFile naming the file otherwise).
+  void read(std::uint64_t c, ChunkResult& out);
+};
+
+
+// ---- the stages ------------------------------------------------------------------------------
+
+// Stage 1 (work_dir.cpp): an existing output. With --resume, a finished run of this job and this
+// part is done; a file of this job holding another part (a shard for a whole run, or the
+// reverse) is refused.
+bool output_already_done(const RunPlan& r, const SweepOptions& opt, SweepSummary& sum);
+// Stage 2 (work_dir.cpp): the chunk directory, reused, refused or started over; locked.
+std::unique_ptr<DirLock> open_work_dir(const RunPlan& r, const Job& job, const SweepOptions& opt);
+// Stage 3 (work_dir.cpp): the chunks an earlier run finished, verified; returns those to compute.
+std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& src, SweepSummary& sum,
+                                                 double& resumed_compute);
+// Stage 4 (compute_chunks.cpp): computes `todo`, each chunk written to its file in the
+// background while the next is computed. Returns false when stopped.
+bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
+                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum);
+// Stage 5 (assemble.cpp): the final file from every chunk in `src` (copies, never recomputes);
+// returns a sensitivity study's analysis error ("" when none).
+std::string assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
+                           ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
+                           bool replace);
+// Stage 5 of a shard: a shard file holding `chunks` from `src`.
+void assemble_shard(const std::string& out, const Job& job, const SweepMeta& meta, const SweepPart& part,
+                    const std::vector<std::uint64_t>& chunks, ChunkSource& src, SweepTiming timing,
+                    double t_start_write, const std::atomic<bool>* stop, bool replace);
+
+}  // namespace pw::sweep_run
