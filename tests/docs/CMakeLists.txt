@@ -8,3 +8,10 @@ if(EXISTS ${PIPEWALKER_PYTHON})
   add_test(NAME docs_links_selftest COMMAND ${PIPEWALKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py --self-test)
   set_tests_properties(docs_links docs_links_selftest PROPERTIES LABELS docs TIMEOUT 60)
 endif()
+
+# The layers (docs/ARCHITECTURE.md): each folder includes only the folders below it.
+if(EXISTS ${PIPEWALKER_PYTHON})
+  add_test(NAME docs_layers COMMAND ${PIPEWALKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs_layers_selftest COMMAND ${PIPEWALKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py --self-test)
+  set_tests_properties(docs_layers docs_layers_selftest PROPERTIES LABELS docs TIMEOUT 60)
+endif()
