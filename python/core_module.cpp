@@ -77,17 +77,16 @@ std::string speed_json_of(const pw::Job& job) {
 // Design list -> {field: array}, the fields of the sweep files (io/sweep_fields.hpp).
 py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, const std::vector<Array>& arrays,
                     int threads) {
-  pw::DesignList list;
-  list.keys = keys;
+  std::vector<std::vector<double>> columns;
   for (const auto& a : arrays) {
     if (a.ndim() != 1) throw pw::InputError("speed_many: expected 1-D arrays of values, got " + std::to_string(a.ndim()) + "-D");
-    list.values.emplace_back(a.data(), a.data() + a.shape(0));
+    columns.emplace_back(a.data(), a.data() + a.shape(0));
   }
   pw::SweepColumns c;
   {
     py::gil_scoped_release release;
-    pw::check_design_list(list);
-    pw::evaluate_design_list(job.design, list, threads, c);
+    const pw::PointSet points = pw::points_from_columns(keys, columns);
+    pw::evaluate_design_list(job.design, points, threads, c);
   }
   auto out = [](const auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;

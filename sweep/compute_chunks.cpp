@@ -1,5 +1,6 @@
 // pipewalker/sweep/compute_chunks.cpp — stage 4 of a run: the chunks evaluated in parallel, each written to its chunk file in the background.
 #include "sweep/run_stages.hpp"
+#include "sweep/test_hook.hpp"
 
 
 #include <fcntl.h>
@@ -60,73 +61,49 @@ std::vector<std::size_t> best_rows(const SweepColumns& c, std::uint64_t begin, s
   return rows;
 }
 
-struct Evaluator {
-  const Job& job;
-  const DesignSet& set;
-  tbb::task_arena& arena;
-  tbb::enumerable_thread_specific<SpeedWorkspace>& workspaces;
-  const std::atomic<bool>* stop;
-  Progress& progress;
-
-  bool stopped() const { return stop && stop->load(std::memory_order_relaxed); }
-
-  // Evaluates [begin, end) into out.columns, and the steps the output keeps ("all": every design
-  // with a step; "best": the chunk's best), each with the model it was evaluated with. Returns
-  // false when stopped before the end.
-  bool run(std::uint64_t begin, std::uint64_t end, ChunkResult& out) {
-    const std::size_t n = std::size_t(end - begin);
-    SweepColumns& c = out.columns;
-    c.resize(n);
-    out.begin = begin;
-    out.steps.clear();
-    out.steps.n_samples = job.design.solver.samples + 1;
-    const bool all = job.output.trajectories == TrajectoryOutput::All;
-    struct Kept {
-      Model model;
-      StepTrajectory step;
-    };
-    std::vector<std::unique_ptr<Kept>> kept(all ? n : 0);
-    std::atomic<bool> aborted{false};
-    arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, n, 16),
-          [&](const tbb::blocked_range<std::size_t>& r) {
-            if (aborted.load(std::memory_order_relaxed) || stopped()) {
-              aborted.store(true, std::memory_order_relaxed);
-              return;
-            }
-            SpeedWorkspace& ws = workspaces.local();
-            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-              Model model = make_model(set.design_at(begin + i));
-              const SpeedResult s = sweep_evaluate(model, ws, stop);
-              if (s.interrupted) return aborted.store(true, std::memory_order_relaxed);  // scan stopped mid-design
-              record_result(c, i, s);
-              if (all && s.feasible && s.V > 0 && std::isfinite(s.V)) {
-                StepTrajectory step = simulate_step(model, s.V);
-                kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});
-              }
-            }
-            progress.add(r.size());
-          },
-          tbb::simple_partitioner());
-    });
-    if (aborted.load()) return false;
-    if (all) {
-      for (std::size_t i = 0; i < n; ++i)
-        if (kept[i]) out.steps.append(begin + i, kept[i]->model, kept[i]->step);
-    } else if (job.output.trajectories == TrajectoryOutput::Best) {
-      // The chunk's best K: the sweep's best K are among the chunks' best, so assembly only
-      // picks from what the chunks hold (stored in ascending index, like "all").
-      std::vector<std::size_t> rows = best_rows(c, begin, std::size_t(std::max(job.output.best, 0)));
-      std::sort(rows.begin(), rows.end());
-      for (std::size_t i : rows) {
-        const Model model = make_model(set.design_at(begin + i));
-        out.steps.append(begin + i, model, simulate_step(model, c.V[i]));
+// Evaluates chunk [begin, end) into out.columns, and the steps the output keeps ("all": every
+// design with a step; "best": the chunk's best), each with the model it was evaluated with.
+// Returns false when stopped before the end.
+bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const std::atomic<bool>* stop,
+                    Progress& progress, std::uint64_t begin, std::uint64_t end, ChunkResult& out) {
+  const std::size_t n = std::size_t(end - begin);
+  SweepColumns& c = out.columns;
+  out.begin = begin;
+  out.steps.clear();
+  out.steps.n_samples = job.design.solver.samples + 1;
+  const bool all = job.output.trajectories == TrajectoryOutput::All;
+  struct Kept {
+    Model model;
+    StepTrajectory step;
+  };
+  std::vector<std::unique_ptr<Kept>> kept(all ? n : 0);
+  Evaluator::OnResult keep;
+  if (all)
+    keep = [&](std::size_t i, Model& model, const SpeedResult& s) {
+      if (s.feasible && s.V > 0 && std::isfinite(s.V)) {
+        StepTrajectory step = simulate_step(model, s.V);
+        kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});
       }
+    };
+  const bool done = ev.run(begin, n, [&](std::uint64_t i) { return set.design_at(i); }, c, stop, keep,
+                           [&](std::size_t k) { progress.add(k); });
+  if (!done) return false;
+  if (all) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (kept[i]) out.steps.append(begin + i, kept[i]->model, kept[i]->step);
+  } else if (job.output.trajectories == TrajectoryOutput::Best) {
+    // The chunk's best K: the sweep's best K are among the chunks' best, so assembly only
+    // picks from what the chunks hold (stored in ascending index, like "all").
+    std::vector<std::size_t> rows = best_rows(c, begin, std::size_t(std::max(job.output.best, 0)));
+    std::sort(rows.begin(), rows.end());
+    for (std::size_t i : rows) {
+      const Model model = make_model(set.design_at(begin + i));
+      out.steps.append(begin + i, model, simulate_step(model, c.V[i]));
     }
-    return true;
   }
-};
+  return true;
+}
+
 
 }  // namespace
 
@@ -134,16 +111,12 @@ struct Evaluator {
 // the next is computed. Returns false when stopped.
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
                     const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum) {
-  std::optional<tbb::global_control> allow;  // only to oversubscribe: -j above the core count
-  if (threads > tbb::info::default_concurrency())
-    allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-  tbb::task_arena arena(threads);
-  tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
+  Evaluator ev(threads);
+  tbb::task_arena& arena = ev.arena();
   std::uint64_t to_compute = 0;
   for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);
   const ProgressStart start{sum.n_designs, r.chunks.size(), r.chunks.size() - todo.size(), threads};
   Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet, start);
-  Evaluator ev{job, set, arena, workspaces, opt.stop, progress};
   // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
   // chunks right here, on the same threads; the chunk file keeps the encoded bytes. The chunks
   // are computed in order, so each one's first stored row is known: the steps of the chunks
@@ -169,15 +142,16 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     pending = nullptr;
   };
   bool complete = true;
+  std::uint64_t chunks_written = 0;
   for (std::uint64_t c : todo) {
-    if (ev.stopped()) {
+    if (opt.stop && opt.stop->load()) {
       complete = false;
       break;
     }
     ChunkResult& b = buf[cur];
     b.encoded.reset();
     const double t0 = now_seconds();
-    const bool done = ev.run(r.plan.begin(c), r.plan.end(c), b);
+    const bool done = evaluate_chunk(ev, job, set, opt.stop, progress, r.plan.begin(c), r.plan.end(c), b);
     const double t1 = now_seconds();
     sum.compute_seconds += t1 - t0;
     if (!done) {
@@ -206,9 +180,10 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     b.compute_seconds = t1 - t0;
     join_write();
     pending = &b;
-    writing = std::async(std::launch::async, [&job, &r, &b] {
+    writing = std::async(std::launch::async, [&job, &r, &b, &opt, written = ++chunks_written] {
       const double w0 = now_seconds();
       write_chunk_file(chunk_path(r.dir, b.chunk), job, r.meta, r.part, b);
+      test_hook(TestHookPoint::AfterChunk, written, opt.stop);  // tests only (sweep/test_hook.hpp)
       return now_seconds() - w0;
     });
     cur ^= 1;

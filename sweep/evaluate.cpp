@@ -1,3 +1,4 @@
+// pipewalker/sweep/evaluate.cpp — the evaluation loop of sweeps and design lists.
 #include "sweep/evaluate.hpp"
 
 #include <cmath>
@@ -13,7 +14,6 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
-#include "core/model.hpp"
 #include "job/job.hpp"
 
 namespace pw {
@@ -35,61 +35,87 @@ void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
   c.binding_phase[i] = bound ? s.binding.phase : nan;
 }
 
-void check_design_list(const DesignList& list) {
-  if (list.keys.size() != list.values.size()) throw InputError("design list: one array of values per key");
-  for (std::size_t k = 0; k < list.keys.size(); ++k) {
-    const std::string& key = list.keys[k];
-    const ParameterSpec* spec = find_parameter(key);
-    if (!spec) throw InputError(key + ": unknown parameter (expected a numeric job key, see `pipewalker keys`)");
-    for (std::size_t j = 0; j < k; ++j)
-      if (keys_overlap(key, list.keys[j]))
-        throw InputError(key + ": overlaps '" + list.keys[j] + "' (each parameter at most once)");
-    if (list.values[k].size() != list.values.front().size())
-      throw InputError(key + ": expected " + std::to_string(list.values.front().size()) + " values (as many as " +
-                       list.keys.front() + "), got " + std::to_string(list.values[k].size()));
-    for (std::size_t i = 0; i < list.values[k].size(); ++i)
-      if (auto why = check_value(*spec, list.values[k][i])) {
-        char buf[40];
-        for (int digits = 1; digits <= 17; ++digits) {  // the shortest text that reads back
-          std::snprintf(buf, sizeof buf, "%.*g", digits, list.values[k][i]);
-          if (std::strtod(buf, nullptr) == list.values[k][i]) break;
-        }
-        throw InputError(key + "[design " + std::to_string(i) + "] = " + buf + ": " + *why);
-      }
-  }
+struct Evaluator::Impl {
+  int threads;
+  std::optional<tbb::global_control> allow;  // only to oversubscribe: -j above the core count
+  std::optional<tbb::task_arena> arena;
+  tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
+};
+
+Evaluator::Evaluator(int threads) : impl_(std::make_unique<Impl>()) {
+  impl_->threads = threads > 0 ? threads : tbb::info::default_concurrency();
+  if (impl_->threads > tbb::info::default_concurrency())
+    impl_->allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(impl_->threads));
+  impl_->arena.emplace(impl_->threads);
 }
 
-bool evaluate_design_list(const Design& base, const DesignList& list, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop) {
-  check_design_list(list);
-  std::vector<const ParameterSpec*> specs;
-  for (const auto& key : list.keys) specs.push_back(find_parameter(key));
-  const std::size_t n = list.size();
-  columns.resize(n);
-  const int t = threads > 0 ? threads : tbb::info::default_concurrency();
-  std::optional<tbb::global_control> allow;
-  if (t > tbb::info::default_concurrency()) allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(t));
-  tbb::task_arena arena(t);
-  tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
+Evaluator::~Evaluator() = default;
+int Evaluator::threads() const { return impl_->threads; }
+tbb::task_arena& Evaluator::arena() { return *impl_->arena; }
+
+bool Evaluator::run(std::uint64_t first, std::size_t n, const DesignAt& design_at, SweepColumns& c,
+                    const std::atomic<bool>* stop, const OnResult& on_result, const std::function<void(std::size_t)>& done) {
+  c.resize(n);
   std::atomic<bool> aborted{false};
-  arena.execute([&] {
+  auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
+  impl_->arena->execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, n, 16),
         [&](const tbb::blocked_range<std::size_t>& r) {
-          if (aborted.load(std::memory_order_relaxed) || (stop && stop->load(std::memory_order_relaxed))) {
+          if (aborted.load(std::memory_order_relaxed) || stopped()) {
             aborted.store(true, std::memory_order_relaxed);
             return;
           }
-          SpeedWorkspace& ws = workspaces.local();
+          SpeedWorkspace& ws = impl_->workspaces.local();
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            Design d = base;
-            for (std::size_t k = 0; k < specs.size(); ++k) specs[k]->set(d, list.values[k][i]);
-            record_result(columns, i, sweep_evaluate(make_model(d), ws));
+            Model model = make_model(design_at(first + i));
+            const SpeedResult s = sweep_evaluate(model, ws, stop);
+            if (s.interrupted) return aborted.store(true, std::memory_order_relaxed);  // scan stopped mid-design
+            record_result(c, i, s);
+            if (on_result) on_result(i, model, s);
           }
+          if (done) done(r.size());
         },
         tbb::simple_partitioner());
   });
   return !aborted.load();
+}
+
+PointSet points_from_columns(const std::vector<std::string>& keys, const std::vector<std::vector<double>>& columns) {
+  if (keys.size() != columns.size()) throw InputError("design list: one array of values per key");
+  PointSet p;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const std::string& key = keys[k];
+    const ParameterSpec* spec = find_parameter(key);
+    if (!spec) throw InputError(key + ": unknown parameter (expected a numeric job key, see `pipewalker keys`)");
+    for (std::size_t j = 0; j < k; ++j)
+      if (keys_overlap(key, keys[j])) throw InputError(key + ": overlaps '" + keys[j] + "' (each parameter at most once)");
+    if (columns[k].size() != columns.front().size())
+      throw InputError(key + ": expected " + std::to_string(columns.front().size()) + " values (as many as " +
+                       keys.front() + "), got " + std::to_string(columns[k].size()));
+    for (std::size_t i = 0; i < columns[k].size(); ++i)
+      if (auto why = check_value(*spec, columns[k][i])) {
+        char buf[40];
+        for (int digits = 1; digits <= 17; ++digits) {  // the shortest text that reads back
+          std::snprintf(buf, sizeof buf, "%.*g", digits, columns[k][i]);
+          if (std::strtod(buf, nullptr) == columns[k][i]) break;
+        }
+        throw InputError(key + "[design " + std::to_string(i) + "] = " + buf + ": " + *why);
+      }
+    p.keys.push_back(key);
+    p.specs.push_back(spec);
+  }
+  const std::size_t n = columns.empty() ? 0 : columns.front().size(), d = keys.size();
+  p.values.resize(n * d);  // (n, d) row-major
+  for (std::size_t k = 0; k < d; ++k)
+    for (std::size_t i = 0; i < n; ++i) p.values[i * d + k] = columns[k][i];
+  return p;
+}
+
+bool evaluate_design_list(const Design& base, const PointSet& points, int threads, SweepColumns& columns,
+                          const std::atomic<bool>* stop) {
+  Evaluator ev(threads);
+  return ev.run(0, std::size_t(points.size()), [&](std::uint64_t i) { return design_at(base, points, i); }, columns, stop);
 }
 
 }  // namespace pw

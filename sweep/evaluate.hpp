@@ -1,19 +1,26 @@
-// pipewalker/sweep/evaluate.hpp — one design as a sweep evaluates and records it, and a list of
-// designs evaluated in parallel the same way (the Python module's speed_many).
+// pipewalker/sweep/evaluate.hpp — designs evaluated as a sweep evaluates and records them: one
+// loop for the chunks of a sweep and for a list of designs (the Python module's speed_many).
 //
-// A sweep and a design list share sweep_evaluate() and record_result(), so the same design gives
-// the same bits in a sweep file and in a list, for any thread count: every result is written by
-// its index, each design evaluated alone with a per-thread workspace.
+// Every design is evaluated alone with a per-thread workspace and its result written by its
+// index (record_result), so the same design gives the same bits in a sweep file and in a list,
+// for any thread count.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include <tbb/task_arena.h>
+
+#include "core/model.hpp"
 #include "core/parameters.hpp"
 #include "core/speed_limit.hpp"
-#include "io/sweep_file.hpp"
+#include "io/sweep_fields.hpp"
+#include "sweep/design_points.hpp"
+
 
 namespace pw {
 
@@ -24,19 +31,41 @@ SpeedResult sweep_evaluate(const Model& model, SpeedWorkspace& ws, const std::at
 // Row i of `columns` from a result (codes of io/HDF5_LAYOUT.md, "A sweep").
 void record_result(SweepColumns& columns, std::size_t i, const SpeedResult& result);
 
-// Designs given as columns of parameter values: design i is `base` with values[k][i] set on
-// keys[k], in key order. Keys are checked (known, numeric, no parameter twice, equal lengths)
-// and values too (check_value); throws InputError naming the key and what was expected.
-struct DesignList {
-  std::vector<std::string> keys;
-  std::vector<std::vector<double>> values;  // [keys][n]
-  std::size_t size() const { return values.empty() ? 0 : values.front().size(); }
-};
-void check_design_list(const DesignList& list);
+// The evaluation loop: a TBB arena of `threads` threads (0: all cores; more than the cores
+// allowed) with one SpeedWorkspace per thread.
+class Evaluator {
+ public:
+  explicit Evaluator(int threads);
+  ~Evaluator();
+  Evaluator(const Evaluator&) = delete;
+  Evaluator& operator=(const Evaluator&) = delete;
+  int threads() const;
+  tbb::task_arena& arena();  // for other work on the same threads (encoding trajectories)
 
-// Evaluates every design of `list` on `threads` TBB threads (0: all cores). Returns false when
-// `stop` was set before the end (columns then partly filled).
-bool evaluate_design_list(const Design& base, const DesignList& list, int threads, SweepColumns& columns,
+  // Design i of the designs evaluated (first + row).
+  using DesignAt = std::function<Design(std::uint64_t i)>;
+  // Called on the worker for each evaluated row (the model and result it was evaluated with).
+  using OnResult = std::function<void(std::size_t row, Model& model, const SpeedResult& result)>;
+  // Evaluates designs first .. first + n - 1 into rows 0..n-1 of `columns` (resized to n);
+  // `on_result` (if set) for each; `done(k)` after each block of k designs. Returns false when
+  // `stop` was set (or a scan stopped mid-design) before the end: rows then partly filled.
+  bool run(std::uint64_t first, std::size_t n, const DesignAt& design_at, SweepColumns& columns,
+           const std::atomic<bool>* stop = nullptr, const OnResult& on_result = nullptr,
+           const std::function<void(std::size_t)>& done = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The points of a design list given as columns: design i sets keys[k] to columns[k][i], in key
+// order. Keys are checked (known, numeric, no parameter twice, equal lengths) and values too
+// (check_value); throws InputError naming the key and what was expected.
+PointSet points_from_columns(const std::vector<std::string>& keys, const std::vector<std::vector<double>>& columns);
+
+// Evaluates every design of `points` (on `base`) on `threads` TBB threads (0: all cores).
+// Returns false when `stop` was set before the end (columns then partly filled).
+bool evaluate_design_list(const Design& base, const PointSet& points, int threads, SweepColumns& columns,
                           const std::atomic<bool>* stop = nullptr);
 
 }  // namespace pw

@@ -32,21 +32,22 @@ TEST(EvaluateDesignList, EqualsTheSweepsEvaluationForAnyThreadCount) {
   SweepColumns ref;
   ref.resize(grid.size());
   SpeedWorkspace ws;
-  DesignList list;
-  for (const auto& a : grid.axes()) list.keys.push_back(a.key);
-  list.values.assign(grid.rank(), {});
+  std::vector<std::string> keys;
+  std::vector<std::vector<double>> columns(grid.rank());
+  for (const auto& a : grid.axes()) keys.push_back(a.key);
   for (std::uint64_t i = 0; i < grid.size(); ++i) {
     record_result(ref, i, sweep_evaluate(make_model(design_at(job.design, grid, i)), ws));
     const auto idx = grid.unravel(i);
-    for (std::size_t k = 0; k < grid.rank(); ++k) list.values[k].push_back(grid.axes()[k].values[idx[k]]);
+    for (std::size_t k = 0; k < grid.rank(); ++k) columns[k].push_back(grid.axes()[k].values[idx[k]]);
   }
   int feasible = 0;
   for (auto f : ref.feasible) feasible += f;
   EXPECT_GT(feasible, 10);
   EXPECT_LT(feasible, int(grid.size()));
+  const PointSet points = points_from_columns(keys, columns);
   for (int threads : {1, 2, 5}) {
     SweepColumns c;
-    ASSERT_TRUE(evaluate_design_list(job.design, list, threads, c));
+    ASSERT_TRUE(evaluate_design_list(job.design, points, threads, c));
     EXPECT_TRUE(same_bits(c.V, ref.V)) << threads;
     EXPECT_TRUE(same_bits(c.V_exact, ref.V_exact)) << threads;
     EXPECT_TRUE(same_bits(c.binding_phase, ref.binding_phase)) << threads;
@@ -59,9 +60,9 @@ TEST(EvaluateDesignList, EqualsTheSweepsEvaluationForAnyThreadCount) {
 }
 
 TEST(EvaluateDesignList, RefusesBadLists) {
-  auto message = [](const DesignList& l) {
+  auto message = [](const std::pair<std::vector<std::string>, std::vector<std::vector<double>>>& l) {
     try {
-      check_design_list(l);
+      points_from_columns(l.first, l.second);
     } catch (const InputError& e) {
       return std::string(e.what());
     }
