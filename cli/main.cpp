@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "io/file_attributes.hpp"
 #include "io/job.hpp"
 
 namespace pw::cli {
@@ -29,6 +30,7 @@ void set_exit_code(int code) { g_exit_code = code; }
 
 int main(int argc, char** argv) {
   using namespace pw::cli;
+  pw::set_invocation(pw::command_line(argc, argv));  // the files' `history`
   CLI::App app{"pipewalker: maximum speed and design optimisation of an eight-legged robot walking in a pipe"};
   app.set_version_flag("--version", std::string("pipewalker ") + PIPEWALKER_VERSION);
   app.require_subcommand(1);

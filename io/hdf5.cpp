@@ -292,8 +292,10 @@ std::vector<hsize_t> default_chunk(const std::vector<hsize_t>& dims, std::size_t
   return c;
 }
 
+// `checksum` false: variable-length strings, which HDF5 refuses to filter (H5Z_ignore_filters).
 Handle create_with(hid_t loc, const std::string& name, hid_t type, std::size_t element_size,
-                   const std::vector<hsize_t>& dims, std::vector<hsize_t> chunk, bool compress) {
+                   const std::vector<hsize_t>& dims, std::vector<hsize_t> chunk, bool compress, bool checksum = true,
+                   hid_t fill_type = H5I_INVALID_HID, const void* fill = nullptr) {
   std::vector<hsize_t> maxdims = dims;
   for (auto& m : maxdims)
     if (m == 0) m = H5S_UNLIMITED;
@@ -310,10 +312,12 @@ Handle create_with(hid_t loc, const std::string& name, hid_t type, std::size_t e
       check(H5Pset_shuffle(dcpl), "set shuffle");
       check(H5Pset_deflate(dcpl, 1), "set deflate");
     }
-    check(H5Pset_fletcher32(dcpl), "checksum dataset " + name);
+    if (checksum) check(H5Pset_fletcher32(dcpl), "checksum dataset " + name);
   }
-  // Every element gets written: no fill pass (it would double the I/O of large grids).
-  check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "set the fill time");
+  // Every element gets written: no fill pass (it would double the I/O of large grids). HDF5
+  // requires one for variable-length strings (a few labels).
+  if (checksum) check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "set the fill time");
+  if (fill) check(H5Pset_fill_value(dcpl, fill_type, fill), "set the fill value of " + name);
   return Handle(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "create dataset " + name);
 }
 
@@ -326,8 +330,9 @@ hsize_t count_of(const std::vector<hsize_t>& dims) {
 
 template <class T>
 Handle create_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims, std::vector<hsize_t> chunk,
-                      bool compress) {
-  return create_with(loc, name, file_type<T>(), sizeof(T), dims, std::move(chunk), compress);
+                      bool compress, std::optional<T> fill) {
+  return create_with(loc, name, file_type<T>(), sizeof(T), dims, std::move(chunk), compress, true, mem_type<T>(),
+                     fill ? &*fill : nullptr);
 }
 
 void describe(hid_t obj, std::string_view units, std::string_view long_name) {
@@ -355,20 +360,23 @@ Handle write_coordinate(hid_t loc, const std::string& name, std::span<const T> v
 
 Handle write_string_coordinate(hid_t loc, const std::string& name, const std::vector<std::string>& values,
                                std::string_view long_name) {
-  const hsize_t n = values.size();
-  std::size_t width = 1;
-  for (const auto& v : values) width = std::max(width, v.size());
-  Handle t(H5Tcopy(H5T_C_S1), "copy the string type");
-  check(H5Tset_size(t, width), "set a string size");
-  check(H5Tset_strpad(t, H5T_STR_NULLPAD), "set string padding");
-  check(H5Tset_cset(t, H5T_CSET_UTF8), "set a string charset");
-  Handle ds = create_with(loc, name, t, width, {n}, {}, false);
-  std::string buf(std::size_t(n) * width, '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) std::memcpy(buf.data() + i * width, values[i].data(), values[i].size());
-  if (n > 0) check(H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "write dataset " + name);
-  set_attr(ds, "_Encoding", "utf-8");
-  describe(ds, "1", long_name);
+  Handle ds = write_strings(loc, name, values, long_name);
   set_scale(ds, name);
+  return ds;
+}
+
+Handle write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                     std::string_view long_name) {
+  // Variable-length UTF-8: the one string type of netCDF-4 (NC_STRING), so netCDF-C and
+  // everything built on it read the words (fixed-length strings it reads wrongly or crashes on).
+  const hsize_t n = values.size();
+  Handle t = utf8_string_type();
+  Handle ds = create_with(loc, name, t, sizeof(char*), {n}, {}, false, false);
+  std::vector<const char*> p;
+  p.reserve(values.size());
+  for (const auto& v : values) p.push_back(v.c_str());
+  if (n > 0) check(H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "write dataset " + name);
+  describe(ds, "1", long_name);
   return ds;
 }
 
@@ -522,6 +530,13 @@ std::vector<T> read_all(hid_t loc, const std::string& name) {
 // ---- checks ----------------------------------------------------------------------------------
 
 namespace {
+bool is_variable_string(hid_t ds) {
+  const hid_t t = H5Dget_type(ds);
+  if (t < 0) return false;
+  const bool vlen = H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0;
+  H5Tclose(t);
+  return vlen;
+}
 struct Visit {
   std::vector<std::string> missing;
   bool ok = true;
@@ -546,8 +561,9 @@ extern "C" herr_t visit_object(hid_t root, const char* name, const H5O_info_t* i
     }
     H5Pclose(dcpl);
   }
-  // Scalar (rank-0) datasets cannot be chunked; pipewalker writes none.
-  if (!has) {
+  // Scalar (rank-0) datasets cannot be chunked; pipewalker writes none. Variable-length
+  // strings cannot be filtered (HDF5 refuses): their readers check the words instead.
+  if (!has && !is_variable_string(ds)) {
     v->ok = false;
     v->missing.emplace_back(name);
   }
@@ -571,7 +587,7 @@ bool all_checksummed(hid_t file, std::vector<std::string>* missing) {
   template std::optional<T> get_attr<T>(hid_t, const std::string&);                                               \
   template std::vector<T> get_attr_array<T>(hid_t, const std::string&);                                           \
   template Handle create_dataset<T>(hid_t, const std::string&, const std::vector<hsize_t>&, std::vector<hsize_t>, \
-                                    bool);                                                                        \
+                                    bool, std::optional<T>);                                                      \
   template Handle write_dataset<T>(hid_t, const std::string&, const std::vector<hsize_t>&, const T*,              \
                                    std::string_view, std::string_view);                                           \
   template Handle write_coordinate<T>(hid_t, const std::string&, std::span<const T>, std::string_view,            \

@@ -110,9 +110,10 @@ template <class T> std::vector<T> get_attr_array(hid_t obj, const std::string& n
 // A dataset of `dims`, chunked (chunk shape `chunk`, or one chosen from dims when empty:
 // consecutive C-order runs of about 64 KiB) with Fletcher32 (and shuffle + deflate level 1 when
 // `compress`). Zero-length dimensions are extendible so they can be chunked.
+// `fill`: the dataset's fill value (HDF5's, as netCDF-4 writes it with the attribute _FillValue).
 template <class T>
 Handle create_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
-                      std::vector<hsize_t> chunk = {}, bool compress = false);
+                      std::vector<hsize_t> chunk = {}, bool compress = false, std::optional<T> fill = std::nullopt);
 // The same, written from contiguous row-major `data` (all of it), with units and long_name.
 template <class T>
 Handle write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims, const T* data,
@@ -121,8 +122,11 @@ Handle write_dataset(hid_t loc, const std::string& name, const std::vector<hsize
 template <class T>
 Handle write_coordinate(hid_t loc, const std::string& name, std::span<const T> values, std::string_view units,
                         std::string_view long_name);
-// A 1-d label coordinate of strings: fixed-length UTF-8, NUL-padded, attribute _Encoding
-// "utf-8" (xarray decodes it to str), a dimension scale named `name`.
+// A 1-d dataset of strings: variable-length UTF-8 (netCDF-4's NC_STRING: every netCDF reader
+// and h5py give the words), units "1" and long_name.
+Handle write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                     std::string_view long_name);
+// The same, made a dimension scale named `name` (a label coordinate).
 Handle write_string_coordinate(hid_t loc, const std::string& name, const std::vector<std::string>& values,
                                std::string_view long_name);
 std::vector<std::string> read_strings(hid_t loc, const std::string& name);  // fixed or variable length

@@ -19,6 +19,9 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
+// CF: NaN in this dataset means "no value" (_FillValue of the dataset's type, float64).
+void mark_no_value(hid_t ds) { h5::set_attr<double>(ds, "_FillValue", std::nan("")); }
+
 }  // namespace
 
 SweepBest read_sweep_best(const std::string& path, int k) {
@@ -106,11 +109,14 @@ void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const
   };
   points("start_points", sp, hs, c_start, "start of each refinement (as given), per variable");
   points("end_points", ep, hs, c_start, "best feasible point of each refinement; NaN where the start was refused");
+  mark_no_value(h5::open_dataset(g, "end_points"));
   h5::Handle d = h5::write_dataset<double>(g, "start_V_exact", {hs}, r.start_V_exact.data(), "m/s",
                                            "V_exact at each start (moved into the gait constraints if needed); NaN if refused");
+  mark_no_value(d);
   h5::attach(d, c_start, 0);
   d = h5::write_dataset<double>(g, "end_V_exact", {hs}, r.end_V_exact.data(), "m/s",
                                 "V_exact at each refinement's end point; NaN if refused");
+  mark_no_value(d);
   h5::attach(d, c_start, 0);
   d = h5::write_dataset<std::int64_t>(g, "start_evaluations", {hs}, r.start_evaluations.data(), "1",
                                       "objective evaluations of each refinement");
@@ -120,6 +126,7 @@ void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const
                                                            "objective evaluation, all starts in order");
     d = h5::write_dataset<double>(g, "history_V_exact", {he}, r.history_V_exact.data(), "m/s",
                                   "V_exact at each evaluation; NaN where the point broke the gait constraints");
+    mark_no_value(d);
     h5::attach(d, c_eval, 0);
     d = h5::write_dataset<std::int64_t>(g, "history_start", {he}, r.history_start.data(), "1",
                                         "the start (0-based) each evaluation belongs to");

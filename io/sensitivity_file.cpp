@@ -2,7 +2,10 @@
 // (io/hdf5.hpp); see io/sensitivity_file.hpp and io/HDF5_LAYOUT.md.
 #include "io/sensitivity_file.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include "core/parameters.hpp"
 
 #include "io/hdf5.hpp"
 #include "io/job.hpp"
@@ -23,6 +26,7 @@ void write_sensitivity_group(hid_t loc, const SensitivityTable& t) {
                     const std::string& description) {
     if (v.size() != d) throw std::logic_error("sensitivity column " + name + " has the wrong length");
     h5::Handle ds = h5::write_dataset<double>(g, name, {hsize_t(d)}, v.data(), units, description);
+    h5::set_attr<double>(ds, "_FillValue", std::nan(""));  // NaN: an index that could not be estimated
     h5::attach(ds, param, 0);
   };
   std::string bound_units = d ? t.units[0] : "1";
@@ -70,7 +74,9 @@ SensitivityTable read_sensitivity_group(const std::string& path) {
     t.feasible_fraction = h5::get_attr<double>(g, "feasible_fraction").value_or(0);
     t.output_mean = h5::get_attr<double>(g, "output_mean").value_or(0);
     t.output_variance = h5::get_attr<double>(g, "output_variance").value_or(0);
-    t.keys = h5::read_strings(g, "parameter");
+    t.keys = h5::read_strings(g, "parameter");  // labels carry no checksum: each must be a key
+    for (const std::string& k : t.keys)
+      if (!find_parameter(k)) throw InputError("'" + path + "': damaged /sensitivity/parameter: '" + k + "' is not a parameter key");
     t.lower = h5::read_all<double>(g, "lower");
     t.upper = h5::read_all<double>(g, "upper");
 #define PW_NAME(NAME, DESCRIPTION) #NAME,

@@ -14,9 +14,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "core/build_info.hpp"
-#include "core/parameters.hpp"
-#include "io/fingerprint.hpp"
+#include "io/file_attributes.hpp"
 #include "io/output_safety.hpp"
 #include "io/sweep_fields.hpp"
 
@@ -24,27 +22,7 @@ namespace pw {
 
 // --- design and step ------------------------------------------------------------------------------
 
-void write_design_attributes(hid_t object, const Model& model) {
-  const Design& d = model.design;
-  for (const ParameterSpec& p : parameter_table()) {
-    std::string key(p.key);
-    std::vector<double> elements;
-    for (int k = 0;; ++k) {  // a whole-array key ("gait.x2") has rows "gait.x2[k]"
-      const ParameterSpec* e = find_parameter(key + "[" + std::to_string(k) + "]");
-      if (!e) break;
-      elements.push_back(e->get(d));
-    }
-    if (elements.empty()) h5::set_attr<double>(object, "design." + key, p.get(d));
-    else h5::set_attr_array<double>(object, "design." + key, elements);
-  }
-  // Derived values (model.hpp): h = rho - d (3.1), the link-2 rod defaults, Delta (3.11).
-  const double derived[kDerivedCount] = {model.h, model.lift, model.a2, model.b2, model.I2};
-  for (std::size_t i = 0; i < kDerivedCount; ++i)
-    h5::set_attr<double>(object, "design." + std::string(kDerivedNames[i]), derived[i]);
-  h5::set_attr(object, "design.solver.kappa", word(d.solver.kappa));
-  h5::set_attr(object, "design.solver.mode", word(d.solver.mode));
-  h5::set_attr(object, "design.gait.lift_rule", word(d.lift_rule));
-}
+void write_design_attributes(hid_t object, const Model& model) { write_attributes(object, design_attributes(model)); }
 
 hid_t StepScales::of(std::string_view dim) const {
   if (dim == "sample") return sample;
@@ -55,18 +33,28 @@ hid_t StepScales::of(std::string_view dim) const {
   throw std::logic_error("no step scale " + std::string(dim));
 }
 
-StepScales write_step_scales(hid_t loc, int n_samples) {
+std::vector<StepCoordinate> step_coordinates(int n_samples) {
   auto labels = [](const auto& arr) { return std::vector<std::string>(std::begin(arr), std::end(arr)); };
   std::vector<std::int32_t> sample(static_cast<std::size_t>(n_samples)), legs(static_cast<std::size_t>(kLegs));
   std::iota(sample.begin(), sample.end(), 0);
   std::iota(legs.begin(), legs.end(), 1);
+  return {{"sample", sample, {}, "1", "sample n = 0..samples, t = n T / samples"},
+          {"leg", legs, {}, "1", "leg number 1..8"},
+          {"joint", {}, labels(kJointLabels), "1", "joint: hip (q1), knee (q2)"},
+          {"axis", {}, labels(kAxisLabels), "1", "leg-frame axis: x_i, y_i"},
+          {"component", {}, labels(kComponentLabels), "1",
+           "reaction component: F (along x_i), N (along y_i), Phi (along z_i)"}};
+}
+
+StepScales write_step_scales(hid_t loc, int n_samples) {
   StepScales s;
-  s.sample = h5::write_coordinate<std::int32_t>(loc, "sample", sample, "1", "sample n = 0..samples, t = n T / samples");
-  s.leg = h5::write_coordinate<std::int32_t>(loc, "leg", legs, "1", "leg number 1..8");
-  s.joint = h5::write_string_coordinate(loc, "joint", labels(kJointLabels), "joint: hip (q1), knee (q2)");
-  s.axis = h5::write_string_coordinate(loc, "axis", labels(kAxisLabels), "leg-frame axis: x_i, y_i");
-  s.component = h5::write_string_coordinate(loc, "component", labels(kComponentLabels),
-                                            "reaction component: F (along x_i), N (along y_i), Phi (along z_i)");
+  h5::Handle* to[] = {&s.sample, &s.leg, &s.joint, &s.axis, &s.component};
+  const std::vector<StepCoordinate> coords = step_coordinates(n_samples);
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    const StepCoordinate& c = coords[i];
+    *to[i] = c.labels.empty() ? h5::write_coordinate<std::int32_t>(loc, c.name, c.numbers, c.units, c.long_name)
+                              : h5::write_string_coordinate(loc, c.name, c.labels, c.long_name);
+  }
   return s;
 }
 
@@ -88,46 +76,17 @@ void write_step(hid_t group, const Model& model, const StepTrajectory& step) {
                                             units, long_name);                                               \
     const auto dn = split_words(dims);                                                                       \
     for (unsigned k = 0; k < dn.size(); ++k) h5::attach(ds, scales.of(dn[k]), k);                            \
-    if (std::string_view(#name) != "t") h5::set_attr(ds, "coordinates", "t");                                \
-    if (std::string_view(#name) == "supporting") {                                                           \
-      const std::int8_t flags[2] = {0, 1};                                                                   \
-      h5::set_attr_array<std::int8_t>(ds, "flag_values", flags);                                             \
-      h5::set_attr(ds, "flag_meanings", "swing support");                                                    \
-    }                                                                                                        \
+    write_attributes(ds, step_array_attributes(info));                                                       \
   }
   PW_STEP_ARRAYS(PW_X)
 #undef PW_X
-  h5::set_attr<double>(group, "speed", step.speed);
-  h5::set_attr<double>(group, "period", step.period);
-  h5::set_attr<double>(group, "step_length", model.design.s);
-  write_design_attributes(group, model);
+  write_attributes(group, step_attributes(model, step));
 }
 
 // --- file -----------------------------------------------------------------------------------------
 
 void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set) {
-  h5::set_attr(file, "Conventions", "CF-1.10");
-  h5::set_attr(file, "pipewalker_version", PIPEWALKER_VERSION);
-  // Shards of other builds can be told apart; a merge of them lists every build.
-  h5::set_attr(file, "instruction_set", instruction_set.empty() ? build_instruction_set() : instruction_set);
-  h5::set_attr(file, "kind", kind);
-  h5::set_attr(file, "job_text", job.text);
-  h5::set_attr(file, "job_path", job.path);
-  std::string overrides;
-  for (std::size_t i = 0; i < job.overrides.size(); ++i) overrides += (i ? "\n" : "") + job.overrides[i];
-  h5::set_attr(file, "job_overrides", overrides);
-  const JobFingerprint fp = resolved_fingerprint(job);  // what the results were computed from
-  char hex[32];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fp.hash));
-  h5::set_attr(file, "job_fingerprint", hex);
-  h5::set_attr(file, "job_resolved", fp.text);
-  h5::set_attr<std::int32_t>(file, "format_version", kFileFormatVersion);
-  std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char iso[32];
-  std::strftime(iso, sizeof iso, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  h5::set_attr(file, "created_utc", iso);
+  write_attributes(file, common_attributes(kind, job, instruction_set));
 }
 
 void throw_write_error(const std::string& path, const h5::H5Error& e) {

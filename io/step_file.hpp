@@ -36,17 +36,21 @@ struct StepScales {
   hid_t of(std::string_view dim) const;
 };
 StepScales write_step_scales(hid_t loc, int n_samples);
+// The same coordinates as data (the Python module's step): numbers or labels, units, long_name.
+struct StepCoordinate {
+  std::string name;
+  std::vector<std::int32_t> numbers;  // sample, leg
+  std::vector<std::string> labels;    // joint, axis, component
+  std::string units, long_name;
+};
+std::vector<StepCoordinate> step_coordinates(int n_samples);
 
 // `design.<key>` for every key of core/parameters.hpp (whole-array keys as 4-element arrays),
 // the derived `design.h`, `design.lift`, `design.a2`, `design.b2`, `design.I2`, and the solver's
 // string settings (`design.solver.kappa`, `design.solver.mode`, `design.gait.lift_rule`).
 void write_design_attributes(hid_t object, const Model& model);
 
-// Root attributes of every file: Conventions ("CF-1.10"), pipewalker_version, instruction_set
-// (`instruction_set` as handed over: the builds that computed the results; empty: this build's,
-// core/build_info.hpp), format_version, kind, job_text, job_path, job_overrides, job_fingerprint
-// (16 hex digits of the resolved job, io/fingerprint.hpp), job_resolved (its canonical text),
-// created_utc.
+// Root attributes of every file: common_attributes (io/file_attributes.hpp), written.
 void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set = {});
 
 // A whole "step" file (what `pipewalker simulate` writes): the common attributes and the step

@@ -1,5 +1,6 @@
 // pipewalker/io/sweep_file.cpp — final and partial sweep files on the C layer (io/hdf5.hpp).
 #include "io/sweep_file.hpp"
+#include "io/file_attributes.hpp"
 
 #include "io/output_safety.hpp"
 
@@ -256,14 +257,7 @@ struct FieldSet {
     ds.clear();
 #define PW_X(name, type, units, long_name, flags, domain)                        \
   {                                                                             \
-    Handle d = h5::create_dataset<type>(loc, #name, dims);                      \
-    h5::describe(d, units, long_name);                                          \
-    const FlagTable t = flags();                                                \
-    if (!t.values.empty()) {                                                    \
-      std::vector<type> v(t.values.begin(), t.values.end());                    \
-      h5::set_attr_array<type>(d, "flag_values", v);                            \
-      h5::set_attr(d, "flag_meanings", t.meanings_text());                      \
-    }                                                                           \
+    Handle d = create_field<type>(loc, #name, dims); /* io/file_attributes.hpp */ \
     ds.push_back(std::move(d));                                                 \
   }
     PW_DESIGN_FIELDS(PW_X)
@@ -384,16 +378,10 @@ class StepsWriter {
       chunk.push_back(d);                                                                    \
     }                                                                                        \
     Handle d = make(#name, h5::file_type<type>(), shape, type{}, chunk, compress);          \
-    h5::describe(d, units, long_name);                                                       \
+    write_attributes(d, step_array_attributes(info));                                        \
     h5::attach(d, design_, 0);                                                               \
     const auto dn = split_words(dims);                                                       \
     for (unsigned k = 0; k < dn.size(); ++k) h5::attach(d, scales_.of(dn[k]), k + 1);        \
-    if (std::string_view(#name) != "t") h5::set_attr(d, "coordinates", "t");                 \
-    if (std::string_view(#name) == "supporting") {                                           \
-      const std::uint8_t flags[2] = {0, 1};                                                  \
-      h5::set_attr_array<std::uint8_t>(d, "flag_values", flags);                             \
-      h5::set_attr(d, "flag_meanings", "swing support");                                     \
-    }                                                                                        \
     arrays_.push_back(std::move(d));                                                         \
   }
     PW_STEP_ARRAYS(PW_X)
@@ -414,6 +402,7 @@ class StepsWriter {
                  "value of each parameter key for the stored design, as evaluated (the unit of column k is "
                  "line k of parameter_units); NaN: derived, not set");
     h5::set_attr(design_values_, "parameter_units", join_lines(units));
+    h5::set_attr<double>(design_values_, "_FillValue", std::nan(""));  // NaN: no value
     derived_values_ = make("derived_values", H5T_IEEE_F64LE, {K, D}, double{}, {chunk_k, D}, false);
     h5::describe(derived_values_, "1",
                  "values derived for the stored design by make_model: h = rho - d, lift Delta, a2, b2, I2 "

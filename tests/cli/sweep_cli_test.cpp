@@ -262,12 +262,12 @@ std::vector<std::string> read_h5_strings(hid_t f, const std::string& name) {
   EXPECT_GE(ds, 0) << name;
   if (ds < 0) return {};
   hid_t type = H5Dget_type(ds), space = H5Dget_space(ds);
-  EXPECT_EQ(H5Tis_variable_str(type), 0) << name << ": fixed-length strings (byte-comparable)";
-  const std::size_t w = H5Tget_size(type), n = std::size_t(H5Sget_simple_extent_npoints(space));
-  std::string buf(n * w, '\0');
-  H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+  EXPECT_GT(H5Tis_variable_str(type), 0) << name << ": variable-length strings (what netCDF-4 reads)";
+  std::vector<char*> p(std::size_t(H5Sget_simple_extent_npoints(space)), nullptr);
+  if (!p.empty()) H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(std::string(buf.c_str() + i * w, strnlen(buf.c_str() + i * w, w)));
+  for (char* c : p) out.emplace_back(c ? c : "");
+  if (!p.empty()) H5Dvlen_reclaim(type, space, H5P_DEFAULT, p.data());
   H5Tclose(type);
   H5Sclose(space);
   H5Dclose(ds);
@@ -389,7 +389,7 @@ TEST_F(SweepCli, FourShardsMergeIntoTheOneMachineFile) {
   ASSERT_EQ(m.code, 0) << m.err;
   expect_same_datasets(path("one.h5"), path("merged.h5"));
   auto a = root_attributes(path("one.h5")), b = root_attributes(path("merged.h5"));
-  for (const char* timing : {"created_utc", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second"}) {
+  for (const char* timing : {"created_utc", "history", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second"}) {
     EXPECT_TRUE(a.count(timing) && b.count(timing)) << timing;
     a.erase(timing);
     b.erase(timing);

@@ -105,7 +105,9 @@ def main(path):
     for name, var in ds.variables.items():
         assert "units" in var.attrs and var.attrs.get("long_name"), name
     checked = []
-    f.visititems(lambda n, o: checked.append((n, o.fletcher32)) if isinstance(o, h5py.Dataset) else None)
+    # every dataset checksummed but the labels: HDF5 cannot filter variable-length strings
+    f.visititems(lambda n, o: checked.append((n, o.fletcher32 or h5py.check_string_dtype(o.dtype) is not None))
+                 if isinstance(o, h5py.Dataset) else None)
     assert checked and all(c for _, c in checked), [n for n, c in checked if not c]
     # Label-based selection works: V at s = 0.06, x2 = 0.08 is Table 2's 0.030.
     assert abs(float(ds.V.sel({"gait.s": 0.06, "gait.x2": 0.08})) - 0.030) < 1e-12

@@ -23,7 +23,7 @@ JOB = pwtest.cheap_sweep("""  { key = "robot.l2", from = 0.13, to = 0.25, step =
   { key = "gait.s", from = 0.02, to = 0.40, step = 0.01 },
   { key = "gait.x2", from = -0.15, to = 0.15, step = 0.02 },
 """, 'trajectories = "best"\nbest = 3\n')
-TIMING = {"created_utc", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second", "threads"}
+TIMING = {"created_utc", "history", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second", "threads"}
 
 
 def run(*args):
@@ -36,7 +36,8 @@ def datasets(path):
     with h5py.File(path, "r") as f:
         def visit(name, obj):
             if isinstance(obj, h5py.Dataset):
-                out[name] = (str(obj.dtype), obj.shape, obj[()].tobytes())
+                values = obj.asstr()[()] if h5py.check_string_dtype(obj.dtype) else obj[()]
+                out[name] = (str(obj.dtype), obj.shape, repr(values.tolist()) if obj.dtype.kind == "O" else values.tobytes())
         f.visititems(visit)
         out["/attrs"] = {k: str(v) for k, v in f.attrs.items() if k not in TIMING}
     return out

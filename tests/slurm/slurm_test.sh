@@ -119,7 +119,7 @@ import sys
 import h5py
 import numpy as np
 
-IGNORED_ROOT = {"created_utc", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second", "threads"}
+IGNORED_ROOT = {"created_utc", "history", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second", "threads"}
 
 def objects(f):
     out = {"/": f}
@@ -139,6 +139,8 @@ def attr_value(f, v):
         return ("array", v.dtype.str, v.shape, v.tobytes())
     if isinstance(v, bytes):
         return v.decode()
+    if isinstance(v, (float, np.floating)) and np.isnan(v):  # _FillValue NaN equals itself here
+        return "nan"
     return v
 
 def main(a, b):

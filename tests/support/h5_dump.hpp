@@ -33,7 +33,15 @@ inline std::map<std::string, std::string> datasets(const std::string& path) {
     for (auto d : dims) key += " " + std::to_string(d);
     const std::size_t n = std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type);
     std::string bytes(n, '\0');
-    if (n && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0) bytes = "<unreadable>";
+    if (H5Tget_class(type) == H5T_STRING && H5Tis_variable_str(type) > 0) {  // labels: the words, not pointers
+      std::vector<char*> p(std::size_t(H5Sget_simple_extent_npoints(space)), nullptr);
+      bytes.clear();
+      if (!p.empty() && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0) bytes = "<unreadable>";
+      for (char* s : p) bytes += std::string(s ? s : "") + '\0';
+      if (!p.empty()) H5Dvlen_reclaim(type, space, H5P_DEFAULT, p.data());
+    } else if (n && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0) {
+      bytes = "<unreadable>";
+    }
     key += " type " + std::to_string(H5Tget_class(type)) + "/" + std::to_string(H5Tget_size(type)) + "/" +
            std::to_string(H5Tget_sign(type)) + " ";
     m[name] = key + bytes;
