@@ -14,9 +14,10 @@ set_target_properties(pipewalker_python PROPERTIES
 target_link_libraries(pipewalker_python PRIVATE pipewalker::app pipewalker::sweep pipewalker::optim
                       pipewalker::io pipewalker::core pipewalker::warnings)
 
-# The pure-Python part, copied next to _core (a change re-runs the copy).
-file(GLOB pw_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipewalker/*.py)
-foreach(src ${pw_python_sources})
-  get_filename_component(name ${src} NAME)
-  configure_file(${src} ${pw_python_dir}/${name} COPYONLY)
+# The pure-Python part (the API, pipewalker.results, pipewalker.plot), copied next to _core: the
+# build tree's package is the installed one (a change re-runs the copy).
+file(GLOB_RECURSE pw_python_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/pipewalker
+     ${CMAKE_CURRENT_SOURCE_DIR}/pipewalker/*.py)
+foreach(name ${pw_python_sources})
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/pipewalker/${name} ${pw_python_dir}/${name} COPYONLY)
 endforeach()

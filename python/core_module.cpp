@@ -2,25 +2,20 @@
 //
 // Thin bindings of the libraries the executable uses: job files (io/), V of one design and the
 // JSON `speed --json` prints (app/), design lists evaluated like a sweep on TBB threads
-// with the GIL released (sweep/evaluate.hpp), a step written by the same writer as `simulate`,
+// with the GIL released (sweep/evaluate.hpp), a step with the arrays and attributes `simulate`
+// writes (from memory: io/file_attributes.hpp's lists, no file),
 // the sweep and the optimiser, the key table, and the geometry and envelope use the plots need
 // (core/body_frame.hpp, core/limit_use.hpp). pipewalker/__init__.py shapes the results.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <csignal>
-#include <unistd.h>
-
 #include <atomic>
-
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
+#include <cstring>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "app/optimize.hpp"
@@ -37,46 +32,48 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/job_keys.hpp"
+#include "io/file_attributes.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_fields.hpp"
 #include "sweep/evaluate.hpp"
 #include "sweep/run.hpp"
+#include "sweep/threads.hpp"
 
 namespace py = pybind11;
-namespace fs = std::filesystem;
 
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-// A private directory for files written only to be read back (removed with what it holds).
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string templ = (fs::temp_directory_path() / "pipewalker-py-XXXXXX").string();
-    if (!::mkdtemp(templ.data())) throw std::runtime_error("cannot create a temporary directory in " + fs::temp_directory_path().string());
-    path_ = templ;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+// Attributes as Python values of the stored types (numpy scalars and arrays), in list order.
+py::dict attrs_of(const pw::Attributes& list) {
+  py::module_ np = py::module_::import("numpy");
+  py::dict d;
+  for (const pw::Attribute& a : list)
+    std::visit(
+        [&](const auto& v) {
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::string>) d[py::str(a.name)] = py::str(v);
+          else if constexpr (std::is_same_v<V, double>) d[py::str(a.name)] = np.attr("float64")(v);
+          else if constexpr (std::is_same_v<V, std::int32_t>) d[py::str(a.name)] = np.attr("int32")(v);
+          else if constexpr (std::is_same_v<V, std::int64_t>) d[py::str(a.name)] = np.attr("int64")(v);
+          else if constexpr (std::is_same_v<V, std::uint64_t>) d[py::str(a.name)] = np.attr("uint64")(v);
+          else d[py::str(a.name)] = py::array_t<typename V::value_type>(py::ssize_t(v.size()), v.data());
+        },
+        a.value);
+  return d;
+}
 
 std::string speed_json_of(const pw::Job& job) {
   const pw::app::SpeedRun run = pw::app::speed_job(job);  // what `pipewalker speed --json` prints
   return pw::app::speed_json(run.model, run.result, run.seconds);
 }
 
-// Design list -> {field: array}, the fields of the sweep files (io/sweep_fields.hpp).
+// Design list -> {field: array}, the fields of the sweep files (io/sweep_fields.hpp), and with
+// `margins` speed_margin, torque_margin (design, leg, joint). Ctrl-C (the GIL released, Python's
+// handler cannot run) stops between blocks of 16 designs: KeyboardInterrupt.
 py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, const std::vector<Array>& arrays,
-                    int threads) {
+                    int threads, bool margins) {
   pw::DesignList list;
   list.keys = keys;
   for (const auto& a : arrays) {
@@ -84,10 +81,18 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
     list.values.emplace_back(a.data(), a.data() + a.shape(0));
   }
   pw::SweepColumns c;
+  pw::DesignMargins m;
+  bool complete = true;
   {
     py::gil_scoped_release release;
+    pw::check_threads(threads, "threads");
     pw::check_design_list(list);
-    pw::evaluate_design_list(job.design, list, threads, c);
+    pw::app::ScopedStopHandler on_ctrl_c;
+    complete = pw::evaluate_design_list(job.design, list, threads, c, &on_ctrl_c.flag(), margins ? &m : nullptr);
+  }
+  if (!complete) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
   }
   auto out = [](const auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
@@ -99,36 +104,85 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
 #define PW_X(name, ...) d[#name] = out(c.name);
   PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
+  if (margins) {
+    const py::ssize_t n = py::ssize_t(list.size());
+    d["speed_margin"] = Array({n, py::ssize_t(pw::kLegs), py::ssize_t(2)}, m.speed.data());
+    d["torque_margin"] = Array({n, py::ssize_t(pw::kLegs), py::ssize_t(2)}, m.torque.data());
+  }
   return d;
 }
 
-// One step at `speed`, written by the writer `pipewalker simulate` uses, as the file's bytes.
-py::tuple simulate_file(const pw::Job& job, double speed) {
-  std::string data;
-  std::vector<std::string> warnings;
+// The attributes of every per-design field, {field: {attribute: value}} (io/file_attributes.hpp).
+py::dict field_attributes() {
+  py::dict d;
+  for (const pw::DesignFieldInfo& f : pw::design_fields()) d[py::str(std::string(f.name))] = attrs_of(pw::field_attributes(f));
+  return d;
+}
+
+// One step at `speed` as `pipewalker simulate` writes it, from memory: {"arrays": {name: (dims,
+// array, attrs)}, "coords": {name: (array, attrs)}, "attrs": the file's root attributes,
+// "warnings": [...]}.
+py::dict simulate(const pw::Job& job, double speed) {
+  pw::app::SimulateRun run;
+  pw::Attributes root;
   {
     py::gil_scoped_release release;
-    const pw::app::SimulateRun run = pw::app::simulate_job(job, speed);
-    warnings = run.warnings;
-    ScratchDir dir;
-    const std::string path = dir.file("step.h5");
-    pw::write_step_file(path, false, job, run.model, run.step);
-    std::ifstream in(path, std::ios::binary);
-    data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    run = pw::app::simulate_job(job, speed);
+    root = pw::common_attributes("step", job);
+    for (pw::Attribute& a : pw::step_attributes(run.model, run.step)) root.push_back(std::move(a));
   }
-  return py::make_tuple(py::bytes(data), warnings);
+  const int n = run.step.n_samples;
+  py::dict arrays;
+#define PW_X(name, type, dims, units, long_name)                                                          \
+  {                                                                                                      \
+    const pw::StepArrayInfo info{#name, #type, dims, units, long_name};                                  \
+    std::vector<py::ssize_t> shape;                                                                      \
+    for (auto k : pw::step_array_shape(info, n)) shape.push_back(py::ssize_t(k));                        \
+    py::array_t<type> a(shape);                                                                          \
+    if (std::size_t(a.size()) != run.step.name.size() * sizeof(run.step.name[0]) / sizeof(type))         \
+      throw std::logic_error("simulate: " #name " does not match its shape");                            \
+    std::memcpy(a.mutable_data(), run.step.name.data(), std::size_t(a.size()) * sizeof(type));           \
+    py::tuple dn = py::cast(pw::split_words(dims));                                                      \
+    arrays[#name] = py::make_tuple(dn, a, attrs_of(pw::step_array_attributes(info)));                    \
+  }
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  py::dict coords;
+  for (const pw::StepCoordinate& c : pw::step_coordinates(n)) {
+    py::dict a = attrs_of({{"units", c.units}, {"long_name", c.long_name}});
+    if (c.labels.empty()) coords[py::str(c.name)] = py::make_tuple(py::array_t<std::int32_t>(py::ssize_t(c.numbers.size()), c.numbers.data()), a);
+    else coords[py::str(c.name)] = py::make_tuple(py::cast(c.labels), a);
+  }
+  py::dict d;
+  d["arrays"] = arrays;
+  d["coords"] = coords;
+  d["attrs"] = attrs_of(root);
+  d["warnings"] = run.warnings;
+  return d;
+}
+
+// The job with another path (and points file): a job rebuilt from its text in a private
+// directory, given back its own names (python/pipewalker's pickling).
+pw::Job relocated(pw::Job job, const std::string& from, const std::string& to, const std::string& points_path) {
+  job.path = to;
+  if (job.sweep.points && !points_path.empty()) job.sweep.points->resolved_path = points_path;
+  for (std::string* w : {&job.sweep.sampling_where, &job.sweep.points_where, &job.sweep.zip_where,
+                         &job.sweep.bounded_where, &job.sensitivity.parameters_where})
+    if (w->rfind(from, 0) == 0) *w = to + w->substr(from.size());
+  return job;
 }
 
 // Ctrl-C during a sweep (the GIL released, Python's handler cannot run): stop between blocks of
 // designs as the executable does (app/stop_signal.hpp); finished chunks stay for resume.
-py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet) {
+py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet,
+               const std::string& shard) {
   pw::SweepSummary s;
   {
     py::gil_scoped_release release;
     pw::app::ScopedStopHandler on_ctrl_c;
     const pw::SweepOptions opt =
-        pw::app::sweep_options({.output = output, .threads = threads, .resume = resume, .force = force, .quiet = quiet,
-                                .stop = &on_ctrl_c.flag()});
+        pw::app::sweep_options({.output = output, .shard = shard, .threads = threads, .resume = resume, .force = force,
+                                .quiet = quiet, .stop = &on_ctrl_c.flag()});
     s = pw::app::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (app/sweep.hpp)
   }
   py::dict d;
@@ -289,15 +343,24 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("overrides", &pw::Job::overrides)
       .def("fingerprint", [](const pw::Job& j) { return pw::job_fingerprint(j); })
       .def("has_sweep", [](const pw::Job& j) { return j.sweep.present(); })
-      .def("has_optimize", [](const pw::Job& j) { return j.optimize.present; });
+      .def("has_optimize", [](const pw::Job& j) { return j.optimize.present; })
+      .def("points_file", [](const pw::Job& j) -> py::object {  // (source, resolved path) of a points CSV
+        if (!j.sweep.points || j.sweep.points->resolved_path.empty()) return py::none();
+        return py::make_tuple(j.sweep.points->source, j.sweep.points->resolved_path);
+      });
 
   m.def("load_job", &pw::load_job, py::arg("path"), py::arg("overrides"));
   m.def("parse_job", &pw::parse_job, py::arg("text"), py::arg("path"), py::arg("overrides"));
   m.def("speed_json", &speed_json_of, py::arg("job"));
-  m.def("speed_many", &speed_many, py::arg("job"), py::arg("keys"), py::arg("values"), py::arg("threads"));
-  m.def("simulate_file", &simulate_file, py::arg("job"), py::arg("speed"));
+  m.def("speed_many", &speed_many, py::arg("job"), py::arg("keys"), py::arg("values"), py::arg("threads"),
+        py::arg("margins"));
+  m.def("field_attributes", &field_attributes);
+  m.def("key_attributes", [](const std::string& key) { return attrs_of(pw::key_attributes(key)); }, py::arg("key"));
+  m.def("simulate", &simulate, py::arg("job"), py::arg("speed"));
+  m.def("relocated", &relocated, py::arg("job"), py::arg("from"), py::arg("to"), py::arg("points_path"));
+  m.def("set_invocation", &pw::set_invocation, py::arg("command"));
   m.def("sweep", &sweep, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"),
-        py::arg("quiet"));
+        py::arg("quiet"), py::arg("shard"));
   m.def("default_sweep_output", [](const pw::Job& j) { return pw::default_sweep_output(j); });
   m.def("optimize", &optimize, py::arg("job"), py::arg("start_from"), py::arg("output"), py::arg("force"));
   m.def("keys", &keys);

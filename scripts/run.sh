@@ -31,17 +31,16 @@ fi
 
 # Pictures: Table 2 as a heat map, Table 3's best V against l2, Example 1's joints against the
 # drive envelope (Fig. 4), its support reactions, and the robot walking.
-# The plots draw with the Python module (leg positions, drive envelope, binding point).
+# The plots: python3 -m pipewalker.plot, the build tree's package (the installed one is the same).
 export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}"
-if [ -f scripts/plot.py ]; then
-  /usr/bin/python3 scripts/plot.py heatmap "$out/table2.h5" -o "$out/table2-heatmap.png"
-  /usr/bin/python3 scripts/plot.py best "$out/table3.h5" -o "$out/table3-best.png"
-  /usr/bin/python3 scripts/plot.py envelope "$out/example1-step.h5" -o "$out/example1-envelope.png"
-  /usr/bin/python3 scripts/plot.py reactions "$out/example1-step.h5" -o "$out/example1-reactions.png"
-  /usr/bin/python3 scripts/plot.py sensitivity "$out/sensitivity.h5" -o "$out/sensitivity.png"
-  /usr/bin/python3 scripts/plot.py sensitivity "$out/sensitivity-walking.h5" -o "$out/sensitivity-walking.png"
-  /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk.gif"
-  /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk-small.gif" --dpi 45 --stride 3
-fi
+plot() { /usr/bin/python3 -m pipewalker.plot "$@"; }
+plot heatmap "$out/table2.h5" -o "$out/table2-heatmap.png"
+plot best "$out/table3.h5" -o "$out/table3-best.png"
+plot envelope "$out/example1-step.h5" -o "$out/example1-envelope.png"
+plot reactions "$out/example1-step.h5" -o "$out/example1-reactions.png"
+plot sensitivity "$out/sensitivity.h5" -o "$out/sensitivity.png"
+plot sensitivity "$out/sensitivity-walking.h5" -o "$out/sensitivity-walking.png"
+plot animate "$out/example1-step.h5" -o "$out/example1-walk.gif"
+plot animate "$out/example1-step.h5" -o "$out/example1-walk-small.gif" --dpi 45 --stride 3
 echo "results in $out"
 exit $status

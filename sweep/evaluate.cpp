@@ -15,6 +15,7 @@
 
 #include "core/model.hpp"
 #include "job/job.hpp"
+#include "sweep/threads.hpp"
 
 namespace pw {
 
@@ -60,12 +61,14 @@ void check_design_list(const DesignList& list) {
 }
 
 bool evaluate_design_list(const Design& base, const DesignList& list, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop) {
+                          const std::atomic<bool>* stop, DesignMargins* margins) {
+  check_threads(threads, "threads");
   check_design_list(list);
   std::vector<const ParameterSpec*> specs;
   for (const auto& key : list.keys) specs.push_back(find_parameter(key));
   const std::size_t n = list.size();
   columns.resize(n);
+  if (margins) margins->speed.assign(n * kLegs * 2, std::nan("")), margins->torque.assign(n * kLegs * 2, std::nan(""));
   const int t = threads > 0 ? threads : tbb::info::default_concurrency();
   std::optional<tbb::global_control> allow;
   if (t > tbb::info::default_concurrency()) allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(t));
@@ -84,7 +87,17 @@ bool evaluate_design_list(const Design& base, const DesignList& list, int thread
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
             Design d = base;
             for (std::size_t k = 0; k < specs.size(); ++k) specs[k]->set(d, list.values[k][i]);
-            record_result(columns, i, sweep_evaluate(make_model(d), ws));
+            if (!margins) {
+              record_result(columns, i, sweep_evaluate(make_model(d), ws));
+              continue;
+            }
+            const SpeedResult r = max_speed(make_model(d), ws, {.margins = true, .explain = false});
+            record_result(columns, i, r);
+            for (int leg = 0; leg < kLegs && r.feasible; ++leg)
+              for (int j = 0; j < 2; ++j) {
+                margins->speed[(i * kLegs + std::size_t(leg)) * 2 + std::size_t(j)] = r.speed_margin[leg][j];
+                margins->torque[(i * kLegs + std::size_t(leg)) * 2 + std::size_t(j)] = r.torque_margin[leg][j];
+              }
           }
         },
         tbb::simple_partitioner());

@@ -34,9 +34,16 @@ struct DesignList {
 };
 void check_design_list(const DesignList& list);
 
-// Evaluates every design of `list` on `threads` TBB threads (0: all cores). Returns false when
-// `stop` was set before the end (columns then partly filled).
+// Per design, leg and joint [n][8][2]: the core's margins at V_exact (SpeedResult), NaN where
+// the design is infeasible: no-load speed minus |q'| [rad/s], torque slack [N m].
+struct DesignMargins {
+  std::vector<double> speed, torque;
+};
+
+// Evaluates every design of `list` on `threads` TBB threads (0: all cores; sweep/threads.hpp's
+// limit). Returns false when `stop` was set before the end (columns then partly filled). With
+// `margins`, also each design's margins (the same V: max_speed computes them after it).
 bool evaluate_design_list(const Design& base, const DesignList& list, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop = nullptr);
+                          const std::atomic<bool>* stop = nullptr, DesignMargins* margins = nullptr);
 
 }  // namespace pw

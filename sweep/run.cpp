@@ -1,4 +1,5 @@
 #include "sweep/run.hpp"
+#include "sweep/threads.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -458,8 +459,7 @@ std::string describe_manifest(const std::optional<Manifest>& m) {
 // ---- options -----------------------------------------------------------------------------------
 
 void SweepOptions::validate() const {
-  if (threads < 0 || threads > 4096)
-    throw InputError("-j: expected a number of threads >= 1 (0: all cores), got " + std::to_string(threads));
+  check_threads(threads, "-j");  // sweep/threads.hpp
   if (shard_count != 0 || shard_index != 0)
     if (shard_count < 1 || shard_index < 1 || shard_index > shard_count)
       throw InputError("--shard K/N: expected 1 <= K <= N, got " + std::to_string(shard_index) + "/" +

@@ -1,6 +1,6 @@
 """pipewalker from Python: the model of the C++ core, in memory.
 
-    import pipewalker as pw                      # PYTHONPATH=build/python
+    import pipewalker as pw                      # installed, or PYTHONPATH=build/python
     job = pw.Job("configs/paper/example1.toml", set={"robot.l2": 0.2})
     pw.speed(job)                                # dict, as `pipewalker speed --json`
     ds = pw.speed_many(job, {"gait.s": s, "gait.x2": x2})   # xarray over `design`
@@ -9,17 +9,20 @@
     pw.keys()                                    # every job key: unit, default, description
 
 Everything is computed by the same C++ libraries as the `pipewalker` executable (the compiled
-module `pipewalker._core`); this file only converts arguments and wraps results in xarray.
-Bad input raises `pipewalker.InputError`, a ValueError, with the executable's words.
+module `pipewalker._core`); this file only converts arguments and wraps results in xarray, from
+memory (the arrays and the attributes the files would carry, io/file_attributes.hpp). The files
+open with pipewalker.results; pipewalker.plot draws them (neither is imported here). A Job
+pickles (multiprocessing, Dask, Ray). Bad input raises `pipewalker.InputError`, a ValueError,
+with the executable's words.
 """
 from __future__ import annotations
 
 import functools
-import io
 import json
 import math
 import numbers
 import os
+import sys
 import tempfile
 import warnings
 from collections.abc import Mapping
@@ -77,6 +80,9 @@ class Job:
         self._set = dict(set or {})
         self._path = None if path is None else os.fspath(path)
         self._text = text
+
+    def __reduce__(self):
+        return (_job_from_state, (_job_state(self),))
 
     def with_set(self, set: Mapping) -> "Job":  # noqa: A002
         """The same job with more overrides (applied after this job's)."""
@@ -146,6 +152,57 @@ class Job:
         return f"pipewalker.Job({where!r}, set={self._set!r})"
 
 
+# ---- pickling: what a worker needs to rebuild the same job --------------------------------------
+# The job's text, overrides and path, and a copy of its points CSV (a worker may have neither the
+# job file nor the CSV); the rebuilt job must have the same fingerprint. One pair of functions, so
+# the state can become the resolved job's own text.
+
+def _job_state(job: Job) -> dict:
+    points = job._job.points_file()
+    state = {"path": job.path, "text": job.text, "overrides": job.overrides, "set": job._set,
+             "given_path": job._path, "given_text": job._text, "points": None,
+             "fingerprint": job._job.fingerprint()}
+    if points is not None:
+        source, resolved = points
+        with open(resolved, "rb") as f:
+            state["points"] = {"source": source, "resolved": resolved, "data": f.read()}
+    return state
+
+
+def _job_from_state(state: dict) -> Job:
+    job = Job.__new__(Job)
+    job._set, job._path, job._text = dict(state["set"]), state["given_path"], state["given_text"]
+    points = state["points"]
+    if points is None or _file_holds(points["resolved"], points["data"]):
+        job._job = _core.parse_job(state["text"], state["path"], state["overrides"])
+    else:  # the CSV is not here: rebuild beside a private copy of it, then give back the names
+        source = os.path.normpath(points["source"])
+        if os.path.isabs(source):
+            raise InputError(f"{state['path']}: cannot rebuild the job here: its points file {source} is missing")
+        depth = len([p for p in source.split(os.sep) if p == ".."])
+        with tempfile.TemporaryDirectory(prefix="pipewalker-py-") as tmp:
+            where = os.path.join(tmp, *(["d"] * depth))
+            csv = os.path.normpath(os.path.join(where, source))
+            os.makedirs(os.path.dirname(csv), exist_ok=True)
+            with open(csv, "wb") as f:
+                f.write(points["data"])
+            stand_in = os.path.join(where, os.path.basename(state["path"]) or "job.toml")
+            parsed = _core.parse_job(state["text"], stand_in, state["overrides"])
+        job._job = _core.relocated(parsed, stand_in, state["path"], points["resolved"])
+    if job._job.fingerprint() != state["fingerprint"]:
+        raise InputError(f"{state['path']}: the job rebuilt from its pickle differs from the pickled one "
+                         "(fingerprints differ): was pipewalker changed in between?")
+    return job
+
+
+def _file_holds(path, data: bytes) -> bool:
+    try:
+        with open(path, "rb") as f:
+            return f.read() == data
+    except OSError:
+        return False
+
+
 def _as_job(job) -> Job:
     if job is None:
         return Job()
@@ -173,45 +230,57 @@ def keys() -> list[dict]:
     return [dict(k) for k in _keys()]
 
 
-def _sweep_field_attrs() -> dict:
-    """The attributes of every per-design dataset of a sweep file: {name: attrs}."""
-    return _sweep_template(("gait.s",), (0.3,))[0]
+@functools.lru_cache(maxsize=1)
+def _field_attrs() -> dict:
+    """{field: attrs} of the per-design datasets of a sweep file (io/file_attributes.hpp)."""
+    return {name: dict(attrs) for name, attrs in _core.field_attributes().items()}
 
 
-@functools.lru_cache(maxsize=64)
-def _sweep_template(keys: tuple, values: tuple):
-    """({field: attrs}, {key: attrs}) of a one-design sweep over `keys` (at `values`) that the
-    C++ writes: the attributes follow the sweep file layout, whatever it is."""
+@functools.lru_cache(maxsize=256)
+def _key_attrs(key: str) -> dict:
+    """The attributes of a parameter key's coordinate (units, long_name), as the sweep files'."""
+    return dict(_core.key_attributes(key))
+
+
+def _variable(dims, values, attrs):
+    """An xarray Variable with its attributes; _FillValue goes into encoding, as xarray reads a file."""
     import xarray as xr
-    axes = ", ".join(f"{{ key = {json.dumps(k)}, values = [{_toml(v, k)}] }}" for k, v in zip(keys, values))
-    job = Job(text=f"[sweep]\naxes = [{axes}]\n")
-    with tempfile.TemporaryDirectory(prefix="pipewalker-py-") as tmp:
-        out = os.path.join(tmp, "template.h5")
-        _core.sweep(job._job, out, False, False, 1, True)
-        with xr.open_dataset(out, engine="h5netcdf") as ds:
-            fields = {name: dict(var.attrs) for name, var in ds.data_vars.items() if var.dims == tuple(keys)}
-            coords = {k: dict(ds[k].attrs) for k in keys}
-    return fields, coords
+    attrs = dict(attrs)
+    encoding = {"_FillValue": attrs.pop("_FillValue")} if "_FillValue" in attrs else {}
+    if "coordinates" in attrs:
+        encoding["coordinates"] = attrs.pop("coordinates")
+    return xr.Variable(dims, values, attrs, encoding=encoding)
 
 
 def codes() -> dict:
     """The integer codes of the sweep files' datasets, {dataset: {code: word}} (status,
     binding_leg, binding_joint, binding_condition), from their flag_values/flag_meanings."""
     out = {}
-    for name, attrs in _sweep_field_attrs().items():
+    for name, attrs in _field_attrs().items():
         if "flag_values" in attrs and "flag_meanings" in attrs:
             values = np.atleast_1d(attrs["flag_values"]).tolist()
             out[name] = dict(zip((int(v) for v in values), str(attrs["flag_meanings"]).split()))
     return out
 
 
-def speed_many(job, values: Mapping, threads: int | None = None):
+_MARGIN_ATTRS = {
+    "speed_margin": {"units": "rad/s", "long_name": "no-load speed w0 minus |q'|, at V_exact (5.5); NaN where infeasible"},
+    "torque_margin": {"units": "N m", "long_name": "torque slack to the nearest drive limit, at V_exact (5.6); "
+                                                   "NaN where infeasible"},
+}
+
+
+def speed_many(job, values: Mapping, threads: int | None = None, margins: bool = False):
     """V of len(array) designs: design i is `job` with values[key][i] set on every key (numeric
-    keys of pipewalker.keys(), e.g. "gait.s", "gait.x2", "gait.x2[2]"; arrays of equal length),
-    evaluated by the sweep's code on `threads` TBB threads (default all cores; the GIL is
-    released). Returns an xarray.Dataset over `design`: V, V_exact, feasible, status, binding_*
-    with the sweep file's attributes and codes, the inputs as coordinates. Bit-identical to a
-    `pipewalker sweep` of the same designs for any thread count."""
+    keys of pipewalker.keys(), e.g. "gait.s", "gait.x2", "gait.x2[2]", "gait.gamma",
+    "solver.samples"; arrays of equal length), evaluated by the sweep's code on `threads` TBB
+    threads (default all cores, at most 4096; the GIL is released, Ctrl-C raises
+    KeyboardInterrupt). Returns an xarray.Dataset over `design`: V, V_exact, feasible, status,
+    binding_* with the sweep file's attributes and codes, the inputs as coordinates.
+    Bit-identical to a `pipewalker sweep` of the same designs for any thread count.
+    `margins=True` adds, per design, leg and joint, the core's margins at V_exact (what
+    `speed --json` prints; motor sizing): speed_margin (w0 - |q'|, rad/s), torque_margin (N m);
+    V is the same."""
     import xarray as xr
     job = _as_job(job)
     if not values:
@@ -221,48 +290,79 @@ def speed_many(job, values: Mapping, threads: int | None = None):
     for k, a in zip(names, arrays):
         if a.ndim != 1:
             raise InputError(f"{k}: expected a 1-D array of values, got shape {a.shape}")
-    fields = _core.speed_many(job._job, names, arrays, 0 if threads is None else int(threads))
-    n = arrays[0].size if arrays else 0
-    if n:
-        templ, coord_attrs = _sweep_template(tuple(names), tuple(float(a[0]) for a in arrays))
-    else:
-        templ, coord_attrs = _sweep_field_attrs(), {}
-    data = {name: ("design", fields[name], templ.get(name, {})) for name in fields}
-    coords = {k: ("design", a, coord_attrs.get(k, {})) for k, a in zip(names, arrays)}
+    fields = _core.speed_many(job._job, names, arrays, 0 if threads is None else _threads(threads), bool(margins))
+    templ = _field_attrs()
+    data = {}
+    for name, v in fields.items():
+        if name in _MARGIN_ATTRS:
+            data[name] = xr.Variable(("design", "leg", "joint"), v, _MARGIN_ATTRS[name])
+        else:
+            data[name] = _variable(("design",), v, templ.get(name, {}))
+    coords = {k: xr.Variable(("design",), a, _key_attrs(k)) for k, a in zip(names, arrays)}
+    if margins:
+        coords["leg"] = ("leg", np.arange(1, 9, dtype=np.int32), {"units": "1", "long_name": "leg number 1..8"})
+        coords["joint"] = ("joint", np.array(JOINT_NAMES, dtype=object), {"units": "1", "long_name": "joint: hip (q1), knee (q2)"})
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(pipewalker_version=__version__, kind="speed_many", job_path=job.path,
                     job_fingerprint=f"{job._job.fingerprint():016x}")
     return ds
 
 
+def _threads(threads) -> int:
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral):
+        raise InputError(f"threads: expected a whole number of threads (0 or None: all cores), got {threads!r}")
+    return int(threads)
+
+
 def simulate(job=None, speed: float = None):  # noqa: A002 (the CLI's option name)
     """One step at `speed` [m/s]: an xarray.Dataset with the variables, coordinates and
-    attributes `pipewalker simulate` writes (the same writer, read back from its bytes).
+    attributes `pipewalker simulate` writes, built in memory from the same lists (no file).
     An infeasible gait or a broken drive limit gives a warning, as the executable does."""
     import xarray as xr
     if speed is None:
         raise InputError("--speed: expected a positive, finite speed in m/s, got none")
-    data, notes = _core.simulate_file(_as_job(job)._job, float(speed))
-    for note in notes:
+    job = _as_job(job)
+    _core.set_invocation(_call("simulate", job, speed=speed))
+    out = _core.simulate(job._job, float(speed))
+    for note in out["warnings"]:
         warnings.warn(note, stacklevel=2)
-    with xr.open_dataset(io.BytesIO(data), engine="h5netcdf") as ds:
-        return ds.load()
+    arrays = {name: _variable(dims, a, attrs) for name, (dims, a, attrs) in out["arrays"].items()}
+    coords = {name: xr.Variable((name,), np.asarray(v, dtype=object if isinstance(v, list) else None), dict(attrs))
+              for name, (v, attrs) in out["coords"].items()}  # labels: str objects, as read from the file
+    coords["t"] = arrays.pop("t")  # every array's `coordinates` names it, as xarray reads the file
+    return xr.Dataset(arrays, coords=coords, attrs=dict(out["attrs"]))
+
+
+def _call(name, job, **args) -> str:
+    """The call recorded in the files' `history`: pipewalker.NAME(job, args) in python3 ARGV."""
+    where = job._path if job._path is not None else ("<text>" if job._text is not None else "<defaults>")
+    shown = ", ".join([repr(where)] + [f"{k}={v!r}" for k, v in args.items() if v is not None])
+    argv = " ".join(sys.argv) if sys.argv and sys.argv[0] else "(interactive)"
+    return f"pipewalker.{name}({shown}) in python3 {argv}"
 
 
 def sweep(job, output=None, resume: bool = False, threads: int | None = None, force: bool = False,
-          quiet: bool = True):
-    """Runs the job's [sweep] as `pipewalker sweep` does (same chunks, resume, file) and returns
-    the file opened (pipewalker_results.open_sweep if importable, else xarray). `output`:
-    default the job's [output] file or results/<job stem>.h5."""
+          quiet: bool = True, shard: str | None = None):
+    """Runs the job's [sweep] as `pipewalker sweep` does (same chunks, resume, shards, file) and
+    returns the file opened with pipewalker.results.open_sweep. `output`: default the job's
+    [output] file or results/<job stem>.h5 (with a shard: .shard-K-of-N before .h5); `shard`:
+    "K/N" computes shard K of N (`pipewalker merge` assembles them)."""
     job = _as_job(job)
+    if output is not None and os.fspath(output) == "":
+        raise InputError("output: expected a non-empty value, got an empty string")
+    if shard is not None and str(shard) == "":
+        raise InputError("shard: expected a non-empty value, got an empty string")
     if output is None and job.path.startswith("<"):
         raise InputError("output: expected a file name (the job has no file to name it after)")
+    _core.set_invocation(_call("sweep", job, output=None if output is None else os.fspath(output), shard=shard,
+                               resume=resume or None, force=force or None))
     summary = _core.sweep(job._job, "" if output is None else os.fspath(output), bool(resume), bool(force),
-                          0 if threads is None else int(threads), bool(quiet))
+                          0 if threads is None else _threads(threads), bool(quiet), "" if shard is None else str(shard))
     if summary["interrupted"]:
         raise KeyboardInterrupt(f"sweep interrupted: {summary['chunks_done']} of {summary['chunks_total']} chunks "
                                 f"done, kept in {summary['chunk_directory']}; continue with resume=True")
-    ds = _open_result(summary["output"], "sweep")
+    from . import results
+    ds = results.open_sweep(summary["output"]) if not shard else results._open(summary["output"])
     ds.attrs["run_summary"] = summary["summary"]
     return ds
 
@@ -270,29 +370,31 @@ def sweep(job, output=None, resume: bool = False, threads: int | None = None, fo
 def optimize(job, start_from=None, output=None, force: bool = False):
     """Runs the job's [optimize] as `pipewalker optimize` does (starts: the best designs of the
     sweep file `start_from`, else the job's starts) and returns the /optimum group opened, with
-    the command's JSON summary as attribute `result` (a dict)."""
+    the command's JSON summary as attribute `result` (a dict). `output`: the file to write
+    (default the job's [output] file or results/<job stem>.h5 for a job file); False, or None
+    for a job without a file: no file, the result in memory."""
     job = _as_job(job)
-    if output is None and job.path.startswith("<"):
-        raise InputError("output: expected a file name (the job has no file to name it after)")
-    run = _core.optimize(job._job, "" if start_from is None else os.fspath(start_from),
-                         "" if output is None else os.fspath(output), bool(force))
+    if output is not None and output is not False and os.fspath(output) == "":
+        raise InputError("output: expected a non-empty value, got an empty string")
+    keep = not (output is False or (output is None and job.path.startswith("<")))
+    _core.set_invocation(_call("optimize", job, start_from=None if start_from is None else os.fspath(start_from),
+                               output=os.fspath(output) if keep and output is not None else None))
+    from . import results
+    start = "" if start_from is None else os.fspath(start_from)
+    if keep:
+        run = _core.optimize(job._job, start, "" if output is None else os.fspath(output), bool(force))
+        ds = results.open_optimum(run["output"])
+    else:  # the optimum's layout comes from its HDF5 writer: a private file, read and removed
+        with tempfile.TemporaryDirectory(prefix="pipewalker-py-") as tmp:
+            run = _core.optimize(job._job, start, os.path.join(tmp, "optimum.h5"), False)
+            ds = results.open_optimum(run["output"])
+        ds.encoding.pop("source", None)
     for note in run["warnings"]:
         warnings.warn(note, stacklevel=2)
-    ds = _open_result(run["output"], "optimize")
     ds.attrs["result"] = json.loads(run["json"])
+    if not keep:
+        ds.attrs["result"]["output"] = None
     return ds
-
-
-def _open_result(path, kind):
-    try:
-        import pipewalker_results as pr  # scripts/ on sys.path: labels, list_designs, ...
-    except ImportError:
-        pr = None
-    if pr is not None:
-        return pr.open_sweep(path) if kind == "sweep" else pr.open_optimum(path)
-    import xarray as xr
-    with xr.open_dataset(path, engine="h5netcdf", group=None if kind == "sweep" else "optimum") as ds:
-        return ds.load()
 
 
 # ---- geometry and envelope use, for drawing (core/body_frame.hpp, core/limit_use.hpp) -------------

@@ -1,6 +1,7 @@
-# Python side (scripts/pipewalker_results, scripts/plot.py, scripts/notebooks): tests on real
-# pipewalker output. Debian's /usr/bin/python3 only (h5py, xarray, h5netcdf, matplotlib, pillow,
-# nbclient, ipykernel); the fixture test runs the executable, the others need its files.
+# Python side (pipewalker.results, pipewalker.plot, scripts/notebooks): tests on real pipewalker
+# output, with the build tree's package (PYTHONPATH=build/python). Debian's /usr/bin/python3 only
+# (h5py, xarray, h5netcdf, netCDF4, matplotlib, pillow, nbclient, ipykernel); the fixture test
+# runs the executable, the others need its files.
 if(NOT EXISTS ${PIPEWALKER_PYTHON} OR NOT TARGET pipewalker)
   message(WARNING "${PIPEWALKER_PYTHON} or the executable missing: the Python tests are not registered")
   return()
@@ -24,6 +25,11 @@ foreach(name data plots animation cli notebook trajectories sensitivity)
   set_tests_properties(python_${name} PROPERTIES
     FIXTURES_REQUIRED pipewalker_python_results ENVIRONMENT "${pw_py_env}" TIMEOUT 180 LABELS python)
 endforeach()
+
+# Every kind of file read by h5py, xarray (h5netcdf, netcdf4), netCDF4-python and ncdump: the
+# same labels and attributes from each, no crash (each reader in its own process).
+add_test(NAME python_readers COMMAND ${PIPEWALKER_PYTHON} ${pw_py_dir}/test_readers.py)
+set_tests_properties(python_readers PROPERTIES ENVIRONMENT "${pw_py_env}" TIMEOUT 300 LABELS python)
 
 # Verified data end to end (h5py), and a full disk: a 1 MiB tmpfs (root; skipped with a message
 # where mounting is impossible, never under CI=true).

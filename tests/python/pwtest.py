@@ -12,15 +12,12 @@ import sys
 SOURCE_DIR = os.environ.get("PIPEWALKER_SOURCE_DIR") or os.path.abspath(
     os.path.join(os.path.dirname(__file__), "..", ".."))
 RESULTS_DIR = os.environ.get("PIPEWALKER_PY_RESULTS") or "/tmp/pipewalker-python-tests"
-SCRIPTS_DIR = os.path.join(SOURCE_DIR, "scripts")
-PLOT_PY = os.path.join(SCRIPTS_DIR, "plot.py")
-NOTEBOOK = os.path.join(SCRIPTS_DIR, "notebooks", "pipewalker_tour.ipynb")
+PLOT = [sys.executable, "-m", "pipewalker.plot"]  # the plots' command line (the package on PYTHONPATH)
+NOTEBOOK = os.path.join(SOURCE_DIR, "scripts", "notebooks", "pipewalker_tour.ipynb")
 SWEEP = os.path.join(RESULTS_DIR, "t2.h5")
 STEP = os.path.join(RESULTS_DIR, "step.h5")
 OUT_DIR = os.path.join(RESULTS_DIR, "out")   # plots the tests write (kept for a look)
 EXAMPLE1_SPEED = 0.079
-
-sys.path.insert(0, SCRIPTS_DIR)
 
 
 def cheap_sweep(axes: str, output: str = "") -> str:
@@ -70,8 +67,8 @@ def fixtures() -> dict:
 
 
 def list_first_stored(sweep_path) -> str:
-    """The first stored trajectory of a sweep as KEY=VALUE,... (for plot.py --design)."""
-    import pipewalker_results as pr
+    """The first stored trajectory of a sweep as KEY=VALUE,... (for pipewalker.plot --design)."""
+    import pipewalker.results as pr
     step = pr.design_step(sweep_path)
     return ",".join(f"{k[len('axis.'):]}={v!r}" for k, v in step.attrs.items() if k.startswith("axis."))
 

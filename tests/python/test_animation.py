@@ -12,8 +12,9 @@ import numpy as np  # noqa: E402
 
 import pwtest  # noqa: E402
 
-import pipewalker_results as pr  # noqa: E402
-from pipewalker_results.animation import RobotDrawing  # noqa: E402
+import pipewalker.results as pr  # noqa: E402
+import pipewalker.plot as pp  # noqa: E402
+from pipewalker.plot import RobotDrawing  # noqa: E402
 
 
 def setUpModule():
@@ -24,7 +25,7 @@ def setUpModule():
 
 class AnimationTest(unittest.TestCase):
     def test_gif(self):
-        path = pr.animate(STEP, os.path.join(pwtest.OUT_DIR, "robot.gif"), stride=3)
+        path = pp.animate(STEP, os.path.join(pwtest.OUT_DIR, "robot.gif"), stride=3)
         im = pwtest.check_image(self, path, kind="GIF")
         self.assertEqual(im["n_frames"], len(range(0, 100, 3)))
         self.assertGreater(im["n_frames"], 10)
@@ -36,13 +37,13 @@ class AnimationTest(unittest.TestCase):
 
     @unittest.skipIf(shutil.which("ffmpeg") is None, "no ffmpeg")
     def test_mp4(self):
-        path = pr.animate(STEP, os.path.join(pwtest.OUT_DIR, "robot.mp4"), stride=10)
+        path = pp.animate(STEP, os.path.join(pwtest.OUT_DIR, "robot.mp4"), stride=10)
         with open(path, "rb") as fh:
             self.assertEqual(fh.read(12)[4:8], b"ftyp")
 
     def test_frame_png(self):
-        fig = pr.robot_frame(STEP, 25)
-        pwtest.check_image(self, pr.save(fig, os.path.join(pwtest.OUT_DIR, "robot_frame25.png")))
+        fig = pp.robot_frame(STEP, 25)
+        pwtest.check_image(self, pp.save(fig, os.path.join(pwtest.OUT_DIR, "robot_frame25.png")))
 
     def test_drawn_geometry(self):
         p = pr.design_params(STEP)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""scripts/plot.py end to end on real files."""
+"""python3 -m pipewalker.plot end to end on real files."""
 import os
 import subprocess
 import sys
@@ -14,7 +14,7 @@ def setUpModule():
 
 
 def plot(*args):
-    return subprocess.run([sys.executable, pwtest.PLOT_PY, *args], capture_output=True, text=True)
+    return subprocess.run([*pwtest.PLOT, *args], capture_output=True, text=True)
 
 
 class CliTest(unittest.TestCase):
@@ -57,7 +57,7 @@ class CliTest(unittest.TestCase):
     def test_errors(self):
         proc = plot("heatmap", os.path.join(pwtest.OUT_DIR, "no-such-file.h5"))
         self.assertEqual(proc.returncode, 2)
-        self.assertIn("plot.py: error:", proc.stderr)
+        self.assertIn("pipewalker.plot: error:", proc.stderr)
         proc = plot("heatmap", FILES["step"])  # not a sweep
         self.assertEqual(proc.returncode, 2)
         self.assertIn("not a sweep", proc.stderr)

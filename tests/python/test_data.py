@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""pipewalker_results' readers against real pipewalker files, compared with a raw h5py read."""
+"""pipewalker.results' readers against real pipewalker files, compared with a raw h5py read."""
 import os
 import subprocess
 import unittest
@@ -9,7 +9,8 @@ import numpy as np
 
 import pwtest
 
-import pipewalker_results as pr
+import pipewalker.results as pr
+import pipewalker.plot as pp
 
 
 def setUpModule():
@@ -224,7 +225,7 @@ class OptimumTest(unittest.TestCase):
         step = pr.open_step(path)  # the root of an optimize file: /optimum/step
         self.assertAlmostEqual(step.attrs["speed"], opt.attrs["V"], places=12)
         self.assertAlmostEqual(pr.design_params(step)["robot.l2"], opt.attrs["point.robot.l2"], places=12)
-        pwtest.check_image(self, pr.save(pr.envelope(step), os.path.join(pwtest.OUT_DIR, "envelope_optimum.png")))
+        pwtest.check_image(self, pp.save(pp.envelope(step), os.path.join(pwtest.OUT_DIR, "envelope_optimum.png")))
 
 
 if __name__ == "__main__":

@@ -13,8 +13,9 @@ import xarray as xr  # noqa: E402
 
 import pwtest  # noqa: E402
 
-import pipewalker_results as pr  # noqa: E402
-from pipewalker_results.plots import CONDITION_LETTERS  # noqa: E402
+import pipewalker.results as pr  # noqa: E402
+import pipewalker.plot as pp  # noqa: E402
+from pipewalker.plot import CONDITION_LETTERS  # noqa: E402
 
 
 def setUpModule():
@@ -33,8 +34,8 @@ def by_gid(fig, gid):
 
 class HeatmapTest(unittest.TestCase):
     def test_heatmap(self):
-        fig = pr.heatmap(SWEEP)
-        path = pr.save(fig, os.path.join(pwtest.OUT_DIR, "heatmap.png"))
+        fig = pp.heatmap(SWEEP)
+        path = pp.save(fig, os.path.join(pwtest.OUT_DIR, "heatmap.png"))
         pwtest.check_image(self, path)
         V = SWEEP["V"].transpose("gait.s", "gait.x2").values
         image = by_gid(fig, "V").get_array()
@@ -75,17 +76,17 @@ class HeatmapTest(unittest.TestCase):
         ds3["V"] = SWEEP["V"] * xr.DataArray(factors, dims="robot.l2")
         ds3.attrs["axes"] = "robot.l2\ngait.s\ngait.x2"
         V = SWEEP["V"].values
-        fig = pr.heatmap(ds3, x="gait.x2", y="gait.s")
+        fig = pp.heatmap(ds3, x="gait.x2", y="gait.s")
         np.testing.assert_array_equal(by_gid(fig, "V").get_array().filled(np.nan), 2 * V)
         self.assertIn("best over robot.l2", fig.axes[0].get_title())
-        fig = pr.heatmap(ds3, x="gait.x2", y="gait.s", select={"robot.l2": 0.17})
+        fig = pp.heatmap(ds3, x="gait.x2", y="gait.s", select={"robot.l2": 0.17})
         np.testing.assert_array_equal(by_gid(fig, "V").get_array().filled(np.nan), 0.5 * V)
-        fig = pr.best(ds3)
+        fig = pp.best(ds3)
         np.testing.assert_array_equal(by_gid(fig, "best-V").get_ydata(), np.full(3, np.nanmax(V)) * factors)
 
     def test_best(self):
-        fig = pr.best(SWEEP, reference=None)
-        path = pr.save(fig, os.path.join(pwtest.OUT_DIR, "best.png"))
+        fig = pp.best(SWEEP, reference=None)
+        path = pp.save(fig, os.path.join(pwtest.OUT_DIR, "best.png"))
         pwtest.check_image(self, path)
         V = SWEEP["V"].transpose("gait.s", "gait.x2").values
         line = by_gid(fig, "best-V")
@@ -97,24 +98,24 @@ class HeatmapTest(unittest.TestCase):
         self.assertIn("[m]", fig.axes[0].get_xlabel())
 
     def test_best_with_a_reference(self):
-        fig = pr.best(SWEEP, axis="gait.s", reference={"x": [0.3], "V": [0.087], "label": "paper"})
+        fig = pp.best(SWEEP, axis="gait.s", reference={"x": [0.3], "V": [0.087], "label": "paper"})
         labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
         self.assertIn("paper", labels)
         csv = os.path.join(pwtest.OUT_DIR, "reference.csv")
         with open(csv, "w") as fh:
             fh.write("# a comment\ns,V\n0.01,0.006\n0.06,\n0.26,0.085\n")
-        fig = pr.best(SWEEP, reference=csv)
+        fig = pp.best(SWEEP, reference=csv)
         ref = [ln for ln in fig.axes[0].lines if ln.get_label() == "reference.csv"][0]
         np.testing.assert_array_equal(ref.get_xdata(), [0.01, 0.26])
         np.testing.assert_array_equal(ref.get_ydata(), [0.006, 0.085])
         with self.assertRaises(ValueError):  # no column "x2"
-            pr.best(SWEEP, axis="gait.x2", reference=csv)
+            pp.best(SWEEP, axis="gait.x2", reference=csv)
 
 
 class StepPlotsTest(unittest.TestCase):
     def test_envelope(self):
-        fig = pr.envelope(STEP)
-        path = pr.save(fig, os.path.join(pwtest.OUT_DIR, "envelope.png"))
+        fig = pp.envelope(STEP)
+        path = pp.save(fig, os.path.join(pwtest.OUT_DIR, "envelope.png"))
         pwtest.check_image(self, path)
         qdot, M, t = STEP["qdot"].values, STEP["torque"].values, STEP["t"].values
         for leg in range(1, 9):
@@ -161,8 +162,8 @@ class StepPlotsTest(unittest.TestCase):
 
     def test_envelope_of_a_sweep_trajectory(self):
         step = pr.design_step(FILES["sweep"])
-        fig = pr.envelope(step)
-        pwtest.check_image(self, pr.save(fig, os.path.join(pwtest.OUT_DIR, "envelope_best_design.png")))
+        fig = pp.envelope(step)
+        pwtest.check_image(self, pp.save(fig, os.path.join(pwtest.OUT_DIR, "envelope_best_design.png")))
         b = pr.binding_point(step)
         self.assertEqual(b["leg"], step.attrs["binding_leg"])
         self.assertEqual(b["joint"], step.attrs["binding_joint"])
@@ -176,8 +177,8 @@ class StepPlotsTest(unittest.TestCase):
         self.assertAlmostEqual(b2["phase"], step.attrs["binding_phase"], delta=0.011)
 
     def test_reactions(self):
-        fig = pr.reactions(STEP)
-        path = pr.save(fig, os.path.join(pwtest.OUT_DIR, "reactions.png"))
+        fig = pp.reactions(STEP)
+        path = pp.save(fig, os.path.join(pwtest.OUT_DIR, "reactions.png"))
         pwtest.check_image(self, path)
         R = STEP["reaction"].values
         for leg in range(1, 9):

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """`pipewalker sensitivity` read from Python: the /sensitivity group equals --json, the samples
 are scipy's Sobol points mapped onto the bounds (scramble "none"), the bar chart draws the
-indices with their intervals in ranked order, and `plot.py sensitivity` writes a PNG."""
+indices with their intervals in ranked order, and `python3 -m pipewalker.plot sensitivity` writes a PNG."""
 import json
 import os
 import subprocess
@@ -15,7 +15,8 @@ import numpy as np  # noqa: E402
 
 import pwtest  # noqa: E402
 
-import pipewalker_results as pr  # noqa: E402
+import pipewalker.results as pr  # noqa: E402
+import pipewalker.plot as pp  # noqa: E402
 
 JOB = """
 [sensitivity]
@@ -68,7 +69,7 @@ class SensitivityFileTest(unittest.TestCase):
 
     def test_bar_chart(self):
         ds = pr.open_sensitivity(OUT)
-        fig = pr.sensitivity(ds)
+        fig = pp.sensitivity(ds)
         ax = fig.axes[0]
         heights = [p.get_height() for p in ax.patches if p.get_gid() == "ST"]
         order = np.argsort(-ds["ST"].values, kind="stable")
@@ -82,7 +83,7 @@ class SensitivityFileTest(unittest.TestCase):
 
     def test_plot_py(self):
         png = os.path.join(TMP, "s.png")
-        subprocess.run(["/usr/bin/python3", pwtest.PLOT_PY, "sensitivity", OUT, "-o", png], check=True,
+        subprocess.run([*pwtest.PLOT, "sensitivity", OUT, "-o", png], check=True,
                        capture_output=True)
         with open(png, "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""pipewalker_results on a trajectories = "all" sweep (chunks of many designs, written by direct
+"""pipewalker.results on a trajectories = "all" sweep (chunks of many designs, written by direct
 chunk writes): design_step gives back exactly the stored arrays of the design asked for, from the
 middle and the edges of HDF5 chunks, by index, multi-index and axis values; the float32 and LZ4
 options read back (LZ4 through hdf5plugin)."""
@@ -11,7 +11,7 @@ import h5py
 import numpy as np
 
 import pwtest
-import pipewalker_results as pr
+import pipewalker.results as pr
 
 JOB = pwtest.cheap_sweep("""  { key = "gait.s", from = 0.10, to = 0.40, step = 0.0075 },
   { key = "gait.x2", from = -0.15, to = 0.15, step = 0.0075 },

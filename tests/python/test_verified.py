@@ -14,7 +14,6 @@ import unittest
 import h5py
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(__file__))
 import pwtest  # noqa: E402
 
 EXE = pwtest.executable()

@@ -12,7 +12,6 @@ import unittest
 
 import h5py
 
-sys.path.insert(0, os.path.dirname(__file__))
 import pwtest  # noqa: E402
 
 EXE = pwtest.executable()

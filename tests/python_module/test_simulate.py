@@ -23,8 +23,9 @@ def same_dataset(mine, ref):
         assert mine[name].attrs.keys() == ref[name].attrs.keys(), name
         for k in ref[name].attrs:
             np.testing.assert_array_equal(mine[name].attrs[k], ref[name].attrs[k], err_msg=f"{name}.{k}")
-    keys = set(ref.attrs) - {"created_utc"}
-    assert set(mine.attrs) - {"created_utc"} == keys
+    keys = set(ref.attrs) - {"created_utc", "history"}  # when and by which command (the CLI's, the call)
+    assert set(mine.attrs) - {"created_utc", "history"} == keys
+    assert mine.attrs["history"].endswith(" in python3 " + " ".join(__import__("sys").argv)), mine.attrs["history"]
     for k in keys:
         np.testing.assert_array_equal(mine.attrs[k], ref.attrs[k], err_msg=k)
 

@@ -20,8 +20,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, PathPatch, Polygon
 from matplotlib.path import Path
 
-from .data import as_step, design_params, open_any_step, open_sensitivity, open_sweep, sweep_axes
-from .geometry import binding_point, drive, envelope_polygon, psi
+from ..results.data import as_step, design_params, open_any_step, open_sensitivity, open_sweep, sweep_axes
+from ..results.geometry import binding_point, drive, envelope_polygon, psi
 
 __all__ = ["heatmap", "best", "envelope", "reactions", "sensitivity", "save", "axis_label", "STYLE",
            "CONDITION_LETTERS", "LEG_COLORS"]

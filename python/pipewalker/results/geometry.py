@@ -1,11 +1,9 @@
 """What the plots need of the model, computed by pipewalker's C++ core through the Python
-module `pipewalker` (build/python): leg positions in the body frame (1.1), (1.2), (1.4), the
+module `pipewalker`: leg positions in the body frame (1.1), (1.2), (1.4), the
 drive envelope (5.5)-(5.6), how much of it a joint uses, and the binding point of a step.
 Nothing here is a model formula: each function hands the step's design to the core."""
 from __future__ import annotations
 
-import os
-import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,24 +13,7 @@ __all__ = ["pipewalker", "step_job", "hip_positions", "leg_points", "Drive", "dr
            "envelope_polygon", "limit_use", "binding_point", "CONDITION_NAMES"]
 
 
-def _import_pipewalker():
-    """The module `pipewalker`; if it is not on sys.path, the build tree's build/python."""
-    try:
-        import pipewalker as pw
-        return pw
-    except ImportError:
-        pass
-    here = os.path.dirname(os.path.abspath(__file__))
-    for build in (os.environ.get("PIPEWALKER_BUILD_DIR"), os.path.join(here, "..", "..", "build")):
-        if build and os.path.isdir(os.path.join(build, "python", "pipewalker")):
-            sys.path.insert(0, os.path.join(build, "python"))
-            import pipewalker as pw
-            return pw
-    raise ImportError("the Python module pipewalker is not built: run scripts/setup.sh (or cmake --build build), "
-                      "then PYTHONPATH=build/python")
-
-
-pipewalker = _import_pipewalker()
+import pipewalker  # noqa: E402 (the package: results depend on the module, never the reverse)
 CONDITION_NAMES = pipewalker.CONDITION_NAMES
 
 

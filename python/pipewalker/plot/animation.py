@@ -20,9 +20,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.patches import Circle, Rectangle
 
-from .data import as_step, design_params, open_any_step
-from .geometry import leg_points
-from .plots import LEG_COLORS, _figure, styled
+from ..results.data import as_step, design_params, open_any_step
+from ..results.geometry import leg_points
+from .figures import LEG_COLORS, _figure, styled
 
 __all__ = ["robot_frame", "animate", "RobotDrawing"]
 

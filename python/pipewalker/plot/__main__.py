@@ -1,14 +1,11 @@
-#!/usr/bin/python3
 """Plots and animations of pipewalker results (HDF5 files of `pipewalker sweep|simulate|optimize`).
 
-Run with Debian's /usr/bin/python3 (h5py, xarray, h5netcdf, matplotlib, pillow) and the module
-pipewalker (PYTHONPATH=build/python; build/python of the repository is found without it). Examples:
-  scripts/plot.py heatmap results/paper/table2.h5 -o table2.png
-  scripts/plot.py best results/paper/table3.h5 --reference tests/data/table3.csv
-  scripts/plot.py envelope step.h5            # a simulate file, an optimize file, or a sweep
-  scripts/plot.py animate step.h5 -o robot.gif
-  scripts/plot.py all results/paper/table2.h5 --outdir plots/
-  scripts/plot.py sensitivity results/sensitivity.h5 -o sensitivity.png
+  python3 -m pipewalker.plot heatmap results/paper/table2.h5 -o table2.png
+  python3 -m pipewalker.plot best results/paper/table3.h5 --reference tests/data/table3.csv
+  python3 -m pipewalker.plot envelope step.h5    # a simulate file, an optimize file, or a sweep
+  python3 -m pipewalker.plot animate step.h5 -o robot.gif
+  python3 -m pipewalker.plot all results/paper/table2.h5 --outdir plots/
+  python3 -m pipewalker.plot sensitivity results/sensitivity.h5 -o sensitivity.png
 
 A STEP argument may be a `pipewalker simulate` file, an optimize file (its /optimum/step) or a
 sweep file with stored trajectories (--design picks one; default the first stored, i.e. the
@@ -20,7 +17,7 @@ import argparse
 import os
 import sys
 
-pr = None  # pipewalker_results, imported after parsing (--help stays quick)
+pr = None  # pipewalker.plot, imported after parsing (--help stays quick)
 
 
 def _design(text):
@@ -121,7 +118,7 @@ def cmd_all(args):
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="plot.py", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python3 -m pipewalker.plot", description=__doc__.split("\n\n")[0],
                                 epilog=__doc__.split("\n", 1)[1], formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -191,13 +188,12 @@ def main(argv=None) -> int:
     global pr
     import matplotlib
     matplotlib.use("Agg")
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import pipewalker_results as pr
+    import pipewalker.plot as pr
     try:
         args.func(args)
     except (FileNotFoundError, KeyError, LookupError, ValueError, OSError) as exc:
         msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
-        print(f"plot.py: error: {msg}", file=sys.stderr)
+        print(f"pipewalker.plot: error: {msg}", file=sys.stderr)
         return 2
     return 0
 

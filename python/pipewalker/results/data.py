@@ -11,7 +11,7 @@ import h5py
 import numpy as np
 import xarray as xr
 
-from .geometry import _import_pipewalker as _pipewalker
+import pipewalker
 
 __all__ = [
     "open_sweep", "open_step", "as_step", "open_optimum", "open_any_step", "list_designs", "design_step",
@@ -20,7 +20,7 @@ __all__ = [
 
 # Words of the integer code datasets (the C++ writers' flag_values/flag_meanings, through the
 # module), used when a file lacks them.
-CODE_LABELS = _pipewalker().codes()
+CODE_LABELS = pipewalker.codes()
 LEG_PLANE = np.array([1, 1, 1, 1, 2, 2, 2, 2])  # legs 1-4 in plane pi1 (xy), 5-8 in pi2 (xz)
 
 
