@@ -39,6 +39,8 @@ add_library(pipewalker::hdf5 ALIAS pipewalker_hdf5)
 
 set(PIPEWALKER_VERSION_STRING ${PROJECT_VERSION})
 
+include(cmake/pipewalker_install.cmake)  # install directories, pipewalker_install_library()
+
 add_subdirectory(core)
 foreach(dir job io sweep optim app cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
@@ -48,6 +50,9 @@ endforeach()
 if(PIPEWALKER_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+set(PIPEWALKER_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the module is built for")
+include(cmake/pipewalker_package.cmake)  # package config, documents, CPack (cpack -G DEB)
 
 if(PIPEWALKER_BUILD_TESTS)
   enable_testing()

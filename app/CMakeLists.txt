@@ -6,3 +6,6 @@ add_library(pipewalker_app STATIC ${app_sources})
 add_library(pipewalker::app ALIAS pipewalker_app)
 target_link_libraries(pipewalker_app PUBLIC pipewalker::sweep pipewalker::io pipewalker::core pipewalker::optim
                       nlohmann_json::nlohmann_json PRIVATE pipewalker::warnings)
+
+# Installed: the library and its headers (include/pipewalker/app/), in the package config.
+pipewalker_install_library(pipewalker_app app)

@@ -4,3 +4,17 @@ file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cp
 add_executable(pipewalker main.cpp interrupted.cpp ${command_sources})
 target_link_libraries(pipewalker PRIVATE pipewalker::app CLI11::CLI11 nlohmann_json::nlohmann_json pipewalker::warnings)
 set_target_properties(pipewalker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Installed: bin/pipewalker, and the man page and bash completion made from its --help
+# (cmake/pipewalker_help_pages.cmake) after every build of it.
+install(TARGETS pipewalker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+set(pw_help_dir ${PROJECT_BINARY_DIR}/share)
+add_custom_command(TARGET pipewalker POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${pw_help_dir}/man/man1 ${pw_help_dir}/bash-completion/completions
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:pipewalker> -DMAN=${pw_help_dir}/man/man1/pipewalker.1
+          -DCOMPLETION=${pw_help_dir}/bash-completion/completions/pipewalker -DVERSION=${PROJECT_VERSION}
+          -P ${PROJECT_SOURCE_DIR}/cmake/pipewalker_help_pages.cmake
+  COMMENT "pipewalker.1 and the bash completion from pipewalker --help" VERBATIM)
+install(FILES ${pw_help_dir}/man/man1/pipewalker.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime)
+install(FILES ${pw_help_dir}/bash-completion/completions/pipewalker
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT runtime)

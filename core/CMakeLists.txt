@@ -20,7 +20,8 @@ add_library(pipewalker_core
   limit_use.cpp
 )
 add_library(pipewalker::core ALIAS pipewalker_core)
-target_include_directories(pipewalker_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(pipewalker_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pipewalker>)
 target_compile_features(pipewalker_core PUBLIC cxx_std_20)
 target_link_libraries(pipewalker_core PRIVATE pipewalker::warnings Eigen3::Eigen)
 target_compile_definitions(pipewalker_core PUBLIC PIPEWALKER_VERSION="${PIPEWALKER_VERSION_STRING}")
@@ -32,3 +33,6 @@ set_source_files_properties(speed_limit.cpp PROPERTIES COMPILE_OPTIONS -fno-math
 if(PIPEWALKER_NATIVE)
   target_compile_options(pipewalker_core PRIVATE -march=native -Wno-maybe-uninitialized)
 endif()
+
+# Installed: the library and its headers (include/pipewalker/core/), in the package config.
+pipewalker_install_library(pipewalker_core core)

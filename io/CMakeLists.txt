@@ -11,3 +11,6 @@ find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(pipewalker_codecs REQUIRED IMPORTED_TARGET libdeflate liblz4)
 target_link_libraries(pipewalker_io PRIVATE ZLIB::ZLIB PkgConfig::pipewalker_codecs)
+
+# Installed: the library and its headers (include/pipewalker/io/), in the package config.
+pipewalker_install_library(pipewalker_io io)

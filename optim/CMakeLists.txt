@@ -6,5 +6,9 @@ add_library(pipewalker_optim
   refine.cpp
 )
 add_library(pipewalker::optim ALIAS pipewalker_optim)
-target_include_directories(pipewalker_optim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(pipewalker_optim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pipewalker>)
 target_link_libraries(pipewalker_optim PUBLIC pipewalker::job pipewalker::core PRIVATE NLopt::nlopt TBB::tbb pipewalker::warnings)
+
+# Installed: the library and its headers (include/pipewalker/optim/), in the package config.
+pipewalker_install_library(pipewalker_optim optim)

@@ -1,6 +1,7 @@
-# The Python module `pipewalker` (pybind11): build/python/pipewalker/ holds __init__.py and the
-# compiled _core, importable by /usr/bin/python3 with PYTHONPATH=build/python. It links the same
-# libraries as the executable; Python only shapes the results (xarray).
+# The Python package `pipewalker` (pybind11): build/python/pipewalker/ holds the compiled _core and
+# the package's Python files (pipewalker, pipewalker.results, pipewalker.plot), importable by
+# /usr/bin/python3 with PYTHONPATH=build/python; `cmake --install` installs that same directory. It
+# links the same libraries as the executable; Python only shapes the results (xarray).
 set(PIPEWALKER_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the module is built for")
 set(PYBIND11_FINDPYTHON ON)
 set(Python_EXECUTABLE ${PIPEWALKER_PYTHON_EXECUTABLE})
@@ -21,3 +22,22 @@ file(GLOB_RECURSE pw_python_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_S
 foreach(name ${pw_python_sources})
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/pipewalker/${name} ${pw_python_dir}/${name} COPYONLY)
 endforeach()
+
+# Installed into the install prefix's Python site directory, chosen when installing (the prefix is
+# known then): lib/python3/dist-packages under /usr (Debian's, also the .deb's), else
+# lib/python3.X/dist-packages (Debian's /usr/local one); PIPEWALKER_INSTALL_PYTHONDIR overrides.
+set(PIPEWALKER_INSTALL_PYTHONDIR "" CACHE STRING "Python site directory under the install prefix (empty: automatic)")
+execute_process(COMMAND ${PIPEWALKER_PYTHON_EXECUTABLE} -c
+                "import sys; print(f'lib/python{sys.version_info[0]}.{sys.version_info[1]}/dist-packages')"
+                OUTPUT_VARIABLE pw_python_versioned_dir OUTPUT_STRIP_TRAILING_WHITESPACE)
+install(CODE "
+  set(pw_python_site \"${PIPEWALKER_INSTALL_PYTHONDIR}\")
+  if(NOT pw_python_site)
+    if(CMAKE_INSTALL_PREFIX MATCHES \"(^|/)usr/?$\")  # /usr, and CPack's staging directory .../usr
+      set(pw_python_site lib/python3/dist-packages)
+    else()
+      set(pw_python_site ${pw_python_versioned_dir})
+    endif()
+  endif()" COMPONENT runtime)
+install(DIRECTORY ${pw_python_dir} DESTINATION "\${pw_python_site}" COMPONENT runtime
+        PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)

@@ -44,7 +44,10 @@ def fmt(v):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results")
-    ap.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "tests", "data"))
+    here = os.path.dirname(os.path.abspath(__file__))  # the repository's scripts/, or the installed examples/paper/
+    reference = os.path.join(here, "reference")
+    ap.add_argument("--data", default=reference if os.path.isdir(reference) else os.path.join(here, "..", "tests", "data"),
+                    help="the paper's tables as CSV (default: tests/data, or reference/ beside an installed copy)")
     a = ap.parse_args()
     ok = True
 

@@ -11,7 +11,9 @@ packages=(build-essential cmake pkg-config
   zlib1g-dev libdeflate-dev liblz4-dev hdf5-filter-plugin
   python3-numpy python3-h5py python3-matplotlib python3-xarray python3-h5netcdf python3-pil
   python3-nbclient python3-nbformat python3-ipykernel python3-hdf5plugin
-  pybind11-dev python3-pybind11 python3-dev python3-pytest python3-scipy)
+  pybind11-dev python3-pybind11 python3-dev python3-pytest python3-scipy
+  python3-netcdf4 netcdf-bin        # the netCDF readers of tests/python/test_readers.py (netCDF-C's ncdump)
+  dpkg-dev man-db)                  # cpack -G DEB's dpkg-shlibdeps; `man -l` in tests/install
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

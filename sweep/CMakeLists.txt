@@ -6,3 +6,6 @@ add_library(pipewalker::sweep ALIAS pipewalker_sweep)
 target_link_libraries(pipewalker_sweep
   PUBLIC pipewalker::core pipewalker::io TBB::tbb Boost::headers
   PRIVATE pipewalker::warnings)
+
+# Installed: the library and its headers (include/pipewalker/sweep/), in the package config.
+pipewalker_install_library(pipewalker_sweep sweep)
