@@ -182,6 +182,7 @@ def _job_from_state(state: dict) -> Job:
         depth = len([p for p in source.split(os.sep) if p == ".."])
         with tempfile.TemporaryDirectory(prefix="pipewalker-py-") as tmp:
             where = os.path.join(tmp, *(["d"] * depth))
+            os.makedirs(where)
             csv = os.path.normpath(os.path.join(where, source))
             os.makedirs(os.path.dirname(csv), exist_ok=True)
             with open(csv, "wb") as f:
@@ -326,11 +327,45 @@ def simulate(job=None, speed: float = None):  # noqa: A002 (the CLI's option nam
     out = _core.simulate(job._job, float(speed))
     for note in out["warnings"]:
         warnings.warn(note, stacklevel=2)
+    return _step_dataset(out)
+
+
+def _step_dataset(out: dict):
+    """The xarray Dataset of a step from the core's arrays and attributes (simulate's output): `t`
+    a coordinate (every array's `coordinates` names it, as xarray reads the file), labels as str
+    objects. The index coordinates are the same for every step of a sample count: built once, and
+    the Dataset assembled directly from checked parts (xarray's merge would cost more than the
+    step's computation); where that is not available, by the public constructor."""
+    import xarray as xr
     arrays = {name: _variable(dims, a, attrs) for name, (dims, a, attrs) in out["arrays"].items()}
-    coords = {name: xr.Variable((name,), np.asarray(v, dtype=object if isinstance(v, list) else None), dict(attrs))
-              for name, (v, attrs) in out["coords"].items()}  # labels: str objects, as read from the file
-    coords["t"] = arrays.pop("t")  # every array's `coordinates` names it, as xarray reads the file
-    return xr.Dataset(arrays, coords=coords, attrs=dict(out["attrs"]))
+    t = arrays.pop("t")
+    template = _step_coordinates(tuple((name, _frozen(v), _frozen(attrs)) for name, (v, attrs) in out["coords"].items()))
+    try:
+        variables = {k: v.copy(deep=True) for k, v in template._variables.items()}
+        variables.update(arrays)
+        variables["t"] = t
+        return xr.Dataset._construct_direct(variables, set(template._coord_names) | {"t"}, dict(template.sizes),
+                                            dict(out["attrs"]), dict(template.xindexes))
+    except (AttributeError, TypeError):  # another xarray
+        return xr.Dataset(arrays, coords={**template.coords, "t": t}, attrs=dict(out["attrs"]))
+
+
+def _frozen(x):
+    if isinstance(x, dict):
+        return tuple((k, _frozen(v)) for k, v in x.items())
+    if isinstance(x, (list, np.ndarray)):
+        return tuple(np.asarray(x).tolist())
+    return x
+
+
+@functools.lru_cache(maxsize=16)
+def _step_coordinates(coords: tuple):
+    import xarray as xr
+    variables = {}
+    for name, values, attrs in coords:
+        labels = values and isinstance(values[0], str)
+        variables[name] = xr.Variable((name,), np.array(values, dtype=object if labels else np.int32), dict(attrs))
+    return xr.Dataset(coords=variables)
 
 
 def _call(name, job, **args) -> str:
@@ -362,7 +397,7 @@ def sweep(job, output=None, resume: bool = False, threads: int | None = None, fo
         raise KeyboardInterrupt(f"sweep interrupted: {summary['chunks_done']} of {summary['chunks_total']} chunks "
                                 f"done, kept in {summary['chunk_directory']}; continue with resume=True")
     from . import results
-    ds = results.open_sweep(summary["output"]) if not shard else results._open(summary["output"])
+    ds = results.open_sweep(summary["output"]) if not shard else results.data._open(summary["output"])
     ds.attrs["run_summary"] = summary["summary"]
     return ds
 
