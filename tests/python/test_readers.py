@@ -213,14 +213,24 @@ def read(reader, path):
     raise ValueError(reader)
 
 
-def run_reader(reader, path):
-    """(report or None, why) of one reader in its own process."""
-    proc = subprocess.run([sys.executable, os.path.abspath(__file__), "--read", reader, path],
-                          capture_output=True, text=True, timeout=300)
-    if proc.returncode != 0:
-        tail = (proc.stderr.strip().splitlines() or [""])[-1]
-        return None, f"exit {proc.returncode}" + (" (crashed)" if proc.returncode < 0 else "") + f": {tail[:160]}"
-    return json.loads(proc.stdout), ""
+def run_reader(reader, paths):
+    """{path: (report or None, why)} of one reader in its own process over all `paths`; when that
+    process fails (a crash ends it), each file again in a process of its own, to name the file."""
+    def one_process(files):
+        proc = subprocess.run([sys.executable, os.path.abspath(__file__), "--read", reader, *files],
+                              capture_output=True, text=True, timeout=300)
+        if proc.returncode != 0:
+            tail = (proc.stderr.strip().splitlines() or [""])[-1]
+            return None, f"exit {proc.returncode}" + (" (crashed)" if proc.returncode < 0 else "") + f": {tail[:160]}"
+        return json.loads(proc.stdout), ""
+    together, _ = one_process(paths)
+    if together is not None:
+        return {p: (together[p], "") for p in paths}
+    out = {}
+    for p in paths:
+        rep, why = one_process([p])
+        out[p] = (rep[p] if rep is not None else None, why)
+    return out
 
 
 # ---- the files -------------------------------------------------------------------------------
@@ -244,6 +254,9 @@ def make_files(exe, source, tmp) -> dict:
     files = {}
     files["sweep"] = os.path.join(tmp, "sweep.h5")
     run("sweep", os.path.join(paper, "table2.toml"), "-o", files["sweep"], "-q", "--set", 'output.trajectories="best"')
+    files["sweep_large"] = os.path.join(tmp, "sweep_large.h5")  # 10^4 designs: its fields compressed
+    run("sweep", job("large.toml", CHEAP + '[sweep]\naxes = [ { key = "gait.s", from = 0.02, to = 0.5, step = 0.0048 },\n'
+                     '  { key = "gait.x2", from = -0.15, to = 0.18, step = 0.0033 } ]\n'), "-o", files["sweep_large"], "-q")
     files["sweep_all"] = os.path.join(tmp, "sweep_all.h5")
     run("sweep", job("all.toml", CHEAP + '[sweep]\naxes = [ { key = "gait.s", values = [0.1, 0.2, 0.3] },\n'
                      '  { key = "gait.x2[1]", values = [0.05, 0.08] } ]\n[output]\ntrajectories = "all"\n'),
@@ -285,18 +298,29 @@ def _executable():
     return os.path.join(here, "..", "..", "build", "bin", "pipewalker")
 
 
+class Fixture:
+    tmp = files = reports = None
+
+
+def setUpModule():
+    Fixture.tmp = tempfile.TemporaryDirectory(prefix="pw_readers_")
+    source = os.environ.get("PIPEWALKER_SOURCE_DIR") or os.path.join(os.path.dirname(__file__), "..", "..")
+    Fixture.files = make_files(_executable(), source, Fixture.tmp.name)
+    Fixture.reports = {}
+    for r in READERS:
+        got = run_reader(r, list(Fixture.files.values()))
+        Fixture.reports.update({(kind, r): got[path] for kind, path in Fixture.files.items()})
+    print(table(Fixture.files, Fixture.reports), file=sys.stderr)
+
+
+def tearDownModule():
+    Fixture.tmp.cleanup()
+
+
 class Readers(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.TemporaryDirectory(prefix="pw_readers_")
-        source = os.environ.get("PIPEWALKER_SOURCE_DIR") or os.path.join(os.path.dirname(__file__), "..", "..")
-        cls.files = make_files(_executable(), source, cls.tmp.name)
-        cls.reports = {(kind, r): run_reader(r, path) for kind, path in cls.files.items() for r in READERS}
-        print(table(cls.files, cls.reports), file=sys.stderr)
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.tmp.cleanup()
+        cls.files, cls.reports = Fixture.files, Fixture.reports
 
     def test_every_reader_reads_every_file(self):
         failed = {k: why for k, (rep, why) in self.reports.items() if rep is None}
@@ -337,6 +361,42 @@ class Readers(unittest.TestCase):
                 self.assertRegex(attrs["history"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ: .*pipewalker")
 
 
+class FillValuesAndCompression(unittest.TestCase):
+    """_FillValue NaN of the dataset's own type where NaN means "no value", as netCDF-C sees it;
+    a large sweep's fields compressed (shuffle + deflate), a small one's not."""
+
+    def test_fill_values(self):
+        files = Fixture.files
+        script = ("import json, sys, netCDF4\n"
+                  "out = {}\n"
+                  "for path, var in json.loads(sys.argv[1]):\n"
+                  "    with netCDF4.Dataset(path) as nc:\n"
+                  "        v = nc[var]\n"
+                  "        f = v.getncattr('_FillValue') if '_FillValue' in v.ncattrs() else None\n"
+                  "        out[path + ':' + var] = [str(v.dtype), None if f is None else type(f).__name__, repr(f)]\n"
+                  "json.dump(out, sys.stdout)\n")
+        wanted = [(files["sweep"], "V"), (files["sweep"], "V_exact"), (files["sweep"], "binding_phase"),
+                  (files["sweep"], "trajectories/design_values"), (files["optimum"], "optimum/history_V_exact"),
+                  (files["optimum"], "optimum/end_points"), (files["sensitivity"], "sensitivity/mu_star"),
+                  (files["sweep"], "status")]
+        proc = subprocess.run([sys.executable, "-c", script, json.dumps(wanted)], capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        got = json.loads(proc.stdout)
+        for path, var in wanted[:-1]:
+            self.assertEqual(got[f"{path}:{var}"], ["float64", "float64", "nan"], var)
+        self.assertEqual(got[f"{files['sweep']}:status"][1], None)  # codes: every value is one
+
+    def test_large_sweeps_compressed(self):
+        import h5py
+        with h5py.File(Fixture.files["sweep_large"], "r") as f:
+            self.assertGreaterEqual(f["V"].size, 8192)
+            for name in ("V", "V_exact", "status", "binding_phase", "feasible"):
+                self.assertEqual((f[name].compression, f[name].shuffle, f[name].fletcher32), ("gzip", True, True), name)
+            self.assertTrue(f["V"].id.get_storage_size() < f["V"].size * 8 / 2)
+        with h5py.File(Fixture.files["sweep"], "r") as f:
+            self.assertIsNone(f["V"].compression)  # 100 designs: one chunk, left as it is
+
+
 def differences(a: dict, b: dict) -> list[str]:
     """What `b` reports differently from `a` (keys of either)."""
     out = []
@@ -370,7 +430,7 @@ def table(files, reports) -> str:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 4 and sys.argv[1] == "--read":
-        json.dump(read(sys.argv[2], sys.argv[3]), sys.stdout)
+    if len(sys.argv) >= 4 and sys.argv[1] == "--read":
+        json.dump({path: read(sys.argv[2], path) for path in sys.argv[3:]}, sys.stdout)
         sys.exit(0)
     unittest.main()
