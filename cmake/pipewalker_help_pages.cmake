@@ -130,7 +130,7 @@ string(APPEND man ".SH EXAMPLES\n.nf\npipewalker speed /usr/share/doc/pipewalker
 string(APPEND man "pipewalker sweep table2.toml \\-o table2.h5 && pipewalker report table2.h5\n")
 string(APPEND man "python3 \\-m pipewalker.plot heatmap table2.h5 \\-o table2.png\n.fi\n")
 string(APPEND man ".SH SEE ALSO\nThe Python package \\fBpipewalker\\fR (import pipewalker; pipewalker.results, pipewalker.plot);\n")
-string(APPEND man "the model and the paper: /usr/share/doc/pipewalker/MODEL.md, PAPER.md.\n")
+string(APPEND man "the model (docs/MODEL.md of the sources) and the paper (docs/PAPER.md), installed in /usr/share/doc/pipewalker.\n")
 file(WRITE "${MAN}" "${man}")
 
 # ---- bash completion ---------------------------------------------------------------------------

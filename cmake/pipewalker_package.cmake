@@ -2,7 +2,7 @@
 # cmake/pipewalker_install.cmake):
 #   lib/cmake/pipewalker/        the package config: find_package(pipewalker CONFIG) gives
 #                                pipewalker::core, ::job, ::io, ::sweep, ::optim, ::app
-#   share/doc/pipewalker/        README, LICENSE, CITATION.cff, MODEL.md, PAPER.md, HDF5_LAYOUT.md,
+#   share/doc/pipewalker/        README.md, LICENSE, CITATION.cff, docs/MODEL.md, docs/PAPER.md, io/HDF5_LAYOUT.md,
 #                                examples/paper/ (the paper's jobs, its tables, paper_tables.py)
 # and `cpack -G DEB` (in the build directory) makes a Debian package of the same files under /usr
 # that declares what it needs (shared libraries found by dpkg-shlibdeps, the Python packages).

@@ -108,7 +108,9 @@ class Verified(unittest.TestCase):
         for path in [self.ref]:
             with h5py.File(path, "r") as f:
                 names = []
-                f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and not o.fletcher32 else None)
+                # all but the labels: HDF5 cannot filter variable-length strings (checked by content instead)
+                f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and not o.fletcher32
+                             and h5py.check_string_dtype(o.dtype) is None else None)
                 self.assertEqual(names, [], path)
 
     def test_resume_recomputes_damaged_chunks(self):

@@ -103,6 +103,7 @@ class WriteErrors(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             shards.append(s)
         out = os.path.join(self.full, "merged.h5")
+        self.fill(64)  # the merged fields are compressed: less than the tmpfs would hold
         r = run("merge", out, *shards)
         self.expect_one_line_failure(r, out)
         self.assertFalse(os.path.exists(out))
