@@ -6,15 +6,17 @@ target_link_libraries(pipewalker PRIVATE pipewalker::app CLI11::CLI11 nlohmann_j
 set_target_properties(pipewalker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # Installed: bin/pipewalker, and the man page and bash completion made from its --help
-# (cmake/pipewalker_help_pages.cmake) after every build of it.
+# (cmake/pipewalker_help_pages.cmake) whenever the executable or the script changes.
 install(TARGETS pipewalker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
-set(pw_help_dir ${PROJECT_BINARY_DIR}/share)
-add_custom_command(TARGET pipewalker POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${pw_help_dir}/man/man1 ${pw_help_dir}/bash-completion/completions
-  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:pipewalker> -DMAN=${pw_help_dir}/man/man1/pipewalker.1
-          -DCOMPLETION=${pw_help_dir}/bash-completion/completions/pipewalker -DVERSION=${PROJECT_VERSION}
-          -P ${PROJECT_SOURCE_DIR}/cmake/pipewalker_help_pages.cmake
+set(pw_man ${PROJECT_BINARY_DIR}/share/man/man1/pipewalker.1)
+set(pw_completion ${PROJECT_BINARY_DIR}/share/bash-completion/completions/pipewalker)
+add_custom_command(OUTPUT ${pw_man} ${pw_completion}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/man/man1
+          ${PROJECT_BINARY_DIR}/share/bash-completion/completions
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:pipewalker> -DMAN=${pw_man} -DCOMPLETION=${pw_completion}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/pipewalker_help_pages.cmake
+  DEPENDS pipewalker ${PROJECT_SOURCE_DIR}/cmake/pipewalker_help_pages.cmake
   COMMENT "pipewalker.1 and the bash completion from pipewalker --help" VERBATIM)
-install(FILES ${pw_help_dir}/man/man1/pipewalker.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime)
-install(FILES ${pw_help_dir}/bash-completion/completions/pipewalker
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT runtime)
+add_custom_target(pipewalker_help_pages ALL DEPENDS ${pw_man} ${pw_completion})
+install(FILES ${pw_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime)
+install(FILES ${pw_completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT runtime)
