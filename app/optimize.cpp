@@ -135,11 +135,13 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   options.max_evaluations = spec.max_evaluations;
   if (auto why = options.invalid()) throw InputError(job.path + ": [optimize]: " + *why);
 
-  const std::string out = output_path(o, job);
-  check_output_path(out, {{"job file", job.path}, {"--from file", o.from}}, "output");  // never the job or the --from file, even with --force
-  std::error_code ec;
-  if (fs::exists(out, ec) && !o.force) throw InputError("output '" + out + "' exists; use --force to overwrite");
-  remove_stale_part_files(out);
+  const std::string out = o.write_file ? output_path(o, job) : std::string();
+  if (o.write_file) {
+    check_output_path(out, {{"job file", job.path}, {"--from file", o.from}}, "output");  // never the job or the --from file, even with --force
+    std::error_code ec;
+    if (fs::exists(out, ec) && !o.force) throw InputError("output '" + out + "' exists; use --force to overwrite");
+    remove_stale_part_files(out);
+  }
 
   std::string described;
   const std::vector<optim::Start> starts = make_starts(o, job, vars, described);
@@ -200,7 +202,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
       rec.history_points.push_back(e < s.history_x.size() ? s.history_x[e] : nan_point);
     }
   }
-  write_optimize_file(out, o.force, job, rec, model, step.get());
+  if (o.write_file) write_optimize_file(out, o.force, job, rec, model, step.get());
 
   {  // --json: counts and indices 1-based, as in the text output
     using nlohmann::ordered_json;
@@ -213,7 +215,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     j["binding"] = binding_json(r.binding);
     j["method"] = rec.method;
     j["best_start"] = ref.best + 1;
-    j["output"] = out;
+    j["output"] = o.write_file ? ordered_json(out) : ordered_json(nullptr);
     ordered_json list = ordered_json::array();
     for (std::size_t i = 0; i < ref.starts.size(); ++i) {
       const auto& s = ref.starts[i].summary;
@@ -264,8 +266,13 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     appendf(text, "binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint).data(),
                 std::string(word(r.binding.condition)).c_str(), r.binding.phase);
   appendf(text, "total      %ld evaluations, %.3f s\n", ref.evaluations(), ref.seconds);
-  appendf(text, "wrote %s\n", out.c_str());
+  if (o.write_file) appendf(text, "wrote %s\n", out.c_str());
   run.output = out;
+  if (!o.write_file) {  // the caller builds /optimum from these (io/optimize_file.hpp: optimum_group)
+    run.record = std::move(rec);
+    run.model = model;
+    run.step = std::move(step);
+  }
   return run;
 }
 

@@ -2,12 +2,14 @@
 #include "io/optimize_file.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
 #include "core/parameters.hpp"
 #include "io/step_file.hpp"
+#include "io/file_attributes.hpp"
 #include "io/sweep_file.hpp"
 
 namespace pw {
@@ -18,9 +20,6 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
   return s;
 }
-
-// CF: NaN in this dataset means "no value" (_FillValue of the dataset's type, float64).
-void mark_no_value(hid_t ds) { h5::set_attr<double>(ds, "_FillValue", std::nan("")); }
 
 }  // namespace
 
@@ -61,36 +60,41 @@ SweepBest read_sweep_best(const std::string& path, int k) {
   return out;
 }
 
-void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const StepTrajectory* step) {
+GroupData optimum_group(const OptimumRecord& r) {
   const std::size_t ns = r.start_points.size(), nv = r.variables.size(), ne = r.history_V_exact.size();
   if (r.end_points.size() != ns || r.start_V_exact.size() != ns || r.end_V_exact.size() != ns ||
       r.start_evaluations.size() != ns || r.history_start.size() != ne || r.point.size() != nv || r.units.size() != nv ||
       (!r.history_points.empty() && r.history_points.size() != ne))
     throw std::logic_error("write_optimum: inconsistent record");
-  h5::Handle g = h5::create_group(file, "optimum");
-
-  h5::set_attr(g, "method", r.method);
-  h5::set_attr(g, "variables", join(r.variables, "\n"));
-  h5::set_attr<double>(g, "V_exact", r.V_exact);
-  h5::set_attr<double>(g, "V", r.V);
-  h5::set_attr<std::int64_t>(g, "evaluations", r.evaluations);
-  h5::set_attr<double>(g, "seconds", r.seconds);
+  GroupData g;
   const bool bound = r.binding.named();
-  h5::set_attr<std::int64_t>(g, "binding_leg", bound ? r.binding.leg + 1 : 0);
-  h5::set_attr<std::int64_t>(g, "binding_joint", bound ? r.binding.joint : -1);
-  h5::set_attr<std::int64_t>(g, "binding_condition", bound ? static_cast<int>(r.binding.condition) : 0);
-  h5::set_attr<double>(g, "binding_phase", bound ? r.binding.phase : std::nan(""));
-  for (std::size_t i = 0; i < nv; ++i) h5::set_attr<double>(g, "point." + r.variables[i], r.point[i]);
-  h5::set_attr(g, "starts_from", r.starts_from);
+  g.attrs = {{"method", r.method},
+             {"variables", join(r.variables, "\n")},
+             {"V_exact", r.V_exact},
+             {"V", r.V},
+             {"evaluations", std::int64_t{r.evaluations}},
+             {"seconds", r.seconds},
+             {"binding_leg", std::int64_t{bound ? r.binding.leg + 1 : 0}},
+             {"binding_joint", std::int64_t{bound ? r.binding.joint : -1}},
+             {"binding_condition", std::int64_t{bound ? static_cast<int>(r.binding.condition) : 0}},
+             {"binding_phase", bound ? r.binding.phase : std::nan("")}};
+  for (std::size_t i = 0; i < nv; ++i) g.attrs.push_back({"point." + r.variables[i], r.point[i]});
+  g.attrs.push_back({"starts_from", r.starts_from});
 
+  auto described = [](std::string units, std::string long_name, bool no_value = false) {
+    Attributes a = {{"units", std::move(units)}, {"long_name", std::move(long_name)}};
+    if (no_value) a.push_back({"_FillValue", std::nan("")});  // CF: NaN here means "no value"
+    return a;
+  };
   // Coordinates: start (0-based), variable (its key), evaluation (0-based, all starts in order).
   std::vector<std::int32_t> starts(ns);
   std::iota(starts.begin(), starts.end(), 0);
   std::vector<std::int64_t> evals(ne);
   std::iota(evals.begin(), evals.end(), std::int64_t{0});
-  h5::Handle c_start = h5::write_coordinate<std::int32_t>(g, "start", starts, "1", "start number (0-based)");
-  h5::Handle c_var = h5::write_string_coordinate(g, "variable", r.variables, "optimisation variable (parameter key)");
-  h5::set_attr(c_var, "variable_units", join(r.units, "\n"));
+  g.variables.push_back({"start", {"start"}, {ns}, starts, described("1", "start number (0-based)")});
+  Attributes var_attrs = described("1", "optimisation variable (parameter key)");
+  var_attrs.push_back({"variable_units", join(r.units, "\n")});
+  g.variables.push_back({"variable", {"variable"}, {nv}, r.variables, var_attrs});
 
   const bool same_unit = std::all_of(r.units.begin(), r.units.end(), [&](const std::string& u) { return u == r.units[0]; });
   const std::string point_units = same_unit && nv > 0 ? r.units[0] : "1";
@@ -99,41 +103,69 @@ void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const
     for (const auto& row : rows) v.insert(v.end(), row.begin(), row.end());
     return v;
   };
-  const std::vector<double> sp = flat(r.start_points), ep = flat(r.end_points);
-  const hsize_t hs = ns, hv = nv, he = ne;
-  auto points = [&](const char* name, const std::vector<double>& v, hsize_t rows, hid_t row_scale, const char* what) {
-    h5::Handle d = h5::write_dataset<double>(g, name, {rows, hv}, v.data(), point_units, what);
-    if (!same_unit) h5::set_attr(d, "variable_units", join(r.units, "\n"));
-    h5::attach(d, row_scale, 0);
-    h5::attach(d, c_var, 1);
+  auto points = [&](const char* name, std::vector<double> v, std::uint64_t rows, const char* row_dim, const char* what,
+                    bool no_value) {
+    Attributes a = described(point_units, what, no_value);
+    if (!same_unit) a.push_back({"variable_units", join(r.units, "\n")});
+    g.variables.push_back({name, {row_dim, "variable"}, {rows, nv}, std::move(v), std::move(a)});
   };
-  points("start_points", sp, hs, c_start, "start of each refinement (as given), per variable");
-  points("end_points", ep, hs, c_start, "best feasible point of each refinement; NaN where the start was refused");
-  mark_no_value(h5::open_dataset(g, "end_points"));
-  h5::Handle d = h5::write_dataset<double>(g, "start_V_exact", {hs}, r.start_V_exact.data(), "m/s",
-                                           "V_exact at each start (moved into the gait constraints if needed); NaN if refused");
-  mark_no_value(d);
-  h5::attach(d, c_start, 0);
-  d = h5::write_dataset<double>(g, "end_V_exact", {hs}, r.end_V_exact.data(), "m/s",
-                                "V_exact at each refinement's end point; NaN if refused");
-  mark_no_value(d);
-  h5::attach(d, c_start, 0);
-  d = h5::write_dataset<std::int64_t>(g, "start_evaluations", {hs}, r.start_evaluations.data(), "1",
-                                      "objective evaluations of each refinement");
-  h5::attach(d, c_start, 0);
+  points("start_points", flat(r.start_points), ns, "start", "start of each refinement (as given), per variable", false);
+  points("end_points", flat(r.end_points), ns, "start",
+         "best feasible point of each refinement; NaN where the start was refused", true);
+  g.variables.push_back({"start_V_exact", {"start"}, {ns}, r.start_V_exact,
+                         described("m/s", "V_exact at each start (moved into the gait constraints if needed); NaN if refused", true)});
+  g.variables.push_back({"end_V_exact", {"start"}, {ns}, r.end_V_exact,
+                         described("m/s", "V_exact at each refinement's end point; NaN if refused", true)});
+  g.variables.push_back({"start_evaluations", {"start"}, {ns}, r.start_evaluations,
+                         described("1", "objective evaluations of each refinement")});
   if (ne > 0) {
-    h5::Handle c_eval = h5::write_coordinate<std::int64_t>(g, "evaluation", evals, "1",
-                                                           "objective evaluation, all starts in order");
-    d = h5::write_dataset<double>(g, "history_V_exact", {he}, r.history_V_exact.data(), "m/s",
-                                  "V_exact at each evaluation; NaN where the point broke the gait constraints");
-    mark_no_value(d);
-    h5::attach(d, c_eval, 0);
-    d = h5::write_dataset<std::int64_t>(g, "history_start", {he}, r.history_start.data(), "1",
-                                        "the start (0-based) each evaluation belongs to");
-    h5::attach(d, c_eval, 0);
+    g.variables.push_back({"evaluation", {"evaluation"}, {ne}, evals, described("1", "objective evaluation, all starts in order")});
+    g.variables.push_back({"history_V_exact", {"evaluation"}, {ne}, r.history_V_exact,
+                           described("m/s", "V_exact at each evaluation; NaN where the point broke the gait constraints", true)});
+    g.variables.push_back({"history_start", {"evaluation"}, {ne}, r.history_start,
+                           described("1", "the start (0-based) each evaluation belongs to")});
     if (!r.history_points.empty())
-      points("history_points", flat(r.history_points), he, c_eval, "the design vector of each evaluation");
+      points("history_points", flat(r.history_points), ne, "evaluation", "the design vector of each evaluation", false);
   }
+  return g;
+}
+
+void write_group(hid_t g, const GroupData& data) {
+  write_attributes(g, data.attrs);
+  std::map<std::string, h5::Handle> scales;  // coordinates first: a variable named as its one dimension
+  auto is_coordinate = [](const GroupVariable& v) { return v.dims.size() == 1 && v.dims[0] == v.name; };
+  for (const GroupVariable& v : data.variables) {
+    if (!is_coordinate(v)) continue;
+    h5::Handle d = std::visit(
+        [&](const auto& x) -> h5::Handle {
+          using T = typename std::decay_t<decltype(x)>::value_type;
+          if constexpr (std::is_same_v<T, std::string>) return h5::write_strings(g, v.name, x, "");
+          else return h5::write_dataset<T>(g, v.name, {hsize_t(x.size())}, x.data(), "", "");
+        },
+        v.data);
+    write_attributes(d, v.attrs);
+    h5::set_scale(d, v.name);
+    scales.emplace(v.name, std::move(d));
+  }
+  for (const GroupVariable& v : data.variables) {
+    if (is_coordinate(v)) continue;
+    const std::vector<hsize_t> shape(v.shape.begin(), v.shape.end());
+    h5::Handle d = std::visit(
+        [&](const auto& x) -> h5::Handle {
+          using T = typename std::decay_t<decltype(x)>::value_type;
+          if constexpr (std::is_same_v<T, std::string>) throw std::logic_error("write_group: strings only as coordinates");
+          else return h5::write_dataset<T>(g, v.name, shape, x.data(), "", "");
+        },
+        v.data);
+    write_attributes(d, v.attrs);
+    for (unsigned k = 0; k < v.dims.size(); ++k) h5::attach(d, scales.at(v.dims[k]), k);
+  }
+}
+
+void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const StepTrajectory* step) {
+  const GroupData data = optimum_group(r);  // checks the record first
+  h5::Handle g = h5::create_group(file, "optimum");
+  write_group(g, data);
   if (step) {
     h5::Handle sg = h5::create_group(g, "step");
     write_step(sg, model, *step);

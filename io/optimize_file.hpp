@@ -4,11 +4,13 @@
 
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/model.hpp"
 #include "core/speed_limit.hpp"
 #include "core/step.hpp"
+#include "io/file_attributes.hpp"
 #include "io/hdf5.hpp"
 #include "io/job.hpp"
 
@@ -50,8 +52,28 @@ struct OptimumRecord {
   std::string starts_from;              // "job" or the sweep file's path
 };
 
-// /optimum into `file` (attributes, datasets and the group /optimum/step holding `step`, the
-// step of `model` at speed V, when `step` is given).
+// A group as data: its attributes and variables (a variable named as its one dimension is that
+// dimension's coordinate, a dimension scale). /optimum is written from one (write_group) and the
+// Python module's pw.optimize without a file hands out the same one.
+struct GroupVariable {
+  std::string name;
+  std::vector<std::string> dims;
+  std::vector<std::uint64_t> shape;
+  std::variant<std::vector<double>, std::vector<std::int64_t>, std::vector<std::int32_t>, std::vector<std::string>> data;
+  Attributes attrs;
+};
+struct GroupData {
+  Attributes attrs;
+  std::vector<GroupVariable> variables;
+};
+void write_group(hid_t group, const GroupData& data);
+
+// /optimum's attributes and datasets (io/HDF5_LAYOUT.md); throws std::logic_error for an
+// inconsistent record.
+GroupData optimum_group(const OptimumRecord& record);
+
+// /optimum into `file` (optimum_group, and the group /optimum/step holding `step`, the step of
+// `model` at speed V, when `step` is given).
 void write_optimum(hid_t file, const OptimumRecord& record, const Model& model, const StepTrajectory* step);
 
 // A whole "optimize" file, atomically (refuses an existing `path` unless force).

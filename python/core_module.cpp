@@ -32,6 +32,7 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/job_keys.hpp"
+#include "io/optimize_file.hpp"
 #include "io/file_attributes.hpp"
 #include "io/step_file.hpp"
 #include "io/sweep_fields.hpp"
@@ -217,6 +218,40 @@ py::dict optimize(const pw::Job& job, const std::string& from, const std::string
   return d;
 }
 
+// `optimize` without a file: the /optimum group as data (io/optimize_file.hpp's optimum_group, what
+// the file would hold): {"attrs", "variables": {name: (dims, array, attrs)}, "json", "warnings"}.
+py::dict optimize_in_memory(const pw::Job& job, const std::string& from) {
+  pw::app::OptimizeRun run;
+  pw::GroupData g;
+  {
+    py::gil_scoped_release release;
+    run = pw::app::optimize_job(job, {.from = from, .output = "", .force = false, .write_file = false});
+    g = pw::optimum_group(*run.record);
+  }
+  py::dict vars;
+  for (const pw::GroupVariable& v : g.variables) {
+    std::vector<py::ssize_t> shape(v.shape.begin(), v.shape.end());
+    py::object values = std::visit(
+        [&](const auto& x) -> py::object {
+          using T = typename std::decay_t<decltype(x)>::value_type;
+          if constexpr (std::is_same_v<T, std::string>) return py::cast(x);
+          else {
+            py::array_t<T> a(shape);
+            std::copy(x.begin(), x.end(), a.mutable_data());
+            return std::move(a);
+          }
+        },
+        v.data);
+    vars[py::str(v.name)] = py::make_tuple(py::cast(v.dims), values, attrs_of(v.attrs));
+  }
+  py::dict d;
+  d["attrs"] = attrs_of(g.attrs);
+  d["variables"] = vars;
+  d["json"] = run.json;
+  d["warnings"] = run.warnings;
+  return d;
+}
+
 py::list keys() {
   py::list out;
   for (const auto& k : pw::job_keys()) {
@@ -363,6 +398,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("quiet"), py::arg("shard"));
   m.def("default_sweep_output", [](const pw::Job& j) { return pw::default_sweep_output(j); });
   m.def("optimize", &optimize, py::arg("job"), py::arg("start_from"), py::arg("output"), py::arg("force"));
+  m.def("optimize_in_memory", &optimize_in_memory, py::arg("job"), py::arg("start_from"));
   m.def("keys", &keys);
   m.def("parameter_values", &parameter_values, py::arg("job"));
   m.def("parameter_info", &parameter_info, py::arg("key"));

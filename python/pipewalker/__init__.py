@@ -407,28 +407,40 @@ def optimize(job, start_from=None, output=None, force: bool = False):
     sweep file `start_from`, else the job's starts) and returns the /optimum group opened, with
     the command's JSON summary as attribute `result` (a dict). `output`: the file to write
     (default the job's [output] file or results/<job stem>.h5 for a job file); False, or None
-    for a job without a file: no file, the result in memory."""
+    for a job without a file: no file, the group built in memory from the lists its writer
+    writes (the step at the optimum: pw.simulate of the point at V)."""
     job = _as_job(job)
     if output is not None and output is not False and os.fspath(output) == "":
         raise InputError("output: expected a non-empty value, got an empty string")
     keep = not (output is False or (output is None and job.path.startswith("<")))
     _core.set_invocation(_call("optimize", job, start_from=None if start_from is None else os.fspath(start_from),
                                output=os.fspath(output) if keep and output is not None else None))
-    from . import results
     start = "" if start_from is None else os.fspath(start_from)
     if keep:
+        from . import results
         run = _core.optimize(job._job, start, "" if output is None else os.fspath(output), bool(force))
         ds = results.open_optimum(run["output"])
-    else:  # the optimum's layout comes from its HDF5 writer: a private file, read and removed
-        with tempfile.TemporaryDirectory(prefix="pipewalker-py-") as tmp:
-            run = _core.optimize(job._job, start, os.path.join(tmp, "optimum.h5"), False)
-            ds = results.open_optimum(run["output"])
-        ds.encoding.pop("source", None)
+    else:  # the /optimum group from the lists its writer writes (io/optimize_file.hpp), no file
+        run = _core.optimize_in_memory(job._job, start)
+        ds = _optimum_dataset(run, job)
     for note in run["warnings"]:
         warnings.warn(note, stacklevel=2)
     ds.attrs["result"] = json.loads(run["json"])
-    if not keep:
-        ds.attrs["result"]["output"] = None
+    return ds
+
+
+def _optimum_dataset(run: dict, job: Job):
+    """/optimum as pipewalker.results.open_optimum gives it, from optimize_in_memory's data."""
+    import xarray as xr
+    coords, data = {}, {}
+    for name, (dims, values, attrs) in run["variables"].items():
+        values = np.array(values, dtype=object) if isinstance(values, list) else values
+        var = _variable(tuple(dims), values, attrs)
+        (coords if tuple(dims) == (name,) else data)[name] = var
+    ds = xr.Dataset(data, coords=coords, attrs=dict(run["attrs"]))
+    ds.attrs["variables"] = [v for v in str(ds.attrs["variables"]).splitlines() if v.strip()]
+    ds.attrs.setdefault("job_text", job.text)
+    ds.attrs.setdefault("kind", "optimize")
     return ds
 
 

@@ -159,6 +159,21 @@ def test_optimize_without_a_file(pw, tmp_path, monkeypatch):
     again = pw.optimize(pw.Job(job_file), output=False)
     assert again.attrs["result"]["V_exact"] == ds.attrs["result"]["V_exact"]
     assert sorted(os.listdir(tmp_path)) == ["opt.toml"]  # no results/ written
+    # what the file would hold: the CLI's file opened by pipewalker.results, the same
+    cli("optimize", job_file, "-o", tmp_path / "cli.h5")
+    import pipewalker.results as pr
+    ref = pr.open_optimum(tmp_path / "cli.h5")
+    assert set(again.variables) == set(ref.variables) and set(again.coords) == set(ref.coords)
+    for name in ref.variables:
+        assert again[name].dims == ref[name].dims and again[name].dtype == ref[name].dtype, name
+        np.testing.assert_array_equal(again[name].values, ref[name].values, err_msg=name)
+        assert again[name].attrs == ref[name].attrs, name
+        assert again[name].encoding.get("_FillValue") is ref[name].encoding.get("_FillValue") or \
+            np.isnan(again[name].encoding["_FillValue"]) == np.isnan(ref[name].encoding["_FillValue"]), name
+    timing = {"seconds", "result"}
+    assert set(again.attrs) - timing == set(ref.attrs) - timing
+    for k in set(ref.attrs) - timing:
+        np.testing.assert_array_equal(again.attrs[k], ref.attrs[k], err_msg=k)
 
 
 def test_ctrl_c_interrupts_speed_many(tmp_path):
