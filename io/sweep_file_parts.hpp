@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/file_attributes.hpp"
 #include "io/hdf5.hpp"
 #include "io/sweep_meta.hpp"
 
@@ -66,14 +67,7 @@ struct FieldSet {
     ds.clear();
 #define PW_X(name, type, units, long_name, flags, domain)                        \
   {                                                                             \
-    Handle d = h5::create_dataset<type>(loc, #name, dims);                      \
-    h5::describe(d, units, long_name);                                          \
-    const FlagTable t = flags();                                                \
-    if (!t.values.empty()) {                                                    \
-      std::vector<type> v(t.values.begin(), t.values.end());                    \
-      h5::set_attr_array<type>(d, "flag_values", v);                            \
-      h5::set_attr(d, "flag_meanings", t.meanings_text());                      \
-    }                                                                           \
+    Handle d = create_field<type>(loc, #name, dims); /* io/file_attributes.hpp */ \
     ds.push_back(std::move(d));                                                 \
   }
     PW_DESIGN_FIELDS(PW_X)

@@ -15,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include "job/job.hpp"
+#include "sweep/threads.hpp"
 
 namespace pw {
 
@@ -37,13 +38,16 @@ void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
 
 struct Evaluator::Impl {
   int threads;
+  EvaluateOptions options;
   std::optional<tbb::global_control> allow;  // only to oversubscribe: -j above the core count
   std::optional<tbb::task_arena> arena;
   tbb::enumerable_thread_specific<SpeedWorkspace> workspaces;
 };
 
-Evaluator::Evaluator(int threads) : impl_(std::make_unique<Impl>()) {
+Evaluator::Evaluator(int threads, EvaluateOptions options) : impl_(std::make_unique<Impl>()) {
+  check_threads(threads, "threads");
   impl_->threads = threads > 0 ? threads : tbb::info::default_concurrency();
+  impl_->options = options;
   if (impl_->threads > tbb::info::default_concurrency())
     impl_->allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(impl_->threads));
   impl_->arena.emplace(impl_->threads);
@@ -69,7 +73,9 @@ bool Evaluator::run(std::uint64_t first, std::size_t n, const DesignAt& design_a
           SpeedWorkspace& ws = impl_->workspaces.local();
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
             Model model = make_model(design_at(first + i));
-            const SpeedResult s = sweep_evaluate(model, ws, stop);
+            const SpeedResult s = impl_->options.margins
+                                      ? max_speed(model, ws, {.margins = true, .explain = false, .stop = stop})
+                                      : sweep_evaluate(model, ws, stop);
             if (s.interrupted) return aborted.store(true, std::memory_order_relaxed);  // scan stopped mid-design
             record_result(c, i, s);
             if (on_result) on_result(i, model, s);
@@ -113,9 +119,22 @@ PointSet points_from_columns(const std::vector<std::string>& keys, const std::ve
 }
 
 bool evaluate_design_list(const Design& base, const PointSet& points, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop) {
-  Evaluator ev(threads);
-  return ev.run(0, std::size_t(points.size()), [&](std::uint64_t i) { return design_at(base, points, i); }, columns, stop);
+                          const std::atomic<bool>* stop, DesignMargins* margins) {
+  Evaluator ev(threads, {.margins = margins != nullptr});
+  const std::size_t n = std::size_t(points.size());
+  Evaluator::OnResult keep_margins;
+  if (margins) {
+    margins->speed.assign(n * kLegs * 2, std::nan(""));
+    margins->torque.assign(n * kLegs * 2, std::nan(""));
+    keep_margins = [margins](std::size_t i, Model&, const SpeedResult& r) {
+      for (int leg = 0; leg < kLegs && r.feasible; ++leg)
+        for (int j = 0; j < 2; ++j) {
+          margins->speed[(i * kLegs + std::size_t(leg)) * 2 + std::size_t(j)] = r.speed_margin[leg][j];
+          margins->torque[(i * kLegs + std::size_t(leg)) * 2 + std::size_t(j)] = r.torque_margin[leg][j];
+        }
+    };
+  }
+  return ev.run(0, n, [&](std::uint64_t i) { return design_at(base, points, i); }, columns, stop, keep_margins);
 }
 
 }  // namespace pw

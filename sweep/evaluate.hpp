@@ -31,11 +31,16 @@ SpeedResult sweep_evaluate(const Model& model, SpeedWorkspace& ws, const std::at
 // Row i of `columns` from a result (codes of io/HDF5_LAYOUT.md, "A sweep").
 void record_result(SweepColumns& columns, std::size_t i, const SpeedResult& result);
 
+// What the evaluation loop computes beyond a sweep's results.
+struct EvaluateOptions {
+  bool margins = false;  // every joint's margins at V_exact (max_speed computes them after V: V unchanged)
+};
+
 // The evaluation loop: a TBB arena of `threads` threads (0: all cores; more than the cores
-// allowed) with one SpeedWorkspace per thread.
+// allowed, up to sweep/threads.hpp's limit) with one SpeedWorkspace per thread.
 class Evaluator {
  public:
-  explicit Evaluator(int threads);
+  explicit Evaluator(int threads, EvaluateOptions options = {});
   ~Evaluator();
   Evaluator(const Evaluator&) = delete;
   Evaluator& operator=(const Evaluator&) = delete;
@@ -63,9 +68,16 @@ class Evaluator {
 // (check_value); throws InputError naming the key and what was expected.
 PointSet points_from_columns(const std::vector<std::string>& keys, const std::vector<std::vector<double>>& columns);
 
-// Evaluates every design of `points` (on `base`) on `threads` TBB threads (0: all cores).
-// Returns false when `stop` was set before the end (columns then partly filled).
+// Per design, leg and joint [n][8][2]: the core's margins at V_exact (SpeedResult), NaN where
+// the design is infeasible: no-load speed minus |q'| [rad/s], torque slack [N m].
+struct DesignMargins {
+  std::vector<double> speed, torque;
+};
+
+// Evaluates every design of `points` (on `base`) on `threads` TBB threads (0: all cores;
+// sweep/threads.hpp's limit). Returns false when `stop` was set before the end (columns then
+// partly filled). With `margins`, also each design's margins.
 bool evaluate_design_list(const Design& base, const PointSet& points, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop = nullptr);
+                          const std::atomic<bool>* stop = nullptr, DesignMargins* margins = nullptr);
 
 }  // namespace pw

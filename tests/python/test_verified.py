@@ -14,7 +14,6 @@ import unittest
 import h5py
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(__file__))
 import pwtest  # noqa: E402
 
 EXE = pwtest.executable()
@@ -23,7 +22,7 @@ JOB = pwtest.cheap_sweep("""  { key = "robot.l2", from = 0.13, to = 0.25, step =
   { key = "gait.s", from = 0.02, to = 0.40, step = 0.01 },
   { key = "gait.x2", from = -0.15, to = 0.15, step = 0.02 },
 """, 'trajectories = "best"\nbest = 3\n')
-TIMING = {"created_utc", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second", "threads"}
+TIMING = {"created_utc", "history", "run_seconds", "compute_seconds", "write_seconds", "designs_per_second", "threads"}
 
 
 def run(*args):
@@ -36,7 +35,8 @@ def datasets(path):
     with h5py.File(path, "r") as f:
         def visit(name, obj):
             if isinstance(obj, h5py.Dataset):
-                out[name] = (str(obj.dtype), obj.shape, obj[()].tobytes())
+                values = obj.asstr()[()] if h5py.check_string_dtype(obj.dtype) else obj[()]
+                out[name] = (str(obj.dtype), obj.shape, repr(values.tolist()) if obj.dtype.kind == "O" else values.tobytes())
         f.visititems(visit)
         out["/attrs"] = {k: str(v) for k, v in f.attrs.items() if k not in TIMING}
     return out
@@ -108,7 +108,9 @@ class Verified(unittest.TestCase):
         for path in [self.ref]:
             with h5py.File(path, "r") as f:
                 names = []
-                f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and not o.fletcher32 else None)
+                # all but the labels: HDF5 cannot filter variable-length strings (checked by content instead)
+                f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and not o.fletcher32
+                             and h5py.check_string_dtype(o.dtype) is None else None)
                 self.assertEqual(names, [], path)
 
     def test_resume_recomputes_damaged_chunks(self):
