@@ -24,7 +24,11 @@ std::string check_sweep_output(const Job& job, const SweepOptions& options) {
   refuse_overrides_of_axes(job);
   const std::string out =
       options.output.empty() ? default_sweep_output(job, options.shard_index, options.shard_count) : options.output;
-  check_output_path(out, {{"job file", job.path}}, "output");  // never the job file, even with --force
+  // never one of the job's inputs (the job file, its points CSV), even with --force
+  std::vector<InputFile> inputs{{"job file", job.path}};
+  if (job.sweep.points && !job.sweep.points->resolved_path.empty())
+    inputs.push_back({"points file", job.sweep.points->resolved_path});
+  check_output_path(out, inputs, "output");
   remove_stale_part_files(out);
   return out;
 }

@@ -1,9 +1,11 @@
 // pipewalker merge OUT.h5 SHARD.h5... [--force] — shards of one sweep into the file one run writes.
+#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "app/stop_signal.hpp"
 #include "cli/commands.hpp"
 #include "cli/shell.hpp"
 #include "io/output_safety.hpp"
@@ -12,12 +14,19 @@
 namespace pw::cli {
 namespace {
 
-void run(const MergeOptions& o) {
+void run(MergeOptions o) {
   std::vector<InputFile> inputs;
   for (const auto& s : o.shards) inputs.push_back({"shard", s});
   check_output_path(o.output, inputs, "output");  // never one of the shards, even with --force
   remove_stale_part_files(o.output);
+  o.stop = &app::install_stop_handlers();
   const SweepSummary s = merge_shards(o);
+  if (s.interrupted) {  // nothing written: run the same merge again
+    std::fprintf(stderr, "pipewalker: merge interrupted: nothing written\n");
+    const int sig = app::stop_signal();
+    set_exit_code(128 + (sig > 0 ? sig : SIGINT));
+    return;
+  }
   if (!o.quiet)
     std::fprintf(stderr, "merged %zu shards, %llu designs; writing %.3g s\n", o.shards.size(),
                  static_cast<unsigned long long>(s.n_designs), s.write_seconds);

@@ -73,10 +73,19 @@ void run(const StudyCliOptions& o) {
     return;
   }
   if (!o.request.quiet && (s.computed > 0 || s.skipped > 0)) std::fprintf(stderr, "%s\n", summary_line(s).c_str());
-  if (!run.have_result) {  // a shard
-    std::printf("wrote %s (shard %s; merge the shards with pipewalker merge, then read the indices with "
-                "pipewalker sensitivity %s -o MERGED.h5 --resume)\n",
-                s.output.c_str(), o.request.shard.c_str(), o.job.c_str());
+  if (!run.have_result) {  // a shard: no indices yet (stdout stays JSON with --json)
+    const std::string hint = "merge the shards with pipewalker merge, then read the indices with pipewalker sensitivity " +
+                             shell_quote(o.job) + " -o MERGED.h5 --resume";
+    if (o.json) {
+      nlohmann::json j;
+      j["shard"] = o.request.shard;
+      j["output"] = s.output;
+      j["indices"] = nullptr;
+      j["next"] = hint;
+      std::printf("%s\n", j.dump().c_str());
+    } else {
+      std::printf("wrote %s (shard %s; %s)\n", s.output.c_str(), o.request.shard.c_str(), hint.c_str());
+    }
     return;
   }
   const SensitivityResult& r = run.result;

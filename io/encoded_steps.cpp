@@ -1,5 +1,7 @@
 #include "io/encoded_steps.hpp"
 
+#include "io/hdf5.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -12,7 +14,7 @@ struct Id {
   hid_t id = -1;
   herr_t (*close)(hid_t) = nullptr;
   Id(hid_t i, herr_t (*c)(hid_t), const std::string& what) : id(i), close(c) {
-    if (i < 0) throw std::runtime_error("HDF5: cannot " + what);
+    if (i < 0) h5::fail(what);  // h5::H5Error, with the OS's reason
   }
   Id(const Id&) = delete;
   Id& operator=(const Id&) = delete;
@@ -23,7 +25,7 @@ struct Id {
 };
 
 void check(herr_t r, const std::string& what) {
-  if (r < 0) throw std::runtime_error("HDF5: cannot " + what);
+  if (r < 0) h5::fail(what);
 }
 
 constexpr const char* kGroup = "encoded_steps";
@@ -142,7 +144,7 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
   }
 }
 
-EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays) {
+EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const ChunkCodec& codec) {
   Id g(H5Gopen2(loc, kGroup, H5P_DEFAULT), H5Gclose, "open group encoded_steps");
   EncodedSteps s;
   s.first_row = get_u64(g, "first_row");
@@ -177,6 +179,17 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
         throw std::runtime_error(n + ": " + (is_open ? std::string("open chunk") : "chunk " + std::to_string(run.first_chunk + k)) +
                                  " fails its Fletcher32 checksum (damaged)");
       if (!is_open && c.bytes.empty()) throw std::runtime_error(n + ": empty chunk");
+      // The mask's domain: every filter applied; only deflate skips itself (a chunk that did
+      // not shrink, then stored raw: its size says so). A rewritten mask is refused here.
+      if (c.filter_mask != 0) {
+        const ChunkCodec ac = arr.codec(codec);
+        const bool deflate_skipped = !is_open && ac.compression == ChunkCompression::Deflate &&
+                                     c.filter_mask == (1u << unsigned(ac.compression_bit())) &&
+                                     c.bytes.size() == arr.chunk_bytes() + 4;
+        if (!deflate_skipped)
+          throw std::runtime_error(n + ": " + (is_open ? std::string("open chunk") : "chunk " + std::to_string(run.first_chunk + k)) +
+                                   " has filter mask " + std::to_string(c.filter_mask) + ", outside its domain (damaged)");
+      }
       if (is_open && c.bytes.empty() != (end % R == 0)) throw std::runtime_error(n + ": open chunk does not match rows");
       (is_open ? s.open.emplace_back() : run.chunks.emplace_back()) = std::move(c);
     }

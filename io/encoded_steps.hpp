@@ -35,9 +35,10 @@ struct EncodedSteps {
 void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& steps);
 
 // Reads group `encoded_steps` of `loc` back, verifying the datasets' checksums, the structure
-// against `arrays` and every stored chunk's own Fletcher32; throws std::runtime_error naming what
-// is wrong.
-EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays);
+// against `arrays`, every stored chunk's own Fletcher32 and its filter mask against `codec` (the
+// arrays' pipeline: 0, or deflate skipped for a chunk that did not shrink, stored at its raw
+// size; an open chunk, LZ4, 0); throws std::runtime_error naming what is wrong.
+EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const ChunkCodec& codec);
 
 // The stacked arrays of a final file's /trajectories, in this order: speed, t, q,
 // qdot, qddot, torque, foot, reaction, supporting (uint8), design_values (n_parameters

@@ -1,5 +1,7 @@
 #include "io/hdf5_chunk_codec.hpp"
 
+#include "io/hdf5.hpp"
+
 #include <libdeflate.h>
 #include <lz4.h>
 #include <zlib.h>
@@ -38,8 +40,10 @@ void unshuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t si
 
 bool has_bit(std::uint32_t mask, int bit) { return bit >= 0 && (mask >> unsigned(bit)) & 1u; }
 
+// HDF5's own error (h5::H5Error, with the OS's reason when HDF5 has one): a write error of the
+// file being written names its path and reason (io/step_file.hpp: throw_write_error).
 void check(herr_t r, const char* what) {
-  if (r < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+  if (r < 0) h5::fail(what);
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ SweepBest read_sweep_best(const std::string& path, int k) {
   // The whole file is read and verified (checksums, domains): a damaged file is refused.
   const SweepFileContents c = read_sweep_file(path, "--from");
   SweepBest out;
-  for (const auto& a : c.axes) out.axes.push_back(a.key);
+  out.axes = c.varied_keys();  // grid axes and the keys of sampled sets, point lists, zip
   if (out.axes.empty()) throw InputError(path + ": the sweep has no axes");
   const std::uint64_t n = c.columns.size();
   out.n_designs = n;
@@ -47,12 +47,7 @@ SweepBest read_sweep_best(const std::string& path, int k) {
     d.index = order[r];
     d.V = V[d.index];
     d.V_exact = Vx[d.index];
-    std::uint64_t rest = d.index;  // C order: the last axis varies fastest
-    d.axis_values.resize(c.axes.size());
-    for (std::size_t a = c.axes.size(); a-- > 0;) {
-      d.axis_values[a] = c.axes[a].values[rest % c.axes[a].values.size()];
-      rest /= c.axes[a].values.size();
-    }
+    d.axis_values = c.varied_values(d.index);
     out.designs.push_back(std::move(d));
   }
   return out;

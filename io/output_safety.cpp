@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
@@ -66,6 +67,14 @@ void check_output_path(const std::string& output, const std::vector<InputFile>& 
     if (!in.path.empty() && same_file(output, in.path))
       throw InputError(w + " '" + output + "' is the " + in.what + " '" + in.path +
                        "' of this run: refusing to overwrite an input, with or without --force; choose another output");
+  // A symlink (dangling or not): the final rename would replace the link, never write its target.
+  if (fs::is_symlink(output, ec)) {
+    const fs::path target = fs::read_symlink(output, ec);
+    throw InputError(w + " '" + output + "' is a symlink (to '" + target.string() + "'" +
+                     (fs::exists(output, ec) ? "" : ", which does not exist") +
+                     "): pipewalker writes a new file and renames it into place, which would replace the link, not "
+                     "write its target; give the path itself with -o");
+  }
   // The directory the file goes into, or its nearest existing ancestor when it is to be made.
   fs::path dir = fs::path(directory_of(output));
   while (!fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
@@ -120,8 +129,13 @@ void create_owned_directory(const std::string& dir) {
     const std::string marker = (fs::path(tmp) / kOwnedMarker).string();
     std::FILE* f = std::fopen(marker.c_str(), "w");
     if (!f) throw std::runtime_error("cannot create '" + marker + "': " + os_error(errno));
-    std::fprintf(f, "made by pipewalker %s (pid %ld); pipewalker empties and removes only directories holding this file\n",
-                 PIPEWALKER_VERSION, static_cast<long>(::getpid()));
+    struct stat st {};
+    if (::lstat(tmp.c_str(), &st) != 0) throw std::runtime_error("cannot stat '" + tmp + "': " + os_error(errno));
+    // The directory's own inode (kept by the rename): a marker copied into another directory
+    // does not name that one.
+    std::fprintf(f, "made by pipewalker %s (pid %ld); pipewalker empties and removes only directories holding this file\n"
+                 "directory inode %llu\n",
+                 PIPEWALKER_VERSION, static_cast<long>(::getpid()), static_cast<unsigned long long>(st.st_ino));
     if (std::fclose(f) != 0) throw std::runtime_error("cannot write '" + marker + "': " + os_error(errno));
     if (auto why = fsync_path(marker, false); !why.empty()) throw std::runtime_error("cannot write '" + marker + "': " + why);
     int r = ::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, dir.c_str(), RENAME_NOREPLACE);
@@ -142,50 +156,90 @@ void create_owned_directory(const std::string& dir) {
   fsync_path(parent.empty() ? "." : parent.string(), true);
 }
 
-bool is_owned_directory(const std::string& dir) {
-  std::error_code ec;
-  return fs::is_directory(dir, ec) && fs::is_regular_file(fs::path(dir) / kOwnedMarker, ec);
+namespace {
+
+// Why `dir` is not a directory pipewalker made, or "" when it is: a real directory (not a
+// symlink) holding the marker as a regular file that names the directory's own inode.
+std::string not_owned_because(const std::string& dir) {
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) != 0) return "does not exist";
+  if (S_ISLNK(st.st_mode)) {
+    std::error_code ec;
+    return "is a symlink (to '" + fs::read_symlink(dir, ec).string() +
+           "'): pipewalker works only in a directory it made itself";
+  }
+  if (!S_ISDIR(st.st_mode)) return "is not a directory";
+  const std::string marker = (fs::path(dir) / kOwnedMarker).string();
+  struct stat ms {};
+  if (::lstat(marker.c_str(), &ms) != 0 || !S_ISREG(ms.st_mode))
+    return "was not made by pipewalker (it holds no " + std::string(kOwnedMarker) + " file)";
+  std::FILE* f = std::fopen(marker.c_str(), "r");
+  std::string text;
+  if (f) {
+    char buf[512];
+    const std::size_t n = std::fread(buf, 1, sizeof buf, f);
+    text.assign(buf, n);
+    std::fclose(f);
+  }
+  const std::string line = "\ndirectory inode " + std::to_string(static_cast<unsigned long long>(st.st_ino)) + "\n";
+  if (text.find(line) == std::string::npos)
+    return "was not made by pipewalker (its " + std::string(kOwnedMarker) +
+           " file does not name this directory: copied from another one, or made by an older pipewalker)";
+  return "";
+}
+
+}  // namespace
+
+bool is_owned_directory(const std::string& dir) { return not_owned_because(dir).empty(); }
+
+bool is_owned_entry_name(std::string_view name) {
+  auto digits_then = [&](std::string_view prefix, std::string_view suffix) {
+    if (name.size() < prefix.size() + suffix.size() + 8 || name.substr(0, prefix.size()) != prefix ||
+        name.substr(name.size() - suffix.size()) != suffix)
+      return false;
+    const std::string_view mid = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    return mid.find_first_not_of("0123456789") == std::string_view::npos;
+  };
+  return name == kOwnedMarker || name == "LOCK" || name == "MANIFEST" || name == "MANIFEST.tmp" ||
+         digits_then("chunk-", ".h5") || digits_then("chunk-", ".h5.tmp");
 }
 
 void require_owned_directory(const std::string& dir, std::string_view action) {
-  std::error_code ec;
-  const std::string act(action);
-  const bool link = fs::is_symlink(dir, ec);
-  std::string what = "'" + dir + "'";
-  if (link) {
-    const fs::path target = fs::read_symlink(dir, ec);
-    what += " (a symlink to '" + target.string() + "')";
-  }
-  if (!fs::exists(dir, ec))
-    throw InputError(what + " does not lead to a directory: refusing to " + act + " it");
-  if (!fs::is_directory(dir, ec)) throw InputError(what + " is not a directory: refusing to " + act + " it");
-  if (!is_owned_directory(dir))
-    throw InputError(what + " was not made by pipewalker (it holds no " + std::string(kOwnedMarker) +
-                     " file): refusing to " + act + " it; move it away or choose another output with -o");
+  const std::string why = not_owned_because(dir);
+  if (why.empty()) return;
+  throw InputError("'" + dir + "' " + why + ": refusing to " + std::string(action) +
+                   " it; move it away or choose another output with -o");
 }
 
-void empty_owned_directory(const std::string& dir, const std::vector<std::string>& keep) {
+std::vector<std::string> empty_owned_directory(const std::string& dir, const std::vector<std::string>& keep) {
   require_owned_directory(dir, "empty");
-  std::vector<fs::path> doomed;
+  std::vector<std::string> foreign;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     if (name == kOwnedMarker) continue;
     bool kept = false;
     for (const auto& k : keep) kept = kept || k == name;
-    if (!kept) doomed.push_back(e.path());
+    if (kept) continue;
+    struct stat st {};
+    // only what pipewalker writes: its names, as regular files (a symlink or directory is not its)
+    if (is_owned_entry_name(name) && ::lstat(e.path().c_str(), &st) == 0 && S_ISREG(st.st_mode))
+      fs::remove(e.path());
+    else
+      foreign.push_back(name);
   }
-  for (const auto& p : doomed) fs::remove_all(p);  // a symlink inside: the link only
+  std::sort(foreign.begin(), foreign.end());
+  return foreign;
 }
 
 void remove_owned_directory(const std::string& dir) {
-  require_owned_directory(dir, "remove");
-  std::error_code ec;
-  const bool link = fs::is_symlink(dir, ec);
-  const fs::path real = link ? fs::canonical(dir) : fs::path(dir);
-  empty_owned_directory(real.string());
-  fs::remove(real / kOwnedMarker);  // the marker last: an interrupted removal stays recognisable
-  fs::remove(real);
-  if (link) fs::remove(dir);
+  const std::vector<std::string> foreign = empty_owned_directory(dir);
+  if (!foreign.empty()) {
+    std::string names;
+    for (const auto& n : foreign) names += (names.empty() ? "" : ", ") + n;
+    throw std::runtime_error("'" + dir + "' holds files pipewalker did not write (" + names + "): left in place");
+  }
+  fs::remove(fs::path(dir) / kOwnedMarker);  // the marker last: an interrupted removal stays recognisable
+  fs::remove(dir);
 }
 
 // --- partial files -------------------------------------------------------------------------------

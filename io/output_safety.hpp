@@ -32,7 +32,8 @@ struct InputFile {
 };
 
 // Refuses an output path that is empty, ends in '/', is a directory, is the same file as any of
-// `inputs` (with or without --force), or whose directory (the nearest existing ancestor, when
+// `inputs` (with or without --force), is a symlink (dangling or not: the final rename would
+// replace the link), or whose directory (the nearest existing ancestor, when
 // the directory is still to be made) is not writable. `what` names the output in messages.
 void check_output_path(const std::string& output, const std::vector<InputFile>& inputs,
                        std::string_view what = "output");
@@ -54,17 +55,25 @@ inline constexpr std::string_view kOwnedMarker = ".pipewalker-owned";
 // Creates `dir` (and missing parents) with the marker file. `dir` must not exist.
 void create_owned_directory(const std::string& dir);
 
-// Whether `dir` (a directory, or a symlink to one) holds the marker file.
+// Whether `dir` is a directory pipewalker made: a real directory (never a symlink) holding the
+// marker file as a regular file, the marker naming the directory's own inode (a marker copied
+// into another directory does not make that one pipewalker's).
 bool is_owned_directory(const std::string& dir);
 
-// Throws InputError unless `dir` is a directory pipewalker created (marker present): "'DIR' was
-// not created by pipewalker (no .pipewalker-owned in it): refusing to ACTION it; ...".
+// The names pipewalker writes in an owned directory: the marker, LOCK, MANIFEST(.tmp),
+// chunk-NNNNNNNN.h5(.tmp). Nothing else in it is ever removed.
+bool is_owned_entry_name(std::string_view name);
+
+// Throws InputError unless `dir` is a directory pipewalker created: "'DIR' was not made by
+// pipewalker (...): refusing to ACTION it; ...", or "'DIR' is a symlink (to ...)".
 void require_owned_directory(const std::string& dir, std::string_view action);
 
-// Removes every entry of an owned `dir` except the marker and those named in `keep`.
-void empty_owned_directory(const std::string& dir, const std::vector<std::string>& keep = {});
+// Removes the entries pipewalker wrote in an owned `dir` (is_owned_entry_name, regular files),
+// except the marker and those named in `keep`; returns the names of the others, left in place.
+std::vector<std::string> empty_owned_directory(const std::string& dir, const std::vector<std::string>& keep = {});
 
-// Removes an owned `dir` and its contents (a symlink: the link and its target's contents).
+// Removes an owned `dir`: its pipewalker entries, then the directory. Where other files are in
+// it they are left, with the directory, and a std::runtime_error names them.
 void remove_owned_directory(const std::string& dir);
 
 // --- partial files ---------------------------------------------------------------------------

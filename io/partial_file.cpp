@@ -17,6 +17,7 @@
 
 #include "core/parameters.hpp"
 #include "io/step_file.hpp"
+#include "io/file_verify.hpp"
 #include "io/steps_writer.hpp"
 #include "io/sweep_file_parts.hpp"
 
@@ -173,6 +174,7 @@ PartialInfo read_partial_open(hid_t f) {
   if (s.encoded_steps && (!s.chunk_file || s.chunks.size() != 1)) throw std::runtime_error("encoded steps outside a chunk file");
   s.n_steps = s.encoded_steps ? h5::get_attr<std::uint64_t>(f, "n_steps").value_or(0) : read_step_index(f).size();
   s.pipewalker_version = h5::get_attr_string(f, "pipewalker_version").value_or("");
+  s.format_version = h5::get_attr<std::int32_t>(f, "format_version").value_or(0);
   s.job_text = h5::get_attr_string(f, "job_text").value_or("");
   s.job_path = h5::get_attr_string(f, "job_path").value_or("");
   s.job_overrides = h5::get_attr_string(f, "job_overrides").value_or("");
@@ -370,13 +372,28 @@ EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
   auto& I = *impl_;
   if (!I.info.encoded_steps) throw std::logic_error("read_encoded of a file without encoded steps");
   try {
-    EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta));
+    EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta), final_trajectory_codec(meta));
     if (e.n_rows != I.info.n_steps) throw std::runtime_error("encoded steps hold " + std::to_string(e.n_rows) + " steps, expected " + std::to_string(I.info.n_steps));
     return e;
   } catch (const h5::H5Error& ex) {
     throw DamagedFile(I.path, ex.what());
   } catch (const std::runtime_error& ex) {
     throw DamagedFile(I.path, ex.what());
+  }
+}
+
+void PartialReader::verify_checksums(bool except_step_arrays) {
+  std::vector<std::string> skip;
+  if (except_step_arrays)
+    for (const auto& a : partial_step_arrays(impl_->info.meta.n_samples)) skip.push_back("trajectories/" + a.name);
+  try {
+    verify_every_chunk(impl_->file, [&](const std::string& name) {
+      return std::find(skip.begin(), skip.end(), name) != skip.end();
+    });
+  } catch (const h5::H5Error& e) {
+    throw DamagedFile(impl_->path, e.what());
+  } catch (const std::runtime_error& e) {
+    throw DamagedFile(impl_->path, e.what());
   }
 }
 

@@ -27,7 +27,8 @@ struct PartialInfo {
   std::uint64_t n_steps = 0;            // steps held
   bool encoded_steps = false;           // a chunk file holding its steps encoded (EncodedSteps)
   int threads = 1;
-  std::string pipewalker_version, job_text, job_path, job_overrides;
+  std::string pipewalker_version, job_text, job_path, job_overrides;  // "" where missing
+  int format_version = 0;                                              // 0 where missing
 };
 
 // A partial file's steps with their step arrays as stored: per array (PW_STEP_ARRAYS order) one
@@ -110,6 +111,9 @@ class PartialReader {
   // Reads everything once (rows, steps) and throws DamagedFile at the first problem; encoded
   // steps are checked against `meta`'s arrays.
   void verify(std::uint64_t chunk_size, const SweepMeta& meta);
+  // Every chunk of every dataset against its Fletcher32 (io/file_verify.hpp), but the step arrays
+  // of /trajectories when `except_step_arrays` (read and checked as they are copied). DamagedFile.
+  void verify_checksums(bool except_step_arrays);
 
  private:
   struct Impl;

@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -130,8 +131,23 @@ void write_common_attributes(hid_t file, std::string_view kind, const Job& job, 
   h5::set_attr(file, "created_utc", iso);
 }
 
+namespace {
+// The OS's reason when HDF5 gave none (a write through its caches fails without errno): the file
+// system of `path` full says so.
+std::string probe_os_reason(const std::string& path) {
+  struct statvfs v {};
+  const std::string dir = std::filesystem::path(path).parent_path().empty()
+                              ? std::string(".")
+                              : std::filesystem::path(path).parent_path().string();
+  if (::statvfs(dir.c_str(), &v) == 0 && (v.f_bavail == 0 || v.f_favail == 0)) return std::strerror(ENOSPC);
+  return "";
+}
+}  // namespace
+
 void throw_write_error(const std::string& path, const h5::H5Error& e) {
   if (!e.os_reason().empty()) throw WriteError("cannot write '" + path + "': " + e.os_reason());
+  if (const std::string why = probe_os_reason(path); !why.empty())
+    throw WriteError("cannot write '" + path + "': " + why + " (" + e.what() + ")");
   throw WriteError("cannot write '" + path + "': " + e.what());
 }
 
@@ -192,9 +208,9 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
   h5::Handle file;
   try {
     file = h5::create_file(part);
-  } catch (const h5::H5Error& e) {
-    if (!e.os_reason().empty()) throw InputError("cannot create output '" + part + "': " + e.os_reason());
-    throw InputError(std::string(e.what()));
+  } catch (const h5::H5Error& e) {  // the directory was checked writable: a full disk, a quota, I/O (exit 1)
+    fs::remove(part, ec);           // HDF5 may have left it, empty
+    throw_write_error(part, e);
   }
   try {
     fill(file);

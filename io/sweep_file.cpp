@@ -17,6 +17,7 @@
 
 #include "core/parameters.hpp"
 #include "io/step_file.hpp"
+#include "io/file_verify.hpp"
 #include "io/steps_writer.hpp"
 #include "io/sweep_file_parts.hpp"
 
@@ -105,6 +106,9 @@ SweepFileContents read_sweep_file(const std::string& path, const std::string& ro
     throw InputError(who + ": a file of kind '" + c.kind + "', expected a sweep file (kind 'sweep')");
   SweepMeta meta;
   try {
+    // Every chunk of every dataset against its checksum first (/trajectories, /sensitivity, ...):
+    // nothing of a damaged file is used, whatever part of it the caller reads.
+    verify_every_chunk(*f);
     meta = read_meta(*f, c.part);
     c.axes = meta.axes;
     c.instruction_set = meta.instruction_set;
@@ -134,6 +138,29 @@ SweepFileContents read_sweep_file(const std::string& path, const std::string& ro
   if (!c.part.whole()) throw InputError(who + ": holds shard " + c.part.text() + ", not a whole sweep");
   if (auto why = check_columns(c.columns, meta.v_max)) throw DamagedFile(path, *why);
   return c;
+}
+
+std::vector<std::string> SweepFileContents::varied_keys() const {
+  std::vector<std::string> keys;
+  for (const auto& a : axes)
+    if (!is_index_coordinate(a.key)) keys.push_back(a.key);
+  for (const auto& v : variables) keys.push_back(v.key);
+  return keys;
+}
+
+std::vector<double> SweepFileContents::varied_values(std::uint64_t i) const {
+  std::vector<std::uint64_t> at(axes.size());  // design i's index along each dimension, C order
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    at[a] = i % axes[a].values.size();
+    i /= axes[a].values.size();
+  }
+  std::vector<double> out;
+  for (std::size_t a = 0; a < axes.size(); ++a)
+    if (!is_index_coordinate(axes[a].key)) out.push_back(axes[a].values[at[a]]);
+  for (const auto& v : variables)
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      if (axes[a].key == v.over) out.push_back(v.values[at[a]]);
+  return out;
 }
 
 std::optional<std::string> read_root_string_attribute(const std::string& path, const std::string& name) {

@@ -52,9 +52,14 @@ struct SweepFileContents {
   std::string kind;
   SweepPart part;
   std::string instruction_set;  // the builds that computed it (SweepMeta::instruction_set)
-  std::vector<AxisColumn> axes;
+  std::vector<AxisColumn> axes;              // the dimensions' coordinates (`design`, `zip` among them)
   std::vector<CoordinateVariable> variables;  // sampled sets, point lists, zip: the varied keys
   SweepColumns columns;  // every design, C order
+
+  // The parameter keys the designs vary: the grid axes (not `design`/`zip`), then the
+  // coordinate variables, in file order; and design i's value of each.
+  std::vector<std::string> varied_keys() const;
+  std::vector<double> varied_values(std::uint64_t i) const;
 };
 // Reads and verifies (checksums, domains) a final sweep file; throws InputError / DamagedFile.
 // `role` names the file's role in messages (e.g. "--from").

@@ -1,5 +1,6 @@
 // pipewalker/sweep/assemble.cpp — stage 5 of a run (and of merge): the output assembled from verified chunk and shard files.
 #include "sweep/run_stages.hpp"
+#include "sweep/test_hook.hpp"
 
 
 #include <fcntl.h>
@@ -77,7 +78,7 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
 // A sensitivity study's designs (design_set "sensitivity") also get the /sensitivity group,
 // analysed from the statuses and V as they are copied; when the analysis fails (an output without
 // variance) the file is written without it and the reason returned.
-std::string assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
+void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
                            ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
                            bool replace) {
   const ChunkPlan plan = plan_of(meta);
@@ -85,7 +86,6 @@ std::string assemble_final(const std::string& out, const Job& job, const DesignS
   const auto* study = job.sensitivity.present && !job.sweep.present() ? dynamic_cast<const PointDesignSet*>(&set) : nullptr;
   std::vector<std::int8_t> status;
   std::vector<double> V;
-  std::string analysis_error;
   SweepMeta scratch;
   const SweepMeta& written = with_builds(meta, src, scratch);
   write_file_atomically(out, replace, [&](hid_t f) {  // without --force: never over a file that appeared
@@ -102,6 +102,7 @@ std::string assemble_final(const std::string& out, const Job& job, const DesignS
     for (std::uint64_t c = 0; c < plan.n_chunks; ++c) {
       if (stop && stop->load()) throw Stopped{};
       src.read(c, r);
+      test_hook(TestHookPoint::InAssembly, c + 1, stop);  // tests only (sweep/test_hook.hpp)
       w.write(plan.begin(c), r.columns);
       if (study) {
         status.insert(status.end(), r.columns.status.begin(), r.columns.status.end());
@@ -119,15 +120,14 @@ std::string assemble_final(const std::string& out, const Job& job, const DesignS
       try {
         const SensitivityResult res = analyse_sensitivity(job.sensitivity, study->points(), status, V);
         write_sensitivity_group(f, to_table(job.sensitivity, res));
-      } catch (const InputError& e) {
-        analysis_error = e.what();
+      } catch (const InputError& e) {  // the part file goes: no output without its indices
+        throw AnalysisFailed(std::string(e.what()) + "; '" + out + "' not written");
       }
     }
     timing.write_seconds += now_seconds() - t_start_write;
     timing.run_seconds += now_seconds() - t_start_write;
     w.finish(timing);
   });
-  return analysis_error;
 }
 
 // Writes a shard file holding `chunks` from `src`.
@@ -151,9 +151,11 @@ void assemble_shard(const std::string& out, const Job& job, const SweepMeta& met
   write_file_atomically(out, replace, [&](hid_t f) {
     PartialWriter w(f, job, written, part, false, chunks, n_rows, n_steps);
     ChunkResult r;
+    std::uint64_t taken = 0;
     for (std::uint64_t c : chunks) {
       if (stop && stop->load()) throw Stopped{};
       src.read(c, r);
+      test_hook(TestHookPoint::InAssembly, ++taken, stop);  // tests only (sweep/test_hook.hpp)
       w.write_chunk(r);
     }
     timing.write_seconds += now_seconds() - t_start_write;

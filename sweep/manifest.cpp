@@ -19,6 +19,32 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr const char* kHeader = "pipewalker sweep chunks";
+
+// A value on one line: backslash, newline and carriage return escaped (\\, \n, \r); a job
+// path may hold any of them.
+std::string escape_line(const std::string& v) {
+  std::string s;
+  for (char c : v) {
+    if (c == '\\') s += "\\\\";
+    else if (c == '\n') s += "\\n";
+    else if (c == '\r') s += "\\r";
+    else s += c;
+  }
+  return s;
+}
+
+std::string unescape_line(const std::string& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i] != '\\' || i + 1 == v.size()) {
+      s += v[i];
+      continue;
+    }
+    const char c = v[++i];
+    s += c == 'n' ? '\n' : c == 'r' ? '\r' : c;
+  }
+  return s;
+}
 }  // namespace
 
 std::string manifest_path(const std::string& dir) { return (fs::path(dir) / "MANIFEST").string(); }
@@ -34,7 +60,7 @@ void write_manifest(const std::string& dir, const Manifest& m) {
         << "shard " << m.shard << "\n"
         << "pipewalker_version " << m.pipewalker_version << "\n"
         << "format_version " << m.format_version << "\n"
-        << "job_path " << m.job_path << "\n";
+        << "job_path " << escape_line(m.job_path) << "\n";
     out.flush();
     if (!out) throw std::runtime_error("cannot write '" + tmp + "': " + std::strerror(errno));
   }
@@ -72,7 +98,7 @@ std::optional<Manifest> read_manifest(const std::string& dir) {
     else if (k == "n_designs") m.n_designs = number(k, v);
     else if (k == "chunk_size") m.chunk_size = number(k, v);
     else if (k == "shard") m.shard = v;
-    else if (k == "job_path") m.job_path = v;
+    else if (k == "job_path") m.job_path = unescape_line(v);
     else if (k == "pipewalker_version") m.pipewalker_version = v;
     else if (k == "format_version") m.format_version = static_cast<int>(std::min<std::uint64_t>(number(k, v), 1 << 20));
     else throw bad(n, "unknown key '" + k + "'");

@@ -43,6 +43,7 @@
 #include "sweep/trajectory_encoder.hpp"
 #include "sweep/sensitivity_table.hpp"
 #include "sweep/run_stages.hpp"
+#include "sweep/test_hook.hpp"
 
 namespace pw {
 namespace fs = std::filesystem;
@@ -68,6 +69,7 @@ std::vector<std::string> split_overrides(const std::string& s) {
 SweepSummary merge_shards(const MergeOptions& opt) {
   const double t_run = now_seconds();
   if (opt.shards.empty()) throw InputError("merge: no shard files given");
+  check_test_hook();
   std::error_code ec;
   if (fs::exists(opt.output, ec) && !opt.force)
     throw InputError("output '" + opt.output + "' exists; use --force to overwrite");
@@ -89,8 +91,8 @@ SweepSummary merge_shards(const MergeOptions& opt) {
       // be read as this version's shard at all.
       const auto versions = read_file_versions(p);
       const auto same_versions = [&] {
-        if (versions && !versions->pipewalker_version.empty())
-          require_same_version(p, versions->pipewalker_version, versions->format_version, "merge");
+        // a shard without its version is refused like one of another version
+        if (versions) require_same_version(p, versions->pipewalker_version, versions->format_version, "merge");
       };
       PartialInfo info;
       try {
@@ -165,7 +167,15 @@ SweepSummary merge_shards(const MergeOptions& opt) {
     for (double x : s.chunk_compute_seconds) timing.compute_seconds += x;
   }
   if (!problems.empty()) fail();
-  for (const auto& p : opt.shards) src.add(std::make_unique<PartialReader>(p), true);
+  for (const auto& p : opt.shards) {
+    auto reader = std::make_unique<PartialReader>(p);
+    try {  // every dataset but the step arrays, which are checked as they are copied
+      reader->verify_checksums(true);
+    } catch (const DamagedFile& e) {
+      throw InputError(std::string("merge refused: ") + e.what());
+    }
+    src.add(std::move(reader), true);
+  }
 
   SweepSummary sum;
   sum.output = opt.output;
@@ -178,9 +188,13 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   timing.designs_per_second = timing.compute_seconds > 0 ? double(meta.n_designs) / timing.compute_seconds : 0.0;
   // Every shard's data is verified as it is copied: a damaged shard refuses the merge (exit 2).
   try {
-    sum.analysis_error = assemble_final(opt.output, job, *set, meta, src, timing, t_write, nullptr, opt.force);
+    assemble_final(opt.output, job, *set, meta, src, timing, t_write, opt.stop, opt.force);
   } catch (const DamagedFile& e) {
     throw InputError(std::string("merge refused: ") + e.what());
+  } catch (const Stopped&) {  // the partial output is removed; the shards are untouched
+    sum.interrupted = true;
+    sum.run_seconds = now_seconds() - t_run;
+    return sum;
   }
   sum.write_seconds = now_seconds() - t_write;
   sum.run_seconds = now_seconds() - t_run;

@@ -43,6 +43,7 @@
 #include "sweep/trajectory_encoder.hpp"
 #include "sweep/sensitivity_table.hpp"
 #include "sweep/run_stages.hpp"
+#include "sweep/test_hook.hpp"
 
 namespace pw {
 namespace fs = std::filesystem;
@@ -138,6 +139,7 @@ std::string summary_line(const SweepSummary& s) {
 SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const double t_run = now_seconds();
   opt.validate();
+  check_test_hook();
   SweepSummary sum;
   std::unique_ptr<DesignSet> prepared;
   try {  // a 10^7-point axis takes a while to check: the stop flag is honoured meanwhile
@@ -189,9 +191,12 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   timing.designs_per_second = total_compute > 0 ? double(sum.n_designs) / total_compute : 0.0;
   try {
     if (r.part.whole())
-      sum.analysis_error = assemble_final(r.out, job, set, r.meta, src, timing, t_write, opt.stop, opt.force);
+      assemble_final(r.out, job, set, r.meta, src, timing, t_write, opt.stop, opt.force);
     else
       assemble_shard(r.out, job, r.meta, r.part, r.chunks, src, timing, t_write, opt.stop, opt.force);
+  } catch (const AnalysisFailed& e) {  // the chunks stay: the computed designs are not lost
+    throw InputError(std::string(e.what()) + "; the computed designs stay in '" + r.dir +
+                     "' (--resume reads them again without computing)");
   } catch (const Stopped&) {  // chunks kept: --resume assembles again
     sum.interrupted = true;
     sum.run_seconds = now_seconds() - t_run;
@@ -203,6 +208,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
     remove_owned_directory(r.dir);
   } catch (const std::exception& e) {  // the output is complete: a leftover directory is only untidy
     std::fprintf(stderr, "pipewalker: warning: could not remove '%s': %s\n", r.dir.c_str(), e.what());
+    // (the user's own files in it are never removed: io/output_safety.hpp)
   }
   sum.run_seconds = now_seconds() - t_run;
   return sum;

@@ -57,7 +57,6 @@ struct SweepSummary {
   double designs_per_second = 0.0;    // computed / compute_seconds
   int threads = 1;
   bool interrupted = false;           // stopped early; resume with --resume
-  std::string analysis_error;         // a [sensitivity] study whose indices could not be computed (file written without them)
 };
 
 // Checks the job for a sweep (axes, trajectory output), throws InputError before any work.
@@ -72,10 +71,11 @@ struct MergeOptions {
   std::vector<std::string> shards;
   bool force = false;
   bool quiet = false;
+  const std::atomic<bool>* stop = nullptr;  // set to stop (SIGINT/SIGTERM): nothing is written
 };
 
 // Assembles shard files into the file a one-machine run writes. Throws InputError naming
-// mismatched, missing, duplicate or unfinished shards.
+// mismatched, missing, duplicate or unfinished shards. Stopped: returns interrupted, no output.
 SweepSummary merge_shards(const MergeOptions& options);
 
 // The line "N designs in X s (Y designs/s, j threads); writing Z s (p% of run)".

@@ -122,9 +122,15 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
 // background while the next is computed. Returns false when stopped.
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
                     const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum);
+// A [sensitivity] study whose indices cannot be computed (an output without variance): nothing
+// is written.
+struct AnalysisFailed : InputError {
+  using InputError::InputError;
+};
+
 // Stage 5 (assemble.cpp): the final file from every chunk in `src` (copies, never recomputes);
-// returns a sensitivity study's analysis error ("" when none).
-std::string assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
+// a sensitivity study's designs also get their /sensitivity group (AnalysisFailed otherwise).
+void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
                            ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
                            bool replace);
 // Stage 5 of a shard: a shard file holding `chunks` from `src`.

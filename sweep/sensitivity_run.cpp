@@ -15,8 +15,6 @@ SensitivityRun run_sensitivity(const Job& job, const SweepOptions& options) {
   SensitivityRun run;
   run.sweep = run_sweep(job, options);
   if (run.sweep.interrupted || options.sharded()) return run;
-  if (!run.sweep.analysis_error.empty())
-    throw InputError(run.sweep.analysis_error + "; the designs' results are in '" + run.sweep.output + "'");
   run.result = from_table(read_sensitivity_group(run.sweep.output));
   run.have_result = true;
   return run;

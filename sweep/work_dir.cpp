@@ -62,6 +62,29 @@ DirLock::~DirLock() {
 
 namespace {
 
+// A finished output taken as done by --resume: of this version, and verified in full (every
+// chunk's checksum, the values' domains); otherwise refused, naming the file (exit 2).
+void verify_finished_output(const RunPlan& r) {
+  const auto versions = read_file_versions(r.out);
+  if (versions) require_same_version(r.out, versions->pipewalker_version, versions->format_version, "resume");
+  try {
+    if (r.part.whole()) {
+      (void)read_sweep_file(r.out);
+    } else {
+      PartialReader reader(r.out);
+      const PartialInfo& info = reader.info();
+      if (info.chunk_file || info.part != r.part || info.chunks != r.chunks || info.meta.n_designs != r.meta.n_designs ||
+          info.meta.chunk_size != r.meta.chunk_size)
+        throw DamagedFile(r.out, "it does not hold the chunks of shard " + r.part.text() + " of this job");
+      reader.verify(r.meta.chunk_size, r.meta);
+      reader.verify_checksums(false);
+    }
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + "; --resume takes a finished output as done only when it is whole: " +
+                     "use --force to compute it again");
+  }
+}
+
 bool has_chunk_files(const std::string& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
@@ -93,9 +116,14 @@ bool output_already_done(const RunPlan& r, const SweepOptions& opt, SweepSummary
       throw InputError("output '" + r.out + "' holds " + (shard == "whole" ? std::string("the whole sweep") : "shard " + shard) +
                        " of this job, not " + (r.part.whole() ? std::string("the whole sweep") : "shard " + r.part.text()) +
                        ": refusing to take one for the other; choose another -o or use --force");
+    verify_finished_output(r);
     if (is_owned_directory(r.dir)) {  // left by a run stopped right after its rename
       DirLock l(r.dir);
-      remove_owned_directory(r.dir);
+      try {
+        remove_owned_directory(r.dir);
+      } catch (const std::runtime_error& e) {  // the user's files in it stay
+        std::fprintf(stderr, "pipewalker: warning: %s\n", e.what());
+      }
     }
     sum.chunks_total = sum.chunks_done = r.chunks.size();
     return true;
@@ -162,7 +190,8 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
                                                  double& resumed_compute) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(r.dir))
-    if (e.path().extension() == ".tmp") fs::remove(e.path(), ec);
+    if (e.path().extension() == ".tmp" && is_owned_entry_name(e.path().filename().string()))
+      fs::remove(e.path(), ec);  // a chunk file or MANIFEST a killed run did not commit
   std::vector<std::uint64_t> todo;
   for (std::uint64_t c : r.chunks) {
     const std::string p = chunk_path(r.dir, c);
@@ -180,6 +209,10 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
           info.meta.n_designs != r.meta.n_designs || info.meta.chunk_size != r.meta.chunk_size ||
           info.meta.trajectories != r.meta.trajectories || info.meta.n_samples != r.meta.n_samples)
         throw DamagedFile(p, "it is not chunk " + std::to_string(c) + " of this run");
+      if (info.pipewalker_version != PIPEWALKER_VERSION || info.format_version != kFileFormatVersion)
+        throw DamagedFile(p, "it was written by pipewalker " +
+                                 (info.pipewalker_version.empty() ? std::string("(unknown version)") : info.pipewalker_version) +
+                                 " (file format " + std::to_string(info.format_version) + "), not this one");
       reader->verify(r.meta.chunk_size, r.meta);
       sum.skipped += r.plan.end(c) - r.plan.begin(c);
       resumed_compute += info.chunk_compute_seconds.at(0);

@@ -13,9 +13,10 @@ pipewalker_add_cli_test(honest_cli pipewalker::core)
 pipewalker_add_cli_test(optimize_cli pipewalker::io nlohmann_json::nlohmann_json)
 pipewalker_add_cli_test(safety_cli pipewalker::io nlohmann_json::nlohmann_json)
 pipewalker_add_cli_test(resume_cli pipewalker::core)
-pipewalker_add_cli_test(sweep_cli pipewalker::core pipewalker::hdf5)
+pipewalker_add_cli_test(sweep_cli pipewalker::core pipewalker::io pipewalker::hdf5)
 pipewalker_add_cli_test(study_cli pipewalker::core pipewalker::io nlohmann_json::nlohmann_json)
-pipewalker_add_cli_test(trajectory_cli pipewalker::hdf5)
+pipewalker_add_cli_test(trajectory_cli pipewalker::io pipewalker::hdf5)
+pipewalker_add_cli_test(faults_cli pipewalker::io nlohmann_json::nlohmann_json)
 
 # xarray/h5netcdf read a sweep file (with /trajectories) as labelled arrays.
 if(EXISTS ${PIPEWALKER_PYTHON})

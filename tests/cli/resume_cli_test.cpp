@@ -47,14 +47,13 @@ class SafetyResume : public pw_test::ScratchTest {
   pw_test::CliResult run(const std::string& args) const { return pw_test::run_pipewalker(dir_, args, dir_); }
   // `pipewalker ARGS...` in the background in the scratch directory, stdout and stderr to
   // TAG.out, TAG.err; returns the pid.
-  pid_t start(const std::vector<std::string>& args, const std::string& tag) const {
-    return pw_test::start_pipewalker(args, path(tag + ".out"), path(tag + ".err"), dir_);
+  pid_t start(const std::vector<std::string>& args, const std::string& tag,
+              const std::vector<std::string>& env = {}) const {
+    return pw_test::start_pipewalker(args, path(tag + ".out"), path(tag + ".err"), dir_, env);
   }
-  // An interrupted run of JOB into OUT: started, stopped by SIGINT after its first chunk.
+  // An interrupted run of JOB into OUT: stopped by SIGINT after its first chunk (the test hook).
   void interrupted_run(const std::string& job, const std::string& out) const {
-    const pid_t pid = start({"sweep", job, "-o", out, "-q", "-j", "2"}, "bg");
-    pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5");
-    kill(pid, SIGINT);
+    const pid_t pid = start({"sweep", job, "-o", out, "-q", "-j", "2"}, "bg", pw_test::hook("signal-after-chunk=1"));
     ASSERT_EQ(wait_code(pid), 130) << slurp(path("bg.err"));
     ASSERT_TRUE(fs::exists(out + ".chunks/MANIFEST"));
   }

@@ -73,8 +73,9 @@ class SafetyCli : public pw_test::ScratchTest {
 
   // `pipewalker ARGS...` in the background in the scratch directory, stdout and stderr to
   // TAG.out, TAG.err; returns the pid.
-  pid_t start(const std::vector<std::string>& args, const std::string& tag) const {
-    return pw_test::start_pipewalker(args, path(tag + ".out"), path(tag + ".err"), dir_);
+  pid_t start(const std::vector<std::string>& args, const std::string& tag,
+              const std::vector<std::string>& env = {}) const {
+    return pw_test::start_pipewalker(args, path(tag + ".out"), path(tag + ".err"), dir_, env);
   }
 
   // A read-only tmpfs at NAME; false where mounting is impossible (never under CI=true).
@@ -188,13 +189,11 @@ TEST_F(SafetyCli, ReadOnlyDirectoryIsRefusedWithTheReason) {
 void SafetyCli::sigterm_then_hint(const std::string& command, const std::string& job_text) {
   const std::string j = write("my jobs/it's long.toml", job_text);
   const std::string out = path("out dir/res $1.h5");
-  const pid_t pid = start({command, j, "-o", out, "-j", "2", "--set", "solver.dv = 0.001"}, "run");
-  pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5");
-  kill(pid, SIGTERM);
+  const pid_t pid = start({command, j, "-o", out, "-j", "2", "--set", "solver.dv = 0.001"}, "run",
+                          pw_test::hook("signal-after-chunk=1:TERM"));
   const int code = wait_code(pid);
   const std::string err = slurp(path("run.err"));
-  if (code == 0) GTEST_SKIP() << "the run finished before SIGTERM";
-  EXPECT_EQ(code, 143) << err;
+  ASSERT_EQ(code, 143) << err;
   const auto at = err.find("continue with: ");
   ASSERT_NE(at, std::string::npos) << err;
   const std::string hint = err.substr(at + 15, err.find('\n', at) - at - 15);

@@ -268,8 +268,7 @@ TEST_F(CliTest, SimulateAnInfeasibleGaitWarns) {
   // x2 beyond (5.7) (0.1301 m for Example 1) but within reach: simulated, with a warning.
   const std::string out = (dir_ / "w.h5").string();
   Result r = run("simulate " + q(kExample1) + " --speed 0.05 -o " + q(out) + " --set gait.x2=0.132");
-  if (r.code == 2) GTEST_SKIP() << "x2 = 0.132 is out of reach for this core: " << r.err;
-  EXPECT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;  // within reach: 0.132 m < the kinematic limit of Example 1
   EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(out));
 }

@@ -212,15 +212,13 @@ TEST_F(StudyCli, SensitivityResumesAfterKill9AndShardsMergeToTheSameFile) {
   ASSERT_EQ(ref.code, 0) << ref.err;
   // kill -9 once the first chunk is on disk, then --resume.
   const std::string out = path("k.h5");
-  pid_t pid = pw_test::start_pipewalker({"sensitivity", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt");
-  pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5", std::chrono::seconds(60), std::chrono::milliseconds(5));
-  kill(pid, SIGKILL);
-  const bool killed = pw_test::wait_code(pid) > 128;
+  pid_t pid = pw_test::start_pipewalker({"sensitivity", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt",
+                                         {}, pw_test::hook("kill-after-chunk=1"));
+  ASSERT_EQ(pw_test::wait_code(pid), 128 + SIGKILL) << pw_test::slurp(dir_ / "e.txt");
+  ASSERT_EQ(pw_test::chunk_files_in(out), 1);
   const auto resumed = run_pipewalker(dir_, "sensitivity '" + job + "' --json -j 2 --resume -o '" + out + "'");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
-  if (killed) {
-    EXPECT_HAS(resumed.err, "reused from an earlier run");
-  }
+  EXPECT_HAS(resumed.err, "reused from an earlier run");
   EXPECT_EQ(resumed.out, ref.out);
   expect_same_datasets(path("ref.h5"), out);
   // A finished file: --resume prints its indices without computing.

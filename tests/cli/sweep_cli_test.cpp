@@ -16,12 +16,18 @@
 #include <fstream>
 #include <map>
 #include <random>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "io/hdf5.hpp"
 
 #include "tests/support/cli_support.hpp"
 #include "core/model.hpp"
@@ -460,8 +466,12 @@ TEST_F(SweepInterrupt, SigkillAndSigintThenResumeGiveTheUninterruptedFile) {
 void SweepInterrupt::sigkills(double ref_seconds) const {
   const std::string j = long_job(), out = path("k.h5");
   // Kill times relative to the reference run (sooner where a run finishes first).
-  const int killed = pw_test::sigkill_at_random_moments({"sweep", j, "-o", out, "-q", "-j", "2"}, out, dir_, 3, 12,
-                                                        0.15 * ref_seconds, 0.45 * ref_seconds);
+  (void)ref_seconds;
+  std::mt19937 rng(pw_test::test_seed());
+  const int n_chunks = int(pw::h5::get_attr<std::uint64_t>(pw::h5::open_file(ref()), "n_chunks").value_or(0));
+  ASSERT_GE(n_chunks, 4);
+  const int killed = pw_test::sigkill_at_hooked_points({"sweep", j, "-o", out, "-q", "-j", "2"}, out, dir_, n_chunks, 3,
+                                                       rng, [&](const std::string& f) { pw_test::flip_bytes(f, rng); });
   ASSERT_EQ(killed, 3);
   std::size_t chunk_files = 0;
   if (fs::exists(out + ".chunks"))
@@ -477,24 +487,22 @@ void SweepInterrupt::sigkills(double ref_seconds) const {
 
 void SweepInterrupt::sigint() const {
   const std::string j = long_job(), out = path("i.h5");
-  pid_t pid = start_pipewalker({"sweep", j, "-o", out, "-j", "2"}, dir_ / "o.txt", dir_ / "e.txt");
-  // Wait for a first finished chunk, then interrupt.
-  pw_test::wait_for_file(out + ".chunks/chunk-00000000.h5");
-  // A second run on the same output while this one works: refused.
-  Result busy = run({"sweep", j, "-o", out, "-q", "--resume"});
-  EXPECT_EQ(busy.code, 2);
-  EXPECT_NE(busy.err.find("another pipewalker run is writing"), std::string::npos) << busy.err;
-  const auto t0 = Clock::now();
-  kill(pid, SIGINT);
+  // A run that stops itself (the test hook's "stop") after its first chunk file, then waits for
+  // SIGINT: a second run on the same output meanwhile is refused.
+  pid_t pid = start_pipewalker({"sweep", j, "-o", out, "-j", "2"}, dir_ / "o.txt", dir_ / "e.txt", {},
+                               pw_test::hook("signal-after-chunk=1"));
   const int code = wait_code(pid);
-  const double stop_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const std::string err = slurp(dir_ / "e.txt");
-  if (code == 0) {
-    std::printf("sweep finished before SIGINT: nothing to check\n");
-    return;
+  ASSERT_EQ(code, 130) << err;
+  {  // A run holding the directory's lock (as a live run does): a second run is refused.
+    const int fd = ::open((out + ".chunks/LOCK").c_str(), O_RDWR);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    Result busy = run({"sweep", j, "-o", out, "-q", "--resume"});
+    ::close(fd);
+    EXPECT_EQ(busy.code, 2);
+    EXPECT_NE(busy.err.find("another pipewalker run is writing"), std::string::npos) << busy.err;
   }
-  EXPECT_EQ(code, 130) << err;
-  EXPECT_LT(stop_seconds, 1.0);
   EXPECT_NE(err.find("--resume"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
   ASSERT_TRUE(fs::exists(out + ".chunks/MANIFEST"));
@@ -542,18 +550,14 @@ trajectories = "all"
   Result full = run({"merge", out, path("s1.h5"), path("s2.h5"), "-q"});
   ASSERT_EQ(full.code, 0) << full.err;
   fs::remove(out);
-  pid_t pid = start_pipewalker({"merge", out, path("s1.h5"), path("s2.h5"), "-q"}, dir_ / "o.txt", dir_ / "e.txt");
-  std::this_thread::sleep_for(std::chrono::duration<double>(0.4 * full.seconds));
-  kill(pid, SIGTERM);
+  // SIGTERM once the merge has copied 2 chunks (the test hook)
+  pid_t pid = start_pipewalker({"merge", out, path("s1.h5"), path("s2.h5"), "-q"}, dir_ / "o.txt", dir_ / "e.txt", {},
+                               pw_test::hook("signal-in-assembly=2:TERM"));
   const int code = wait_code(pid);
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".part-"), std::string::npos) << e.path();
-  if (code == 0) {
-    EXPECT_TRUE(fs::exists(out));  // finished before the signal
-  } else {
-    EXPECT_EQ(code, 128 + SIGTERM);
-    EXPECT_FALSE(fs::exists(out));
-  }
+  EXPECT_EQ(code, 128 + SIGTERM) << slurp(dir_ / "e.txt");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

@@ -24,6 +24,8 @@
 
 #include <gtest/gtest.h>
 
+#include "io/hdf5.hpp"
+
 #include "tests/support/cli_support.hpp"
 #include "tests/support/h5_dump.hpp"
 
@@ -197,9 +199,12 @@ TEST_F(TrajectoryCli, KilledAllSweepResumesToTheUninterruptedFile) {
   const std::string job = write("long.toml", kLongAll), ref = path("ref.h5"), out = path("k.h5");
   Result r0 = run({"sweep", job, "-o", ref, "-q", "-j", "2"});
   ASSERT_EQ(r0.code, 0) << r0.err;
-  const int killed = pw_test::sigkill_at_random_moments({"sweep", job, "-o", out, "-q", "-j", "2"}, out, dir_, 2, 10,
-                                                        0.2 * r0.seconds, 0.6 * r0.seconds);
-  ASSERT_EQ(killed, 2);
+  std::mt19937 rng(pw_test::test_seed());
+  const int n_chunks = int(pw::h5::get_attr<std::uint64_t>(pw::h5::open_file(ref), "n_chunks").value_or(0));
+  ASSERT_GE(n_chunks, 3);
+  const int killed = pw_test::sigkill_at_hooked_points({"sweep", job, "-o", out, "-q", "-j", "2"}, out, dir_, n_chunks, 3,
+                                                       rng, [&](const std::string& f) { pw_test::flip_bytes(f, rng); });
+  ASSERT_EQ(killed, 3);
   Result r = run({"sweep", job, "-o", out, "-j", "2", "--resume"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(out + ".chunks"));
@@ -212,12 +217,10 @@ TEST_F(TrajectoryCli, ADamagedEncodedChunkIsComputedAgainOnResume) {
   const std::string job = write("all.toml", kAll), ref = path("ref.h5"), out = path("d.h5");
   ASSERT_EQ(run({"sweep", job, "-o", ref, "-q"}).code, 0);
   // an interrupted run's chunk files: SIGKILL once chunk 1's file is there
-  pid_t pid = start_pipewalker({"sweep", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt");
+  pid_t pid = start_pipewalker({"sweep", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt", {},
+                               pw_test::hook("kill-after-chunk=2"));
   const std::string first = out + ".chunks/chunk-00000001.h5";
-  pw_test::wait_for_file(first, std::chrono::seconds(60), std::chrono::milliseconds(5));
-  kill(pid, SIGKILL);
-  const int code = wait_code(pid);
-  if (code == 0) GTEST_SKIP() << "the sweep finished before it could be killed";
+  ASSERT_EQ(wait_code(pid), 128 + SIGKILL) << slurp(dir_ / "e.txt");
   ASSERT_TRUE(fs::exists(first));
   // flip one byte inside the stored chunk of encoded_steps/q.bytes (its HDF5 chunk's address)
   const std::string script = write("damage.py", R"(

@@ -48,7 +48,7 @@ template <class F>
 std::string error_of(F&& f) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const std::exception& e) {  // InputError, or remove_owned_directory's runtime_error
     return e.what();
   }
   return "";
@@ -146,6 +146,48 @@ TEST_F(Safety, DirectoriesWithoutTheMarkerAreNeverEmptied) {
   EXPECT_TRUE(fs::is_symlink(path("link.h5.chunks")));
   // An existing path is not taken over.
   EXPECT_NE(error_of([&] { create_owned_directory(theirs); }), "");
+}
+
+// Issue 22, item 2: a marker copied into the user's directory does not make it pipewalker's; a
+// symlink to a directory pipewalker made is refused (its target untouched); files a user adds to
+// a real chunk directory are left in place (and so is the directory, named).
+TEST_F(Safety, OnlyTheDirectoryAMarkerNamesAndOnlyPipewalkersFilesInIt) {
+  const std::string mine = path("res.h5.chunks");
+  create_owned_directory(mine);
+  const std::string foreign = path("fo.h5.chunks");
+  fs::create_directories(foreign);
+  write("fo.h5.chunks/data.txt", "precious");
+  fs::copy_file(mine + "/" + std::string(kOwnedMarker), foreign + "/" + std::string(kOwnedMarker));
+  EXPECT_FALSE(is_owned_directory(foreign));
+  const std::string e = error_of([&] { empty_owned_directory(foreign); });
+  EXPECT_NE(e.find("does not name this directory"), std::string::npos) << e;
+  EXPECT_NE(error_of([&] { remove_owned_directory(foreign); }), "");
+  EXPECT_EQ(read(path("fo.h5.chunks/data.txt")), "precious");
+  // a symlinked marker: no better
+  const std::string linked = path("fl.h5.chunks");
+  fs::create_directories(linked);
+  fs::create_symlink(mine + "/" + std::string(kOwnedMarker), linked + "/" + std::string(kOwnedMarker));
+  EXPECT_FALSE(is_owned_directory(linked));
+  // a symlink to pipewalker's own directory: refused, the target's files kept
+  write("res.h5.chunks/chunk-00000000.h5", "x");
+  fs::create_directory_symlink(mine, path("sl.h5.chunks"));
+  EXPECT_FALSE(is_owned_directory(path("sl.h5.chunks")));
+  EXPECT_NE(error_of([&] { empty_owned_directory(path("sl.h5.chunks")); }).find("symlink"), std::string::npos);
+  EXPECT_NE(error_of([&] { remove_owned_directory(path("sl.h5.chunks")); }), "");
+  EXPECT_TRUE(fs::exists(path("res.h5.chunks/chunk-00000000.h5")));
+  // the user's file in a real chunk directory: left, named; pipewalker's files removed
+  write("res.h5.chunks/notes.txt", "mine");
+  write("res.h5.chunks/chunk-00000001.h5.tmp", "x");
+  write("res.h5.chunks/MANIFEST", "x");
+  fs::create_directories(path("res.h5.chunks/chunk-00000002.h5"));  // not a regular file: not pipewalker's
+  const std::vector<std::string> left = empty_owned_directory(mine);
+  EXPECT_EQ(left, (std::vector<std::string>{"chunk-00000002.h5", "notes.txt"}));
+  EXPECT_FALSE(fs::exists(path("res.h5.chunks/chunk-00000000.h5")));
+  EXPECT_FALSE(fs::exists(path("res.h5.chunks/MANIFEST")));
+  const std::string r = error_of([&] { remove_owned_directory(mine); });
+  EXPECT_NE(r.find("notes.txt"), std::string::npos) << r;
+  EXPECT_EQ(read(path("res.h5.chunks/notes.txt")), "mine");
+  EXPECT_TRUE(is_owned_directory(mine));  // the marker stays with the files left
 }
 
 // ---- partial files --------------------------------------------------------------------------------

@@ -196,7 +196,7 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   }
   h5::Handle file{H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "file"};
   ASSERT_TRUE(has_encoded_steps(file));
-  const EncodedSteps back = read_encoded_steps(file, c.arrays());
+  const EncodedSteps back = read_encoded_steps(file, c.arrays(), c.codec());
   EXPECT_EQ(back.first_row, 45u);
   EXPECT_EQ(back.n_rows, 75u);
   EXPECT_EQ(back.design, e.design);
@@ -217,10 +217,28 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   }
   {
     h5::Handle f{H5Fopen(other.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "f"};
-    EXPECT_THROW(read_encoded_steps(f, arr), std::runtime_error);
+    EXPECT_THROW(read_encoded_steps(f, arr, c.codec()), std::runtime_error);
   }
   arr[0].chunk_rows = 16;  // read as another layout
-  EXPECT_THROW(read_encoded_steps(file, arr), std::runtime_error);
+  EXPECT_THROW(read_encoded_steps(file, arr, c.codec()), std::runtime_error);
+  // a rewritten filter mask (compression "skipped" on a compressed chunk): refused, not decoded as raw
+  EncodedSteps masked = e;
+  masked.runs[0].chunks[0].filter_mask = 1u << unsigned(c.codec().compression_bit());
+  const std::string remasked = path_ + ".mask.h5";
+  {
+    h5::Handle f{H5Fcreate(remasked.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "f"};
+    write_encoded_steps(f, c.arrays(), masked);
+  }
+  {
+    h5::Handle f{H5Fopen(remasked.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "f"};
+    try {
+      read_encoded_steps(f, c.arrays(), c.codec());
+      ADD_FAILURE() << "a rewritten mask was accepted";
+    } catch (const std::runtime_error& ex) {
+      EXPECT_NE(std::string(ex.what()).find("filter mask"), std::string::npos) << ex.what();
+    }
+  }
+  fs::remove(remasked);
   fs::remove(other);
 }
 

@@ -14,6 +14,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <random>
 #include <sstream>
@@ -103,13 +105,23 @@ inline CliResult run_pipewalker(const std::filesystem::path& scratch, const std:
   return r;
 }
 
+// The test hook (sweep/test_hook.hpp) as an environment entry for start_pipewalker / run_argv:
+// e.g. hook("kill-after-chunk=3"), hook("signal-after-chunk=1:TERM"), hook("stop-in-assembly=2").
+inline std::vector<std::string> hook(const std::string& fault) { return {"PIPEWALKER_TEST_HOOK=" + fault}; }
+
 // Starts `pipewalker ARGS...` (no shell) in `cwd` (empty: here) with stdin from /dev/null and
-// stdout, stderr into the files `out`, `err`; returns its pid.
+// stdout, stderr into the files `out`, `err`, and `env` ("NAME=VALUE") added to the environment;
+// returns its pid.
 inline pid_t start_pipewalker(const std::vector<std::string>& args, const std::filesystem::path& out,
-                              const std::filesystem::path& err, const std::filesystem::path& cwd = {}) {
+                              const std::filesystem::path& err, const std::filesystem::path& cwd = {},
+                              const std::vector<std::string>& env = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
     if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
+    for (const auto& e : env) {
+      const auto eq = e.find('=');
+      setenv(e.substr(0, eq).c_str(), e.substr(eq + 1).c_str(), 1);
+    }
     const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(o, 1);
@@ -137,52 +149,108 @@ inline int wait_code(pid_t pid) {
 // Runs `pipewalker ARGS...` (no shell) in `cwd` to the end, stdout and stderr through files in
 // `scratch`: exit code (128 + signal), output, wall time.
 inline CliResult run_argv(const std::filesystem::path& scratch, const std::vector<std::string>& args,
-                          const std::filesystem::path& cwd = {}) {
+                          const std::filesystem::path& cwd = {}, const std::vector<std::string>& env = {}) {
   const std::filesystem::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
   const auto t0 = std::chrono::steady_clock::now();
   CliResult r;
-  r.code = wait_code(start_pipewalker(args, out, err, cwd));
+  r.code = wait_code(start_pipewalker(args, out, err, cwd, env));
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
 }
 
-// Waits until `file` exists (a run's progress, e.g. its first chunk file), at most `limit`.
-inline void wait_for_file(const std::string& file, std::chrono::seconds limit = std::chrono::seconds(30),
-                          std::chrono::milliseconds poll = std::chrono::milliseconds(20)) {
+// Waits until `file` exists, at most `limit`; a timeout is a test failure (returns false).
+[[nodiscard]] inline bool wait_for_file(const std::string& file, std::chrono::seconds limit = std::chrono::seconds(60),
+                                        std::chrono::milliseconds poll = std::chrono::milliseconds(20)) {
   const auto t0 = std::chrono::steady_clock::now();
-  while (!std::filesystem::exists(file) && std::chrono::steady_clock::now() - t0 < limit) std::this_thread::sleep_for(poll);
+  while (!std::filesystem::exists(file)) {
+    if (std::chrono::steady_clock::now() - t0 >= limit) {
+      ADD_FAILURE() << "timed out after " << limit.count() << " s waiting for " << file;
+      return false;
+    }
+    std::this_thread::sleep_for(poll);
+  }
+  return true;
 }
 
-// Runs `args` (writing `out`) and SIGKILLs it at a random moment in [lo, hi) seconds, `kills`
-// times, every run after a kill with --resume. A run that finishes before its kill (the machine
-// got faster) is checked to have succeeded and thrown away (`out` and its chunk directory), and
-// the kills start over, sooner. Returns the kills done (`kills` unless `attempts` ran out).
-inline int sigkill_at_random_moments(const std::vector<std::string>& args, const std::string& out,
-                                     const std::filesystem::path& scratch, int kills, int attempts, double lo,
-                                     double hi) {
-  std::mt19937 rng(std::random_device{}());
+// The seed of a test's random choices: PIPEWALKER_TEST_SEED when set (to reproduce a run), else
+// a fresh one; printed either way, so every failure can be run again with its seed.
+inline std::uint32_t test_seed() {
+  std::uint32_t seed = 0;
+  if (const char* s = std::getenv("PIPEWALKER_TEST_SEED"); s && *s)
+    seed = std::uint32_t(std::strtoul(s, nullptr, 10));
+  else
+    seed = std::random_device{}();
+  std::printf("[ seed     ] PIPEWALKER_TEST_SEED=%u (%s)\n", seed,
+              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::fflush(stdout);
+  return seed;
+}
+
+// The chunk files in OUT.chunks.
+inline int chunk_files_in(const std::string& out) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(out + ".chunks", ec))
+    n += e.path().filename().string().rfind("chunk-", 0) == 0 && e.path().extension() == ".h5";
+  return n;
+}
+
+// Runs `args` (writing `out`, a sweep of `n_chunks` chunks) `kills` times, each killed with
+// SIGKILL at a point drawn from `rng` (the test hook: after the K-th chunk file this run commits,
+// or while assembling, after K chunks), every run after the first with --resume; each run must
+// die of the kill (a run that finishes instead fails the test). After each kill one of the chunk
+// files left may be damaged (`damage`: flips bytes inside it), to be named and computed again.
+// Returns the kills done.
+inline int sigkill_at_hooked_points(const std::vector<std::string>& args, const std::string& out,
+                                    const std::filesystem::path& scratch, int n_chunks, int kills, std::mt19937& rng,
+                                    const std::function<void(const std::string& chunk_file)>& damage = nullptr) {
   int killed = 0;
-  for (int attempt = 0; killed < kills && attempt < attempts; ++attempt) {
+  for (int k = 0; k < kills; ++k) {
     std::vector<std::string> a = args;
-    if (killed > 0) a.push_back("--resume");
-    const pid_t pid = start_pipewalker(a, scratch / "o.txt", scratch / "e.txt");
-    std::this_thread::sleep_for(std::chrono::duration<double>(std::uniform_real_distribution<double>(lo, hi)(rng)));
-    kill(pid, SIGKILL);
-    const int code = wait_code(pid);
-    if (code == 128 + SIGKILL) {
-      ++killed;
-      continue;
+    if (k > 0) a.push_back("--resume");
+    const int left = n_chunks - chunk_files_in(out);
+    std::string fault;
+    if (left >= 2 && std::uniform_int_distribution<int>(0, 3)(rng) != 0) {  // mostly mid-computation
+      fault = "kill-after-chunk=" + std::to_string(std::uniform_int_distribution<int>(1, left - 1)(rng));
+    } else {
+      fault = "kill-in-assembly=" + std::to_string(std::uniform_int_distribution<int>(1, n_chunks)(rng));
     }
-    EXPECT_EQ(code, 0) << slurp(scratch / "e.txt");  // finished before the kill
-    std::filesystem::remove(out);
-    std::filesystem::remove_all(out + ".chunks");
-    killed = 0;
-    lo *= 0.5;
-    hi *= 0.5;
+    std::printf("[ fault    ] run %d: PIPEWALKER_TEST_HOOK=%s (%d of %d chunks to compute)\n", k + 1, fault.c_str(),
+                left, n_chunks);
+    std::fflush(stdout);
+    const pid_t pid = start_pipewalker(a, scratch / "o.txt", scratch / "e.txt", {}, hook(fault));
+    const int code = wait_code(pid);
+    EXPECT_EQ(code, 128 + SIGKILL) << fault << "\n" << slurp(scratch / "e.txt");
+    if (code != 128 + SIGKILL) return killed;
+    ++killed;
+    if (damage && chunk_files_in(out) > 0 && std::uniform_int_distribution<int>(0, 1)(rng) == 1) {
+      std::vector<std::string> files;
+      for (const auto& e : std::filesystem::directory_iterator(out + ".chunks"))
+        if (e.path().filename().string().rfind("chunk-", 0) == 0 && e.path().extension() == ".h5")
+          files.push_back(e.path().string());
+      std::sort(files.begin(), files.end());
+      const std::string victim = files[std::uniform_int_distribution<std::size_t>(0, files.size() - 1)(rng)];
+      std::printf("[ fault    ] damaged %s\n", victim.c_str());
+      damage(victim);
+    }
   }
   return killed;
+}
+
+// Flips 64 bytes in the second half of `file` (inside its data, past the superblock and headers).
+inline void flip_bytes(const std::string& file, std::mt19937& rng) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(0, std::ios::end);
+  const auto size = std::streamoff(f.tellg());
+  const auto at = std::uniform_int_distribution<std::streamoff>(size / 2, std::max<std::streamoff>(size / 2, size - 65))(rng);
+  std::vector<char> b(64);
+  f.seekg(at);
+  f.read(b.data(), 64);
+  for (char& c : b) c = char(~c);
+  f.seekp(at);
+  f.write(b.data(), 64);
 }
 
 // The number after the first "key": in a JSON text, NaN if absent.

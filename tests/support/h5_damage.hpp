@@ -1,0 +1,90 @@
+// Test helpers: damage an HDF5 file the way a disk or a user would (issue 22's reproductions):
+// bytes flipped inside one chunk of one dataset (its Fletcher32 then fails), an attribute
+// removed or rewritten, a dataset's values rewritten through HDF5 (checksums recomputed).
+#pragma once
+
+#include <hdf5.h>
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace pw_test {
+
+// Flips `n` bytes in the middle of chunk `index` (storage order) of dataset `name`; false if the
+// dataset has no such chunk.
+inline bool flip_chunk_bytes(const std::string& file, const std::string& name, hsize_t index = 0, int n = 8) {
+  haddr_t addr = 0;
+  hsize_t size = 0;
+  {
+    hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return false;
+    hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+    if (ds < 0) {
+      H5Fclose(f);
+      return false;
+    }
+    hid_t space = H5Dget_space(ds);
+    std::vector<hsize_t> offset(std::size_t(H5Sget_simple_extent_ndims(space)) + 1);
+    unsigned mask = 0;
+    const herr_t r = H5Dget_chunk_info(ds, space, index, offset.data(), &mask, &addr, &size);
+    H5Sclose(space);
+    H5Dclose(ds);
+    H5Fclose(f);
+    if (r < 0 || size == 0) return false;
+  }
+  std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
+  const auto at = std::streamoff(addr + size / 2);
+  std::vector<char> b(static_cast<std::size_t>(n), 0);
+  io.seekg(at);
+  io.read(b.data(), n);
+  for (char& c : b) c = char(~c);
+  io.seekp(at);
+  io.write(b.data(), n);
+  return bool(io);
+}
+
+// Removes root attribute `attr`.
+inline bool delete_root_attribute(const std::string& file, const std::string& attr) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return false;
+  const bool ok = H5Adelete(f, attr.c_str()) >= 0;
+  H5Fclose(f);
+  return ok;
+}
+
+// Sets root string attribute `attr` to `value` (replacing it).
+inline bool set_root_string(const std::string& file, const std::string& attr, const std::string& value) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return false;
+  if (H5Aexists(f, attr.c_str()) > 0) H5Adelete(f, attr.c_str());
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, value.size());
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(f, attr.c_str(), t, sp, H5P_DEFAULT, H5P_DEFAULT);
+  const bool ok = a >= 0 && H5Awrite(a, t, value.data()) >= 0;
+  H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Fclose(f);
+  return ok;
+}
+
+// Rewrites every value of the uint32 dataset `name` with `value` (through HDF5: checksums valid).
+inline bool rewrite_u32(const std::string& file, const std::string& name, std::uint32_t value) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return false;
+  hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  bool ok = false;
+  if (ds >= 0) {
+    hid_t sp = H5Dget_space(ds);
+    std::vector<std::uint32_t> v(std::size_t(H5Sget_simple_extent_npoints(sp)), value);
+    ok = H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+    H5Sclose(sp);
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  return ok;
+}
+
+}  // namespace pw_test
