@@ -29,7 +29,7 @@ using namespace sweep_io;
 
 struct PartialWriter::Impl {
   hid_t file = -1;
-  SweepMeta meta;
+  const SweepMeta* meta = nullptr;  // the caller's, alive for the writer's life (no O(n) copy per file)
   std::vector<std::uint64_t> chunks;
   std::vector<double> chunk_seconds;
   hsize_t n_rows = 0, row = 0;
@@ -46,11 +46,12 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
   try {
     auto& I = *impl_;
     I.file = file;
-    I.meta = meta;
+    I.meta = &meta;
     I.chunks = chunks;
     I.n_rows = n_rows;
     I.encoded = encoded;
-    write_common_attributes(file, "sweep_partial", job, meta.instruction_set);
+    const JobFingerprint fp{meta.fingerprint, meta.resolved};
+    write_common_attributes(file, "sweep_partial", job, meta.instruction_set, meta.resolved.empty() ? nullptr : &fp);
     meta_attributes(file, meta, part);
     h5::set_attr(file, "part", chunk_file ? "chunk" : "shard");
     if (!part.whole()) {
@@ -90,7 +91,7 @@ void PartialWriter::write_chunk(const ChunkResult& c) {
   I.fields.write({I.n_rows}, I.row, c.columns);
   if (I.encoded) {
     if (!c.encoded || I.chunks.size() != 1) throw std::logic_error("encoded steps: one chunk with its encoded steps");
-    write_encoded_steps(I.file, final_trajectory_arrays(I.meta), *c.encoded);
+    write_encoded_steps(I.file, final_trajectory_arrays(*I.meta), *c.encoded);
   } else if (I.steps && c.stored) {
     I.steps->append_stored(*c.stored);
   } else if (I.steps) {
@@ -150,7 +151,7 @@ void write_chunk_file(const std::string& path, const Job& job, const SweepMeta& 
 namespace {
 PartialInfo read_partial_open(hid_t f) {
   PartialInfo s;
-  s.meta = read_meta(f, s.part);
+  s.meta = read_meta(f, s.part, true);
   const std::string part = h5::get_attr_string(f, "part").value_or("");
   if (part != "chunk" && part != "shard") throw std::runtime_error("root attribute 'part' is not chunk/shard");
   s.chunk_file = part == "chunk";

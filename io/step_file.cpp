@@ -106,7 +106,8 @@ void write_step(hid_t group, const Model& model, const StepTrajectory& step) {
 
 // --- file -----------------------------------------------------------------------------------------
 
-void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set) {
+void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set,
+                             const JobFingerprint* fingerprint) {
   h5::set_attr(file, "Conventions", "CF-1.10");
   h5::set_attr(file, "pipewalker_version", PIPEWALKER_VERSION);
   // Shards of other builds can be told apart; a merge of them lists every build.
@@ -117,7 +118,8 @@ void write_common_attributes(hid_t file, std::string_view kind, const Job& job, 
   std::string overrides;
   for (std::size_t i = 0; i < job.overrides.size(); ++i) overrides += (i ? "\n" : "") + job.overrides[i];
   h5::set_attr(file, "job_overrides", overrides);
-  const JobFingerprint fp = resolved_fingerprint(job);  // what the results were computed from
+  // what the results were computed from
+  const JobFingerprint fp = fingerprint ? *fingerprint : resolved_fingerprint(job);
   char hex[32];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fp.hash));
   h5::set_attr(file, "job_fingerprint", hex);

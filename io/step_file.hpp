@@ -13,6 +13,7 @@
 
 #include "core/model.hpp"
 #include "core/step.hpp"
+#include "io/fingerprint.hpp"
 #include "io/hdf5.hpp"
 #include "io/job.hpp"
 
@@ -46,8 +47,10 @@ void write_design_attributes(hid_t object, const Model& model);
 // (`instruction_set` as handed over: the builds that computed the results; empty: this build's,
 // core/build_info.hpp), format_version, kind, job_text, job_path, job_overrides, job_fingerprint
 // (16 hex digits of the resolved job, io/fingerprint.hpp), job_resolved (its canonical text),
-// created_utc.
-void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set = {});
+// created_utc. `fingerprint`: the job's resolved fingerprint when the caller has it (a sweep
+// computes it once, not once per chunk file: for a long point list its text is O(n) to build).
+void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set = {},
+                             const JobFingerprint* fingerprint = nullptr);
 
 // A whole "step" file (what `pipewalker simulate` writes): the common attributes and the step
 // at the root, atomically (refuses an existing `path` unless force).

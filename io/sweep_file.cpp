@@ -40,7 +40,8 @@ SweepFileWriter::SweepFileWriter(hid_t file, const Job& job, const SweepMeta& me
   try {
     impl_->meta = meta;
     impl_->file = file;
-    write_common_attributes(file, "sweep", job, meta.instruction_set);
+    const JobFingerprint fp{meta.fingerprint, meta.resolved};
+    write_common_attributes(file, "sweep", job, meta.instruction_set, meta.resolved.empty() ? nullptr : &fp);
     meta_attributes(file, meta, SweepPart{});
     impl_->shape = grid_shape(meta);
     std::vector<Handle> scales = write_axis_scales(file, meta);

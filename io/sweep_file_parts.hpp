@@ -47,10 +47,13 @@ inline std::vector<hsize_t> grid_shape(const SweepMeta& m) {
 // Root attributes every sweep file shares.
 void meta_attributes(hid_t root, const SweepMeta& m, const SweepPart& part);
 void timing_attributes(hid_t root, const SweepTiming& t);
-// Reads meta attributes; throws std::runtime_error("...") naming what is missing.
-SweepMeta read_meta(hid_t f, SweepPart& part);
-// Axis coordinates as dimension scales; returns their handles in order. Partial files leave out
-// `design` (their own `design` is the rows' index). Final files also get the coordinate
+// Reads meta attributes; throws std::runtime_error("...") naming what is missing. `partial`: a
+// chunk or shard file, whose index coordinate (design, zip) is not stored: its axis comes back
+// without values (only final files hold them).
+SweepMeta read_meta(hid_t f, SweepPart& part, bool partial = false);
+// Axis coordinates as dimension scales; returns their handles in order. Partial files store only
+// the coordinates' lengths (root attribute dimension_lengths; their own `design` is the rows'
+// index). Final files also get the coordinate
 // variables, attached to their index coordinate (CF: listed in each field's `coordinates`).
 std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partial = false);
 // CF `coordinates` of the per-design fields: the coordinate variables' keys.

@@ -71,7 +71,7 @@ void timing_attributes(hid_t root, const SweepTiming& t) {
   h5::set_attr<double>(root, "designs_per_second", t.designs_per_second);
 }
 
-SweepMeta read_meta(hid_t f, SweepPart& part) {
+SweepMeta read_meta(hid_t f, SweepPart& part, bool partial) {
   auto need_s = [&](const char* name) {
     auto v = h5::get_attr_string(f, name);
     if (!v) throw std::runtime_error(std::string("root attribute '") + name + "' is missing");
@@ -100,7 +100,33 @@ SweepMeta read_meta(hid_t f, SweepPart& part) {
   if (!p) throw std::runtime_error("root attribute 'shard' is not \"whole\" or K/N");
   part = *p;
   std::uint64_t n = 1;
+  // A partial file records only its coordinates' lengths: their values are the job's (its
+  // fingerprint), and a chunk file's cost stays O(1) in the size of the design set.
+  if (const auto lengths = partial ? h5::get_attr_string(f, "dimension_lengths") : std::nullopt) {
+    const std::vector<std::string> keys = split_lines(need_s("axes")), lens = split_lines(*lengths);
+    if (keys.empty() || keys.size() != lens.size()) throw std::runtime_error("dimension_lengths do not match axes");
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (lens[k].empty() || lens[k].size() > 19 || lens[k].find_first_not_of("0123456789") != std::string::npos)
+        throw std::runtime_error("dimension_lengths: '" + lens[k] + "' is not a length");
+      const std::uint64_t len = std::stoull(lens[k]);
+      if (len == 0 || n > m.n_designs / len) throw std::runtime_error("the coordinates do not span n_designs");
+      n *= len;
+      m.axes.push_back({keys[k], {}});  // no values in a partial file
+    }
+    if (n != m.n_designs) throw std::runtime_error("the coordinates do not span n_designs");
+    if (m.chunk_size == 0 || m.n_chunks != (m.n_designs + m.chunk_size - 1) / m.chunk_size)
+      throw std::runtime_error("chunk_size and n_chunks disagree with n_designs");
+    return m;
+  }
+  int implicit = -1;  // a partial file's index coordinate (design or zip): not stored, its length implied
   for (const auto& key : split_lines(need_s("axes"))) {
+    // (a partial file's own `design` dataset is its rows' index; a `zip` of older files is read)
+    if (partial && is_index_coordinate(key) && (key == "design" || !h5::exists(f, key))) {
+      if (implicit >= 0) throw std::runtime_error("two index coordinates");
+      implicit = int(m.axes.size());
+      m.axes.push_back({key, {}});  // no values: a partial file's rows carry their design index
+      continue;
+    }
     if (key == "design") {  // a point-by-point set's index: 0..n-1 (a partial file's `design` holds its rows)
       std::vector<double> idx(m.n_designs);
       for (std::uint64_t i = 0; i < m.n_designs; ++i) idx[i] = double(i);
@@ -114,6 +140,10 @@ SweepMeta read_meta(hid_t f, SweepPart& part) {
     n *= m.axes.back().values.size();
   }
   if (m.axes.empty()) throw std::runtime_error("no axes");
+  if (implicit >= 0) {  // its length: what the other coordinates leave of n_designs
+    if (n == 0 || m.n_designs % n != 0) throw std::runtime_error("the coordinates do not span n_designs");
+    n = m.n_designs;
+  }
   if (n != m.n_designs) throw std::runtime_error("the coordinates do not span n_designs");
   if (m.chunk_size == 0 || m.n_chunks != (m.n_designs + m.chunk_size - 1) / m.chunk_size)
     throw std::runtime_error("chunk_size and n_chunks disagree with n_designs");
@@ -122,9 +152,15 @@ SweepMeta read_meta(hid_t f, SweepPart& part) {
 
 std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partial) {
   std::vector<Handle> scales;
+  if (partial) {  // the lengths only (read_meta): O(1) per chunk file whatever the design set
+    std::vector<std::string> lens;
+    for (const auto& a : m.axes) lens.push_back(std::to_string(a.values.size()));
+    h5::set_attr(loc, "dimension_lengths", join_lines(lens));
+    return scales;
+  }
   for (const auto& a : m.axes) {
     if (is_index_coordinate(a.key)) {
-      if (partial && a.key == "design") continue;
+      if (partial) continue;  // a partial file's rows carry their design index: O(1) per chunk file
       std::vector<std::int64_t> idx(a.values.begin(), a.values.end());
       scales.push_back(h5::write_coordinate<std::int64_t>(
           loc, a.key, idx, "1",

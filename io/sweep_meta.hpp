@@ -51,6 +51,7 @@ struct CoordinateVariable {
 // What every sweep file (final, partial) records about its job and design set.
 struct SweepMeta {
   std::uint64_t fingerprint = 0;
+  std::string resolved;  // the job's resolved text behind `fingerprint` (io/fingerprint.hpp); written, not read
   std::uint64_t n_designs = 0, chunk_size = 0, n_chunks = 0;
   std::vector<AxisColumn> axes;  // the coordinates; product of their lengths = n_designs
   std::string mode;              // "exact" / "scan"

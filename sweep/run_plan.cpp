@@ -57,7 +57,9 @@ std::string shard_text(int k, int n) { return n > 0 ? std::to_string(k) + "/" + 
 
 SweepMeta make_meta(const Job& job, const DesignSet& set) {
   SweepMeta m;
-  m.fingerprint = job_fingerprint(job);
+  const JobFingerprint fp = resolved_fingerprint(job);  // once per run (O(n) text for a point list)
+  m.fingerprint = fp.hash;
+  m.resolved = fp.text;
   const ChunkPlan plan = plan_chunks(set.count(), job.output.trajectories, job.design.solver.samples);
   m.n_designs = plan.n_designs;
   m.chunk_size = plan.chunk_size;

@@ -3,8 +3,10 @@
 // with every trajectory) and variations of it. Faults land where the test says (the test hook,
 // sweep/test_hook.hpp), damage where the test puts it (tests/support/h5_damage.hpp).
 #include <signal.h>
+#include <sys/mount.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -204,7 +206,7 @@ TEST_F(FaultsCli, MergeRefusesShardsDamagedAnywhere) {
   const std::string job = write("g.toml", kG);
   for (const char* k : {"1/2", "2/2"}) ASSERT_EQ(run({"sweep", job, "--shard", k, "-o", std::string("s") + k[0] + ".h5", "-q"}).code, 0);
   for (const std::string ds : {"trajectories/design", "trajectories/speed", "trajectories/design_values",
-                               "trajectories/derived_values", "trajectories/q", "chunk_compute_seconds", "gait.s"}) {
+                               "trajectories/derived_values", "trajectories/q", "chunk_compute_seconds", "chunk"}) {
     SCOPED_TRACE(ds);
     fs::copy_file(path("s2.h5"), path("d2.h5"), fs::copy_options::overwrite_existing);
     ASSERT_TRUE(pw_test::flip_chunk_bytes(path("d2.h5"), ds, 0)) << ds;
@@ -287,6 +289,53 @@ TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {
   ASSERT_EQ(r.code, 0) << r.err;
   pw_test::expect_same_datasets(path("ref.h5"), path("o.h5"));
   ASSERT_EQ(run({"report", "o.h5"}).code, 0);
+}
+
+// ---- crashes and resources -------------------------------------------------------------------
+
+// Item 9: a disk that fills after the chunk stage (assembly of trajectories "all"; merge onto a
+// full disk) is one line naming the output and the OS's reason, exit 1, no part file; the chunks
+// stay for --resume.
+TEST_F(FaultsCli, AFullDiskNamesThePathAndTheReason) {
+  const std::string job = sweep("g", kG, "ref.h5");
+  for (const char* k : {"1/2", "2/2"}) ASSERT_EQ(run({"sweep", job, "--shard", k, "-o", std::string("s") + k[0] + ".h5", "-q"}).code, 0);
+  // the chunk directory's size when every chunk is done (stopped as assembly starts)
+  ASSERT_EQ(run({"sweep", job, "-o", "m.h5", "-q"}, hook("stop-in-assembly=1")).code, 130);
+  std::uintmax_t chunks = 0;
+  for (const auto& e : fs::directory_iterator(path("m.h5.chunks"))) chunks += fs::file_size(e.path());
+  fs::remove_all(path("m.h5.chunks"));
+  const std::uintmax_t final_size = fs::file_size(path("ref.h5"));
+  auto mount_tmpfs = [&](const std::string& name, std::uintmax_t bytes) {
+    fs::create_directories(path(name));
+    const std::string opt = "size=" + std::to_string(bytes / 1024 + 1) + "k";
+    if (::mount("tmpfs", path(name).c_str(), "tmpfs", 0, opt.c_str()) == 0) return true;
+    const char* ci = std::getenv("CI");
+    EXPECT_FALSE(ci && std::string(ci) == "true") << "cannot mount a tmpfs under CI";
+    return false;
+  };
+  if (!mount_tmpfs("full", chunks + final_size / 2)) GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
+  struct Unmount {
+    std::string dir;
+    ~Unmount() { ::umount(dir.c_str()); }
+  } unmount{path("full")};
+  const auto r = run({"sweep", job, "-o", "full/out.h5", "-q", "-j", "2"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_HAS(r.err, "full/out.h5'");
+  EXPECT_HAS(r.err, "No space left on device");
+  EXPECT_FALSE(fs::exists(path("full/out.h5")));
+  for (const auto& e : fs::directory_iterator(path("full"))) EXPECT_EQ(e.path().string().find(".part-"), std::string::npos);
+  EXPECT_EQ(pw_test::chunk_files_in(path("full/out.h5")), int(pw::h5::get_attr<std::uint64_t>(pw::h5::open_file(path("ref.h5")), "n_chunks").value_or(0)));
+  fs::remove_all(path("full/out.h5.chunks"));
+  // merge onto a disk too small for the sweep file (half of it; 64 KiB)
+  for (const std::uintmax_t bytes : {final_size / 2, std::uintmax_t(64 * 1024)}) {
+    ::umount(path("full").c_str());
+    ASSERT_TRUE(mount_tmpfs("full", bytes));
+    const auto mm = run({"merge", "full/m.h5", "s1.h5", "s2.h5", "-q"});
+    EXPECT_EQ(mm.code, 1) << bytes << "\n" << mm.err;
+    EXPECT_HAS(mm.err, "full/m.h5");
+    EXPECT_HAS(mm.err, "No space left on device");
+    for (const auto& e : fs::directory_iterator(path("full"))) EXPECT_EQ(e.path().string().find(".part-"), std::string::npos) << e.path();
+  }
 }
 
 // ---- answers that mislead ------------------------------------------------------------------
