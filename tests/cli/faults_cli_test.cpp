@@ -205,7 +205,8 @@ TEST_F(FaultsCli, ReadersRefuseDamageAnywhereInTheFile) {
 TEST_F(FaultsCli, MergeRefusesShardsDamagedAnywhere) {
   const std::string job = write("g.toml", kG);
   for (const char* k : {"1/2", "2/2"}) ASSERT_EQ(run({"sweep", job, "--shard", k, "-o", std::string("s") + k[0] + ".h5", "-q"}).code, 0);
-  for (const std::string ds : {"trajectories/design", "trajectories/speed", "trajectories/design_values",
+  for (const std::string ds : {"trajectories/parameter", "trajectories/sample", "trajectories/joint", "trajectories/derived",
+                               "trajectories/design", "trajectories/speed", "trajectories/design_values",
                                "trajectories/derived_values", "trajectories/q", "chunk_compute_seconds", "chunk"}) {
     SCOPED_TRACE(ds);
     fs::copy_file(path("s2.h5"), path("d2.h5"), fs::copy_options::overwrite_existing);

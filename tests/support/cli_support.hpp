@@ -239,7 +239,7 @@ inline int sigkill_at_hooked_points(const std::vector<std::string>& args, const 
   return killed;
 }
 
-// Flips 64 bytes in the second half of `file` (inside its data, past the superblock and headers).
+// Changes (XOR 0x5A) 64 bytes in the second half of `file` (inside its data, past the superblock and headers).
 inline void flip_bytes(const std::string& file, std::mt19937& rng) {
   std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
   f.seekg(0, std::ios::end);
@@ -248,7 +248,7 @@ inline void flip_bytes(const std::string& file, std::mt19937& rng) {
   std::vector<char> b(64);
   f.seekg(at);
   f.read(b.data(), 64);
-  for (char& c : b) c = char(~c);
+  for (char& c : b) c = char(c ^ 0x5A);  // not ~c: Fletcher32 cannot tell a 0x0000 word from 0xFFFF
   f.seekp(at);
   f.write(b.data(), 64);
 }

@@ -11,7 +11,7 @@
 
 namespace pw_test {
 
-// Flips `n` bytes in the middle of chunk `index` (storage order) of dataset `name`; false if the
+// Changes (XOR 0x5A) `n` bytes in the middle of chunk `index` (storage order) of dataset `name`; false if the
 // dataset has no such chunk.
 inline bool flip_chunk_bytes(const std::string& file, const std::string& name, hsize_t index = 0, int n = 8) {
   haddr_t addr = 0;
@@ -38,7 +38,7 @@ inline bool flip_chunk_bytes(const std::string& file, const std::string& name, h
   std::vector<char> b(static_cast<std::size_t>(n), 0);
   io.seekg(at);
   io.read(b.data(), n);
-  for (char& c : b) c = char(~c);
+  for (char& c : b) c = char(c ^ 0x5A);  // not ~c: Fletcher32 cannot tell a 0x0000 word from 0xFFFF
   io.seekp(at);
   io.write(b.data(), n);
   return bool(io);
