@@ -1,47 +1,12 @@
 // pipewalker/sweep/merge.cpp — shard files assembled into the file a one-machine run writes.
 #include "sweep/run.hpp"
 
-
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <future>
 #include <map>
 #include <memory>
-#include <numeric>
-#include <optional>
-#include <queue>
-#include <sstream>
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
-
-#include "core/build_info.hpp"
-#include "core/model.hpp"
-#include "core/speed_limit.hpp"
-#include "core/step.hpp"
-#include "io/step_file.hpp"
-#include "io/sweep_file.hpp"
 #include "io/fingerprint.hpp"
-#include "io/output_safety.hpp"
-#include "sweep/design_set.hpp"
-#include "sweep/evaluate.hpp"
-#include "sweep/manifest.hpp"
-#include "sweep/progress.hpp"
-#include "sweep/trajectory_encoder.hpp"
-#include "sweep/sensitivity_table.hpp"
 #include "sweep/run_stages.hpp"
 #include "sweep/test_hook.hpp"
 
