@@ -104,12 +104,13 @@ std::string default_title(std::string_view kind, const Job& job) {
 }
 }  // namespace
 
-Attributes common_attributes(std::string_view kind, const Job& job, std::string_view instruction_set) {
+Attributes common_attributes(std::string_view kind, const Job& job, std::string_view instruction_set,
+                             const JobFingerprint* fingerprint) {
   const std::string now = utc_now();
   const std::string title = job_title(job);
   std::string overrides;
   for (std::size_t i = 0; i < job.overrides.size(); ++i) overrides += (i ? "\n" : "") + job.overrides[i];
-  const JobFingerprint fp = resolved_fingerprint(job);  // what the results were computed from
+  const JobFingerprint fp = fingerprint ? *fingerprint : resolved_fingerprint(job);  // what the results were computed from
   char hex[32];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fp.hash));
   return {

@@ -17,6 +17,7 @@
 #include "core/step.hpp"
 #include "io/hdf5.hpp"
 #include "io/sweep_fields.hpp"
+#include "job/fingerprint.hpp"
 #include "job/job.hpp"
 
 namespace pw {
@@ -53,7 +54,10 @@ std::string source_attribute();
 // ("pipewalker <version>"), references (the paper), then pipewalker_version, instruction_set
 // (as handed over, the builds that computed the results; empty: this build's), kind, job_text,
 // job_path, job_overrides, job_fingerprint, job_resolved, format_version, created_utc.
-Attributes common_attributes(std::string_view kind, const Job& job, std::string_view instruction_set = {});
+// `fingerprint`: the job's resolved fingerprint when the caller has it (a sweep computes it once,
+// not once per chunk file: for a long point list its text is O(n) to build).
+Attributes common_attributes(std::string_view kind, const Job& job, std::string_view instruction_set = {},
+                             const JobFingerprint* fingerprint = nullptr);
 
 // `design.<key>` for every key of core/parameters.hpp (whole-array keys as 4-element arrays), the
 // derived `design.h`, `design.lift`, `design.a2`, `design.b2`, `design.I2`, and the solver's string

@@ -1,6 +1,8 @@
 // pipewalker/io/hdf5.cpp — the HDF5 layer (io/hdf5.hpp): C API only.
 #include "io/hdf5.hpp"
 
+#include "io/hdf5_chunk_codec.hpp"
+
 #include <algorithm>
 #include <cstring>
 
@@ -377,7 +379,18 @@ Handle write_strings(hid_t loc, const std::string& name, const std::vector<std::
   for (const auto& v : values) p.push_back(v.c_str());
   if (n > 0) check(H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "write dataset " + name);
   describe(ds, "1", long_name);
+  // HDF5 filters no variable-length data: the words carry their checksum as an attribute.
+  set_attr<std::uint32_t>(ds, kStringsChecksum, strings_checksum(values));
   return ds;
+}
+
+std::uint32_t strings_checksum(const std::vector<std::string>& values) {
+  std::vector<std::uint8_t> bytes;
+  for (const auto& v : values) {
+    bytes.insert(bytes.end(), v.begin(), v.end());
+    bytes.push_back(0);
+  }
+  return hdf5_fletcher32(bytes);
 }
 
 std::vector<std::string> read_strings(hid_t loc, const std::string& name) {

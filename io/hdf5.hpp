@@ -130,6 +130,10 @@ Handle write_strings(hid_t loc, const std::string& name, const std::vector<std::
 Handle write_string_coordinate(hid_t loc, const std::string& name, const std::vector<std::string>& values,
                                std::string_view long_name);
 std::vector<std::string> read_strings(hid_t loc, const std::string& name);  // fixed or variable length
+// HDF5 filters no variable-length data, so a string dataset carries the Fletcher-32 of its words
+// (each followed by a NUL) in the attribute kStringsChecksum; readers verify it (io/file_verify).
+inline constexpr const char* kStringsChecksum = "pipewalker_fletcher32";
+std::uint32_t strings_checksum(const std::vector<std::string>& values);
 
 void describe(hid_t obj, std::string_view units, std::string_view long_name);  // units, long_name
 void attach(hid_t dataset, hid_t scale, unsigned dim);                          // H5DSattach_scale

@@ -17,6 +17,7 @@
 
 #include "core/parameters.hpp"
 #include "io/step_file.hpp"
+#include "io/file_verify.hpp"
 #include "io/steps_writer.hpp"
 #include "io/sweep_file_parts.hpp"
 
@@ -28,7 +29,7 @@ using namespace sweep_io;
 
 struct PartialWriter::Impl {
   hid_t file = -1;
-  SweepMeta meta;
+  const SweepMeta* meta = nullptr;  // the caller's, alive for the writer's life (no O(n) copy per file)
   std::vector<std::uint64_t> chunks;
   std::vector<double> chunk_seconds;
   hsize_t n_rows = 0, row = 0;
@@ -45,11 +46,12 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
   try {
     auto& I = *impl_;
     I.file = file;
-    I.meta = meta;
+    I.meta = &meta;
     I.chunks = chunks;
     I.n_rows = n_rows;
     I.encoded = encoded;
-    write_common_attributes(file, "sweep_partial", job, meta.instruction_set);
+    const JobFingerprint fp{meta.fingerprint, meta.resolved};
+    write_common_attributes(file, "sweep_partial", job, meta.instruction_set, meta.resolved.empty() ? nullptr : &fp);
     meta_attributes(file, meta, part);
     h5::set_attr(file, "part", chunk_file ? "chunk" : "shard");
     if (!part.whole()) {
@@ -89,7 +91,7 @@ void PartialWriter::write_chunk(const ChunkResult& c) {
   I.fields.write({I.n_rows}, I.row, c.columns);
   if (I.encoded) {
     if (!c.encoded || I.chunks.size() != 1) throw std::logic_error("encoded steps: one chunk with its encoded steps");
-    write_encoded_steps(I.file, final_trajectory_arrays(I.meta), *c.encoded);
+    write_encoded_steps(I.file, final_trajectory_arrays(*I.meta), *c.encoded);
   } else if (I.steps && c.stored) {
     I.steps->append_stored(*c.stored);
   } else if (I.steps) {
@@ -149,7 +151,7 @@ void write_chunk_file(const std::string& path, const Job& job, const SweepMeta& 
 namespace {
 PartialInfo read_partial_open(hid_t f) {
   PartialInfo s;
-  s.meta = read_meta(f, s.part);
+  s.meta = read_meta(f, s.part, true);
   const std::string part = h5::get_attr_string(f, "part").value_or("");
   if (part != "chunk" && part != "shard") throw std::runtime_error("root attribute 'part' is not chunk/shard");
   s.chunk_file = part == "chunk";
@@ -173,6 +175,7 @@ PartialInfo read_partial_open(hid_t f) {
   if (s.encoded_steps && (!s.chunk_file || s.chunks.size() != 1)) throw std::runtime_error("encoded steps outside a chunk file");
   s.n_steps = s.encoded_steps ? h5::get_attr<std::uint64_t>(f, "n_steps").value_or(0) : read_step_index(f).size();
   s.pipewalker_version = h5::get_attr_string(f, "pipewalker_version").value_or("");
+  s.format_version = h5::get_attr<std::int32_t>(f, "format_version").value_or(0);
   s.job_text = h5::get_attr_string(f, "job_text").value_or("");
   s.job_path = h5::get_attr_string(f, "job_path").value_or("");
   s.job_overrides = h5::get_attr_string(f, "job_overrides").value_or("");
@@ -370,13 +373,28 @@ EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
   auto& I = *impl_;
   if (!I.info.encoded_steps) throw std::logic_error("read_encoded of a file without encoded steps");
   try {
-    EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta));
+    EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta), final_trajectory_codec(meta));
     if (e.n_rows != I.info.n_steps) throw std::runtime_error("encoded steps hold " + std::to_string(e.n_rows) + " steps, expected " + std::to_string(I.info.n_steps));
     return e;
   } catch (const h5::H5Error& ex) {
     throw DamagedFile(I.path, ex.what());
   } catch (const std::runtime_error& ex) {
     throw DamagedFile(I.path, ex.what());
+  }
+}
+
+void PartialReader::verify_checksums(bool except_step_arrays) {
+  std::vector<std::string> skip;
+  if (except_step_arrays)
+    for (const auto& a : partial_step_arrays(impl_->info.meta.n_samples)) skip.push_back("trajectories/" + a.name);
+  try {
+    verify_every_chunk(impl_->file, [&](const std::string& name) {
+      return std::find(skip.begin(), skip.end(), name) != skip.end();
+    });
+  } catch (const h5::H5Error& e) {
+    throw DamagedFile(impl_->path, e.what());
+  } catch (const std::runtime_error& e) {
+    throw DamagedFile(impl_->path, e.what());
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "core/model.hpp"
 #include "core/step.hpp"
+#include "io/fingerprint.hpp"
 #include "io/hdf5.hpp"
 #include "io/job.hpp"
 
@@ -51,7 +52,9 @@ std::vector<StepCoordinate> step_coordinates(int n_samples);
 void write_design_attributes(hid_t object, const Model& model);
 
 // Root attributes of every file: common_attributes (io/file_attributes.hpp), written.
-void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set = {});
+// `fingerprint`: the job's resolved fingerprint when the caller has it (computed once per run).
+void write_common_attributes(hid_t file, std::string_view kind, const Job& job, std::string_view instruction_set = {},
+                             const JobFingerprint* fingerprint = nullptr);
 
 // A whole "step" file (what `pipewalker simulate` writes): the common attributes and the step
 // at the root, atomically (refuses an existing `path` unless force).

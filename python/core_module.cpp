@@ -32,6 +32,7 @@
 #include "core/step.hpp"
 #include "io/job.hpp"
 #include "io/file_attributes.hpp"
+#include "io/hdf5.hpp"
 #include "io/optimize_file.hpp"
 #include "job/keys.hpp"
 #include "io/step_file.hpp"
@@ -75,6 +76,11 @@ std::string speed_json_of(const pw::Job& job) {
 // handler cannot run) stops between blocks of 16 designs: KeyboardInterrupt.
 py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, const std::vector<Array>& arrays,
                     int threads, bool margins) {
+  // Ctrl-C from here on stops the call: a signal already pending raises now, and the handler is
+  // ours before the columns are copied (a SIGINT in the copy would otherwise be left to Python's
+  // handler, which cannot run until the whole call returns).
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  pw::app::ScopedStopHandler on_ctrl_c;
   std::vector<std::vector<double>> columns;
   for (const auto& a : arrays) {
     if (a.ndim() != 1) throw pw::InputError("speed_many: expected 1-D arrays of values, got " + std::to_string(a.ndim()) + "-D");
@@ -87,7 +93,6 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
     py::gil_scoped_release release;
     pw::check_threads(threads, "threads");
     const pw::PointSet points = pw::points_from_columns(keys, columns);
-    pw::app::ScopedStopHandler on_ctrl_c;
     complete = pw::evaluate_design_list(job.design, points, threads, c, &on_ctrl_c.flag(), margins ? &m : nullptr);
   }
   if (!complete) {
@@ -176,9 +181,10 @@ pw::Job job_from_resolved(const std::string& resolved, const std::string& path, 
 py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet,
                const std::string& shard) {
   pw::SweepSummary s;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // a Ctrl-C already pending
   {
-    py::gil_scoped_release release;
     pw::app::ScopedStopHandler on_ctrl_c;
+    py::gil_scoped_release release;
     const pw::SweepOptions opt =
         pw::app::sweep_options({.output = output, .shard = shard, .threads = threads, .resume = resume, .force = force,
                                 .quiet = quiet, .stop = &on_ctrl_c.flag()});
@@ -368,6 +374,7 @@ py::tuple parameter_info(const std::string& key) {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "pipewalker's C++ core (see the package pipewalker)";
   m.attr("__version__") = PIPEWALKER_VERSION;
+  m.attr("STRINGS_CHECKSUM") = pw::h5::kStringsChecksum;  // the attribute of the words' checksum
   py::register_exception<pw::InputError>(m, "InputError", PyExc_ValueError);
 
   py::class_<pw::Job>(m, "JobData")

@@ -1,48 +1,14 @@
 // pipewalker/sweep/merge.cpp — shard files assembled into the file a one-machine run writes.
 #include "sweep/run.hpp"
 
-
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <future>
 #include <map>
 #include <memory>
-#include <numeric>
-#include <optional>
-#include <queue>
-#include <sstream>
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
-
-#include "core/build_info.hpp"
-#include "core/model.hpp"
-#include "core/speed_limit.hpp"
-#include "core/step.hpp"
-#include "io/step_file.hpp"
-#include "io/sweep_file.hpp"
 #include "io/fingerprint.hpp"
-#include "io/output_safety.hpp"
-#include "sweep/design_set.hpp"
-#include "sweep/evaluate.hpp"
-#include "sweep/manifest.hpp"
-#include "sweep/progress.hpp"
-#include "sweep/trajectory_encoder.hpp"
-#include "sweep/sensitivity_table.hpp"
 #include "sweep/run_stages.hpp"
+#include "sweep/test_hook.hpp"
 
 namespace pw {
 namespace fs = std::filesystem;
@@ -68,6 +34,7 @@ std::vector<std::string> split_overrides(const std::string& s) {
 SweepSummary merge_shards(const MergeOptions& opt) {
   const double t_run = now_seconds();
   if (opt.shards.empty()) throw InputError("merge: no shard files given");
+  check_test_hook();
   std::error_code ec;
   if (fs::exists(opt.output, ec) && !opt.force)
     throw InputError("output '" + opt.output + "' exists; use --force to overwrite");
@@ -89,8 +56,8 @@ SweepSummary merge_shards(const MergeOptions& opt) {
       // be read as this version's shard at all.
       const auto versions = read_file_versions(p);
       const auto same_versions = [&] {
-        if (versions && !versions->pipewalker_version.empty())
-          require_same_version(p, versions->pipewalker_version, versions->format_version, "merge");
+        // a shard without its version is refused like one of another version
+        if (versions) require_same_version(p, versions->pipewalker_version, versions->format_version, "merge");
       };
       PartialInfo info;
       try {
@@ -165,7 +132,15 @@ SweepSummary merge_shards(const MergeOptions& opt) {
     for (double x : s.chunk_compute_seconds) timing.compute_seconds += x;
   }
   if (!problems.empty()) fail();
-  for (const auto& p : opt.shards) src.add(std::make_unique<PartialReader>(p), true);
+  for (const auto& p : opt.shards) {
+    auto reader = std::make_unique<PartialReader>(p);
+    try {  // every dataset but the step arrays, which are checked as they are copied
+      reader->verify_checksums(true);
+    } catch (const DamagedFile& e) {
+      throw InputError(std::string("merge refused: ") + e.what());
+    }
+    src.add(std::move(reader), true);
+  }
 
   SweepSummary sum;
   sum.output = opt.output;
@@ -178,9 +153,13 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   timing.designs_per_second = timing.compute_seconds > 0 ? double(meta.n_designs) / timing.compute_seconds : 0.0;
   // Every shard's data is verified as it is copied: a damaged shard refuses the merge (exit 2).
   try {
-    sum.analysis_error = assemble_final(opt.output, job, *set, meta, src, timing, t_write, nullptr, opt.force);
+    assemble_final(opt.output, job, *set, meta, src, timing, t_write, opt.stop, opt.force);
   } catch (const DamagedFile& e) {
     throw InputError(std::string("merge refused: ") + e.what());
+  } catch (const Stopped&) {  // the partial output is removed; the shards are untouched
+    sum.interrupted = true;
+    sum.run_seconds = now_seconds() - t_run;
+    return sum;
   }
   sum.write_seconds = now_seconds() - t_write;
   sum.run_seconds = now_seconds() - t_run;

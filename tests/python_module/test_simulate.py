@@ -37,6 +37,8 @@ def test_equals_the_cli_file(pw, tmp_path, values):
     cli("simulate", EXAMPLE1, "--speed", speed, "-o", out, *set_args(values))
     with xr.open_dataset(out, engine="h5netcdf") as ds:
         ref = ds.load()
+    for var in ref.variables.values():  # the words' checksum belongs to the file, not to the data
+        var.attrs.pop(pw._core.STRINGS_CHECKSUM, None)
     mine = pw.simulate(pw.Job(EXAMPLE1, set=values), speed=speed)
     same_dataset(mine, ref)
     assert mine.attrs["kind"] == "step" and mine.attrs["speed"] == speed

@@ -21,6 +21,7 @@ __all__ = [
 # Words of the integer code datasets (the C++ writers' flag_values/flag_meanings, through the
 # module), used when a file lacks them.
 CODE_LABELS = pipewalker.codes()
+STRINGS_CHECKSUM = pipewalker._core.STRINGS_CHECKSUM  # an attribute of the file, dropped on reading
 LEG_PLANE = np.array([1, 1, 1, 1, 2, 2, 2, 2])  # legs 1-4 in plane pi1 (xy), 5-8 in pi2 (xz)
 
 
@@ -71,6 +72,8 @@ def _open(path, group=None, isel=None) -> xr.Dataset:
         ds = _read_h5py(path, group)
         ds = ds.isel(isel) if isel else ds
     ds.attrs = _clean_attrs(ds.attrs)
+    for var in ds.variables.values():  # the words' checksum (io/hdf5.hpp) is the file's, not the data's
+        var.attrs.pop(STRINGS_CHECKSUM, None)
     ds.encoding["source"] = path
     return ds
 
