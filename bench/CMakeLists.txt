@@ -12,3 +12,8 @@ foreach(src ${bench_sources})
   endforeach()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endforeach()
+# speed_dump: every number max_speed gives for seeded random designs, in hex-float, to diff two
+# builds (bit-for-bit checks of a change to the core).
+add_executable(speed_dump speed_dump.cpp)
+target_link_libraries(speed_dump PRIVATE pipewalker::core pipewalker::warnings)
+set_target_properties(speed_dump PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
