@@ -11,9 +11,16 @@ add_library(pipewalker_core
   gait.cpp
   leg_dynamics.cpp
   reactions.cpp
-  drive_limits.cpp
   step.cpp
   speed_limit.cpp
+  kinematic_pass.cpp
+  sample_statics.cpp
+  speed_screen.cpp
+  envelope_roots.cpp
+  speed_solve.cpp
+  minmax_solve.cpp
+  speed_margins.cpp
+  speed_scan.cpp
   polynomial.cpp
   build_info.cpp
   body_frame.cpp
@@ -26,9 +33,12 @@ target_link_libraries(pipewalker_core PRIVATE pipewalker::warnings Eigen3::Eigen
 target_compile_definitions(pipewalker_core PUBLIC PIPEWALKER_VERSION="${PIPEWALKER_VERSION_STRING}")
 # Eigen's own assertions off in the core's inner loops; no -ffast-math anywhere.
 target_compile_definitions(pipewalker_core PRIVATE EIGEN_NO_DEBUG)
-# The exact speed limit's sample loops take square roots; without errno (which only a negative
-# argument would set) the compiler vectorises them. sqrt stays correctly rounded: same bits.
-set_source_files_properties(speed_limit.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The exact speed limit's sample loops (core/simd.hpp) take square roots; without errno (which
+# only a negative argument would set) the compiler vectorises them. sqrt stays correctly rounded:
+# same bits.
+set_source_files_properties(kinematic_pass.cpp sample_statics.cpp speed_screen.cpp speed_margins.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
 if(PIPEWALKER_NATIVE)
   target_compile_options(pipewalker_core PRIVATE -march=native -Wno-maybe-uninitialized)
 endif()

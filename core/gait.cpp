@@ -20,56 +20,9 @@ std::string fmt(double v) {
 constexpr double kGaitTol = 1e-12;
 }  // namespace
 
-double leg_phase(int pair, double theta) {
-  double p = pair >= 2 ? theta + 0.5 : theta;
-  while (p >= 1.0) p -= 1.0;
-  return p;
-}
-
 FootState foot_law_phase(const Model& mo, int pair, double ph) { return foot_law_at(mo, mo.design.x2[pair], ph); }
 
-FootState foot_law_at(const Model& mo, double x2, double ph) {
-  const double s = mo.design.s, tau = mo.tau1;
-  const double x1 = x2 - 0.5 * s;                 // lift-off
-  const double quarter = 0.25 - tau;              // T/4 - tau, in periods
-  const double W = s / (quarter * quarter);       // w T^2, (3.9)
-  FootState f{};
-  f.y = -mo.h;
-  if (ph < 0.5) {                                 // support (3.6)
-    f.x = x2 - s * ph;
-    f.dx = -s;
-    f.supporting = true;
-    return f;
-  }
-  // Swing (3.10)
-  if (ph <= 0.5 + tau) {
-    f.x = x1 - s * (ph - 0.5);
-    f.dx = -s;
-  } else if (ph <= 0.75) {
-    const double r = ph - 0.5 - tau;
-    f.x = x1 - s * (ph - 0.5) + 0.5 * W * r * r;
-    f.dx = -s + W * r;
-    f.ddx = W;
-  } else if (ph <= 1.0 - tau) {
-    const double r = ph - 1.0 + tau;
-    f.x = x1 - s * (ph - 1.5) - 0.5 * W * r * r;
-    f.dx = -s - W * r;
-    f.ddx = -W;
-  } else {
-    f.x = x1 - s * (ph - 1.5);
-    f.dx = -s;
-  }
-  // (3.11): lift on [1/2 + tau, 1 - tau]
-  if (ph >= 0.5 + tau && ph <= 1.0 - tau) {
-    const double om = std::numbers::pi / quarter;
-    const double arg = om * (ph - 0.5 - tau);
-    const double half = 0.5 * mo.lift;
-    f.y = -mo.h + half * (1.0 - std::cos(arg));
-    f.dy = half * om * std::sin(arg);
-    f.ddy = half * om * om * std::cos(arg);
-  }
-  return f;
-}
+FootState foot_law_at(const Model& mo, double x2, double ph) { return foot_law(foot_law_of(mo, x2), ph); }
 
 FootState foot_law_time(const Model& mo, int pair, double t, double v) {
   // Written in time exactly as (3.6), (3.10), (3.11), (3.9); t is the leg's own time in [0, T).

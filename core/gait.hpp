@@ -9,6 +9,8 @@
 // The gait constraints (3.12), (3.14), (3.17), (5.7), (5.8) decide feasibility.
 #pragma once
 
+#include <cmath>
+#include <numbers>
 #include <string>
 
 #include "core/model.hpp"
@@ -25,7 +27,63 @@ struct FootState {
 
 // Leg's own phase for pair k at step phase theta in [0, 1]: pairs (5,6), (7,8) run the law
 // shifted by half a period. Reduced into [0, 1), so theta = 1 is theta = 0 (periodicity, 3.5).
-double leg_phase(int pair, double theta);
+inline double leg_phase(int pair, double theta) {
+  double p = pair >= 2 ? theta + 0.5 : theta;
+  while (p >= 1.0) p -= 1.0;
+  return p;
+}
+
+// The constants of one foot law in phase (touchdown x2), from (3.6), (3.9), (3.10), (3.11).
+struct FootLaw {
+  double x2, x1, s, tau;  // touchdown, lift-off x2 - s/2, step [m]; tau1
+  double W;               // w T^2 = s / (1/4 - tau1)^2 (3.9) [m]
+  double om, half, h;     // pi / (1/4 - tau1), Delta / 2 [m], clearance h [m]
+};
+inline FootLaw foot_law_of(const Model& mo, double x2) {
+  const double s = mo.design.s, tau = mo.tau1;
+  const double quarter = 0.25 - tau;  // T/4 - tau, in periods
+  return {x2, x2 - 0.5 * s, s, tau, s / (quarter * quarter), std::numbers::pi / quarter, 0.5 * mo.lift, mo.h};
+}
+
+// The foot law in phase (3.6), (3.10), (3.11) at the leg's phase ph in [0, 1): the one place it is
+// written (foot_law_at and the exact speed limit's kinematic pass call it).
+inline FootState foot_law(const FootLaw& c, double ph) {
+  FootState f{};
+  f.y = -c.h;
+  if (ph < 0.5) {  // support (3.6)
+    f.x = c.x2 - c.s * ph;
+    f.dx = -c.s;
+    f.supporting = true;
+    return f;
+  }
+  // Swing (3.10)
+  if (ph <= 0.5 + c.tau) {
+    f.x = c.x1 - c.s * (ph - 0.5);
+    f.dx = -c.s;
+  } else if (ph <= 0.75) {
+    const double r = ph - 0.5 - c.tau;
+    f.x = c.x1 - c.s * (ph - 0.5) + 0.5 * c.W * r * r;
+    f.dx = -c.s + c.W * r;
+    f.ddx = c.W;
+  } else if (ph <= 1.0 - c.tau) {
+    const double r = ph - 1.0 + c.tau;
+    f.x = c.x1 - c.s * (ph - 1.5) - 0.5 * c.W * r * r;
+    f.dx = -c.s - c.W * r;
+    f.ddx = -c.W;
+  } else {
+    f.x = c.x1 - c.s * (ph - 1.5);
+    f.dx = -c.s;
+  }
+  // (3.11): lift on [1/2 + tau, 1 - tau]
+  if (ph >= 0.5 + c.tau && ph <= 1.0 - c.tau) {
+    const double arg = c.om * (ph - 0.5 - c.tau);
+    const double cs = std::cos(arg), sn = std::sin(arg);
+    f.y = -c.h + c.half * (1.0 - cs);
+    f.dy = c.half * c.om * sn;
+    f.ddy = c.half * c.om * c.om * cs;
+  }
+  return f;
+}
 
 // Foot law in phase for pair k (touchdown x2 of that pair), (3.6), (3.10), (3.11).
 FootState foot_law_phase(const Model& model, int pair, double phase);

@@ -8,18 +8,12 @@ LimitUse limit_use(const DriveLimits& dl, double qdot, double M) {
   const double speed_use = std::abs(qdot) / dl.max_speed;  // (5.5)
   const double w = M >= 0.0 ? qdot : -qdot;                 // (5.6): the bound M presses against
   const double m = std::abs(M);
-  const double w_star = dl.max_speed * (1.0 - dl.current_torque / dl.stall_torque);
+  const LimitCondition torque_condition = envelope_piece(dl, w);
   double torque_use;
-  LimitCondition torque_condition;
-  if (w < 0.0) {
-    torque_use = m / dl.braking_torque;
-    torque_condition = LimitCondition::BrakingLimit;
-  } else if (w <= w_star) {
-    torque_use = m / dl.current_torque;
-    torque_condition = LimitCondition::CurrentLimit;
-  } else {
-    torque_use = m / dl.stall_torque + w / dl.max_speed;
-    torque_condition = LimitCondition::MotorLine;
+  switch (torque_condition) {
+    case LimitCondition::BrakingLimit: torque_use = m / dl.braking_torque; break;
+    case LimitCondition::MotorLine: torque_use = m / dl.stall_torque + w / dl.max_speed; break;
+    default: torque_use = m / dl.current_torque; break;
   }
   if (speed_use > torque_use) return {speed_use, LimitCondition::SpeedLimit};
   return {torque_use, torque_condition};
@@ -28,7 +22,7 @@ LimitUse limit_use(const DriveLimits& dl, double qdot, double M) {
 const DriveLimits& joint_drive(const Design& design, int joint) { return joint == 0 ? design.hip : design.knee; }
 
 std::vector<std::array<double, 2>> envelope_polygon(const DriveLimits& dl) {
-  const double w0 = dl.max_speed, ws = w0 * (1.0 - dl.current_torque / dl.stall_torque);
+  const double w0 = dl.max_speed, ws = envelope_corner(dl);
   const double Mb = dl.braking_torque, Mc = dl.current_torque;
   return {{-w0, Mb}, {0, Mb}, {0, Mc}, {ws, Mc}, {w0, 0.0},        // upper: Psi(q')
           {w0, -Mb}, {0, -Mb}, {0, -Mc}, {-ws, -Mc}, {-w0, 0.0},   // lower: -Psi(-q')

@@ -4,7 +4,8 @@
 // boundary, above 1 outside. Per piece: |q'|/w0 for the speed limit (5.5); for (5.6), with
 // w = q' when M >= 0 and w = -q' when M < 0 (the argument of Psi the torque presses against),
 // |M|/Mb while braking (w < 0), |M|/Mc up to w* = w0 (1 - Mc/M0), |M|/M0 + w/w0 on the motor
-// line. V itself never uses this: speed_limit.cpp works with the slacks of drive_limits.hpp.
+// line, the piece as drive_limits.hpp's envelope_piece decides it. V itself never uses this: the
+// speed limit works with the slacks of drive_limits.hpp.
 #pragma once
 
 #include <array>

@@ -8,30 +8,8 @@
 
 namespace pw {
 
-SupportStatics support_statics(const Model& mo, int plane, double x_front, double x_rear,
-                               double sum_Mx) {
-  const Design& d = mo.design;
-  const double a = d.a, b = d.b, P = mo.P;
-  const double S = d.g * (sum_Mx + 4.0 * (d.m1 + d.m2) * (a + b));  // (4.7)
-  const double sa = mo.sin_alpha_plane[plane], ca = mo.cos_alpha_plane[plane];
-  const double cd = mo.cos_delta;
-  SupportStatics st{};
-  st.plane = plane;
-  // (4.9)
-  const double phi1 = (S - P * (x_rear + b)) * cd * sa / (2.0 * (x_rear - x_front + b - a));
-  const double phi3 = (S - P * (x_front + a)) * cd * sa / (2.0 * (x_front - x_rear + a - b));
-  st.Phi = {phi1, -phi1, phi3, -phi3};
-  // (4.13)
-  st.nu[0] = (S - P * (x_rear + b)) / (P * (x_front - x_rear + a - b));
-  st.nu[1] = (S - P * (x_front + a)) / (P * (x_rear - x_front + b - a));
-  // The nu-term of (4.22): |X|/2 (1 + (-1)^(i-1) sign X), X = nu P cos(delta) cos(alpha).
-  for (int j = 0; j < 4; ++j) {
-    const double X = st.nu[j / 2] * P * cd * ca;
-    const double sgn = (X > 0.0) - (X < 0.0);
-    const double parity = (j % 2 == 0) ? 1.0 : -1.0;  // legs 1, 3 (5, 7): (-1)^0
-    st.N_offset[j] = 0.5 * std::abs(X) * (1.0 + parity * sgn);
-  }
-  return st;
+SupportStatics support_statics(const Model& mo, int plane, double x_front, double x_rear, double sum_Mx) {
+  return support_statics(plane_constants(mo, plane), plane, x_front, x_rear, sum_Mx);
 }
 
 namespace {
@@ -43,8 +21,7 @@ PairMax pair_max(const SupportStatics& st, double mu, double Q, double k) {
   const double off_f = std::max(st.N_offset[0], st.N_offset[1]);
   const double off_r = std::max(st.N_offset[2], st.N_offset[3]);
   const double Ff = k * Q, Fr = (0.5 - k) * Q;
-  return {std::sqrt(st.Phi[0] * st.Phi[0] + Ff * Ff) / mu + off_f,
-          std::sqrt(st.Phi[2] * st.Phi[2] + Fr * Fr) / mu + off_r};
+  return {normal_force(st.Phi[0], Ff, mu, off_f), normal_force(st.Phi[2], Fr, mu, off_r)};
 }
 }  // namespace
 
@@ -110,7 +87,7 @@ std::array<FootReaction, kLegs> support_reactions(const Model& mo, const Support
     FootReaction& f = r[first + j];
     f.F = (j < 2 ? k1 : 0.5 - k1) * Q;                                   // (4.10), (4.12)
     f.Phi = st.Phi[j];                                                   // (4.9)
-    f.N = std::sqrt(f.Phi * f.Phi + f.F * f.F) / mu + st.N_offset[j];    // (4.22)
+    f.N = normal_force(f.Phi, f.F, mu, st.N_offset[j]);                  // (4.22)
   }
   return r;
 }

@@ -9,8 +9,11 @@
 //    closed form (quadratic) or from the real roots of a quartic, then polished on g itself.
 //    V_exact is the smallest such root; V is the largest multiple of dv not above it.
 //  - Scan: the paper's method, re-simulating the step at v = dv, 2 dv, ... (kept as reference).
-// The stages (kinematic pass, coefficient table, the kappa solvers) live in speed_limit.cpp;
-// their tables in core/speed_tables.hpp, private to the core.
+// The stages, one file each (kinematic pass, statics, screen, envelope roots, solvers, margins,
+// scan), are listed in core/speed_stages.hpp; their tables in core/speed_tables.hpp, private to
+// the core. The physics they evaluate is written once, in the per-sample functions of
+// core/gait.hpp, kinematics.hpp, leg_dynamics.hpp, reactions.hpp and drive_limits.hpp that the
+// time-domain step (core/step.cpp) calls too.
 #pragma once
 
 #include <array>

@@ -1,7 +1,8 @@
 // pipewalker/core/speed_tables.hpp — the exact speed limit's tables (private to the core).
 //
 // Structure of arrays over the samples n = 0..N of one step (S = N + 1 entries per array), so
-// that the kinematic pass and the coefficient build are plain Eigen array expressions.
+// that the kinematic pass, the statics, the screens and the margins are plain loops over samples
+// (core/simd.hpp).
 //  - LawTable: one foot law (a distinct (x2, gamma)) sampled at its leg phases, in the phase
 //    theta = t/T: trig, rates, mass moments, and the motion terms of (2.16).
 //  - PairView: where pair k reads its law: law index and a shift of N/2 samples (pairs (5,6),
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "core/design.hpp"
+#include "core/leg_dynamics.hpp"
 
 namespace pw {
 
@@ -35,10 +37,10 @@ using Array = Eigen::ArrayXd;  // [S]
 struct LawTable {
   double x2 = 0.0;
   int gamma = 1, pair = 0;  // pair: whose leg_phase the law is evaluated with
-  Array x;                  // foot x_i [m]
-  Array s1, c1, s2, c2, sp, cp;
-  Array dq1, dq2, ddq1, ddq2;                  // d/dtheta, d2/dtheta2
-  Array Mx, dMx1, dMx2, dMy1, dMy2, Mx_dd;     // (2.5) and derivatives; d2(Mx)/dtheta2
+  Array x, dx, ddx, y, dy, ddy;                // foot (x_i, y_i) [m] and its d/dtheta, d2/dtheta2
+  Array s1, c1, s2, c2, sp, cp;                // (1.5)
+  Array dq1, dq2, ddq1, ddq2;                  // d/dtheta, d2/dtheta2 [rad]
+  Array Mx, dMx1, dMx2, dMy1, dMy2, Mx_dd;     // (2.5) and derivatives; d2(Mx)/dtheta2 [kg m]
   Array inertial[2], arm_F[2], arm_N[2];       // (2.16) per joint, gravity apart
   Eigen::Array<bool, Eigen::Dynamic, 1> supporting;
 };
@@ -109,6 +111,44 @@ struct SpeedScratch {
   std::vector<Interval> stack;  // minmax subdivision
   Array tmp[32];
 };
+
+// ---- reading the tables -------------------------------------------------------------------
+
+// Law arrays by joint.
+inline const Array& dq_of(const LawTable& L, int j) { return j == 0 ? L.dq1 : L.dq2; }
+inline const Array& dMx_of(const LawTable& L, int j) { return j == 0 ? L.dMx1 : L.dMx2; }
+inline const Array& dMy_of(const LawTable& L, int j) { return j == 0 ? L.dMy1 : L.dMy2; }
+
+// Law sample that pair k reads at sample n.
+inline int law_index(const SpeedScratch& sc, int k, int n) {
+  if (!sc.pairs[k].shift) return n;
+  const int N = sc.samples, h = N / 2;
+  return n < N - h ? n + h : n + h - N;
+}
+
+// The kappa 1/4 screen's columns: bit 2k + j of fail_mask[n].
+constexpr int column_bit(int k, int j) { return 2 * k + j; }
+inline int failed_columns(const SpeedScratch& sc, int n) { return int(sc.fail_mask[n]); }
+
+inline double dq_at(const SpeedScratch& sc, int k, int j, int n) {
+  return dq_of(sc.laws[sc.pairs[k].law], j)[law_index(sc, k, n)];
+}
+
+// The terms of (2.16) of pair k, joint j at sample n (the scalar stages' view of the laws):
+// dq/dtheta, the inertial term and the arms of F and N, and the gradient of the mass moment the
+// gravity torque (2.14) acts on, with the pair's gravity (gx, gy) of its first leg.
+struct JointAt {
+  double dq, inertial, arm_F, arm_N, dMx, dMy, gx, gy;
+  // dPi/dq of leg l of the pair (2.14): the partner leg's frame mirrors y (1.1).
+  double gravity(int l) const { return gravity_torque(gx, l == 0 ? gy : -gy, dMx, dMy); }
+};
+// ... at law sample i (a segment's n + offset[k]).
+inline JointAt joint_at_law(const SpeedScratch& sc, int k, int j, int i) {
+  const LawTable& L = sc.laws[sc.pairs[k].law];
+  const PairConstants& g = sc.gravity[k];
+  return {dq_of(L, j)[i], L.inertial[j][i], L.arm_F[j][i], L.arm_N[j][i], dMx_of(L, j)[i], dMy_of(L, j)[i], g.gx, g.gy};
+}
+inline JointAt joint_at(const SpeedScratch& sc, int k, int j, int n) { return joint_at_law(sc, k, j, law_index(sc, k, n)); }
 
 }  // namespace detail
 }  // namespace pw

@@ -34,7 +34,7 @@ StepTrajectory simulate_step(const Model& mo, double v) {
     JointTrig trig[kPairs];
     JointRates rates[kPairs];
     FootState foot[kPairs];
-    double sum_Mx = 0.0, D = 0.0;
+    double Mx[kPairs], Mx_dd[kPairs];  // (2.5) and its d2/dt2, per pair (both legs alike, (3.2))
     for (int k = 0; k < kPairs; ++k) {
       double tl = k >= 2 ? t + 0.5 * T : t;  // pairs (5,6), (7,8): half a period later
       while (tl >= T) tl -= T;               // periodic (3.5): t = T is t = 0
@@ -50,10 +50,11 @@ StepTrajectory simulate_step(const Model& mo, double v) {
       }
       trig[k] = *ik;
       rates[k] = joint_rates(len, trig[k], foot[k].dx, foot[k].dy, foot[k].ddx, foot[k].ddy);
-      const LegMassMoment mm = leg_mass_moment(inertia, trig[k]);
-      sum_Mx += 2.0 * mm.Mx;  // both legs of a pair: same x-moment (3.2)
-      D += 2.0 * leg_mass_moment_x_dd(inertia, trig[k], rates[k]);
+      Mx[k] = leg_mass_moment(inertia, trig[k]).Mx;
+      Mx_dd[k] = leg_mass_moment_x_dd(inertia, trig[k], rates[k]);
     }
+    const double sum_Mx = sum_over_legs(Mx[0], Mx[1], Mx[2], Mx[3]);
+    const double D = sum_over_legs(Mx_dd[0], Mx_dd[1], Mx_dd[2], Mx_dd[3]);  // (4.7)
     const int plane = foot[0].supporting ? 0 : 1;
     const SupportStatics statics =
         support_statics(mo, plane, foot[front_pair(plane)].x, foot[rear_pair(plane)].x, sum_Mx);
