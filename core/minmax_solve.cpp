@@ -37,7 +37,10 @@ PlaceForces minmax_forces(const Model& mo, const SampleStatics& st, int n, doubl
   const double inv_mu = 1.0 / mo.design.mu;
   PlaceForces f;
   for (int j = 0; j < 4; ++j) {
-    f.F[j] = (j < 2 ? k1 : 0.5 - k1) * Q;                                                // (4.10)
+    // support_reaction (core/reactions.hpp) with N's 1/mu as a product: one rounding apart from
+    // normal_force's quotient. Kept so that minmax results stay bit for bit what they were
+    // (dividing changes the margins of 452 of 1,500 random minmax designs by up to 2e-13).
+    f.F[j] = support_reaction(s, j, k1, Q, mo.design.mu).F;                              // (4.10)
     f.N[j] = std::sqrt(s.Phi[j] * s.Phi[j] + f.F[j] * f.F[j]) * inv_mu + s.N_offset[j];  // (4.22)
   }
   return f;

@@ -81,14 +81,8 @@ std::array<FootReaction, kLegs> support_reactions(const Model& mo, const Support
   std::array<FootReaction, kLegs> r{};
   const double Q = mo.P * mo.sin_delta + D;  // (4.1)
   const double k1 = choose_kappa(mo, st, Q);
-  const double mu = mo.design.mu;
   const int first = st.plane == 0 ? 0 : 4;
-  for (int j = 0; j < 4; ++j) {
-    FootReaction& f = r[first + j];
-    f.F = (j < 2 ? k1 : 0.5 - k1) * Q;                                   // (4.10), (4.12)
-    f.Phi = st.Phi[j];                                                   // (4.9)
-    f.N = normal_force(f.Phi, f.F, mu, st.N_offset[j]);                  // (4.22)
-  }
+  for (int j = 0; j < 4; ++j) r[first + j] = support_reaction(st, j, k1, Q, mo.design.mu);
   return r;
 }
 

@@ -78,6 +78,15 @@ SupportStatics support_statics(const Model& model, int plane, double x_front, do
 inline double normal_force(double Phi, double F, double mu, double nu_term) {
   return std::sqrt(Phi * Phi + F * F) / mu + nu_term;
 }
+// F (4.10), (4.12), Phi (4.9) and N (4.22) of the plane's leg j (0..3, order (1,2,3,4)) for kappa1 = k1
+// and Q = P sin(delta) + D (4.1).
+inline FootReaction support_reaction(const SupportStatics& st, int j, double k1, double Q, double mu) {
+  FootReaction f;
+  f.F = (j < 2 ? k1 : 0.5 - k1) * Q;
+  f.Phi = st.Phi[j];
+  f.N = normal_force(f.Phi, f.F, mu, st.N_offset[j]);
+  return f;
+}
 
 // kappa1 of (4.10) for a given Q = P sin(delta) + D [N]: 1/4, or the minimiser of max N in [0, 1/2].
 double choose_kappa(const Model& model, const SupportStatics& statics, double Q);

@@ -49,7 +49,10 @@ inline QuarterCoefficients quarter_coefficients(double gravity, double inertial,
 }
 inline double quarter_torque(const QuarterCoefficients& c, double u, double E) { return c.A + c.B * u * u + c.C * E; }
 
-// minmax (and any rule, given the reactions): M(u) = inertial u^2 + dPi/dq + arm_F F + arm_N N.
+// minmax (and any rule, given the reactions): M(u) = inertial u^2 + dPi/dq + arm_F F + arm_N N,
+// drive_torque of core/leg_dynamics.hpp with the inertial term scaled by u^2 but the reactions'
+// two terms summed first, as the exact pass always has: drive_torque's order of sums changes the
+// margins of 877 of 1,500 random minmax designs in the last bits and one V_exact by 2e-13.
 inline double swing_torque(double inertial, double gravity, double u) { return inertial * u * u + gravity; }
 inline double loaded_torque(double inertial, double gravity, double arm_F, double arm_N, double u, double F, double N) {
   return swing_torque(inertial, gravity, u) + (arm_F * F + arm_N * N);
