@@ -21,6 +21,7 @@ add_library(pipewalker_core
   minmax_solve.cpp
   speed_margins.cpp
   speed_scan.cpp
+  speed_steps.cpp
   polynomial.cpp
   build_info.cpp
   body_frame.cpp

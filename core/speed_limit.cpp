@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "core/gait.hpp"
+#include "core/speed_steps.hpp"
 #include "core/speed_stages.hpp"
 
 namespace pw {
@@ -70,14 +71,6 @@ SpeedResult infeasible(std::string why) {
   return r;
 }
 
-// The largest multiple of dv not above v: what the paper's scan reports (section 5).
-double round_down_to_dv(double v, double dv) {
-  double k = std::floor(v / dv);
-  if (k * dv > v) k -= 1.0;
-  if ((k + 1.0) * dv <= v) k += 1.0;
-  return std::max(0.0, k) * dv;
-}
-
 }  // namespace
 
 namespace detail {
@@ -135,7 +128,7 @@ SpeedResult max_speed_exact(const Model& mo, SpeedWorkspace& ws, const SpeedOpti
     best.u = d.solver.v_max / d.s;
   } else {
     r.V_exact = best.u * d.s;
-    r.V = round_down_to_dv(r.V_exact, d.solver.dv);
+    r.V = floor_to_step(r.V_exact, d.solver.dv);  // the largest multiple of dv not above V_exact, as a decimal
     r.status = r.V > 0.0 || r.V_exact <= 0.0 ? SpeedStatus::Feasible : SpeedStatus::BelowDv;
     r.binding = best.binding;
   }

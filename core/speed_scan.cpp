@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/speed_stages.hpp"
+#include "core/speed_steps.hpp"
 #include "core/step.hpp"
 
 namespace pw {
@@ -26,7 +27,8 @@ SpeedResult max_speed_scan(const Model& mo, const SpeedOptions& options) {
     detail::fill_margins(mo, sc, 0.0, r);
     return r;
   }
-  // v_k = k dv until a limit breaks; V = v_(K-1) (section 5).
+  // v_k = k dv (decimals: core/speed_steps.hpp) until a limit breaks; V = v_(K-1) (section 5).
+  const DecimalStep dv = decimal_step(d.solver.dv);
   StepTrajectory last;
   for (long k = 1;; ++k) {
     if (options.stop && options.stop->load(std::memory_order_relaxed)) {
@@ -34,17 +36,17 @@ SpeedResult max_speed_scan(const Model& mo, const SpeedOptions& options) {
       r.V = std::nan("");
       return r;
     }
-    const double v = double(k) * d.solver.dv;
+    const double v = step_multiple(dv, double(k));
     r.trials = int(k);
     if (v > d.solver.v_max) {
       r.status = SpeedStatus::Capped;
-      r.V = double(k - 1) * d.solver.dv;
+      r.V = step_multiple(dv, double(k - 1));
       break;
     }
     StepTrajectory step = simulate_step(mo, v);
     const LimitsCheck c = check_limits(mo, step);
     if (!c.ok) {
-      r.V = double(k - 1) * d.solver.dv;
+      r.V = step_multiple(dv, double(k - 1));
       r.status = k > 1 ? SpeedStatus::Feasible : SpeedStatus::BelowDv;
       r.binding = {c.leg, c.joint, static_cast<LimitCondition>(c.condition), c.sample,
                    double(c.sample) / d.solver.samples};

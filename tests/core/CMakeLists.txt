@@ -14,4 +14,5 @@ pipewalker_add_test(core_tests
     parameters_test.cpp
     body_frame_test.cpp
     limit_use_test.cpp
+    speed_steps_test.cpp
   LIBS pipewalker::core)

@@ -1,7 +1,9 @@
 // Regression of exact V against values stored before the vectorised passes (issue 13):
 // tests/data/speed_reference.csv holds, per design, every parameter (by job-file key), the
 // kappa rule, and V, V_exact and the status the scalar code of commit ad741a1 computed. V must
-// be identical, V_exact within 1e-12 relative (kappa "minmax": within its certified tolerance).
+// be the stored multiple of dv, now given as its decimal (core/speed_steps.hpp: the stored k * dv
+// was 0.051000000000000004 where V is now 0.051), V_exact within 1e-12 relative (kappa "minmax":
+// within its certified tolerance).
 // PIPEWALKER_WRITE_REFERENCE=1 rewrites the file from the current code (only ever on purpose).
 #include <gtest/gtest.h>
 
@@ -16,6 +18,7 @@
 
 #include "core/parameters.hpp"
 #include "core/speed_limit.hpp"
+#include "core/speed_steps.hpp"
 #include "tests/core/random_design.hpp"
 
 namespace pw {
@@ -133,7 +136,7 @@ TEST(SpeedRegression, ExactVMatchesTheStoredScalarResults) {
   const auto rows = read_reference();
   ASSERT_GT(rows.size(), 500u);
   SpeedWorkspace ws;
-  int compared = 0, minmax = 0;
+  int compared = 0, minmax = 0, decimal = 0;  // decimal: stored V whose decimal is another double
   double worst_quarter = 0.0, worst_minmax = 0.0;  // largest relative change in V_exact
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& row = rows[i];
@@ -146,14 +149,20 @@ TEST(SpeedRegression, ExactVMatchesTheStoredScalarResults) {
     ++compared;
     minmax += mm;
     EXPECT_EQ(int(r.status), row.status) << "row " << i;
-    EXPECT_EQ(r.V, row.V) << "row " << i << " V_exact " << r.V_exact << " stored " << row.V_exact;
+    // The stored V is k * dv in binary; the same k, as the decimal k dv.
+    const double dv = row.design.solver.dv;
+    const double V_decimal = step_multiple(decimal_step(dv), std::nearbyint(row.V / dv));
+    decimal += V_decimal != row.V;
+    EXPECT_EQ(r.V, V_decimal) << "row " << i << " V_exact " << r.V_exact << " stored " << row.V_exact;
+    EXPECT_LE(r.V, r.V_exact) << "row " << i;
     const double tol = (mm ? 2e-12 : 1e-12) * std::abs(row.V_exact);
     const double rel = row.V_exact != 0.0 ? std::abs(r.V_exact / row.V_exact - 1.0) : std::abs(r.V_exact);
     (mm ? worst_minmax : worst_quarter) = std::max(mm ? worst_minmax : worst_quarter, rel);
     EXPECT_NEAR(r.V_exact, row.V_exact, tol) << "row " << i << (mm ? " minmax" : " quarter");
   }
-  std::printf("compared %d designs (%d minmax): largest relative change of V_exact %.3g (kappa 1/4), %.3g (minmax)\n",
-              compared, minmax, worst_quarter, worst_minmax);
+  std::printf("compared %d designs (%d minmax, %d stored V not the double of their decimal): largest relative "
+              "change of V_exact %.3g (kappa 1/4), %.3g (minmax)\n",
+              compared, minmax, decimal, worst_quarter, worst_minmax);
   EXPECT_GT(compared, 400);
   EXPECT_GT(minmax, 80);
 }
