@@ -20,6 +20,9 @@
 namespace pw::detail {
 namespace {
 
+// (1.6) holds at a sample and its numbers are numbers (a NaN foot is out of reach too).
+inline bool in_reach(const ReachedTrig& ik) { return ik.reached & (ik.r2 == ik.r2) & (ik.A2 == ik.A2); }
+
 // The foot law at the leg's phase of every sample n / N (one leg_phase per sample).
 void sample_foot_law(const Model& mo, int N, LawTable& L) {
   const int S = N + 1;
@@ -63,7 +66,7 @@ PW_SIMD_CLONES double leg_samples(const LegLengths& len, const LegInertia& inert
   PW_IVDEP
   for (int i = 0; i < S; ++i) {
     const ReachedTrig ik = inverse_kinematics_trig(leg, x[i], y[i], g);
-    bad += ik.reached & (ik.r2 == ik.r2) & (ik.A2 == ik.A2) ? 0.0 : 1.0;
+    bad += in_reach(ik) ? 0.0 : 1.0;
     const JointTrig& t = ik.trig;
     const JointRates r = joint_rates(leg, t, dx[i], dy[i], ddx[i], ddy[i]);
     const LegMassMoment m = leg_mass_moment(I, t);
@@ -105,7 +108,7 @@ int compute_law(const Model& mo, int N, LawTable& L) {
   if (bad > 0.0)  // the first sample out of reach
     for (int n = 0; n < S; ++n) {
       const ReachedTrig ik = inverse_kinematics_trig(len, L.x[n], L.y[n], g);
-      if (!(ik.reached && ik.r2 == ik.r2 && ik.A2 == ik.A2)) return n;
+      if (!in_reach(ik)) return n;
     }
   return -1;
 }
@@ -182,15 +185,29 @@ bool kinematic_pass(const Model& mo, SpeedWorkspace& ws) {
     sc.pairs[k] = {found, shifted};
   }
   sc.bad_sample = sc.bad_pair = -1;
+  bool bad[kPairs] = {};  // per law: some sample out of reach
+  bool any = false;
   for (int l = 0; l < sc.n_laws; ++l) {
-    const int bad = detail::compute_law(mo, N, sc.laws[l]);
-    if (bad >= 0) {
-      sc.bad_sample = bad;
-      sc.bad_pair = sc.laws[l].pair;
-      return false;
-    }
+    bad[l] = detail::compute_law(mo, N, sc.laws[l]) >= 0;
+    any = any || bad[l];
   }
-  return true;
+  if (!any) return true;
+  // The first sample of the step, and the first pair there, whose foot is out of reach (a
+  // shifted pair reads its law half a period later).
+  const LegLengths len = leg_lengths(mo);
+  for (int n = 0; n <= N; ++n)
+    for (int k = 0; k < kPairs; ++k) {
+      const detail::LawTable& L = sc.laws[sc.pairs[k].law];
+      if (!bad[sc.pairs[k].law]) continue;
+      const int i = detail::law_index(sc, k, n);
+      const ReachedTrig ik = inverse_kinematics_trig(len, L.x[i], L.y[i], L.gamma >= 0 ? 1.0 : -1.0);
+      if (!detail::in_reach(ik)) {
+        sc.bad_sample = n;
+        sc.bad_pair = k;
+        return false;
+      }
+    }
+  return false;
 }
 
 }  // namespace pw
