@@ -2,7 +2,7 @@
 //
 // Used by the exact speed limit: each envelope condition, squared, is a polynomial of degree
 // <= 4 in u = v/s. Roots are isolated by the critical points (roots of the derivative, found the
-// same way, down to degree 2 in closed form) and refined by bisection to full precision, so no
+// same way, down to degree 2 in closed form) and refined by refine_root to a few ulps, so no
 // root in [lo, hi] is missed, however close two roots are, short of a double root.
 #pragma once
 
@@ -13,8 +13,8 @@
 namespace pw {
 
 // Shrinks a bracket [lo, hi] of a sign change of f (flo = f(lo), fhi = f(hi) of opposite
-// classes, a class being "f >= 0" or "f < 0") to neighbouring doubles, and returns the end on
-// lo's side. Illinois false position, with a bisection whenever a step fails to halve the
+// classes, a class being "f >= 0" or "f < 0") to a width of at most 4 ulps (often neighbouring
+// doubles), and returns the end on lo's side. Illinois false position, with a bisection whenever a step fails to halve the
 // bracket, so it converges superlinearly on smooth f and never slower than bisection.
 template <class F>
 double refine_root(F&& f, double lo, double hi, double flo, double fhi) {

@@ -15,4 +15,13 @@ pipewalker_add_test(core_tests
     body_frame_test.cpp
     limit_use_test.cpp
     speed_steps_test.cpp
-  LIBS pipewalker::core)
+    polynomial_test.cpp
+    envelope_roots_test.cpp
+    kinematic_pass_test.cpp
+    sample_statics_test.cpp
+    speed_screen_test.cpp
+    speed_solve_test.cpp
+    minmax_solve_test.cpp
+    speed_margins_test.cpp
+    speed_scan_test.cpp
+  LIBS pipewalker::core Eigen3::Eigen)

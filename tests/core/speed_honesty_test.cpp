@@ -1,11 +1,9 @@
 // Answers that must not mislead (issue 13): V below dv, overflow-sized inputs, solver settings
-// that cannot resolve the gait, the stop flag in scan mode, minmax certified by fine scans.
+// that cannot resolve the gait, minmax certified by fine scans (the scan's stop flag:
+// speed_scan_test.cpp).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "core/build_info.hpp"
 #include "core/parameters.hpp"
@@ -120,25 +118,6 @@ TEST(SpeedHonesty, VExactConvergesWithSamples) {
   }
   EXPECT_NEAR(limit, 0.0790237, 1e-6);
   EXPECT_GT(V_exact(1), 0.2);  // what the check refuses
-}
-
-TEST(SpeedHonesty, ScanStopsInsideADesignWhenTheStopFlagIsSet) {
-  Design d;
-  d.solver.mode = SpeedMode::Scan;
-  d.solver.dv = 1e-7;  // ~8e5 steps: minutes without the flag
-  std::atomic<bool> stop{false};
-  std::thread setter([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    stop = true;
-  });
-  const auto t0 = std::chrono::steady_clock::now();
-  const SpeedResult r = max_speed_scan(make_model(d), {.stop = &stop});
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  setter.join();
-  EXPECT_TRUE(r.interrupted);
-  EXPECT_TRUE(std::isnan(r.V));
-  EXPECT_LT(s, 5.0);
-  EXPECT_GT(r.trials, 0);
 }
 
 // kappa "minmax" in closed form keeps V exact: a fine scan of the time-domain simulation below
