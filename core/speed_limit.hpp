@@ -7,7 +7,8 @@
 //        M(u) = A + B u^2 + C sqrt(e0 + e1 u^2 + e2 u^4),     q' = u dq/dtheta,
 //    and each envelope piece becomes a scalar condition g(u) >= 0 whose first root is found in
 //    closed form (quadratic) or from the real roots of a quartic, then polished on g itself.
-//    V_exact is the smallest such root; V is the largest multiple of dv not above it.
+//    V_exact is the smallest such root; V is the largest multiple of dv not above it, as the
+//    double of the decimal k dv (core/speed_steps.hpp: 0.051, not 51 * 0.001 = 0.051000000000000004).
 //  - Scan: the paper's method, re-simulating the step at v = dv, 2 dv, ... (kept as reference).
 // The stages, one file each (kinematic pass, statics, screen, envelope roots, solvers, margins,
 // scan), are listed in core/speed_stages.hpp; their tables in core/speed_tables.hpp, private to
@@ -51,7 +52,7 @@ struct BindingLimit {
 struct SpeedResult {
   SpeedStatus status = SpeedStatus::Infeasible;
   bool feasible = false;    // gait feasible and V defined (status Feasible, Capped, AtRest or BelowDv)
-  double V = 0.0;           // [m/s] largest multiple of dv admissible (exact: floor of V_exact); NaN if infeasible
+  double V = 0.0;           // [m/s] largest multiple of dv admissible (exact: floor of V_exact), the decimal k dv; NaN if infeasible
   double V_exact = 0.0;     // [m/s] exact mode: first violation speed; scan mode: NaN
   std::string condition;    // infeasible: the gait condition broken
   BindingLimit binding;     // the limit that binds at V_exact (scan: at the first violating v)

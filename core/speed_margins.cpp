@@ -80,8 +80,8 @@ void fill_margins(const Model& mo, SpeedScratch& sc, double u, SpeedResult& r) {
   for (auto& a : r.speed_margin) a = {kInf, kInf};
   for (auto& a : r.torque_margin) a = {kInf, kInf};
   // minmax: the reactions at u, per sample and support place.
-  Array* F = &sc.tmp[8];    // [4]
-  Array* Nf = &sc.tmp[12];  // [4]
+  Array* F = &sc.tmp[1];   // [4]
+  Array* Nf = &sc.tmp[5];  // [4]
   if (!quarter) {
     for (int p = 0; p < 4; ++p) {
       F[p].resize(S);
@@ -95,9 +95,9 @@ void fill_margins(const Model& mo, SpeedScratch& sc, double u, SpeedResult& r) {
       }
     }
   }
-  Array& speed = sc.tmp[16];
-  Array& t0 = sc.tmp[17];
-  Array& t1 = sc.tmp[18];
+  Array& speed = sc.tmp[9];
+  Array& t0 = sc.tmp[10];
+  Array& t1 = sc.tmp[11];
   speed.resize(S);
   t0.resize(S);
   t1.resize(S);

@@ -120,7 +120,7 @@ void screen_minmax(const Model& mo, SpeedScratch& sc, double U) {
   const int S = sc.samples + 1;
   const double W = U * U, inv_mu = 1.0 / mo.design.mu;
   Array& fail = sc.fail_mask;
-  Array& hD = sc.tmp[1];
+  Array& hD = sc.tmp[0];
   fail.setZero(S);
   hD = 0.5 * sc.statics.D2.abs();
   for (const Segment& sg : sc.segments) {

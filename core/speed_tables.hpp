@@ -109,7 +109,7 @@ struct SpeedScratch {
   std::vector<SampleEntries> order;  // minmax: flagged samples by lower bound
   Array rest_F[4], rest_N[4];   // [S] minmax: reactions at u = 0 by support place [N]
   std::vector<Interval> stack;  // minmax subdivision
-  Array tmp[32];
+  Array tmp[12];                // [S] scratch: [0] the minmax screen's |D2|/2, [1..11] fill_margins
 };
 
 // ---- reading the tables -------------------------------------------------------------------
