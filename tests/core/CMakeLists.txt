@@ -14,4 +14,14 @@ pipewalker_add_test(core_tests
     parameters_test.cpp
     body_frame_test.cpp
     limit_use_test.cpp
-  LIBS pipewalker::core)
+    speed_steps_test.cpp
+    polynomial_test.cpp
+    envelope_roots_test.cpp
+    kinematic_pass_test.cpp
+    sample_statics_test.cpp
+    speed_screen_test.cpp
+    speed_solve_test.cpp
+    minmax_solve_test.cpp
+    speed_margins_test.cpp
+    speed_scan_test.cpp
+  LIBS pipewalker::core Eigen3::Eigen)
