@@ -20,6 +20,7 @@
 #include "app/stop_signal.hpp"
 #include "app/sweep.hpp"
 #include "cli/interrupted.hpp"
+#include "cli/study_json.hpp"
 #include "cli/study_options.hpp"
 #include "io/job.hpp"
 #include "sweep/run.hpp"
@@ -33,9 +34,9 @@ namespace {
 // "evaluations", "feasible_fraction"} (nlohmann-json: shortest round-trip numbers, NaN as null).
 std::string json_result(const SensitivityResult& r) {
   using nlohmann::ordered_json;
-  auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
+  const auto num = json_number;
   ordered_json j;
-  j["output"] = std::string(word(r.output));
+  j["output"] = r.output;
   j["method"] = std::string(word(r.method));
   ordered_json params = ordered_json::object();
   for (std::size_t i : r.ranking()) {
@@ -51,19 +52,20 @@ std::string json_result(const SensitivityResult& r) {
       p["mu"] = num(r.morris.mu[i]);
       p["sigma"] = num(r.morris.sigma[i]);
     }
-    p["lower"] = r.parameters[i].lower;
-    p["upper"] = r.parameters[i].upper;
+    p.update(distribution_json(r.parameters[i]));  // distribution, its fields, lower, upper
     params[r.parameters[i].key] = p;
   }
   j["parameters"] = params;
   j["evaluations"] = r.evaluations;
   j["feasible_fraction"] = num(r.feasible_fraction);
+  j["notes"] = r.notes;
   return j.dump();
 }
 
 void run(const StudyCliOptions& o) {
   SweepOptions opt = app::sweep_options(o.request);
-  const Job job = load_job(o.job, o.sets);
+  Job job = load_job(o.job, o.sets);
+  job.study = Study::Sensitivity;  // its output and checks are this study's
   app::check_sweep_output(job, opt);  // the output refused before any computing, as for sweep
   opt.stop = &app::install_stop_handlers();
   const SensitivityRun run = run_sensitivity(job, opt);
@@ -85,9 +87,10 @@ void run(const StudyCliOptions& o) {
     return;
   }
   std::printf("%s indices of %s over %zu parameters: %llu evaluations, %.1f %% of the designs walk\n",
-              r.method == SensitivityMethod::Sobol ? "Sobol" : "Morris", std::string(word(r.output)).c_str(),
+              r.method == SensitivityMethod::Sobol ? "Sobol" : "Morris", r.output.c_str(),
               r.parameters.size(), static_cast<unsigned long long>(r.evaluations), 100 * r.feasible_fraction);
   std::printf("%s", sensitivity_table(r).c_str());
+  for (const auto& n : r.notes) std::printf("note: %s\n", n.c_str());
   std::printf("wrote %s\n", s.output.c_str());
 }
 

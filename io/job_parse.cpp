@@ -20,6 +20,7 @@
 #include "core/speed_limit.hpp"
 #include "io/fingerprint.hpp"
 #include "io/key_readers.hpp"
+#include "io/study_key_readers.hpp"
 #include "io/text_file.hpp"
 #include "io/toml_read.hpp"
 #include "job/job_keys.hpp"
@@ -144,8 +145,7 @@ class JobParser {
     check_solver_settings_of_every_design();
     check_sweep();
     check_optimize();
-    if (job_.sensitivity.present && job_.sensitivity.parameters.empty())
-      throw InputError(job_.path + ": [sensitivity]: expected a non-empty 'parameters' array of { key = ..., lower = ..., upper = ... }");
+    check_sampled_studies();
   }
 
  private:
@@ -262,6 +262,29 @@ class JobParser {
       for (const auto& a : sw.axes)
         if (keys_overlap(z.key, a.key))
           throw InputError(sw.zip_where + ": zipped '" + z.key + "' overlaps axis '" + a.key + "' (each parameter at most once)");
+  }
+
+  // [sensitivity] and [uncertainty]: parameters given (a [sensitivity] without them takes the
+  // [uncertainty] parameters: the sensitivity of the same inputs), and an output the design can give.
+  void check_sampled_studies() {
+    SensitivitySpec& sens = job_.sensitivity;
+    const UncertaintySpec& unc = job_.uncertainty;
+    if (unc.present && unc.parameters.empty())
+      throw InputError(job_.path + ": [uncertainty]: expected a non-empty 'parameters' array of { key = ..., lower = ..., "
+                       "upper = ... } or { key = ..., distribution = ..., ... }");
+    if (sens.present && sens.parameters.empty()) {
+      if (!unc.present)
+        throw InputError(job_.path + ": [sensitivity]: expected a non-empty 'parameters' array of { key = ..., lower = ..., upper = ... }");
+      sens.parameters = unc.parameters;
+    }
+    const bool scan = job_.design.solver.mode == SpeedMode::Scan;
+    auto exact_only = [&](bool present, const std::string& table, const std::string& output) {
+      if (present && scan && output.starts_with("V_exact"))
+        throw InputError(job_.path + ": [" + table + "] output = \"" + output +
+                         "\": V_exact needs solver.mode = \"exact\" (the scan finds V only); choose output = \"V\"");
+    };
+    exact_only(sens.present, "sensitivity", sens.output);
+    exact_only(unc.present, "uncertainty", unc.output);
   }
 
   void check_optimize() const {

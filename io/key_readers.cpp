@@ -9,6 +9,7 @@
 #include "core/parameters.hpp"
 #include "io/job.hpp"
 #include "io/points_csv.hpp"
+#include "io/study_key_readers.hpp"
 #include "job/keys.hpp"
 
 namespace pw::key_read {
@@ -150,7 +151,10 @@ void bounded_list(const Context& c, const toml::node& n, std::vector<B>& out, st
   out.clear();
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const std::string vk = c.key + "[" + std::to_string(i) + "]";
-    B b = bounded<B>(c, table(c.fail, arr[i], vk, "{ key = ..., lower = ..., upper = ... }"), vk, arr[i]);
+    const toml::table& t = table(c.fail, arr[i], vk, "{ key = ..., lower = ..., upper = ... }");
+    B b;
+    if constexpr (std::is_same_v<B, BoundedParameter>) b = sampled_parameter(c, t, vk, arr[i]);  // with a distribution
+    else b = bounded<B>(c, t, vk, arr[i]);
     for (const auto& other : out)
       if (keys_overlap(other.key, b.key)) c.fail(arr[i], vk, "'" + b.key + "' overlaps " + std::string(what) + " '" + other.key + "'");
     out.push_back(std::move(b));
@@ -304,8 +308,8 @@ void read(const Context& c, const toml::node& n, SweepSpec& sweep, rule::SweepAx
     if (!arr[i].is_table())
       c.fail(arr[i], ak, "expected { key = ..., values = [...] } or { key = ..., from, to, step }, " + got(arr[i]));
     const auto& t = *arr[i].as_table();
-    if (t.contains("lower") || t.contains("upper")) {  // a sampled axis
-      BoundedParameter b = bounded<BoundedParameter>(c, t, ak, arr[i]);
+    if (is_sampled_parameter(t)) {  // a sampled axis, with its distribution
+      BoundedParameter b = sampled_parameter(c, t, ak, arr[i]);
       for (const auto& other : sweep.bounded)
         if (keys_overlap(other.key, b.key))
           c.fail(arr[i], ak, "'" + b.key + "' overlaps axis '" + other.key + "' (each parameter at most once)");

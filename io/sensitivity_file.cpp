@@ -2,6 +2,7 @@
 // (io/hdf5.hpp); see io/sensitivity_file.hpp and io/HDF5_LAYOUT.md.
 #include "io/sensitivity_file.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "io/hdf5.hpp"
@@ -34,6 +35,11 @@ void write_sensitivity_group(hid_t loc, const SensitivityTable& t) {
   std::string unit_list;
   for (std::size_t i = 0; i < d; ++i) unit_list += (i ? "\n" : "") + t.units[i];
   h5::set_attr(g, "units_of_bounds", unit_list);
+  std::string dist_list, note_list;
+  for (std::size_t i = 0; i < t.distributions.size(); ++i) dist_list += (i ? "\n" : "") + t.distributions[i];
+  for (std::size_t i = 0; i < t.notes.size(); ++i) note_list += (i ? "\n" : "") + t.notes[i];
+  h5::set_attr(g, "distributions", dist_list);
+  h5::set_attr(g, "notes", note_list);
   h5::set_attr(g, "method", t.method);
   h5::set_attr(g, "output", t.output);
   h5::set_attr(g, "scramble", t.scramble);
@@ -71,6 +77,17 @@ SensitivityTable read_sensitivity_group(const std::string& path) {
     t.output_mean = h5::get_attr<double>(g, "output_mean").value_or(0);
     t.output_variance = h5::get_attr<double>(g, "output_variance").value_or(0);
     t.keys = h5::read_strings(g, "parameter");
+    auto lines = [](const std::string& text) {
+      std::vector<std::string> v;
+      for (std::size_t p = 0; !text.empty() && p <= text.size();) {
+        const std::size_t q = std::min(text.find('\n', p), text.size());
+        v.push_back(text.substr(p, q - p));
+        p = q + 1;
+      }
+      return v;
+    };
+    t.distributions = lines(h5::get_attr_string(g, "distributions").value_or(""));
+    t.notes = lines(h5::get_attr_string(g, "notes").value_or(""));
     t.lower = h5::read_all<double>(g, "lower");
     t.upper = h5::read_all<double>(g, "upper");
 #define PW_NAME(NAME, DESCRIPTION) #NAME,

@@ -34,6 +34,8 @@ struct SensitivityTable {
   std::vector<std::string> keys;         // (parameter) in job order
   std::vector<double> lower, upper;      // (parameter)
   std::vector<std::string> units;        // (parameter) the keys' units, for lower/upper
+  std::vector<std::string> distributions;  // (parameter) as the job writes them: "{ lower = A, upper = B }", ...
+  std::vector<std::string> notes;          // what limits the indices (e.g. an output at the level of rounding)
   std::vector<SensitivityColumn> columns;  // S1, S1_conf, ST, ST_conf | mu, mu_star, mu_star_conf, sigma
   std::uint64_t n = 0, seed = 0, evaluations = 0, used = 0;
   int bootstrap = 0, levels = 0;

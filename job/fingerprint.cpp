@@ -17,6 +17,7 @@ std::uint64_t fingerprint_hash(std::string_view text) {
 JobFingerprint fingerprint_of(const Job& job, int format_version, std::string_view version) {
   std::string t = "format_version = " + std::to_string(format_version) + "\npipewalker_version = " +
                   toml_text::quoted(version) + "\n";
+  t += "study = " + toml_text::quoted(word(job.study)) + "\n";  // one job, several studies: never mixed
   t += resolved_job_text(job, TextMode::Digest, /*computed_only=*/true);
   return {fingerprint_hash(t), std::move(t)};
 }

@@ -2,7 +2,8 @@
 //
 // The fingerprint is the RESOLVED job, not its text: the resolved job (job/keys.hpp) without the
 // keys that do not change what is computed (title, output.file) and with a point list's designs
-// as a digest, after two lines naming the file format version and the pipewalker version.
+// as a digest, after lines naming the file format version, the pipewalker version and the study
+// the run computes (job/job.hpp: Study).
 // Comments, key order and layout of the job file, and where the output goes, do not matter.
 // The hash is FNV-1a 64 of the text: stable across platforms and builds.
 #pragma once

@@ -6,6 +6,22 @@
 namespace pw {
 
 void refuse_overrides_of_axes(const Job& job) {
+  // A sensitivity or uncertainty study varies its parameters: a --set of one would be ignored.
+  const std::vector<BoundedParameter>* study = job.study == Study::Sensitivity   ? &job.sensitivity.parameters
+                                               : job.study == Study::Uncertainty ? &job.uncertainty.parameters
+                                                                                 : nullptr;
+  if (study) {
+    for (const auto& o : job.overrides) {
+      std::string key = o.substr(0, o.find('='));
+      const auto b = key.find_first_not_of(" \t"), e = key.find_last_not_of(" \t");
+      key = b == std::string::npos ? std::string() : key.substr(b, e - b + 1);
+      for (const auto& p : *study)
+        if (keys_overlap(key, p.key))
+          throw InputError("--set " + key + ": '" + p.key + "' is a [" + std::string(word(job.study)) + "] parameter of " +
+                           job.path + " (every design takes its value from the study, so the --set would be ignored)");
+    }
+    return;
+  }
   for (const auto& o : job.overrides) {
     const std::string key = [&] {
       std::string k = o.substr(0, o.find('='));

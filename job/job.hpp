@@ -15,8 +15,15 @@
 #include "job/output_spec.hpp"
 #include "job/sensitivity_spec.hpp"
 #include "job/sweep_spec.hpp"
+#include "job/uncertainty_spec.hpp"
 
 namespace pw {
+
+// The study a run computes: a job may describe several ([sweep], [sensitivity], [uncertainty]),
+// each run by its command. Set by the command, not by the job file; part of the fingerprint
+// (job/fingerprint.hpp), so the chunks and files of one study are never taken for another's.
+enum class Study { Sweep, Sensitivity, Uncertainty };
+PW_ENUM_WORDS(Study, "sweep", "sensitivity", "uncertainty");
 
 struct Job {
   std::string path;                    // as given
@@ -28,10 +35,13 @@ struct Job {
   OutputSpec output;
   OptimizeSpec optimize;
   SensitivitySpec sensitivity;
+  UncertaintySpec uncertainty;
+  Study study = Study::Sweep;          // what a run of this job computes (see Study)
 };
 
-// For a sweep: refuses (InputError) a --set of a key the job's [sweep] varies (an axis, a zipped
-// or sampled axis, a points column), whose value every design takes from the sweep instead.
+// For a run of the job's study (job.study): refuses (InputError) a --set of a key it varies (a
+// [sweep] axis, zipped or sampled axis or points column; a [sensitivity] or [uncertainty]
+// parameter), whose value every design takes from the study instead.
 void refuse_overrides_of_axes(const Job& job);
 
 }  // namespace pw

@@ -18,6 +18,7 @@
 #pragma once
 
 #include "job/key_rules.hpp"
+#include "job/uncertainty_keys.hpp"
 
 // clang-format off
 #define PW_JOB_KEYS(X)                                                                                          \
@@ -31,7 +32,8 @@
     "how V is found: \"exact\" (closed-form first roots) or \"scan\" (the paper's scan over v = dv, 2 dv, ...)") \
   X("sweep.axes", sweep, "", rule::SweepAxes{},                                                                  \
     "the grid: { key = K, values = [...] } or { key = K, from = A, to = B, step = D }, the Cartesian product, "  \
-    "last axis fastest; with sampling, { key = K, lower = A, upper = B }")                                       \
+    "last axis fastest; with sampling, { key = K, lower = A, upper = B } or { key = K, distribution = D, ... } as "  \
+    "sensitivity.parameters")                                       \
   X("sweep.sampling", sweep, "", rule::Sampling{},                                                               \
     "a sampled set instead of a grid, over the axes' bounds")                                                    \
   X("sweep.points", sweep, "", rule::Points{}, "a list of designs instead of a grid")                           \
@@ -66,15 +68,20 @@
     "level of the confidence intervals")                                                                         \
   X("sensitivity.levels", sensitivity.levels, "1", (rule::EvenInteger{2, 1000}), "morris: grid levels p")       \
   X("sensitivity.scramble", sensitivity.scramble, "", rule::Word{}, "sobol: scrambling of the Sobol sequence")  \
-  X("sensitivity.output", sensitivity.output, "", rule::Word{},                                                  \
-    "what is analysed: V (designs that cannot walk count 0), V_feasible (walking designs only) or feasible "    \
-    "(the 0/1 indicator of a walking design)")                                                                   \
-  X("sensitivity.parameters", sensitivity.parameters, "", rule::BoundedKeys{},                                  \
-    "the parameters analysed (required), over numeric keys that take any number")
+  X("sensitivity.output", sensitivity.output, "", rule::OutputName{},                                            \
+    "what is analysed: V (designs that cannot walk count 0; V_exact rounded down to solver.dv, so it takes "   \
+    "only a few values where V_exact varies by less than a few dv, as near an optimum: choose V_exact there), " \
+    "V_exact, V_feasible, V_exact_feasible (walking designs only) or feasible (the 0/1 indicator of a walking " \
+    "design)")                                                                                                   \
+  X("sensitivity.parameters", sensitivity.parameters, "", rule::SampledKeys{},                                  \
+    "the parameters analysed, over numeric keys that take any number, each with its distribution (required, "  \
+    "unless the job has [uncertainty] parameters: then the same inputs)")                                       \
+  PW_UNCERTAINTY_KEYS(X)
 
 // The study tables whose presence (a [table] or any of its keys) is a field of the job:
 //     T(TABLE, FIELD)
 #define PW_JOB_TABLES(T)            \
   T("optimize", optimize.present)   \
-  T("sensitivity", sensitivity.present)
+  T("sensitivity", sensitivity.present) \
+  T("uncertainty", uncertainty.present)
 // clang-format on

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/parameters.hpp"
+#include "job/study_rules.hpp"
 
 namespace pw {
 
@@ -115,8 +116,8 @@ OptText value_text(const Design& d, rule::Lift, TextMode) {
   return quoted(word(d.lift_rule));
 }
 
-OptText value_text(const SweepSpec& s, rule::SweepAxes, TextMode) {
-  if (!s.bounded.empty()) return bounded_list(s.bounded);
+OptText value_text(const SweepSpec& s, rule::SweepAxes, TextMode m) {
+  if (!s.bounded.empty()) return value_text(s.bounded, rule::BoundedKeys{}, m);
   if (s.axes.empty()) return std::nullopt;
   return axis_list(s.axes);
 }
@@ -172,7 +173,10 @@ OptText value_text(const std::vector<OptimizeVariable>& v, rule::BoundedKeys, Te
 }
 OptText value_text(const std::vector<BoundedParameter>& v, rule::BoundedKeys, TextMode) {
   if (v.empty()) return std::nullopt;
-  return bounded_list(v);
+  std::string s = "[";  // with their distributions (job/study_rules.hpp)
+  for (std::size_t i = 0; i < v.size(); ++i)
+    s += std::string(i ? ", " : " ") + "{ key = " + quoted(v[i].key) + ", " + distribution_fields(v[i]) + " }";
+  return s + " ]";
 }
 
 OptText value_text(const OptimizeSpec& o, rule::Starts, TextMode) {

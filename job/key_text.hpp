@@ -61,7 +61,7 @@ OptText value_text(const OptimizeSpec& o, rule::Starts, TextMode = TextMode::Ful
 // The rule of a key in words, knowing its field: a Word rule lists the enum's words.
 template <class F, class R>
 std::string describe_value(const F&, const R& r) {
-  return rule::describe(r);
+  return describe(r);  // found in pw::rule by argument-dependent lookup: rules declared anywhere (job/study_rules.hpp)
 }
 template <class E>
   requires std::is_enum_v<E>

@@ -12,10 +12,6 @@ namespace pw {
 
 enum class SensitivityMethod { Sobol, Morris };
 PW_ENUM_WORDS(SensitivityMethod, "sobol", "morris");
-// What a sensitivity study analyses: V with designs that cannot walk (infeasible, at rest)
-// counted as V = 0; V over feasible designs only; or the 0/1 indicator of a walking design.
-enum class SensitivityOutput { V, VFeasible, Feasible };
-PW_ENUM_WORDS(SensitivityOutput, "V", "V_feasible", "feasible");
 
 struct SensitivitySpec {
   bool present = false;
@@ -26,7 +22,7 @@ struct SensitivitySpec {
   double confidence = 0.95;  // level of the intervals
   int levels = 4;            // morris: grid levels p (even, >= 2)
   SobolScramble scramble = SobolScramble::Shift;
-  SensitivityOutput output = SensitivityOutput::V;
+  std::string output = "V";  // what is analysed: a name of job/study_output.hpp
   std::vector<BoundedParameter> parameters;
 };
 

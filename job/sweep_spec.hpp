@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/words.hpp"
+#include "job/distribution.hpp"
 
 namespace pw {
 
@@ -18,10 +19,13 @@ struct SweepAxis {
   std::vector<double> values;  // in order
 };
 
-// A parameter with bounds: a sampled sweep axis or a sensitivity parameter.
+// A sampled parameter: a sampled sweep axis, a sensitivity or an uncertainty parameter, with its
+// distribution (job/distribution.hpp; uniform on [lower, upper] unless given).
 struct BoundedParameter {
   std::string key;              // numeric parameter key (core/parameters.hpp), e.g. "gait.s"
-  double lower = 0, upper = 0;  // lower < upper, both allowed values of the key
+  double lower = 0, upper = 0;  // where its values lie: lower < upper; an uncut normal's are -inf, inf,
+                                // an uncut lognormal's 0, inf; finite ends are allowed values of the key
+  Distribution distribution;
 };
 
 enum class SamplingMethod { Sobol, Lhs, Random };

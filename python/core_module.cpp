@@ -41,6 +41,8 @@
 #include "io/sweep_fields.hpp"
 #include "sweep/evaluate.hpp"
 #include "sweep/run.hpp"
+#include "sweep/sensitivity_run.hpp"
+#include "sweep/uncertainty_run.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -119,18 +121,7 @@ py::tuple simulate_file(const pw::Job& job, double speed) {
   return py::make_tuple(py::bytes(data), warnings);
 }
 
-// Ctrl-C during a sweep (the GIL released, Python's handler cannot run): stop between blocks of
-// designs as the executable does (app/stop_signal.hpp); finished chunks stay for resume.
-py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet) {
-  pw::SweepSummary s;
-  {
-    py::gil_scoped_release release;
-    pw::app::ScopedStopHandler on_ctrl_c;
-    const pw::SweepOptions opt =
-        pw::app::sweep_options({.output = output, .threads = threads, .resume = resume, .force = force, .quiet = quiet,
-                                .stop = &on_ctrl_c.flag()});
-    s = pw::app::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (app/sweep.hpp)
-  }
+py::dict summary_dict(const pw::SweepSummary& s) {
   py::dict d;
   d["output"] = s.output;
   d["n_designs"] = s.n_designs;
@@ -147,6 +138,42 @@ py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool 
   d["chunk_directory"] = pw::chunk_directory(s.output);
   d["summary"] = pw::summary_line(s);
   return d;
+}
+
+// Ctrl-C during a sweep (the GIL released, Python's handler cannot run): stop between blocks of
+// designs as the executable does (app/stop_signal.hpp); finished chunks stay for resume.
+py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet) {
+  pw::SweepSummary s;
+  {
+    py::gil_scoped_release release;
+    pw::app::ScopedStopHandler on_ctrl_c;
+    const pw::SweepOptions opt =
+        pw::app::sweep_options({.output = output, .threads = threads, .resume = resume, .force = force, .quiet = quiet,
+                                .stop = &on_ctrl_c.flag()});
+    s = pw::app::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (app/sweep.hpp)
+  }
+  return summary_dict(s);
+}
+
+// `pipewalker sensitivity` / `pipewalker uncertainty` (kind "sensitivity", "uncertainty"): the
+// same checks and run; the file holds the study's group.
+py::dict study(const pw::Job& given, const std::string& kind, const std::string& output, bool resume, bool force,
+               int threads, bool quiet) {
+  const auto study = pw::from_word<pw::Study>(kind);
+  if (!study || *study == pw::Study::Sweep) throw pw::InputError("study: expected \"sensitivity\" or \"uncertainty\"");
+  pw::SweepSummary s;
+  {
+    py::gil_scoped_release release;
+    pw::app::ScopedStopHandler on_ctrl_c;
+    const pw::SweepOptions opt =
+        pw::app::sweep_options({.output = output, .threads = threads, .resume = resume, .force = force, .quiet = quiet,
+                                .stop = &on_ctrl_c.flag()});
+    pw::Job job = given;
+    job.study = *study;
+    pw::app::check_sweep_output(job, opt);
+    s = *study == pw::Study::Sensitivity ? pw::run_sensitivity(job, opt).sweep : pw::run_uncertainty(job, opt).sweep;
+  }
+  return summary_dict(s);
 }
 
 py::dict optimize(const pw::Job& job, const std::string& from, const std::string& output, bool force) {
@@ -289,7 +316,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("overrides", &pw::Job::overrides)
       .def("fingerprint", [](const pw::Job& j) { return pw::job_fingerprint(j); })
       .def("has_sweep", [](const pw::Job& j) { return j.sweep.present(); })
-      .def("has_optimize", [](const pw::Job& j) { return j.optimize.present; });
+      .def("has_optimize", [](const pw::Job& j) { return j.optimize.present; })
+      .def("has_sensitivity", [](const pw::Job& j) { return j.sensitivity.present; })
+      .def("has_uncertainty", [](const pw::Job& j) { return j.uncertainty.present; });
 
   m.def("load_job", &pw::load_job, py::arg("path"), py::arg("overrides"));
   m.def("parse_job", &pw::parse_job, py::arg("text"), py::arg("path"), py::arg("overrides"));
@@ -298,6 +327,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("simulate_file", &simulate_file, py::arg("job"), py::arg("speed"));
   m.def("sweep", &sweep, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"),
         py::arg("quiet"));
+  m.def("study", &study, py::arg("job"), py::arg("kind"), py::arg("output"), py::arg("resume"), py::arg("force"),
+        py::arg("threads"), py::arg("quiet"));
   m.def("default_sweep_output", [](const pw::Job& j) { return pw::default_sweep_output(j); });
   m.def("optimize", &optimize, py::arg("job"), py::arg("start_from"), py::arg("output"), py::arg("force"));
   m.def("keys", &keys);

@@ -41,7 +41,8 @@
 #include "sweep/manifest.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/trajectory_encoder.hpp"
-#include "sweep/sensitivity_table.hpp"
+#include "sweep/study_analysis.hpp"
+#include "sweep/test_hooks.hpp"
 namespace pw::sweep_run {
 namespace fs = std::filesystem;
 
@@ -74,17 +75,15 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
 }  // namespace
 
 // Writes the final sweep file from every chunk in `src`: copies, never recomputes.
-// A sensitivity study's designs (design_set "sensitivity") also get the /sensitivity group,
-// analysed from the statuses and V as they are copied; when the analysis fails (an output without
-// variance) the file is written without it and the reason returned.
+// A sampled study's designs ([sensitivity], [uncertainty]) also get the study's group
+// (sweep/study_analysis.hpp), analysed from the results as they are copied; when the analysis
+// fails (an output without variance) the file is written without it and the reason returned.
 std::string assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
                            ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
                            bool replace) {
   const ChunkPlan plan = plan_of(meta);
   const auto traj = job.output.trajectories;
-  const auto* study = job.sensitivity.present && !job.sweep.present() ? dynamic_cast<const PointDesignSet*>(&set) : nullptr;
-  std::vector<std::int8_t> status;
-  std::vector<double> V;
+  const std::unique_ptr<StudyAnalysis> study = make_study_analysis(job, set);
   std::string analysis_error;
   SweepMeta scratch;
   const SweepMeta& written = with_builds(meta, src, scratch);
@@ -103,10 +102,7 @@ std::string assemble_final(const std::string& out, const Job& job, const DesignS
       if (stop && stop->load()) throw Stopped{};
       src.read(c, r);
       w.write(plan.begin(c), r.columns);
-      if (study) {
-        status.insert(status.end(), r.columns.status.begin(), r.columns.status.end());
-        V.insert(V.end(), r.columns.V.begin(), r.columns.V.end());
-      }
+      if (study) study->add(plan.begin(c), r.columns);
       if (traj == TrajectoryOutput::All && r.encoded) w.write_encoded_steps(*r.encoded);  // copied, not recompressed
       else if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
       if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
@@ -116,12 +112,8 @@ std::string assemble_final(const std::string& out, const Job& job, const DesignS
       w.write_steps(best);
     }
     if (study) {
-      try {
-        const SensitivityResult res = analyse_sensitivity(job.sensitivity, study->points(), status, V);
-        write_sensitivity_group(f, to_table(job.sensitivity, res));
-      } catch (const InputError& e) {
-        analysis_error = e.what();
-      }
+      analysis_error = study->write(f);
+      test_kill_point("analysis");  // tests only (sweep/test_hooks.hpp)
     }
     timing.write_seconds += now_seconds() - t_start_write;
     timing.run_seconds += now_seconds() - t_start_write;

@@ -42,6 +42,7 @@
 #include "sweep/progress.hpp"
 #include "sweep/trajectory_encoder.hpp"
 #include "sweep/sensitivity_table.hpp"
+#include "sweep/test_hooks.hpp"
 namespace pw::sweep_run {
 namespace fs = std::filesystem;
 
@@ -142,7 +143,8 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   std::uint64_t to_compute = 0;
   for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);
   const ProgressStart start{sum.n_designs, r.chunks.size(), r.chunks.size() - todo.size(), threads};
-  Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet, start);
+  const std::string label(word(job.study));  // sweep, sensitivity, uncertainty
+  Progress progress(opt.sharded() ? label + " shard " + r.part.text() : label, to_compute, opt.quiet, start);
   Evaluator ev{job, set, arena, workspaces, opt.stop, progress};
   // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
   // chunks right here, on the same threads; the chunk file keeps the encoded bytes. The chunks
@@ -158,6 +160,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   ChunkResult buf[2];
   int cur = 0;
   std::future<double> writing;  // seconds spent writing
+  std::uint64_t written = 0;    // chunk files this run wrote
   ChunkResult* pending = nullptr;
   auto join_write = [&] {
     if (!writing.valid()) return;
@@ -167,6 +170,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     src.add_written(chunk_path(r.dir, pending->chunk), *pending);
     sum.computed += pending->columns.size();
     pending = nullptr;
+    test_kill_point("chunk", ++written);  // tests only (sweep/test_hooks.hpp)
   };
   bool complete = true;
   for (std::uint64_t c : todo) {

@@ -1,6 +1,7 @@
 // pipewalker/sweep/design_points.cpp — point-by-point design sets; see sweep/design_points.hpp.
 #include "sweep/design_points.hpp"
 
+#include "sweep/quantile_transform.hpp"
 #include "sweep/sampling.hpp"
 #include "sweep/sensitivity.hpp"
 
@@ -32,7 +33,7 @@ Design design_at(const Design& base, const PointSet& points, std::uint64_t i) {
   return d;
 }
 
-PointSet points_in_bounds(std::span<const BoundedParameter> parameters, std::vector<double> unit) {
+PointSet points_in_bounds(std::span<const BoundedParameter> parameters, std::vector<double> unit, int morris_levels) {
   PointSet p;
   for (const auto& b : parameters) {
     p.keys.push_back(b.key);
@@ -41,8 +42,11 @@ PointSet points_in_bounds(std::span<const BoundedParameter> parameters, std::vec
   const std::size_t k = p.keys.size();
   p.values.resize(unit.size());
   for (std::size_t r = 0; r < unit.size() / k; ++r)
-    for (std::size_t j = 0; j < k; ++j)
-      p.values[r * k + j] = map_to_bounds(unit[r * k + j], parameters[j].lower, parameters[j].upper);
+    for (std::size_t j = 0; j < k; ++j) {
+      const double u = unit[r * k + j];
+      p.values[r * k + j] =
+          quantile_of(parameters[j], morris_levels ? morris_level(parameters[j], u, morris_levels) : u);
+    }
   p.unit = std::move(unit);
   return p;
 }
@@ -66,7 +70,12 @@ PointSet sensitivity_points(const SensitivitySpec& spec) {
   const std::size_t d = spec.parameters.size();
   if (spec.method == SensitivityMethod::Sobol)
     return points_in_bounds(spec.parameters, saltelli_design(spec.n, d, spec.seed, spec.scramble));
-  return points_in_bounds(spec.parameters, morris_design(spec.n, d, spec.levels, spec.seed));
+  return points_in_bounds(spec.parameters, morris_design(spec.n, d, spec.levels, spec.seed), spec.levels);
+}
+
+PointSet uncertainty_points(const UncertaintySpec& spec) {
+  return points_in_bounds(spec.parameters,
+                          unit_points(spec.method, spec.n, spec.parameters.size(), spec.seed, spec.scramble));
 }
 
 }  // namespace pw

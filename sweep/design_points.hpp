@@ -33,8 +33,11 @@ struct PointSet {
 // The base design with point i applied.
 Design design_at(const Design& base, const PointSet& points, std::uint64_t i);
 
-// From keys and unit-cube points (n, k) with bounds: values = map_to_bounds(u, lower, upper).
-PointSet points_in_bounds(std::span<const BoundedParameter> parameters, std::vector<double> unit);
+// From keys and unit-cube points (n, k): values = each parameter's quantile of u (its
+// distribution's, sweep/quantile_transform.hpp; uniform: lower + u (upper - lower)). With
+// `morris_levels` p > 0 the points are a Morris grid: a parameter that is not uniform takes the
+// quantiles of the centres of p equal-probability strata (morris_level).
+PointSet points_in_bounds(std::span<const BoundedParameter> parameters, std::vector<double> unit, int morris_levels = 0);
 
 // A sweep's sampled set (sampling + bounded axes) or point list. Throws InputError when the
 // sweep is a grid.
@@ -43,5 +46,9 @@ PointSet sweep_points(const SweepSpec& sweep, const std::string& job_path);
 // The designs of a [sensitivity] study: Saltelli's n (d + 2) rows (method sobol) or Morris's
 // r (d + 1) rows (method morris), in the unit cube and mapped onto the parameters' bounds.
 PointSet sensitivity_points(const SensitivitySpec& spec);
+
+// The designs of an [uncertainty] study: n points (Sobol / LHS / random) on the parameters'
+// distributions.
+PointSet uncertainty_points(const UncertaintySpec& spec);
 
 }  // namespace pw

@@ -53,30 +53,44 @@ std::vector<CoordinateVariable> PointDesignSet::variables() const {
 }
 
 std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<bool>* stop) {
+  using Attributes = std::vector<std::pair<std::string, std::string>>;
   const SweepSpec& sw = job.sweep;
+  switch (job.study) {
+    case Study::Sensitivity: {
+      if (!job.sensitivity.present) throw InputError(job.path + ": no [sensitivity] table");
+      const SensitivitySpec& s = job.sensitivity;
+      return std::make_unique<PointDesignSet>(
+          job.design, sensitivity_points(s),
+          Attributes{{"design_set", "sensitivity"}, {"sensitivity_method", std::string(word(s.method))}});
+    }
+    case Study::Uncertainty: {
+      if (!job.uncertainty.present) throw InputError(job.path + ": no [uncertainty] table");
+      const UncertaintySpec& u = job.uncertainty;
+      return std::make_unique<PointDesignSet>(job.design, uncertainty_points(u),
+                                              Attributes{{"design_set", "uncertainty"},
+                                                         {"sampling_method", std::string(word(u.method))},
+                                                         {"sampling_seed", std::to_string(u.seed)},
+                                                         {"sampling_scramble", std::string(word(u.scramble))}});
+    }
+    case Study::Sweep: break;
+  }
   if (sw.sampling) {
     const SamplingSpec& s = *sw.sampling;
-    return std::make_unique<PointDesignSet>(
-        job.design, sweep_points(sw, job.path),
-        std::vector<std::pair<std::string, std::string>>{{"design_set", "sampling"},
-                                                         {"sampling_method", std::string(word(s.method))},
-                                                         {"sampling_seed", std::to_string(s.seed)},
-                                                         {"sampling_scramble", std::string(word(s.scramble))}});
+    return std::make_unique<PointDesignSet>(job.design, sweep_points(sw, job.path),
+                                            Attributes{{"design_set", "sampling"},
+                                                       {"sampling_method", std::string(word(s.method))},
+                                                       {"sampling_seed", std::to_string(s.seed)},
+                                                       {"sampling_scramble", std::string(word(s.scramble))}});
   }
   if (sw.points)
-    return std::make_unique<PointDesignSet>(
-        job.design, sweep_points(sw, job.path),
-        std::vector<std::pair<std::string, std::string>>{{"design_set", "points"}, {"points_source", sw.points->source}});
+    return std::make_unique<PointDesignSet>(job.design, sweep_points(sw, job.path),
+                                            Attributes{{"design_set", "points"}, {"points_source", sw.points->source}});
   if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw, stop));
-  if (job.sensitivity.present) {
-    const SensitivitySpec& s = job.sensitivity;
-    return std::make_unique<PointDesignSet>(
-        job.design, sensitivity_points(s),
-        std::vector<std::pair<std::string, std::string>>{{"design_set", "sensitivity"},
-                                                         {"sensitivity_method", std::string(word(s.method))}});
-  }
+  std::string hint;
+  if (job.sensitivity.present) hint = "; its [sensitivity] study runs with pipewalker sensitivity";
+  if (job.uncertainty.present) hint += "; its [uncertainty] study runs with pipewalker uncertainty";
   throw InputError(job.path + ": no [sweep] axes: nothing to sweep (expected [sweep] axes = [{ key = ..., values = [...] }, ...], "
-                   "sampling = { ... } with axes { key, lower, upper }, points = ..., or a [sensitivity] table)");
+                   "sampling = { ... } with axes { key, lower, upper }, or points = ...)" + hint);
 }
 
 }  // namespace pw

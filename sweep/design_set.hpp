@@ -78,8 +78,9 @@ class PointDesignSet final : public DesignSet {
   std::vector<std::pair<std::string, std::string>> attributes_;
 };
 
-// The design set of a job: its [sweep] grid (with zip), sampled set or point list, or without
-// [sweep] the designs of its [sensitivity] study. Throws InputError when there is none.
+// The design set of the job's study (job.study): for a sweep its [sweep] grid (with zip),
+// sampled set or point list; for a sensitivity or uncertainty study the designs of its table.
+// Throws InputError when there is none.
 std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace pw

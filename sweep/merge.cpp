@@ -41,7 +41,7 @@
 #include "sweep/manifest.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/trajectory_encoder.hpp"
-#include "sweep/sensitivity_table.hpp"
+#include "io/uncertainty_file.hpp"
 #include "sweep/run_stages.hpp"
 
 namespace pw {
@@ -61,6 +61,14 @@ std::vector<std::string> split_overrides(const std::string& s) {
     p = q + 1;
   }
   return v;
+}
+
+// The study a shard file holds, from its design_set attribute (none: a grid, a sweep).
+Study study_of_file(const std::string& path) {
+  const auto set = read_design_set(path);
+  if (set && *set == "sensitivity") return Study::Sensitivity;
+  if (set && *set == "uncertainty") return Study::Uncertainty;
+  return Study::Sweep;
 }
 
 }  // namespace
@@ -144,7 +152,8 @@ SweepSummary merge_shards(const MergeOptions& opt) {
   if (!problems.empty()) fail();
 
   // The job, from the text stored in the shards.
-  const Job job = parse_job(first.job_text, first.job_path, split_overrides(first.job_overrides));
+  Job job = parse_job(first.job_text, first.job_path, split_overrides(first.job_overrides));
+  job.study = study_of_file(opt.shards[0]);  // the study the shards computed (their design_set)
   if (job_fingerprint(job) != first.meta.fingerprint)
     throw InputError("'" + opt.shards[0] + "': stored job does not reproduce its fingerprint");
   const std::unique_ptr<DesignSet> set = check_sweep_design_set(job);

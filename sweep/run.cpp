@@ -79,6 +79,11 @@ std::string default_sweep_output(const Job& job, int k, int n) {
     std::string stem = fs::path(job.path).stem().string();
     base = fs::path("results") / ((stem.empty() ? std::string("sweep") : stem) + ".h5");
   }
+  // A job describing several studies: each study's file its own (FILE.sensitivity.h5, ...).
+  const int studies = int(job.sweep.present()) + int(job.sensitivity.present) + int(job.uncertainty.present);
+  if (studies > 1 && job.study != Study::Sweep)
+    base = base.parent_path() / (base.stem().string() + "." + std::string(word(job.study)) +
+                                 (base.extension().empty() ? std::string(".h5") : base.extension().string()));
   if (n > 0) {
     std::string ext = base.extension().string();
     base = base.parent_path() /

@@ -36,7 +36,9 @@ struct SweepOptions {
 // "K/N" -> (K, N); throws InputError.
 std::pair<int, int> parse_shard(const std::string& text);
 
-// results/<job stem>.h5, or [output] file; with a shard, ".shard-K-of-N" before the extension.
+// results/<job stem>.h5, or [output] file; for a job that describes several studies, the
+// study's name before the extension for each but the sweep (results/<stem>.sensitivity.h5); with
+// a shard, ".shard-K-of-N" before the extension.
 std::string default_sweep_output(const Job& job, int shard_index = 0, int shard_count = 0);
 
 // The chunk directory of an output file: OUT + ".chunks".
@@ -57,7 +59,7 @@ struct SweepSummary {
   double designs_per_second = 0.0;    // computed / compute_seconds
   int threads = 1;
   bool interrupted = false;           // stopped early; resume with --resume
-  std::string analysis_error;         // a [sensitivity] study whose indices could not be computed (file written without them)
+  std::string analysis_error;         // a sampled study whose analysis could not be computed (file written without it)
 };
 
 // Checks the job for a sweep (axes, trajectory output), throws InputError before any work.

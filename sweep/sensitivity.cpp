@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <stdexcept>
 
@@ -16,6 +17,7 @@ namespace {
 
 constexpr std::uint64_t kStreamBootstrap = 5ULL << 60;
 constexpr std::uint64_t kStreamMorris = 6ULL << 60;
+constexpr double kRoundingSpread = 1e-13;  // sd / |mean| below this: the output is constant up to rounding
 
 double sample_sd(std::span<const double> v) {  // n - 1 denominator
   if (v.size() < 2) return 0.0;
@@ -48,7 +50,7 @@ void estimate(const Blocks& b, std::span<const std::size_t> rows, std::span<doub
     for (std::size_t r : rows) {
       const double* y = b.block[r];
       const double fA = y[0], fAB = y[1 + i], fB = y[d + 1];
-      s1 += fB * (fAB - fA);
+      s1 += (fB - mean) * (fAB - fA);  // centred: exact for any mean (the plain f(B) loses it to the mean)
       st += (fA - fAB) * (fA - fAB);
     }
     S1[i] = var > 0 ? s1 / double(n) / var : std::nan("");
@@ -114,6 +116,13 @@ SobolIndices sobol_indices(std::span<const double> y, std::size_t d, int bootstr
   std::iota(rows.begin(), rows.end(), std::size_t{0});
   estimate(b, rows, out.S1, out.ST, &out.variance, &out.mean);
   if (!(out.variance > 0)) throw std::invalid_argument("sobol_indices: the output is constant (variance 0)");
+  // A spread of a few units in the last place of the mean is floating-point rounding, not variation.
+  if (std::sqrt(out.variance) <= kRoundingSpread * std::abs(out.mean)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "sobol_indices: the output varies only at the level of floating-point rounding "
+                  "(sd %.3g against mean %.17g)", std::sqrt(out.variance), out.mean);
+    throw std::invalid_argument(buf);
+  }
   if (bootstrap >= 2) {
     std::vector<double> s1(std::size_t(bootstrap) * d), st(std::size_t(bootstrap) * d);  // (bootstrap, d)
     for (int r = 0; r < bootstrap; ++r) {

@@ -7,9 +7,16 @@
 //   first and last d columns of a 2d-dimensional Sobol set) and, for each i, A_B^i = A with
 //   column i taken from B. Rows are stored in blocks of d + 2 per base sample j — A_j,
 //   A_B^1_j .. A_B^d_j, B_j — SALib's order, n (d + 2) rows in all.
-//   V    = Var(f) over the 2n values f(A), f(B) (population variance, as SALib);
-//   S1_i = mean_j f(B)_j (f(A_B^i)_j - f(A)_j) / V          (Saltelli et al. 2010, Table 2 (b));
-//   ST_i = mean_j (f(A)_j - f(A_B^i)_j)^2 / (2 V)          (Jansen 1999; Saltelli 2010 (f)).
+//   m, V = mean and Var(f) over the 2n values f(A), f(B) (population variance, as SALib);
+//   S1_i = mean_j (f(B)_j - m) (f(A_B^i)_j - f(A)_j) / V    (Saltelli et al. 2010, Table 2 (b),
+//          on the centred output: f(B) alone multiplies the difference's sampling error by the
+//          mean, so an output far from 0 that varies little (V near an optimum, 10^6 + Ishigami)
+//          gave any index; SALib centres for the same reason);
+//   ST_i = mean_j (f(A)_j - f(A_B^i)_j)^2 / (2 V)          (Jansen 1999; Saltelli 2010 (f);
+//          differences only, so unchanged by centring).
+// Inputs with other distributions than uniform enter through the points: the unit points are
+// mapped onto the distributions (sweep/quantile_transform.hpp) before f is evaluated, and the
+// indices are those of f under those distributions.
 // Confidence intervals: `bootstrap` resamples of the n base samples (with replacement, seeded);
 // half-width z_{(1+c)/2} times the resamples' standard deviation (SALib's convention).
 //
@@ -46,7 +53,8 @@ struct SobolIndices {
 };
 
 // y: outputs of saltelli_design's rows, (n (d + 2)). Throws std::invalid_argument when the
-// sizes disagree, fewer than 2 blocks are usable or the output is constant.
+// sizes disagree, fewer than 2 blocks are usable, or the output is constant (its sd at most
+// 1e-13 of its mean: floating-point rounding).
 SobolIndices sobol_indices(std::span<const double> y, std::size_t d, int bootstrap, std::uint64_t seed,
                            double confidence = 0.95);
 

@@ -5,19 +5,19 @@
 
 namespace pw {
 
-SensitivityRun run_sensitivity(const Job& job, const SweepOptions& options) {
-  if (!job.sensitivity.present)
-    throw InputError(job.path + ": no [sensitivity] table (expected method, n, seed, bootstrap, output and "
+SensitivityRun run_sensitivity(const Job& given, const SweepOptions& options) {
+  if (!given.sensitivity.present)
+    throw InputError(given.path + ": no [sensitivity] table (expected method, n, seed, bootstrap, output and "
                      "parameters = [{ key = ..., lower = ..., upper = ... }, ...])");
-  if (job.sweep.present())
-    throw InputError(job.path + ": [sweep]: a sensitivity study makes its own designs from [sensitivity] parameters; "
-                     "remove the [sweep] table");
+  Job job = given;
+  job.study = Study::Sensitivity;  // its own designs, whatever else the job describes ([sweep], [uncertainty])
   SensitivityRun run;
   run.sweep = run_sweep(job, options);
   if (run.sweep.interrupted || options.sharded()) return run;
   if (!run.sweep.analysis_error.empty())
     throw InputError(run.sweep.analysis_error + "; the designs' results are in '" + run.sweep.output + "'");
   run.result = from_table(read_sensitivity_group(run.sweep.output));
+  run.result.parameters = job.sensitivity.parameters;  // with their distributions (the file is of this job)
   run.have_result = true;
   return run;
 }

@@ -18,8 +18,9 @@ struct SensitivityRun {
   bool have_result = false; // false for an interrupted run or a shard
 };
 
-// Throws InputError for a job without [sensitivity], or with a [sweep] table (the study makes
-// its own designs), and when the indices cannot be computed (the file is still written).
+// Runs the job's [sensitivity] study (job.study set to it: a [sweep] or [uncertainty] table of
+// the same job is left to its own command). Throws InputError for a job without [sensitivity]
+// and when the indices cannot be computed (the file is still written).
 SensitivityRun run_sensitivity(const Job& job, const SweepOptions& options);
 
 }  // namespace pw

@@ -10,23 +10,9 @@
 #include "core/parameters.hpp"
 #include "core/speed_limit.hpp"
 #include "job/job.hpp"
+#include "sweep/study_output.hpp"
 
 namespace pw {
-
-bool walks(std::int8_t status, double V) {
-  const auto s = static_cast<SpeedStatus>(status);
-  return (s == SpeedStatus::Feasible || s == SpeedStatus::Capped) && std::isfinite(V) && V > 0;
-}
-
-double study_output(SensitivityOutput output, std::int8_t status, double V) {
-  const bool w = walks(status, V);
-  switch (output) {
-    case SensitivityOutput::V: return w ? V : 0.0;
-    case SensitivityOutput::VFeasible: return w ? V : std::nan("");
-    case SensitivityOutput::Feasible: return w ? 1.0 : 0.0;
-  }
-  return std::nan("");
-}
 
 std::vector<std::size_t> SensitivityResult::ranking() const {
   const std::vector<double>& key = method == SensitivityMethod::Sobol ? sobol.ST : morris.mu_star;
@@ -39,21 +25,15 @@ std::vector<std::size_t> SensitivityResult::ranking() const {
   return order;
 }
 
-SensitivityResult analyse_sensitivity(const SensitivitySpec& spec, const PointSet& points,
-                                      std::span<const std::int8_t> status, std::span<const double> V) {
-  if (status.size() != points.size() || V.size() != points.size())
-    throw std::invalid_argument("analyse_sensitivity: one status and V per design expected");
+SensitivityResult analyse_sensitivity(const SensitivitySpec& spec, const PointSet& points, std::vector<double> y,
+                                      std::uint64_t walking, double rounding) {
+  if (y.size() != points.size()) throw std::invalid_argument("analyse_sensitivity: one output per design expected");
   SensitivityResult r;
   r.method = spec.method;
   r.output = spec.output;
   r.parameters = spec.parameters;
   r.evaluations = points.size();
-  r.y.resize(points.size());
-  std::uint64_t walking = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    r.y[i] = study_output(spec.output, status[i], V[i]);
-    walking += walks(status[i], V[i]) ? 1 : 0;
-  }
+  r.y = std::move(y);
   r.feasible_fraction = points.size() ? double(walking) / double(points.size()) : 0.0;
   const std::size_t d = spec.parameters.size();
   try {
@@ -64,10 +44,12 @@ SensitivityResult analyse_sensitivity(const SensitivitySpec& spec, const PointSe
   } catch (const std::invalid_argument& e) {
     char frac[32];
     std::snprintf(frac, sizeof frac, "%.3g", 100 * r.feasible_fraction);
-    throw InputError("sensitivity of " + std::string(word(spec.output)) + ": " + e.what() + " (" + frac +
-                     " % of the " + std::to_string(points.size()) +
+    throw InputError("sensitivity of " + spec.output + ": " + e.what() + " (" + frac + " % of the " +
+                     std::to_string(points.size()) +
                      " designs walk); widen the parameters' bounds, or choose another [sensitivity] output");
   }
+  if (const std::string note = rounding_note(StudyOutput(spec.output), r.y, rounding); !note.empty())
+    r.notes.push_back(note + "; the indices say where V_exact crosses a multiple of solver.dv rather than how it varies");
   return r;
 }
 

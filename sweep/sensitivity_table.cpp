@@ -4,13 +4,16 @@
 #include <cmath>
 
 #include "core/parameters.hpp"
+#include "job/study_output.hpp"
+#include "job/study_rules.hpp"
 
 namespace pw {
 
 SensitivityTable to_table(const SensitivitySpec& spec, const SensitivityResult& r) {
   SensitivityTable t;
   t.method = std::string(word(r.method));
-  t.output = std::string(word(r.output));
+  t.output = r.output;
+  t.notes = r.notes;
   t.scramble = r.method == SensitivityMethod::Sobol ? std::string(word(spec.scramble)) : "none";
   for (const auto& p : r.parameters) {
     t.keys.push_back(p.key);
@@ -18,8 +21,9 @@ SensitivityTable to_table(const SensitivitySpec& spec, const SensitivityResult& 
     t.upper.push_back(p.upper);
     const ParameterSpec* ps = find_parameter(p.key);
     t.units.push_back(ps ? std::string(ps->unit) : "1");
+    t.distributions.push_back("{ " + distribution_fields(p) + " }");
   }
-  const std::string out_units = r.output == SensitivityOutput::Feasible ? "1" : "m/s";
+  const std::string out_units(study_output_units(r.output));
   if (r.method == SensitivityMethod::Sobol) {
     const std::vector<double>* v[] = {&r.sobol.S1, &r.sobol.S1_conf, &r.sobol.ST, &r.sobol.ST_conf};
     std::size_t k = 0;
@@ -50,8 +54,9 @@ SensitivityTable to_table(const SensitivitySpec& spec, const SensitivityResult& 
 SensitivityResult from_table(const SensitivityTable& t) {
   SensitivityResult r;
   r.method = from_word<SensitivityMethod>(t.method).value_or(SensitivityMethod::Sobol);
-  r.output = from_word<SensitivityOutput>(t.output).value_or(SensitivityOutput::V);
-  for (std::size_t i = 0; i < t.keys.size(); ++i) r.parameters.push_back({t.keys[i], t.lower[i], t.upper[i]});
+  r.output = t.output;
+  r.notes = t.notes;
+  for (std::size_t i = 0; i < t.keys.size(); ++i) r.parameters.push_back({t.keys[i], t.lower[i], t.upper[i], {}});
   auto col = [&](const char* name) {
     const SensitivityColumn* c = t.column(name);
     return c ? c->values : std::vector<double>(t.keys.size(), std::nan(""));

@@ -6,6 +6,7 @@
     ds = pw.speed_many(job, {"gait.s": s, "gait.x2": x2})   # xarray over `design`
     step = pw.simulate(job, speed=0.079)         # xarray, as `pipewalker simulate` writes
     pw.sweep(job, output="out.h5"); pw.optimize(job, start_from="sweep.h5")
+    pw.sensitivity(job, output="s.h5"); pw.uncertainty(job, output="u.h5")   # xarray
     pw.keys()                                    # every job key: unit, default, description
 
 Everything is computed by the same C++ libraries as the `pipewalker` executable (the compiled
@@ -31,7 +32,7 @@ from . import _core
 __version__ = _core.__version__
 InputError = _core.InputError
 
-__all__ = ["Job", "speed", "speed_many", "simulate", "sweep", "optimize", "keys", "InputError",
+__all__ = ["Job", "speed", "speed_many", "simulate", "sweep", "optimize", "sensitivity", "uncertainty", "keys", "InputError",
            "leg_points", "limit_use", "envelope_polygon", "envelope_psi", "closest_limit", "CONDITION_NAMES", "JOINT_NAMES", "codes",
            "__version__"]
 
@@ -281,6 +282,52 @@ def optimize(job, start_from=None, output=None, force: bool = False):
     ds = _open_result(run["output"], "optimize")
     ds.attrs["result"] = json.loads(run["json"])
     return ds
+
+
+def _study(kind, job, output, resume, threads, force, quiet):
+    """Runs the job's [sensitivity] or [uncertainty] study as the executable's command does and
+    opens the file: the study's group as an xarray.Dataset (its attributes the group's), with
+    the designs' samples and results over `design` beside it."""
+    import xarray as xr
+    job = _as_job(job)
+    if output is None and job.path.startswith("<"):
+        raise InputError("output: expected a file name (the job has no file to name it after)")
+    summary = _core.study(job._job, kind, "" if output is None else os.fspath(output), bool(resume), bool(force),
+                          0 if threads is None else int(threads), bool(quiet))
+    if summary["interrupted"]:
+        raise KeyboardInterrupt(f"{kind} interrupted: {summary['chunks_done']} of {summary['chunks_total']} chunks "
+                                f"done, kept in {summary['chunk_directory']}; continue with resume=True")
+    path = summary["output"]
+    with xr.open_dataset(path, engine="h5netcdf", group=kind) as g:
+        group = g.load()
+    with xr.open_dataset(path, engine="h5netcdf") as root:
+        designs = root.load()
+    ds = xr.merge([designs, group], combine_attrs="override")
+    ds.attrs = dict(group.attrs)
+    ds.attrs["file"] = path
+    ds.attrs["run_summary"] = summary["summary"]
+    return ds
+
+
+def sensitivity(job, output=None, resume: bool = False, threads: int | None = None, force: bool = False,
+                quiet: bool = True):
+    """Runs the job's [sensitivity] as `pipewalker sensitivity` does (same chunks, resume, file)
+    and returns an xarray.Dataset: the indices over `parameter` (S1, S1_conf, ST, ST_conf for
+    sobol; mu, mu_star, mu_star_conf, sigma for morris; lower, upper), the group's attributes
+    (method, output, evaluations, feasible_fraction, notes, ...), and every design's parameter
+    values and results (V, V_exact, status, ...) over `design`."""
+    return _study("sensitivity", job, output, resume, threads, force, quiet)
+
+
+def uncertainty(job, output=None, resume: bool = False, threads: int | None = None, force: bool = False,
+                quiet: bool = True):
+    """Runs the job's [uncertainty] as `pipewalker uncertainty` does and returns an
+    xarray.Dataset: statistic_value/_lower/_upper over `statistic` (P_walk, mean, std),
+    quantile_value/_lower/_upper over `quantile` (the levels), exceedance/_lower/_upper over
+    `threshold`, failing_* over `parameter` (how the designs that cannot walk differ), the
+    group's attributes (output, confidence, walking, notes, ...), and every design's sampled
+    values and results over `design`."""
+    return _study("uncertainty", job, output, resume, threads, force, quiet)
 
 
 def _open_result(path, kind):

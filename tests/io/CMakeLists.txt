@@ -5,6 +5,7 @@ pipewalker_add_test(io_tests
     job_test.cpp
     job_keys_test.cpp
     study_keys_test.cpp
+    study_key_readers_test.cpp
     points_csv_test.cpp
     key_table_test.cpp
     step_file_test.cpp

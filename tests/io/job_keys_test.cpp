@@ -68,18 +68,21 @@ TEST(JobKeys, ListEveryKeyOfTheStudyTables) {
 TEST(JobKeys, ListedDefaultsAreTheParsersDefaults) {
   const std::string base =
       "[sensitivity]\nparameters = [ { key = \"gait.s\", lower = 0.1, upper = 0.2 } ]\n"
-      "[optimize]\nvariables = [ { key = \"robot.l2\", lower = 0.13, upper = 0.25 } ]\n";
+      "[optimize]\nvariables = [ { key = \"robot.l2\", lower = 0.13, upper = 0.25 } ]\n"
+      "[uncertainty]\nparameters = [ { key = \"env.mu\", distribution = \"normal\", mean = 1.0, sd = 0.05, truncate = 3 } ]\n";
   const auto fp = job_fingerprint(parse_job(base, "job.toml"));
-  int checked = 0, study = 0;
+  int checked = 0, study = 0, uncertainty = 0;
   for (const auto& k : job_keys()) {
     if (k.numeric || k.default_value.empty()) continue;
     SCOPED_TRACE(k.key + " = " + k.default_value);
     EXPECT_EQ(job_fingerprint(parse_job(base, "job.toml", {k.key + "=" + k.default_value})), fp);
     ++checked;
     study += k.table == "sensitivity";
+    uncertainty += k.table == "uncertainty";
   }
   EXPECT_GE(checked, 15);
   EXPECT_EQ(study, 8);  // method, n, seed, bootstrap, confidence, levels, scramble, output
+  EXPECT_EQ(uncertainty, 8);  // method, n, seed, scramble, output, quantiles, thresholds, confidence
   // The check itself notices a wrong default.
   EXPECT_NE(job_fingerprint(parse_job(base, "job.toml", {"sensitivity.n=1025"})), fp);
   // And the study keys' defaults are the ones the parser starts from.
@@ -95,7 +98,7 @@ TEST(JobKeys, ListedDefaultsAreTheParsersDefaults) {
       EXPECT_EQ(k.default_value, std::to_string(dflt.sensitivity.levels));
     }
     if (k.key == "sensitivity.output") {
-      EXPECT_EQ(k.default_value, "\"" + std::string(word(dflt.sensitivity.output)) + "\"");
+      EXPECT_EQ(k.default_value, "\"" + dflt.sensitivity.output + "\"");
     }
   }
 }

@@ -100,6 +100,30 @@ xtol_rel = 1e-8
   expect_round_trip(parse_job(R"([sweep]
 points = [ { robot.l2 = 0.2, gait.s = 0.1, gait.gamma = -1 }, { robot.l2 = 0.21, gait.s = 0.12, gait.gamma = 1 } ]
 )", "inline.toml"));
+  // Distributions (every kind and way of giving one) and [uncertainty], with [sweep] and
+  // [sensitivity] in the same job; a [sensitivity] without parameters takes the uncertainty's.
+  expect_round_trip(parse_job(R"(
+[sweep]
+sampling = { method = "random", n = 100, seed = 3 }
+axes = [ { key = "robot.l1", distribution = "normal", mean = 0.15, sd = 0.0003333333333333333, truncate = 3 },
+         { key = "mass.m", distribution = "lognormal", median = 5, log_sd = 0.05 },
+         { key = "mass.m1", distribution = "lognormal", mean = 1, sd = 0.05, lower = 0.9 },
+         { key = "env.mu", distribution = "triangular", lower = 0.8, mode = 1.0, upper = 1.2 },
+         { key = "pipe.roll", distribution = "normal", mean = 0, sd = 0.1, upper = 0.2 } ]
+[sensitivity]
+output = "V_exact"
+[uncertainty]
+method = "lhs"
+n = 512
+seed = 11
+output = "V_exact_feasible"
+quantiles = [0.01, 0.5, 0.99]
+thresholds = [0.07, 0.079]
+confidence = 0.9
+parameters = [ { key = "robot.l2", distribution = "normal", mean = 0.15, sd = 0.001, lower = 0.148, upper = 0.152 },
+               { key = "gait.s", lower = 0.25, upper = 0.35 },
+               { key = "mass.m2", distribution = "lognormal", mean = 1.0, sd = 0.02, truncate = 2.5 } ]
+)", "uncertain.toml"));
 }
 
 // A points CSV is written inline: the resolved job does not need the file (pickled jobs, workers).

@@ -44,9 +44,9 @@ TEST(StudySpec, EnumWordsRoundTrip) {
   for (auto w : words<SamplingMethod>()) EXPECT_EQ(word(*from_word<SamplingMethod>(w)), w);
   for (auto w : words<SobolScramble>()) EXPECT_EQ(word(*from_word<SobolScramble>(w)), w);
   for (auto w : words<SensitivityMethod>()) EXPECT_EQ(word(*from_word<SensitivityMethod>(w)), w);
-  for (auto w : words<SensitivityOutput>()) EXPECT_EQ(word(*from_word<SensitivityOutput>(w)), w);
+  for (auto w : words<DistributionKind>()) EXPECT_EQ(word(*from_word<DistributionKind>(w)), w);
   EXPECT_FALSE(from_word<SamplingMethod>("Sobol"));
-  EXPECT_EQ(word(SensitivityOutput::VFeasible), "V_feasible");
+  EXPECT_EQ(word(DistributionKind::Lognormal), "lognormal");
 }
 
 TEST(StudySpec, SampledSweep) {
@@ -173,12 +173,12 @@ parameters = [ { key = "robot.l2", lower = 0.12, upper = 0.2 }, { key = "pipe.ro
   EXPECT_EQ(s.method, SensitivityMethod::Morris);
   EXPECT_EQ(s.n, 50u);
   EXPECT_EQ(s.levels, 6);
-  EXPECT_EQ(s.output, SensitivityOutput::VFeasible);
+  EXPECT_EQ(s.output, "V_feasible");
   ASSERT_EQ(s.parameters.size(), 2u);
   EXPECT_EQ(s.parameters[1].lower, -0.7);
   const Job dflt = parse_job("[sensitivity]\nparameters = [ { key = \"gait.s\", lower = 0.1, upper = 0.2 } ]\n", "job.toml");
   EXPECT_EQ(dflt.sensitivity.method, SensitivityMethod::Sobol);
-  EXPECT_EQ(dflt.sensitivity.output, SensitivityOutput::V);
+  EXPECT_EQ(dflt.sensitivity.output, "V");
 
   auto e = parse_error("[sensitivity]\nn = 1\n");
   EXPECT_HAS(e, "job.toml:2:");
@@ -186,7 +186,7 @@ parameters = [ { key = "robot.l2", lower = 0.12, upper = 0.2 }, { key = "pipe.ro
   e = parse_error("[sensitivity]\nmethod = \"fast\"\n");
   EXPECT_HAS(e, "expected one of \"sobol\", \"morris\"");
   e = parse_error("[sensitivity]\noutput = \"speed\"\n");
-  EXPECT_HAS(e, "expected one of \"V\", \"V_feasible\", \"feasible\"");
+  EXPECT_HAS(e, "expected one of \"V_exact\", \"V\", \"V_feasible\", \"V_exact_feasible\", \"feasible\"");
   e = parse_error("[sensitivity]\nmethod = \"sobol\"\n");
   EXPECT_HAS(e, "non-empty 'parameters'");
   e = parse_error("[sensitivity]\nparameters = [ { key = \"pipe.roll\", lower = 0.7, upper = -0.7 } ]\n");

@@ -6,6 +6,8 @@ pipewalker_add_test(sweep_tests
     evaluate_test.cpp
     sampling_test.cpp
     sensitivity_test.cpp
+    distribution_test.cpp
+    uncertainty_test.cpp
     progress_test.cpp
     manifest_test.cpp
   LIBS pipewalker::sweep)

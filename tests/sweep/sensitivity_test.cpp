@@ -6,7 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <numeric>
 
+#include <boost/math/distributions/normal.hpp>
+
+#include "sweep/design_points.hpp"
 #include "sweep/sampling.hpp"
 #include "sweep/sensitivity.hpp"
 
@@ -109,13 +113,13 @@ TEST(Sensitivity, IshigamiInsideIntervals) {
     EXPECT_NEAR(s.S1[i], e.S1[i], 0.005);
     EXPECT_NEAR(s.ST[i], e.ST[i], 0.005);
   }
-  // The estimator is Saltelli 2010's, not its 2002 form: recompute S1_1 directly.
+  // The estimator is Saltelli 2010's on the centred output, not its 2002 form: recompute S1_1.
   double num = 0, mean = 0, var = 0;
   for (std::size_t j = 0; j < n; ++j) mean += y[j * 5] + y[j * 5 + 4];
   mean /= 2.0 * double(n);
   for (std::size_t j = 0; j < n; ++j) var += std::pow(y[j * 5] - mean, 2) + std::pow(y[j * 5 + 4] - mean, 2);
   var /= 2.0 * double(n);
-  for (std::size_t j = 0; j < n; ++j) num += y[j * 5 + 4] * (y[j * 5 + 1] - y[j * 5]);
+  for (std::size_t j = 0; j < n; ++j) num += (y[j * 5 + 4] - mean) * (y[j * 5 + 1] - y[j * 5]);
   EXPECT_DOUBLE_EQ(s.S1[0], num / double(n) / var);
 }
 
@@ -221,6 +225,137 @@ TEST(Sensitivity, MorrisIshigamiRanksX1FirstAndX3AboveZero) {
   EXPECT_GT(m.mu_star[2], 0.5);  // x3 acts only through its interaction with x1: mu* > 0, mu ~ 0
   EXPECT_GT(m.sigma[2], m.mu_star[2] * 0.5);
   for (std::size_t i = 0; i < d; ++i) EXPECT_GT(m.mu_star_conf[i], 0);
+}
+
+// The centred estimator holds for any mean: Ishigami shifted by 10^6 gives Ishigami's indices
+// (the uncentred f(B) (f(A_B) - f(A)) multiplies the difference's noise by 10^6).
+TEST(Sensitivity, IshigamiShiftedByAMillionKeepsItsIndices) {
+  const std::size_t d = 3;
+  const std::uint64_t n = 8192;
+  const auto x = saltelli_design(n, d, 1);
+  const auto y = evaluate(x, d, [](const double* u) { return 1e6 + ishigami(u); });
+  const SobolIndices s = sobol_indices(y, d, 500, 7);
+  const SobolIndices plain = sobol_indices(evaluate(x, d, ishigami), d, 500, 7);
+  const Exact e = ishigami_exact();
+  for (std::size_t i = 0; i < d; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_NEAR(s.S1[i], e.S1[i], 0.01);
+    EXPECT_NEAR(s.ST[i], e.ST[i], 0.01);
+    EXPECT_LE(std::abs(s.S1[i] - e.S1[i]), s.S1_conf[i]);
+    EXPECT_LT(s.S1_conf[i], 0.05);
+    // Shifting changes the indices only by rounding (differences of values near 10^6).
+    EXPECT_NEAR(s.S1[i], plain.S1[i], 1e-6);
+    EXPECT_NEAR(s.ST[i], plain.ST[i], 1e-6);
+  }
+}
+
+// A nearly constant output (0.26 + 10^-5 g: the variance 10^-10 of the mean squared, as V_exact
+// near an optimum) against its variance decomposition on a fine grid (100^3 midpoints):
+// S1_i = Var(E(f | x_i)) / Var f, ST_i = E(Var(f | x_~i)) / Var f.
+TEST(Sensitivity, NearlyConstantOutputAgreesWithAFineGridDecomposition) {
+  auto g = [](double a, double b, double c) { return std::sin(2 * kPi * a) + 0.7 * b * b + 1.5 * a * c; };
+  auto f = [&](const double* u) { return 0.26 + 1e-5 * g(u[0], u[1], u[2]); };
+  const int G = 100;
+  std::vector<double> grid(std::size_t(G) * G * G);  // (G, G, G), i fastest last
+  auto at = [&](int i, int j, int k) -> double& { return grid[(std::size_t(i) * G + std::size_t(j)) * G + std::size_t(k)]; };
+  for (int i = 0; i < G; ++i)
+    for (int j = 0; j < G; ++j)
+      for (int k = 0; k < G; ++k) at(i, j, k) = 1e-5 * g((i + 0.5) / G, (j + 0.5) / G, (k + 0.5) / G);  // centred below
+  const double mean = std::accumulate(grid.begin(), grid.end(), 0.0) / double(grid.size());
+  double var = 0;
+  for (double& v : grid) var += (v - mean) * (v - mean);
+  var /= double(grid.size());
+  std::vector<double> S1(3), ST(3);
+  for (int dim = 0; dim < 3; ++dim) {
+    // Var of the conditional means over x_dim; mean over the others of Var over x_dim.
+    std::vector<double> cond(G, 0.0);
+    double within = 0;
+    for (int a = 0; a < G; ++a)
+      for (int b = 0; b < G; ++b) {
+        double m = 0, m2 = 0;
+        for (int c = 0; c < G; ++c) {
+          const int idx[3] = {dim == 0 ? c : a, dim == 1 ? c : (dim == 0 ? a : b), dim == 2 ? c : b};
+          const double v = at(idx[0], idx[1], idx[2]) - mean;
+          cond[std::size_t(c)] += v;
+          m += v;
+          m2 += v * v;
+        }
+        within += m2 / G - (m / G) * (m / G);
+      }
+    double vc = 0;
+    for (double c : cond) vc += (c / (G * G)) * (c / (G * G));
+    S1[std::size_t(dim)] = vc / G / var;
+    ST[std::size_t(dim)] = within / (G * G) / var;
+  }
+  EXPECT_GT(S1[0], 0.5);  // sin dominates
+  EXPECT_GT(ST[2] - S1[2], 0.02);  // x3 through its interaction with x1
+  const std::size_t d = 3;
+  const auto x = saltelli_design(4096, d, 3);
+  const auto y = evaluate(x, d, f);
+  const SobolIndices s = sobol_indices(y, d, 300, 2);
+  double plain_err = 0;  // what the uncentred estimator gives, for the message
+  {
+    double m = 0, v = 0, num = 0;
+    const std::size_t nb = y.size() / (d + 2);
+    for (std::size_t j = 0; j < nb; ++j) m += y[j * 5] + y[j * 5 + 4];
+    m /= 2.0 * double(nb);
+    for (std::size_t j = 0; j < nb; ++j) v += std::pow(y[j * 5] - m, 2) + std::pow(y[j * 5 + 4] - m, 2);
+    v /= 2.0 * double(nb);
+    for (std::size_t j = 0; j < nb; ++j) num += y[j * 5 + 4] * (y[j * 5 + 1] - y[j * 5]);
+    plain_err = std::abs(num / double(nb) / v - S1[0]);
+  }
+  for (std::size_t i = 0; i < d; ++i) {
+    std::printf("x%zu: S1 %.4f +- %.4f (grid %.4f), ST %.4f +- %.4f (grid %.4f)\n", i + 1, s.S1[i], s.S1_conf[i], S1[i],
+                s.ST[i], s.ST_conf[i], ST[i]);
+    EXPECT_NEAR(s.S1[i], S1[i], 0.06) << i;
+    EXPECT_NEAR(s.ST[i], ST[i], 0.06) << i;
+  }
+  std::printf("uncentred estimator's S1 of x1 is off by %.3g\n", plain_err);
+  EXPECT_GT(plain_err, 0.06);  // the old estimator fails this test
+}
+
+// A closed form under normal inputs: y = sum a_i x_i, x_i ~ N(mu_i, s_i): S1_i = ST_i =
+// a_i^2 s_i^2 / sum_k a_k^2 s_k^2. The Saltelli points mapped onto the normals by their quantiles.
+TEST(Sensitivity, LinearModelOfNormalInputsHasItsClosedForm) {
+  const double a[] = {1.0, -3.0, 0.5, 2.0}, mu[] = {100.0, 5.0, -1.0, 0.0}, s[] = {0.2, 0.1, 1.0, 0.05};
+  const std::size_t d = 4;
+  std::vector<BoundedParameter> params(d);
+  double total = 0;
+  for (std::size_t i = 0; i < d; ++i) {
+    params[i].key = "env.mu";
+    params[i].distribution.kind = DistributionKind::Normal;
+    params[i].distribution.mean = mu[i];
+    params[i].distribution.sd = s[i];
+    params[i].lower = -INFINITY;
+    params[i].upper = INFINITY;
+    total += a[i] * a[i] * s[i] * s[i];
+  }
+  const PointSet ps = points_in_bounds(params, saltelli_design(8192, d, 4));
+  std::vector<double> y(ps.size());
+  for (std::uint64_t r = 0; r < ps.size(); ++r)
+    for (std::size_t i = 0; i < d; ++i) y[r] += a[i] * ps.value(r, i);
+  const SobolIndices si = sobol_indices(y, d, 300, 1);
+  for (std::size_t i = 0; i < d; ++i) {
+    const double exact = a[i] * a[i] * s[i] * s[i] / total;
+    std::printf("x%zu: S1 %.4f +- %.4f, ST %.4f +- %.4f, exact %.4f\n", i + 1, si.S1[i], si.S1_conf[i], si.ST[i],
+                si.ST_conf[i], exact);
+    EXPECT_NEAR(si.S1[i], exact, 0.01) << i;
+    EXPECT_NEAR(si.ST[i], exact, 0.01) << i;
+  }
+  // Morris on the same inputs (levels at equal-probability strata): mu* ranks them as a_i s_i.
+  const int p = 4;
+  const std::vector<double> grid = morris_design(400, d, p, 6);
+  const PointSet pm = points_in_bounds(params, grid, p);
+  std::vector<double> ym(pm.size());
+  for (std::uint64_t r = 0; r < pm.size(); ++r)
+    for (std::size_t i = 0; i < d; ++i) ym[r] += a[i] * pm.value(r, i);
+  const MorrisIndices m = morris_indices(pm.unit, ym, d, 0, 1);
+  // Each effect is a_i times the quantile step of a standard normal between stratum centres.
+  for (std::size_t i = 0; i < d; ++i) {
+    const double z1 = boost::math::quantile(boost::math::normal(), 0.125), z3 = boost::math::quantile(boost::math::normal(), 0.625);
+    const double step = (z3 - z1) * s[i] / (p / (2.0 * (p - 1)));  // levels 0 <-> 2 and 1 <-> 3 alike by symmetry
+    EXPECT_NEAR(m.mu_star[i], std::abs(a[i]) * step, 1e-9 * std::abs(a[i]) * step + 1e-12) << i;
+  }
 }
 
 TEST(Sensitivity, NormalHalfWidth) {
