@@ -9,6 +9,7 @@ pipewalker (PYTHONPATH=build/python; build/python of the repository is found wit
   scripts/plot.py animate step.h5 -o robot.gif
   scripts/plot.py all results/paper/table2.h5 --outdir plots/
   scripts/plot.py sensitivity results/sensitivity.h5 -o sensitivity.png
+  scripts/plot.py uncertainty results/how-sure.uncertainty.h5 -o how-sure.png
 
 A STEP argument may be a `pipewalker simulate` file, an optimize file (its /optimum/step) or a
 sweep file with stored trajectories (--design picks one; default the first stored, i.e. the
@@ -98,6 +99,11 @@ def cmd_sensitivity(args):
     _wrote(pr.save(fig, args.output or _default_output(args.file, "sensitivity"), dpi=args.dpi))
 
 
+def cmd_uncertainty(args):
+    fig = pr.uncertainty(args.file, bins=args.bins)
+    _wrote(pr.save(fig, args.output or _default_output(args.file, "uncertainty"), dpi=args.dpi))
+
+
 def cmd_all(args):
     os.makedirs(args.outdir, exist_ok=True)
     out = lambda name: os.path.join(args.outdir, name)  # noqa: E731
@@ -175,6 +181,11 @@ def parser() -> argparse.ArgumentParser:
     c = add("sensitivity", cmd_sensitivity, "sensitivity indices with their confidence intervals as a bar chart",
             "OUT.h5 file of `pipewalker sensitivity`")
     c.add_argument("-o", "--output", help="PNG to write (default NAME.sensitivity.png)")
+
+    c = add("uncertainty", cmd_uncertainty, "the output's histogram with its quantiles and the exceedance curve "
+            "P(output >= t) with the thresholds' intervals", "OUT.h5 file of `pipewalker uncertainty`")
+    c.add_argument("-o", "--output", help="PNG to write (default NAME.uncertainty.png)")
+    c.add_argument("--bins", type=int, default=60, help="histogram bins (default 60)")
 
     c = add("all", cmd_all, "heatmap, best and, for the stored best design (and --step), envelope, "
             "reactions and animation", "SWEEP.h5 sweep file")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: set up (packages, Release build), then reproduce the paper's Tables 1-3 as
 # sweeps, print them beside the paper's, and draw the paper's plots and an animation of the
-# robot into results/paper/. Re-running regenerates results/paper/ (nothing else is touched).
+# robot into results/paper/, and Example 1 under tolerances (configs/questions/how-sure.toml) into
+# results/questions/. Re-running regenerates those two (nothing else is touched).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PIPEWALKER_BUILD_DIR:-$here/build}"
@@ -29,6 +30,10 @@ fi
 "$pw" sensitivity configs/paper/sensitivity.toml -o "$out/sensitivity-walking.h5" --force --quiet \
   --set 'sensitivity.output="V_feasible"'
 
+# How sure is V? Example 1 under manufacturing tolerances (README, configs/questions/).
+"$pw" uncertainty configs/questions/how-sure.toml -o "$out/how-sure.uncertainty.h5" --force --quiet
+"$pw" sensitivity configs/questions/how-sure.toml -o "$out/how-sure.sensitivity.h5" --force --quiet
+
 # Pictures: Table 2 as a heat map, Table 3's best V against l2, Example 1's joints against the
 # drive envelope (Fig. 4), its support reactions, and the robot walking.
 # The plots draw with the Python module (leg positions, drive envelope, binding point).
@@ -40,6 +45,8 @@ if [ -f scripts/plot.py ]; then
   /usr/bin/python3 scripts/plot.py reactions "$out/example1-step.h5" -o "$out/example1-reactions.png"
   /usr/bin/python3 scripts/plot.py sensitivity "$out/sensitivity.h5" -o "$out/sensitivity.png"
   /usr/bin/python3 scripts/plot.py sensitivity "$out/sensitivity-walking.h5" -o "$out/sensitivity-walking.png"
+  mkdir -p results/questions
+  /usr/bin/python3 scripts/plot.py uncertainty "$out/how-sure.uncertainty.h5" -o results/questions/how-sure.png
   /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk.gif"
   /usr/bin/python3 scripts/plot.py animate "$out/example1-step.h5" -o "$out/example1-walk-small.gif" --dpi 45 --stride 3
 fi

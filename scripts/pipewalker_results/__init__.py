@@ -9,23 +9,23 @@
     pr.save(pr.envelope(step), "envelope.png"); pr.animate(step, "robot.gif")
 
 Data: open_sweep, open_step, open_optimum, open_any_step, list_designs, design_step,
-sweep_axes, design_params, open_sensitivity. Geometry and drive envelope (computed by the C++ core through the
+sweep_axes, design_params, open_sensitivity, open_uncertainty, study_output. Geometry and drive envelope (computed by the C++ core through the
 module `pipewalker`, build/python): leg_points, hip_positions, drive, psi, envelope_polygon,
 limit_use, binding_point, step_job. Figures (each returns a matplotlib Figure): heatmap, best, envelope,
-reactions, sensitivity, robot_frame; animate writes a GIF/MP4; save writes a figure. Layouts:
+reactions, sensitivity, uncertainty, robot_frame; animate writes a GIF/MP4; save writes a figure. Layouts:
 io/HDF5_LAYOUT.md; the model: docs/MODEL.md.
 """
 from .data import (CODE_LABELS, as_step, design_params, design_step, file_kind, list_designs, open_any_step,
-                   open_optimum, open_sensitivity, open_step, open_sweep, sweep_axes)
+                   open_optimum, open_sensitivity, open_step, open_sweep, open_uncertainty, study_output, sweep_axes)
 from .geometry import (Drive, binding_point, drive, envelope_polygon, hip_positions, leg_points, limit_use,
                        pipewalker, psi, step_job)
-from .plots import axis_label, best, envelope, heatmap, reactions, save, sensitivity
+from .plots import axis_label, best, envelope, heatmap, reactions, save, sensitivity, uncertainty
 from .animation import animate, robot_frame
 
 __all__ = [
     "open_sweep", "open_step", "as_step", "open_optimum", "open_any_step", "list_designs", "design_step",
-    "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "open_sensitivity",
+    "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "open_sensitivity", "open_uncertainty", "study_output",
     "Drive", "drive", "psi", "envelope_polygon", "limit_use", "binding_point", "hip_positions", "leg_points",
     "pipewalker", "step_job",
-    "heatmap", "best", "envelope", "reactions", "sensitivity", "robot_frame", "animate", "save", "axis_label",
+    "heatmap", "best", "envelope", "reactions", "sensitivity", "uncertainty", "robot_frame", "animate", "save", "axis_label",
 ]

@@ -15,7 +15,8 @@ from .geometry import _import_pipewalker as _pipewalker
 
 __all__ = [
     "open_sweep", "open_step", "as_step", "open_optimum", "open_any_step", "list_designs", "design_step",
-    "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "LEG_PLANE", "open_sensitivity",
+    "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "LEG_PLANE", "open_sensitivity", "open_uncertainty",
+    "study_output",
 ]
 
 # Words of the integer code datasets (the C++ writers' flag_values/flag_meanings, through the
@@ -351,3 +352,39 @@ def open_sensitivity(path) -> xr.Dataset:
         data = {name: xr.Variable(("parameter",), obj[()], attrs=_clean_attrs(obj.attrs))
                 for name, obj in g.items() if isinstance(obj, h5py.Dataset) and name != "parameter"}
         return xr.Dataset(data, coords={"parameter": keys}, attrs=_clean_attrs(g.attrs))
+
+
+def study_output(ds: xr.Dataset, output: str) -> xr.DataArray:
+    """The analysed output of each design of a study file (sweep/study_output.hpp): V_exact or V
+    of a design that walks (status feasible or capped, V > 0), 0 for one that cannot; the
+    *_feasible outputs NaN for it; feasible 1 or 0."""
+    status = ds["status"].values
+    words = CODE_LABELS.get("status", {})
+    walking_codes = [c for c, w in words.items() if w in ("feasible", "capped")]
+    V = ds["V"].values
+    walks = np.isin(status, walking_codes) & np.isfinite(V) & (V > 0)
+    if output == "feasible":
+        y = walks.astype(float)
+    else:
+        base = ds["V_exact" if output.startswith("V_exact") else "V"].values
+        y = np.where(walks, base, np.nan if output.endswith("_feasible") else 0.0)
+    return xr.DataArray(y, dims=ds["V"].dims, name=output,
+                        attrs={"units": "1" if output == "feasible" else "m/s", "long_name": f"analysed output {output}"})
+
+
+def open_uncertainty(path) -> xr.Dataset:
+    """The /uncertainty group of a `pipewalker uncertainty` file (io/HDF5_LAYOUT.md):
+    statistic_value/_lower/_upper over `statistic` (P_walk, mean, std), quantile_value/_lower/_upper
+    over `quantile`, exceedance/_lower/_upper over `threshold`, failing_* over `parameter`, the
+    group's attributes; with `y`, the analysed output of every design, over `design`."""
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(path)
+    with h5py.File(path, "r") as f:
+        if "uncertainty" not in f:
+            raise LookupError(f"{path}: no /uncertainty group (not a `pipewalker uncertainty` file)")
+    group = _open(path, "uncertainty")
+    root = _open(path)
+    out = group.copy()
+    out["y"] = study_output(root, str(group.attrs.get("output", "V_exact")))
+    return out

@@ -5,7 +5,8 @@ Artists carry gids, so what a figure shows can be read back (the tests do):
 heatmap: image "V", patch "infeasible" (a unit square per cell); best: line "best-V", lines "best-<key>"; envelope: lines
 "phase:<leg>:<joint>", "qdot:<leg>:<joint>", "torque:<leg>:<joint>", patches "envelope:<joint>",
 marker "binding"; reactions: lines "reaction:<F|N|Phi>:<leg>", "friction:<leg>"; sensitivity:
-bar containers "S1", "ST" (or "mu_star"), one bar per parameter in ranked order.
+bar containers "S1", "ST" (or "mu_star"), one bar per parameter in ranked order; uncertainty: patches
+"histogram", lines "quantile:<p>", line "exceedance", error bars "threshold:<t>".
 """
 from __future__ import annotations
 
@@ -20,10 +21,10 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, PathPatch, Polygon
 from matplotlib.path import Path
 
-from .data import as_step, design_params, open_any_step, open_sensitivity, open_sweep, sweep_axes
+from .data import as_step, design_params, open_any_step, open_sensitivity, open_sweep, open_uncertainty, sweep_axes
 from .geometry import binding_point, drive, envelope_polygon, psi
 
-__all__ = ["heatmap", "best", "envelope", "reactions", "sensitivity", "save", "axis_label", "STYLE",
+__all__ = ["heatmap", "best", "envelope", "reactions", "sensitivity", "uncertainty", "save", "axis_label", "STYLE",
            "CONDITION_LETTERS", "LEG_COLORS"]
 
 STYLE = {"font.size": 11, "axes.titlesize": 12, "axes.labelsize": 11, "legend.fontsize": 9.5,
@@ -518,4 +519,65 @@ def sensitivity(ds, title=None) -> Figure:
                  f"({n_eval} evaluations, {100 * float(level):.0f} % intervals)")
     if method == "sobol":
         ax.set_ylim(min(0.0, float(np.nanmin(ds[first].values)) - 0.05), 1.05)
+    return fig
+
+
+@styled
+def uncertainty(ds, title=None, bins=60) -> Figure:
+    """How sure is the output: its histogram over the sampled designs with each quantile (line)
+    and its interval (band), and the exceedance curve P(output >= t) with each threshold's
+    estimate and Wilson interval. `ds`: open_uncertainty's Dataset or a file path."""
+    ds = ds if isinstance(ds, xr.Dataset) else open_uncertainty(ds)
+    out = str(ds.attrs.get("output", "V_exact"))
+    units = str(ds.attrs.get("output_units", "m/s"))
+    y = ds["y"].values
+    y = np.sort(y[np.isfinite(y)])
+    stat = {str(k): (float(v), float(lo), float(hi)) for k, v, lo, hi in
+            zip(ds["statistic"].values, ds["statistic_value"].values, ds["statistic_lower"].values,
+                ds["statistic_upper"].values)}
+    walking = int(ds.attrs.get("walking", 0))
+    n = int(ds.attrs.get("evaluations", len(y)))
+    level = 100 * float(ds.attrs.get("confidence", 0.95))
+    fig = _figure(figsize=(11.5, 4.6))
+    ax, ax2 = fig.subplots(1, 2)
+    shown = y[y > 0] if out != "feasible" and np.any(y > 0) else y  # designs that cannot walk sit at 0: counted apart
+    _, _, patches = ax.hist(shown, bins=bins, color="0.65", edgecolor="0.45", linewidth=0.4)
+    for patch in patches:
+        patch.set_gid("histogram")
+    colors = matplotlib.colormaps["viridis"](np.linspace(0.05, 0.85, max(1, ds.sizes.get("quantile", 0))))
+    for k, p in enumerate(ds["quantile"].values if "quantile" in ds.coords else []):
+        v = float(ds["quantile_value"].values[k])
+        lo, hi = float(ds["quantile_lower"].values[k]), float(ds["quantile_upper"].values[k])
+        ax.axvspan(lo, hi, color=colors[k], alpha=0.25, lw=0)
+        line = ax.axvline(v, color=colors[k], lw=1.6, label=f"{p:g}-quantile {v:.6g} [{lo:.6g}, {hi:.6g}]")
+        line.set_gid(f"quantile:{p:g}")
+    ax.set_xlabel(f"{out} [{units}]")
+    ax.set_ylabel("designs")
+    failing = n - walking
+    note = f"; {failing} cannot walk ({out} = 0, not drawn)" if failing and np.any(y > 0) and out != "feasible" else ""
+    ax.set_title(f"{out} over {n} designs{note}", fontsize=10)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.grid(alpha=0.3)
+    # Exceedance: P(y >= t) = 1 - (number below t) / n, a step down at each value.
+    exceed = 1.0 - np.arange(len(y)) / max(len(y), 1)
+    line = ax2.step(y, exceed, where="post", color="tab:blue", lw=1.4, label=f"P({out} >= t)")[0]
+    line.set_gid("exceedance")
+    for k, t in enumerate(ds["threshold"].values if "threshold" in ds.coords else []):
+        v = float(ds["exceedance"].values[k])
+        lo, hi = float(ds["exceedance_lower"].values[k]), float(ds["exceedance_upper"].values[k])
+        bars = ax2.errorbar([t], [v], yerr=[[v - lo], [hi - v]], fmt="o", color="tab:red", capsize=4,
+                            label=f"P({out} >= {t:g}) = {v:.4g} [{lo:.4g}, {hi:.4g}]")
+        bars.lines[0].set_gid(f"threshold:{t:g}")
+        ax2.axvline(t, color="tab:red", lw=0.8, ls=":")
+    if len(shown):
+        pad = 0.05 * (shown[-1] - shown[0] if shown[-1] > shown[0] else abs(shown[0]) or 1.0)
+        ax2.set_xlim(shown[0] - pad, shown[-1] + pad)
+    ax2.set_ylim(-0.02, 1.02)
+    ax2.set_xlabel(f"t [{units}]")
+    ax2.set_ylabel(f"P({out} >= t)")
+    ax2.grid(alpha=0.3)
+    ax2.legend(loc="lower left", fontsize=8)
+    pw = stat.get("P_walk", (np.nan,) * 3)
+    ax2.set_title(f"P(walks) = {pw[0]:.4g} [{pw[1]:.4g}, {pw[2]:.4g}]", fontsize=10)
+    fig.suptitle(title or f"How sure is {out}? ({level:.0f} % intervals)")
     return fig

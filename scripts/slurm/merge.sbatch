@@ -9,6 +9,9 @@
 # function of the shards, so a merge re-run after resubmitting a task replaces the earlier one.
 # pipewalker refuses (exit 2, naming them) missing, unfinished or duplicate shards and shards
 # of another job. Environment instead of arguments: PW_OUTDIR, PW_NSHARDS, PW_EXE, PW_MERGED.
+# With PW_COMMAND = sensitivity or uncertainty and PW_JOB (the job file; submit.sh sets both), the
+# merged file's indices or estimates follow in the log, and as JSON in MERGED.json
+# (`pipewalker COMMAND JOB -o MERGED --resume [--json]`: read from the file, nothing recomputed).
 #SBATCH --job-name=pw-merge
 #SBATCH --nodes=1
 #SBATCH --ntasks=1
@@ -41,3 +44,11 @@ echo "pipewalker merge of $nshards shards in $outdir: job ${SLURM_JOB_ID:-?} on 
 echo "+ $exe merge $merged $outdir/shard-{1..$nshards}-of-$nshards.h5 --force"
 "$exe" merge "$merged" "${shards[@]}" --force
 echo "done: $merged"
+command=${PW_COMMAND:-sweep}
+if [[ $command == sensitivity || $command == uncertainty ]]; then
+  [[ -n ${PW_JOB:-} && -r ${PW_JOB:-} ]] || die "PW_COMMAND=$command needs PW_JOB, the job file, to print the $command results"
+  echo "+ $exe $command $PW_JOB -o $merged --resume"
+  "$exe" "$command" "$PW_JOB" -o "$merged" --resume -q
+  "$exe" "$command" "$PW_JOB" -o "$merged" --resume -q --json >"${merged%.h5}.json"
+  echo "done: ${merged%.h5}.json"
+fi

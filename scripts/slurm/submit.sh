@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# scripts/slurm/submit.sh JOB.toml OUTDIR NSHARDS [--tasks LIST | --merge-only] [-- SBATCH_ARGS...]
+# scripts/slurm/submit.sh JOB.toml OUTDIR NSHARDS [--command C] [--tasks LIST | --merge-only] [-- SBATCH_ARGS...]
 #
 # Submits a pipewalker sweep as a Slurm array job of NSHARDS tasks (sweep-array.sbatch, task K
 # computes shard K/NSHARDS into OUTDIR/shard-K-of-NSHARDS.h5) and a merge job
 # (merge.sbatch, --dependency=afterok on the array) writing OUTDIR/<job stem>.h5, identical to
 # a one-machine `pipewalker sweep JOB.toml`. Logs go to OUTDIR/logs/.
 #
+#   --command C    the study: sweep (default), sensitivity or uncertainty (the job's
+#                  [sensitivity] / [uncertainty]); the merge then also writes the indices or
+#                  estimates to its log and OUTDIR/<job stem>.json
 #   --tasks LIST   resubmit only these tasks (sbatch --array=LIST, e.g. 2 or 2,5 or 3-4); they
 #                  resume from the chunks their earlier run kept; a new merge follows them (and
 #                  any still-queued tasks of earlier submissions of this OUTDIR).
@@ -31,13 +34,15 @@ die() {
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 
-usage="usage: $me JOB.toml OUTDIR NSHARDS [--tasks LIST | --merge-only] [-- SBATCH_ARGS...]"
+usage="usage: $me JOB.toml OUTDIR NSHARDS [--command sweep|sensitivity|uncertainty] [--tasks LIST | --merge-only] [-- SBATCH_ARGS...]"
 [[ $# -ge 3 ]] || die "$usage"
 job=$1 outdir=$2 nshards=$3
 shift 3
-tasks="" merge_only=0
+tasks="" merge_only=0 command=${PW_COMMAND:-sweep}
 while [[ $# -gt 0 ]]; do
   case $1 in
+    --command) [[ $# -ge 2 ]] || die "--command needs sweep, sensitivity or uncertainty"; command=$2; shift 2 ;;
+    --command=*) command=${1#--command=}; shift ;;
     --tasks) [[ $# -ge 2 ]] || die "--tasks needs a list, e.g. --tasks 2,5"; tasks=$2; shift 2 ;;
     --tasks=*) tasks=${1#--tasks=}; shift ;;
     --merge-only) merge_only=1; shift ;;
@@ -49,9 +54,13 @@ sbatch_extra=("$@")
 
 command -v sbatch >/dev/null || die "sbatch not found: run on a Slurm login node (or start scripts/slurm/local-cluster.sh)"
 [[ $nshards =~ ^[1-9][0-9]*$ ]] || die "NSHARDS: expected a positive integer, got '$nshards'"
+[[ $command == sweep || $command == sensitivity || $command == uncertainty ]] ||
+  die "--command: expected sweep, sensitivity or uncertainty, got '$command'"
 [[ -r $job ]] || die "job file '$job' not readable"
 [[ -z $tasks || $tasks =~ ^[0-9][0-9,-]*$ ]] || die "--tasks: expected an sbatch --array list like 2 or 2,5 or 3-4, got '$tasks'"
 job=$(realpath "$job")
+# Both jobs see the study and the job file (sbatch passes the environment on).
+export PW_COMMAND=$command PW_JOB=$job
 mkdir -p "$outdir/logs"
 outdir=$(realpath "$outdir")
 
@@ -66,7 +75,7 @@ exe=$(realpath "$exe")
 stem=$(basename "$job")
 stem=${stem%.*}
 merged=$outdir/$stem.h5
-sweep_name=pw-sweep-$stem
+sweep_name=pw-$command-$stem
 merge_name=pw-merge-$stem
 
 array_opts=(--parsable --job-name="$sweep_name" --output="$outdir/logs/sweep-%A_%a.out")
@@ -111,7 +120,7 @@ rel=$here/submit.sh
 {
   echo
   if [[ -n $array_id ]]; then
-    echo "sweep $job in $nshards shards: array job $array_id (tasks ${tasks:-1-$nshards}) -> $outdir/shard-K-of-$nshards.h5"
+    echo "$command $job in $nshards shards: array job $array_id (tasks ${tasks:-1-$nshards}) -> $outdir/shard-K-of-$nshards.h5"
   fi
   echo "merge job $merge_id${dep:+ (after $dep)} -> $merged"
   echo
@@ -120,7 +129,7 @@ rel=$here/submit.sh
   echo "           $outdir/logs/merge-$merge_id.out"
   echo "if a task fails, is cancelled or times out, its finished chunks are kept, and the merge is"
   echo "cancelled (kill-on-invalid-dep). Resubmit that task (it resumes) with a new merge:"
-  echo "           $rel $job $outdir $nshards --tasks K"
-  echo "which runs: sbatch --array=K $here/sweep-array.sbatch $job $outdir $nshards $exe"
+  echo "           $rel $job $outdir $nshards${command:+ --command $command} --tasks K"
+  echo "which runs: PW_COMMAND=$command sbatch --array=K $here/sweep-array.sbatch $job $outdir $nshards $exe"
   echo "cancel:    scancel ${array_id:+$array_id }$merge_id"
 } >&2

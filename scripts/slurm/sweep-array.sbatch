@@ -1,10 +1,13 @@
 #!/bin/bash
-# scripts/slurm/sweep-array.sbatch — one Slurm array task = one shard of a pipewalker sweep.
+# scripts/slurm/sweep-array.sbatch — one Slurm array task = one shard of a pipewalker sweep (or
+# of a sensitivity or uncertainty study: PW_COMMAND).
 #
 #   sbatch --array=1-N sweep-array.sbatch JOB.toml OUTDIR N [PIPEWALKER] [-- SWEEP_ARGS...]
 #
 # Task K runs
-#   pipewalker sweep JOB.toml --shard K/N --resume -o OUTDIR/shard-K-of-N.h5 -j $SLURM_CPUS_PER_TASK
+#   pipewalker COMMAND JOB.toml --shard K/N --resume -o OUTDIR/shard-K-of-N.h5 -j $SLURM_CPUS_PER_TASK
+# with COMMAND = $PW_COMMAND: sweep (the default), sensitivity or uncertainty (the job's
+# [sensitivity] / [uncertainty] study, whose shards merge like a sweep's).
 # Its progress goes to the task's Slurm log (no terminal there): a start line (designs, chunks,
 # threads), then done/total, rate and ETA every PIPEWALKER_PROGRESS_SECONDS (default 10 s).
 # Instead of arguments, the environment may give PW_JOB, PW_OUTDIR, PW_NSHARDS, PW_EXE
@@ -36,6 +39,7 @@ job=${PW_JOB:-}
 outdir=${PW_OUTDIR:-}
 nshards=${PW_NSHARDS:-}
 exe=${PW_EXE:-}
+command=${PW_COMMAND:-sweep}
 [[ $# -ge 1 && $1 != -- ]] && { job=$1; shift; }
 [[ $# -ge 1 && $1 != -- ]] && { outdir=$1; shift; }
 [[ $# -ge 1 && $1 != -- ]] && { nshards=$1; shift; }
@@ -46,6 +50,8 @@ extra=("$@")
 [[ -n $job && -n $outdir && -n $nshards ]] ||
   die "usage: sbatch --array=1-N sweep-array.sbatch JOB.toml OUTDIR N [PIPEWALKER] [-- SWEEP_ARGS...] (or PW_JOB, PW_OUTDIR, PW_NSHARDS, PW_EXE)"
 [[ $nshards =~ ^[1-9][0-9]*$ ]] || die "number of shards: expected a positive integer, got '$nshards'"
+[[ $command == sweep || $command == sensitivity || $command == uncertainty ]] ||
+  die "PW_COMMAND: expected sweep, sensitivity or uncertainty, got '$command'"
 [[ -n ${SLURM_ARRAY_TASK_ID:-} ]] || die "not an array task (SLURM_ARRAY_TASK_ID unset): submit with sbatch --array=1-$nshards"
 k=$((SLURM_ARRAY_TASK_ID))
 ((k >= 1 && k <= nshards)) || die "array task $k is outside 1..$nshards (the array indices are the shard numbers 1..N)"
@@ -59,9 +65,9 @@ mkdir -p "$outdir" || die "cannot create output directory '$outdir'"
 threads=${SLURM_CPUS_PER_TASK:-$(nproc)}
 out=$outdir/shard-$k-of-$nshards.h5
 chunks=$out.chunks
-cmd=("$exe" sweep "$job" --shard "$k/$nshards" --resume -o "$out" -j "$threads" "${extra[@]}")
+cmd=("$exe" "$command" "$job" --shard "$k/$nshards" --resume -o "$out" -j "$threads" "${extra[@]}")
 
-echo "pipewalker sweep shard $k/$nshards: array job ${SLURM_ARRAY_JOB_ID:-?} task $k (job ${SLURM_JOB_ID:-?}) on $(hostname -s), $threads CPUs, $(date -u +%FT%TZ)"
+echo "pipewalker $command shard $k/$nshards: array job ${SLURM_ARRAY_JOB_ID:-?} task $k (job ${SLURM_JOB_ID:-?}) on $(hostname -s), $threads CPUs, $(date -u +%FT%TZ)"
 if [[ -e $out && ! -d $chunks ]]; then
   echo "shard file $out exists: already complete if it belongs to this job (pipewalker checks)"
 elif [[ -d $chunks ]]; then

@@ -19,7 +19,7 @@ add_test(NAME python_fixtures COMMAND ${PIPEWALKER_PYTHON} ${pw_py_dir}/make_fix
 set_tests_properties(python_fixtures PROPERTIES
   FIXTURES_SETUP pipewalker_python_results ENVIRONMENT "${pw_py_env}" TIMEOUT 120)
 
-foreach(name data plots animation cli notebook trajectories sensitivity)
+foreach(name data plots animation cli notebook trajectories sensitivity uncertainty)
   add_test(NAME python_${name} COMMAND ${PIPEWALKER_PYTHON} ${pw_py_dir}/test_${name}.py)
   set_tests_properties(python_${name} PROPERTIES
     FIXTURES_REQUIRED pipewalker_python_results ENVIRONMENT "${pw_py_env}" TIMEOUT 180 LABELS python)

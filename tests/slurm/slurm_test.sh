@@ -6,7 +6,8 @@
 # (scripts/slurm/submit.sh), and checks the merged file is bit-identical to the one-process
 # file, dataset by dataset. Then the same with task 2 cancelled mid-run and resubmitted alone
 # (it resumes from its chunks). Also: merge refuses a missing shard and shards of two jobs
-# (exit 2). Without Slurm (not installed and not installable): prints "SKIPPED: Slurm
+# (exit 2). And an uncertainty study (submit.sh --command uncertainty) as a 3-task array: the
+# merged file equals the one-process file and the merge's JSON the one-process estimates. Without Slurm (not installed and not installable): prints "SKIPPED: Slurm
 # unavailable: <reason>" and exits 77 (ctest SKIP_RETURN_CODE) — except with CI=true, where
 # missing Slurm is installed or the test fails. PW_SLURM_KEEP=1 leaves the cluster running and
 # the temporary directory in place.
@@ -71,7 +72,7 @@ cleanup() {
   local rc=$?
   trap - ERR
   set +e
-  for n in pw-sweep-slurmtest pw-merge-slurmtest; do scancel --name=$n >/dev/null 2>&1; done
+  for n in pw-sweep-slurmtest pw-uncertainty-slurmtest pw-merge-slurmtest; do scancel --name=$n >/dev/null 2>&1; done
   if [[ ${PW_SLURM_KEEP:-0} == 1 ]]; then
     log "PW_SLURM_KEEP=1: cluster left running, files in $tmp"
   else
@@ -86,7 +87,7 @@ trap 'exit 130' INT TERM
 log "starting the local cluster"
 "$cluster" start | sed 's/^/  /' || fail "scripts/slurm/local-cluster.sh start failed"
 # leftovers of an earlier, interrupted run of this test
-for n in pw-sweep-slurmtest pw-merge-slurmtest; do scancel --name=$n >/dev/null 2>&1 || true; done
+for n in pw-sweep-slurmtest pw-uncertainty-slurmtest pw-merge-slurmtest; do scancel --name=$n >/dev/null 2>&1 || true; done
 
 # ---- the job: 19 x 19 x 11 = 3971 designs, scan mode (~10-15 s on one core) -------------------
 job=$tmp/slurmtest.toml
@@ -193,11 +194,11 @@ sys.exit(main(sys.argv[1], sys.argv[2]))
 EOF
 
 # ---- Slurm helpers -----------------------------------------------------------------------------
-# submit OUTDIR [submit.sh args...]: sets array_job, merge_job
+# submit OUTDIR [submit.sh args...]: sets array_job, merge_job (the job file: $submit_job, default $job)
 submit() {
   local out
   out=$(PW_EXE=$exe PW_CPUS_PER_TASK=1 PW_TIME=00:05:00 PW_MERGE_TIME=00:05:00 \
-    "$slurm_dir/submit.sh" "$job" "$@" 2>"$tmp/submit.err") || {
+    "$slurm_dir/submit.sh" "${submit_job:-$job}" "$@" 2>"$tmp/submit.err") || {
     cat "$tmp/submit.err" >&2
     fail "submit.sh $* failed"
   }
@@ -336,6 +337,36 @@ echo "  shards of two jobs -> exit $rc: $(tr '\n' ' ' <<<"$msg")"
 [[ $rc -eq 2 ]] || fail "merge of shards of two jobs: exit $rc, expected 2"
 grep -q "different job" <<<"$msg" || fail "merge of shards of two jobs: message does not say so"
 [[ ! -e $tmp/mixed.h5 ]] || fail "refused merge wrote its output"
+
+# ---- 5. an uncertainty study as an array job -----------------------------------------------------
+log "scenario 3: an uncertainty study (submit.sh --command uncertainty), 3 tasks"
+mkdir -p "$tmp/unc"
+cat >"$tmp/unc/slurmtest.toml" <<'EOF'
+# tests/slurm/slurm_test.sh: an uncertainty study, once in one process and once as a Slurm array.
+[uncertainty]
+n = 9000
+seed = 4
+thresholds = [0.079]
+parameters = [
+  { key = "robot.l1", distribution = "normal", mean = 0.15, sd = 0.0005, truncate = 3 },
+  { key = "robot.l2", distribution = "triangular", lower = 0.14, mode = 0.15, upper = 0.17 },
+  { key = "env.mu", lower = 0.8, upper = 1.2 },
+]
+EOF
+"$exe" uncertainty "$tmp/unc/slurmtest.toml" -o "$tmp/unc-ref.h5" -q --json >"$tmp/unc-ref.json" ||
+  fail "one-process uncertainty failed"
+submit_job=$tmp/unc/slurmtest.toml submit "$tmp/run3" 3 --command uncertainty
+wait_gone "$array_job" 150
+wait_gone "$merge_job" 60
+expect_completed "$array_job" "uncertainty array job"
+expect_completed "$merge_job" "uncertainty merge job"
+grep -q "^pipewalker uncertainty shard 1/3" "$tmp"/run3/logs/sweep-"${array_job}"_1.out ||
+  fail "task 1 did not run pipewalker uncertainty: $(cat "$tmp"/run3/logs/sweep-"${array_job}"_1.out)"
+$python "$tmp/compare.py" "$tmp/unc-ref.h5" "$tmp/run3/slurmtest.h5" || fail "merged uncertainty file differs from the one-process file"
+cmp -s "$tmp/unc-ref.json" "$tmp/run3/slurmtest.json" ||
+  fail "the merge's estimates differ from the one-process ones: $(cat "$tmp/run3/slurmtest.json")"
+grep -q "P(walks)" "$tmp"/run3/logs/merge-"${merge_job}".out || fail "the merge log has no estimates"
+log "uncertainty array $array_job + merge $merge_job: file and estimates equal the one-process run"
 
 ok=1
 log "PASSED (one-process reference ${ref_seconds}s; total $((SECONDS - t_start))s)"
