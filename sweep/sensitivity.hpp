@@ -23,7 +23,8 @@
 // Morris elementary effects (Morris 1991; Campolongo et al. 2007 for mu*): r trajectories of
 // d + 1 points on a p-level grid {0, 1/(p-1), .., 1}; each step moves one coordinate by
 // +-Delta, Delta = p / (2 (p - 1)), in a random order. EE_i = (f(x') - f(x)) / (x'_i - x_i) in
-// unit-cube coordinates; mu = mean EE_i, mu* = mean |EE_i|, sigma = standard deviation of EE_i
+// unit-cube coordinates (the grid's; a parameter that is not uniform takes its quantiles at the
+// centres of p equal-probability strata, sweep/quantile_transform.hpp); mu = mean EE_i, mu* = mean |EE_i|, sigma = standard deviation of EE_i
 // (n - 1 in the denominator), and a bootstrap interval for mu*.
 //
 // Outputs may hold NaN ("no value", e.g. V of an infeasible design under V_feasible): a Sobol
