@@ -39,7 +39,9 @@
 #include "io/sweep_fields.hpp"
 #include "sweep/evaluate.hpp"
 #include "sweep/run.hpp"
+#include "sweep/sensitivity_run.hpp"
 #include "sweep/threads.hpp"
+#include "sweep/uncertainty_run.hpp"
 
 namespace py = pybind11;
 
@@ -176,20 +178,7 @@ pw::Job job_from_resolved(const std::string& resolved, const std::string& path, 
   return job;
 }
 
-// Ctrl-C during a sweep (the GIL released, Python's handler cannot run): stop between blocks of
-// designs as the executable does (app/stop_signal.hpp); finished chunks stay for resume.
-py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet,
-               const std::string& shard) {
-  pw::SweepSummary s;
-  if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // a Ctrl-C already pending
-  {
-    pw::app::ScopedStopHandler on_ctrl_c;
-    py::gil_scoped_release release;
-    const pw::SweepOptions opt =
-        pw::app::sweep_options({.output = output, .shard = shard, .threads = threads, .resume = resume, .force = force,
-                                .quiet = quiet, .stop = &on_ctrl_c.flag()});
-    s = pw::app::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (app/sweep.hpp)
-  }
+py::dict summary_dict(const pw::SweepSummary& s) {
   py::dict d;
   d["output"] = s.output;
   d["n_designs"] = s.n_designs;
@@ -206,6 +195,45 @@ py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool 
   d["chunk_directory"] = pw::chunk_directory(s.output);
   d["summary"] = pw::summary_line(s);
   return d;
+}
+
+// Ctrl-C during a sweep (the GIL released, Python's handler cannot run): stop between blocks of
+// designs as the executable does (app/stop_signal.hpp); finished chunks stay for resume.
+py::dict sweep(const pw::Job& job, const std::string& output, bool resume, bool force, int threads, bool quiet,
+               const std::string& shard) {
+  pw::SweepSummary s;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // a Ctrl-C already pending
+  {
+    pw::app::ScopedStopHandler on_ctrl_c;
+    py::gil_scoped_release release;
+    const pw::SweepOptions opt =
+        pw::app::sweep_options({.output = output, .shard = shard, .threads = threads, .resume = resume, .force = force,
+                                .quiet = quiet, .stop = &on_ctrl_c.flag()});
+    s = pw::app::sweep_job(job, opt);  // the checks and the run of `pipewalker sweep` (app/sweep.hpp)
+  }
+  return summary_dict(s);
+}
+
+// `pipewalker sensitivity` / `pipewalker uncertainty` (kind "sensitivity", "uncertainty"): the
+// same checks and run; the file holds the study's group.
+py::dict study(const pw::Job& given, const std::string& kind, const std::string& output, bool resume, bool force,
+               int threads, bool quiet, const std::string& shard) {
+  const auto study = pw::from_word<pw::Study>(kind);
+  if (!study || *study == pw::Study::Sweep) throw pw::InputError("study: expected \"sensitivity\" or \"uncertainty\"");
+  pw::SweepSummary s;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // a Ctrl-C already pending
+  {
+    pw::app::ScopedStopHandler on_ctrl_c;
+    py::gil_scoped_release release;
+    const pw::SweepOptions opt =
+        pw::app::sweep_options({.output = output, .shard = shard, .threads = threads, .resume = resume, .force = force,
+                                .quiet = quiet, .stop = &on_ctrl_c.flag()});
+    pw::Job job = given;
+    job.study = *study;
+    pw::app::check_sweep_output(job, opt);
+    s = *study == pw::Study::Sensitivity ? pw::run_sensitivity(job, opt).sweep : pw::run_uncertainty(job, opt).sweep;
+  }
+  return summary_dict(s);
 }
 
 py::dict optimize(const pw::Job& job, const std::string& from, const std::string& output, bool force) {
@@ -383,7 +411,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("overrides", &pw::Job::overrides)
       .def("fingerprint", [](const pw::Job& j) { return pw::job_fingerprint(j); })
       .def("has_sweep", [](const pw::Job& j) { return j.sweep.present(); })
-      .def("has_optimize", [](const pw::Job& j) { return j.optimize.present; });
+      .def("has_optimize", [](const pw::Job& j) { return j.optimize.present; })
+      .def("has_sensitivity", [](const pw::Job& j) { return j.sensitivity.present; })
+      .def("has_uncertainty", [](const pw::Job& j) { return j.uncertainty.present; });
 
   m.def("load_job", &pw::load_job, py::arg("path"), py::arg("overrides"));
   m.def("parse_job", &pw::parse_job, py::arg("text"), py::arg("path"), py::arg("overrides"));
@@ -399,6 +429,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("set_invocation", &pw::set_invocation, py::arg("command"));
   m.def("sweep", &sweep, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"),
         py::arg("quiet"), py::arg("shard"));
+  m.def("study", &study, py::arg("job"), py::arg("kind"), py::arg("output"), py::arg("resume"), py::arg("force"),
+        py::arg("threads"), py::arg("quiet"), py::arg("shard"));
   m.def("default_sweep_output", [](const pw::Job& j) { return pw::default_sweep_output(j); });
   m.def("optimize", &optimize, py::arg("job"), py::arg("start_from"), py::arg("output"), py::arg("force"));
   m.def("optimize_in_memory", &optimize_in_memory, py::arg("job"), py::arg("start_from"));

@@ -10,8 +10,7 @@
 #include "core/build_info.hpp"
 #include "io/sensitivity_file.hpp"
 #include "io/step_file.hpp"
-#include "sweep/sensitivity.hpp"
-#include "sweep/sensitivity_table.hpp"
+#include "sweep/study_analysis.hpp"
 #include "sweep/test_hook.hpp"
 
 namespace pw::sweep_run {
@@ -46,17 +45,15 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
 }  // namespace
 
 // Writes the final sweep file from every chunk in `src`: copies, never recomputes.
-// A sensitivity study's designs (design_set "sensitivity") also get the /sensitivity group,
-// analysed from the statuses and V as they are copied; when the analysis fails (an output without
-// variance) the file is written without it and the reason returned.
+// A sampled study's designs ([sensitivity], [uncertainty]) also get the study's group
+// (sweep/study_analysis.hpp), analysed from the results as they are copied; when the analysis
+// fails (an output without variance) nothing is written (AnalysisFailed) and the chunks stay.
 void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
                            ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
                            bool replace) {
   const ChunkPlan plan = plan_of(meta);
   const auto traj = job.output.trajectories;
-  const auto* study = job.sensitivity.present && !job.sweep.present() ? dynamic_cast<const PointDesignSet*>(&set) : nullptr;
-  std::vector<std::int8_t> status;
-  std::vector<double> V;
+  const std::unique_ptr<StudyAnalysis> study = make_study_analysis(job, set);
   SweepMeta scratch;
   const SweepMeta& written = with_builds(meta, src, scratch);
   write_file_atomically(out, replace, [&](hid_t f) {  // without --force: never over a file that appeared
@@ -75,10 +72,7 @@ void assemble_final(const std::string& out, const Job& job, const DesignSet& set
       src.read(c, r);
       test_hook(TestHookPoint::InAssembly, c + 1, stop);  // tests only (sweep/test_hook.hpp)
       w.write(plan.begin(c), r.columns);
-      if (study) {
-        status.insert(status.end(), r.columns.status.begin(), r.columns.status.end());
-        V.insert(V.end(), r.columns.V.begin(), r.columns.V.end());
-      }
+      if (study) study->add(plan.begin(c), r.columns);
       if (traj == TrajectoryOutput::All && r.encoded) w.write_encoded_steps(*r.encoded);  // copied, not recompressed
       else if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
       if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
@@ -88,12 +82,9 @@ void assemble_final(const std::string& out, const Job& job, const DesignSet& set
       w.write_steps(best);
     }
     if (study) {
-      try {
-        const SensitivityResult res = analyse_sensitivity(job.sensitivity, study->points(), status, V);
-        write_sensitivity_group(f, to_table(job.sensitivity, res));
-      } catch (const InputError& e) {  // the part file goes: no output without its indices
-        throw AnalysisFailed(std::string(e.what()) + "; '" + out + "' not written");
-      }
+      // the part file goes: no output without its analysis
+      if (const std::string why = study->write(f); !why.empty()) throw AnalysisFailed(why + "; '" + out + "' not written");
+      test_hook(TestHookPoint::AfterAnalysis, 1, stop);  // tests only (sweep/test_hook.hpp)
     }
     timing.write_seconds += now_seconds() - t_start_write;
     timing.run_seconds += now_seconds() - t_start_write;

@@ -92,7 +92,8 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   std::uint64_t to_compute = 0;
   for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);
   const ProgressStart start{sum.n_designs, r.chunks.size(), r.chunks.size() - todo.size(), threads};
-  Progress progress(opt.sharded() ? "sweep shard " + r.part.text() : "sweep", to_compute, opt.quiet, start);
+  const std::string label(word(job.study));  // sweep, sensitivity, uncertainty
+  Progress progress(opt.sharded() ? label + " shard " + r.part.text() : label, to_compute, opt.quiet, start);
   // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
   // chunks right here, on the same threads; the chunk file keeps the encoded bytes. The chunks
   // are computed in order, so each one's first stored row is known: the steps of the chunks

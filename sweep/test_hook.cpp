@@ -21,7 +21,8 @@ struct Hook {
 std::optional<Hook> parse_hook(const std::string& text) {
   const auto bad = [&]() -> InputError {
     return InputError("PIPEWALKER_TEST_HOOK='" + text +
-                      "': expected stop|signal|kill-after-chunk=K or stop|signal|kill-in-assembly=K (K >= 1; "
+                      "': expected stop|signal|kill-after-chunk=K, stop|signal|kill-in-assembly=K or "
+                      "stop|signal|kill-after-analysis=1 (K >= 1; "
                       "signal-...=K:TERM for SIGTERM); this variable is for pipewalker's tests only");
   };
   Hook h;
@@ -35,6 +36,7 @@ std::optional<Hook> parse_hook(const std::string& text) {
   else throw bad();
   if (point == "after-chunk") h.point = TestHookPoint::AfterChunk;
   else if (point == "in-assembly") h.point = TestHookPoint::InAssembly;
+  else if (point == "after-analysis") h.point = TestHookPoint::AfterAnalysis;
   else throw bad();
   if (const auto colon = count.find(':'); colon != std::string::npos) {
     const std::string sig = count.substr(colon + 1);
