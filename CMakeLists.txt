@@ -40,7 +40,7 @@ add_library(pipewalker::hdf5 ALIAS pipewalker_hdf5)
 set(PIPEWALKER_VERSION_STRING ${PROJECT_VERSION})
 
 add_subdirectory(core)
-foreach(dir job io sweep optim app cli)
+foreach(dir job expr io sweep optim app cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

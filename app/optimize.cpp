@@ -1,7 +1,9 @@
 // optimize_job: `pipewalker optimize` without its command line (app/) — refine V_exact over
 // the job's [optimize] variables with NLopt, from the best designs of a sweep file or the job's
 // listed starts, and write /optimum (io/HDF5_LAYOUT.md).
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "app/optimize.hpp"
+#include "app/design_outputs.hpp"
 #include "app/speed.hpp"
 #include "core/drive_limits.hpp"
 #include "core/model.hpp"
@@ -123,8 +126,13 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
 
   std::vector<optim::Variable> vars;
   for (const auto& v : spec.variables) vars.push_back({v.key, v.lower, v.upper});
+  // The goal: [optimize]'s objective and constraints over the sweep's outputs (app/design_outputs.hpp).
+  auto goal = std::make_shared<optim::GoalSpec>();
+  goal->objectives = {spec.objective};
+  goal->constraints = spec.constraints;
+  goal->evaluator = std::make_shared<SweepDesignEvaluator>();
   try {
-    (void)optim::make_speed_objective(job.design, vars);
+    (void)optim::make_speed_objective(job.design, vars, job.define, goal);
   } catch (const std::invalid_argument& e) {
     throw InputError(job.path + ": [optimize] variables: " + e.what());
   }
@@ -143,7 +151,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
 
   std::string described;
   const std::vector<optim::Start> starts = make_starts(o, job, vars, described);
-  const optim::Refinement ref = optim::refine(vars, starts, options);
+  const optim::Refinement ref = optim::refine(vars, starts, options, job.define, goal);
 
   // Every start refused or failed: nothing to report.
   if (ref.best < 0) {
@@ -155,6 +163,14 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   const optim::StartOutcome& best = ref.starts[static_cast<std::size_t>(ref.best)];
   const SpeedResult& r = best.end_result;
   const Model model = make_model(best.end_design);
+  // The goal at the reported point: its outputs, objective and constraints, as `speed` gives them.
+  optim::GoalState at = optim::make_goal_state(goal);
+  optim::evaluate_goal(at, best.end_design);
+  const double objective_value = optim::objective_value(at, 0);
+  const bool feasible = best.summary.feasible;
+  // The adapter maximises: a minimised objective's values come back negated.
+  const double sign = spec.objective.sense == Sense::Maximize ? 1.0 : -1.0;
+  const std::string& oname = spec.objective.expr;
 
   // The step at the optimum's speed V (V = 0 when the design cannot move: no step).
   std::unique_ptr<StepTrajectory> step;
@@ -190,11 +206,11 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     const auto& s = ref.starts[i].summary;
     rec.start_points.push_back(starts[i].x);
     rec.end_points.push_back(s.ok ? s.x : nan_point);
-    rec.start_V_exact.push_back(s.ok ? s.start_value : std::nan(""));
-    rec.end_V_exact.push_back(s.ok ? s.value : std::nan(""));
+    rec.start_V_exact.push_back(s.ok ? sign * s.start_value : std::nan(""));
+    rec.end_V_exact.push_back(s.ok ? sign * s.value : std::nan(""));
     rec.start_evaluations.push_back(s.evaluations);
     for (std::size_t e = 0; e < s.history.size(); ++e) {
-      rec.history_V_exact.push_back(s.history[e]);
+      rec.history_V_exact.push_back(sign * s.history[e]);
       rec.history_start.push_back(static_cast<std::int64_t>(i));
       // the path of every evaluation: its design vector (empty rows never: one per value)
       rec.history_points.push_back(e < s.history_x.size() ? s.history_x[e] : nan_point);
@@ -205,9 +221,32 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   {  // --json: counts and indices 1-based, as in the text output
     using nlohmann::ordered_json;
     ordered_json j;
+    j["objective"] = {{"expr", spec.objective.expr}, {"sense", std::string(word(spec.objective.sense))}, {"value", objective_value}};
+    j["feasible"] = feasible;
+    j["violation"] = feasible ? 0.0 : best.summary.violation;
     j["V_exact"] = r.V_exact;
     j["V"] = r.V;
     j["point"] = json_point(vars, best.summary.x);
+    ordered_json outputs = ordered_json::object();
+    for (std::size_t k = 0; k < at.outputs.size(); ++k) outputs[design_output_names()[k]] = at.outputs[k];
+    j["outputs"] = std::move(outputs);
+    ordered_json cons = ordered_json::array();
+    for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
+      const GoalConstraint& g = spec.constraints[c];
+      const double e = at.expressions.value(1 + c);
+      double worst = -std::numeric_limits<double>::infinity();
+      for (std::size_t s = 0; s < at.sides.size(); ++s)
+        if (at.sides[s].constraint == c) worst = std::max(worst, optim::side_c(at, s));
+      const double tol = 1e-6 * std::max({1.0, std::isnan(g.min) ? 0.0 : std::abs(g.min), std::isnan(g.max) ? 0.0 : std::abs(g.max)});
+      ordered_json item = {{"expr", g.expr}};
+      item["min"] = std::isnan(g.min) ? ordered_json(nullptr) : ordered_json(g.min);
+      item["max"] = std::isnan(g.max) ? ordered_json(nullptr) : ordered_json(g.max);
+      item["value"] = e;
+      item["active"] = worst >= -tol;  // at its bound (or beyond it)
+      item["violation"] = std::max(0.0, worst);
+      cons.push_back(std::move(item));
+    }
+    j["constraints"] = std::move(cons);
     j["evaluations"] = ref.evaluations();
     j["seconds"] = ref.seconds;
     j["binding"] = binding_json(r.binding);
@@ -221,8 +260,11 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
                       {"origin", starts[i].origin},
                       {"start", json_point(vars, starts[i].x)},
                       {"end", s.ok ? json_point(vars, s.x) : ordered_json(nullptr)},
-                      {"start_V_exact", s.ok ? ordered_json(s.start_value) : ordered_json(nullptr)},
-                      {"end_V_exact", s.ok ? ordered_json(s.value) : ordered_json(nullptr)},
+                      {"start_V_exact", s.ok && oname == "V_exact" ? ordered_json(sign * s.start_value) : ordered_json(nullptr)},
+                      {"end_V_exact", s.ok && oname == "V_exact" ? ordered_json(sign * s.value) : ordered_json(nullptr)},
+                      {"start_objective", s.ok ? ordered_json(sign * s.start_value) : ordered_json(nullptr)},
+                      {"end_objective", s.ok ? ordered_json(sign * s.value) : ordered_json(nullptr)},
+                      {"feasible", s.ok && s.feasible},
                       {"evaluations", s.evaluations},
                       {"seconds", s.seconds},
                       {"exit_reason", s.exit_reason},
@@ -251,13 +293,26 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
       appendf(text, "  refused  %s\n", s.message.c_str());
       continue;
     }
-    appendf(text, "  from     %s: V_exact %.6f m/s\n", text_point(vars, s.x0).c_str(), s.start_value);
-    appendf(text, "  to       %s: V_exact %.6f m/s\n", text_point(vars, s.x).c_str(), s.value);
+    appendf(text, "  from     %s: %s %.6g\n", text_point(vars, s.x0).c_str(), oname.c_str(), sign * s.start_value);
+    appendf(text, "  to       %s: %s %.6g%s\n", text_point(vars, s.x).c_str(), oname.c_str(), sign * s.value,
+            s.feasible ? "" : " (breaks a constraint)");
     appendf(text, "  %d evaluations (%d infeasible), %d runs, %.3f s, %s\n", s.evaluations, s.infeasible_evaluations,
                 s.runs, s.seconds, s.exit_reason.c_str());
     if (!s.message.empty()) appendf(text, "  note     %s\n", s.message.c_str());
   }
   appendf(text, "\nbest       start %d: V_exact = %.6f m/s, V = %.6g m/s\n", ref.best + 1, r.V_exact, r.V);
+  appendf(text, "objective  %s %s = %.10g\n", std::string(word(spec.objective.sense)).c_str(), spec.objective.expr.c_str(),
+          objective_value);
+  for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
+    const GoalConstraint& g = spec.constraints[c];
+    std::string bounds;
+    if (!std::isnan(g.min)) bounds += ">= " + num(g.min);
+    if (!std::isnan(g.max)) bounds += (bounds.empty() ? "" : ", ") + std::string("<= ") + num(g.max);
+    appendf(text, "constraint %s = %.10g (%s)\n", g.expr.c_str(), at.expressions.value(1 + c), bounds.c_str());
+  }
+  if (!feasible)
+    appendf(text, "INFEASIBLE no design found keeps every constraint: the closest (above) breaks them by %.6g\n",
+            best.summary.violation);
   for (std::size_t i = 0; i < vars.size(); ++i)
     appendf(text, "  %-12s %.6f %s\n", vars[i].key.c_str(), best.summary.x[i], std::string(find_parameter(vars[i].key)->unit).c_str());
   if (r.binding.named())

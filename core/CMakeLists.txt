@@ -18,6 +18,7 @@ add_library(pipewalker_core
   build_info.cpp
   body_frame.cpp
   limit_use.cpp
+  user_keys.cpp
 )
 add_library(pipewalker::core ALIAS pipewalker_core)
 target_include_directories(pipewalker_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -64,6 +64,8 @@ struct SolverSettings {
 // Number of leg pairs (1,2), (3,4), (5,6), (7,8), and legs.
 inline constexpr int kPairs = 4;
 inline constexpr int kLegs = 8;
+// Slots for the job's own variables ([define], core/user_keys.hpp).
+inline constexpr std::size_t kUserKeys = 32;
 
 struct Design {
   // A. Robot geometry [m], section 1: hips A1..A8 at x = a (front) and b (rear), distance d from
@@ -104,6 +106,10 @@ struct Design {
 
   // F. Solver settings.
   SolverSettings solver;
+
+  // The values of the job's [define] variables (define.NAME, core/user_keys.hpp), by slot: never
+  // read by the physics, carried so that derived keys can follow them design by design.
+  std::array<double, kUserKeys> user{};
 };
 
 // The paper's Example 1 design with the corrections of

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/design_keys.hpp"
+#include "core/user_keys.hpp"
 
 namespace pw {
 namespace {
@@ -58,7 +59,7 @@ std::span<const ParameterSpec> parameter_table() { return table(); }
 const ParameterSpec* find_parameter(std::string_view key) {
   for (const auto& p : table())
     if (p.key == key) return &p;
-  return nullptr;
+  return find_user_key(key);  // define.NAME, once a job declared it
 }
 
 std::optional<std::string> check_value(const ParameterSpec& spec, double v) {

@@ -3,7 +3,7 @@ file(GLOB io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pipewalker_io ${io_sources})
 add_library(pipewalker::io ALIAS pipewalker_io)
 target_link_libraries(pipewalker_io
-  PUBLIC pipewalker::job pipewalker::core tomlplusplus::tomlplusplus pipewalker::hdf5
+  PUBLIC pipewalker::job pipewalker::expr pipewalker::core tomlplusplus::tomlplusplus pipewalker::hdf5
   PRIVATE pipewalker::warnings)
 # Trajectory chunks are compressed in worker threads (io/hdf5_chunk_codec.cpp): zlib (HDF5's
 # own bytes), libdeflate (the same deflate format, faster) and LZ4 (the H5Z-LZ4 filter's format).

@@ -12,14 +12,17 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <string_view>
 
 #include <toml++/toml.h>
 
 #include "core/parameters.hpp"
 #include "core/speed_limit.hpp"
+#include "core/user_keys.hpp"
 #include "io/fingerprint.hpp"
 #include "io/key_readers.hpp"
+#include "io/question_readers.hpp"
 #include "io/text_file.hpp"
 #include "io/toml_read.hpp"
 #include "job/job_keys.hpp"
@@ -112,6 +115,8 @@ class JobParser {
 
   void apply_file(const toml::table& root) {
     set_key_.clear();
+    // [define] first: its variables are keys the other tables may name, wherever it stands.
+    if (const toml::node* d = root.get("define")) apply_key("define", *d, d->source());
     walk(root, "");
   }
 
@@ -141,6 +146,7 @@ class JobParser {
 
   void finish() {
     set_key_.clear();
+    finish_questions(job_);  // [define] evaluated on the design first: the checks below see its values
     check_solver_settings_of_every_design();
     check_sweep();
     check_optimize();
@@ -152,6 +158,7 @@ class JobParser {
   Job& job_;
   const Fail fail_;      // names the place with where(): the one fail of every message below
   std::string set_key_;  // the override being applied, empty while reading the file
+  std::map<std::string, std::string> numbers_given_;  // keys the file gave a number: where
   bool sweep_seen_ = false;
 
   // "FILE:LINE:COL: KEY" in a file, "--set KEY" for an override.
@@ -171,6 +178,7 @@ class JobParser {
       const toml::key& k = *kp;
       const toml::node& v = *vp;
       std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (prefix.empty() && key == "define") continue;  // read first (apply_file)
       if (prefix.empty()) {
         mark_table(job_, key);  // [optimize] alone is an optimisation to describe (finish() says what is missing)
         if (key == "sweep") sweep_seen_ = true;
@@ -199,6 +207,20 @@ class JobParser {
   void apply_parameter(const std::string& key, const toml::node& n, const toml::source_region& key_region) {
     const ParameterSpec* spec = find_parameter(key);
     if (!spec) throw InputError(where(key_region, key) + ": not a numeric parameter " + unknown_key_hint(base_key(key)));
+    // [define]: a string derives the key (io/question_readers.hpp); a define.* key is a variable.
+    if (n.is_string()) {
+      if (const auto it = numbers_given_.find(std::string(base_key(key))); it != numbers_given_.end() && set_key_.empty())
+        throw InputError(where(n.source(), key) + ": '" + key + "' is given a number (" + it->second +
+                         ") and an expression; a key is either derived or given a value, not both");
+      add_definition(job_, key, *n.value<std::string>(), where(n.source(), key));
+      return;
+    }
+    if (is_user_key(key)) {
+      set_user_variable(job_, key, parameter_value(fail_, *spec, n, key), where(n.source(), key));
+      return;
+    }
+    refuse_value_of_derived(job_, key, where(n.source(), key));
+    if (set_key_.empty()) numbers_given_.emplace(std::string(base_key(key)), where(n.source(), key));
     const int len = array_length(key);
     if (len > 0 && n.is_array()) {
       // One value per pair (1,2), (3,4), (5,6), (7,8).

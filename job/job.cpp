@@ -5,6 +5,20 @@
 
 namespace pw {
 
+const Definition* DefineSpec::definition_of(std::string_view key) const {
+  for (const auto& d : derived)
+    if (keys_overlap(d.key, key)) return &d;
+  return nullptr;
+}
+
+bool DefineSpec::declares(std::string_view key) const {
+  for (const auto& v : variables)
+    if (v == key) return true;
+  for (const auto& d : derived)
+    if (d.key == key) return true;
+  return false;
+}
+
 void refuse_overrides_of_axes(const Job& job) {
   for (const auto& o : job.overrides) {
     const std::string key = [&] {

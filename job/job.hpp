@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "core/design.hpp"
+#include "job/define_spec.hpp"
 #include "job/input_error.hpp"
 #include "job/optimize_spec.hpp"
 #include "job/output_spec.hpp"
+#include "job/pareto_spec.hpp"
 #include "job/sensitivity_spec.hpp"
 #include "job/sweep_spec.hpp"
 
@@ -23,11 +25,13 @@ struct Job {
   std::string text;                    // the job file's full text (stored in outputs)
   std::vector<std::string> overrides;  // --set KEY=VALUE, in order (also stored)
   std::string title;                   // free text naming the job
-  Design design;                       // with overrides applied
+  Design design;                       // with overrides applied and [define] evaluated
+  DefineSpec define;                   // [define]: user variables, derived keys
   SweepSpec sweep;
   OutputSpec output;
   OptimizeSpec optimize;
   SensitivitySpec sensitivity;
+  ParetoSpec pareto;
 };
 
 // For a sweep: refuses (InputError) a --set of a key the job's [sweep] varies (an axis, a zipped

@@ -70,3 +70,5 @@ std::string describe(BoundedKeys);
 std::string describe(Starts);
 
 }  // namespace pw::rule
+
+#include "job/question_rules.hpp"  // [define], objectives, constraints, [pareto]

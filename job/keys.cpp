@@ -6,6 +6,7 @@
 
 #include "core/parameters.hpp"
 #include "job/job_keys.hpp"
+#include "job/question_text.hpp"
 
 namespace pw {
 namespace {
@@ -141,6 +142,15 @@ std::string resolved_job_text(const Job& job, TextMode mode, bool computed_only)
   const Design& d = job.design;
   for (const auto& p : parameter_table()) {
     if (is_element_row(p.key) || p.key == "gait.lift") continue;  // elements: with their array; lift: its row
+    if (job.define.definition_of(p.key)) {  // derived ([define]): its expression, not its value; other elements alone
+      for (int k = 0; is_whole_array_row(p.key); ++k) {
+        const ParameterSpec* e = find_parameter(std::string(p.key) + "[" + std::to_string(k) + "]");
+        if (!e) break;
+        if (!job.define.definition_of(e->key))
+          t.append(toml_text::key(e->key)).append(" = ").append(parameter_text(*e, e->get(d))).append("\n");
+      }
+      continue;
+    }
     if (is_whole_array_row(p.key)) {
       std::string a = "[";
       for (int k = 0;; ++k) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/words.hpp"
+#include "job/goal_spec.hpp"
 
 namespace pw {
 
@@ -27,6 +28,8 @@ struct OptimizeSpec {
   double xtol_rel = 1e-6;
   double ftol_rel = 1e-9;
   int max_evaluations = 2000;
+  GoalObjective objective;                   // objective = "V_exact" (any output or expression), sense
+  std::vector<GoalConstraint> constraints;   // [ { expr, min, max }, ... ]
 };
 
 }  // namespace pw

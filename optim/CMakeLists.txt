@@ -4,7 +4,8 @@ add_library(pipewalker_optim
   speed_objective.cpp
   nlopt_adapter.cpp
   refine.cpp
+  goal.cpp
 )
 add_library(pipewalker::optim ALIAS pipewalker_optim)
 target_include_directories(pipewalker_optim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pipewalker_optim PUBLIC pipewalker::job pipewalker::core PRIVATE NLopt::nlopt TBB::tbb pipewalker::warnings)
+target_link_libraries(pipewalker_optim PUBLIC pipewalker::job pipewalker::expr pipewalker::core PRIVATE NLopt::nlopt TBB::tbb pipewalker::warnings)

@@ -42,6 +42,7 @@ struct Run {
   Objective& obj;
   const Options& opt;
   std::size_t n, m;
+  std::size_t k;  // the last k constraints are the solver's (Objective::solver_constraint_count)
   std::vector<double> lb, ub, width;
   Summary& sum;
 
@@ -49,9 +50,14 @@ struct Run {
   std::vector<double> cache_x, cache_c;
   bool have_best = false;
   std::string error;
+  // The point breaking the solver's constraints least (while no point keeps them all).
+  bool have_closest = false;
+  std::vector<double> closest_x;
+  double closest_value = 0.0, closest_violation = 0.0;
 
   Run(Objective& o, const Options& op, Summary& s)
-      : obj(o), opt(op), n(o.dimension()), m(o.constraint_count()), lb(o.lower_bounds()),
+      : obj(o), opt(op), n(o.dimension()), m(o.constraint_count()), k(std::min(o.solver_constraint_count(), m)),
+        lb(o.lower_bounds()),
         ub(o.upper_bounds()), width(n), sum(s) {
     for (std::size_t i = 0; i < n; ++i) width[i] = ub[i] - lb[i];
   }
@@ -76,22 +82,48 @@ struct Run {
     const auto& c = constraints_at(x);
     return std::all_of(c.begin(), c.end(), [](double v) { return v <= 0.0; });
   }
+  // Bounds and the constraints move_inside mends (all but the solver's k).
+  bool mapped_hold(const double* x) {
+    if (!in_bounds(x)) return false;
+    const auto& c = constraints_at(x);
+    return std::all_of(c.begin(), c.end() - std::ptrdiff_t(k), [](double v) { return v <= 0.0; });
+  }
+  // How much x breaks the solver's constraints: the sum of their positive parts.
+  double solver_violation(const double* x) {
+    const auto& c = constraints_at(x);
+    double v = 0.0;
+    for (std::size_t j = m - k; j < m; ++j) v += std::max(0.0, c[j]);
+    return v;
+  }
 
-  // Value at x if x is feasible (bounds, c <= 0, value defined); records the best.
+  // Value at x where it is defined (bounds and the mended constraints hold): the solver's
+  // constraints may be broken there, and the solver sees the true value. Records the best point
+  // keeping every constraint, and while there is none the one breaking the solver's least.
   std::optional<double> feasible_value(const double* x) {
     if (have_best && std::equal(sum.x.begin(), sum.x.end(), x)) return sum.value;  // a run's first point
-    if (!constraints_hold(x)) return std::nullopt;
+    if (!mapped_hold(x)) return std::nullopt;
     ++sum.value_calls;
     std::span<const double> xs(x, n);
     auto v = obj.value(xs, nullptr);
     if (v && !std::isfinite(*v)) v.reset();
-    if (v && (!have_best || *v > sum.value)) {
-      have_best = true;
-      sum.x.assign(x, x + n);
-      sum.value = *v;
+    if (!v) return v;
+    const double viol = k ? solver_violation(x) : 0.0;
+    if (viol <= 0.0) {
+      if (!have_best || *v > sum.value) {
+        have_best = true;
+        sum.x.assign(x, x + n);
+        sum.value = *v;
+      }
+    } else if (!have_closest || viol < closest_violation || (viol == closest_violation && *v > closest_value)) {
+      have_closest = true;
+      closest_x.assign(x, x + n);
+      closest_value = *v;
+      closest_violation = viol;
     }
     return v;
   }
+  // Where the next run starts: the best point, else the closest, else x0.
+  std::vector<double> current(const std::vector<double>& x0) const { return have_best ? sum.x : have_closest ? closest_x : x0; }
 
   // Bound-normalised distance and violation.
   double distance(const double* x, const std::vector<double>& y) const {
@@ -143,7 +175,7 @@ struct Run {
     auto* r = static_cast<Run*>(data);
     try {
       const auto& c = r->constraints_at(x);
-      std::copy(c.begin(), c.begin() + mm, result);
+      std::copy(c.end() - mm, c.end(), result);  // all (COBYLA) or the solver's last k (AUGLAG)
       return;
     } catch (const std::exception& e) {
       r->error = e.what();
@@ -242,15 +274,28 @@ void solve(Run& run, Objective& objective, const std::vector<double>& start, con
       if (seconds_left <= 0.0) break;
     }
     if (budget <= 0) break;
-    const double before = sum.value;
-    std::vector<double> x = sum.x;
-    nlopt::opt solver(algorithm_of(options.method), static_cast<unsigned>(n));
+    const double before = sum.value, before_violation = run.closest_violation;
+    const bool had_best = run.have_best;
+    std::vector<double> x = run.current(x0);
+    // COBYLA takes every constraint; the others the solver's k through NLopt's augmented
+    // Lagrangian (AUGLAG) with the method as its subsidiary solver.
+    const bool auglag = options.method != Method::Cobyla && run.k > 0;
+    nlopt::opt solver(auglag ? nlopt::AUGLAG : algorithm_of(options.method), static_cast<unsigned>(n));
     try {
       solver.set_lower_bounds(run.lb);
       solver.set_upper_bounds(run.ub);
       solver.set_max_objective(&Run::f_cb, &run);
       if (options.method == Method::Cobyla && run.m > 0)
         solver.add_inequality_mconstraint(&Run::c_cb, &run, std::vector<double>(run.m, 0.0));
+      if (auglag) {
+        nlopt::opt local(algorithm_of(options.method), static_cast<unsigned>(n));
+        local.set_xtol_rel(options.xtol_rel);
+        local.set_ftol_rel(options.ftol_rel);
+        local.set_maxeval(budget);
+        local.set_initial_step(step);
+        solver.set_local_optimizer(local);
+        solver.add_inequality_mconstraint(&Run::c_cb, &run, std::vector<double>(run.k, 0.0));
+      }
       solver.set_xtol_rel(options.xtol_rel);
       solver.set_ftol_rel(options.ftol_rel);
       solver.set_maxeval(budget);
@@ -272,9 +317,18 @@ void solve(Run& run, Objective& objective, const std::vector<double>& start, con
     ++sum.runs;
     sum.solver_end_feasible = x.size() == n && run.constraints_hold(x.data());
     if (!run.error.empty() || sum.exit_reason == "maxeval_reached" || sum.exit_reason == "maxtime_reached") break;
-    if (!(sum.value - before > options.ftol_rel * std::abs(before) + 1e-300)) break;  // no gain: done
+    const bool gain = run.have_best ? !had_best || sum.value - before > options.ftol_rel * std::abs(before) + 1e-300
+                                    : run.have_closest && run.closest_violation < before_violation * (1 - 1e-9);
+    if (!gain) break;  // no gain: done
   }
 
+  // No point keeps the solver's constraints: the answer is the closest one, and by how much it misses.
+  sum.feasible = run.have_best;
+  if (!run.have_best && run.have_closest) {
+    sum.x = run.closest_x;
+    sum.value = run.closest_value;
+    sum.violation = run.closest_violation;
+  }
   // Re-check the reported point from scratch.
   try {
     std::vector<double> c(run.m);
@@ -282,15 +336,18 @@ void solve(Run& run, Objective& objective, const std::vector<double>& start, con
     ++sum.value_calls;
     const auto vr = objective.value(sum.x, nullptr);
     const bool holds = run.in_bounds(sum.x.data()) &&
-                       std::all_of(c.begin(), c.end(), [](double v) { return v <= 0.0; });
+                       std::all_of(c.begin(), c.end() - std::ptrdiff_t(sum.feasible ? 0 : run.k), [](double v) { return v <= 0.0; });
     sum.ok = holds && vr && *vr == sum.value;
     if (!sum.ok) sum.message = "the best point failed its re-check: " + describe_violations(objective, sum.x);
+    else if (!sum.feasible)
+      sum.message = "no point found that keeps every constraint; the closest breaks them (" +
+                    describe_violations(objective, sum.x) + ")";
   } catch (const std::exception& e) {
     sum.ok = false;
     sum.message = std::string("the best point could not be re-checked: ") + e.what();
   }
   if (!run.error.empty()) sum.message += (sum.message.empty() ? "" : "; ") + ("solver stopped: " + run.error);
-  if (!sum.solver_end_feasible && sum.ok)
+  if (!sum.solver_end_feasible && sum.ok && sum.feasible)
     sum.message += (sum.message.empty() ? "" : "; ") + std::string("solver ended infeasible: best feasible point reported");
 }
 

@@ -8,6 +8,11 @@
 //    fails, value_floor - w (1 + violation). Either is below the value of some feasible point, so
 //    the penalised maximum is the constrained one for any w > 0.
 //    COBYLA's objective sees the same extension at the infeasible points it visits.
+//  - The solver's constraints (Objective::solver_constraint_count: constraints on an evaluation's
+//    outputs, which move_inside cannot mend): COBYLA natively, the others through NLopt's
+//    augmented Lagrangian (AUGLAG, the method as its subsidiary). Where only they are broken the
+//    solver sees the true value. No point keeping them all: the one breaking them least is
+//    reported, with feasible = false and its violation.
 // Restarts from the best point (Options::restarts) while they improve it help NM and BOBYQA past
 // kinks. The reported point is the best feasible point evaluated (bounds, c(x) <= 0 with no tolerance,
 // value defined), re-checked at the end; a start outside the feasible set is moved in by
@@ -52,8 +57,10 @@ struct Summary {
   bool start_moved = false;
   double start_value = 0.0;      // value at x0
 
-  std::vector<double> x;         // best feasible point evaluated
+  std::vector<double> x;         // best feasible point evaluated (feasible), else the closest
   double value = 0.0;            // its value
+  bool feasible = false;         // x keeps every constraint (false: no point found that does)
+  double violation = 0.0;        // (not feasible) the sum of x's broken solver constraints' c
   bool solver_end_feasible = false;  // whether NLopt's final point was itself feasible
 
   int runs = 0;                  // solver runs (1 + restarts used)

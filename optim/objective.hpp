@@ -21,6 +21,8 @@
 #include "core/design.hpp"
 #include "core/parameters.hpp"
 #include "core/speed_limit.hpp"
+#include "job/define_spec.hpp"
+#include "optim/goal.hpp"
 
 namespace pw::optim {
 
@@ -47,6 +49,11 @@ class Objective {
   // No feasible point has a value below this (penalties of infeasible points go under it).
   virtual double value_floor() const = 0;
 
+  // The last K of the constraints that move_inside does not mend (constraints on what an
+  // evaluation gives): the adapter hands them to the solver (COBYLA natively, the other methods
+  // through an augmented Lagrangian) and the value stays defined where only they are broken.
+  virtual std::size_t solver_constraint_count() const { return 0; }
+
   // A point near x meant to be feasible (a continuous map for the adapter's penalty), or nullopt
   // with *why. Default: x clamped into the bounds.
   virtual std::optional<std::vector<double>> move_inside(std::span<const double> x,
@@ -72,13 +79,23 @@ struct SpeedObjective {
   std::vector<const ParameterSpec*> specs;  // one per variable
   SpeedWorkspace workspace;                 // per objective: one objective per thread
   long evaluations = 0;                     // calls of max_speed_exact
+  DefineSpec define;                        // [define]: derived keys follow the variables
+  // The goal (optim/goal.hpp): objective 0 (maximised or minimised) and constraints on outputs
+  // and keys, evaluated by the goal's evaluator. Without one: V_exact by max_speed_exact.
+  std::shared_ptr<GoalState> goal;
+  double lowest = std::numeric_limits<double>::infinity();  // lowest signed value seen (value_floor)
 };
 
-inline constexpr std::size_t kSpeedConstraints = 2 * kPairs + 4;
+inline constexpr std::size_t kSpeedConstraints = 2 * kPairs + 4;  // the gait's; the goal's follow
 
 // Checks the variables (known, continuous keys; finite bounds lower < upper allowed by the key's
-// rule; no key given twice, also not "gait.x2" with "gait.x2[k]"). Throws std::invalid_argument.
-SpeedObjective make_speed_objective(const Design& base, std::vector<Variable> variables);
+// rule; no key given twice, also not "gait.x2" with "gait.x2[k]"). Throws std::invalid_argument
+// (also for a goal expression naming an unknown output or key).
+SpeedObjective make_speed_objective(const Design& base, std::vector<Variable> variables, const DefineSpec& define = {},
+                                    std::shared_ptr<const GoalSpec> goal = nullptr);
+
+// The design at x with [define]'s derived keys; why a derived value is not allowed, or nullopt.
+std::optional<std::string> build_design(const SpeedObjective& objective, std::span<const double> x, Design& out);
 
 // The design at x (base with the variables set), and the variables' values in a design.
 Design design_at(const SpeedObjective& objective, std::span<const double> x);
@@ -91,9 +108,12 @@ SpeedResult evaluate(SpeedObjective& objective, std::span<const double> x);
 std::optional<double> value(SpeedObjective& objective, std::span<const double> x,
                             std::string* why = nullptr);
 
-// The constraints above, in metres, in the order of constraint_names.
+// The constraints above, in metres, in the order of constraint_names, then the goal's sides
+// (optim/goal.hpp: c = min - e, e - max) in their units.
 std::vector<double> constraints(const SpeedObjective& objective, std::span<const double> x);
 std::vector<std::string> constraint_names();
+std::size_t constraint_count(const SpeedObjective& objective);
+std::string constraint_name(const SpeedObjective& objective, std::size_t j);
 
 // Bounds, constraints and core's check_gait all hold.
 bool feasible(const SpeedObjective& objective, std::span<const double> x);
@@ -112,14 +132,15 @@ class SpeedProblem final : public Objective {
  public:
   explicit SpeedProblem(SpeedObjective& objective) : o_(objective) {}
   std::size_t dimension() const override { return o_.variables.size(); }
-  std::size_t constraint_count() const override { return kSpeedConstraints; }
+  std::size_t constraint_count() const override { return optim::constraint_count(o_); }
   std::vector<double> lower_bounds() const override;
   std::vector<double> upper_bounds() const override;
   std::string variable_name(std::size_t i) const override { return o_.variables[i].key; }
   std::string constraint_name(std::size_t j) const override;
   void constraints(std::span<const double> x, std::span<double> c) override;
   std::optional<double> value(std::span<const double> x, std::string* why) override;
-  double value_floor() const override { return 0.0; }  // V_exact >= 0
+  double value_floor() const override;  // V_exact >= 0; a goal: below every value seen
+  std::size_t solver_constraint_count() const override { return o_.goal ? o_.goal->sides.size() : 0; }
   std::optional<std::vector<double>> move_inside(std::span<const double> x,
                                                  std::string* why) const override;
 

@@ -14,20 +14,20 @@ long Refinement::evaluations() const {
 }
 
 Refinement refine(const std::vector<Variable>& variables, const std::vector<Start>& starts,
-                  const Options& options) {
+                  const Options& options, const DefineSpec& define, std::shared_ptr<const GoalSpec> goal) {
   if (auto why = options.invalid()) throw std::invalid_argument("optimiser options: " + *why);
   if (starts.empty()) throw std::invalid_argument("no starts to refine");
   for (const auto& s : starts)
     if (s.x.size() != variables.size())
       throw std::invalid_argument(s.origin + " has " + std::to_string(s.x.size()) + " values for " +
                                   std::to_string(variables.size()) + " variables");
-  (void)make_speed_objective(starts.front().base, variables);  // validate the variables once
+  (void)make_speed_objective(starts.front().base, variables, define, goal);  // validate the variables once
 
   const auto t0 = std::chrono::steady_clock::now();
   Refinement out;
   out.starts.resize(starts.size());
   tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t i) {
-    SpeedObjective obj = make_speed_objective(starts[i].base, variables);
+    SpeedObjective obj = make_speed_objective(starts[i].base, variables, define, goal);
     SpeedProblem problem(obj);
     StartOutcome& r = out.starts[i];
     r.summary = maximize(problem, starts[i].x, options);
@@ -41,7 +41,11 @@ Refinement refine(const std::vector<Variable>& variables, const std::vector<Star
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (std::size_t i = 0; i < out.starts.size(); ++i) {
     const auto& s = out.starts[i].summary;
-    if (s.ok && (out.best < 0 || s.value > out.starts[out.best].summary.value)) out.best = int(i);
+    if (!s.ok) continue;
+    const Summary* b = out.best < 0 ? nullptr : &out.starts[std::size_t(out.best)].summary;
+    const bool better = !b || (s.feasible && !b->feasible) ||
+                        (s.feasible == b->feasible && (s.feasible ? s.value > b->value : s.violation < b->violation));
+    if (better) out.best = int(i);
   }
   return out;
 }

@@ -36,7 +36,12 @@ struct Refinement {
 };
 
 // Throws std::invalid_argument for bad variables or options (before any work).
+// With [define] (`define`) the designs' derived keys follow the variables; with a goal, its
+// objective and constraints are what is optimised (optim/goal.hpp), else V_exact. The best start
+// is the best feasible one, else (no start found a point keeping every constraint) the one whose
+// point breaks them least.
 Refinement refine(const std::vector<Variable>& variables, const std::vector<Start>& starts,
-                  const Options& options);
+                  const Options& options, const DefineSpec& define = {},
+                  std::shared_ptr<const GoalSpec> goal = nullptr);
 
 }  // namespace pw::optim

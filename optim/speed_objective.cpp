@@ -7,6 +7,7 @@
 
 #include "core/gait.hpp"
 #include "core/model.hpp"
+#include "expr/definitions.hpp"
 
 namespace pw::optim {
 namespace {
@@ -48,10 +49,22 @@ GaitBounds finite_bounds(const Model& mo) {
 
 // ---- SpeedObjective ---------------------------------------------------------------------------
 
-SpeedObjective make_speed_objective(const Design& base, std::vector<Variable> variables) {
+SpeedObjective make_speed_objective(const Design& base, std::vector<Variable> variables, const DefineSpec& define,
+                                    std::shared_ptr<const GoalSpec> goal) {
   if (variables.empty()) throw std::invalid_argument("no optimisation variables");
   SpeedObjective o;
   o.base = base;
+  o.define = define;
+  for (const auto& v : variables)
+    if (const Definition* def = define.definition_of(v.key))
+      throw std::invalid_argument("\"" + v.key + "\" is derived by [define] (" + def->where + "): it cannot be a variable");
+  if (goal) {
+    try {
+      o.goal = std::make_shared<GoalState>(make_goal_state(std::move(goal)));
+    } catch (const expr::ExprError& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
   for (std::size_t i = 0; i < variables.size(); ++i) {
     const Variable& v = variables[i];
     const ParameterSpec* spec = find_parameter(v.key);
@@ -81,11 +94,38 @@ SpeedObjective make_speed_objective(const Design& base, std::vector<Variable> va
   return o;
 }
 
-Design design_at(const SpeedObjective& o, std::span<const double> x) {
-  Design d = o.base;
+std::optional<std::string> build_design(const SpeedObjective& o, std::span<const double> x, Design& d) {
+  d = o.base;
   for (std::size_t i = 0; i < o.specs.size(); ++i) o.specs[i]->set(d, x[i]);
+  return apply_definitions(o.define, d);
+}
+
+Design design_at(const SpeedObjective& o, std::span<const double> x) {
+  Design d;
+  (void)build_design(o, x, d);
   return d;
 }
+
+namespace {
+
+// The goal evaluated at x (once per point: value and constraints ask at the same x). False when
+// the design cannot be built (a derived value its key does not allow: goal->problem says why).
+bool goal_at(const SpeedObjective& o, std::span<const double> x) {
+  GoalState& g = *o.goal;
+  if (g.have_at && std::equal(g.at.begin(), g.at.end(), x.begin(), x.end())) return g.problem.empty();
+  g.at.assign(x.begin(), x.end());
+  g.have_at = true;
+  Design d;
+  if (auto why = build_design(o, x, d)) {
+    g.problem = *why;
+    return false;
+  }
+  g.problem.clear();
+  evaluate_goal(g, d);
+  return true;
+}
+
+}  // namespace
 
 std::vector<double> point_of(const SpeedObjective& o, const Design& design) {
   std::vector<double> x;
@@ -100,6 +140,28 @@ SpeedResult evaluate(SpeedObjective& o, std::span<const double> x) {
 }
 
 std::optional<double> value(SpeedObjective& o, std::span<const double> x, std::string* why) {
+  if (o.goal) {
+    GoalState& g = *o.goal;
+    if (!goal_at(o, x)) {
+      if (why) *why = g.problem;
+      return std::nullopt;
+    }
+    if (!walks(g)) {
+      if (why) {
+        const GaitCheck c = check_gait(make_model(design_at(o, x)));
+        *why = c.condition.empty() ? std::string("infeasible") : c.condition;
+      }
+      return std::nullopt;
+    }
+    const double e = objective_value(g, 0);
+    if (!std::isfinite(e)) {
+      if (why) *why = "the objective " + g.spec->objectives[0].expr + " is not a number here";
+      return std::nullopt;
+    }
+    const double v = g.spec->objectives[0].sense == Sense::Maximize ? e : -e;
+    o.lowest = std::min(o.lowest, v);
+    return v;
+  }
   const SpeedResult r = evaluate(o, x);
   if (r.status == SpeedStatus::Infeasible || !std::isfinite(r.V_exact)) {
     if (why) *why = r.condition.empty() ? std::string("infeasible") : r.condition;
@@ -125,7 +187,19 @@ std::vector<double> constraints(const SpeedObjective& o, std::span<const double>
   c[9] = mo.h - (d.l1 + d.l2);          // (3.12)
   c[10] = d.l1 - (mo.h - mo.lift);      // (3.14)
   c[11] = d.l2 - (mo.h - mo.lift);
+  if (o.goal) {
+    const bool built = goal_at(o, x);
+    for (std::size_t j = 0; j < o.goal->sides.size(); ++j)
+      c.push_back(built ? side_c(*o.goal, j) : 1.0 + std::abs(o.goal->sides[j].bound));
+  }
   return c;
+}
+
+std::size_t constraint_count(const SpeedObjective& o) { return kSpeedConstraints + (o.goal ? o.goal->sides.size() : 0); }
+
+std::string constraint_name(const SpeedObjective& o, std::size_t j) {
+  if (j < kSpeedConstraints) return std::string(kConstraintNames[j]);
+  return o.goal->sides[j - kSpeedConstraints].name;
 }
 
 bool feasible(const SpeedObjective& o, std::span<const double> x) {
@@ -181,7 +255,7 @@ std::optional<std::vector<double>> move_inside(const SpeedObjective& o, std::spa
   }
   const std::vector<double> c = constraints(o, y);
   std::string broken;
-  for (std::size_t j = 0; j < c.size(); ++j)
+  for (std::size_t j = 0; j < kSpeedConstraints; ++j)  // the goal's constraints are the solver's to meet
     if (!(c[j] <= 0.0)) broken += (broken.empty() ? "" : "; ") + std::string(kConstraintNames[j]) + " violated by " + fmt(c[j]) + " m";
   if (broken.empty()) {
     const GaitCheck g = check_gait(make_model(design_at(o, y)));
@@ -206,7 +280,15 @@ std::vector<double> SpeedProblem::upper_bounds() const {
   for (const auto& var : o_.variables) v.push_back(var.upper);
   return v;
 }
-std::string SpeedProblem::constraint_name(std::size_t j) const { return std::string(kConstraintNames[j]); }
+std::string SpeedProblem::constraint_name(std::size_t j) const { return optim::constraint_name(o_, j); }
+double SpeedProblem::value_floor() const {
+  if (!o_.goal) return 0.0;
+  const GoalObjective& obj = o_.goal->spec->objectives[0];
+  if ((obj.expr == "V_exact" || obj.expr == "V") && obj.sense == Sense::Maximize) return 0.0;
+  // Below every value seen (the start's included): a penalty under it is below the best point.
+  const double lo = std::isfinite(o_.lowest) ? o_.lowest : 0.0;
+  return lo - 1.0 - std::abs(lo);
+}
 void SpeedProblem::constraints(std::span<const double> x, std::span<double> c) {
   const auto v = optim::constraints(o_, x);
   std::copy(v.begin(), v.end(), c.begin());

@@ -87,7 +87,7 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
   {
     py::gil_scoped_release release;
     pw::check_design_list(list);
-    pw::evaluate_design_list(job.design, list, threads, c);
+    pw::evaluate_design_list(job.design, list, threads, c, nullptr, job.define);
   }
   auto out = [](const auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;

@@ -8,6 +8,7 @@ build="${PIPEWALKER_BUILD_DIR:-$here/build}"
 packages=(build-essential cmake pkg-config
   libeigen3-dev libtbb-dev libnlopt-cxx-dev libhdf5-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libboost-dev
+  libmuparser-dev libpagmo-dev libboost-serialization-dev
   zlib1g-dev libdeflate-dev liblz4-dev hdf5-filter-plugin
   python3-numpy python3-h5py python3-matplotlib python3-xarray python3-h5netcdf python3-pil
   python3-nbclient python3-nbformat python3-ipykernel python3-hdf5plugin

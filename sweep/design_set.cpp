@@ -3,6 +3,9 @@
 #include <algorithm>
 
 namespace pw {
+namespace {
+std::unique_ptr<DesignSet> make_design_set_of(const Job& job, const std::atomic<bool>* stop);
+}  // namespace
 
 std::vector<AxisColumn> GridDesignSet::coordinates() const {
   std::vector<AxisColumn> c;
@@ -53,6 +56,13 @@ std::vector<CoordinateVariable> PointDesignSet::variables() const {
 }
 
 std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<bool>* stop) {
+  std::unique_ptr<DesignSet> set = make_design_set_of(job, stop);
+  check_derived_values(*set, job.define, stop);
+  return set;
+}
+
+namespace {
+std::unique_ptr<DesignSet> make_design_set_of(const Job& job, const std::atomic<bool>* stop) {
   const SweepSpec& sw = job.sweep;
   if (sw.sampling) {
     const SamplingSpec& s = *sw.sampling;
@@ -61,22 +71,26 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<boo
         std::vector<std::pair<std::string, std::string>>{{"design_set", "sampling"},
                                                          {"sampling_method", std::string(word(s.method))},
                                                          {"sampling_seed", std::to_string(s.seed)},
-                                                         {"sampling_scramble", std::string(word(s.scramble))}});
+                                                         {"sampling_scramble", std::string(word(s.scramble))}},
+        job.define);
   }
   if (sw.points)
     return std::make_unique<PointDesignSet>(
         job.design, sweep_points(sw, job.path),
-        std::vector<std::pair<std::string, std::string>>{{"design_set", "points"}, {"points_source", sw.points->source}});
-  if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw, stop));
+        std::vector<std::pair<std::string, std::string>>{{"design_set", "points"}, {"points_source", sw.points->source}},
+        job.define);
+  if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw, stop), job.define);
   if (job.sensitivity.present) {
     const SensitivitySpec& s = job.sensitivity;
     return std::make_unique<PointDesignSet>(
         job.design, sensitivity_points(s),
         std::vector<std::pair<std::string, std::string>>{{"design_set", "sensitivity"},
-                                                         {"sensitivity_method", std::string(word(s.method))}});
+                                                         {"sensitivity_method", std::string(word(s.method))}},
+        job.define);
   }
   throw InputError(job.path + ": no [sweep] axes: nothing to sweep (expected [sweep] axes = [{ key = ..., values = [...] }, ...], "
                    "sampling = { ... } with axes { key, lower, upper }, points = ..., or a [sensitivity] table)");
 }
+}  // namespace
 
 }  // namespace pw

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/design.hpp"
+#include "expr/definitions.hpp"
 #include "io/sweep_file.hpp"
 #include "sweep/design_points.hpp"
 #include "sweep/grid.hpp"
@@ -43,9 +44,14 @@ class DesignSet {
 // The full-factorial grid of the job's [sweep] axes over the job's design.
 class GridDesignSet final : public DesignSet {
  public:
-  GridDesignSet(const Design& base, SweepGrid grid) : base_(base), grid_(std::move(grid)) {}
+  GridDesignSet(const Design& base, SweepGrid grid, DefineSpec define = {})
+      : base_(base), grid_(std::move(grid)), define_(std::move(define)) {}
   std::uint64_t count() const override { return grid_.size(); }
-  Design design_at(std::uint64_t index) const override { return pw::design_at(base_, grid_, index); }
+  Design design_at(std::uint64_t index) const override {
+    Design d = pw::design_at(base_, grid_, index);
+    (void)apply_definitions(define_, d);  // [define]'s derived keys; every design checked before the run
+    return d;
+  }
   std::vector<AxisColumn> coordinates() const override;
   double v_max() const override;
   bool varies(std::string_view key) const override { return grid_.sweeps(key); }
@@ -55,16 +61,22 @@ class GridDesignSet final : public DesignSet {
  private:
   Design base_;
   SweepGrid grid_;
+  DefineSpec define_;
 };
 
 // Designs given point by point (sweep/design_points.hpp): a sampled set, a point list or a
 // sensitivity study's designs. One coordinate `design` (0..n-1), each varied key a variable.
 class PointDesignSet final : public DesignSet {
  public:
-  PointDesignSet(const Design& base, PointSet points, std::vector<std::pair<std::string, std::string>> attributes)
-      : base_(base), points_(std::move(points)), attributes_(std::move(attributes)) {}
+  PointDesignSet(const Design& base, PointSet points, std::vector<std::pair<std::string, std::string>> attributes,
+                 DefineSpec define = {})
+      : base_(base), points_(std::move(points)), attributes_(std::move(attributes)), define_(std::move(define)) {}
   std::uint64_t count() const override { return points_.size(); }
-  Design design_at(std::uint64_t index) const override { return pw::design_at(base_, points_, index); }
+  Design design_at(std::uint64_t index) const override {
+    Design d = pw::design_at(base_, points_, index);
+    (void)apply_definitions(define_, d);  // [define]'s derived keys; every design checked before the run
+    return d;
+  }
   std::vector<AxisColumn> coordinates() const override;
   double v_max() const override;
   bool varies(std::string_view key) const override { return points_.varies(key); }
@@ -76,10 +88,15 @@ class PointDesignSet final : public DesignSet {
   Design base_;
   PointSet points_;
   std::vector<std::pair<std::string, std::string>> attributes_;
+  DefineSpec define_;
 };
 
 // The design set of a job: its [sweep] grid (with zip), sampled set or point list, or without
 // [sweep] the designs of its [sensitivity] study. Throws InputError when there is none.
 std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<bool>* stop = nullptr);
+
+// Refuses (InputError) a set one of whose designs takes a value [define] derives that its key does
+// not allow, naming the design, the key and the definition. Nothing to do without derived keys.
+void check_derived_values(const DesignSet& set, const DefineSpec& define, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace pw

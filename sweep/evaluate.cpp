@@ -14,6 +14,8 @@
 #include <tbb/task_arena.h>
 
 #include "core/model.hpp"
+#include "core/user_keys.hpp"
+#include "expr/definitions.hpp"
 #include "job/job.hpp"
 
 namespace pw {
@@ -33,6 +35,10 @@ void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
   c.binding_joint[i] = static_cast<std::int8_t>(bound ? s.binding.joint : -1);
   c.binding_condition[i] = static_cast<std::int8_t>(bound ? int(s.binding.condition) : 0);
   c.binding_phase[i] = bound ? s.binding.phase : nan;
+}
+
+void evaluate_design(const Design& design, SpeedWorkspace& ws, SweepColumns& columns, std::size_t i) {
+  record_result(columns, i, sweep_evaluate(make_model(design), ws));
 }
 
 void check_design_list(const DesignList& list) {
@@ -60,8 +66,14 @@ void check_design_list(const DesignList& list) {
 }
 
 bool evaluate_design_list(const Design& base, const DesignList& list, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop) {
+                          const std::atomic<bool>* stop, const DefineSpec& define) {
   check_design_list(list);
+  for (const auto& key : list.keys) {
+    if (is_user_key(key) && !define.declares(key))
+      throw InputError(key + ": unknown key (not declared in the job's [define])");
+    if (const Definition* def = define.definition_of(key))
+      throw InputError(key + ": derived by [define] (" + def->where + "); a key is either derived or varied, not both");
+  }
   std::vector<const ParameterSpec*> specs;
   for (const auto& key : list.keys) specs.push_back(find_parameter(key));
   const std::size_t n = list.size();
@@ -84,7 +96,8 @@ bool evaluate_design_list(const Design& base, const DesignList& list, int thread
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
             Design d = base;
             for (std::size_t k = 0; k < specs.size(); ++k) specs[k]->set(d, list.values[k][i]);
-            record_result(columns, i, sweep_evaluate(make_model(d), ws));
+            if (auto why = apply_definitions(define, d)) throw InputError("design " + std::to_string(i) + ": " + *why);
+            evaluate_design(d, ws, columns, i);
           }
         },
         tbb::simple_partitioner());

@@ -24,6 +24,10 @@ SpeedResult sweep_evaluate(const Model& model, SpeedWorkspace& ws, const std::at
 // Row i of `columns` from a result (codes of io/HDF5_LAYOUT.md, "A sweep").
 void record_result(SweepColumns& columns, std::size_t i, const SpeedResult& result);
 
+// One design evaluated and recorded as row i of `columns`, as a sweep does it: the one
+// per-design entry point of design lists, optimize and pareto (app/design_outputs.hpp).
+void evaluate_design(const Design& design, SpeedWorkspace& ws, SweepColumns& columns, std::size_t i);
+
 // Designs given as columns of parameter values: design i is `base` with values[k][i] set on
 // keys[k], in key order. Keys are checked (known, numeric, no parameter twice, equal lengths)
 // and values too (check_value); throws InputError naming the key and what was expected.
@@ -36,7 +40,9 @@ void check_design_list(const DesignList& list);
 
 // Evaluates every design of `list` on `threads` TBB threads (0: all cores). Returns false when
 // `stop` was set before the end (columns then partly filled).
+// With [define] (`define`), each design's derived keys follow its values; a derived key in the
+// list, or an undeclared define.* key, is refused (InputError).
 bool evaluate_design_list(const Design& base, const DesignList& list, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop = nullptr);
+                          const std::atomic<bool>* stop = nullptr, const DefineSpec& define = {});
 
 }  // namespace pw

@@ -1,0 +1,40 @@
+// pipewalker/app/design_outputs.hpp — a design's evaluation as named outputs, for objectives and
+// constraints (optim/goal.hpp, expr/design_expressions.hpp): the per-design fields a sweep stores
+// (io/sweep_fields.hpp: PW_DESIGN_FIELDS, so a field added there is an output here too), computed
+// by the sweep's own per-design entry point, sweep/evaluate.hpp's evaluate_design (one design) and
+// evaluate_design_list (a population, on TBB).
+//
+// V, V_exact (every field of the Speed domain) of a design that cannot walk count 0 here, as for
+// [sensitivity] output = "V": `feasible` tells walking designs apart.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "io/sweep_fields.hpp"
+#include "optim/goal.hpp"
+#include "sweep/evaluate.hpp"
+
+namespace pw::app {
+
+// The output names, in the table's order.
+const std::vector<std::string>& design_output_names();
+
+// Row i of `columns` as outputs (one per name).
+void output_row(const SweepColumns& columns, std::size_t i, std::span<double> out);
+
+// The sweep's evaluation of one design, as a goal's evaluator.
+class SweepDesignEvaluator final : public optim::DesignEvaluator {
+ public:
+  const std::vector<std::string>& output_names() const override { return design_output_names(); }
+  void evaluate(const Design& design, std::span<double> outputs) override;
+  std::unique_ptr<optim::DesignEvaluator> clone() const override { return std::make_unique<SweepDesignEvaluator>(); }
+
+ private:
+  SpeedWorkspace ws_;
+  SweepColumns row_;
+};
+
+}  // namespace pw::app
