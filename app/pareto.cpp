@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -218,6 +219,18 @@ int kill_after_generation() {
   return e && *e ? std::atoi(e) : -1;
 }
 
+// A checkpoint after the first generation, then after a generation at least this long after the
+// last one (PIPEWALKER_CHECKPOINT_SECONDS, default 1 s), and after the generation a test kills at.
+double checkpoint_interval_seconds() {
+  const char* e = std::getenv("PIPEWALKER_CHECKPOINT_SECONDS");
+  if (e && *e) {
+    char* end = nullptr;
+    const double v = std::strtod(e, &end);
+    if (end && *end == '\0' && v >= 0) return v;
+  }
+  return 1.0;
+}
+
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -282,7 +295,14 @@ ParetoRunResult pareto_job(const Job& job, const ParetoRequest& req) {
   const bool log_lines = !req.quiet && !::isatty(STDERR_FILENO);
   Progress progress("pareto", std::uint64_t(spec.population) * std::uint64_t(spec.generations + 1), req.quiet);
   optim::ParetoHooks hooks;
+  const double interval = checkpoint_interval_seconds();
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  hooks.want_checkpoint = [&](int g) {
+    return g == 0 || g == kill_after ||
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= interval;
+  };
   hooks.checkpoint = [&](int g, const std::string& bytes, const optim::ParetoState& st) {
+    last_checkpoint = std::chrono::steady_clock::now();
     append_checkpoint_log(log, st, logged, dim, nobj, front->outputs, nout);
     logged = st.evaluations();
     write_checkpoint(run.checkpoint, fp, logged, bytes);
@@ -307,6 +327,9 @@ ParetoRunResult pareto_job(const Job& job, const ParetoRequest& req) {
   run.evaluations = long(s.evaluations());
   run.seconds = r.seconds;
   run.evaluation_seconds = r.evaluation_seconds;
+  run.algorithm_seconds = r.algorithm_seconds;
+  run.bookkeeping_seconds = r.bookkeeping_seconds;
+  run.checkpoint_seconds = r.checkpoint_seconds;
   if (s.generation < spec.generations) {  // stopped: the checkpoint continues it
     run.interrupted = true;
     return run;
@@ -365,6 +388,9 @@ ParetoRunResult pareto_job(const Job& job, const ParetoRequest& req) {
   j["evaluations"] = s.evaluations();
   j["seconds"] = r.seconds;
   j["evaluation_seconds"] = r.evaluation_seconds;
+  j["algorithm_seconds"] = r.algorithm_seconds;
+  j["bookkeeping_seconds"] = r.bookkeeping_seconds;
+  j["checkpoint_seconds"] = r.checkpoint_seconds;
   j["output"] = out;
   run.json = j.dump() + "\n";
 

@@ -26,6 +26,7 @@ struct ParetoRunResult {
   int generations = 0;      // completed
   long evaluations = 0;
   double seconds = 0.0, evaluation_seconds = 0.0;
+  double algorithm_seconds = 0.0, bookkeeping_seconds = 0.0, checkpoint_seconds = 0.0;  // optim/pareto_adapter.hpp
   std::string json;         // what --json prints
   std::string text;         // what the command prints otherwise
 };

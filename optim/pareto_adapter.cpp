@@ -236,6 +236,7 @@ ParetoResult evolve_front(MultiObjective& problem, const ParetoOptions& o, const
     a << px << pf;
     return bytes.str();
   };
+  double checkpoint_seconds = 0.0;
   auto finish_generation = [&] {
     std::vector<std::size_t> candidates = archive;
     for (std::size_t i = 0; i < s.v.size(); ++i)
@@ -244,8 +245,11 @@ ParetoResult evolve_front(MultiObjective& problem, const ParetoOptions& o, const
     if (s.generation == 0) s.reference = o.reference.empty() ? default_reference(s, nobj) : o.reference;
     s.hypervolume.push_back(hypervolume_of(points_of(s, nobj, archive), nobj, s.reference));
     if (hooks.progress) hooks.progress(s.generation, s.hypervolume.back(), archive.size());
-    if (hooks.checkpoint) hooks.checkpoint(s.generation, save(), s);
+    const auto tc = clock::now();
+    if (hooks.checkpoint && (!hooks.want_checkpoint || hooks.want_checkpoint(s.generation))) hooks.checkpoint(s.generation, save(), s);
+    checkpoint_seconds += std::chrono::duration<double>(clock::now() - tc).count();
   };
+  double algorithm_seconds = 0.0;
 
   if (!resume.empty()) {
     try {
@@ -294,7 +298,10 @@ ParetoResult evolve_front(MultiObjective& problem, const ParetoOptions& o, const
   }
   while (s.generation < o.generations && !(hooks.stop && hooks.stop(s.generation))) {
     // pagmo copies the problem into the population: its recorder pointer is ours.
+    const auto te = clock::now();
+    const double eval_before = rec.seconds;
     pop = algo.evolve(pop);
+    algorithm_seconds += std::chrono::duration<double>(clock::now() - te).count() - (rec.seconds - eval_before);
     ++s.generation;
     finish_generation();
   }
@@ -309,7 +316,10 @@ ParetoResult evolve_front(MultiObjective& problem, const ParetoOptions& o, const
   out.front = front_of(s, nobj, feasible);
   std::stable_sort(out.front.begin(), out.front.end(), [&](std::size_t a, std::size_t b) { return s.f[a * nobj] < s.f[b * nobj]; });
   out.evaluation_seconds = rec.seconds;
+  out.algorithm_seconds = algorithm_seconds;
+  out.checkpoint_seconds = checkpoint_seconds;
   out.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  out.bookkeeping_seconds = out.seconds - out.evaluation_seconds - out.algorithm_seconds - out.checkpoint_seconds;
   return out;
 }
 

@@ -68,6 +68,9 @@ struct ParetoResult {
   std::vector<std::int32_t> rank;           // (E) non-domination rank among feasible designs; -1 infeasible
   std::vector<std::size_t> front;           // evaluations on the front (rank 0, distinct points), by f[0]
   double evaluation_seconds = 0.0;          // inside MultiObjective::evaluate
+  double algorithm_seconds = 0.0;           // inside pagmo (sorting, selection, variation), evaluation excluded
+  double bookkeeping_seconds = 0.0;         // the front so far, hypervolumes, ranks (checkpoints excluded)
+  double checkpoint_seconds = 0.0;          // inside ParetoHooks::checkpoint (serialising included)
   double seconds = 0.0;                     // the whole call
 };
 
@@ -75,6 +78,8 @@ struct ParetoHooks {
   // After each generation g (0 = the first population): the state as bytes, to write, and every
   // evaluation so far (state.evaluations() of them; those since the last call are new).
   std::function<void(int generation, const std::string& bytes, const ParetoState& state)> checkpoint;
+  // Whether to checkpoint after generation g (unset: after every one).
+  std::function<bool(int generation)> want_checkpoint;
   // After each generation: progress (hypervolume of the front so far).
   std::function<void(int generation, double hypervolume, std::size_t front_size)> progress;
   // Returns true to stop after generation g (a stop signal): the result then holds what was done.
