@@ -250,12 +250,17 @@ void read(const Context& c, const toml::node& n, ParetoSpec& p, rule::Reals) {
 
 void add_definition(Job& job, const std::string& key, const std::string& expression, const std::string& where) {
   if (key == "gait.lift") throw InputError(where + ": gait.lift cannot be derived (give a number, \"min\" or \"max\")");
+  // A string at a numeric key's own place: an expression if it is one, else the number it is not.
+  const std::string as_text = "expected a number, got a string " + toml_read::quoted(expression) + " (a string is an expression ";
   std::vector<std::string> uses;
   try {
     uses = expr::names_in(expression);
   } catch (const expr::ExprError& e) {
-    throw InputError(where + ": syntax error: " + e.what());
+    throw InputError(where + ": " + as_text + "of other keys: syntax error: " + e.what() + ")");
   }
+  for (const auto& u : uses)
+    if (const std::string why = unknown_name(u, job, false); !why.empty())
+      throw InputError(where + ": " + as_text + "of other keys: " + why + ")");
   auto& d = job.define;
   const bool from_set = where.starts_with("--set");
   for (auto it = d.derived.begin(); it != d.derived.end(); ++it)

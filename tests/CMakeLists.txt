@@ -22,7 +22,7 @@ set(PIPEWALKER_PYTHON /usr/bin/python3)
 
 # PIPEWALKER_TEST_AREAS: e.g. "core;io" to configure only those folders (development); empty: all.
 set(PIPEWALKER_TEST_AREAS "" CACHE STRING "Test folders to build (tests/<folder>/); empty for all")
-foreach(area core io sweep optim cli docs python python_module slurm)
+foreach(area core job expr io sweep optim cli docs python python_module slurm)
   if(PIPEWALKER_TEST_AREAS STREQUAL "" OR area IN_LIST PIPEWALKER_TEST_AREAS)
     add_subdirectory(${area})
   endif()

@@ -68,7 +68,9 @@ TEST(JobKeys, ListEveryKeyOfTheStudyTables) {
 TEST(JobKeys, ListedDefaultsAreTheParsersDefaults) {
   const std::string base =
       "[sensitivity]\nparameters = [ { key = \"gait.s\", lower = 0.1, upper = 0.2 } ]\n"
-      "[optimize]\nvariables = [ { key = \"robot.l2\", lower = 0.13, upper = 0.25 } ]\n";
+      "[optimize]\nvariables = [ { key = \"robot.l2\", lower = 0.13, upper = 0.25 } ]\n"
+      "[pareto]\nobjectives = [ { expr = \"V_exact\" }, { expr = \"robot.l2\", sense = \"minimize\" } ]\n"
+      "variables = [ { key = \"robot.l2\", lower = 0.13, upper = 0.25 } ]\n";
   const auto fp = job_fingerprint(parse_job(base, "job.toml"));
   int checked = 0, study = 0;
   for (const auto& k : job_keys()) {
