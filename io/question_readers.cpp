@@ -172,8 +172,20 @@ void read(const Context& c, const toml::node& n, DefineSpec& d, rule::Define) {
       def.expression = text;
       def.uses = expression_names(c, *v, label, text);
       def.where = c.where(v->source(), key);
-      for (const auto& other : d.derived)
-        if (keys_overlap(other.key, key)) c.fail(*v, label, "'" + key + "' is derived twice (also " + other.where + ")");
+      const bool from_set = def.where.starts_with("--set");  // --set define={...} after the file: replaces
+      for (auto it = d.derived.begin(); it != d.derived.end(); ++it)
+        if (keys_overlap(it->key, key)) {
+          if (!from_set) c.fail(*v, label, "'" + key + "' is derived twice (also " + it->where + ")");
+          d.derived.erase(it);
+          break;
+        }
+      for (std::size_t i = 0; from_set && i < d.variables.size(); ++i)
+        if (d.variables[i] == key) {
+          d.variables.erase(d.variables.begin() + std::ptrdiff_t(i));
+          d.values.erase(d.values.begin() + std::ptrdiff_t(i));
+          d.variable_where.erase(d.variable_where.begin() + std::ptrdiff_t(i));
+          break;
+        }
       d.derived.push_back(std::move(def));
       continue;
     }
@@ -183,6 +195,12 @@ void read(const Context& c, const toml::node& n, DefineSpec& d, rule::Define) {
                             "' in its own table, or derive it with a string \"expression\"");
     std::string why;
     if (!register_user_key(key, &why)) c.fail(*v, label, why);
+    const auto known = std::find(d.variables.begin(), d.variables.end(), key);
+    if (known != d.variables.end()) {  // --set define={...}: a new value
+      d.values[std::size_t(known - d.variables.begin())] = number(c.fail, *v, label);
+      continue;
+    }
+    std::erase_if(d.derived, [&](const Definition& def) { return def.key == key; });  // --set: no longer derived
     d.variables.push_back(key);
     d.values.push_back(number(c.fail, *v, label));
     d.variable_where.push_back(c.where(v->source(), key));

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "app/optimize.hpp"
+#include "app/pareto.hpp"
 #include "app/simulate.hpp"
 #include "app/speed.hpp"
 #include "app/stop_signal.hpp"
@@ -160,6 +161,30 @@ py::dict optimize(const pw::Job& job, const std::string& from, const std::string
   d["json"] = run.json;
   d["text"] = run.text;
   d["warnings"] = run.warnings;
+  return d;
+}
+
+// `pipewalker pareto` (app/pareto.hpp): the front written to `output`; the command's JSON.
+py::dict pareto(const pw::Job& job, const std::string& output, bool resume, bool force, int threads) {
+  pw::app::ParetoRunResult run;
+  {
+    pw::app::ScopedStopHandler stop;  // Ctrl-C stops after a generation; the checkpoint continues it
+    py::gil_scoped_release release;
+    pw::app::ParetoRequest req;
+    req.output = output;
+    req.resume = resume;
+    req.force = force;
+    req.threads = threads;
+    req.quiet = true;
+    req.stop = &stop.flag();
+    run = pw::app::pareto_job(job, req);
+  }
+  if (run.interrupted) throw pw::InputError("pareto: interrupted after generation " + std::to_string(run.generations) +
+                                            "; resume=True continues from " + run.checkpoint);
+  py::dict d;
+  d["output"] = run.output;
+  d["json"] = run.json;
+  d["text"] = run.text;
   return d;
 }
 
@@ -300,6 +325,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("quiet"));
   m.def("default_sweep_output", [](const pw::Job& j) { return pw::default_sweep_output(j); });
   m.def("optimize", &optimize, py::arg("job"), py::arg("start_from"), py::arg("output"), py::arg("force"));
+  m.def("pareto", &pareto, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"));
   m.def("keys", &keys);
   m.def("parameter_values", &parameter_values, py::arg("job"));
   m.def("parameter_info", &parameter_info, py::arg("key"));

@@ -31,7 +31,7 @@ from . import _core
 __version__ = _core.__version__
 InputError = _core.InputError
 
-__all__ = ["Job", "speed", "speed_many", "simulate", "sweep", "optimize", "keys", "InputError",
+__all__ = ["Job", "speed", "speed_many", "simulate", "sweep", "optimize", "pareto", "keys", "InputError",
            "leg_points", "limit_use", "envelope_polygon", "envelope_psi", "closest_limit", "CONDITION_NAMES", "JOINT_NAMES", "codes",
            "__version__"]
 
@@ -55,9 +55,22 @@ def _toml(value, key) -> str:
         return repr(v) if math.isfinite(v) else ("nan" if v != v else ("inf" if v > 0 else "-inf"))
     if isinstance(value, str):
         return json.dumps(value)
+    if isinstance(value, Mapping):  # an inline table: [define], a constraint, an objective, ...
+        return _toml_table(value, key)
+    if isinstance(value, (list, tuple)) and any(isinstance(v, Mapping) for v in value):
+        return "[" + ", ".join(_toml(v, key) for v in value) + "]"
     if isinstance(value, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_toml(v, key) for v in np.asarray(value, dtype=object).ravel()) + "]"
     raise InputError(f"--set {key}: expected a number, a string or an array, got {type(value).__name__}")
+
+
+def _toml_table(value: Mapping, key) -> str:
+    """{"motor": 1.0, "drives.hip.current_torque": "43 * define.motor"} as a TOML inline table
+    (keys with dots quoted: one key each, as [define] writes them)."""
+    def name(k):
+        k = str(k)
+        return k if k and all(c.isalnum() or c in "_-" for c in k) else json.dumps(k)
+    return "{ " + ", ".join(f"{name(k)} = {_toml(v, key)}" for k, v in value.items()) + " }"
 
 
 class Job:
@@ -279,6 +292,24 @@ def optimize(job, start_from=None, output=None, force: bool = False):
     for note in run["warnings"]:
         warnings.warn(note, stacklevel=2)
     ds = _open_result(run["output"], "optimize")
+    ds.attrs["result"] = json.loads(run["json"])
+    return ds
+
+
+def pareto(job, output=None, resume: bool = False, threads: int | None = None, force: bool = False):
+    """Runs the job's [pareto] as `pipewalker pareto` does (pagmo2's NSGA-II, MOEA/D or NSPSO,
+    each population evaluated on all cores; `resume` continues an interrupted run from its
+    checkpoint) and returns the /pareto group opened (xarray: points, objective_values,
+    output_values over `evaluation`, the front over `front`, hypervolume over `generation`), with
+    the command's JSON (front as [{point, objectives}]) as attribute `result` (a dict)."""
+    job = _as_job(job)
+    if output is None and job.path.startswith("<"):
+        raise InputError("output: expected a file name (the job has no file to name it after)")
+    run = _core.pareto(job._job, "" if output is None else os.fspath(output), bool(resume), bool(force),
+                       0 if threads is None else int(threads))
+    import xarray as xr
+    with xr.open_dataset(run["output"], engine="h5netcdf", group="pareto") as ds:
+        ds = ds.load()
     ds.attrs["result"] = json.loads(run["json"])
     return ds
 
