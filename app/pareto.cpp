@@ -401,13 +401,15 @@ ParetoRunResult pareto_job(const Job& job, const ParetoRequest& req) {
   t += "evaluations  " + std::to_string(s.evaluations()) + " in " + num(r.seconds) + " s (" + num(r.evaluation_seconds) +
        " s evaluating)\n";
   t += "front        " + std::to_string(r.front.size()) + " designs, hypervolume " + num(j["hypervolume"].get<double>()) + "\n\n";
-  std::string head;
+  std::string head = "objectives: ";
   for (const auto& o : spec.objectives) head += o.expr + "  ";
+  head += "| variables: ";
   for (const auto& v : vars) head += v.key + "  ";
   t += head + "\n";
   for (auto i : r.front) {
     std::string row;
     for (std::size_t k = 0; k < nobj; ++k) row += num(rec.objective_values[i * nobj + k]) + "  ";
+    row += "| ";
     for (std::size_t k = 0; k < dim; ++k) row += num(s.x[i * dim + k]) + "  ";
     t += row + "\n";
   }

@@ -9,6 +9,7 @@ pipewalker (PYTHONPATH=build/python; build/python of the repository is found wit
   scripts/plot.py animate step.h5 -o robot.gif
   scripts/plot.py all results/paper/table2.h5 --outdir plots/
   scripts/plot.py sensitivity results/sensitivity.h5 -o sensitivity.png
+  scripts/plot.py pareto results/pareto.h5 --color robot.l2 -o front.png
 
 A STEP argument may be a `pipewalker simulate` file, an optimize file (its /optimum/step) or a
 sweep file with stored trajectories (--design picks one; default the first stored, i.e. the
@@ -98,6 +99,11 @@ def cmd_sensitivity(args):
     _wrote(pr.save(fig, args.output or _default_output(args.file, "sensitivity"), dpi=args.dpi))
 
 
+def cmd_pareto(args):
+    fig = pr.pareto(args.file, color=args.color, x=args.x, y=args.y)
+    _wrote(pr.save(fig, args.output or _default_output(args.file, "pareto"), dpi=args.dpi))
+
+
 def cmd_all(args):
     os.makedirs(args.outdir, exist_ok=True)
     out = lambda name: os.path.join(args.outdir, name)  # noqa: E731
@@ -175,6 +181,13 @@ def parser() -> argparse.ArgumentParser:
     c = add("sensitivity", cmd_sensitivity, "sensitivity indices with their confidence intervals as a bar chart",
             "OUT.h5 file of `pipewalker sensitivity`")
     c.add_argument("-o", "--output", help="PNG to write (default NAME.sensitivity.png)")
+
+    c = add("pareto", cmd_pareto, "the trade-off front of two objectives, coloured by any key",
+            "OUT.h5 file of `pipewalker pareto`")
+    c.add_argument("-o", "--output", help="PNG to write (default NAME.pareto.png)")
+    c.add_argument("--color", help="variable key, objective or output to colour by (default: the first variable)")
+    c.add_argument("--x", help="objective (or key) along x (default: the first objective)")
+    c.add_argument("--y", help="objective (or key) along y (default: the second objective)")
 
     c = add("all", cmd_all, "heatmap, best and, for the stored best design (and --step), envelope, "
             "reactions and animation", "SWEEP.h5 sweep file")

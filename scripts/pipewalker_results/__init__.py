@@ -21,6 +21,7 @@ from .geometry import (Drive, binding_point, drive, envelope_polygon, hip_positi
                        pipewalker, psi, step_job)
 from .plots import axis_label, best, envelope, heatmap, reactions, save, sensitivity
 from .animation import animate, robot_frame
+from .pareto_plot import open_pareto, pareto
 
 __all__ = [
     "open_sweep", "open_step", "as_step", "open_optimum", "open_any_step", "list_designs", "design_step",
@@ -28,4 +29,5 @@ __all__ = [
     "Drive", "drive", "psi", "envelope_polygon", "limit_use", "binding_point", "hip_positions", "leg_points",
     "pipewalker", "step_job",
     "heatmap", "best", "envelope", "reactions", "sensitivity", "robot_frame", "animate", "save", "axis_label",
+    "open_pareto", "pareto",
 ]
