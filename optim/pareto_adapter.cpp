@@ -93,7 +93,10 @@ pagmo::algorithm make_algorithm(const ParetoOptions& o, std::size_t dim, std::si
                                            0.5, 20.0, 0.9, 2u, true, seed)};
     }
     case ParetoMethod::Nspso: {
-      pagmo::nspso a(1u, 0.6, 2.0, 2.0, 0.5, 0.5, 2u, "crowding distance", true, seed);
+      // memory = false: velocities and personal bests drawn anew each generation. pagmo 2.18
+      // does not serialise them (nspso::serialize leaves out m_velocity, m_best_fit, m_best_dvs),
+      // so a resumed run with memory would not be the uninterrupted one.
+      pagmo::nspso a(1u, 0.6, 2.0, 2.0, 0.5, 0.5, 2u, "crowding distance", false, seed);
       a.set_bfe(pagmo::bfe{pagmo::member_bfe{}});
       return pagmo::algorithm{a};
     }

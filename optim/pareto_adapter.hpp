@@ -8,6 +8,8 @@
 //    design with v > 0 gets every objective 1e20 (1 + v). Every feasible design (objectives within
 //    +-1e18) then dominates every infeasible one, and among infeasible designs the smaller v
 //    dominates: selection drives the population into the feasible set, then along the front.
+//  - NSPSO runs without memory (velocities drawn anew each generation): pagmo 2.18 does not
+//    serialise NSPSO's velocities, and a checkpoint must hold the whole state.
 //  - A generation is one evolve() of the algorithm (a copy kept between generations, its random
 //    engine with it). The population is evaluated a batch at a time (pagmo's batch fitness) by
 //    MultiObjective::evaluate, which may use threads: a front is the same for any thread count.

@@ -116,6 +116,22 @@ TEST_F(ParetoCli, KilledAfterAGenerationAndResumedEndsInTheSameFront) {
   EXPECT_NE(other.err.find("another job"), std::string::npos) << other.err;
 }
 
+TEST_F(ParetoCli, EveryMethodIsThreadCountFreeAndResumable) {
+  // MOEA/D (one design at a time) and NSPSO (no velocity memory: pagmo does not checkpoint it).
+  for (const std::string method : {"moead", "nspso"}) {
+    const std::string set = " --set 'pareto.method=\"" + method + "\"'";
+    const auto a = run("pareto front.toml -o " + method + "1.h5 -q --json -j 1" + set);
+    const auto b = run("pareto front.toml -o " + method + "2.h5 -q --json -j 2" + set);
+    ASSERT_EQ(a.code, 0) << a.err;
+    ASSERT_EQ(b.code, 0) << b.err;
+    EXPECT_EQ(json::parse(a.out)["front"].dump(), json::parse(b.out)["front"].dump()) << method;
+    run_env("PIPEWALKER_TEST_PARETO_KILL_AFTER=4", "pareto front.toml -o " + method + "k.h5 -q" + set);
+    const auto r = run("pareto front.toml -o " + method + "k.h5 -q --json --resume" + set);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(json::parse(r.out)["front"].dump(), json::parse(a.out)["front"].dump()) << method;
+  }
+}
+
 TEST_F(ParetoCli, FileHoldsEveryDesignTheFrontAndTheHypervolume) {
   const auto r = run("pareto front.toml -o f.h5 -q --json");
   ASSERT_EQ(r.code, 0) << r.err;
