@@ -201,6 +201,10 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   rec.seconds = ref.seconds;
   rec.binding = r.binding;
   rec.starts_from = o.from.empty() ? "job" : o.from;
+  rec.objective = spec.objective.expr;
+  rec.sense = std::string(word(spec.objective.sense));
+  rec.objective_value = objective_value;
+  rec.feasible = feasible;
   const std::vector<double> nan_point(vars.size(), std::nan(""));
   for (std::size_t i = 0; i < ref.starts.size(); ++i) {
     const auto& s = ref.starts[i].summary;

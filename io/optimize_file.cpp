@@ -79,6 +79,10 @@ void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const
   h5::set_attr<double>(g, "binding_phase", bound ? r.binding.phase : std::nan(""));
   for (std::size_t i = 0; i < nv; ++i) h5::set_attr<double>(g, "point." + r.variables[i], r.point[i]);
   h5::set_attr(g, "starts_from", r.starts_from);
+  h5::set_attr(g, "objective", r.objective);
+  h5::set_attr(g, "sense", r.sense);
+  h5::set_attr<double>(g, "objective_value", r.objective_value);
+  h5::set_attr<std::int64_t>(g, "feasible", r.feasible ? 1 : 0);
 
   // Coordinates: start (0-based), variable (its key), evaluation (0-based, all starts in order).
   std::vector<std::int32_t> starts(ns);

@@ -48,6 +48,9 @@ struct OptimumRecord {
   std::vector<std::int64_t> history_start;  // its start (0-based)
   std::vector<std::vector<double>> history_points;  // the design vector of each evaluation (or empty)
   std::string starts_from;              // "job" or the sweep file's path
+  std::string objective = "V_exact", sense = "maximize";  // [optimize] objective, sense
+  double objective_value = 0.0;         // at the best point, as the expression gives it
+  bool feasible = true;                 // the best point keeps every constraint
 };
 
 // /optimum into `file` (attributes, datasets and the group /optimum/step holding `step`, the

@@ -57,7 +57,7 @@ def _toml(value, key) -> str:
         return json.dumps(value)
     if isinstance(value, Mapping):  # an inline table: [define], a constraint, an objective, ...
         return _toml_table(value, key)
-    if isinstance(value, (list, tuple)) and any(isinstance(v, Mapping) for v in value):
+    if isinstance(value, (list, tuple)) and any(isinstance(v, (Mapping, list, tuple)) for v in value):
         return "[" + ", ".join(_toml(v, key) for v in value) + "]"
     if isinstance(value, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_toml(v, key) for v in np.asarray(value, dtype=object).ravel()) + "]"
@@ -197,7 +197,8 @@ def _sweep_template(keys: tuple, values: tuple):
     C++ writes: the attributes follow the sweep file layout, whatever it is."""
     import xarray as xr
     axes = ", ".join(f"{{ key = {json.dumps(k)}, values = [{_toml(v, k)}] }}" for k, v in zip(keys, values))
-    job = Job(text=f"[sweep]\naxes = [{axes}]\n")
+    define = "".join(f"{k[len('define.'):]} = {_toml(v, k)}\n" for k, v in zip(keys, values) if k.startswith("define."))
+    job = Job(text=(f"[define]\n{define}" if define else "") + f"[sweep]\naxes = [{axes}]\n")
     with tempfile.TemporaryDirectory(prefix="pipewalker-py-") as tmp:
         out = os.path.join(tmp, "template.h5")
         _core.sweep(job._job, out, False, False, 1, True)
