@@ -53,7 +53,7 @@ set(PIPEWALKER_VERSION_STRING ${PROJECT_VERSION})
 include(cmake/pipewalker_install.cmake)  # install directories, pipewalker_install_library()
 
 add_subdirectory(core)
-foreach(dir job io sweep optim app cli)
+foreach(dir job expr io sweep optim app cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

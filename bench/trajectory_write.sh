@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A trajectories = "all" sweep, side by side for several pipewalker binaries in one run:
 # compute time, write time, MB/s of file data, designs/s, peak memory, and the time to read one
-# design's trajectory back with scripts/pipewalker_results.
+# design's trajectory back with pipewalker.results.
 #
 #   bench/trajectory_write.sh [-n SIDE] [-s K/N] [-r REPEATS] [-k] BINARY [BINARY...]
 #
@@ -21,7 +21,7 @@
 #   MB/s run    file / wall
 #   designs/s   designs / wall (end to end)
 #   RSS         peak resident memory (/usr/bin/time), MB
-#   read 1      seconds for pipewalker_results.design_step(file, <a stored design>) (fresh process)
+#   read 1      seconds for pipewalker.results.design_step(file, <a stored design>) (fresh process)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 side=201
@@ -74,7 +74,7 @@ for b in "$@"; do
   /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force ${shard:+--shard "$shard"} \
     >/dev/null 2>"$work/err$i"
   read -r wall rss_kb <"$work/time$i"
-  PYTHONPATH="$here/scripts" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" <<'EOF'
+  PYTHONPATH="${PIPEWALKER_BUILD_DIR:-$here/build}/python" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" <<'EOF'
 import os, re, subprocess, sys, h5py
 b, out, wall, rss_kb = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
 m = re.search(r"compressed by the workers in ([0-9.e+-]+) s", open(sys.argv[5]).read())
@@ -90,7 +90,7 @@ size_mb = os.path.getsize(out) / 1e6
 # one design read back in a fresh interpreter (imports excluded from the timing); not for shards
 read1 = "-"
 if not shard:
-    code = ("import time, pipewalker_results as r; t=time.perf_counter(); "
+    code = ("import time, pipewalker.results as r; t=time.perf_counter(); "
             f"s=r.design_step({out!r}, {pick}); s['q'].values; print(time.perf_counter()-t)")
     read1 = "%.3f" % float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                                           env=dict(os.environ)).stdout.split()[-1])

@@ -55,5 +55,5 @@ endif()
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "${pw_py_range}python3-numpy, python3-xarray, python3-h5py, python3-h5netcdf")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-pil, python3-netcdf4, netcdf-bin")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libtbb-dev, libnlopt-cxx-dev, libhdf5-dev, libtomlplusplus-dev, \
-nlohmann-json3-dev, libboost-dev, libdeflate-dev, liblz4-dev, zlib1g-dev, python3-scipy")
+nlohmann-json3-dev, libboost-dev, libdeflate-dev, liblz4-dev, zlib1g-dev, libpagmo-dev, libmuparser-dev, python3-scipy")
 include(CPack)

@@ -26,6 +26,7 @@ add_library(pipewalker_core
   build_info.cpp
   body_frame.cpp
   limit_use.cpp
+  user_keys.cpp
 )
 add_library(pipewalker::core ALIAS pipewalker_core)
 target_include_directories(pipewalker_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -75,6 +75,10 @@ GroupData optimum_group(const OptimumRecord& r) {
              {"binding_phase", bound ? r.binding.phase : std::nan("")}};
   for (std::size_t i = 0; i < nv; ++i) g.attrs.push_back({"point." + r.variables[i], r.point[i]});
   g.attrs.push_back({"starts_from", r.starts_from});
+  g.attrs.push_back({"objective", r.objective});
+  g.attrs.push_back({"sense", r.sense});
+  g.attrs.push_back({"objective_value", r.objective_value});
+  g.attrs.push_back({"feasible", std::int64_t{r.feasible ? 1 : 0}});
 
   auto described = [](std::string units, std::string long_name, bool no_value = false) {
     Attributes a = {{"units", std::move(units)}, {"long_name", std::move(long_name)}};

@@ -19,6 +19,7 @@
 
 #include "job/key_rules.hpp"
 #include "job/uncertainty_keys.hpp"
+#include "job/question_keys.hpp"
 
 // clang-format off
 #define PW_JOB_KEYS(X)                                                                                          \
@@ -76,12 +77,14 @@
   X("sensitivity.parameters", sensitivity.parameters, "", rule::SampledKeys{},                                  \
     "the parameters analysed, over numeric keys that take any number, each with its distribution (required, "  \
     "unless the job has [uncertainty] parameters: then the same inputs)")                                       \
-  PW_UNCERTAINTY_KEYS(X)
+  PW_UNCERTAINTY_KEYS(X)                                                                                         \
+  PW_QUESTION_KEYS(X)
 
 // The study tables whose presence (a [table] or any of its keys) is a field of the job:
 //     T(TABLE, FIELD)
 #define PW_JOB_TABLES(T)            \
   T("optimize", optimize.present)   \
   T("sensitivity", sensitivity.present) \
-  T("uncertainty", uncertainty.present)
+  T("uncertainty", uncertainty.present) \
+  PW_QUESTION_TABLES(T)
 // clang-format on

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/optimize.hpp"
+#include "app/pareto.hpp"
 #include "app/simulate.hpp"
 #include "app/speed.hpp"
 #include "app/stop_signal.hpp"
@@ -95,7 +96,8 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
     py::gil_scoped_release release;
     pw::check_threads(threads, "threads");
     const pw::PointSet points = pw::points_from_columns(keys, columns);
-    complete = pw::evaluate_design_list(job.design, points, threads, c, &on_ctrl_c.flag(), margins ? &m : nullptr);
+    complete = pw::evaluate_design_list(job.design, points, threads, c, &on_ctrl_c.flag(), margins ? &m : nullptr,
+                                        job.define);
   }
   if (!complete) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
@@ -284,6 +286,35 @@ py::dict optimize_in_memory(const pw::Job& job, const std::string& from) {
   return d;
 }
 
+// `pipewalker pareto` (app/pareto.hpp): the front written to `output`; the command's JSON.
+py::dict pareto(const pw::Job& job, const std::string& output, bool resume, bool force, int threads) {
+  pw::app::ParetoRunResult run;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // a Ctrl-C already pending
+  {
+    pw::app::ScopedStopHandler stop;  // Ctrl-C stops after a generation; the checkpoint continues it
+    py::gil_scoped_release release;
+    pw::app::ParetoRequest req;
+    req.output = output;
+    req.resume = resume;
+    req.force = force;
+    req.threads = threads;
+    req.quiet = true;
+    req.stop = &stop.flag();
+    run = pw::app::pareto_job(job, req);
+  }
+  if (run.interrupted) {  // as pw.sweep: KeyboardInterrupt, the checkpoint kept
+    const std::string why = "pareto interrupted after generation " + std::to_string(run.generations) +
+                            "; resume=True continues from " + run.checkpoint;
+    PyErr_SetString(PyExc_KeyboardInterrupt, why.c_str());
+    throw py::error_already_set();
+  }
+  py::dict d;
+  d["output"] = run.output;
+  d["json"] = run.json;
+  d["text"] = run.text;
+  return d;
+}
+
 py::list keys() {
   py::list out;
   for (const auto& k : pw::job_keys()) {
@@ -434,6 +465,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("default_sweep_output", [](const pw::Job& j) { return pw::default_sweep_output(j); });
   m.def("optimize", &optimize, py::arg("job"), py::arg("start_from"), py::arg("output"), py::arg("force"));
   m.def("optimize_in_memory", &optimize_in_memory, py::arg("job"), py::arg("start_from"));
+  m.def("pareto", &pareto, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"));
   m.def("keys", &keys);
   m.def("parameter_values", &parameter_values, py::arg("job"));
   m.def("parameter_info", &parameter_info, py::arg("key"));

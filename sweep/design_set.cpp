@@ -3,6 +3,9 @@
 #include <algorithm>
 
 namespace pw {
+namespace {
+std::unique_ptr<DesignSet> make_design_set_of(const Job& job, const std::atomic<bool>* stop);
+}  // namespace
 
 std::vector<AxisColumn> GridDesignSet::coordinates() const {
   std::vector<AxisColumn> c;
@@ -53,6 +56,13 @@ std::vector<CoordinateVariable> PointDesignSet::variables() const {
 }
 
 std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<bool>* stop) {
+  std::unique_ptr<DesignSet> set = make_design_set_of(job, stop);
+  check_derived_values(*set, job.define, stop);
+  return set;
+}
+
+namespace {
+std::unique_ptr<DesignSet> make_design_set_of(const Job& job, const std::atomic<bool>* stop) {
   using Attributes = std::vector<std::pair<std::string, std::string>>;
   const SweepSpec& sw = job.sweep;
   switch (job.study) {
@@ -61,7 +71,7 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<boo
       const SensitivitySpec& s = job.sensitivity;
       return std::make_unique<PointDesignSet>(
           job.design, sensitivity_points(s),
-          Attributes{{"design_set", "sensitivity"}, {"sensitivity_method", std::string(word(s.method))}});
+          Attributes{{"design_set", "sensitivity"}, {"sensitivity_method", std::string(word(s.method))}}, job.define);
     }
     case Study::Uncertainty: {
       if (!job.uncertainty.present) throw InputError(job.path + ": no [uncertainty] table");
@@ -70,7 +80,8 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<boo
                                               Attributes{{"design_set", "uncertainty"},
                                                          {"sampling_method", std::string(word(u.method))},
                                                          {"sampling_seed", std::to_string(u.seed)},
-                                                         {"sampling_scramble", std::string(word(u.scramble))}});
+                                                         {"sampling_scramble", std::string(word(u.scramble))}},
+                                              job.define);
     }
     case Study::Sweep: break;
   }
@@ -80,17 +91,19 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<boo
                                             Attributes{{"design_set", "sampling"},
                                                        {"sampling_method", std::string(word(s.method))},
                                                        {"sampling_seed", std::to_string(s.seed)},
-                                                       {"sampling_scramble", std::string(word(s.scramble))}});
+                                                       {"sampling_scramble", std::string(word(s.scramble))}},
+                                            job.define);
   }
   if (sw.points)
     return std::make_unique<PointDesignSet>(job.design, sweep_points(sw, job.path),
-                                            Attributes{{"design_set", "points"}, {"points_source", sw.points->source}});
-  if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw, stop));
+                                            Attributes{{"design_set", "points"}, {"points_source", sw.points->source}}, job.define);
+  if (sw.present()) return std::make_unique<GridDesignSet>(job.design, SweepGrid(sw, stop), job.define);
   std::string hint;
   if (job.sensitivity.present) hint = "; its [sensitivity] study runs with pipewalker sensitivity";
   if (job.uncertainty.present) hint += "; its [uncertainty] study runs with pipewalker uncertainty";
   throw InputError(job.path + ": no [sweep] axes: nothing to sweep (expected [sweep] axes = [{ key = ..., values = [...] }, ...], "
                    "sampling = { ... } with axes { key, lower, upper }, or points = ...)" + hint);
 }
+}  // namespace
 
 }  // namespace pw

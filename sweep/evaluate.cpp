@@ -14,6 +14,9 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
+#include "core/model.hpp"
+#include "core/user_keys.hpp"
+#include "expr/definitions.hpp"
 #include "job/job.hpp"
 #include "sweep/threads.hpp"
 
@@ -34,6 +37,10 @@ void record_result(SweepColumns& c, std::size_t i, const SpeedResult& s) {
   c.binding_joint[i] = static_cast<std::int8_t>(bound ? s.binding.joint : -1);
   c.binding_condition[i] = static_cast<std::int8_t>(bound ? int(s.binding.condition) : 0);
   c.binding_phase[i] = bound ? s.binding.phase : nan;
+}
+
+void evaluate_design(const Design& design, SpeedWorkspace& ws, SweepColumns& columns, std::size_t i) {
+  record_result(columns, i, sweep_evaluate(make_model(design), ws));
 }
 
 struct Evaluator::Impl {
@@ -119,7 +126,13 @@ PointSet points_from_columns(const std::vector<std::string>& keys, const std::ve
 }
 
 bool evaluate_design_list(const Design& base, const PointSet& points, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop, DesignMargins* margins) {
+                          const std::atomic<bool>* stop, DesignMargins* margins, const DefineSpec& define) {
+  for (const auto& key : points.keys) {
+    if (is_user_key(key) && !define.declares(key))
+      throw InputError(key + ": unknown key (not declared in the job's [define])");
+    if (const Definition* def = define.definition_of(key))
+      throw InputError(key + ": derived by [define] (" + def->where + "); a key is either derived or varied, not both");
+  }
   Evaluator ev(threads, {.margins = margins != nullptr});
   const std::size_t n = std::size_t(points.size());
   Evaluator::OnResult keep_margins;
@@ -134,7 +147,16 @@ bool evaluate_design_list(const Design& base, const PointSet& points, int thread
         }
     };
   }
-  return ev.run(0, n, [&](std::uint64_t i) { return design_at(base, points, i); }, columns, stop, keep_margins);
+  const bool derived = !define.derived.empty();
+  return ev.run(
+      0, n,
+      [&](std::uint64_t i) {
+        Design d = design_at(base, points, i);
+        if (derived)
+          if (auto why = apply_definitions(define, d)) throw InputError("design " + std::to_string(i) + ": " + *why);
+        return d;
+      },
+      columns, stop, keep_margins);
 }
 
 }  // namespace pw

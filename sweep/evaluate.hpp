@@ -31,6 +31,10 @@ SpeedResult sweep_evaluate(const Model& model, SpeedWorkspace& ws, const std::at
 // Row i of `columns` from a result (codes of io/HDF5_LAYOUT.md, "A sweep").
 void record_result(SweepColumns& columns, std::size_t i, const SpeedResult& result);
 
+// One design evaluated and recorded as row i of `columns`, as a sweep does it: the per-design
+// entry point of optimize's and pareto's goals (app/design_outputs.hpp).
+void evaluate_design(const Design& design, SpeedWorkspace& ws, SweepColumns& columns, std::size_t i);
+
 // What the evaluation loop computes beyond a sweep's results.
 struct EvaluateOptions {
   bool margins = false;  // every joint's margins at V_exact (max_speed computes them after V: V unchanged)
@@ -76,8 +80,11 @@ struct DesignMargins {
 
 // Evaluates every design of `points` (on `base`) on `threads` TBB threads (0: all cores;
 // sweep/threads.hpp's limit). Returns false when `stop` was set before the end (columns then
-// partly filled). With `margins`, also each design's margins.
+// partly filled). With `margins`, also each design's margins. With [define] (`define`), each
+// design's derived keys follow its values; a derived key among the points, or an undeclared
+// define.* key, is refused (InputError), as is a derived value a key does not allow.
 bool evaluate_design_list(const Design& base, const PointSet& points, int threads, SweepColumns& columns,
-                          const std::atomic<bool>* stop = nullptr, DesignMargins* margins = nullptr);
+                          const std::atomic<bool>* stop = nullptr, DesignMargins* margins = nullptr,
+                          const DefineSpec& define = {});
 
 }  // namespace pw

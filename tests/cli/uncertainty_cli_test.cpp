@@ -342,7 +342,9 @@ parameters = [ { key = "mass.m1", lower = 0.95, upper = 1.05 }, { key = "mass.m2
   const auto rounded = run("sensitivity s.toml -q -o v.h5 --set 'sensitivity.output=\"V\"'");
   EXPECT_EQ(rounded.code, 2);
   EXPECT_HAS(rounded.err, "varies only at the level of floating-point rounding");
-  EXPECT_TRUE(fs::exists(path("v.h5")));  // the designs' results are kept
+  EXPECT_FALSE(fs::exists(path("v.h5")));          // no output without its analysis,
+  EXPECT_TRUE(fs::exists(path("v.h5.chunks")));    // but the designs' results are kept
+  EXPECT_HAS(rounded.err, "--resume reads them again without computing");
 }
 
 // configs/questions/how-sure.toml's propagation (n = 65536 scrambled Sobol designs) against a

@@ -391,3 +391,8 @@ def open_uncertainty(path) -> xr.Dataset:
     out = group.copy()
     out["y"] = study_output(root, str(group.attrs.get("output", "V_exact")))
     return out
+
+
+def open_pareto(path) -> xr.Dataset:
+    """The /pareto group of a `pipewalker pareto` file, loaded (io/HDF5_LAYOUT.md, "A front")."""
+    return _open(path, group="pareto")
