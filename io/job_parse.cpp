@@ -20,6 +20,7 @@
 #include "core/speed_limit.hpp"
 #include "io/fingerprint.hpp"
 #include "io/key_readers.hpp"
+#include "io/scenario_readers.hpp"
 #include "io/text_file.hpp"
 #include "io/toml_read.hpp"
 #include "job/job_keys.hpp"
@@ -144,6 +145,7 @@ class JobParser {
     check_solver_settings_of_every_design();
     check_sweep();
     check_optimize();
+    check_scenarios(job_);
     if (job_.sensitivity.present && job_.sensitivity.parameters.empty())
       throw InputError(job_.path + ": [sensitivity]: expected a non-empty 'parameters' array of { key = ..., lower = ..., upper = ... }");
   }

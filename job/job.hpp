@@ -2,7 +2,7 @@
 //
 // The job layer says what a study is, apart from any file: the design (core/design.hpp, with
 // defaults, --set and the file's values applied) and the study tables ([sweep], [output],
-// [optimize], [sensitivity], ...). io/ reads a job file into it (io/job.hpp) and writes it into
+// [optimize], [sensitivity], [scenarios], ...). io/ reads a job file into it (io/job.hpp) and writes it into
 // outputs; sweep/, optim/ and app/ take it as given. Plain data: no parsing, no I/O.
 #pragma once
 
@@ -13,6 +13,7 @@
 #include "job/input_error.hpp"
 #include "job/optimize_spec.hpp"
 #include "job/output_spec.hpp"
+#include "job/scenario_spec.hpp"
 #include "job/sensitivity_spec.hpp"
 #include "job/sweep_spec.hpp"
 
@@ -28,6 +29,7 @@ struct Job {
   OutputSpec output;
   OptimizeSpec optimize;
   SensitivitySpec sensitivity;
+  ScenarioSpec scenarios;  // [scenarios]: the conditions every design is evaluated in
 };
 
 // For a sweep: refuses (InputError) a --set of a key the job's [sweep] varies (an axis, a zipped

@@ -18,6 +18,7 @@
 #pragma once
 
 #include "job/key_rules.hpp"
+#include "job/scenario_keys.hpp"
 
 // clang-format off
 #define PW_JOB_KEYS(X)                                                                                          \
@@ -70,11 +71,13 @@
     "what is analysed: V (designs that cannot walk count 0), V_feasible (walking designs only) or feasible "    \
     "(the 0/1 indicator of a walking design)")                                                                   \
   X("sensitivity.parameters", sensitivity.parameters, "", rule::BoundedKeys{},                                  \
-    "the parameters analysed (required), over numeric keys that take any number")
+    "the parameters analysed (required), over numeric keys that take any number")                              \
+  PW_SCENARIO_KEYS(X)
 
 // The study tables whose presence (a [table] or any of its keys) is a field of the job:
 //     T(TABLE, FIELD)
 #define PW_JOB_TABLES(T)            \
   T("optimize", optimize.present)   \
-  T("sensitivity", sensitivity.present)
+  T("sensitivity", sensitivity.present) \
+  T("scenarios", scenarios.present)
 // clang-format on

@@ -7,6 +7,7 @@ pipewalker_add_test(io_tests
     study_keys_test.cpp
     points_csv_test.cpp
     key_table_test.cpp
+    scenario_keys_test.cpp
     step_file_test.cpp
     sweep_fields_test.cpp
     hdf5_chunk_codec_test.cpp

@@ -100,6 +100,13 @@ xtol_rel = 1e-8
   expect_round_trip(parse_job(R"([sweep]
 points = [ { robot.l2 = 0.2, gait.s = 0.1, gait.gamma = -1 }, { robot.l2 = 0.21, gait.s = 0.12, gait.gamma = 1 } ]
 )", "inline.toml"));
+  expect_round_trip(parse_job(R"([sweep]
+axes = [ { key = "gait.s", values = [0.1, 0.2] } ]
+[scenarios]
+axes = [ { key = "pipe.inclination", from = 0.0, to = 1.5, step = 0.5 } ]
+zip = [ { key = "env.mu", values = [0.5, 1.0] }, { key = "mass.m", values = [5, 6] } ]
+)", "scenarios.toml"));
+  expect_round_trip(parse_job("[scenarios]\npoints = [ { pipe.radius = 0.35 }, { pipe.radius = 0.4 } ]\n", "scenario-points.toml"));
 }
 
 // A points CSV is written inline: the resolved job does not need the file (pickled jobs, workers).
