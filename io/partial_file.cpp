@@ -61,7 +61,7 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
     I.design = h5::create_dataset<std::int64_t>(file, "design", {hsize_t(n_rows)});
     h5::describe(I.design, "1", "index of each row's design in the sweep (C order over the coordinates)");
     h5::set_scale(I.design, "design");
-    I.fields.create(file, {hsize_t(n_rows)});
+    I.fields.create(file, {hsize_t(n_rows)}, meta.n_scenarios);
     I.fields.attach({hid_t(I.design)});
     if (I.encoded) {
       h5::set_attr<std::uint64_t>(file, "n_steps", n_steps);
@@ -220,7 +220,7 @@ PartialReader::PartialReader(const std::string& path) : impl_(new Impl) {
     impl_->file = std::move(*f);
     impl_->info = read_partial_checked(impl_->file, path);
     try {
-      impl_->fields.open(impl_->file);
+      impl_->fields.open(impl_->file, impl_->info.meta.n_scenarios);
       impl_->fields.check_length(impl_->info.n_rows);
       impl_->design = h5::open_dataset(impl_->file, "design");
       impl_->step_design = read_step_index(impl_->file);

@@ -105,12 +105,13 @@ void SweepColumns::resize(std::size_t n) {
 #define PW_X(name, ...) name.resize(n);
   PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
+  V_exact_scenario.resize(n * scenarios);
 }
 
 namespace {
 template <class T>
 std::optional<std::string> check_field(const char* name, const std::vector<T>& v, FlagTable (*flags)(),
-                                       FieldDomain domain, double v_max, std::uint64_t row0) {
+                                       FieldDomain domain, double v_max, std::uint64_t row0, std::size_t scenarios) {
   auto bad = [&](std::size_t i, double x) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "%s = %.17g at row %llu is outside its domain", name, x,
@@ -130,6 +131,12 @@ std::optional<std::string> check_field(const char* name, const std::vector<T>& v
         if (!std::isnan(x) && !(x >= 0.0 && x <= 1.0)) return bad(i, x);
       }
       break;
+    case FieldDomain::Scenario:
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const double x = double(v[i]);
+        if (!(x >= 0.0 && x < double(std::max<std::size_t>(scenarios, 1)))) return bad(i, x);
+      }
+      break;
     case FieldDomain::Flags: {
       const FlagTable t = flags();
       bool ok[256] = {};
@@ -147,12 +154,26 @@ std::optional<std::string> check_columns(const SweepColumns& c, double v_max, st
   const std::size_t n = c.size();
 #define PW_X(name, type, units, long_name, flags, domain)                                              \
   if (c.name.size() != n) return std::string(#name " has ") + std::to_string(c.name.size()) + " rows"; \
-  if (auto e = check_field(#name, c.name, flags, domain, v_max, row0)) return e;
+  if (auto e = check_field(#name, c.name, flags, domain, v_max, row0, c.scenarios)) return e;
   PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
   for (std::size_t i = 0; i < n; ++i)
     if (std::isnan(c.V[i]) != (c.feasible[i] == 0))
       return "V and feasible disagree at row " + std::to_string(row0 + i);
+  // Every scenario's V_exact: in its domain, and the worst scenario's is the design's.
+  const std::size_t k = c.scenarios;
+  if (c.V_exact_scenario.size() != n * k)
+    return std::string(kScenarioFieldName) + " has " + std::to_string(c.V_exact_scenario.size()) + " values, expected " +
+           std::to_string(n * k);
+  if (k > 0) {
+    if (auto e = check_field(kScenarioFieldName.data(), c.V_exact_scenario, no_flags, FieldDomain::Speed, v_max, row0 * k, k))
+      return e;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double worst = c.V_exact_scenario[i * k + std::size_t(c.worst_scenario[i])];
+      if (!(worst == c.V_exact[i] || (std::isnan(worst) && std::isnan(c.V_exact[i]))))
+        return "V_exact is not the worst scenario's at row " + std::to_string(row0 + i);
+    }
+  }
   return std::nullopt;
 }
 

@@ -24,8 +24,8 @@
 namespace pw {
 
 // Valid values of a field: Speed: NaN or 0 <= x <= solver.v_max; Phase: NaN or 0 <= x <= 1;
-// Flags: one of the flag values.
-enum class FieldDomain { Speed, Phase, Flags };
+// Flags: one of the flag values; Scenario: an index 0 <= x < the job's scenarios (0 without).
+enum class FieldDomain { Speed, Phase, Flags, Scenario };
 
 // Codes and their words (CF flag_values / flag_meanings).
 struct FlagTable {
@@ -59,7 +59,18 @@ inline constexpr std::string_view kComponentLabels[] = {"F", "N", "Phi"};
   X(binding_condition, std::int8_t, "1", "drive envelope condition that binds", condition_flags,                 \
     FieldDomain::Flags)                                                                                         \
   X(binding_phase, double, "1", "phase t/T at which the binding limit binds; NaN none", no_flags,                 \
-    FieldDomain::Phase)
+    FieldDomain::Phase)                                                                                         \
+  X(V_exact_mean, double, "m/s",                                                                               \
+    "mean of V_exact over the scenarios (without [scenarios]: V_exact); NaN where infeasible in any or in scan "  \
+    "mode", no_flags, FieldDomain::Speed)                                                                       \
+  X(worst_scenario, std::int32_t, "1",                                                                          \
+    "index of the scenario whose V, V_exact, status and binding limit these are (the worst; 0 without "          \
+    "[scenarios])", no_flags, FieldDomain::Scenario)
+
+// With [scenarios]: every scenario's V_exact, over the per-design dimensions and `scenario` (last).
+inline constexpr std::string_view kScenarioFieldName = "V_exact_scenario";
+inline constexpr std::string_view kScenarioFieldLongName =
+    "V_exact of the design in each scenario; NaN where infeasible in that scenario or in scan mode";
 
 // X(name, type, dims (after `design`), units, long_name). Dimension sizes: sample = samples + 1,
 // leg = 8, joint = 2, axis = 2, component = 3.
@@ -100,12 +111,15 @@ struct SweepColumns {
 #define PW_X(name, type, ...) std::vector<type> name;
   PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
-  void resize(std::size_t n);
+  // With [scenarios] (scenarios = k > 0): V_exact of row i in scenario j at [i k + j]; empty without.
+  std::size_t scenarios = 0;
+  std::vector<double> V_exact_scenario;  // (rows, scenarios)
+  void resize(std::size_t n);  // every field to n rows, V_exact_scenario to n * scenarios
   std::size_t size() const { return V.size(); }
 };
 
-// Why `c` is not valid (a value outside its field's domain, or V and feasible disagreeing), or
-// nullopt. `row0` numbers the rows in the message.
+// Why `c` is not valid (a value outside its field's domain, V and feasible disagreeing, V_exact not
+// the worst scenario's), or nullopt. `row0` numbers the rows in the message.
 std::optional<std::string> check_columns(const SweepColumns& c, double v_max, std::uint64_t row0 = 0);
 
 // Steps of several designs, stacked (the /trajectories group), each with the values its design

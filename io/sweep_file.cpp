@@ -43,12 +43,19 @@ SweepFileWriter::SweepFileWriter(hid_t file, const Job& job, const SweepMeta& me
     meta_attributes(file, meta, SweepPart{});
     impl_->shape = grid_shape(meta);
     std::vector<Handle> scales = write_axis_scales(file, meta);
-    impl_->fields.create(file, impl_->shape);
+    const Handle scenario_scale = write_scenario_scale(file, meta);
+    impl_->fields.create(file, impl_->shape, meta.n_scenarios);
     std::vector<hid_t> ids;
     for (const auto& s : scales) ids.push_back(s);
-    impl_->fields.attach(ids);
-    if (const std::string cv = coordinate_variables(meta); !cv.empty())
+    impl_->fields.attach(ids, scenario_scale.valid() ? hid_t(scenario_scale) : H5I_INVALID_HID);
+    const std::string cv = coordinate_variables(meta);
+    if (!cv.empty())
       for (const auto& d : impl_->fields.ds) h5::set_attr(d, "coordinates", cv);
+    if (impl_->fields.scenario.valid()) {  // CF: the scenario keys are coordinates of every scenario's V_exact
+      std::string sv = cv;
+      for (const auto& v : meta.scenario_variables) sv += (sv.empty() ? "" : " ") + v.key;
+      h5::set_attr(impl_->fields.scenario, "coordinates", sv);
+    }
   } catch (...) {
     delete impl_;
     throw;
@@ -109,7 +116,8 @@ SweepFileContents read_sweep_file(const std::string& path, const std::string& ro
     c.axes = meta.axes;
     c.instruction_set = meta.instruction_set;
     FieldSet fs;
-    fs.open(*f);
+    fs.open(*f, meta.n_scenarios);
+    c.scenarios = read_scenario_variables(*f, meta);
     fs.check_length(meta.n_designs);
     fs.read(grid_shape(meta), 0, meta.n_designs, c.columns);
     // Coordinate variables: named by the fields' CF `coordinates`, each over an index coordinate.

@@ -54,7 +54,8 @@ struct SweepFileContents {
   std::string instruction_set;  // the builds that computed it (SweepMeta::instruction_set)
   std::vector<AxisColumn> axes;
   std::vector<CoordinateVariable> variables;  // sampled sets, point lists, zip: the varied keys
-  SweepColumns columns;  // every design, C order
+  std::vector<CoordinateVariable> scenarios;  // [scenarios]: each key's value per scenario (over "scenario")
+  SweepColumns columns;  // every design, C order (columns.V_exact_scenario with [scenarios])
 };
 // Reads and verifies (checksums, domains) a final sweep file; throws InputError / DamagedFile.
 // `role` names the file's role in messages (e.g. "--from").

@@ -55,15 +55,33 @@ SweepMeta read_meta(hid_t f, SweepPart& part);
 std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partial = false);
 // CF `coordinates` of the per-design fields: the coordinate variables' keys.
 std::string coordinate_variables(const SweepMeta& m);
+// [scenarios] (io/scenario_scales.cpp): the root attributes `scenarios` (the count) and
+// `scenario_keys` (newline-separated) when there are scenarios, and reading them back.
+void scenario_attributes(hid_t root, const SweepMeta& m);
+void read_scenario_attributes(hid_t root, SweepMeta& m);
+// A final file's coordinate `scenario` (int64 0..k-1, a dimension scale) and each scenario key
+// over it; an invalid handle without scenarios.
+Handle write_scenario_scale(hid_t loc, const SweepMeta& m);
+// The scenario keys' values read back from a final file (their datasets over `scenario`).
+std::vector<CoordinateVariable> read_scenario_variables(hid_t f, const SweepMeta& m);
 
 // ---- the per-design datasets, from PW_DESIGN_FIELDS -------------------------------------------
 
 struct FieldSet {
   std::vector<Handle> ds;  // in table order
+  Handle scenario;         // V_exact_scenario (dims..., scenario), with [scenarios] only
 
-  // dims: the design set's shape (final file) or one flat dimension (partial files).
-  void create(hid_t loc, const std::vector<hsize_t>& dims) {
+  // dims: the design set's shape (final file) or one flat dimension (partial files); with
+  // `scenarios` > 0 also V_exact_scenario over dims and the scenarios.
+  void create(hid_t loc, const std::vector<hsize_t>& dims, std::uint64_t scenarios = 0) {
     ds.clear();
+    scenario.reset();
+    if (scenarios > 0) {
+      std::vector<hsize_t> sd = dims;
+      sd.push_back(hsize_t(scenarios));
+      scenario = h5::create_dataset<double>(loc, std::string(kScenarioFieldName), sd);
+      h5::describe(scenario, "m/s", kScenarioFieldLongName);
+    }
 #define PW_X(name, type, units, long_name, flags, domain)                        \
   {                                                                             \
     Handle d = h5::create_dataset<type>(loc, #name, dims);                      \
@@ -79,32 +97,62 @@ struct FieldSet {
     PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
   }
-  void open(hid_t loc) {
+  // `scenarios`: the count the file's root attribute `scenarios` says (0: none).
+  void open(hid_t loc, std::uint64_t scenarios = 0) {
     ds.clear();
     for (const auto& f : design_fields()) ds.push_back(h5::open_dataset(loc, std::string(f.name)));
+    scenario.reset();
+    if (scenarios > 0) {
+      scenario = h5::open_dataset(loc, std::string(kScenarioFieldName));
+      const auto sh = h5::shape(scenario);
+      if (sh.empty() || sh.back() != scenarios)
+        throw std::runtime_error(std::string(kScenarioFieldName) + " is not over the " + std::to_string(scenarios) + " scenarios");
+    }
   }
-  void attach(const std::vector<hid_t>& scales) {
+  // The scales of the per-design dimensions, and of `scenario` (V_exact_scenario's last; none: -1).
+  void attach(const std::vector<hid_t>& scales, hid_t scenario_scale = H5I_INVALID_HID) {
     for (const auto& d : ds)
       for (std::size_t k = 0; k < scales.size(); ++k) h5::attach(d, scales[k], unsigned(k));
+    if (!scenario.valid()) return;
+    for (std::size_t k = 0; k < scales.size(); ++k) h5::attach(scenario, scales[k], unsigned(k));
+    if (scenario_scale >= 0) h5::attach(scenario, scenario_scale, unsigned(scales.size()));
   }
+  std::uint64_t scenarios() const { return scenario.valid() ? h5::shape(scenario).back() : 0; }
   void write(const std::vector<hsize_t>& shape, hsize_t begin, const SweepColumns& c) {
     std::size_t i = 0;
 #define PW_X(name, type, ...) h5::write_linear<type>(ds[i++], shape, begin, c.size(), c.name.data());
     PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
+    if (!scenario.valid()) return;
+    const hsize_t k = scenarios();
+    if (c.scenarios != k) throw std::logic_error("results of " + std::to_string(c.scenarios) + " scenarios for a file of " + std::to_string(k));
+    std::vector<hsize_t> sd = shape;
+    sd.push_back(k);
+    h5::write_linear<double>(scenario, sd, begin * k, c.size() * k, c.V_exact_scenario.data());
   }
   void read(const std::vector<hsize_t>& shape, hsize_t begin, hsize_t n, SweepColumns& c) {
+    c.scenarios = std::size_t(scenarios());
     c.resize(std::size_t(n));
     std::size_t i = 0;
 #define PW_X(name, type, ...) h5::read_linear<type>(ds[i++], shape, begin, n, c.name.data());
     PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
+    if (!scenario.valid()) return;
+    const hsize_t k = c.scenarios;
+    std::vector<hsize_t> sd = shape;
+    sd.push_back(k);
+    h5::read_linear<double>(scenario, sd, begin * k, n * k, c.V_exact_scenario.data());
   }
   void check_length(hsize_t n) const {
     for (const auto& d : ds) {
       hsize_t len = 1;
       for (auto x : h5::shape(d)) len *= x;
       if (len != n) throw std::runtime_error("a per-design dataset has " + std::to_string(len) + " values, expected " + std::to_string(n));
+    }
+    if (scenario.valid()) {
+      hsize_t len = 1;
+      for (auto x : h5::shape(scenario)) len *= x;
+      if (len != n * scenarios()) throw std::runtime_error(std::string(kScenarioFieldName) + " has the wrong length");
     }
   }
 };

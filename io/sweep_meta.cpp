@@ -61,6 +61,7 @@ void meta_attributes(hid_t root, const SweepMeta& m, const SweepPart& part) {
   h5::set_attr<double>(root, "v_max", m.v_max);
   h5::set_attr(root, "shard", part.text());
   for (const auto& [name, value] : m.attributes) h5::set_attr(root, name.c_str(), value);
+  scenario_attributes(root, m);
 }
 
 void timing_attributes(hid_t root, const SweepTiming& t) {
@@ -96,6 +97,7 @@ SweepMeta read_meta(hid_t f, SweepPart& part) {
   m.n_samples = h5::get_attr<std::int32_t>(f, "n_samples").value_or(0);
   m.v_max = h5::get_attr<double>(f, "v_max").value_or(std::numeric_limits<double>::infinity());
   m.instruction_set = h5::get_attr_string(f, "instruction_set").value_or("");
+  read_scenario_attributes(f, m);
   const auto p = SweepPart::parse(need_s("shard"));
   if (!p) throw std::runtime_error("root attribute 'shard' is not \"whole\" or K/N");
   part = *p;

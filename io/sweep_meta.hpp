@@ -63,6 +63,10 @@ struct SweepMeta {
   // The builds that computed the designs (core/build_info.hpp): the distinct values, ", "-joined
   // (a merge of shards of different builds, "x86-64 sse2, x86-64 avx2 fma"); empty: this build.
   std::string instruction_set;
+  // [scenarios] (sweep/scenarios.hpp): how many (0: none; every file), and each scenario key's
+  // value per scenario over `scenario` (final files only; partial files rebuild them from the job).
+  std::uint64_t n_scenarios = 0;
+  std::vector<CoordinateVariable> scenario_variables;
   // Beyond the grid (final files only; partial files rebuild them from the job):
   std::vector<CoordinateVariable> variables;
   std::vector<std::pair<std::string, std::string>> attributes;  // extra root attributes (design_set, ...)

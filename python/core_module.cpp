@@ -86,7 +86,7 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
   {
     py::gil_scoped_release release;
     const pw::PointSet points = pw::points_from_columns(keys, columns);
-    pw::evaluate_design_list(job.design, points, threads, c);
+    pw::evaluate_design_list(job, points, threads, c);  // in the job's [scenarios]
   }
   auto out = [](const auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;

@@ -78,10 +78,10 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
   };
   std::vector<std::unique_ptr<Kept>> kept(all ? n : 0);
   Evaluator::OnResult keep;
-  if (all)
-    keep = [&](std::size_t i, Model& model, const SpeedResult& s) {
-      if (s.feasible && s.V > 0 && std::isfinite(s.V)) {
-        StepTrajectory step = simulate_step(model, s.V);
+  if (all)  // the step of each design at its V, in its worst scenario (the model of that one)
+    keep = [&](std::size_t i, Model& model) {
+      if (c.feasible[i] && c.V[i] > 0 && std::isfinite(c.V[i])) {
+        StepTrajectory step = simulate_step(model, c.V[i]);
         kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});
       }
     };
@@ -96,8 +96,8 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
     // picks from what the chunks hold (stored in ascending index, like "all").
     std::vector<std::size_t> rows = best_rows(c, begin, std::size_t(std::max(job.output.best, 0)));
     std::sort(rows.begin(), rows.end());
-    for (std::size_t i : rows) {
-      const Model model = make_model(set.design_at(begin + i));
+    for (std::size_t i : rows) {  // in the worst scenario, as "all"
+      const Model model = make_model(ev.scenarios().apply(set.design_at(begin + i), std::size_t(c.worst_scenario[i])));
       out.steps.append(begin + i, model, simulate_step(model, c.V[i]));
     }
   }
@@ -111,7 +111,7 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
 // the next is computed. Returns false when stopped.
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
                     const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum) {
-  Evaluator ev(threads);
+  Evaluator ev(threads, scenario_set(job));
   tbb::task_arena& arena = ev.arena();
   std::uint64_t to_compute = 0;
   for (std::uint64_t c : todo) to_compute += r.plan.end(c) - r.plan.begin(c);

@@ -127,10 +127,12 @@ Design design_at(const Design& base, const SweepGrid& grid, std::uint64_t linear
   return d;
 }
 
-ChunkPlan plan_chunks(std::uint64_t n_designs, TrajectoryOutput trajectories, int samples) {
+ChunkPlan plan_chunks(std::uint64_t n_designs, TrajectoryOutput trajectories, int samples, std::uint64_t scenarios) {
   // ~16 chunks for small grids, at least 256 designs (one chunk for the paper's tables).
   std::uint64_t size = 256;
   while (size < 4096 && size * 16 < n_designs) size *= 2;
+  // k scenarios: a chunk holds k V_exact per design; at most 2^22 of them (32 MiB).
+  if (scenarios > 1) size = std::min(size, std::max<std::uint64_t>(1, (std::uint64_t(1) << 22) / scenarios));
   if (trajectories == TrajectoryOutput::All) {
     // keep a chunk's steps under ~64 MB: ~ (samples+1) * 92 doubles per design
     const std::uint64_t per_design = (std::uint64_t(std::max(samples, 1)) + 1) * 92 * 8;

@@ -82,7 +82,8 @@ struct ChunkPlan {
 
 // Chunk size from the grid size (4096 for large grids, smaller for small ones so shards and
 // resume have several chunks) and the trajectory output (smaller chunks for "all", which keeps
-// every step of a chunk in memory until the chunk is written).
-ChunkPlan plan_chunks(std::uint64_t n_designs, TrajectoryOutput trajectories, int samples);
+// every step of a chunk in memory until the chunk is written); with k scenarios, at most 2^22 / k
+// designs (at least 1: a chunk's k V_exact per design within 32 MiB).
+ChunkPlan plan_chunks(std::uint64_t n_designs, TrajectoryOutput trajectories, int samples, std::uint64_t scenarios = 1);
 
 }  // namespace pw

@@ -119,6 +119,10 @@ std::string summary_line(const SweepSummary& s) {
                 static_cast<unsigned long long>(s.computed), s.compute_seconds, s.designs_per_second, s.threads,
                 s.threads == 1 ? "" : "s", s.write_seconds, share);
   std::string line = buf;
+  if (s.scenarios > 1) {  // "27 designs" are 27 x k evaluations
+    const auto at = line.find(" designs in ");
+    line.insert(at + 8, " x " + std::to_string(s.scenarios) + " scenarios");
+  }
   if (s.encode_seconds > 0) {
     std::snprintf(buf, sizeof buf, "; trajectories compressed by the workers in %.3g s", s.encode_seconds);
     line += buf;
@@ -151,6 +155,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const DesignSet& set = *prepared;
   const RunPlan r = plan_run(job, set, opt);
   sum.output = r.out;
+  sum.scenarios = std::max<std::uint64_t>(1, r.meta.n_scenarios);
 
   if (output_already_done(r, opt, sum)) {
     sum.run_seconds = now_seconds() - t_run;

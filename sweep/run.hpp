@@ -56,6 +56,7 @@ struct SweepSummary {
   double prepare_seconds = 0.0;       // checking the grid, reading finished chunks (part of run_seconds)
   double designs_per_second = 0.0;    // computed / compute_seconds
   int threads = 1;
+  std::uint64_t scenarios = 1;        // each design evaluated in this many scenarios ([scenarios])
   bool interrupted = false;           // stopped early; resume with --resume
   std::string analysis_error;         // a [sensitivity] study whose indices could not be computed (file written without them)
 };

@@ -58,7 +58,8 @@ std::string shard_text(int k, int n) { return n > 0 ? std::to_string(k) + "/" + 
 SweepMeta make_meta(const Job& job, const DesignSet& set) {
   SweepMeta m;
   m.fingerprint = job_fingerprint(job);
-  const ChunkPlan plan = plan_chunks(set.count(), job.output.trajectories, job.design.solver.samples);
+  const ScenarioSet scenarios = scenario_set(job);
+  const ChunkPlan plan = plan_chunks(set.count(), job.output.trajectories, job.design.solver.samples, scenarios.count());
   m.n_designs = plan.n_designs;
   m.chunk_size = plan.chunk_size;
   m.n_chunks = plan.n_chunks;
@@ -71,6 +72,10 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   m.precision = job.output.precision;
   m.compression = job.output.compression;
   m.variables = set.variables();
+  if (scenarios.present()) {
+    m.n_scenarios = scenarios.count();
+    m.scenario_variables = scenarios.variables();
+  }
   m.attributes = set.attributes();
   return m;
 }

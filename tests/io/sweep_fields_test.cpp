@@ -42,6 +42,7 @@ std::string h5_type(std::string_view cxx) {
   if (cxx == "double") return "float64";
   if (cxx == "std::uint8_t") return "uint8";
   if (cxx == "std::int8_t") return "int8";
+  if (cxx == "std::int32_t") return "int32";
   return std::string(cxx);
 }
 

@@ -8,4 +8,5 @@ pipewalker_add_test(sweep_tests
     sensitivity_test.cpp
     progress_test.cpp
     manifest_test.cpp
+    scenarios_test.cpp
   LIBS pipewalker::sweep)

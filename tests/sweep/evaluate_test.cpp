@@ -47,7 +47,7 @@ TEST(EvaluateDesignList, EqualsTheSweepsEvaluationForAnyThreadCount) {
   const PointSet points = points_from_columns(keys, columns);
   for (int threads : {1, 2, 5}) {
     SweepColumns c;
-    ASSERT_TRUE(evaluate_design_list(job.design, points, threads, c));
+    ASSERT_TRUE(evaluate_design_list(job, points, threads, c));
     EXPECT_TRUE(same_bits(c.V, ref.V)) << threads;
     EXPECT_TRUE(same_bits(c.V_exact, ref.V_exact)) << threads;
     EXPECT_TRUE(same_bits(c.binding_phase, ref.binding_phase)) << threads;
