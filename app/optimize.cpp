@@ -23,6 +23,8 @@
 #include "optim/nlopt_adapter.hpp"
 #include "optim/objective.hpp"
 #include "optim/refine.hpp"
+#include "sweep/evaluate.hpp"
+#include "sweep/scenarios.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -143,7 +145,19 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
 
   std::string described;
   const std::vector<optim::Start> starts = make_starts(o, job, vars, described);
-  const optim::Refinement ref = optim::refine(vars, starts, options);
+  // With [scenarios], V of a design is its worst scenario's (sweep/evaluate.hpp), each in exact
+  // mode as the objective's own evaluation.
+  const ScenarioSet scenarios = scenario_set(job);
+  auto exact = [](Design d) {
+    d.solver.mode = SpeedMode::Exact;
+    return d;
+  };
+  optim::DesignSpeed speed;
+  if (scenarios.present())
+    speed = [&](const Design& d, SpeedWorkspace& ws) {
+      return evaluate_scenarios(exact(d), scenarios, ws, {.margins = false}).worst_result();
+    };
+  const optim::Refinement ref = optim::refine(vars, starts, options, speed);
 
   // Every start refused or failed: nothing to report.
   if (ref.best < 0) {
@@ -154,7 +168,12 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   }
   const optim::StartOutcome& best = ref.starts[static_cast<std::size_t>(ref.best)];
   const SpeedResult& r = best.end_result;
-  const Model model = make_model(best.end_design);
+  ScenarioRun at_best;  // every scenario at the optimum; the step is the worst scenario's
+  if (scenarios.present()) {
+    SpeedWorkspace ws;
+    at_best = evaluate_scenarios(exact(best.end_design), scenarios, ws, {.margins = false});
+  }
+  const Model model = make_model(scenarios.apply(best.end_design, at_best.worst));
 
   // The step at the optimum's speed V (V = 0 when the design cannot move: no step).
   std::unique_ptr<StepTrajectory> step;
@@ -185,6 +204,9 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   rec.seconds = ref.seconds;
   rec.binding = r.binding;
   rec.starts_from = o.from.empty() ? "job" : o.from;
+  rec.worst_scenario = static_cast<std::int32_t>(at_best.worst);
+  rec.V_exact_mean = scenarios.present() ? at_best.V_exact_mean : (std::isfinite(r.V_exact) ? r.V_exact : std::nan(""));
+  for (const auto& s : at_best.results) rec.scenario_V_exact.push_back(s.feasible && std::isfinite(s.V_exact) ? s.V_exact : std::nan(""));
   const std::vector<double> nan_point(vars.size(), std::nan(""));
   for (std::size_t i = 0; i < ref.starts.size(); ++i) {
     const auto& s = ref.starts[i].summary;
@@ -207,6 +229,10 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
     ordered_json j;
     j["V_exact"] = r.V_exact;
     j["V"] = r.V;
+    if (scenarios.present()) {  // V and V_exact are the worst scenario's
+      j["V_exact_mean"] = std::isfinite(rec.V_exact_mean) ? ordered_json(rec.V_exact_mean) : ordered_json(nullptr);
+      j["worst_scenario"] = at_best.worst;
+    }
     j["point"] = json_point(vars, best.summary.x);
     j["evaluations"] = ref.evaluations();
     j["seconds"] = ref.seconds;
@@ -229,8 +255,25 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
                       {"message", s.message}});
     }
     j["starts"] = std::move(list);
+    if (scenarios.present()) {  // the optimum in each scenario
+      ordered_json sl = ordered_json::array();
+      const PointSet& p = scenarios.points;
+      for (std::size_t k = 0; k < at_best.results.size(); ++k) {
+        ordered_json point = ordered_json::object();
+        for (std::size_t c = 0; c < p.rank(); ++c) point[p.keys[c]] = p.value(k, c);
+        const SpeedResult& sr = at_best.results[k];
+        sl.push_back({{"scenario", k},
+                      {"point", std::move(point)},
+                      {"V_exact", sr.feasible && std::isfinite(sr.V_exact) ? ordered_json(sr.V_exact) : ordered_json(nullptr)},
+                      {"status", std::string(word(sr.status))}});
+      }
+      j["scenarios"] = std::move(sl);
+    }
     ordered_json units = {{"V_exact", "m/s"}, {"V", "m/s"}, {"seconds", "s"}};  // last: the values come first
+    if (scenarios.present()) units["V_exact_mean"] = "m/s";
     for (const auto& v : vars) units[v.key] = std::string(find_parameter(v.key)->unit);
+    for (std::size_t c = 0; c < scenarios.points.rank(); ++c)
+      units[scenarios.points.keys[c]] = std::string(scenarios.points.specs[c]->unit);
     j["units"] = std::move(units);
     run.json = j.dump() + "\n";
   }
@@ -263,7 +306,14 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   if (r.binding.named())
     appendf(text, "binding    leg %d, %s, %s, at t/T = %.4g\n", r.binding.leg + 1, joint_name(r.binding.joint).data(),
                 std::string(word(r.binding.condition)).c_str(), r.binding.phase);
-  appendf(text, "total      %ld evaluations, %.3f s\n", ref.evaluations(), ref.seconds);
+  if (scenarios.present()) {
+    appendf(text, "worst      scenario %zu of %zu (%s); V_exact_mean %.6f m/s\n", at_best.worst, scenarios.count(),
+            scenarios.describe(at_best.worst).c_str(), rec.V_exact_mean);
+    appendf(text, "total      %ld evaluations, each in %zu scenarios (%ld of V), %.3f s\n", ref.evaluations(),
+            scenarios.count(), ref.evaluations() * long(scenarios.count()), ref.seconds);
+  } else {
+    appendf(text, "total      %ld evaluations, %.3f s\n", ref.evaluations(), ref.seconds);
+  }
   appendf(text, "wrote %s\n", out.c_str());
   run.output = out;
   return run;

@@ -6,6 +6,7 @@
 #include "app/simulate.hpp"
 #include "core/drive_limits.hpp"
 #include "core/gait.hpp"
+#include "sweep/evaluate.hpp"
 
 namespace pw::app {
 
@@ -20,7 +21,18 @@ SimulateRun simulate_job(const Job& job, double speed) {
   check_simulate_speed(speed);
   char v[64];
   std::snprintf(v, sizeof v, "%g", speed);
-  SimulateRun run{make_model(job.design), {}, {}};
+  // With [scenarios]: the worst scenario (the one the design's V comes from, as a sweep stores
+  // its step), said in a warning.
+  const ScenarioSet scenarios = scenario_set(job);
+  std::size_t worst = 0;
+  if (scenarios.present()) {
+    SpeedWorkspace ws;
+    worst = evaluate_scenarios(job.design, scenarios, ws, {.margins = false, .explain = false}).worst;
+  }
+  SimulateRun run{make_model(scenarios.apply(job.design, worst)), {}, {}};
+  if (scenarios.present())
+    run.warnings.push_back("the job has " + std::to_string(scenarios.count()) + " [scenarios]: simulating scenario " +
+                           std::to_string(worst) + " (" + scenarios.describe(worst) + "), the worst");
   const Model& model = run.model;
 
   const GaitCheck gait = check_gait(model);

@@ -10,8 +10,9 @@
 
 namespace pw::app {
 
-// One step of the job's design at `speed` > 0. Throws InputError for a bad speed or a step that
-// leaves the reach; an infeasible gait or a broken drive limit are warnings.
+// One step of the job's design at `speed` > 0 (with [scenarios]: in its worst scenario, said in a
+// warning). Throws InputError for a bad speed or a step that leaves the reach; an infeasible gait
+// or a broken drive limit are warnings.
 struct SimulateRun {
   Model model;
   StepTrajectory step;

@@ -3,7 +3,8 @@
 //   3 axes: for each value of the first axis, the best V over the other two and where (Table 3).
 //   More axes: one row per design, saying so. --csv, any number of axes: the long form, one row
 //   per design: axis values, V, V_exact, status, binding leg, joint, condition and phase (empty
-//   where none), quoted as RFC 4180 asks. A file computed by builds for different instruction
+//   where none), with [scenarios] V_exact_mean, worst_scenario and its keys' values, quoted as RFC
+//   4180 asks; a sweep over scenarios says so above its table. A file computed by builds for different instruction
 //   sets (a merge of such shards) says so in a first line (with --csv: on stderr).
 #include <cmath>
 #include <cstdio>
@@ -96,6 +97,11 @@ std::vector<std::vector<std::string>> long_form(const SweepFileContents& f) {
   for (const auto& v : f.variables) head.push_back(v.key);
   for (const char* h : {"V", "V_exact", "status", "binding_leg", "binding_joint", "binding_condition", "binding_phase"})
     head.emplace_back(h);
+  if (!f.scenarios.empty()) {  // [scenarios]: the mean, and which scenario the row's V is from
+    head.emplace_back("V_exact_mean");
+    head.emplace_back("worst_scenario");
+    for (const auto& s : f.scenarios) head.push_back("worst " + s.key);
+  }
   rows.push_back(head);
   auto opt = [](double v) { return std::isfinite(v) ? num(v) : std::string(); };
   const std::size_t d = f.axes.size();
@@ -113,6 +119,11 @@ std::vector<std::vector<std::string>> long_form(const SweepFileContents& f) {
     r.push_back(word(joint, c.binding_joint[k]));
     r.push_back(word(condition, c.binding_condition[k]));
     r.push_back(opt(c.binding_phase[k]));
+    if (!f.scenarios.empty()) {
+      r.push_back(opt(c.V_exact_mean[k]));
+      r.push_back(std::to_string(c.worst_scenario[k]));
+      for (const auto& s : f.scenarios) r.push_back(num(s.values[std::size_t(c.worst_scenario[k])]));
+    }
     rows.push_back(r);
     for (std::size_t j = d; j-- > 0;) {
       if (++idx[j] < f.axes[j].values.size()) break;
@@ -139,6 +150,12 @@ void run(const ReportOptions& o) {
   if (o.csv) {
     print_csv(long_form(f));
     return;
+  }
+  if (!f.scenarios.empty()) {
+    std::string keys;
+    for (const auto& s : f.scenarios) keys += (keys.empty() ? "" : ", ") + s.key;
+    std::printf("V: each design's worst over %zu scenarios of %s (report --csv: V_exact_mean and the worst scenario)\n",
+                f.scenarios.front().values.size(), keys.c_str());
   }
   std::vector<std::vector<std::string>> rows;
   if (d == 1 && f.axes[0].key == "design") {  // a sampled set or point list: each design's values

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -45,11 +46,62 @@ void print_human(const SpeedOptions& o, const Model& model, const SpeedResult& r
   std::printf("time       %.3g s\n", seconds);
 }
 
+std::string fixed(double v, const char* fmt) {
+  if (!std::isfinite(v)) return "-";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+// With [scenarios]: one row per scenario (its keys, V, V_exact, status, what binds or breaks),
+// the worst marked, then the worst and the mean.
+void print_scenarios(const SpeedRun& run) {
+  const PointSet& p = run.scenario_set.points;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> head{"scenario"};
+  head.insert(head.end(), p.keys.begin(), p.keys.end());
+  for (const char* h : {"V", "V_exact", "status", "binding or broken condition"}) head.emplace_back(h);
+  rows.push_back(head);
+  for (std::size_t s = 0; s < run.scenarios.size(); ++s) {
+    const SpeedResult& r = run.scenarios[s];
+    std::vector<std::string> row{std::to_string(s) + (s == run.worst_scenario ? " *" : "")};
+    for (std::size_t c = 0; c < p.rank(); ++c) row.push_back(fixed(p.value(s, c), "%.6g"));
+    row.push_back(r.feasible ? fixed(r.V, "%.6g") : "-");
+    row.push_back(r.feasible ? fixed(r.V_exact, "%.10g") : "-");
+    row.emplace_back(word(r.status));
+    if (r.binding.named()) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "leg %d, %s, %s, t/T = %.4g", r.binding.leg + 1, joint_name(r.binding.joint).data(),
+                    std::string(word(r.binding.condition)).c_str(), r.binding.phase);
+      row.emplace_back(buf);
+    } else {
+      row.push_back(r.condition);
+    }
+    rows.push_back(std::move(row));
+  }
+  std::vector<std::size_t> w(head.size(), 0);
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < r.size(); ++c) w[c] = std::max(w[c], r[c].size());
+  std::printf("\n%zu scenarios (* the worst: its V, status and binding limit are the design's)\n", run.scenarios.size());
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < r.size(); ++c)
+      line += (c ? "  " : "") + (c + 1 == r.size() ? r[c] : r[c] + std::string(w[c] - r[c].size(), ' '));
+    std::printf("%s\n", line.c_str());
+  }
+  std::printf("worst      scenario %zu (%s)\n", run.worst_scenario, run.scenario_set.describe(run.worst_scenario).c_str());
+  std::printf("V_exact_mean %s m/s (over the scenarios)\n", fixed(run.V_exact_mean, "%.10g").c_str());
+}
+
 void run_speed(const SpeedOptions& o) {
   const Job job = load_job(o.job, o.sets);
   const SpeedRun run = speed_job(job);
-  if (o.json) std::fputs(speed_json(run.model, run.result, run.seconds).c_str(), stdout);
-  else print_human(o, run.model, run.result, run.seconds);
+  if (o.json) {
+    std::fputs(speed_json(run).c_str(), stdout);
+  } else {
+    print_human(o, run.model, run.result, run.seconds);
+    if (run.scenario_set.present()) print_scenarios(run);
+  }
   // An infeasible design is an answer, not an error: exit 0.
 }
 

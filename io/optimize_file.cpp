@@ -79,6 +79,9 @@ void write_optimum(hid_t file, const OptimumRecord& r, const Model& model, const
   h5::set_attr<double>(g, "binding_phase", bound ? r.binding.phase : std::nan(""));
   for (std::size_t i = 0; i < nv; ++i) h5::set_attr<double>(g, "point." + r.variables[i], r.point[i]);
   h5::set_attr(g, "starts_from", r.starts_from);
+  h5::set_attr<double>(g, "V_exact_mean", r.V_exact_mean);
+  h5::set_attr<std::int32_t>(g, "worst_scenario", r.worst_scenario);
+  if (!r.scenario_V_exact.empty()) h5::set_attr_array<double>(g, "V_exact_scenario", r.scenario_V_exact);
 
   // Coordinates: start (0-based), variable (its key), evaluation (0-based, all starts in order).
   std::vector<std::int32_t> starts(ns);

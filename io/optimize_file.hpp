@@ -2,6 +2,7 @@
 // reading the best designs of a sweep file (the starts of --from) and writing /optimum.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -48,6 +49,11 @@ struct OptimumRecord {
   std::vector<std::int64_t> history_start;  // its start (0-based)
   std::vector<std::vector<double>> history_points;  // the design vector of each evaluation (or empty)
   std::string starts_from;              // "job" or the sweep file's path
+  // [scenarios] at the best point (sweep/scenarios.hpp): the mean V_exact, the worst scenario (0
+  // without) and every scenario's V_exact (empty without).
+  double V_exact_mean = std::nan("");
+  std::int32_t worst_scenario = 0;
+  std::vector<double> scenario_V_exact;
 };
 
 // /optimum into `file` (attributes, datasets and the group /optimum/step holding `step`, the

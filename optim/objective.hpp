@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -66,12 +67,17 @@ struct Variable {
   double lower, upper;  // [unit of the key]
 };
 
+// How V of a design is found: by default max_speed_exact of its model; app/ passes the sweep's
+// per-design evaluation (the worst of the job's [scenarios], sweep/evaluate.hpp).
+using DesignSpeed = std::function<SpeedResult(const Design& design, SpeedWorkspace& ws)>;
+
 struct SpeedObjective {
   Design base;                              // values of everything that is not a variable
   std::vector<Variable> variables;
   std::vector<const ParameterSpec*> specs;  // one per variable
   SpeedWorkspace workspace;                 // per objective: one objective per thread
-  long evaluations = 0;                     // calls of max_speed_exact
+  long evaluations = 0;                     // designs evaluated (calls of `speed`)
+  DesignSpeed speed;                        // empty: max_speed_exact without margins
 };
 
 inline constexpr std::size_t kSpeedConstraints = 2 * kPairs + 4;
@@ -84,7 +90,7 @@ SpeedObjective make_speed_objective(const Design& base, std::vector<Variable> va
 Design design_at(const SpeedObjective& objective, std::span<const double> x);
 std::vector<double> point_of(const SpeedObjective& objective, const Design& design);
 
-// max_speed_exact at x (counts an evaluation). Gait-infeasible x gives status Infeasible.
+// V at x by the objective's `speed` (counts an evaluation). Gait-infeasible x gives status Infeasible.
 SpeedResult evaluate(SpeedObjective& objective, std::span<const double> x);
 
 // V_exact at x, nullopt where the gait is infeasible (*why: the condition).

@@ -14,7 +14,7 @@ long Refinement::evaluations() const {
 }
 
 Refinement refine(const std::vector<Variable>& variables, const std::vector<Start>& starts,
-                  const Options& options) {
+                  const Options& options, const DesignSpeed& speed) {
   if (auto why = options.invalid()) throw std::invalid_argument("optimiser options: " + *why);
   if (starts.empty()) throw std::invalid_argument("no starts to refine");
   for (const auto& s : starts)
@@ -28,6 +28,7 @@ Refinement refine(const std::vector<Variable>& variables, const std::vector<Star
   out.starts.resize(starts.size());
   tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t i) {
     SpeedObjective obj = make_speed_objective(starts[i].base, variables);
+    obj.speed = speed;
     SpeedProblem problem(obj);
     StartOutcome& r = out.starts[i];
     r.summary = maximize(problem, starts[i].x, options);

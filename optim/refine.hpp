@@ -35,8 +35,9 @@ struct Refinement {
   long evaluations() const;          // solver evaluations over all starts
 };
 
-// Throws std::invalid_argument for bad variables or options (before any work).
+// Throws std::invalid_argument for bad variables or options (before any work). `speed`: how V of
+// a design is found (SpeedObjective::speed; empty: max_speed_exact).
 Refinement refine(const std::vector<Variable>& variables, const std::vector<Start>& starts,
-                  const Options& options);
+                  const Options& options, const DesignSpeed& speed = {});
 
 }  // namespace pw::optim

@@ -94,8 +94,9 @@ std::vector<double> point_of(const SpeedObjective& o, const Design& design) {
 }
 
 SpeedResult evaluate(SpeedObjective& o, std::span<const double> x) {
-  const Model mo = make_model(design_at(o, x));
   ++o.evaluations;
+  if (o.speed) return o.speed(design_at(o, x), o.workspace);
+  const Model mo = make_model(design_at(o, x));
   return max_speed_exact(mo, o.workspace, {.margins = false});
 }
 

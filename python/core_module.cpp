@@ -71,7 +71,7 @@ class ScratchDir {
 
 std::string speed_json_of(const pw::Job& job) {
   const pw::app::SpeedRun run = pw::app::speed_job(job);  // what `pipewalker speed --json` prints
-  return pw::app::speed_json(run.model, run.result, run.seconds);
+  return pw::app::speed_json(run);
 }
 
 // Design list -> {field: array}, the fields of the sweep files (io/sweep_fields.hpp).
@@ -98,6 +98,22 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
 #define PW_X(name, ...) d[#name] = out(c.name);
   PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
+  if (c.scenarios > 0) {  // every scenario's V_exact, (design, scenario)
+    py::array_t<double> a({static_cast<py::ssize_t>(c.size()), static_cast<py::ssize_t>(c.scenarios)});
+    std::copy(c.V_exact_scenario.begin(), c.V_exact_scenario.end(), a.mutable_data());
+    d[std::string(pw::kScenarioFieldName).c_str()] = a;
+  }
+  return d;
+}
+
+// The job's [scenarios]: {key: values over the scenarios} in key order (empty without).
+py::dict scenarios_of(const pw::Job& job) {
+  py::dict d;
+  for (const auto& v : pw::scenario_set(job).variables()) {
+    py::array_t<double> a(static_cast<py::ssize_t>(v.values.size()));
+    std::copy(v.values.begin(), v.values.end(), a.mutable_data());
+    d[v.key.c_str()] = a;
+  }
   return d;
 }
 
@@ -294,6 +310,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("parse_job", &pw::parse_job, py::arg("text"), py::arg("path"), py::arg("overrides"));
   m.def("speed_json", &speed_json_of, py::arg("job"));
   m.def("speed_many", &speed_many, py::arg("job"), py::arg("keys"), py::arg("values"), py::arg("threads"));
+  m.def("scenarios", &scenarios_of, py::arg("job"));
   m.def("simulate_file", &simulate_file, py::arg("job"), py::arg("speed"));
   m.def("sweep", &sweep, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"),
         py::arg("quiet"));

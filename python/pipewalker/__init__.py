@@ -55,9 +55,13 @@ def _toml(value, key) -> str:
         return repr(v) if math.isfinite(v) else ("nan" if v != v else ("inf" if v > 0 else "-inf"))
     if isinstance(value, str):
         return json.dumps(value)
+    if isinstance(value, Mapping):  # an inline table: {"key": "pipe.roll", "values": [0, 0.5]}
+        return "{ " + ", ".join(f"{json.dumps(str(k))} = {_toml(v, key)}" for k, v in value.items()) + " }"
+    if isinstance(value, (list, tuple)) and any(isinstance(v, Mapping) for v in value):  # a list of tables
+        return "[" + ", ".join(_toml(v, key) for v in value) + "]"
     if isinstance(value, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_toml(v, key) for v in np.asarray(value, dtype=object).ravel()) + "]"
-    raise InputError(f"--set {key}: expected a number, a string or an array, got {type(value).__name__}")
+    raise InputError(f"--set {key}: expected a number, a string, an array or a table, got {type(value).__name__}")
 
 
 class Job:
@@ -209,9 +213,12 @@ def speed_many(job, values: Mapping, threads: int | None = None):
     """V of len(array) designs: design i is `job` with values[key][i] set on every key (numeric
     keys of pipewalker.keys(), e.g. "gait.s", "gait.x2", "gait.x2[2]"; arrays of equal length),
     evaluated by the sweep's code on `threads` TBB threads (default all cores; the GIL is
-    released). Returns an xarray.Dataset over `design`: V, V_exact, feasible, status, binding_*
-    with the sweep file's attributes and codes, the inputs as coordinates. Bit-identical to a
-    `pipewalker sweep` of the same designs for any thread count."""
+    released). Returns an xarray.Dataset over `design`: V, V_exact, feasible, status, binding_*,
+    V_exact_mean, worst_scenario with the sweep file's attributes and codes, the inputs as
+    coordinates. With the job's [scenarios] each design is evaluated in every scenario (V, V_exact,
+    status, binding_* its worst's) and V_exact_scenario is over (design, scenario), the scenario
+    keys coordinates over `scenario`. Bit-identical to a `pipewalker sweep` of the same designs for
+    any thread count."""
     import xarray as xr
     job = _as_job(job)
     if not values:
@@ -227,8 +234,20 @@ def speed_many(job, values: Mapping, threads: int | None = None):
         templ, coord_attrs = _sweep_template(tuple(names), tuple(float(a[0]) for a in arrays))
     else:
         templ, coord_attrs = _sweep_field_attrs(), {}
+    per_scenario = fields.pop("V_exact_scenario", None)
     data = {name: ("design", fields[name], templ.get(name, {})) for name in fields}
     coords = {k: ("design", a, coord_attrs.get(k, {})) for k, a in zip(names, arrays)}
+    if per_scenario is not None:  # [scenarios]: every scenario's V_exact, its keys over `scenario`
+        scenario_keys = _core.scenarios(job._job)
+        units = {k["key"]: k for k in _keys()}
+        data["V_exact_scenario"] = (("design", "scenario"), per_scenario, {
+            "units": "m/s", "long_name": "V_exact of the design in each scenario; NaN where infeasible in that "
+                                         "scenario or in scan mode"})
+        coords["scenario"] = ("scenario", np.arange(per_scenario.shape[1], dtype=np.int64),
+                              {"units": "1", "long_name": "index of the scenario"})
+        for key, v in scenario_keys.items():
+            coords[key] = ("scenario", v, {"units": units.get(key, {}).get("unit", "1"),
+                                           "long_name": units.get(key, {}).get("description", key)})
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(pipewalker_version=__version__, kind="speed_many", job_path=job.path,
                     job_fingerprint=f"{job._job.fingerprint():016x}")

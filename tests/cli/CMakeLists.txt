@@ -16,6 +16,7 @@ pipewalker_add_cli_test(resume_cli pipewalker::core)
 pipewalker_add_cli_test(sweep_cli pipewalker::core pipewalker::hdf5)
 pipewalker_add_cli_test(study_cli pipewalker::core pipewalker::io nlohmann_json::nlohmann_json)
 pipewalker_add_cli_test(trajectory_cli pipewalker::hdf5)
+pipewalker_add_cli_test(scenarios_cli pipewalker::io pipewalker::hdf5 nlohmann_json::nlohmann_json)
 
 # xarray/h5netcdf read a sweep file (with /trajectories) as labelled arrays.
 if(EXISTS ${PIPEWALKER_PYTHON})
