@@ -41,6 +41,7 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
+double least(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 std::string num(double v) {
   char buf[40];
@@ -111,8 +112,8 @@ int main(int argc, char** argv) {
   const std::uint64_t n = pw::make_design_set(pw::parse_job(g, "grid.toml"))->count();
   std::printf("%llu designs, %d threads, median of %d (A and B alternately); us per evaluation (design x scenario)\n",
               static_cast<unsigned long long>(n), threads, reps);
-  std::printf("%4s %11s | %8s %8s %6s | %8s %8s %6s | %8s %8s %6s | %8s %8s %6s\n", "k", "evaluations", "eval A",
-              "eval B", "A/B", "cpu A", "cpu B", "A/B", "run A", "run B", "A/B", "runcpu A", "runcpu B", "A/B");
+  std::printf("%4s %11s | %8s %8s %6s | %8s %8s %6s %6s | %8s %8s %6s | %8s %8s %6s\n", "k", "evaluations", "eval A",
+              "eval B", "A/B", "cpu A", "cpu B", "A/B", "(min)", "run A", "run B", "A/B", "runcpu A", "runcpu B", "A/B");
   for (int k : {1, 3, 10, 30}) {
     const auto inc = inclinations(k);
     const pw::Job with = pw::parse_job(g + scenarios_table(inc), "with.toml");
@@ -150,12 +151,13 @@ int main(int argc, char** argv) {
     std::printf("%4d %11.0f", k, evals);
     cols(ea, eb);
     cols(pa, pb);
+    std::printf(" %6.3f", least(pa) / least(pb));
     cols(ra, rb);
     cols(qa, qb);
     std::printf("\n");
   }
-  std::printf("eval / cpu: Evaluator::run alone, wall / CPU time of every thread; run / runcpu: run_sweep's whole run "
-              "(chunk files, the final file), wall / CPU\n");
+  std::printf("eval / cpu: Evaluator::run alone, wall / CPU time of every thread (medians; (min): the ratio of the "
+              "least CPU times); run / runcpu: run_sweep's whole run (chunk files, the final file), wall / CPU\n");
   fs::remove_all(dir);
   return 0;
 }
