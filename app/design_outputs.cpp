@@ -28,8 +28,11 @@ void output_row(const SweepColumns& c, std::size_t i, std::span<double> out) {
 }
 
 void SweepDesignEvaluator::evaluate(const Design& design, std::span<double> outputs) {
-  if (row_.size() != 1) row_.resize(1);
-  evaluate_design(design, ws_, row_, 0);
+  if (row_.size() != 1) {
+    row_.scenarios = scenarios_.present() ? scenarios_.count() : 0;
+    row_.resize(1);
+  }
+  evaluate_design(design, scenarios_, ws_, row_, 0);
   output_row(row_, 0, outputs);
 }
 

@@ -25,14 +25,19 @@ const std::vector<std::string>& design_output_names();
 // Row i of `columns` as outputs (one per name).
 void output_row(const SweepColumns& columns, std::size_t i, std::span<double> out);
 
-// The sweep's evaluation of one design, as a goal's evaluator.
+// The sweep's evaluation of one design (in every scenario of `scenarios`: V, V_exact and the
+// binding limit the worst scenario's, V_exact_mean beside them), as a goal's evaluator.
 class SweepDesignEvaluator final : public optim::DesignEvaluator {
  public:
+  explicit SweepDesignEvaluator(ScenarioSet scenarios = {}) : scenarios_(std::move(scenarios)) {}
   const std::vector<std::string>& output_names() const override { return design_output_names(); }
   void evaluate(const Design& design, std::span<double> outputs) override;
-  std::unique_ptr<optim::DesignEvaluator> clone() const override { return std::make_unique<SweepDesignEvaluator>(); }
+  std::unique_ptr<optim::DesignEvaluator> clone() const override {
+    return std::make_unique<SweepDesignEvaluator>(scenarios_);
+  }
 
  private:
+  ScenarioSet scenarios_;
   SpeedWorkspace ws_;
   SweepColumns row_;
 };

@@ -72,7 +72,7 @@ class RobotFront final : public optim::MultiObjective {
       for (std::size_t k = 0; k < dim; ++k) values[k].push_back(xi[k]);
     }
     SweepColumns columns;
-    evaluate_design_list(job_.design, points_from_columns(keys, values), threads_, columns, nullptr, nullptr, job_.define);
+    evaluate_design_list(job_, points_from_columns(keys, values), threads_, columns);  // [define], [scenarios]
     std::vector<double> out(nout);
     for (std::size_t i = 0, row = 0; i < n; ++i) {
       if (!valid[i]) {
@@ -249,7 +249,7 @@ ParetoRunResult pareto_job(const Job& job, const ParetoRequest& req) {
   auto goal = std::make_shared<optim::GoalSpec>();
   goal->objectives = spec.objectives;
   goal->constraints = spec.constraints;
-  goal->evaluator = std::make_shared<SweepDesignEvaluator>();
+  goal->evaluator = std::make_shared<SweepDesignEvaluator>(scenario_set(job));
   std::unique_ptr<RobotFront> front;
   try {
     front = std::make_unique<RobotFront>(job, vars, goal, req.threads);

@@ -224,5 +224,6 @@ h5::Handle create_field(hid_t loc, std::string_view name, const std::vector<hsiz
 template h5::Handle create_field<double>(hid_t, std::string_view, const std::vector<hsize_t>&);
 template h5::Handle create_field<std::int8_t>(hid_t, std::string_view, const std::vector<hsize_t>&);
 template h5::Handle create_field<std::uint8_t>(hid_t, std::string_view, const std::vector<hsize_t>&);
+template h5::Handle create_field<std::int32_t>(hid_t, std::string_view, const std::vector<hsize_t>&);
 
 }  // namespace pw

@@ -24,6 +24,7 @@
 #include "io/key_readers.hpp"
 #include "io/study_key_readers.hpp"
 #include "io/question_readers.hpp"
+#include "io/scenario_readers.hpp"
 #include "io/text_file.hpp"
 #include "io/toml_read.hpp"
 #include "job/job_keys.hpp"
@@ -152,6 +153,7 @@ class JobParser {
     check_sweep();
     check_optimize();
     check_sampled_studies();
+    check_scenarios(job_);
   }
 
  private:

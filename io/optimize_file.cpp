@@ -79,6 +79,9 @@ GroupData optimum_group(const OptimumRecord& r) {
   g.attrs.push_back({"sense", r.sense});
   g.attrs.push_back({"objective_value", r.objective_value});
   g.attrs.push_back({"feasible", std::int64_t{r.feasible ? 1 : 0}});
+  g.attrs.push_back({"V_exact_mean", r.V_exact_mean});
+  g.attrs.push_back({"worst_scenario", std::int32_t{r.worst_scenario}});
+  if (!r.scenario_V_exact.empty()) g.attrs.push_back({"V_exact_scenario", r.scenario_V_exact});
 
   auto described = [](std::string units, std::string long_name, bool no_value = false) {
     Attributes a = {{"units", std::move(units)}, {"long_name", std::move(long_name)}};

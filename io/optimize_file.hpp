@@ -2,6 +2,7 @@
 // reading the best designs of a sweep file (the starts of --from) and writing /optimum.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -53,6 +54,11 @@ struct OptimumRecord {
   std::string objective = "V_exact", sense = "maximize";  // [optimize] objective, sense
   double objective_value = 0.0;         // at the best point, as the expression gives it
   bool feasible = true;                 // the best point keeps every constraint
+  // [scenarios] at the best point (sweep/scenarios.hpp): the mean V_exact, the worst scenario (0
+  // without) and every scenario's V_exact (empty without).
+  double V_exact_mean = std::nan("");
+  std::int32_t worst_scenario = 0;
+  std::vector<double> scenario_V_exact;
 };
 
 // A group as data: its attributes and variables (a variable named as its one dimension is that

@@ -54,7 +54,8 @@ struct SweepFileContents {
   std::string instruction_set;  // the builds that computed it (SweepMeta::instruction_set)
   std::vector<AxisColumn> axes;              // the dimensions' coordinates (`design`, `zip` among them)
   std::vector<CoordinateVariable> variables;  // sampled sets, point lists, zip: the varied keys
-  SweepColumns columns;  // every design, C order
+  std::vector<CoordinateVariable> scenarios;  // [scenarios]: each key's value per scenario (over "scenario")
+  SweepColumns columns;  // every design, C order (columns.V_exact_scenario with [scenarios])
 
   // The parameter keys the designs vary: the grid axes (not `design`/`zip`), then the
   // coordinate variables, in file order; and design i's value of each.

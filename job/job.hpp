@@ -2,7 +2,7 @@
 //
 // The job layer says what a study is, apart from any file: the design (core/design.hpp, with
 // defaults, --set and the file's values applied) and the study tables ([sweep], [output],
-// [optimize], [sensitivity], ...). io/ reads a job file into it (io/job.hpp) and writes it into
+// [optimize], [sensitivity], [scenarios], ...). io/ reads a job file into it (io/job.hpp) and writes it into
 // outputs; sweep/, optim/ and app/ take it as given. Plain data: no parsing, no I/O.
 #pragma once
 
@@ -15,6 +15,7 @@
 #include "job/optimize_spec.hpp"
 #include "job/output_spec.hpp"
 #include "job/pareto_spec.hpp"
+#include "job/scenario_spec.hpp"
 #include "job/sensitivity_spec.hpp"
 #include "job/sweep_spec.hpp"
 #include "job/uncertainty_spec.hpp"
@@ -41,6 +42,7 @@ struct Job {
   UncertaintySpec uncertainty;
   Study study = Study::Sweep;          // what a run of this job computes (see Study)
   ParetoSpec pareto;
+  ScenarioSpec scenarios;  // [scenarios]: the conditions every design is evaluated in
 };
 
 // For a run of the job's study (job.study): refuses (InputError) a --set of a key it varies (a

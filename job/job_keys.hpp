@@ -20,6 +20,7 @@
 #include "job/key_rules.hpp"
 #include "job/uncertainty_keys.hpp"
 #include "job/question_keys.hpp"
+#include "job/scenario_keys.hpp"
 
 // clang-format off
 #define PW_JOB_KEYS(X)                                                                                          \
@@ -78,7 +79,8 @@
     "the parameters analysed, over numeric keys that take any number, each with its distribution (required, "  \
     "unless the job has [uncertainty] parameters: then the same inputs)")                                       \
   PW_UNCERTAINTY_KEYS(X)                                                                                         \
-  PW_QUESTION_KEYS(X)
+  PW_QUESTION_KEYS(X)                                                                                            \
+  PW_SCENARIO_KEYS(X)
 
 // The study tables whose presence (a [table] or any of its keys) is a field of the job:
 //     T(TABLE, FIELD)
@@ -86,5 +88,6 @@
   T("optimize", optimize.present)   \
   T("sensitivity", sensitivity.present) \
   T("uncertainty", uncertainty.present) \
+  T("scenarios", scenarios.present) \
   PW_QUESTION_TABLES(T)
 // clang-format on

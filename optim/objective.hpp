@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -73,12 +74,17 @@ struct Variable {
   double lower, upper;  // [unit of the key]
 };
 
+// How V of a design is found: by default max_speed_exact of its model; app/ passes the sweep's
+// per-design evaluation (the worst of the job's [scenarios], sweep/evaluate.hpp).
+using DesignSpeed = std::function<SpeedResult(const Design& design, SpeedWorkspace& ws)>;
+
 struct SpeedObjective {
   Design base;                              // values of everything that is not a variable
   std::vector<Variable> variables;
   std::vector<const ParameterSpec*> specs;  // one per variable
   SpeedWorkspace workspace;                 // per objective: one objective per thread
-  long evaluations = 0;                     // calls of max_speed_exact
+  long evaluations = 0;                     // designs evaluated (calls of `speed`)
+  DesignSpeed speed;                        // no goal: V by this (empty: max_speed_exact without margins)
   DefineSpec define;                        // [define]: derived keys follow the variables
   // The goal (optim/goal.hpp): objective 0 (maximised or minimised) and constraints on outputs
   // and keys, evaluated by the goal's evaluator. Without one: V_exact by max_speed_exact.
@@ -101,7 +107,7 @@ std::optional<std::string> build_design(const SpeedObjective& objective, std::sp
 Design design_at(const SpeedObjective& objective, std::span<const double> x);
 std::vector<double> point_of(const SpeedObjective& objective, const Design& design);
 
-// max_speed_exact at x (counts an evaluation). Gait-infeasible x gives status Infeasible.
+// V at x by the objective's `speed` (counts an evaluation). Gait-infeasible x gives status Infeasible.
 SpeedResult evaluate(SpeedObjective& objective, std::span<const double> x);
 
 // V_exact at x, nullopt where the gait is infeasible (*why: the condition).

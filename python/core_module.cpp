@@ -71,7 +71,7 @@ py::dict attrs_of(const pw::Attributes& list) {
 
 std::string speed_json_of(const pw::Job& job) {
   const pw::app::SpeedRun run = pw::app::speed_job(job);  // what `pipewalker speed --json` prints
-  return pw::app::speed_json(run.model, run.result, run.seconds);
+  return pw::app::speed_json(run);
 }
 
 // Design list -> {field: array}, the fields of the sweep files (io/sweep_fields.hpp), and with
@@ -96,8 +96,7 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
     py::gil_scoped_release release;
     pw::check_threads(threads, "threads");
     const pw::PointSet points = pw::points_from_columns(keys, columns);
-    complete = pw::evaluate_design_list(job.design, points, threads, c, &on_ctrl_c.flag(), margins ? &m : nullptr,
-                                        job.define);
+    complete = pw::evaluate_design_list(job, points, threads, c, &on_ctrl_c.flag(), margins ? &m : nullptr);  // [define], [scenarios]
   }
   if (!complete) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
@@ -117,6 +116,22 @@ py::dict speed_many(const pw::Job& job, const std::vector<std::string>& keys, co
     const py::ssize_t n = py::ssize_t(c.V.size());
     d["speed_margin"] = Array({n, py::ssize_t(pw::kLegs), py::ssize_t(2)}, m.speed.data());
     d["torque_margin"] = Array({n, py::ssize_t(pw::kLegs), py::ssize_t(2)}, m.torque.data());
+  }
+  if (c.scenarios > 0) {  // every scenario's V_exact, (design, scenario)
+    py::array_t<double> a({static_cast<py::ssize_t>(c.size()), static_cast<py::ssize_t>(c.scenarios)});
+    std::copy(c.V_exact_scenario.begin(), c.V_exact_scenario.end(), a.mutable_data());
+    d[std::string(pw::kScenarioFieldName).c_str()] = a;
+  }
+  return d;
+}
+
+// The job's [scenarios]: {key: values over the scenarios} in key order (empty without).
+py::dict scenarios_of(const pw::Job& job) {
+  py::dict d;
+  for (const auto& v : pw::scenario_set(job).variables()) {
+    py::array_t<double> a(static_cast<py::ssize_t>(v.values.size()));
+    std::copy(v.values.begin(), v.values.end(), a.mutable_data());
+    d[v.key.c_str()] = a;
   }
   return d;
 }
@@ -433,7 +448,9 @@ py::tuple parameter_info(const std::string& key) {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "pipewalker's C++ core (see the package pipewalker)";
   m.attr("__version__") = PIPEWALKER_VERSION;
-  m.attr("STRINGS_CHECKSUM") = pw::h5::kStringsChecksum;  // the attribute of the words' checksum
+  m.attr("STRINGS_CHECKSUM") = pw::h5::kStringsChecksum;
+  m.attr("SCENARIO_FIELD") = std::string(pw::kScenarioFieldName);  // every scenario's V_exact
+  m.attr("SCENARIO_FIELD_LONG_NAME") = std::string(pw::kScenarioFieldLongName);  // the attribute of the words' checksum
   py::register_exception<pw::InputError>(m, "InputError", PyExc_ValueError);
 
   py::class_<pw::Job>(m, "JobData")
@@ -458,6 +475,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("job_from_resolved", &job_from_resolved, py::arg("resolved"), py::arg("path"), py::arg("text"),
         py::arg("overrides"));
   m.def("set_invocation", &pw::set_invocation, py::arg("command"));
+  m.def("scenarios", &scenarios_of, py::arg("job"));
   m.def("sweep", &sweep, py::arg("job"), py::arg("output"), py::arg("resume"), py::arg("force"), py::arg("threads"),
         py::arg("quiet"), py::arg("shard"));
   m.def("study", &study, py::arg("job"), py::arg("kind"), py::arg("output"), py::arg("resume"), py::arg("force"),

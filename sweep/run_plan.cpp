@@ -1,5 +1,6 @@
 // pipewalker/sweep/run_plan.cpp — what a run computes and writes, resolved before any work: the file meta, the chunks, the paths.
 #include "sweep/run_stages.hpp"
+#include "sweep/scenarios.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -30,7 +31,8 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   const JobFingerprint fp = resolved_fingerprint(job);  // once per run (O(n) text for a point list)
   m.fingerprint = fp.hash;
   m.resolved = fp.text;
-  const ChunkPlan plan = plan_chunks(set.count(), job.output.trajectories, job.design.solver.samples);
+  const ScenarioSet scenarios = scenario_set(job);
+  const ChunkPlan plan = plan_chunks(set.count(), job.output.trajectories, job.design.solver.samples, scenarios.count());
   m.n_designs = plan.n_designs;
   m.chunk_size = plan.chunk_size;
   m.n_chunks = plan.n_chunks;
@@ -43,6 +45,10 @@ SweepMeta make_meta(const Job& job, const DesignSet& set) {
   m.precision = job.output.precision;
   m.compression = job.output.compression;
   m.variables = set.variables();
+  if (scenarios.present()) {
+    m.n_scenarios = scenarios.count();
+    m.scenario_variables = scenarios.variables();
+  }
   m.attributes = set.attributes();
   return m;
 }

@@ -64,7 +64,7 @@ def _toml(value, key) -> str:
         return "[" + ", ".join(_toml(v, key) for v in value) + "]"
     if isinstance(value, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_toml(v, key) for v in np.asarray(value, dtype=object).ravel()) + "]"
-    raise InputError(f"--set {key}: expected a number, a string or an array, got {type(value).__name__}")
+    raise InputError(f"--set {key}: expected a number, a string, an array or a table, got {type(value).__name__}")
 
 
 def _toml_table(value: Mapping, key) -> str:
@@ -263,7 +263,10 @@ def speed_many(job, values: Mapping, threads: int | None = None, margins: bool =
     Bit-identical to a `pipewalker sweep` of the same designs for any thread count.
     `margins=True` adds, per design, leg and joint, the core's margins at V_exact (what
     `speed --json` prints; motor sizing): speed_margin (w0 - |q'|, rad/s), torque_margin (N m);
-    V is the same."""
+    V is the same. With the job's [scenarios] each design is evaluated in every scenario (V,
+    V_exact, status, binding_* and the margins its worst's; V_exact_mean, worst_scenario beside
+    them) and V_exact_scenario is over (design, scenario), the scenario keys coordinates over
+    `scenario`."""
     import xarray as xr
     job = _as_job(job)
     if not values:
@@ -277,6 +280,8 @@ def speed_many(job, values: Mapping, threads: int | None = None, margins: bool =
     templ = _field_attrs()
     data = {}
     for name, v in fields.items():
+        if name == _core.SCENARIO_FIELD:
+            continue  # over (design, scenario): below
         if name in _MARGIN_ATTRS:
             data[name] = xr.Variable(("design", "leg", "joint"), v, _MARGIN_ATTRS[name])
         else:
@@ -285,6 +290,13 @@ def speed_many(job, values: Mapping, threads: int | None = None, margins: bool =
     if margins:
         coords["leg"] = ("leg", np.arange(1, 9, dtype=np.int32), {"units": "1", "long_name": "leg number 1..8"})
         coords["joint"] = ("joint", np.array(JOINT_NAMES, dtype=object), {"units": "1", "long_name": "joint: hip (q1), knee (q2)"})
+    if _core.SCENARIO_FIELD in fields:  # [scenarios]: every scenario's V_exact, its keys over `scenario`
+        data[_core.SCENARIO_FIELD] = xr.Variable(("design", "scenario"), fields[_core.SCENARIO_FIELD],
+                                                 {"units": "m/s", "long_name": _core.SCENARIO_FIELD_LONG_NAME})
+        coords["scenario"] = ("scenario", np.arange(fields[_core.SCENARIO_FIELD].shape[1], dtype=np.int64),
+                              {"units": "1", "long_name": "index of the scenario"})
+        for key, v in _core.scenarios(job._job).items():
+            coords[key] = xr.Variable(("scenario",), v, _key_attrs(key))
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(pipewalker_version=__version__, kind="speed_many", job_path=job.path,
                     job_fingerprint=f"{job._job.fingerprint():016x}")

@@ -18,6 +18,7 @@ pipewalker_add_cli_test(study_cli pipewalker::core pipewalker::io nlohmann_json:
 pipewalker_add_cli_test(trajectory_cli pipewalker::io pipewalker::hdf5)
 pipewalker_add_cli_test(faults_cli pipewalker::io nlohmann_json::nlohmann_json)
 pipewalker_add_cli_test(uncertainty_cli pipewalker::sweep pipewalker::io nlohmann_json::nlohmann_json)
+pipewalker_add_cli_test(scenarios_cli pipewalker::io pipewalker::hdf5 nlohmann_json::nlohmann_json)
 
 # xarray/h5netcdf read a sweep file (with /trajectories) as labelled arrays.
 if(EXISTS ${PIPEWALKER_PYTHON})

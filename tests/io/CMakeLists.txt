@@ -8,6 +8,7 @@ pipewalker_add_test(io_tests
     study_key_readers_test.cpp
     points_csv_test.cpp
     key_table_test.cpp
+    scenario_keys_test.cpp
     step_file_test.cpp
     sweep_fields_test.cpp
     hdf5_chunk_codec_test.cpp

@@ -124,6 +124,13 @@ parameters = [ { key = "robot.l2", distribution = "normal", mean = 0.15, sd = 0.
                { key = "gait.s", lower = 0.25, upper = 0.35 },
                { key = "mass.m2", distribution = "lognormal", mean = 1.0, sd = 0.02, truncate = 2.5 } ]
 )", "uncertain.toml"));
+  expect_round_trip(parse_job(R"([sweep]
+axes = [ { key = "gait.s", values = [0.1, 0.2] } ]
+[scenarios]
+axes = [ { key = "pipe.inclination", from = 0.0, to = 1.5, step = 0.5 } ]
+zip = [ { key = "env.mu", values = [0.5, 1.0] }, { key = "mass.m", values = [5, 6] } ]
+)", "scenarios.toml"));
+  expect_round_trip(parse_job("[scenarios]\npoints = [ { pipe.radius = 0.35 }, { pipe.radius = 0.4 } ]\n", "scenario-points.toml"));
 }
 
 // A points CSV is written inline: the resolved job does not need the file (pickled jobs, workers).

@@ -10,4 +10,5 @@ pipewalker_add_test(sweep_tests
     uncertainty_test.cpp
     progress_test.cpp
     manifest_test.cpp
+    scenarios_test.cpp
   LIBS pipewalker::sweep)

@@ -16,12 +16,10 @@ from .data import (CODE_LABELS, as_step, design_params, design_step, file_kind, 
                    sweep_axes)
 from .geometry import (Drive, binding_point, drive, envelope_polygon, hip_positions, leg_points, limit_use,
                        pipewalker, psi, step_job)
-    "open_pareto",
 
 __all__ = [
     "open_sweep", "open_step", "as_step", "open_optimum", "open_any_step", "list_designs", "design_step",
     "sweep_axes", "design_params", "file_kind", "CODE_LABELS", "open_sensitivity", "open_uncertainty", "study_output",
     "Drive", "drive", "psi", "envelope_polygon", "limit_use", "binding_point", "hip_positions", "leg_points",
-    "pipewalker", "step_job",
-    "open_pareto",
+    "pipewalker", "step_job", "open_pareto",
 ]
