@@ -10,20 +10,22 @@ import sys
 ALLOWED = {
     "core": set(),
     "job": {"core"},
-    "optim": {"core", "job"},
-    "io": {"core", "job"},
-    "sweep": {"core", "job", "io", "optim"},
-    "app": {"core", "job", "io", "optim", "sweep"},
-    "cli": {"core", "job", "io", "optim", "sweep", "app"},
-    "python": {"core", "job", "io", "optim", "sweep", "app"},
+    "expr": {"core", "job"},
+    "optim": {"core", "job", "expr"},
+    "io": {"core", "job", "expr"},
+    "sweep": {"core", "job", "expr", "io", "optim"},
+    "app": {"core", "job", "expr", "io", "optim", "sweep"},
+    "cli": {"core", "job", "expr", "io", "optim", "sweep", "app"},
+    "python": {"core", "job", "expr", "io", "optim", "sweep", "app"},
 }
 # System headers a folder must not include: the physics is pure computation.
 FORBIDDEN_SYSTEM = {
     "core": re.compile(r"^(tbb/|hdf5|H5|toml\+\+|nlopt|CLI/|nlohmann/|pybind11|pagmo|muParser|fstream|iostream)"),
-    "job": re.compile(r"^(tbb/|hdf5|H5|toml\+\+|nlopt|CLI/|pybind11|pagmo)"),
+    "job": re.compile(r"^(tbb/|hdf5|H5|toml\+\+|nlopt|CLI/|pybind11|pagmo|muParser)"),
+    "expr": re.compile(r"^(tbb/|hdf5|H5|toml\+\+|nlopt|CLI/|pybind11|pagmo)"),
 }
 # Files of sweep/ that are maths on samples and outputs: no file layer.
-PURE_MATHS = re.compile(r"^sweep/(sampling|sensitivity|distributions?|uncertainty_stats)\.(hpp|cpp)$")
+PURE_MATHS = re.compile(r"^sweep/(sampling|sensitivity|quantile_transform|uncertainty)\.(hpp|cpp)$")
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 
