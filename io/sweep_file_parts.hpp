@@ -41,7 +41,7 @@ inline std::vector<std::string> axis_keys(const SweepMeta& m) {
 
 inline std::vector<hsize_t> grid_shape(const SweepMeta& m) {
   std::vector<hsize_t> s;
-  for (const auto& a : m.axes) s.push_back(a.values.size());
+  for (const auto& a : m.axes) s.push_back(a.size());
   return s;
 }
 

@@ -150,22 +150,34 @@ SweepMeta read_meta(hid_t f, SweepPart& part, bool partial) {
   return m;
 }
 
+// Entries of a coordinate (variable) written at a time: 64 Ki, so a generated set's stay O(1).
+constexpr std::uint64_t kBlock = std::uint64_t{1} << 16;
+
 std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partial) {
   std::vector<Handle> scales;
   if (partial) {  // the lengths only (read_meta): O(1) per chunk file whatever the design set
     std::vector<std::string> lens;
-    for (const auto& a : m.axes) lens.push_back(std::to_string(a.values.size()));
+    for (const auto& a : m.axes) lens.push_back(std::to_string(a.size()));
     h5::set_attr(loc, "dimension_lengths", join_lines(lens));
     return scales;
   }
   for (const auto& a : m.axes) {
     if (is_index_coordinate(a.key)) {
       if (partial) continue;  // a partial file's rows carry their design index: O(1) per chunk file
-      std::vector<std::int64_t> idx(a.values.begin(), a.values.end());
-      scales.push_back(h5::write_coordinate<std::int64_t>(
-          loc, a.key, idx, "1",
-          a.key == "design" ? "index of the design (rows of the sampled set or point list)"
-                            : "index along the zipped axes (entry k of every zipped key)"));
+      // Written block by block (a generated set's has no values: 0 .. length-1).
+      Handle ds = h5::create_dataset<std::int64_t>(loc, a.key, {hsize_t(a.size())});
+      std::vector<std::int64_t> idx;
+      for (std::uint64_t b = 0; b < a.size(); b += kBlock) {
+        idx.resize(std::size_t(std::min<std::uint64_t>(kBlock, a.size() - b)));
+        for (std::size_t r = 0; r < idx.size(); ++r)
+          idx[r] = a.values.empty() ? std::int64_t(b + r) : std::int64_t(a.values[b + r]);
+        h5::write_box<std::int64_t>(ds, {hsize_t(b)}, {hsize_t(idx.size())}, idx.data());
+      }
+      h5::describe(ds, "1",
+                   a.key == "design" ? "index of the design (rows of the sampled set or point list)"
+                                     : "index along the zipped axes (entry k of every zipped key)");
+      h5::set_scale(ds, a.key);
+      scales.push_back(std::move(ds));
       continue;
     }
     const ParameterSpec* p = find_parameter(a.key);
@@ -176,11 +188,23 @@ std::vector<Handle> write_axis_scales(hid_t loc, const SweepMeta& m, bool partia
   for (const auto& v : m.variables) {
     std::size_t k = 0;
     while (k < m.axes.size() && m.axes[k].key != v.over) ++k;
-    if (k == m.axes.size() || m.axes[k].values.size() != v.values.size())
+    if (k == m.axes.size() || m.axes[k].size() != v.size())
       throw std::logic_error("coordinate variable " + v.key + " is not over a coordinate of the sweep");
     const ParameterSpec* p = find_parameter(v.key);
-    Handle d = h5::write_dataset<double>(loc, v.key, {hsize_t(v.values.size())}, v.values.data(), p ? p->unit : "1",
-                                         p ? p->description : std::string_view(v.key));
+    Handle d;
+    if (v.fill) {  // a generated set's: block by block, O(block) memory
+      d = h5::create_dataset<double>(loc, v.key, {hsize_t(v.size())});
+      std::vector<double> block;
+      for (std::uint64_t b = 0; b < v.size(); b += kBlock) {
+        block.resize(std::size_t(std::min<std::uint64_t>(kBlock, v.size() - b)));
+        v.fill(b, block);
+        h5::write_box<double>(d, {hsize_t(b)}, {hsize_t(block.size())}, block.data());
+      }
+      h5::describe(d, p ? p->unit : "1", p ? p->description : std::string_view(v.key));
+    } else {
+      d = h5::write_dataset<double>(loc, v.key, {hsize_t(v.values.size())}, v.values.data(), p ? p->unit : "1",
+                                    p ? p->description : std::string_view(v.key));
+    }
     h5::attach(d, scales[k], 0);
   }
   return scales;

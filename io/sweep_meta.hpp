@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,6 +35,9 @@ class DamagedFile : public InputError {
 struct AxisColumn {
   std::string key;
   std::vector<double> values;
+  // An index coordinate of a generated set (sweep/sampled_set.hpp) holds no values: 0 .. length-1.
+  std::uint64_t length = 0;
+  std::uint64_t size() const { return values.empty() ? length : values.size(); }
 };
 
 // Coordinates named `design` or `zip` are index coordinates (0..n-1, written as int64): `design`
@@ -46,6 +50,11 @@ struct CoordinateVariable {
   std::string key;             // parameter key, e.g. "gait.s"
   std::string over;            // "design" or "zip"
   std::vector<double> values;  // one per entry of `over`
+  // A generated set's variable (sweep/sampled_set.hpp) holds no values: `length` entries, which
+  // fill(begin, out) writes, entries begin .. begin + out.size() - 1, block by block.
+  std::uint64_t length = 0;
+  std::function<void(std::uint64_t begin, std::span<double> out)> fill = nullptr;
+  std::uint64_t size() const { return fill ? length : values.size(); }
 };
 
 // What every sweep file (final, partial) records about its job and design set.

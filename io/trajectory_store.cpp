@@ -42,7 +42,7 @@ StackedRows trajectory_rows(const StackedSteps& s, std::uint64_t first_row, cons
   for (std::size_t r = 0; r < k; ++r) {
     std::uint64_t l = s.design[r];
     for (std::size_t j = d; j-- > 0;) {
-      const std::uint64_t n = meta.axes[j].values.size();
+      const std::uint64_t n = meta.axes[j].size();
       gi[r * d + j] = std::int64_t(l % n);
       l /= n;
     }

@@ -61,7 +61,7 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
         kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});
       }
     };
-  const bool done = ev.run(begin, n, [&](std::uint64_t i) { return set.design_at(i); }, c, stop, keep,
+  const bool done = ev.run(begin, n, set.designs_in(begin, end), c, stop, keep,
                            [&](std::size_t k) { progress.add(k); });
   if (!done) return false;
   if (all) {

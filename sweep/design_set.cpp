@@ -2,7 +2,13 @@
 
 #include <algorithm>
 
+#include "sweep/sampled_set.hpp"
+
 namespace pw {
+
+DesignSet::DesignsIn DesignSet::designs_in(std::uint64_t, std::uint64_t) const {
+  return [this](std::uint64_t i) { return design_at(i); };
+}
 
 std::vector<AxisColumn> GridDesignSet::coordinates() const {
   std::vector<AxisColumn> c;
@@ -76,8 +82,8 @@ std::unique_ptr<DesignSet> make_design_set(const Job& job, const std::atomic<boo
   }
   if (sw.sampling) {
     const SamplingSpec& s = *sw.sampling;
-    return std::make_unique<PointDesignSet>(job.design, sweep_points(sw, job.path),
-                                            Attributes{{"design_set", "sampling"},
+    return std::make_unique<SampledDesignSet>(job.design, sw.bounded, s,
+                                              Attributes{{"design_set", "sampling"},
                                                        {"sampling_method", std::string(word(s.method))},
                                                        {"sampling_seed", std::to_string(s.seed)},
                                                        {"sampling_scramble", std::string(word(s.scramble))}});

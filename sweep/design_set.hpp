@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -27,6 +28,10 @@ class DesignSet {
   virtual std::uint64_t count() const = 0;
   // The design evaluated at `index` (0 <= index < count()).
   virtual Design design_at(std::uint64_t index) const = 0;
+  // Designs begin .. end-1 (a chunk) as a function of the index: design_at by default; a set
+  // that generates its points (sweep/sampled_set.hpp) generates the range's once.
+  using DesignsIn = std::function<Design(std::uint64_t index)>;
+  virtual DesignsIn designs_in(std::uint64_t begin, std::uint64_t end) const;
   // The coordinates of the per-design datasets, in order; their lengths multiply to count()
   // and index is the C-order index over them.
   virtual std::vector<AxisColumn> coordinates() const = 0;
@@ -57,8 +62,8 @@ class GridDesignSet final : public DesignSet {
   SweepGrid grid_;
 };
 
-// Designs given point by point (sweep/design_points.hpp): a sampled set, a point list or a
-// sensitivity study's designs. One coordinate `design` (0..n-1), each varied key a variable.
+// Designs given point by point (sweep/design_points.hpp), held whole: a point list or a
+// sensitivity or uncertainty study's designs (a [sweep] sampled set: sweep/sampled_set.hpp). One coordinate `design` (0..n-1), each varied key a variable.
 class PointDesignSet final : public DesignSet {
  public:
   PointDesignSet(const Design& base, PointSet points, std::vector<std::pair<std::string, std::string>> attributes)

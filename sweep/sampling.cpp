@@ -70,26 +70,71 @@ std::vector<double> unit_points(SamplingMethod method, std::uint64_t n, std::siz
     }
     case SamplingMethod::Lhs: {
       std::vector<double> u(n * d);
-      std::vector<std::uint64_t> perm(n);
-      const double dn = static_cast<double>(n);
-      for (std::size_t j = 0; j < d; ++j) {
-        // Fisher-Yates with the counter stream of dimension j.
-        for (std::uint64_t i = 0; i < n; ++i) perm[i] = i;
-        std::uint64_t counter = 0;
-        for (std::uint64_t i = n; i > 1; --i) std::swap(perm[i - 1], perm[counter_below(seed, kStreamLhsPermutation + j, counter, i)]);
-        for (std::uint64_t i = 0; i < n; ++i) {
-          const double k = static_cast<double>(perm[i]);
-          double x = (k + counter_uniform(seed, kStreamLhsJitter + j, i)) / dn;
-          // Rounding may carry k + U up to k + 1: keep the point inside its stratum.
-          while (x * dn >= k + 1) x = std::nextafter(x, 0.0);
-          while (x * dn < k) x = std::nextafter(x, 1.0);
-          u[i * d + j] = x;
-        }
-      }
+      unit_points_block(method, n, d, seed, scramble, 0, n, u.data());
       return u;
     }
   }
   throw std::invalid_argument("unit_points: unknown method");
+}
+
+std::uint64_t lhs_stratum(std::uint64_t n, std::uint64_t seed, std::size_t dimension, std::uint64_t i) {
+  // A balanced Feistel network on 2h bits (4^h >= n, so fewer than 4n values) of 4 rounds, each
+  // round function a counter hash of (seed, dimension, right half, round): a pseudo-random
+  // permutation of 0..4^h-1 (Luby-Rackoff). Cycle walking (Black & Rogaway 2002, "Ciphers with
+  // arbitrary finite domains") applies it until the value lands in [0, n): a permutation of
+  // 0..n-1, fewer than 4 applications on average.
+  unsigned h = 1;
+  while ((std::uint64_t{1} << (2 * h)) < n) ++h;
+  const std::uint64_t mask = (std::uint64_t{1} << h) - 1;
+  const std::uint64_t stream = kStreamLhsPermutation + dimension;
+  std::uint64_t x = i;
+  do {
+    std::uint64_t left = x >> h, right = x & mask;
+    for (std::uint64_t round = 0; round < 4; ++round) {
+      const std::uint64_t f = counter_hash(seed, stream, (right << 2) | round) & mask;
+      const std::uint64_t t = left ^ f;
+      left = right;
+      right = t;
+    }
+    x = (left << h) | right;
+  } while (x >= n);
+  return x;
+}
+
+void unit_points_block(SamplingMethod method, std::uint64_t n, std::size_t d, std::uint64_t seed,
+                       SobolScramble scramble, std::uint64_t begin, std::uint64_t count, double* out) {
+  if (d == 0) throw std::invalid_argument("unit_points_block: dimension 0");
+  if (begin > n || count > n - begin) throw std::invalid_argument("unit_points_block: rows outside the set");
+  switch (method) {
+    case SamplingMethod::Sobol: {
+      boost::random::sobol engine(d);
+      engine.discard(begin * d);  // to point `begin`: Boost seeds at the Gray code of the index
+      std::vector<std::uint64_t> shift(d, 0);
+      if (scramble == SobolScramble::Shift)
+        for (std::size_t j = 0; j < d; ++j) shift[j] = counter_hash(seed, kStreamSobolShift, j);
+      for (std::uint64_t r = 0; r < count; ++r)
+        for (std::size_t j = 0; j < d; ++j) out[r * d + j] = to_unit(static_cast<std::uint64_t>(engine()) ^ shift[j]);
+      return;
+    }
+    case SamplingMethod::Random:
+      for (std::uint64_t k = 0; k < count * d; ++k) out[k] = counter_uniform(seed, kStreamRandom, begin * d + k);
+      return;
+    case SamplingMethod::Lhs: {
+      const double dn = static_cast<double>(n);
+      for (std::uint64_t r = 0; r < count; ++r)
+        for (std::size_t j = 0; j < d; ++j) {
+          const std::uint64_t i = begin + r;
+          const double k = static_cast<double>(lhs_stratum(n, seed, j, i));
+          double x = (k + counter_uniform(seed, kStreamLhsJitter + j, i)) / dn;
+          // Rounding may carry k + U up to k + 1: keep the point inside its stratum.
+          while (x * dn >= k + 1) x = std::nextafter(x, 0.0);
+          while (x * dn < k) x = std::nextafter(x, 1.0);
+          out[r * d + j] = x;
+        }
+      return;
+    }
+  }
+  throw std::invalid_argument("unit_points_block: unknown method");
 }
 
 double map_to_bounds(double u, double lower, double upper) {

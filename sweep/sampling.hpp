@@ -16,9 +16,15 @@
 //            interval) while making the points uniformly distributed, hence estimates unbiased
 //            and independent seeds give independent replicates. Point i then depends only on i
 //            and the seed. Not a full Owen (nested uniform) scramble.
-//  * lhs:    Latin hypercube: in each dimension j a seeded random permutation pi_j of 0..n-1;
-//            u_ij = (pi_j(i) + U_ij) / n with U_ij uniform in [0,1). Each of the n strata
-//            [k/n, (k+1)/n) of every dimension holds exactly one point.
+//  * lhs:    Latin hypercube: in each dimension j a seeded pseudo-random permutation pi_j of
+//            0..n-1 (lhs_stratum: a keyed Feistel network with cycle walking, O(1) memory, any
+//            pi_j(i) without the others); u_ij = (pi_j(i) + U_ij) / n with U_ij uniform in [0,1).
+//            Each of the n strata [k/n, (k+1)/n) of every dimension holds exactly one point.
+//            (Until issue 22 pi_j was a Fisher-Yates shuffle held whole: lhs points differ from
+//            those of earlier versions; sobol and random points are the same doubles.)
+//
+// Every method also gives any range of rows on its own (unit_points_block), the same doubles as
+// the whole set's rows: a sampled sweep generates each chunk's points when it computes it.
 //  * random: u_ij uniform in [0,1), a function of (seed, i, j) only.
 #pragma once
 
@@ -42,6 +48,16 @@ std::uint64_t counter_below(std::uint64_t seed, std::uint64_t stream, std::uint6
 // n points in [0,1)^d, row-major: point i is row i, shape (n, d).
 std::vector<double> unit_points(SamplingMethod method, std::uint64_t n, std::size_t d, std::uint64_t seed,
                                 SobolScramble scramble = SobolScramble::Shift);
+
+// Rows begin .. begin+count-1 of unit_points(method, n, d, seed, scramble), into out (count, d)
+// row-major, without generating the rows before: Sobol seeks with Boost's discard (O(d log begin):
+// the Gray code of the index), random and lhs are per-index functions.
+void unit_points_block(SamplingMethod method, std::uint64_t n, std::size_t d, std::uint64_t seed,
+                       SobolScramble scramble, std::uint64_t begin, std::uint64_t count, double* out);
+
+// pi_j(i) of the Latin hypercube: a keyed pseudo-random permutation of 0..n-1 (n >= 1) per
+// (seed, dimension), i < n. O(1) memory, about 4 Feistel evaluations of 4 rounds per call.
+std::uint64_t lhs_stratum(std::uint64_t n, std::uint64_t seed, std::size_t dimension, std::uint64_t i);
 
 // The Sobol points alone (see above); for the Saltelli design too.
 std::vector<double> sobol_points(std::uint64_t n, std::size_t d, std::uint64_t seed, SobolScramble scramble);

@@ -5,6 +5,7 @@ pipewalker_add_test(sweep_tests
     grid_test.cpp
     evaluate_test.cpp
     sampling_test.cpp
+    sampled_set_test.cpp
     sensitivity_test.cpp
     distribution_test.cpp
     uncertainty_test.cpp

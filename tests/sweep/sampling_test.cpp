@@ -64,7 +64,7 @@ TEST(Sampling, SobolShiftIsAnXorOfBoostsWordsAndKeepsStrata) {
 }
 
 TEST(Sampling, LhsHoldsOnePointPerStratumInEveryDimension) {
-  for (std::uint64_t n : {2ULL, 7ULL, 100ULL, 1000ULL}) {
+  for (std::uint64_t n : {2ULL, 3ULL, 7ULL, 64ULL, 100ULL, 1000ULL, 4097ULL, 10007ULL}) {
     const std::size_t d = 5;
     const auto u = unit_points(SamplingMethod::Lhs, n, d, 42);
     for (std::size_t j = 0; j < d; ++j) {
@@ -77,6 +77,83 @@ TEST(Sampling, LhsHoldsOnePointPerStratumInEveryDimension) {
       }
       EXPECT_TRUE(std::all_of(count.begin(), count.end(), [](int c) { return c == 1; })) << "n " << n << " dim " << j;
     }
+  }
+}
+
+// Issue 22 (16): a chunk's points generated on their own are the whole set's rows, double for
+// double: Sobol (both scrambles) against sobol_points, random against unit_points (the whole-set
+// generators, unchanged), for several n, d, seeds and chunk boundaries.
+TEST(Sampling, BlocksAreTheWholeSetsRowsForSobolAndRandom) {
+  for (std::uint64_t n : {2ULL, 300ULL, 4097ULL, 20000ULL})
+    for (std::size_t d : {std::size_t{1}, std::size_t{3}, std::size_t{8}})
+      for (std::uint64_t seed : {0ULL, 7ULL, 123456789ULL})
+        for (auto m : {SamplingMethod::Sobol, SamplingMethod::Random})
+          for (auto scr : {SobolScramble::None, SobolScramble::Shift}) {
+            if (m == SamplingMethod::Random && scr == SobolScramble::None) continue;
+            const auto whole = m == SamplingMethod::Sobol ? sobol_points(n, d, seed, scr) : unit_points(m, n, d, seed);
+            for (std::uint64_t chunk : std::initializer_list<std::uint64_t>{1, 3, 256, 1000, 4096, n}) {
+              std::vector<double> got(n * d, -1.0);
+              for (std::uint64_t b = 0; b < n; b += chunk)
+                unit_points_block(m, n, d, seed, scr, b, std::min(chunk, n - b), got.data() + b * d);
+              ASSERT_EQ(got, whole) << word(m) << " " << word(scr) << " n " << n << " d " << d << " seed " << seed
+                                    << " chunk " << chunk;
+              if (chunk == 1 && n > 1000) break;  // the one-row blocks of the large sets: once is enough
+            }
+          }
+  // A far seek: rows 2^20 + 3 .. + 5 of a set of 2^20 + 8 (Boost seeks by the index's Gray code).
+  const std::uint64_t n = (1ULL << 20) + 8, b = (1ULL << 20) + 3;
+  const auto whole = sobol_points(n, 3, 11, SobolScramble::Shift);
+  std::vector<double> got(5 * 3);
+  unit_points_block(SamplingMethod::Sobol, n, 3, 11, SobolScramble::Shift, b, 5, got.data());
+  EXPECT_TRUE(std::equal(got.begin(), got.end(), whole.begin() + std::ptrdiff_t(b * 3)));
+  EXPECT_THROW(unit_points_block(SamplingMethod::Sobol, 10, 3, 1, SobolScramble::Shift, 8, 3, got.data()),
+               std::invalid_argument);
+}
+
+// LHS's permutation is one (every stratum taken once) for n of every kind, and seeded per
+// dimension; a chunk's lhs points are the whole set's rows.
+TEST(Sampling, LhsStratumIsAPermutationAndBlocksAreRows) {
+  for (std::uint64_t n : {1ULL, 2ULL, 3ULL, 5ULL, 16ULL, 17ULL, 100ULL, 4095ULL, 4097ULL, 65537ULL}) {
+    for (std::uint64_t seed : {0ULL, 42ULL})
+      for (std::size_t j = 0; j < 3; ++j) {
+        std::vector<int> hit(n, 0);
+        for (std::uint64_t i = 0; i < n; ++i) {
+          const std::uint64_t k = lhs_stratum(n, seed, j, i);
+          ASSERT_LT(k, n);
+          ++hit[k];
+        }
+        EXPECT_TRUE(std::all_of(hit.begin(), hit.end(), [](int c) { return c == 1; })) << n << " " << seed << " " << j;
+      }
+  }
+  const std::uint64_t n = 10007;
+  std::vector<std::uint64_t> a(n), b(n), c(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    a[i] = lhs_stratum(n, 5, 0, i);
+    b[i] = lhs_stratum(n, 5, 1, i);
+    c[i] = lhs_stratum(n, 6, 0, i);
+  }
+  EXPECT_NE(a, b);
+  EXPECT_NE(a, c);
+  // Pseudo-random: the rank correlation of i and pi(i), and of two dimensions, near 0 (|r| < 4/sqrt(n)).
+  auto corr = [&](const std::vector<std::uint64_t>& x, const std::vector<std::uint64_t>& y) {
+    double sxy = 0, m = double(n - 1) / 2, sxx = 0;
+    for (std::uint64_t i = 0; i < n; ++i) {
+      sxy += (double(x[i]) - m) * (double(y[i]) - m);
+      sxx += (double(x[i]) - m) * (double(x[i]) - m);
+    }
+    return sxy / sxx;
+  };
+  std::vector<std::uint64_t> id(n);
+  for (std::uint64_t i = 0; i < n; ++i) id[i] = i;
+  EXPECT_LT(std::abs(corr(id, a)), 4 / std::sqrt(double(n)));
+  EXPECT_LT(std::abs(corr(a, b)), 4 / std::sqrt(double(n)));
+  for (std::uint64_t m : {7ULL, 4097ULL}) {
+    const auto whole = unit_points(SamplingMethod::Lhs, m, 4, 9);
+    std::vector<double> got(m * 4);
+    for (std::uint64_t k = 0; k < m; k += 1000)
+      unit_points_block(SamplingMethod::Lhs, m, 4, 9, SobolScramble::Shift, k, std::min<std::uint64_t>(1000, m - k),
+                        got.data() + k * 4);
+    EXPECT_EQ(got, whole) << m;
   }
 }
 
