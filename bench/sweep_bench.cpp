@@ -1,11 +1,15 @@
-// Sweep throughput: designs per second (exact mode, trajectories "none") at 1 and 2 threads,
-// and the HDF5 writing's share of the run (chunk files + assembly).
+// Sweep throughput and its split at 1 and 2 threads (issue 22, item 17): a 400,000-design grid of
+// cheap designs (solver.samples = 20, trajectories "none"), the run's seconds in evaluation,
+// chunk-file writing (a background thread, overlapping evaluation), waiting for chunk files,
+// final assembly and in all; then the ratio of 1 thread's to 2 threads' seconds, per part.
 //   build/bin/sweep_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "io/job.hpp"
@@ -13,15 +17,27 @@
 
 namespace {
 
-// 61 x 39 x 61 = 145,119 designs of the default 100 samples per step.
+// 4000 x 100 = 400,000 designs of 20 samples per step.
 const char* kJob = R"(
+[gait]
+tau_ratio = 0.05
+[solver]
+samples = 20
 [sweep]
 axes = [
-  { key = "robot.l2", from = 0.13, to = 0.25, step = 0.002 },
-  { key = "gait.s", from = 0.02, to = 0.40, step = 0.01 },
-  { key = "gait.x2", from = -0.15, to = 0.15, step = 0.005 },
+  { key = "gait.s", from = 0.05, to = 0.4499, step = 0.0001 },
+  { key = "gait.tau_ratio", from = 0.05, to = 0.0995, step = 0.0005 },
 ]
 )";
+
+struct Split {
+  double eval = 0, chunk_files = 0, wait = 0, assembly = 0, total = 0;
+  int runs = 0;
+};
+std::map<int, Split>& splits() {
+  static std::map<int, Split> s;
+  return s;
+}
 
 void BM_Sweep(benchmark::State& state) {
   namespace fs = std::filesystem;
@@ -33,22 +49,45 @@ void BM_Sweep(benchmark::State& state) {
   opt.threads = int(state.range(0));
   opt.force = true;
   opt.quiet = true;
-  double designs = 0, compute = 0, write = 0, run = 0;
+  double designs = 0;
+  Split& sp = splits()[opt.threads];
   for (auto _ : state) {
     const pw::SweepSummary s = pw::run_sweep(job, opt);
     designs += double(s.computed);
-    compute += s.compute_seconds;
-    write += s.write_seconds;
-    run += s.run_seconds;
+    sp.eval += s.compute_seconds;
+    sp.chunk_files += s.chunk_write_seconds;
+    sp.wait += s.write_seconds - s.assemble_seconds;
+    sp.assembly += s.assemble_seconds;
+    sp.total += s.run_seconds;
+    ++sp.runs;
   }
-  state.counters["designs"] = designs / double(state.iterations());
-  state.counters["designs_per_second"] = compute > 0 ? designs / compute : 0;
-  state.counters["write_share_pct"] = run > 0 ? 100 * write / run : 0;
-  state.counters["write_s"] = write / double(state.iterations());
+  const double it = double(state.iterations());
+  state.counters["designs"] = designs / it;
+  state.counters["eval_s"] = sp.eval / sp.runs;
+  state.counters["chunk_files_s"] = sp.chunk_files / sp.runs;
+  state.counters["wait_s"] = sp.wait / sp.runs;
+  state.counters["assembly_s"] = sp.assembly / sp.runs;
+  state.counters["total_s"] = sp.total / sp.runs;
+  state.counters["designs_per_second"] = sp.total > 0 ? designs / sp.total : 0;
   fs::remove_all(dir);
 }
-BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  std::printf("\n%-10s %10s %14s %10s %10s %10s\n", "threads", "eval_s", "chunk_files_s", "wait_s", "assembly_s", "total_s");
+  for (const auto& [t, s] : splits())
+    std::printf("%-10d %10.3f %14.3f %10.3f %10.3f %10.3f\n", t, s.eval / s.runs, s.chunk_files / s.runs, s.wait / s.runs,
+                s.assembly / s.runs, s.total / s.runs);
+  if (splits().count(1) && splits().count(2)) {
+    const Split &a = splits()[1], &b = splits()[2];
+    std::printf("ratio 1/2: evaluation %.2fx, whole run %.2fx (target >= 1.85x)\n", (a.eval / a.runs) / (b.eval / b.runs),
+                (a.total / a.runs) / (b.total / b.runs));
+  }
+  return 0;
+}

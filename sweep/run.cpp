@@ -175,7 +175,8 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
     sum.run_seconds = now_seconds() - t_run;
     return sum;
   }
-  sum.write_seconds += now_seconds() - t_write;
+  sum.assemble_seconds = now_seconds() - t_write;
+  sum.write_seconds += sum.assemble_seconds;
   src.files.clear();
   try {
     remove_owned_directory(r.dir);
