@@ -3,9 +3,6 @@
 // (io/sweep_fields.hpp: PW_DESIGN_FIELDS, so a field added there is an output here too), computed
 // by the sweep's own per-design entry point, sweep/evaluate.hpp's evaluate_design (one design) and
 // evaluate_design_list (a population, on TBB).
-//
-// V, V_exact (every field of the Speed domain) of a design that cannot walk count 0 here, as for
-// [sensitivity] output = "V": `feasible` tells walking designs apart.
 #pragma once
 
 #include <memory>
@@ -19,11 +16,7 @@
 
 namespace pw::app {
 
-// The output names, in the table's order.
-const std::vector<std::string>& design_output_names();
-
-// Row i of `columns` as outputs (one per name).
-void output_row(const SweepColumns& columns, std::size_t i, std::span<double> out);
+// The output names and a row as outputs: design_output_names, output_row (io/sweep_fields.hpp).
 
 // The sweep's evaluation of one design (in every scenario of `scenarios`: V, V_exact and the
 // binding limit the worst scenario's, V_exact_mean beside them), as a goal's evaluator.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/parameters.hpp"
+#include "job/study_output.hpp"
 #include "core/user_keys.hpp"
 #include "expr/definitions.hpp"
 #include "expr/expression.hpp"
@@ -344,6 +345,8 @@ void finish_questions(Job& job) {
     for (const auto& v : job.sensitivity.parameters) varied.emplace_back(v.key, job.path + ": sensitivity.parameters");
   if (job.pareto.present)
     for (const auto& v : job.pareto.variables) varied.emplace_back(v.key, job.path + ": pareto.variables");
+  if (job.uncertainty.present)
+    for (const auto& v : job.uncertainty.parameters) varied.emplace_back(v.key, job.path + ": uncertainty.parameters");
   for (const auto& [key, where] : varied) {
     if (is_user_key(key) && !d.declares(key))
       throw InputError(where + ": unknown key '" + key + "' (declare it in [define]: " +
@@ -353,7 +356,11 @@ void finish_questions(Job& job) {
                        "); a key is either derived or varied, not both");
   }
 
-  // Objectives and constraints name outputs and keys.
+  // Objectives, constraints and a study's output expression name outputs and keys.
+  if (job.sensitivity.present && !is_study_output(job.sensitivity.output))
+    check_names(job, job.path + ": sensitivity.output", job.sensitivity.output, true);
+  if (job.uncertainty.present && !is_study_output(job.uncertainty.output))
+    check_names(job, job.path + ": uncertainty.output", job.uncertainty.output, true);
   if (job.optimize.present) {
     const auto& o = job.optimize.objective;
     check_names(job, o.where.empty() ? job.path + ": optimize.objective" : o.where, o.expr, true);

@@ -5,6 +5,9 @@
 #include <cmath>
 
 #include "core/parameters.hpp"
+#include "core/user_keys.hpp"
+#include "expr/expression.hpp"
+#include "io/sweep_fields.hpp"
 #include "job/study_output.hpp"
 
 namespace pw::key_read {
@@ -39,7 +42,28 @@ void increasing_numbers(const Context& c, const toml::node& n, std::vector<doubl
 
 void read(const Context& c, const toml::node& n, std::string& field, rule::OutputName) {
   const std::string s = string(c.fail, n, c.key);
-  if (!is_study_output(s)) c.fail(n, c.key, "expected one of " + study_output_list() + ", got \"" + s + "\"");
+  if (!is_study_output(s)) {  // an expression of outputs and keys (its names are checked with the job's [define])
+    if (s.find_first_not_of(" \t") == std::string::npos)
+      c.fail(n, c.key, "expected one of " + study_output_list() + " or an expression of outputs and keys, got \"\"");
+    const std::string expected = "expected one of " + study_output_list() + " or an expression of outputs and keys";
+    std::vector<std::string> names;
+    try {
+      names = expr::names_in(s);
+    } catch (const expr::ExprError& e) {
+      c.fail(n, c.key, expected + "; \"" + s + "\": syntax error: " + e.what());
+    }
+    const auto& outputs = design_output_names();
+    for (const auto& name : names)  // define.* keys are checked once [define] is read
+      if (std::find(outputs.begin(), outputs.end(), name) == outputs.end() && !find_parameter(name) &&
+          !is_user_key(name))
+        c.fail(n, c.key, expected + "; \"" + s + "\": unknown name '" + name + "' (an output: " +
+                             [&] {
+                               std::string l;
+                               for (const auto& o : outputs) l += (l.empty() ? "" : ", ") + o;
+                               return l;
+                             }() +
+                             "; or a numeric key)");
+  }
   field = s;
 }
 

@@ -253,4 +253,26 @@ std::optional<std::string> check_steps(const StackedSteps& s, std::uint64_t n_de
   return std::nullopt;
 }
 
+const std::vector<std::string>& design_output_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& f : design_fields()) n.emplace_back(f.name);
+    return n;
+  }();
+  return names;
+}
+
+void output_row(const SweepColumns& c, std::size_t i, std::span<double> out) {
+  std::size_t k = 0;
+  const auto fields = design_fields();
+#define PW_X(name, ...)                                                                      \
+  {                                                                                          \
+    double v = static_cast<double>(c.name[i]);                                              \
+    if (fields[k].domain == FieldDomain::Speed && std::isnan(v)) v = 0.0; /* cannot walk */ \
+    out[k++] = v;                                                                            \
+  }
+  PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+}
+
 }  // namespace pw

@@ -118,6 +118,14 @@ struct SweepColumns {
   std::size_t size() const { return V.size(); }
 };
 
+// A design's results as named outputs (the names objectives, constraints and study outputs may
+// use): one per field of PW_DESIGN_FIELDS, in the table's order. V, V_exact (every field of the
+// Speed domain) of a design that cannot walk count 0 here, as for [sensitivity] output = "V":
+// `feasible` tells walking designs apart.
+const std::vector<std::string>& design_output_names();
+// Row i of `columns` as those outputs (out: one per name).
+void output_row(const SweepColumns& columns, std::size_t i, std::span<double> out);
+
 // Why `c` is not valid (a value outside its field's domain, V and feasible disagreeing, V_exact not
 // the worst scenario's), or nullopt. `row0` numbers the rows in the message.
 std::optional<std::string> check_columns(const SweepColumns& c, double v_max, std::uint64_t row0 = 0);

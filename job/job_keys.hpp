@@ -73,8 +73,8 @@
   X("sensitivity.output", sensitivity.output, "", rule::OutputName{},                                            \
     "what is analysed: V (designs that cannot walk count 0; V_exact rounded down to solver.dv, so it takes "   \
     "only a few values where V_exact varies by less than a few dv, as near an optimum: choose V_exact there), " \
-    "V_exact, V_feasible, V_exact_feasible (walking designs only) or feasible (the 0/1 indicator of a walking " \
-    "design)")                                                                                                   \
+    "V_exact, V_feasible, V_exact_feasible (walking designs only), feasible (the 0/1 indicator of a walking " \
+    "design), or an expression of outputs and keys (as optimize.objective)")                                      \
   X("sensitivity.parameters", sensitivity.parameters, "", rule::SampledKeys{},                                  \
     "the parameters analysed, over numeric keys that take any number, each with its distribution (required, "  \
     "unless the job has [uncertainty] parameters: then the same inputs)")                                       \

@@ -8,7 +8,9 @@
 namespace pw {
 namespace rule {
 
-std::string describe(OutputName) { return "one of " + study_output_list(); }
+std::string describe(OutputName) {
+  return "one of " + study_output_list() + ", or an expression of outputs and keys (as [optimize]'s objective)";
+}
 std::string describe(Levels) { return "an array of numbers in (0, 1), increasing"; }
 std::string describe(Increasing) { return "an array of numbers, increasing"; }
 std::string describe(SampledKeys) {

@@ -19,7 +19,8 @@
   X("uncertainty.scramble", uncertainty.scramble, "", rule::Word{}, "sobol: scrambling of the Sobol sequence")  \
   X("uncertainty.output", uncertainty.output, "", rule::OutputName{},                                          \
     "what is analysed: V_exact (designs that cannot walk count 0), V (V_exact rounded down to solver.dv), "    \
-    "V_feasible, V_exact_feasible (walking designs only) or feasible (1 for a walking design, 0 otherwise)")   \
+    "V_feasible, V_exact_feasible (walking designs only), feasible (1 for a walking design, 0 otherwise), "   \
+    "or an expression of outputs and keys (\"V_exact / define.motor\")")                                          \
   X("uncertainty.quantiles", uncertainty.quantiles, "1", rule::Levels{},                                        \
     "quantile levels of the output reported, each with its interval (exact bootstrap of the order statistic)") \
   X("uncertainty.thresholds", uncertainty.thresholds, "", rule::Increasing{},                                   \

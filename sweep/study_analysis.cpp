@@ -28,20 +28,21 @@ double rounding_step(const Job& job, const PointSet& points) {
 class Collected : public StudyAnalysis {
  public:
   Collected(const Job& job, const PointDesignSet& set, const std::string& output)
-      : job_(job), points_(set.points()), output_(output) {
+      : job_(job), set_(set), points_(set.points()), output_(output) {
     y_.reserve(points_.size());
     walk_.reserve(points_.size());
   }
   void add(std::uint64_t begin, const SweepColumns& c) override {
     if (begin != y_.size()) throw std::logic_error("study analysis: chunks out of order");
     for (std::size_t i = 0; i < c.size(); ++i) {
-      y_.push_back(output_.value(c, i));
+      y_.push_back(output_.needs_design() ? output_.value(c, i, set_.design_at(begin + i)) : output_.value(c, i));
       walk_.push_back(walks(c.status[i], c.V[i]) ? 1 : 0);
     }
   }
 
  protected:
   const Job& job_;
+  const PointDesignSet& set_;
   const PointSet& points_;
   const StudyOutput output_;
   std::vector<double> y_;           // (design)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/speed_limit.hpp"
+#include "expr/design_expressions.hpp"
 #include "job/input_error.hpp"
 #include "job/study_output.hpp"
 
@@ -17,16 +18,48 @@ bool walks(std::int8_t status, double V) {
   return (s == SpeedStatus::Feasible || s == SpeedStatus::Capped) && std::isfinite(V) && V > 0;
 }
 
+struct StudyOutput::Compiled {
+  expr::DesignExpressions expressions;
+  bool keys = false;                // names a key
+  mutable std::vector<double> row;  // (outputs) of the design evaluated
+};
+
 StudyOutput::StudyOutput(std::string name) : name_(std::move(name)) {
   if (name_ == "V_exact") kind_ = Kind::VExact;
   else if (name_ == "V") kind_ = Kind::V;
   else if (name_ == "V_feasible") kind_ = Kind::VFeasible;
   else if (name_ == "V_exact_feasible") kind_ = Kind::VExactFeasible;
   else if (name_ == "feasible") kind_ = Kind::Feasible;
-  else throw InputError("output \"" + name_ + "\": expected one of " + study_output_list());
+  else {
+    kind_ = Kind::Expression;
+    expression_ = std::make_unique<Compiled>();
+    try {
+      expression_->expressions = expr::DesignExpressions({name_}, design_output_names());
+    } catch (const std::exception& e) {
+      throw InputError("output \"" + name_ + "\": expected one of " + study_output_list() +
+                       " or an expression of outputs and keys (" + e.what() + ")");
+    }
+    const auto& outputs = design_output_names();
+    for (const auto& n : expr::names_in(name_))
+      if (std::find(outputs.begin(), outputs.end(), n) == outputs.end()) expression_->keys = true;
+    expression_->row.resize(outputs.size());
+  }
 }
 
-std::string_view StudyOutput::units() const { return study_output_units(name_); }
+StudyOutput::StudyOutput(StudyOutput&&) noexcept = default;
+StudyOutput::~StudyOutput() = default;
+
+std::string_view StudyOutput::units() const { return kind_ == Kind::Expression ? "1" : study_output_units(name_); }
+
+bool StudyOutput::needs_design() const { return kind_ == Kind::Expression && expression_->keys; }
+
+double StudyOutput::value(const SweepColumns& c, std::size_t row, const Design& design) const {
+  if (kind_ != Kind::Expression) return value(c.status[row], c.V[row], c.V_exact[row]);
+  output_row(c, row, expression_->row);
+  expression_->expressions.set(design, expression_->row);
+  const double v = expression_->expressions.value(0);
+  return std::isfinite(v) ? v : std::nan("");
+}
 
 double StudyOutput::value(std::int8_t status, double V, double V_exact) const {
   const bool w = walks(status, V);
@@ -36,6 +69,7 @@ double StudyOutput::value(std::int8_t status, double V, double V_exact) const {
     case Kind::VFeasible: return w ? V : std::nan("");
     case Kind::VExactFeasible: return w ? V_exact : std::nan("");
     case Kind::Feasible: return w ? 1.0 : 0.0;
+    case Kind::Expression: break;  // needs the whole row: value(c, row, design)
   }
   return std::nan("");
 }

@@ -397,4 +397,56 @@ TEST_F(UncertaintyCli, PropagationAgreesWithAPlainMonteCarloOfAMillionDesigns) {
   }
 }
 
+// output as an expression of outputs and keys (as [optimize]'s objective): 1000 V_exact gives
+// 1000 times V_exact's statistics; one naming a key is evaluated on each design's values (here
+// V_exact / robot.l2 against the same designs' V_exact and l2 in the file); an unknown name is
+// refused with exit 2 naming the key and the line.
+TEST_F(UncertaintyCli, AnOutputExpressionOfOutputsAndKeys) {
+  write("plain.toml", kWide);
+  std::string scaled = kWide;
+  scaled.insert(scaled.find("n = 2048"), "output = \"1000 * V_exact\"\n");
+  write("scaled.toml", scaled);
+  const auto a = run("uncertainty plain.toml --json -q -o plain.h5");
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto b = run("uncertainty scaled.toml --json -q -o scaled.h5");
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb["output"], "1000 * V_exact");
+  EXPECT_EQ(jb["P_walk"]["value"], ja["P_walk"]["value"]);
+  for (const char* q : {"0.05", "0.5", "0.95"})
+    EXPECT_NEAR(jb["quantiles"][q]["value"].get<double>(), 1000 * ja["quantiles"][q]["value"].get<double>(),
+                1e-9 * std::abs(1000 * ja["quantiles"][q]["value"].get<double>()))
+        << q;
+  EXPECT_NEAR(jb["mean"]["value"].get<double>(), 1000 * ja["mean"]["value"].get<double>(),
+              1e-9 * 1000 * ja["mean"]["value"].get<double>());
+
+  std::string per_l2 = kWide;
+  per_l2.insert(per_l2.find("n = 2048"), "output = \"V_exact / robot.l2\"\nquantiles = [0.5]\n");
+  per_l2.replace(per_l2.find("quantiles = [0.05, 0.5, 0.95]"), 29, "");
+  write("per_l2.toml", per_l2);
+  const auto c = run("uncertainty per_l2.toml --json -q -o per_l2.h5");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const auto jc = nlohmann::json::parse(c.out);
+  const auto f = pw::h5::open_file(path("per_l2.h5"));
+  const std::vector<double> Ve = pw_test::read_doubles(f, "V_exact"), l2 = pw_test::read_doubles(f, "robot.l2");
+  const std::vector<std::int8_t> status = pw::h5::read_all<std::int8_t>(f, "status");
+  const std::vector<double> V = pw_test::read_doubles(f, "V");
+  std::vector<double> y;
+  for (std::size_t i = 0; i < Ve.size(); ++i) y.push_back(pw::walks(status[i], V[i]) ? Ve[i] / l2[i] : 0.0);
+  std::sort(y.begin(), y.end());
+  const double h = 0.5 * double(y.size() - 1);  // type 7
+  const std::size_t lo = std::size_t(h);
+  const double median = y[lo] + (h - double(lo)) * (y[lo + 1] - y[lo]);
+  EXPECT_NEAR(jc["quantiles"]["0.5"]["value"].get<double>(), median, 1e-12 * median);
+
+  std::string bad = kWide;
+  bad.insert(bad.find("n = 2048"), "output = \"V_exact / robot.l3\"\n");
+  write("bad.toml", bad);
+  const auto r = run("uncertainty bad.toml -q -o bad.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_HAS(r.err, "bad.toml:2:");
+  EXPECT_HAS(r.err, "unknown name 'robot.l3'");
+  EXPECT_FALSE(fs::exists(path("bad.h5")));
+}
+
 }  // namespace

@@ -360,7 +360,11 @@ def open_sensitivity(path) -> xr.Dataset:
 def study_output(ds: xr.Dataset, output: str) -> xr.DataArray:
     """The analysed output of each design of a study file (sweep/study_output.hpp): V_exact or V
     of a design that walks (status feasible or capped, V > 0), 0 for one that cannot; the
-    *_feasible outputs NaN for it; feasible 1 or 0."""
+    *_feasible outputs NaN for it; feasible 1 or 0. An output given as an expression of outputs
+    and keys is evaluated by the C++ side only (its statistics are in the file): ValueError."""
+    if output not in ("V", "V_exact", "V_feasible", "V_exact_feasible", "feasible"):
+        raise ValueError(f"output {output!r} is an expression: its per-design values are not stored "
+                         "(the file holds its statistics); evaluate it from the designs' fields")
     status = ds["status"].values
     words = CODE_LABELS.get("status", {})
     walking_codes = [c for c, w in words.items() if w in ("feasible", "capped")]
@@ -389,7 +393,10 @@ def open_uncertainty(path) -> xr.Dataset:
     group = _open(path, "uncertainty")
     root = _open(path)
     out = group.copy()
-    out["y"] = study_output(root, str(group.attrs.get("output", "V_exact")))
+    try:
+        out["y"] = study_output(root, str(group.attrs.get("output", "V_exact")))
+    except ValueError as exc:  # an expression output: the statistics only
+        out.attrs["y"] = str(exc)
     return out
 
 
