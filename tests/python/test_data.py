@@ -208,8 +208,6 @@ class OptimumTest(unittest.TestCase):
 
     def test_open_optimum(self):
         exe = pwtest.executable()
-        if subprocess.run([exe, "optimize", "--help"], capture_output=True).returncode != 0:
-            self.skipTest("this pipewalker has no optimize command yet")
         path = os.path.join(pwtest.RESULTS_DIR, "optimum.h5")
         pwtest.run([exe, "optimize", os.path.join(pwtest.SOURCE_DIR, "configs/paper/optimum.toml"), "-o", path,
                     "--force"])

@@ -68,28 +68,21 @@ def test_optimize_in_process_equals_the_cli(pw, tmp_path):
 
 def test_ctrl_c_stops_a_sweep_and_resume_finishes_it(pw, tmp_path):
     """SIGINT while pw.sweep computes (GIL released): KeyboardInterrupt naming the kept chunks;
-    resume=True reuses them and gives the file an uninterrupted CLI run writes."""
-    import signal
+    resume=True reuses them and gives the file an uninterrupted CLI run writes. The signal comes
+    where the test says: the test hook sends it through the handlers once chunk 1 is written."""
     import subprocess
     import sys
-    import time
     job = tmp_path / "big.toml"
     job.write_text('[sweep]\naxes = [ { key = "gait.s", from = 0.02, to = 0.46, step = 0.0005 },\n'
                    '  { key = "gait.x2", from = -0.15, to = 0.18, step = 0.001 } ]\n')  # 881 x 331
     out = tmp_path / "py.h5"
     script = (f"import pipewalker as pw\ntry:\n    pw.sweep(pw.Job({str(job)!r}), output={str(out)!r}, threads=1)\n"
               f"    print('FINISHED')\nexcept KeyboardInterrupt as e:\n    print('INTERRUPTED', e)\n")
-    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True,
-                             env={**os.environ})
     chunks = tmp_path / "py.h5.chunks"
-    deadline = time.time() + 120
-    while time.time() < deadline and not (chunks.is_dir() and any(p.name.startswith("chunk-") for p in chunks.iterdir())):
-        time.sleep(0.02)
-    child.send_signal(signal.SIGINT)
-    stdout, _ = child.communicate(timeout=300)
+    child = subprocess.run([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, timeout=300,
+                           env={**os.environ, "PIPEWALKER_TEST_HOOK": "signal-after-chunk=1"})
+    stdout = child.stdout
     assert child.returncode == 0, stdout
-    if "FINISHED" in stdout:
-        pytest.skip("the sweep finished before the signal arrived")
     assert "INTERRUPTED" in stdout and "resume=True" in stdout and str(chunks) in stdout, stdout
     assert not out.exists() and chunks.is_dir()
     ds = pw.sweep(pw.Job(job), output=out, resume=True, threads=2)
