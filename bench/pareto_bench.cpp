@@ -1,6 +1,6 @@
 // pareto's own work against its evaluations: `pipewalker pareto` on the trade-off front of
-// configs/examples/pareto.toml (V_exact against the motor factor, 4 variables), one thread, for
-// a few population sizes, median of 3 runs each; the figures side by side:
+// configs/questions/motor-tradeoff.toml (V_exact against the motor factor, 4 variables), one
+// thread, for a few population sizes, median of 3 runs each; the figures side by side:
 //   evaluation   the sweep's evaluation of every design (evaluate_design_list)
 //   pagmo        NSGA-II's sorting, selection and variation (pagmo2), evaluation excluded
 //   bookkeeping  the front so far, the hypervolume per generation, the final ranks
