@@ -82,7 +82,7 @@ def point_text(p):
 
 def row(rows, q, way, point, value, seconds, designs, note=""):
     rows.append((q, way, point, value, seconds, designs, note))
-    print(f"  {way:<52} {value:.7f}  {point_text(point):<58} {seconds:7.2f} s {designs:>9,} designs {note}", flush=True)
+    print(f"  {way:<52} {value:.9f}  {point_text(point):<58} {seconds:7.2f} s {designs:>9,} designs {note}", flush=True)
 
 
 def pipewalker_optimize(rows, q, path):
@@ -279,7 +279,7 @@ def main():
     print(f"total {time.perf_counter() - t0:.1f} s")
     print("\n| question | way | answer | wall time | designs |\n|---|---|---|---|---|")
     for q, way, point, value, seconds, designs, note in rows:
-        print(f"| {q} | {way} | {value:.7f} {point_text(point)} {note} | {seconds:.2f} s | {designs:,} |")
+        print(f"| {q} | {way} | {value:.9f} {point_text(point)} {note} | {seconds:.2f} s | {designs:,} |")
     return 0
 
 

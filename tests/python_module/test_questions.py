@@ -53,7 +53,7 @@ def test_optimize_goal_from_python(pw, tmp_path):
 
 
 def test_pareto_as_xarray_equals_the_cli(pw, tmp_path):
-    path = os.path.join(SOURCE_DIR, "configs", "examples", "pareto.toml")
+    path = os.path.join(SOURCE_DIR, "configs", "questions", "motor-tradeoff.toml")
     small = {"pareto.population": 16, "pareto.generations": 6}
     ds = pw.pareto(pw.Job(path, set=small), output=tmp_path / "py.h5", threads=2)
     sets = sum((["--set", f"{k}={v}"] for k, v in small.items()), [])
