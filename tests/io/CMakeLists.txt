@@ -15,4 +15,6 @@ pipewalker_add_test(io_tests
     stacked_chunks_test.cpp
     partial_steps_test.cpp
     output_safety_test.cpp
+    toml_read_test.cpp
+    sensitivity_file_test.cpp
   LIBS pipewalker::io)
