@@ -12,4 +12,5 @@ pipewalker_add_test(sweep_tests
     progress_test.cpp
     manifest_test.cpp
     scenarios_test.cpp
+    design_points_test.cpp
   LIBS pipewalker::sweep)
