@@ -13,4 +13,5 @@ pipewalker_add_test(sweep_tests
     manifest_test.cpp
     scenarios_test.cpp
     design_points_test.cpp
+    design_set_test.cpp
   LIBS pipewalker::sweep)
