@@ -14,4 +14,5 @@ pipewalker_add_test(sweep_tests
     scenarios_test.cpp
     design_points_test.cpp
     design_set_test.cpp
+    sensitivity_study_test.cpp
   LIBS pipewalker::sweep)
