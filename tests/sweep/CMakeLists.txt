@@ -15,4 +15,5 @@ pipewalker_add_test(sweep_tests
     design_points_test.cpp
     design_set_test.cpp
     sensitivity_study_test.cpp
+    trajectory_encoder_test.cpp
   LIBS pipewalker::sweep)
