@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The test command: set up (packages, Release build), then run every test with ctest; then build
-# the unit tests (core, io, sweep, optim) with AddressSanitizer and UndefinedBehaviorSanitizer in
-# a second build directory (build-sanitize/, -DPIPEWALKER_SANITIZE=ON) and run them there, any
-# sanitizer report failing the run. Arguments go to both ctest runs; PIPEWALKER_SANITIZE=0 skips
-# the second.
+# the unit tests of the physics, the expressions, the file layer and the optimiser (core, expr, io,
+# optim: the code that handles raw samples, bytes and buffers) with AddressSanitizer and
+# UndefinedBehaviorSanitizer in a second build directory (build-sanitize/, -DPIPEWALKER_SANITIZE=ON)
+# and run them there, any sanitizer report failing the run. Arguments go to both ctest runs;
+# PIPEWALKER_SANITIZE=0 skips the second; PIPEWALKER_SANITIZE_AREAS="core;expr;io;optim;sweep;job"
+# adds the others (sweep's TBB loop and run stages; about 3 more minutes on 2 cores).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PIPEWALKER_BUILD_DIR:-$here/build}"
@@ -14,9 +16,13 @@ ctest --output-on-failure -j"$jobs" "$@"
 
 if [ "${PIPEWALKER_SANITIZE:-1}" != 0 ]; then
   san="${PIPEWALKER_SANITIZE_BUILD_DIR:-$here/build-sanitize}"
+  areas="${PIPEWALKER_SANITIZE_AREAS:-core;expr;io;optim}"
   cmake -S "$here" -B "$san" -DCMAKE_BUILD_TYPE=Debug -DPIPEWALKER_SANITIZE=ON -DPIPEWALKER_BUILD_PYTHON=OFF \
-    -DPIPEWALKER_BUILD_BENCH=OFF -DPIPEWALKER_TEST_AREAS="core;io;sweep;optim" >/dev/null
-  cmake --build "$san" -j"$jobs" --target core_tests io_tests sweep_tests optim_tests
+    -DPIPEWALKER_BUILD_BENCH=OFF -DPIPEWALKER_TEST_AREAS="$areas" >/dev/null
+  targets=()
+  IFS=';' read -ra list <<<"$areas"
+  for a in "${list[@]}"; do targets+=("${a}_tests"); done
+  cmake --build "$san" -j"$jobs" --target "${targets[@]}"
   cd "$san"
   # Every report fatal: ASan aborts at its first error, UBSan's checks do not recover (the build
   # flag), LeakSanitizer's report at exit fails the test.
