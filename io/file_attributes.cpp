@@ -15,6 +15,22 @@
 
 namespace pw {
 
+std::string join_lines(const std::vector<std::string>& items) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? "\n" : "") + items[i];
+  return s;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> out;
+  for (std::size_t p = 0; !text.empty() && p <= text.size();) {
+    const std::size_t q = std::min(text.find('\n', p), text.size());
+    out.push_back(text.substr(p, q - p));
+    p = q + 1;
+  }
+  return out;
+}
+
 void write_attributes(hid_t object, const Attributes& attributes) {
   for (const Attribute& a : attributes)
     std::visit(

@@ -22,6 +22,11 @@
 
 namespace pw {
 
+// A list as one string attribute, its items separated by newlines (axes, variables, units,
+// distributions, notes, ...): join_lines writes it, split_lines reads it back ("" is no item).
+std::string join_lines(const std::vector<std::string>& items);
+std::vector<std::string> split_lines(const std::string& text);
+
 // A value as stored: strings variable-length UTF-8; numbers and arrays of the types listed (an
 // attribute tied to a dataset, flag_values or _FillValue, has the dataset's type).
 using AttributeValue = std::variant<std::string, double, std::int32_t, std::int64_t, std::uint64_t, std::vector<double>,

@@ -13,16 +13,6 @@
 #include "io/sweep_file.hpp"
 
 namespace pw {
-namespace {
-
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
-}  // namespace
-
 SweepBest read_sweep_best(const std::string& path, int k) {
   // The whole file is read and verified (checksums, domains): a damaged file is refused.
   const SweepFileContents c = read_sweep_file(path, "--from");
@@ -64,7 +54,7 @@ GroupData optimum_group(const OptimumRecord& r) {
   GroupData g;
   const bool bound = r.binding.named();
   g.attrs = {{"method", r.method},
-             {"variables", join(r.variables, "\n")},
+             {"variables", join_lines(r.variables)},
              {"V_exact", r.V_exact},
              {"V", r.V},
              {"evaluations", std::int64_t{r.evaluations}},
@@ -95,7 +85,7 @@ GroupData optimum_group(const OptimumRecord& r) {
   std::iota(evals.begin(), evals.end(), std::int64_t{0});
   g.variables.push_back({"start", {"start"}, {ns}, starts, described("1", "start number (0-based)")});
   Attributes var_attrs = described("1", "optimisation variable (parameter key)");
-  var_attrs.push_back({"variable_units", join(r.units, "\n")});
+  var_attrs.push_back({"variable_units", join_lines(r.units)});
   g.variables.push_back({"variable", {"variable"}, {nv}, r.variables, var_attrs});
 
   const bool same_unit = std::all_of(r.units.begin(), r.units.end(), [&](const std::string& u) { return u == r.units[0]; });
@@ -108,7 +98,7 @@ GroupData optimum_group(const OptimumRecord& r) {
   auto points = [&](const char* name, std::vector<double> v, std::uint64_t rows, const char* row_dim, const char* what,
                     bool no_value) {
     Attributes a = described(point_units, what, no_value);
-    if (!same_unit) a.push_back({"variable_units", join(r.units, "\n")});
+    if (!same_unit) a.push_back({"variable_units", join_lines(r.units)});
     g.variables.push_back({name, {row_dim, "variable"}, {rows, nv}, std::move(v), std::move(a)});
   };
   points("start_points", flat(r.start_points), ns, "start", "start of each refinement (as given), per variable", false);

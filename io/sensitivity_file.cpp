@@ -8,6 +8,7 @@
 
 #include "core/parameters.hpp"
 
+#include "io/file_attributes.hpp"
 #include "io/hdf5.hpp"
 #include "io/job.hpp"
 
@@ -36,14 +37,9 @@ void write_sensitivity_group(hid_t loc, const SensitivityTable& t) {
   column("lower", t.lower, bound_units, "lower bound of the parameter (unit: line k of units_of_bounds)");
   column("upper", t.upper, bound_units, "upper bound of the parameter (unit: line k of units_of_bounds)");
   for (const auto& c : t.columns) column(c.name, c.values, c.units, c.description);
-  std::string unit_list;
-  for (std::size_t i = 0; i < d; ++i) unit_list += (i ? "\n" : "") + t.units[i];
-  h5::set_attr(g, "units_of_bounds", unit_list);
-  std::string dist_list, note_list;
-  for (std::size_t i = 0; i < t.distributions.size(); ++i) dist_list += (i ? "\n" : "") + t.distributions[i];
-  for (std::size_t i = 0; i < t.notes.size(); ++i) note_list += (i ? "\n" : "") + t.notes[i];
-  h5::set_attr(g, "distributions", dist_list);
-  h5::set_attr(g, "notes", note_list);
+  h5::set_attr(g, "units_of_bounds", join_lines({t.units.begin(), t.units.begin() + std::ptrdiff_t(d)}));
+  h5::set_attr(g, "distributions", join_lines(t.distributions));
+  h5::set_attr(g, "notes", join_lines(t.notes));
   h5::set_attr(g, "method", t.method);
   h5::set_attr(g, "output", t.output);
   h5::set_attr(g, "scramble", t.scramble);
@@ -83,17 +79,8 @@ SensitivityTable read_sensitivity_group(const std::string& path) {
     t.keys = h5::read_strings(g, "parameter");  // checksummed words (io/hdf5.hpp), and each must be a key
     for (const std::string& k : t.keys)
       if (!find_parameter(k)) throw InputError("'" + path + "': damaged /sensitivity/parameter: '" + k + "' is not a parameter key");
-    auto lines = [](const std::string& text) {
-      std::vector<std::string> v;
-      for (std::size_t p = 0; !text.empty() && p <= text.size();) {
-        const std::size_t q = std::min(text.find('\n', p), text.size());
-        v.push_back(text.substr(p, q - p));
-        p = q + 1;
-      }
-      return v;
-    };
-    t.distributions = lines(h5::get_attr_string(g, "distributions").value_or(""));
-    t.notes = lines(h5::get_attr_string(g, "notes").value_or(""));
+    t.distributions = split_lines(h5::get_attr_string(g, "distributions").value_or(""));
+    t.notes = split_lines(h5::get_attr_string(g, "notes").value_or(""));
     t.lower = h5::read_all<double>(g, "lower");
     t.upper = h5::read_all<double>(g, "upper");
 #define PW_NAME(NAME, DESCRIPTION) #NAME,

@@ -14,25 +14,6 @@ namespace pw::sweep_io {
 
 using h5::Handle;
 
-inline std::string join_lines(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "\n" : "") + v[i];
-  return s;
-}
-
-inline std::vector<std::string> split_lines(const std::string& s) {
-  std::vector<std::string> out;
-  if (s.empty()) return out;
-  std::size_t p = 0;
-  while (p <= s.size()) {
-    auto q = s.find('\n', p);
-    if (q == std::string::npos) q = s.size();
-    out.push_back(s.substr(p, q - p));
-    p = q + 1;
-  }
-  return out;
-}
-
 inline std::vector<std::string> axis_keys(const SweepMeta& m) {
   std::vector<std::string> keys;
   for (const auto& a : m.axes) keys.push_back(a.key);

@@ -5,29 +5,10 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "io/file_attributes.hpp"
 #include "io/job.hpp"
 
 namespace pw {
-namespace {
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "\n" : "") + v[i];
-  return s;
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> v;
-  for (std::size_t p = 0; !text.empty() && p <= text.size();) {
-    const std::size_t q = std::min(text.find('\n', p), text.size());
-    v.push_back(text.substr(p, q - p));
-    p = q + 1;
-  }
-  return v;
-}
-
-}  // namespace
-
 void write_uncertainty_group(hid_t loc, const UncertaintyTable& t) {
   h5::Handle g = h5::create_group(loc, "uncertainty");
   auto over = [&](const h5::Handle& scale, const std::string& name, const std::vector<double>& v, std::size_t n,
@@ -64,9 +45,9 @@ void write_uncertainty_group(hid_t loc, const UncertaintyTable& t) {
   over(par, "failing_share", t.failing_share, d, "1", "share of all designs with the parameter in [failing_lower, failing_upper]");
   over(par, "failing_median_unit", t.failing_median_unit, d, "1",
        "median probability level F(x) of the parameter over the designs that cannot walk (0.5: like all designs)");
-  h5::set_attr(g, "units_of_parameter", join(t.units));
-  h5::set_attr(g, "distributions", join(t.distributions));
-  h5::set_attr(g, "notes", join(t.notes));
+  h5::set_attr(g, "units_of_parameter", join_lines(t.units));
+  h5::set_attr(g, "distributions", join_lines(t.distributions));
+  h5::set_attr(g, "notes", join_lines(t.notes));
   h5::set_attr(g, "output", t.output);
   h5::set_attr(g, "output_units", t.output_units);
   h5::set_attr(g, "output_description", t.output_description);
@@ -101,9 +82,9 @@ UncertaintyTable read_uncertainty_group(const std::string& path) {
     t.used = u("used");
     t.walking = u("walking");
     t.confidence = h5::get_attr<double>(g, "confidence").value_or(0);
-    t.units = lines(s("units_of_parameter"));
-    t.distributions = lines(s("distributions"));
-    t.notes = lines(s("notes"));
+    t.units = split_lines(s("units_of_parameter"));
+    t.distributions = split_lines(s("distributions"));
+    t.notes = split_lines(s("notes"));
     t.statistic = h5::read_strings(g, "statistic");
     t.keys = h5::read_strings(g, "parameter");
     auto col = [&](const char* name, std::size_t n) {
