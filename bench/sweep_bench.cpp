@@ -1,6 +1,6 @@
 // Sweep throughput and its split at 1 and 2 threads (issue 22, item 17): a 400,000-design grid of
 // cheap designs (solver.samples = 20, trajectories "none"), the run's seconds in evaluation,
-// chunk-file writing (a background thread, overlapping evaluation), waiting for chunk files,
+// chunk-file writing and the output's rows (a background thread, overlapping evaluation), waiting for it,
 // final assembly and in all; then the ratio of 1 thread's to 2 threads' seconds, per part.
 //   build/bin/sweep_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
@@ -31,7 +31,7 @@ axes = [
 )";
 
 struct Split {
-  double eval = 0, chunk_files = 0, wait = 0, assembly = 0, total = 0;
+  double eval = 0, chunk_files = 0, output_rows = 0, wait = 0, assembly = 0, total = 0;
   int runs = 0;
 };
 std::map<int, Split>& splits() {
@@ -56,6 +56,7 @@ void BM_Sweep(benchmark::State& state) {
     designs += double(s.computed);
     sp.eval += s.compute_seconds;
     sp.chunk_files += s.chunk_write_seconds;
+    sp.output_rows += s.output_rows_seconds;
     sp.wait += s.write_seconds - s.assemble_seconds;
     sp.assembly += s.assemble_seconds;
     sp.total += s.run_seconds;
@@ -65,6 +66,7 @@ void BM_Sweep(benchmark::State& state) {
   state.counters["designs"] = designs / it;
   state.counters["eval_s"] = sp.eval / sp.runs;
   state.counters["chunk_files_s"] = sp.chunk_files / sp.runs;
+  state.counters["output_rows_s"] = sp.output_rows / sp.runs;
   state.counters["wait_s"] = sp.wait / sp.runs;
   state.counters["assembly_s"] = sp.assembly / sp.runs;
   state.counters["total_s"] = sp.total / sp.runs;
@@ -80,10 +82,11 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  std::printf("\n%-10s %10s %14s %10s %10s %10s\n", "threads", "eval_s", "chunk_files_s", "wait_s", "assembly_s", "total_s");
+  std::printf("\n%-10s %10s %14s %14s %10s %10s %10s\n", "threads", "eval_s", "chunk_files_s", "output_rows_s", "wait_s",
+              "assembly_s", "total_s");
   for (const auto& [t, s] : splits())
-    std::printf("%-10d %10.3f %14.3f %10.3f %10.3f %10.3f\n", t, s.eval / s.runs, s.chunk_files / s.runs, s.wait / s.runs,
-                s.assembly / s.runs, s.total / s.runs);
+    std::printf("%-10d %10.3f %14.3f %14.3f %10.3f %10.3f %10.3f\n", t, s.eval / s.runs, s.chunk_files / s.runs,
+                s.output_rows / s.runs, s.wait / s.runs, s.assembly / s.runs, s.total / s.runs);
   if (splits().count(1) && splits().count(2)) {
     const Split &a = splits()[1], &b = splits()[2];
     std::printf("ratio 1/2: evaluation %.2fx, whole run %.2fx (target >= 1.85x)\n", (a.eval / a.runs) / (b.eval / b.runs),

@@ -29,7 +29,7 @@ inline void add_study_options(CLI::App* cmd, StudyCliOptions& o, std::string_vie
   cmd->add_option("job", o.job, "Job file (TOML) " + std::string(what_job))->required()->check(refuse_empty);
   cmd->add_option("-o,--output", o.request.output, std::string(what_output))->check(refuse_empty);
   if (json) cmd->add_flag("--json", o.json, "Print the result as JSON");
-  cmd->add_option("-j,--threads", o.request.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd->add_option("-j,--threads", o.request.threads, "Threads computing designs (default: all cores); with 2 or more, one more writes the chunks alongside, -j 1 is one thread")->check(CLI::Range(1, 4096));
   cmd->add_flag("--resume", o.request.resume, "Continue an interrupted run of this job, reusing its finished chunks");
   cmd->add_flag("--force", o.request.force, "Overwrite an existing output / discard an interrupted run");
   cmd->add_flag("-q,--quiet", o.request.quiet, "No progress or summary on stderr");

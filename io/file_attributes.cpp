@@ -225,21 +225,26 @@ Attributes key_attributes(std::string_view key) {
 }
 
 template <class T>
-h5::Handle create_field(hid_t loc, std::string_view name, const std::vector<hsize_t>& dims) {
+h5::Handle create_field(hid_t loc, std::string_view name, const std::vector<hsize_t>& dims, bool compress,
+                        std::vector<hsize_t> chunk) {
   const DesignFieldInfo& f = design_field(name);
   std::uint64_t n = 1;
   for (hsize_t d : dims) n *= d;
   std::optional<T> fill;
   if constexpr (std::is_floating_point_v<T>)
     if (nan_means_none(f)) fill = std::numeric_limits<T>::quiet_NaN();
-  h5::Handle d = h5::create_dataset<T>(loc, std::string(name), dims, {}, n >= kCompressFieldsFrom, fill);
+  h5::Handle d = h5::create_dataset<T>(loc, std::string(name), dims, std::move(chunk), compress && n >= kCompressFieldsFrom, fill);
   write_attributes(d, field_attributes(f));
   return d;
 }
 
-template h5::Handle create_field<double>(hid_t, std::string_view, const std::vector<hsize_t>&);
-template h5::Handle create_field<std::int8_t>(hid_t, std::string_view, const std::vector<hsize_t>&);
-template h5::Handle create_field<std::uint8_t>(hid_t, std::string_view, const std::vector<hsize_t>&);
-template h5::Handle create_field<std::int32_t>(hid_t, std::string_view, const std::vector<hsize_t>&);
+template h5::Handle create_field<double>(hid_t, std::string_view, const std::vector<hsize_t>&, bool,
+                                                std::vector<hsize_t>);
+template h5::Handle create_field<std::int8_t>(hid_t, std::string_view, const std::vector<hsize_t>&, bool,
+                                                std::vector<hsize_t>);
+template h5::Handle create_field<std::uint8_t>(hid_t, std::string_view, const std::vector<hsize_t>&, bool,
+                                                std::vector<hsize_t>);
+template h5::Handle create_field<std::int32_t>(hid_t, std::string_view, const std::vector<hsize_t>&, bool,
+                                                std::vector<hsize_t>);
 
 }  // namespace pw

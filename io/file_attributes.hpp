@@ -90,9 +90,11 @@ Attributes key_attributes(std::string_view key);
 inline constexpr std::uint64_t kCompressFieldsFrom = 8192;
 
 // A per-design field `name` of type T over `dims`: chunked and checksummed (io/hdf5.hpp),
-// compressed from kCompressFieldsFrom designs, its fill value NaN where its _FillValue says so,
+// compressed from kCompressFieldsFrom designs (unless `compress` is false), chunked as `chunk`
+// (empty: about 64 KiB chunks), its fill value NaN where its _FillValue says so,
 // with field_attributes.
 template <class T>
-h5::Handle create_field(hid_t loc, std::string_view name, const std::vector<hsize_t>& dims);
+h5::Handle create_field(hid_t loc, std::string_view name, const std::vector<hsize_t>& dims, bool compress = true,
+                        std::vector<hsize_t> chunk = {});
 
 }  // namespace pw

@@ -58,6 +58,9 @@ void verify_dataset(hid_t file, const std::string& name, std::vector<std::uint8_
     hsize_t size = 0;
     if (H5Dget_chunk_storage_size(ds, offset.data(), &size) < 0 || size < 4)
       throw std::runtime_error("dataset " + name + ": chunk at " + offset_text(offset) + " is missing");
+    if (size > raw + raw / 500 + 64)  // deflate's worst case is ceil(1.001 raw) + 12, plus the checksum
+      throw std::runtime_error("dataset " + name + ": the chunk at " + offset_text(offset) + " claims " +
+                               std::to_string(size) + " bytes, more than its " + std::to_string(raw) + " raw bytes allow");
     buf.resize(std::size_t(size));
     std::uint32_t mask = 0;
     if (H5Dread_chunk(ds, H5P_DEFAULT, offset.data(), &mask, buf.data()) < 0)

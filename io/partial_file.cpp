@@ -37,6 +37,7 @@ struct PartialWriter::Impl {
   Handle design;
   std::unique_ptr<StepsWriter> steps;
   bool encoded = false;  // steps come encoded (EncodedSteps), kept as they are
+  bool whole = false;    // a chunk file: its rows written at once (FieldSet::write_whole)
 };
 
 PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, const SweepPart& part, bool chunk_file,
@@ -60,10 +61,13 @@ PartialWriter::PartialWriter(hid_t file, const Job& job, const SweepMeta& meta, 
     }
     write_axis_scales(file, meta, true);
     Handle cds = h5::write_coordinate<std::uint64_t>(file, "chunk", chunks, "1", "chunks of the sweep held by this file");
-    I.design = h5::create_dataset<std::int64_t>(file, "design", {hsize_t(n_rows)});
+    // A chunk file holds one chunk, written at once: every dataset one uncompressed HDF5 chunk.
+    I.whole = chunk_file && chunks.size() == 1 && n_rows > 0;
+    I.design = h5::create_dataset<std::int64_t>(file, "design", {hsize_t(n_rows)},
+                                                I.whole ? std::vector<hsize_t>{hsize_t(n_rows)} : std::vector<hsize_t>{});
     h5::describe(I.design, "1", "index of each row's design in the sweep (C order over the coordinates)");
     h5::set_scale(I.design, "design");
-    I.fields.create(file, {hsize_t(n_rows)}, meta.n_scenarios);
+    I.fields.create(file, {hsize_t(n_rows)}, meta.n_scenarios, I.whole);
     I.fields.attach({hid_t(I.design)});
     if (I.encoded) {
       h5::set_attr<std::uint64_t>(file, "n_steps", n_steps);
@@ -87,8 +91,18 @@ void PartialWriter::write_chunk(const ChunkResult& c) {
   if (I.row + n > I.n_rows) throw std::logic_error("partial file rows overflow");
   std::vector<std::int64_t> design(n);
   for (hsize_t i = 0; i < n; ++i) design[i] = std::int64_t(c.begin + i);
-  h5::write_box<std::int64_t>(I.design, {I.row}, {n}, design.data());
-  I.fields.write({I.n_rows}, I.row, c.columns);
+  if (I.whole) {
+    if (I.row != 0 || n != I.n_rows) throw std::logic_error("a chunk file is written at once");
+    ChunkCodec codec;
+    codec.shuffle = false;
+    codec.compression = ChunkCompression::None;
+    const std::vector<hsize_t> origin{0};
+    write_encoded_chunk(I.design, origin, encode_chunk(codec, {reinterpret_cast<const std::uint8_t*>(design.data()), design.size() * 8}));
+    I.fields.write_whole(c.columns);
+  } else {
+    h5::write_box<std::int64_t>(I.design, {I.row}, {n}, design.data());
+    I.fields.write({I.n_rows}, I.row, c.columns);
+  }
   if (I.encoded) {
     if (!c.encoded || I.chunks.size() != 1) throw std::logic_error("encoded steps: one chunk with its encoded steps");
     write_encoded_steps(I.file, final_trajectory_arrays(*I.meta), *c.encoded);
@@ -404,6 +418,16 @@ std::vector<std::uint64_t> PartialReader::step_designs() const {
 
 void PartialReader::verify(std::uint64_t chunk_size, const SweepMeta& meta) {
   const auto& info = impl_->info;
+  // Every dataset at the root (the rows, their index and chunk list): each chunk's filter mask,
+  // size and Fletcher32, as stored. H5Dread alone would trust a damaged mask that says the
+  // checksum was skipped. The steps below are checked as they are read.
+  try {
+    verify_every_chunk(impl_->file, [](const std::string& name) { return name.find('/') != std::string::npos; });
+  } catch (const h5::H5Error& e) {
+    throw DamagedFile(impl_->path, e.what());
+  } catch (const std::runtime_error& e) {
+    throw DamagedFile(impl_->path, e.what());
+  }
   if (info.encoded_steps) {
     SweepColumns cols;
     const std::uint64_t c = info.chunks.at(0), b = c * chunk_size, e = std::min(info.meta.n_designs, b + chunk_size);

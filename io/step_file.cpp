@@ -11,6 +11,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <system_error>
@@ -154,37 +155,88 @@ class PartFileGuard {
 };
 }  // namespace
 
-void write_file_atomically(const std::string& path, bool force, const std::function<void(hid_t)>& fill) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(path, ec) && !force) throw InputError("output '" + path + "' exists; use --force to overwrite");
-  fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::exists(parent, ec)) {
-    fs::create_directories(parent, ec);
-    if (ec) throw InputError("cannot create directory '" + parent.string() + "' for output '" + path + "': " + ec.message());
-  }
-  const std::string part = part_file_path(path);
-  const PartFileGuard guard(part);
+struct PartFile::Impl {
+  std::string path, part;
+  bool force = false;
+  std::unique_ptr<PartFileGuard> guard;
   h5::Handle file;
-  try {
-    file = h5::create_file(part);
-  } catch (const h5::H5Error& e) {  // the directory was checked writable: a full disk, a quota, I/O (exit 1)
-    fs::remove(part, ec);           // HDF5 may have left it, empty
-    throw_write_error(part, e);
+  bool open = false;  // the partial file exists (removed by the destructor)
+
+  void discard() {
+    std::error_code ec;
+    file.reset();
+    std::filesystem::remove(part, ec);
+    open = false;
   }
+};
+
+PartFile::PartFile(const std::string& path, bool force) : impl_(new Impl) {
+  namespace fs = std::filesystem;
+  auto& I = *impl_;
+  I.path = path;
+  I.force = force;
+  std::error_code ec;
   try {
-    fill(file);
-    h5::close_file(file, part);  // a failed close: the file is incomplete, never committed
-    commit_file(part, path, force);  // no replace without --force: of two writers one wins
-  } catch (const h5::H5Error& e) {
-    file.reset();
-    fs::remove(part, ec);
-    throw_write_error(path, e);
+    if (fs::exists(path, ec) && !force) throw InputError("output '" + path + "' exists; use --force to overwrite");
+    fs::path parent = fs::path(path).parent_path();
+    if (!parent.empty() && !fs::exists(parent, ec)) {
+      fs::create_directories(parent, ec);
+      if (ec) throw InputError("cannot create directory '" + parent.string() + "' for output '" + path + "': " + ec.message());
+    }
+    I.part = part_file_path(path);
+    I.guard = std::make_unique<PartFileGuard>(I.part);
+    try {
+      I.open = true;
+      I.file = h5::create_file(I.part);
+    } catch (const h5::H5Error& e) {  // the directory was checked writable: a full disk, a quota, I/O (exit 1)
+      I.discard();                    // HDF5 may have left it, empty
+      throw_write_error(I.part, e);
+    }
   } catch (...) {
-    file.reset();
-    fs::remove(part, ec);
+    delete impl_;
     throw;
   }
+}
+
+PartFile::~PartFile() {
+  if (impl_->open) impl_->discard();
+  delete impl_;
+}
+
+void PartFile::write(const std::function<void(hid_t)>& fill) {
+  auto& I = *impl_;
+  if (!I.open) throw std::logic_error("PartFile::write after commit or failure");
+  try {
+    fill(I.file);
+  } catch (const h5::H5Error& e) {
+    I.discard();
+    throw_write_error(I.path, e);
+  } catch (...) {
+    I.discard();
+    throw;
+  }
+}
+
+void PartFile::commit() {
+  auto& I = *impl_;
+  if (!I.open) throw std::logic_error("PartFile::commit after commit or failure");
+  try {
+    h5::close_file(I.file, I.part);     // a failed close: the file is incomplete, never committed
+    commit_file(I.part, I.path, I.force);  // no replace without --force: of two writers one wins
+    I.open = false;
+  } catch (const h5::H5Error& e) {
+    I.discard();
+    throw_write_error(I.path, e);
+  } catch (...) {
+    I.discard();
+    throw;
+  }
+}
+
+void write_file_atomically(const std::string& path, bool force, const std::function<void(hid_t)>& fill) {
+  PartFile f(path, force);
+  f.write(fill);
+  f.commit();
 }
 
 void write_step_file(const std::string& path, bool force, const Job& job, const Model& model, const StepTrajectory& step) {

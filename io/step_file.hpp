@@ -66,6 +66,25 @@ void write_step_file(const std::string& path, bool force, const Job& job, const 
 // Removes the partial file if anything throws. HDF5 errors become WriteError naming `path`.
 void write_file_atomically(const std::string& path, bool force, const std::function<void(hid_t file)>& fill);
 
+// The same as an object, for a file filled over a while (a sweep's output, written as its chunks
+// are computed): the partial file is created by the constructor, filled by write() (any number of
+// times), moved to `path` by commit(); a PartFile destroyed uncommitted removes its partial file.
+class PartFile {
+ public:
+  PartFile(const std::string& path, bool force);  // the checks and errors of write_file_atomically
+  ~PartFile();
+  PartFile(const PartFile&) = delete;
+  PartFile& operator=(const PartFile&) = delete;
+  // Calls fill on the open file; an HDF5 error becomes a WriteError naming `path` and removes the
+  // partial file (as does any other error thrown by fill).
+  void write(const std::function<void(hid_t file)>& fill);
+  void commit();
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
 // Turns an HDF5 error while writing `path` into a WriteError ("cannot write 'path': reason").
 [[noreturn]] void throw_write_error(const std::string& path, const h5::H5Error& e);
 

@@ -8,6 +8,7 @@
 
 #include "io/file_attributes.hpp"
 #include "io/hdf5.hpp"
+#include "io/hdf5_chunk_codec.hpp"
 #include "io/sweep_meta.hpp"
 
 namespace pw::sweep_io {
@@ -57,23 +58,47 @@ struct FieldSet {
   Handle scenario;         // V_exact_scenario (dims..., scenario), with [scenarios] only
 
   // dims: the design set's shape (final file) or one flat dimension (partial files); with
-  // `scenarios` > 0 also V_exact_scenario over dims and the scenarios.
-  void create(hid_t loc, const std::vector<hsize_t>& dims, std::uint64_t scenarios = 0) {
+  // `scenarios` > 0 also V_exact_scenario over dims and the scenarios. `whole`: each dataset one
+  // uncompressed chunk, written at once by write_whole (chunk files: read once by the same run,
+  // their bytes not worth compressing).
+  void create(hid_t loc, const std::vector<hsize_t>& dims, std::uint64_t scenarios = 0, bool whole = false) {
     ds.clear();
     scenario.reset();
     if (scenarios > 0) {
       std::vector<hsize_t> sd = dims;
       sd.push_back(hsize_t(scenarios));
-      scenario = h5::create_dataset<double>(loc, std::string(kScenarioFieldName), sd);
+      scenario = h5::create_dataset<double>(loc, std::string(kScenarioFieldName), sd, whole ? sd : std::vector<hsize_t>{});
       h5::describe(scenario, "m/s", kScenarioFieldLongName);
     }
-#define PW_X(name, type, units, long_name, flags, domain)                        \
-  {                                                                             \
-    Handle d = create_field<type>(loc, #name, dims); /* io/file_attributes.hpp */ \
-    ds.push_back(std::move(d));                                                 \
+#define PW_X(name, type, units, long_name, flags, domain)                                                      \
+  {                                                                                                           \
+    Handle d = create_field<type>(loc, #name, dims, !whole, whole ? dims : std::vector<hsize_t>{}); /* io/file_attributes.hpp */ \
+    ds.push_back(std::move(d));                                                                               \
   }
     PW_DESIGN_FIELDS(PW_X)
 #undef PW_X
+  }
+  // Every row at once into datasets made `whole`: each one chunk, its Fletcher-32 computed here
+  // and its bytes stored as they are (H5Dwrite_chunk: no chunk cache, no copy through HDF5).
+  void write_whole(const SweepColumns& c) {
+    ChunkCodec codec;
+    codec.shuffle = false;
+    codec.compression = ChunkCompression::None;
+    ChunkScratch scratch;
+    EncodedChunk e;
+    auto put = [&](hid_t d, const void* data, std::size_t n, std::size_t element_size, std::size_t rank) {
+      codec.element_size = element_size;
+      encode_chunk(codec, {static_cast<const std::uint8_t*>(data), n * element_size}, e, scratch);
+      const std::vector<hsize_t> origin(rank, 0);
+      write_encoded_chunk(d, origin, e);
+    };
+    std::size_t i = 0;
+#define PW_X(name, type, ...) put(ds[i++], c.name.data(), c.name.size(), sizeof(type), 1);
+    PW_DESIGN_FIELDS(PW_X)
+#undef PW_X
+    if (!scenario.valid()) return;
+    if (c.scenarios != scenarios()) throw std::logic_error("results of " + std::to_string(c.scenarios) + " scenarios for a file of " + std::to_string(scenarios()));
+    put(scenario, c.V_exact_scenario.data(), c.V_exact_scenario.size(), sizeof(double), 2);
   }
   // `scenarios`: the count the file's root attribute `scenarios` says (0: none).
   void open(hid_t loc, std::uint64_t scenarios = 0) {

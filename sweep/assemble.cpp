@@ -20,8 +20,9 @@ namespace {
 
 // `meta` as a file assembled from `src` records it: with the builds that computed the chunks when
 // they are not (only) this one (shards or chunks of other builds); `scratch` holds such a copy.
-const SweepMeta& with_builds(const SweepMeta& meta, const ChunkSource& src, SweepMeta& scratch) {
-  const std::string builds = src.instruction_sets();
+const SweepMeta& with_builds(const SweepMeta& meta, const ChunkSource& src, SweepMeta& scratch,
+                            const std::vector<std::uint64_t>& computed = {}) {
+  const std::string builds = src.instruction_sets(computed);
   if (builds.empty() || builds == build_instruction_set()) return meta;
   scratch = meta;
   scratch.instruction_set = builds;
@@ -44,52 +45,120 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
 
 }  // namespace
 
-// Writes the final sweep file from every chunk in `src`: copies, never recomputes.
-// A sampled study's designs ([sensitivity], [uncertainty]) also get the study's group
-// (sweep/study_analysis.hpp), analysed from the results as they are copied; when the analysis
-// fails (an output without variance) nothing is written (AnalysisFailed) and the chunks stay.
-void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
-                           ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
-                           bool replace) {
-  const ChunkPlan plan = plan_of(meta);
-  const auto traj = job.output.trajectories;
-  const std::unique_ptr<StudyAnalysis> study = make_study_analysis(job, set);
+struct FinalAssembly::Impl {
+  std::string out;
+  const Job& job;
+  ChunkPlan plan;
+  ChunkSource& src;
+  const std::atomic<bool>* stop;
   SweepMeta scratch;
-  const SweepMeta& written = with_builds(meta, src, scratch);
-  write_file_atomically(out, replace, [&](hid_t f) {  // without --force: never over a file that appeared
-    SweepFileWriter w(f, job, written);
-    w.set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
-    if (traj == TrajectoryOutput::All) {
-      std::uint64_t count = 0;
-      for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
-      w.begin_steps(count);
-    }
-    StackedSteps best;
+  std::unique_ptr<StudyAnalysis> study;
+  StackedSteps best;              // "best": the best steps of the chunks added so far
+  std::uint64_t next = 0;         // the next chunk to add (chunks go in in order)
+  std::uint64_t added = 0;        // chunks added, for the test hook
+  PartFile file;                  // before the writer: destroyed after it
+  std::unique_ptr<SweepFileWriter> w;
+
+  Impl(const std::string& out_, const Job& job_, const DesignSet& set, const SweepMeta& meta, ChunkSource& src_,
+       bool replace, const std::atomic<bool>* stop_, const std::vector<std::uint64_t>& computed)
+      : out(out_), job(job_), plan(plan_of(meta)), src(src_), stop(stop_), study(make_study_analysis(job_, set)),
+        file(out_, replace) {  // without --force: never over a file that appeared
     best.n_samples = meta.n_samples;
+    const SweepMeta& written = with_builds(meta, src, scratch, computed);
+    guarded([&](hid_t f) {
+      w = std::make_unique<SweepFileWriter>(f, job, written);
+      w->set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
+      if (job.output.trajectories == TrajectoryOutput::All) {  // every chunk is in src (FinalAssembly::streams)
+        std::uint64_t count = 0;
+        for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
+        w->begin_steps(count);
+      }
+    });
+  }
+
+  // `fill` on the file; if it throws, the writer's objects are closed before the partial file
+  // is removed (PartFile::write).
+  template <class F>
+  void guarded(F&& fill) {
+    file.write([&](hid_t f) {
+      try {
+        fill(f);
+      } catch (...) {
+        w.reset();
+        throw;
+      }
+    });
+  }
+
+  // One chunk's results into the file (and the study, and "best").
+  void put(const ChunkResult& r) {
+    const auto traj = job.output.trajectories;
+    w->write(plan.begin(r.chunk), r.columns);
+    if (study) study->add(plan.begin(r.chunk), r.columns);
+    if (traj == TrajectoryOutput::All && r.encoded) w->write_encoded_steps(*r.encoded);  // copied, not recompressed
+    else if (traj == TrajectoryOutput::All) w->write_steps(r.steps);
+    if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
+    ++next;
+    test_hook(TestHookPoint::InAssembly, ++added, stop);  // tests only (sweep/test_hook.hpp)
+  }
+  // The chunks below `end` not added yet, from their verified files.
+  void put_from_files(std::uint64_t end, bool stoppable) {
     ChunkResult r;
-    for (std::uint64_t c = 0; c < plan.n_chunks; ++c) {
-      if (stop && stop->load()) throw Stopped{};
-      src.read(c, r);
-      test_hook(TestHookPoint::InAssembly, c + 1, stop);  // tests only (sweep/test_hook.hpp)
-      w.write(plan.begin(c), r.columns);
-      if (study) study->add(plan.begin(c), r.columns);
-      if (traj == TrajectoryOutput::All && r.encoded) w.write_encoded_steps(*r.encoded);  // copied, not recompressed
-      else if (traj == TrajectoryOutput::All) w.write_steps(r.steps);
-      if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
+    while (next < end) {
+      if (stoppable && stop && stop->load()) throw Stopped{};
+      src.read(next, r);
+      if (r.chunk != next) throw std::logic_error("chunk read out of order");
+      put(r);
     }
-    if (traj == TrajectoryOutput::Best) {
-      w.begin_steps(best.count());
-      w.write_steps(best);
+  }
+};
+
+FinalAssembly::FinalAssembly(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
+                             ChunkSource& src, bool replace, const std::atomic<bool>* stop,
+                             const std::vector<std::uint64_t>& computed)
+    : impl_(std::make_unique<Impl>(out, job, set, meta, src, replace, stop, computed)) {}
+
+FinalAssembly::~FinalAssembly() = default;
+
+bool FinalAssembly::streams(const Job& job) { return job.output.trajectories != TrajectoryOutput::All; }
+
+void FinalAssembly::add_computed(const ChunkResult& r) {
+  auto& I = *impl_;
+  if (r.chunk < I.next) throw std::logic_error("chunk added twice or out of order");
+  I.guarded([&](hid_t) {
+    I.put_from_files(r.chunk, false);  // the computing loop answers the stop flag
+    I.put(r);
+  });
+}
+
+void FinalAssembly::finish(SweepTiming timing, double t_start_write) {
+  auto& I = *impl_;
+  if (I.stop && I.stop->load()) throw Stopped{};
+  I.guarded([&](hid_t f) {
+    I.put_from_files(I.plan.n_chunks, true);
+    if (I.job.output.trajectories == TrajectoryOutput::Best) {
+      I.w->begin_steps(I.best.count());
+      I.w->write_steps(I.best);
     }
-    if (study) {
+    if (I.study) {
       // the part file goes: no output without its analysis
-      if (const std::string why = study->write(f); !why.empty()) throw AnalysisFailed(why + "; '" + out + "' not written");
-      test_hook(TestHookPoint::AfterAnalysis, 1, stop);  // tests only (sweep/test_hook.hpp)
+      if (const std::string why = I.study->write(f); !why.empty())
+        throw AnalysisFailed(why + "; '" + I.out + "' not written");
+      test_hook(TestHookPoint::AfterAnalysis, 1, I.stop);  // tests only (sweep/test_hook.hpp)
     }
     timing.write_seconds += now_seconds() - t_start_write;
     timing.run_seconds += now_seconds() - t_start_write;
-    w.finish(timing);
+    I.w->finish(timing);
+    I.w.reset();
   });
+  I.file.commit();
+}
+
+void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
+                    ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
+                    bool replace) {
+  FinalAssembly a(out, job, set, meta, src, replace, stop);
+  a.finish(timing, t_start_write);
 }
 
 // Writes a shard file holding `chunks` from `src`.

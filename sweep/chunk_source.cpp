@@ -37,9 +37,12 @@ void ChunkSource::add_written(const std::string& path, const ChunkResult& c) {
   f.instruction_set = build_instruction_set();
   add(std::move(f));
 }
-std::string ChunkSource::instruction_sets() const {
+std::string ChunkSource::instruction_sets(const std::vector<std::uint64_t>& computed) const {
+  std::map<std::uint64_t, std::string> of;  // chunk -> its build(s), in chunk order
+  for (const auto& [c, w] : where) of[c] = files[w.file].instruction_set;
+  for (std::uint64_t c : computed) of[c] = build_instruction_set();
   std::vector<std::string> lists;
-  for (const auto& [c, w] : where) lists.push_back(files[w.file].instruction_set);
+  for (const auto& [c, list] : of) lists.push_back(list);
   return join_instruction_sets(lists);
 }
 std::uint64_t ChunkSource::steps_in(std::uint64_t c) const {

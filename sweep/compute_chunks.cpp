@@ -83,10 +83,12 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
 
 }  // namespace
 
-// Stage 4: computes the chunks `todo`, each written to its chunk file in the background while
-// the next is computed. Returns false when stopped.
+// Stage 4: computes the chunks `todo`, each written to its chunk file (and, with `assembly`, put
+// in the output) in the background while the next is computed (on one thread: after it is
+// computed). Returns false when stopped.
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
-                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum) {
+                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum, FinalAssembly* assembly) {
+  if (assembly && !std::is_sorted(todo.begin(), todo.end())) throw std::logic_error("chunks to compute out of order");
   Evaluator ev(threads, scenario_set(job));
   tbb::task_arena& arena = ev.arena();
   std::uint64_t to_compute = 0;
@@ -105,14 +107,20 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   for (const auto& [c, w] : src.where) steps_of[c] = src.steps_in(c);
   std::optional<std::uint64_t> last_encoded;
   // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
+  const bool background = threads > 1;
   ChunkResult buf[2];
   int cur = 0;
-  std::future<double> writing;  // seconds spent writing
+  struct Written {
+    double chunk_file = 0, output = 0;  // seconds writing the chunk file, putting it in the output
+  };
+  std::future<Written> writing;
   ChunkResult* pending = nullptr;
   auto join_write = [&] {
     if (!writing.valid()) return;
     const double w0 = now_seconds();
-    sum.chunk_write_seconds += writing.get();  // rethrows a write error
+    const Written took = writing.get();  // rethrows a write error
+    sum.chunk_write_seconds += took.chunk_file;
+    sum.output_rows_seconds += took.output;
     sum.write_seconds += now_seconds() - w0;   // the run waited this long
     src.add_written(chunk_path(r.dir, pending->chunk), *pending);
     sum.computed += pending->columns.size();
@@ -157,12 +165,23 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     b.compute_seconds = t1 - t0;
     join_write();
     pending = &b;
-    writing = std::async(std::launch::async, [&job, &r, &b, &opt, written = ++chunks_written] {
+    // With 2 or more threads the chunk is written by a writer thread of its own while the next
+    // is computed; -j 1 is one thread: it is written right here (deferred: run by join_write).
+    writing = std::async(background ? std::launch::async : std::launch::deferred,
+                         [&job, &r, &b, &opt, assembly, written = ++chunks_written] {
+      Written took;
       const double w0 = now_seconds();
       write_chunk_file(chunk_path(r.dir, b.chunk), job, r.meta, r.part, b);
+      const double w1 = now_seconds();
+      took.chunk_file = w1 - w0;
+      if (assembly) {  // its rows into the output from memory: no second read, no assembly after
+        assembly->add_computed(b);
+        took.output = now_seconds() - w1;
+      }
       test_hook(TestHookPoint::AfterChunk, written, opt.stop);  // tests only (sweep/test_hook.hpp)
-      return now_seconds() - w0;
+      return took;
     });
+    if (!background) join_write();
     cur ^= 1;
   }
   join_write();

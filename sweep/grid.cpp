@@ -128,9 +128,12 @@ Design design_at(const Design& base, const SweepGrid& grid, std::uint64_t linear
 }
 
 ChunkPlan plan_chunks(std::uint64_t n_designs, TrajectoryOutput trajectories, int samples, std::uint64_t scenarios) {
-  // ~16 chunks for small grids, at least 256 designs (one chunk for the paper's tables).
+  // ~16 chunks for small grids, at least 256 designs (one chunk for the paper's tables); large
+  // grids up to ~2^20 samples a chunk: a power of two in [4096, 65536].
+  std::uint64_t cap = 4096;
+  while (cap < 65536 && 2 * cap * (std::uint64_t(std::max(samples, 1)) + 1) <= (std::uint64_t(1) << 20)) cap *= 2;
   std::uint64_t size = 256;
-  while (size < 4096 && size * 16 < n_designs) size *= 2;
+  while (size < cap && size * 16 < n_designs) size *= 2;
   // k scenarios: a chunk holds k V_exact per design; at most 2^22 of them (32 MiB).
   if (scenarios > 1) size = std::min(size, std::max<std::uint64_t>(1, (std::uint64_t(1) << 22) / scenarios));
   if (trajectories == TrajectoryOutput::All) {

@@ -80,8 +80,10 @@ struct ChunkPlan {
   std::uint64_t chunk_of(std::uint64_t linear) const { return linear / chunk_size; }
 };
 
-// Chunk size from the grid size (4096 for large grids, smaller for small ones so shards and
-// resume have several chunks) and the trajectory output (smaller chunks for "all", which keeps
+// Chunk size from the grid size (~16 chunks for small grids, so shards and resume have several)
+// and the cost of a design: at most about 2^20 samples a chunk (8192 designs of 100 samples,
+// 32768 of 20; 4096 to 65536), so each chunk file's fixed cost stays small against its compute
+// time; and the trajectory output (smaller chunks for "all", which keeps
 // every step of a chunk in memory until the chunk is written); with k scenarios, at most 2^22 / k
 // designs (at least 1: a chunk's k V_exact per design within 32 MiB).
 ChunkPlan plan_chunks(std::uint64_t n_designs, TrajectoryOutput trajectories, int samples, std::uint64_t scenarios = 1);

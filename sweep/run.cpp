@@ -101,7 +101,11 @@ std::string summary_line(const SweepSummary& s) {
     std::snprintf(buf, sizeof buf, "; trajectories compressed by the workers in %.3g s", s.encode_seconds);
     line += buf;
   }
-  if (s.chunk_write_seconds > 0) {
+  if (s.chunk_write_seconds > 0 && s.output_rows_seconds > 0) {
+    std::snprintf(buf, sizeof buf, "; chunk files %.3g s and the output's rows %.3g s, in the background",
+                  s.chunk_write_seconds, s.output_rows_seconds);
+    line += buf;
+  } else if (s.chunk_write_seconds > 0) {
     std::snprintf(buf, sizeof buf, "; chunk files %.3g s, in the background", s.chunk_write_seconds);
     line += buf;
   }
@@ -149,7 +153,12 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
   sum.threads = threads;
   sum.prepare_seconds = now_seconds() - t_run;
-  const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum);
+  // A whole run's output is opened now and filled as the chunks come (but for trajectories "all":
+  // sized by every chunk's steps, it is assembled after); a stopped run removes it.
+  std::unique_ptr<FinalAssembly> assembly;
+  if (r.part.whole() && FinalAssembly::streams(job))
+    assembly = std::make_unique<FinalAssembly>(r.out, job, set, r.meta, src, opt.force, opt.stop, todo);
+  const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum, assembly.get());
   sum.chunks_done = src.where.size();
   sum.designs_per_second = sum.compute_seconds > 0 ? double(sum.computed) / sum.compute_seconds : 0.0;
   if (!complete) {
@@ -158,7 +167,8 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
     return sum;
   }
 
-  // Stage 5: the output, assembled from the verified chunk files; then the chunk directory goes.
+  // Stage 5: the output finished (the chunks of earlier runs put in from their verified files) or,
+  // for trajectories "all", assembled from the verified chunk files; then the chunk directory goes.
   const double t_write = now_seconds();
   const double total_compute = resumed_compute + sum.compute_seconds;
   SweepTiming timing;
@@ -168,7 +178,9 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   timing.run_seconds = t_write - t_run;  // the writer adds its share
   timing.designs_per_second = total_compute > 0 ? double(sum.n_designs) / total_compute : 0.0;
   try {
-    if (r.part.whole())
+    if (assembly)
+      assembly->finish(timing, t_write);
+    else if (r.part.whole())
       assemble_final(r.out, job, set, r.meta, src, timing, t_write, opt.stop, opt.force);
     else
       assemble_shard(r.out, job, r.meta, r.part, r.chunks, src, timing, t_write, opt.stop, opt.force);
@@ -180,6 +192,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
     sum.run_seconds = now_seconds() - t_run;
     return sum;
   }
+  assembly.reset();
   sum.assemble_seconds = now_seconds() - t_write;
   sum.write_seconds += sum.assemble_seconds;
   src.files.clear();

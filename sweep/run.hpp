@@ -54,7 +54,8 @@ struct SweepSummary {
   double encode_seconds = 0.0;        // compressing trajectories in the workers ("all"), after each chunk
   double write_seconds = 0.0;         // time the run spent writing: waiting for chunk files, assembly
   double chunk_write_seconds = 0.0;   // chunk files written in the background (overlaps computing)
-  double assemble_seconds = 0.0;      // stage 5: the output assembled from the chunk files (in write_seconds)
+  double output_rows_seconds = 0.0;   // computed chunks put in the output, in the background too
+  double assemble_seconds = 0.0;      // stage 5: the rest of the output (chunks of earlier runs), after computing (in write_seconds)
   double run_seconds = 0.0;
   double prepare_seconds = 0.0;       // checking the grid, reading finished chunks (part of run_seconds)
   double designs_per_second = 0.0;    // computed / compute_seconds

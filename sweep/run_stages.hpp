@@ -96,8 +96,9 @@ struct ChunkSource {
   void add(std::unique_ptr<PartialReader> r, bool keep_open);
   // A chunk this run wrote.
   void add_written(const std::string& path, const ChunkResult& c);
-  // The builds that computed the chunks held, in chunk order (io/sweep_file.hpp: SweepMeta).
-  std::string instruction_sets() const;
+  // The builds that computed the chunks held and, this build, the chunks `computed` (about to be
+  // computed), in chunk order (io/sweep_file.hpp: SweepMeta).
+  std::string instruction_sets(const std::vector<std::uint64_t>& computed = {}) const;
   std::uint64_t steps_in(std::uint64_t c) const;
   double compute_seconds(std::uint64_t c) const { return where.at(c).seconds; }
   // The open trajectory chunks saved with chunk c's encoded steps (verified).
@@ -120,16 +121,45 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
                                                  double& resumed_compute);
 // Stage 4 (compute_chunks.cpp): computes `todo`, each chunk written to its file in the
 // background while the next is computed. Returns false when stopped.
+// With `assembly`, each chunk also goes into the output as soon as its chunk file is written.
+class FinalAssembly;
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
-                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum);
+                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum,
+                    FinalAssembly* assembly = nullptr);
 // A [sensitivity] study whose indices cannot be computed (an output without variance): nothing
 // is written.
 struct AnalysisFailed : InputError {
   using InputError::InputError;
 };
 
-// Stage 5 (assemble.cpp): the final file from every chunk in `src` (copies, never recomputes);
-// a sensitivity study's designs also get their /sensitivity group (AnalysisFailed otherwise).
+// Stage 5 (assemble.cpp): the final file, its chunks put in in chunk order: each chunk computed
+// by this run as it comes (add_computed: from memory, on the chunk writer's thread while the next
+// chunk is computed), every other one from its verified chunk or shard file in `src` (copies,
+// never recomputes); a sampled study's designs also get the study's group (AnalysisFailed
+// otherwise). Created before the first chunk is computed (an output that cannot be written is
+// found before any work); destroyed unfinished, it removes its partial file.
+class FinalAssembly {
+ public:
+  // `computed`: the chunks this run computes (add_computed), the others being in `src`.
+  FinalAssembly(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta, ChunkSource& src,
+                bool replace, const std::atomic<bool>* stop, const std::vector<std::uint64_t>& computed = {});
+  ~FinalAssembly();
+  FinalAssembly(const FinalAssembly&) = delete;
+  FinalAssembly& operator=(const FinalAssembly&) = delete;
+  // Whether the chunks can go in as they are computed: not with trajectories "all", whose
+  // /trajectories is sized by every chunk's step count (assembled once all are done).
+  static bool streams(const Job& job);
+  // Chunk r, computed now, after the chunks before it not yet in (from `src`).
+  void add_computed(const ChunkResult& r);
+  // The chunks left (from `src`), "best" steps, the study's group, the timing; then the file is
+  // committed. Stopped when the stop flag is set.
+  void finish(SweepTiming timing, double t_start_write);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+// The whole of stage 5 at once (every chunk in `src`): merge, and runs of trajectories "all".
 void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
                            ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
                            bool replace);

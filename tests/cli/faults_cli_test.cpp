@@ -271,6 +271,27 @@ TEST_F(FaultsCli, OtherVersionsAreNeverReusedSilently) {
   EXPECT_FALSE(fs::exists(path("m.h5")));
 }
 
+// Item 6 for the rows: a chunk file whose stored chunk says its checksum was skipped (the values
+// changed, HDF5 reading them without a complaint) is named and computed again, for every
+// per-design dataset and the rows' index; the file equals the uninterrupted run's.
+TEST_F(FaultsCli, AChunkStoredWithoutItsChecksumIsComputedAgain) {
+  const std::string job = write("gn.toml", kGn);
+  ASSERT_EQ(run({"sweep", job, "-o", "ref.h5", "-q"}).code, 0);
+  ASSERT_EQ(run({"sweep", job, "-o", "o.h5", "-q", "-j", "1"}, hook("stop-after-chunk=1")).code, 130);
+  const std::string chunk = path("o.h5.chunks/chunk-00000000.h5");
+  for (const std::string name : {"V_exact", "V", "status", "binding_phase", "worst_scenario", "design"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(pw_test::store_chunk_skipping_its_checksum(chunk, name));
+    const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q", "-j", "1"}, hook("stop-after-chunk=1"));
+    EXPECT_EQ(r.code, 130) << r.err;
+    EXPECT_HAS(r.err, "skips a filter");
+    EXPECT_HAS(r.err, "computing chunk 0 again");
+  }
+  const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  pw_test::expect_same_datasets(path("ref.h5"), path("o.h5"));
+}
+
 // Item 6: a chunk file's rewritten filter mask (checksums valid) is outside its domain: named and
 // computed again, and the file equals the uninterrupted run's.
 TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {

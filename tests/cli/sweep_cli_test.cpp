@@ -87,6 +87,37 @@ TEST_F(SweepCli, OneAndTwoThreadsWriteIdenticalDatasets) {
   EXPECT_TRUE(d.count("/trajectories/q") || d.count("trajectories/q"));
 }
 
+// A whole run puts each chunk into its output as soon as it is computed (from memory) and the
+// chunks of an earlier run from their files, in chunk order: any mix of the two makes the
+// uninterrupted file, on one thread (chunks written between computing them) or two (a writer
+// thread alongside); a stopped run leaves no partial output.
+TEST_F(SweepCli, ChunksComputedNowAndChunksOfAnEarlierRunMakeTheSameFile) {
+  for (const std::string traj : {"none", "best"}) {
+    const std::string j = write("g-" + traj + ".toml", kGrid + "[output]\ntrajectories = \"" + traj + "\"\nbest = 7\n");
+    const std::string ref = path("ref-" + traj + ".h5");
+    Result r = run({"sweep", j, "-o", ref, "-j", "1", "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const std::string threads : {"1", "2"}) {
+      SCOPED_TRACE(traj + ", -j " + threads);
+      const std::string out = path("o-" + traj + threads + ".h5");
+      // chunks 0 and 1 computed, then stopped; with chunk 0's file gone the resumed run computes
+      // 0, 2, 3, ... and takes 1 from its file in between
+      Result a = pw_test::run_argv(dir_, {"sweep", j, "-o", out, "-j", threads, "-q"}, {},
+                                   pw_test::hook("stop-after-chunk=2"));
+      ASSERT_EQ(a.code, 130) << a.err;
+      EXPECT_FALSE(fs::exists(out));
+      for (const auto& e : fs::directory_iterator(dir_))
+        EXPECT_EQ(e.path().filename().string().find(".part-"), std::string::npos) << e.path();
+      ASSERT_TRUE(fs::exists(out + ".chunks/chunk-00000001.h5"));
+      ASSERT_TRUE(fs::remove(out + ".chunks/chunk-00000000.h5"));
+      Result b = run({"sweep", j, "-o", out, "-j", threads, "-q", "--resume"});
+      ASSERT_EQ(b.code, 0) << b.err;
+      expect_same_datasets(ref, out);
+      EXPECT_FALSE(fs::exists(out + ".chunks"));
+    }
+  }
+}
+
 TEST_F(SweepCli, DefaultOutputIsUnderResultsOfTheCurrentDirectory) {
   const std::string j = write("jobs/mine.toml", "[sweep]\naxes = [ { key = \"gait.s\", values = [0.1, 0.2] } ]\n");
   Result r = run({"sweep", j, "-q"}, dir_);

@@ -5,6 +5,7 @@
 
 #include <hdf5.h>
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -42,6 +43,38 @@ inline bool flip_chunk_bytes(const std::string& file, const std::string& name, h
   io.seekp(at);
   io.write(b.data(), n);
   return bool(io);
+}
+
+// Stores chunk 0 of dataset `name` again (H5Dwrite_chunk) with the lowest bit of every element
+// changed and a filter mask that says every filter, its Fletcher32 included, was skipped: H5Dread then
+// returns the changed values without an error. False if the dataset has no such chunk.
+inline bool store_chunk_skipping_its_checksum(const std::string& file, const std::string& name) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return false;
+  bool ok = false;
+  hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  if (ds >= 0) {
+    hid_t space = H5Dget_space(ds);
+    const int rank = H5Sget_simple_extent_ndims(space);
+    std::vector<hsize_t> offset(std::size_t(rank > 0 ? rank : 1), 0);
+    hsize_t size = 0;
+    if (rank > 0 && H5Dget_chunk_storage_size(ds, offset.data(), &size) >= 0 && size > 4) {
+      std::vector<unsigned char> bytes(size);
+      std::uint32_t mask = 0;
+      if (H5Dread_chunk(ds, H5P_DEFAULT, offset.data(), &mask, bytes.data()) >= 0 && mask == 0) {
+        bytes.resize(bytes.size() - 4);  // the Fletcher32 goes (an uncompressed chunk: the raw bytes stay)
+        hid_t type = H5Dget_type(ds);
+        const std::size_t element = H5Tget_size(type);
+        H5Tclose(type);
+        // the lowest bit of every element (little-endian): values that stay plausible
+        for (std::size_t i = 0; element > 0 && i < bytes.size(); i += element) bytes[i] ^= 0x01;
+        ok = H5Dwrite_chunk(ds, H5P_DEFAULT, 0xFFFFFFFFu, offset.data(), bytes.size(), bytes.data()) >= 0;
+      }
+    }
+    H5Sclose(space);
+    H5Dclose(ds);
+  }
+  return H5Fclose(f) >= 0 && ok;
 }
 
 // Removes root attribute `attr`.

@@ -112,7 +112,7 @@ TEST(SweepGrid, TrajectoriesNeedOneSampleCount) {
 TEST(ChunkPlan, CoversTheGridOnceAndDependsOnlyOnTheJob) {
   for (std::uint64_t n : {1ull, 100ull, 255ull, 256ull, 257ull, 5000ull, 65536ull, 1000003ull, 10000000ull}) {
     const ChunkPlan p = plan_chunks(n, TrajectoryOutput::None, 100);
-    EXPECT_LE(p.chunk_size, 4096u);
+    EXPECT_LE(p.chunk_size, 8192u);
     EXPECT_GE(p.chunk_size, 256u);
     ASSERT_GE(p.n_chunks, 1u);
     EXPECT_EQ(p.begin(0), 0u);
@@ -122,7 +122,14 @@ TEST(ChunkPlan, CoversTheGridOnceAndDependsOnlyOnTheJob) {
     const ChunkPlan q = plan_chunks(n, TrajectoryOutput::None, 100);
     EXPECT_EQ(p.chunk_size, q.chunk_size);
   }
-  EXPECT_EQ(plan_chunks(10'000'000, TrajectoryOutput::None, 100).chunk_size, 4096u);
+  EXPECT_EQ(plan_chunks(10'000'000, TrajectoryOutput::None, 100).chunk_size, 8192u);
+  // cheap designs get larger chunks, costly ones smaller: about 2^20 samples a chunk
+  EXPECT_EQ(plan_chunks(10'000'000, TrajectoryOutput::None, 20).chunk_size, 32768u);
+  EXPECT_EQ(plan_chunks(10'000'000, TrajectoryOutput::None, 1).chunk_size, 65536u);
+  EXPECT_EQ(plan_chunks(10'000'000, TrajectoryOutput::None, 400).chunk_size, 4096u);
+  EXPECT_EQ(plan_chunks(400'000, TrajectoryOutput::None, 20).n_chunks, 13u);
+  // small grids as before: ~16 chunks of at least 256
+  EXPECT_EQ(plan_chunks(1271, TrajectoryOutput::None, 20).chunk_size, 256u);
   EXPECT_EQ(plan_chunks(100, TrajectoryOutput::None, 100).n_chunks, 1u);
   // "all" keeps a chunk's steps small.
   const ChunkPlan a = plan_chunks(10'000'000, TrajectoryOutput::All, 100);
