@@ -202,7 +202,7 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
       appendf(w, "cannot simulate the optimum at V = %g m/s: %s", r.V, step->problem.c_str());
       run.warnings.push_back(w);
       step.reset();
-    } else if (const LimitsCheck lim = check_limits(model, *step); !lim.ok) {
+    } else if (const LimitsCheck lim = check_limits(model, *step, kRoundingTolerance); !lim.ok) {
       std::string w;
       appendf(w, "a drive limit is broken at V = %g m/s (leg %d, %s)", r.V, lim.leg + 1, joint_name(lim.joint).data());
       run.warnings.push_back(w);

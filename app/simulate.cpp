@@ -41,7 +41,7 @@ SimulateRun simulate_job(const Job& job, double speed) {
   run.step = simulate_step(model, speed);
   if (!run.step.ok) throw InputError(job.path + ": cannot simulate at v = " + v + " m/s: " + run.step.problem);
 
-  const LimitsCheck limits = check_limits(model, run.step);
+  const LimitsCheck limits = check_limits(model, run.step, kRoundingTolerance);  // at V_exact: equality, up to rounding
   if (!limits.ok && limits.leg >= 0) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "drive limits broken at v = %g m/s: leg %d %s, %s, at t/T = %.4g", speed,

@@ -21,6 +21,8 @@
 #   MB/s run    file / wall
 #   designs/s   designs / wall (end to end)
 #   RSS         peak resident memory (/usr/bin/time), MB
+#   e2e/comp    compress / wall: the end-to-end rate of file data against what compression alone
+#               on the same cores allows (issue 22, item 18's target: >= 0.8)
 #   read 1      seconds for pipewalker.results.design_step(file, <a stored design>) (fresh process)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -65,7 +67,7 @@ trajectories = "all"
 EOF
 
 echo "trajectories = \"all\" sweep of $((side * side)) designs ($side x $side)${shard:+, shard $shard}, $(nproc) cores, $(date -u +%FT%TZ)"
-printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1"
+printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s %9s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1" "e2e/comp"
 i=0
 for _ in $(seq "$repeats"); do
 for b in "$@"; do
@@ -96,7 +98,7 @@ if not shard:
                                           env=dict(os.environ)).stdout.split()[-1])
 name = b if len(b) <= 28 else "..." + b[-25:]
 print(f"{name:<28} {wall:8.2f} {compute:8.2f} {compress:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
-      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7}")
+      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7} {compress / wall:9.2f}")
 EOF
   rm -f "$out"
 done

@@ -100,7 +100,7 @@ StepTrajectory simulate_step(const Model& mo, double v) {
   return st;
 }
 
-LimitsCheck check_limits(const Model& mo, const StepTrajectory& step) {
+LimitsCheck check_limits(const Model& mo, const StepTrajectory& step, double tolerance) {
   LimitsCheck c;
   if (!step.ok) {
     c.ok = false;
@@ -110,13 +110,15 @@ LimitsCheck check_limits(const Model& mo, const StepTrajectory& step) {
     for (int i = 0; i < kLegs; ++i)
       for (int j = 0; j < 2; ++j) {
         const std::size_t idx = StepTrajectory::at(n, i, j);
-        const EnvelopeSlack s = envelope_slack(drive_of(mo, j), step.qdot[idx], step.torque[idx]);
-        if (!s.ok()) {
+        const DriveLimits& dl = drive_of(mo, j);
+        const EnvelopeSlack s = envelope_slack(dl, step.qdot[idx], step.torque[idx]);
+        if (!(s.speed >= -tolerance * dl.max_speed && s.torque >= -tolerance * dl.stall_torque)) {
           c.ok = false;
           c.sample = n;
           c.leg = i;
           c.joint = j;
-          c.condition = static_cast<int>(!(s.speed >= 0.0) ? LimitCondition::SpeedLimit : s.torque_condition);
+          c.condition = static_cast<int>(!(s.speed >= -tolerance * dl.max_speed) ? LimitCondition::SpeedLimit
+                                                                                   : s.torque_condition);
           return c;
         }
       }

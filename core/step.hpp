@@ -37,11 +37,16 @@ struct StepTrajectory {
 StepTrajectory simulate_step(const Model& model, double v);
 
 // Whether every joint at every sample of `step` meets (5.5)-(5.6); if not, the first violation.
+// `tolerance` (relative, >= 0): a slack down to -tolerance times the limit's scale (w0 for the
+// speed, M0 for the torque) still counts as met. 0: exact. At exactly V_exact the binding limit
+// holds with equality, and legs that read the same law half a period later (pairs 5-8) compute
+// it in another order: a tolerance of kRoundingTolerance tells that rounding from a break.
 struct LimitsCheck {
   bool ok = true;
   int sample = -1, leg = -1, joint = -1;
   int condition = 0;  // LimitCondition
 };
-LimitsCheck check_limits(const Model& model, const StepTrajectory& step);
+inline constexpr double kRoundingTolerance = 1e-12;
+LimitsCheck check_limits(const Model& model, const StepTrajectory& step, double tolerance = 0.0);
 
 }  // namespace pw

@@ -201,6 +201,29 @@ TEST_F(CliTest, BadInputExitsWith2AndNamesTheProblem) {
   EXPECT_EQ(run("speed " + q(kExample1) + " --jsn").code, 2);
 }
 
+// At exactly V_exact the binding limit holds with equality: `simulate` there warns of nothing
+// (legs 5-8 read the law half a period later and may round the slack to -1e-15), while a speed
+// 1e-7 above it breaks the limit and says so. The design is question 1's answer, vertical pipe.
+TEST_F(CliTest, SimulateAtVExactBreaksNothingAndJustAboveItDoes) {
+  const std::string job = (dir_ / "vexact.toml").string();
+  {
+    std::ofstream f(job);
+    f << "[robot]\nl2 = 0.25\n[gait]\ns = 0.14375067111515955\nx2 = 0.1485603551648617\n"
+         "[pipe]\ninclination = 1.5707963267948966\n";
+  }
+  Result sp = run("speed " + q(job) + " --json");
+  ASSERT_EQ(sp.code, 0) << sp.err;
+  const std::string v_exact = json_raw(sp.out, "V_exact");  // shortest round-trip text of the double
+  Result at = run("simulate " + q(job) + " --speed " + v_exact + " -o " + q((dir_ / "at.h5").string()));
+  ASSERT_EQ(at.code, 0) << at.err;
+  EXPECT_EQ(at.err.find("broken"), std::string::npos) << at.err;
+  char above[64];
+  std::snprintf(above, sizeof above, "%.17g", std::strtod(v_exact.c_str(), nullptr) * (1.0 + 1e-7));
+  Result over = run("simulate " + q(job) + " --speed " + above + " -o " + q((dir_ / "over.h5").string()));
+  ASSERT_EQ(over.code, 0) << over.err;
+  EXPECT_NE(over.err.find("drive limits broken"), std::string::npos) << over.err;
+}
+
 TEST_F(CliTest, SimulateWritesTheStepFile) {
   const std::string out = (dir_ / "step.h5").string();
   Result r = run("simulate " + q(kExample1) + " --speed 0.05 -o " + q(out));
