@@ -110,17 +110,28 @@ std::vector<std::size_t> front_of(const ParetoState& s, std::size_t nobj, const 
   pts.reserve(candidates.size() * nobj);
   for (std::size_t i : candidates) pts.insert(pts.end(), s.f.begin() + std::ptrdiff_t(i * nobj), s.f.begin() + std::ptrdiff_t((i + 1) * nobj));
   const std::vector<std::int32_t> r = nondomination_ranks(pts, nobj);
+  std::vector<std::size_t> first;  // the non-dominated ones, in candidate order
+  for (std::size_t j = 0; j < candidates.size(); ++j)
+    if (r[j] == 0) first.push_back(candidates[j]);
+  if (first.empty()) return first;
+  // A design evaluated twice (the same x) counts once, at its first place: sorted by x (stable,
+  // so equal ones keep their order), each one equal to the one before it goes. O(n log n): a
+  // front of thousands (MOEA/D keeps many) is checked every generation.
+  const std::size_t dim = s.x.size() / s.v.size();
+  auto x_of = [&](std::size_t i) { return s.x.begin() + std::ptrdiff_t(i * dim); };
+  std::vector<std::size_t> order(first.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::lexicographical_compare(x_of(first[a]), x_of(first[a]) + std::ptrdiff_t(dim), x_of(first[b]),
+                                        x_of(first[b]) + std::ptrdiff_t(dim));
+  });
+  std::vector<char> repeat(first.size(), 0);
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (std::equal(x_of(first[order[k]]), x_of(first[order[k]]) + std::ptrdiff_t(dim), x_of(first[order[k - 1]])))
+      repeat[order[k]] = 1;
   std::vector<std::size_t> out;
-  for (std::size_t j = 0; j < candidates.size(); ++j) {
-    if (r[j] != 0) continue;
-    const std::size_t i = candidates[j];
-    const std::size_t dim = s.x.size() / s.v.size();
-    const bool repeat = std::any_of(out.begin(), out.end(), [&](std::size_t o) {
-      return std::equal(s.x.begin() + std::ptrdiff_t(o * dim), s.x.begin() + std::ptrdiff_t((o + 1) * dim),
-                        s.x.begin() + std::ptrdiff_t(i * dim));
-    });
-    if (!repeat) out.push_back(i);
-  }
+  for (std::size_t j = 0; j < first.size(); ++j)
+    if (!repeat[j]) out.push_back(first[j]);
   return out;
 }
 

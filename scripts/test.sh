@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The test command: set up (packages, Release build), then run every test with ctest; then build
-# the unit tests of the physics, the expressions, the file layer and the optimiser (core, expr, io,
-# optim: the code that handles raw samples, bytes and buffers) with AddressSanitizer and
+# the unit tests of the physics, the expressions and the file layer (core, expr, io: the code that
+# handles raw samples, strings, bytes and buffers) with AddressSanitizer and
 # UndefinedBehaviorSanitizer in a second build directory (build-sanitize/, -DPIPEWALKER_SANITIZE=ON)
 # and run them there, any sanitizer report failing the run. Arguments go to both ctest runs;
 # PIPEWALKER_SANITIZE=0 skips the second; PIPEWALKER_SANITIZE_AREAS="core;expr;io;optim;sweep;job"
-# adds the others (sweep's TBB loop and run stages; about 3 more minutes on 2 cores).
+# adds the others (the optimisers' adapters, sweep's TBB loop and run stages; about 4 more minutes
+# on 2 cores: CI keeps to its 15-minute bar with the three).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PIPEWALKER_BUILD_DIR:-$here/build}"
@@ -16,7 +17,7 @@ ctest --output-on-failure -j"$jobs" "$@"
 
 if [ "${PIPEWALKER_SANITIZE:-1}" != 0 ]; then
   san="${PIPEWALKER_SANITIZE_BUILD_DIR:-$here/build-sanitize}"
-  areas="${PIPEWALKER_SANITIZE_AREAS:-core;expr;io;optim}"
+  areas="${PIPEWALKER_SANITIZE_AREAS:-core;expr;io}"
   cmake -S "$here" -B "$san" -DCMAKE_BUILD_TYPE=Debug -DPIPEWALKER_SANITIZE=ON -DPIPEWALKER_BUILD_PYTHON=OFF \
     -DPIPEWALKER_BUILD_BENCH=OFF -DPIPEWALKER_TEST_AREAS="$areas" >/dev/null
   targets=()

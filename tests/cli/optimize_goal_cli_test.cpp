@@ -77,7 +77,9 @@ TEST_F(OptimizeGoalCli, SmallestMotorForATargetSpeed) {
     const json& c = j["constraints"][0];
     EXPECT_EQ(c["expr"], "V_exact");
     EXPECT_GE(c["value"].get<double>(), 0.2);
-    if (method == "cobyla") EXPECT_TRUE(c["active"].get<bool>() || c["value"].get<double>() < 0.2005) << c.dump();
+    if (method == "cobyla") {
+      EXPECT_TRUE(c["active"].get<bool>() || c["value"].get<double>() < 0.2005) << c.dump();
+    }
     // speed at the reported values gives the reported outputs, bit for bit.
     const json s = speed_at(j["point"]);
     EXPECT_EQ(s["V_exact"].get<double>(), j["outputs"]["V_exact"].get<double>()) << method;

@@ -383,11 +383,11 @@ TEST_F(UncertaintyCli, PropagationAgreesWithAPlainMonteCarloOfAMillionDesigns) {
   }
   std::sort(y.begin(), y.end());
   const auto j = nlohmann::json::parse(u.out);
-  const double n = double(y.size());
-  std::printf("P(walks): %.6f (Monte Carlo %.6f)\n", j["P_walk"]["value"].get<double>(), walking / n);
-  EXPECT_NEAR(j["P_walk"]["value"].get<double>(), walking / n, 0.01);
-  std::printf("P(V_exact >= 0.079): %.6f (Monte Carlo %.6f)\n", j["exceedance"]["0.079"]["value"].get<double>(), reach / n);
-  EXPECT_NEAR(j["exceedance"]["0.079"]["value"].get<double>(), reach / n, 0.01);
+  const double n = double(y.size()), walked = double(walking), reached = double(reach);
+  std::printf("P(walks): %.6f (Monte Carlo %.6f)\n", j["P_walk"]["value"].get<double>(), walked / n);
+  EXPECT_NEAR(j["P_walk"]["value"].get<double>(), walked / n, 0.01);
+  std::printf("P(V_exact >= 0.079): %.6f (Monte Carlo %.6f)\n", j["exceedance"]["0.079"]["value"].get<double>(), reached / n);
+  EXPECT_NEAR(j["exceedance"]["0.079"]["value"].get<double>(), reached / n, 0.01);
   ASSERT_GE(j["quantiles"].size(), 3u);
   for (const auto& [level, q] : j["quantiles"].items()) {
     const double mcq = pw::sample_quantile(y, std::stod(level));

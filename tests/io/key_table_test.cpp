@@ -173,10 +173,18 @@ TEST(KeyTable, ValuesOutsideTheirRuleAreRefusedNamingTheLimits) {
   EXPECT_HAS(parse_error("", {"solver.samples=100000000"}), "10^7");
   EXPECT_EQ(parse_error(sens + "levels = 1000\nbootstrap = 1000000\n"), "");
   for (const auto& k : job_keys()) {
-    if (k.key == "sensitivity.levels") EXPECT_HAS(k.description, "an even integer in [2, 1000]");
-    if (k.key == "sensitivity.bootstrap") EXPECT_HAS(k.description, "0 or an integer in [2, 10^6]");
-    if (k.key == "solver.samples") EXPECT_HAS(k.description, "10^7");
-    if (k.key == "output.trajectories") EXPECT_HAS(k.description, "one of \"none\", \"best\", \"all\"");
+    if (k.key == "sensitivity.levels") {
+      EXPECT_HAS(k.description, "an even integer in [2, 1000]");
+    }
+    if (k.key == "sensitivity.bootstrap") {
+      EXPECT_HAS(k.description, "0 or an integer in [2, 10^6]");
+    }
+    if (k.key == "solver.samples") {
+      EXPECT_HAS(k.description, "10^7");
+    }
+    if (k.key == "output.trajectories") {
+      EXPECT_HAS(k.description, "one of \"none\", \"best\", \"all\"");
+    }
   }
 }
 
