@@ -17,6 +17,13 @@ add_custom_command(OUTPUT ${pw_man} ${pw_completion}
           -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/pipewalker_help_pages.cmake
   DEPENDS pipewalker ${PROJECT_SOURCE_DIR}/cmake/pipewalker_help_pages.cmake
   COMMENT "pipewalker.1 and the bash completion from pipewalker --help" VERBATIM)
-add_custom_target(pipewalker_help_pages ALL DEPENDS ${pw_man} ${pw_completion})
-install(FILES ${pw_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime)
+# Installed compressed, as Debian policy wants man pages (gzip -9n: no name or time stamp inside,
+# the same bytes from every build).
+find_program(PIPEWALKER_GZIP gzip REQUIRED)
+add_custom_command(OUTPUT ${pw_man}.gz
+  COMMAND ${PIPEWALKER_GZIP} -9nkf ${pw_man}
+  DEPENDS ${pw_man}
+  COMMENT "pipewalker.1.gz" VERBATIM)
+add_custom_target(pipewalker_help_pages ALL DEPENDS ${pw_man} ${pw_man}.gz ${pw_completion})
+install(FILES ${pw_man}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime)
 install(FILES ${pw_completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT runtime)

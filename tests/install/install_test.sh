@@ -25,7 +25,7 @@ prefix="$tmp/prefix"
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" || { cat "$tmp/install.log" >&2; fail "cmake --install failed"; }
 exe="$prefix/bin/pipewalker"
 examples="$prefix/share/doc/pipewalker/examples/paper"
-for f in "$exe" "$prefix/share/man/man1/pipewalker.1" "$prefix/share/bash-completion/completions/pipewalker" \
+for f in "$exe" "$prefix/share/man/man1/pipewalker.1.gz" "$prefix/share/bash-completion/completions/pipewalker" \
          "$prefix/share/doc/pipewalker/LICENSE" "$prefix/share/doc/pipewalker/CITATION.cff" \
          "$prefix/share/doc/pipewalker/HDF5_LAYOUT.md" "$prefix/lib/cmake/pipewalker/pipewalkerConfig.cmake" \
          "$prefix/include/pipewalker/core/speed_limit.hpp" "$examples/example1.toml" "$examples/reference/table2.csv"; do
@@ -58,9 +58,9 @@ EOF
 [ -s heatmap.png ] || fail "python3 -m pipewalker.plot heatmap drew nothing"
 
 for cmd in $("$exe" --help | sed -n '/^Subcommands:/,$p' | awk 'NR > 1 && NF { print $1 }'); do
-  grep -q "^\.SS $cmd\$" "$prefix/share/man/man1/pipewalker.1" || fail "the man page lacks the command $cmd"
+  zgrep -q "^\.SS $cmd\$" "$prefix/share/man/man1/pipewalker.1.gz" || fail "the man page lacks the command $cmd"
 done
-man -l "$prefix/share/man/man1/pipewalker.1" 2>&1 >/dev/null | grep . && fail "man reports problems in pipewalker.1"
+man -l "$prefix/share/man/man1/pipewalker.1.gz" 2>&1 >/dev/null | grep . && fail "man reports problems in pipewalker.1.gz"
 complete_words() {  # the completion's candidates for the words given (the last one being completed)
   bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); _pipewalker; echo "${COMPREPLY[*]}"' _ \
     "$prefix/share/bash-completion/completions/pipewalker" "$@"
