@@ -203,11 +203,14 @@ PartFile::~PartFile() {
   delete impl_;
 }
 
-void PartFile::write(const std::function<void(hid_t)>& fill) {
+// Runs `step` on the open partial file; if it throws, the partial file goes and an HDF5 error
+// becomes a WriteError naming the output.
+template <class F>
+void PartFile::guarded(const char* what, F&& step) {
   auto& I = *impl_;
-  if (!I.open) throw std::logic_error("PartFile::write after commit or failure");
+  if (!I.open) throw std::logic_error(std::string("PartFile::") + what + " after commit or failure");
   try {
-    fill(I.file);
+    step(I);
   } catch (const h5::H5Error& e) {
     I.discard();
     throw_write_error(I.path, e);
@@ -217,20 +220,16 @@ void PartFile::write(const std::function<void(hid_t)>& fill) {
   }
 }
 
+void PartFile::write(const std::function<void(hid_t)>& fill) {
+  guarded("write", [&](Impl& I) { fill(I.file); });
+}
+
 void PartFile::commit() {
-  auto& I = *impl_;
-  if (!I.open) throw std::logic_error("PartFile::commit after commit or failure");
-  try {
-    h5::close_file(I.file, I.part);     // a failed close: the file is incomplete, never committed
+  guarded("commit", [](Impl& I) {
+    h5::close_file(I.file, I.part);        // a failed close: the file is incomplete, never committed
     commit_file(I.part, I.path, I.force);  // no replace without --force: of two writers one wins
     I.open = false;
-  } catch (const h5::H5Error& e) {
-    I.discard();
-    throw_write_error(I.path, e);
-  } catch (...) {
-    I.discard();
-    throw;
-  }
+  });
 }
 
 void write_file_atomically(const std::string& path, bool force, const std::function<void(hid_t)>& fill) {

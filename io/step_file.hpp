@@ -83,6 +83,8 @@ class PartFile {
  private:
   struct Impl;
   Impl* impl_;
+  template <class F>
+  void guarded(const char* what, F&& step);
 };
 
 // Turns an HDF5 error while writing `path` into a WriteError ("cannot write 'path': reason").
