@@ -43,6 +43,15 @@ seed = 3
 bootstrap = 10
 parameters = [ { key = "gait.s", lower = 0.06, upper = 0.48 }, { key = "gait.x2", lower = -0.21, upper = 0.21 } ]
 )";
+const std::string kUncertainty = kDesign + R"([uncertainty]
+n = 2048
+seed = 9
+thresholds = [0.05, 0.079]
+parameters = [
+  { key = "robot.l2", distribution = "triangular", lower = 0.13, mode = 0.2, upper = 0.26 },
+  { key = "gait.x2", distribution = "normal", mean = 0.08, sd = 0.02, lower = -0.05, upper = 0.2 },
+]
+)";
 const std::string kOptimize = R"(
 [optimize]
 method = "neldermead"
@@ -422,7 +431,8 @@ TEST_F(FaultsCli, KilledAndDamagedRunsEndInTheUninterruptedResults) {
   struct Case {
     std::string command, name, text;
   };
-  for (const Case& c : {Case{"sweep", "gn", kGn}, Case{"sweep", "g", kG}, Case{"sensitivity", "st", kStudy}}) {
+  for (const Case& c : {Case{"sweep", "gn", kGn}, Case{"sweep", "g", kG}, Case{"sensitivity", "st", kStudy},
+                        Case{"uncertainty", "un", kUncertainty}}) {
     SCOPED_TRACE(c.name);
     const std::string job = write(c.name + ".toml", c.text), ref = path(c.name + "-ref.h5"), out = path(c.name + ".h5");
     const auto r0 = run({c.command, job, "-o", ref, "-q", "-j", "1"});
