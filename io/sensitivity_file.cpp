@@ -33,23 +33,14 @@ void write_sensitivity_group(hid_t loc, const SensitivityTable& t) {
   };
   std::string bound_units = d ? t.units[0] : "1";
   for (std::size_t i = 1; i < d; ++i)
-    if (t.units[i] != bound_units) bound_units = "1";  // mixed: see units_of_bounds
+    if (t.units[i] != bound_units) bound_units.assign(1, '1');  // mixed: see units_of_bounds (assign: GCC 12 bug 105329 warns on = "1")
   column("lower", t.lower, bound_units, "lower bound of the parameter (unit: line k of units_of_bounds)");
   column("upper", t.upper, bound_units, "upper bound of the parameter (unit: line k of units_of_bounds)");
   for (const auto& c : t.columns) column(c.name, c.values, c.units, c.description);
   h5::set_attr(g, "units_of_bounds", join_lines({t.units.begin(), t.units.begin() + std::ptrdiff_t(d)}));
-  h5::set_attr(g, "distributions", join_lines(t.distributions));
-  h5::set_attr(g, "notes", join_lines(t.notes));
-  h5::set_attr(g, "method", t.method);
-  h5::set_attr(g, "output", t.output);
-  h5::set_attr(g, "scramble", t.scramble);
-  h5::set_attr<std::uint64_t>(g, "n", t.n);
-  h5::set_attr<std::uint64_t>(g, "seed", t.seed);
-  h5::set_attr<std::uint64_t>(g, "evaluations", t.evaluations);
-  h5::set_attr<std::uint64_t>(g, "used", t.used);
+  write_study_header(g, t);
   h5::set_attr<std::int32_t>(g, "bootstrap", t.bootstrap);
   h5::set_attr<std::int32_t>(g, "levels", t.levels);
-  h5::set_attr<double>(g, "confidence", t.confidence);
   h5::set_attr<double>(g, "feasible_fraction", t.feasible_fraction);
   h5::set_attr<double>(g, "output_mean", t.output_mean);
   h5::set_attr<double>(g, "output_variance", t.output_variance);
@@ -63,24 +54,15 @@ SensitivityTable read_sensitivity_group(const std::string& path) {
   try {
     h5::Handle g = h5::open_group(*f, "sensitivity");
     SensitivityTable t;
-    t.method = h5::get_attr_string(g, "method").value_or("");
-    t.output = h5::get_attr_string(g, "output").value_or("");
-    t.scramble = h5::get_attr_string(g, "scramble").value_or("");
-    t.n = h5::get_attr<std::uint64_t>(g, "n").value_or(0);
-    t.seed = h5::get_attr<std::uint64_t>(g, "seed").value_or(0);
-    t.evaluations = h5::get_attr<std::uint64_t>(g, "evaluations").value_or(0);
-    t.used = h5::get_attr<std::uint64_t>(g, "used").value_or(0);
+    read_study_header(g, t);
     t.bootstrap = h5::get_attr<std::int32_t>(g, "bootstrap").value_or(0);
     t.levels = h5::get_attr<std::int32_t>(g, "levels").value_or(0);
-    t.confidence = h5::get_attr<double>(g, "confidence").value_or(0);
     t.feasible_fraction = h5::get_attr<double>(g, "feasible_fraction").value_or(0);
     t.output_mean = h5::get_attr<double>(g, "output_mean").value_or(0);
     t.output_variance = h5::get_attr<double>(g, "output_variance").value_or(0);
     t.keys = h5::read_strings(g, "parameter");  // checksummed words (io/hdf5.hpp), and each must be a key
     for (const std::string& k : t.keys)
       if (!find_parameter(k)) throw InputError("'" + path + "': damaged /sensitivity/parameter: '" + k + "' is not a parameter key");
-    t.distributions = split_lines(h5::get_attr_string(g, "distributions").value_or(""));
-    t.notes = split_lines(h5::get_attr_string(g, "notes").value_or(""));
     t.lower = h5::read_all<double>(g, "lower");
     t.upper = h5::read_all<double>(g, "upper");
 #define PW_NAME(NAME, DESCRIPTION) #NAME,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/hdf5.hpp"
+#include "io/study_header.hpp"
 
 namespace pw {
 
@@ -29,17 +30,13 @@ struct SensitivityColumn {
   std::vector<double> values;  // (parameter)
 };
 
-struct SensitivityTable {
-  std::string method, output, scramble;  // enum words (io/study_spec.hpp)
+struct SensitivityTable : StudyHeader {  // method, output, sample, distributions, notes (io/study_header.hpp)
   std::vector<std::string> keys;         // (parameter) in job order
   std::vector<double> lower, upper;      // (parameter)
   std::vector<std::string> units;        // (parameter) the keys' units, for lower/upper
-  std::vector<std::string> distributions;  // (parameter) as the job writes them: "{ lower = A, upper = B }", ...
-  std::vector<std::string> notes;          // what limits the indices (e.g. an output at the level of rounding)
   std::vector<SensitivityColumn> columns;  // S1, S1_conf, ST, ST_conf | mu, mu_star, mu_star_conf, sigma
-  std::uint64_t n = 0, seed = 0, evaluations = 0, used = 0;
   int bootstrap = 0, levels = 0;
-  double confidence = 0, feasible_fraction = 0, output_mean = 0, output_variance = 0;
+  double feasible_fraction = 0, output_mean = 0, output_variance = 0;
   const SensitivityColumn* column(const std::string& name) const;
 };
 

@@ -46,19 +46,10 @@ void write_uncertainty_group(hid_t loc, const UncertaintyTable& t) {
   over(par, "failing_median_unit", t.failing_median_unit, d, "1",
        "median probability level F(x) of the parameter over the designs that cannot walk (0.5: like all designs)");
   h5::set_attr(g, "units_of_parameter", join_lines(t.units));
-  h5::set_attr(g, "distributions", join_lines(t.distributions));
-  h5::set_attr(g, "notes", join_lines(t.notes));
-  h5::set_attr(g, "output", t.output);
+  write_study_header(g, t);
   h5::set_attr(g, "output_units", t.output_units);
   h5::set_attr(g, "output_description", t.output_description);
-  h5::set_attr(g, "method", t.method);
-  h5::set_attr(g, "scramble", t.scramble);
-  h5::set_attr<std::uint64_t>(g, "n", t.n);
-  h5::set_attr<std::uint64_t>(g, "seed", t.seed);
-  h5::set_attr<std::uint64_t>(g, "evaluations", t.evaluations);
-  h5::set_attr<std::uint64_t>(g, "used", t.used);
   h5::set_attr<std::uint64_t>(g, "walking", t.walking);
-  h5::set_attr<double>(g, "confidence", t.confidence);
 }
 
 UncertaintyTable read_uncertainty_group(const std::string& path) {
@@ -71,20 +62,11 @@ UncertaintyTable read_uncertainty_group(const std::string& path) {
     UncertaintyTable t;
     auto s = [&](const char* name) { return h5::get_attr_string(g, name).value_or(""); };
     auto u = [&](const char* name) { return h5::get_attr<std::uint64_t>(g, name).value_or(0); };
-    t.output = s("output");
+    read_study_header(g, t);
     t.output_units = s("output_units");
     t.output_description = s("output_description");
-    t.method = s("method");
-    t.scramble = s("scramble");
-    t.n = u("n");
-    t.seed = u("seed");
-    t.evaluations = u("evaluations");
-    t.used = u("used");
     t.walking = u("walking");
-    t.confidence = h5::get_attr<double>(g, "confidence").value_or(0);
     t.units = split_lines(s("units_of_parameter"));
-    t.distributions = split_lines(s("distributions"));
-    t.notes = split_lines(s("notes"));
     t.statistic = h5::read_strings(g, "statistic");
     t.keys = h5::read_strings(g, "parameter");
     auto col = [&](const char* name, std::size_t n) {

@@ -11,23 +11,22 @@
 #include <vector>
 
 #include "io/hdf5.hpp"
+#include "io/study_header.hpp"
 
 namespace pw {
 
-struct UncertaintyTable {
-  std::string output, output_units, output_description, method, scramble;
-  std::uint64_t n = 0, seed = 0, evaluations = 0, used = 0, walking = 0;
-  double confidence = 0;
+struct UncertaintyTable : StudyHeader {  // method, output, sample, distributions, notes (io/study_header.hpp)
+  std::string output_units, output_description;
+  std::uint64_t walking = 0;
   std::vector<std::string> statistic;  // (statistic) "P_walk", "mean", "std"
   std::vector<double> statistic_value, statistic_lower, statistic_upper;  // (statistic)
   std::vector<double> quantile, quantile_value, quantile_lower, quantile_upper;  // (quantile): levels, values
   std::vector<double> threshold, exceedance, exceedance_lower, exceedance_upper;  // (threshold)
-  std::vector<std::string> keys, units, distributions;  // (parameter) key, its unit, "{ distribution = ... }"
+  std::vector<std::string> keys, units;  // (parameter) key, its unit
   // (parameter) designs that cannot walk against those that do: KS distance of the input, the
   // distance a real difference exceeds, the 5-95 % range of their values, the share of all
   // designs in it, their median unit coordinate; NaN when every design walks or none does.
   std::vector<double> failing_ks, failing_critical, failing_lower, failing_upper, failing_share, failing_median_unit;
-  std::vector<std::string> notes;
 };
 
 // Creates group "uncertainty" in `loc` and writes the table. Throws std::runtime_error.

@@ -30,7 +30,10 @@ inline std::map<std::string, std::string> datasets(const std::string& path) {
     std::vector<hsize_t> dims(std::size_t(std::max(rank, 0)));
     H5Sget_simple_extent_dims(space, dims.data(), nullptr);
     std::string key = "shape";
-    for (auto d : dims) key += " " + std::to_string(d);
+    for (auto d : dims) {  // appended piece by piece: GCC 12 bug 105329 warns on " " + std::to_string(d)
+      key += ' ';
+      key += std::to_string(d);
+    }
     const std::size_t n = std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type);
     std::string bytes(n, '\0');
     if (H5Tget_class(type) == H5T_STRING && H5Tis_variable_str(type) > 0) {  // labels: the words, not pointers
