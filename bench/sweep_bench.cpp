@@ -1,16 +1,19 @@
 // Sweep throughput and its split at 1 and 2 threads (issue 22, item 17): a 400,000-design grid of
 // cheap designs (solver.samples = 20, trajectories "none"), the run's seconds in evaluation,
 // chunk-file writing and the output's rows (a background thread, overlapping evaluation), waiting for it,
-// final assembly and in all; then the ratio of 1 thread's to 2 threads' seconds, per part.
+// final assembly and in all; then the ratio of 1 thread's to 2 threads' seconds, per part; then
+// five pairs (-j 1, -j 2) back to back and their median ratio.
 //   build/bin/sweep_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "io/job.hpp"
 #include "sweep/run.hpp"
@@ -75,6 +78,36 @@ void BM_Sweep(benchmark::State& state) {
 }
 BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 
+// The ratio again from pairs run back to back (-j 1, then -j 2, `pairs` times): each pair sees
+// the same load on a shared machine; the median pair is the figure to quote.
+void alternate(int pairs) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pw_sweep_pairs_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const pw::Job job = pw::parse_job(kJob, "bench.toml");
+  std::vector<double> whole, eval;
+  std::printf("\n%-6s %12s %12s %10s %10s\n", "pair", "-j 1 total_s", "-j 2 total_s", "whole", "evaluation");
+  for (int k = 0; k < pairs; ++k) {
+    pw::SweepSummary s[2];
+    for (int t = 1; t <= 2; ++t) {
+      pw::SweepOptions opt;
+      opt.output = (dir / "pair.h5").string();
+      opt.threads = t;
+      opt.force = true;
+      opt.quiet = true;
+      s[t - 1] = pw::run_sweep(job, opt);
+    }
+    whole.push_back(s[0].run_seconds / s[1].run_seconds);
+    eval.push_back(s[0].compute_seconds / s[1].compute_seconds);
+    std::printf("%-6d %12.3f %12.3f %9.2fx %9.2fx\n", k + 1, s[0].run_seconds, s[1].run_seconds, whole.back(), eval.back());
+  }
+  std::sort(whole.begin(), whole.end());
+  std::sort(eval.begin(), eval.end());
+  std::printf("median of %d pairs: whole run %.2fx, evaluation %.2fx (target >= 1.85x for the whole run)\n", pairs,
+              whole[whole.size() / 2], eval[eval.size() / 2]);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,5 +125,6 @@ int main(int argc, char** argv) {
     std::printf("ratio 1/2: evaluation %.2fx, whole run %.2fx (target >= 1.85x)\n", (a.eval / a.runs) / (b.eval / b.runs),
                 (a.total / a.runs) / (b.total / b.runs));
   }
+  alternate(5);
   return 0;
 }
