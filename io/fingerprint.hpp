@@ -12,7 +12,7 @@
 namespace pw {
 
 // Version of the layout of pipewalker's HDF5 files (io/HDF5_LAYOUT.md); part of every fingerprint.
-inline constexpr int kFileFormatVersion = 3;
+inline constexpr int kFileFormatVersion = 4;
 
 // The fingerprint of `job` for files of `format_version`, written by pipewalker `version`.
 inline JobFingerprint resolved_fingerprint(const Job& job, int format_version = kFileFormatVersion,

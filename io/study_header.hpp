@@ -26,11 +26,15 @@ struct StudyHeader {
 #define PW_X(name, type) type name{};
   PW_STUDY_ATTRIBUTES(PW_X)
 #undef PW_X
+  std::string output_units;                // the output's unit (job/study_output.hpp)
   std::vector<std::string> distributions;  // (parameter) as the job writes them: "{ lower = A, upper = B }", ...
   std::vector<std::string> notes;          // what limits the estimates (e.g. an output at the level of rounding)
+  std::vector<double> y;                   // (design) the analysed output of every design, in design order
 };
 
-// The attributes above, `distributions` and `notes` (newline-separated) on `group`.
+// The attributes above, `output_units`, `distributions` and `notes` (newline-separated) on
+// `group`; and, when `y` is given, the dataset `y` over the file's `design` coordinate (NaN where
+// a *_feasible output has no value), so that an expression output can be looked at per design.
 void write_study_header(hid_t group, const StudyHeader& h);
 // Reads them back (absent ones stay empty or 0).
 void read_study_header(hid_t group, StudyHeader& h);

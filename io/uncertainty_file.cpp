@@ -47,7 +47,6 @@ void write_uncertainty_group(hid_t loc, const UncertaintyTable& t) {
        "median probability level F(x) of the parameter over the designs that cannot walk (0.5: like all designs)");
   h5::set_attr(g, "units_of_parameter", join_lines(t.units));
   write_study_header(g, t);
-  h5::set_attr(g, "output_units", t.output_units);
   h5::set_attr(g, "output_description", t.output_description);
   h5::set_attr<std::uint64_t>(g, "walking", t.walking);
 }
@@ -63,7 +62,6 @@ UncertaintyTable read_uncertainty_group(const std::string& path) {
     auto s = [&](const char* name) { return h5::get_attr_string(g, name).value_or(""); };
     auto u = [&](const char* name) { return h5::get_attr<std::uint64_t>(g, name).value_or(0); };
     read_study_header(g, t);
-    t.output_units = s("output_units");
     t.output_description = s("output_description");
     t.walking = u("walking");
     t.units = split_lines(s("units_of_parameter"));

@@ -16,7 +16,7 @@
 namespace pw {
 
 struct UncertaintyTable : StudyHeader {  // method, output, sample, distributions, notes (io/study_header.hpp)
-  std::string output_units, output_description;
+  std::string output_description;
   std::uint64_t walking = 0;
   std::vector<std::string> statistic;  // (statistic) "P_walk", "mean", "std"
   std::vector<double> statistic_value, statistic_lower, statistic_upper;  // (statistic)

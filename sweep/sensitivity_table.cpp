@@ -24,6 +24,7 @@ SensitivityTable to_table(const SensitivitySpec& spec, const SensitivityResult& 
     t.distributions.push_back("{ " + distribution_fields(p) + " }");
   }
   const std::string out_units(study_output_units(r.output));
+  t.output_units = out_units;
   if (r.method == SensitivityMethod::Sobol) {
     const std::vector<double>* v[] = {&r.sobol.S1, &r.sobol.S1_conf, &r.sobol.ST, &r.sobol.ST_conf};
     std::size_t k = 0;

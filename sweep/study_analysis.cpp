@@ -56,9 +56,10 @@ class SensitivityAnalysis final : public Collected {
     try {
       std::uint64_t walking = 0;
       for (std::uint8_t w : walk_) walking += w;
-      const SensitivityResult r =
-          analyse_sensitivity(job_.sensitivity, points_, std::move(y_), walking, rounding_step(job_, points_));
-      write_sensitivity_group(file, to_table(job_.sensitivity, r));
+      const SensitivityResult r = analyse_sensitivity(job_.sensitivity, points_, y_, walking, rounding_step(job_, points_));
+      SensitivityTable t = to_table(job_.sensitivity, r);
+      t.y = std::move(y_);  // every design's output, written with the indices
+      write_sensitivity_group(file, t);
       return "";
     } catch (const InputError& e) {
       return e.what();
@@ -72,7 +73,9 @@ class UncertaintyAnalysis final : public Collected {
   std::string write(hid_t file) override {
     try {
       const UncertaintyResult r = analyse_uncertainty(job_.uncertainty, points_, y_, walk_, rounding_step(job_, points_));
-      write_uncertainty_group(file, to_table(r));
+      UncertaintyTable t = to_table(r);
+      t.y = std::move(y_);  // every design's output, written with the statistics
+      write_uncertainty_group(file, t);
       return "";
     } catch (const InputError& e) {
       return e.what();

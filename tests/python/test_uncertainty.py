@@ -81,6 +81,24 @@ class UncertaintyFileTest(unittest.TestCase):
         marks = [l for l in curve_ax.lines if (l.get_gid() or "").startswith("threshold:")]
         self.assertEqual(len(marks), 2)
 
+    def test_an_expression_output_is_stored_per_design_and_plots(self):
+        # `output` as an expression: its per-design values come from the file (the C++ analysis
+        # evaluated it), equal 1000 V_exact of the walking designs and 0 elsewhere, and plot.
+        job = os.path.join(TMP, "expr.toml")
+        with open(job, "w") as f:
+            f.write(JOB.replace("[uncertainty]\n", '[uncertainty]\noutput = "1000 * V_exact"\n'))
+        out = os.path.join(TMP, "expr.h5")
+        pwtest.run([pwtest.executable(), "uncertainty", job, "-o", out, "--json", "-q"])
+        ds = pr.open_uncertainty(out)
+        self.assertEqual(ds.attrs["output"], "1000 * V_exact")
+        self.assertEqual(ds["y"].dims, ("design",))
+        np.testing.assert_array_equal(ds["y"].values, 1000 * pr.open_uncertainty(OUT)["y"].values)
+        stat = dict(zip(ds["statistic"].values.tolist(), ds["statistic_value"].values))
+        self.assertAlmostEqual(stat["mean"], float(np.mean(ds["y"].values)), delta=1e-9 * stat["mean"])
+        fig = pp.uncertainty(ds)
+        bars = [p for p in fig.axes[0].patches if p.get_gid() == "histogram"]
+        self.assertEqual(sum(p.get_height() for p in bars), int(np.count_nonzero(ds["y"].values > 0)))
+
     def test_plot_command(self):
         png = os.path.join(TMP, "u.png")
         subprocess.run([*pwtest.PLOT, "uncertainty", OUT, "-o", png], check=True,

@@ -62,6 +62,15 @@ def rewrite_value(path, name, index, value):
         f[name][index] = value
 
 
+def chunk_files(chunks):
+    """The chunk files in `chunks` now; none once the run that made it has finished and removed it
+    (it may go between any two looks)."""
+    try:
+        return [p for p in os.listdir(chunks) if p.startswith("chunk-")]
+    except FileNotFoundError:
+        return []
+
+
 class Verified(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -154,11 +163,11 @@ class Verified(unittest.TestCase):
             proc = subprocess.Popen([EXE, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             # Killed once 1-2 more chunk files than before exist (whatever the machine's speed),
             # a random fraction of a chunk's time later.
-            have = len([p for p in os.listdir(chunks) if p.startswith("chunk-")]) if os.path.isdir(chunks) else 0
+            have = len(chunk_files(chunks))
             target = have + rng.randint(1, 2)
             t0 = time.time()
             while proc.poll() is None and time.time() - t0 < 30:
-                if os.path.isdir(chunks) and len([p for p in os.listdir(chunks) if p.startswith("chunk-")]) >= target:
+                if len(chunk_files(chunks)) >= target:
                     break
                 time.sleep(0.001)
             time.sleep(rng.uniform(0.0, 0.02))
@@ -166,8 +175,7 @@ class Verified(unittest.TestCase):
                 break
             proc.send_signal(signal.SIGKILL)
             proc.wait()
-            done = sorted(p for p in os.listdir(chunks) if p.startswith("chunk-") and p.endswith(".h5")) \
-                if os.path.isdir(chunks) else []
+            done = sorted(p for p in chunk_files(chunks) if p.endswith(".h5"))
             if done:  # damage a finished chunk: the next run must not use it
                 flip_chunk_bytes(os.path.join(chunks, rng.choice(done)), rng.choice(["V", "status"]))
                 flipped += 1

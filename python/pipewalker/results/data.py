@@ -342,8 +342,8 @@ def open_any_step(path, group=None, design=None) -> xr.Dataset:
 def open_sensitivity(path) -> xr.Dataset:
     """The /sensitivity group of a `pipewalker sensitivity` file (io/HDF5_LAYOUT.md) over the
     dimension `parameter` (the keys): S1, S1_conf, ST, ST_conf (method "sobol") or mu, mu_star,
-    mu_star_conf, sigma ("morris"), lower, upper; attributes method, output, n, evaluations,
-    feasible_fraction, ..."""
+    mu_star_conf, sigma ("morris"), lower, upper; `y`, the analysed output of every design, over
+    `design`; attributes method, output, n, evaluations, feasible_fraction, ..."""
     path = os.fspath(path)
     if not os.path.exists(path):
         raise FileNotFoundError(path)
@@ -352,7 +352,8 @@ def open_sensitivity(path) -> xr.Dataset:
             raise LookupError(f"{path}: no /sensitivity group (not a `pipewalker sensitivity` file)")
         g = f["sensitivity"]
         keys = [k.decode() if isinstance(k, bytes) else str(k) for k in g["parameter"][()]]
-        data = {name: xr.Variable(("parameter",), obj[()], attrs=_clean_attrs(obj.attrs))
+        # every column over `parameter`; `y` (each design's output, pipewalker 0.3) over `design`
+        data = {name: xr.Variable(("design",) if name == "y" else ("parameter",), obj[()], attrs=_clean_attrs(obj.attrs))
                 for name, obj in g.items() if isinstance(obj, h5py.Dataset) and name != "parameter"}
         return xr.Dataset(data, coords={"parameter": keys}, attrs=_clean_attrs(g.attrs))
 
@@ -361,7 +362,8 @@ def study_output(ds: xr.Dataset, output: str) -> xr.DataArray:
     """The analysed output of each design of a study file (sweep/study_output.hpp): V_exact or V
     of a design that walks (status feasible or capped, V > 0), 0 for one that cannot; the
     *_feasible outputs NaN for it; feasible 1 or 0. An output given as an expression of outputs
-    and keys is evaluated by the C++ side only (its statistics are in the file): ValueError."""
+    and keys is evaluated by the C++ side only: ValueError (files of `pipewalker sensitivity` and
+    `uncertainty` store every design's output as the group's `y`, expressions included)."""
     if output not in ("V", "V_exact", "V_feasible", "V_exact_feasible", "feasible"):
         raise ValueError(f"output {output!r} is an expression: its per-design values are not stored "
                          "(the file holds its statistics); evaluate it from the designs' fields")
@@ -391,10 +393,11 @@ def open_uncertainty(path) -> xr.Dataset:
         if "uncertainty" not in f:
             raise LookupError(f"{path}: no /uncertainty group (not a `pipewalker uncertainty` file)")
     group = _open(path, "uncertainty")
-    root = _open(path)
     out = group.copy()
-    try:
-        out["y"] = study_output(root, str(group.attrs.get("output", "V_exact")))
+    if "y" in out:  # stored by the analysis (pipewalker 0.3): any output, expressions too
+        return out
+    try:  # a file of an older pipewalker: the named outputs recomputed from the fields
+        out["y"] = study_output(_open(path), str(group.attrs.get("output", "V_exact")))
     except ValueError as exc:  # an expression output: the statistics only
         out.attrs["y"] = str(exc)
     return out

@@ -2,7 +2,7 @@
 # and the libraries as pipewalker::core, ::io (tests/install/install_test.sh builds and runs it).
 cmake_minimum_required(VERSION 3.20)
 project(pipewalker_consumer LANGUAGES C CXX)
-find_package(pipewalker 0.2 CONFIG REQUIRED)
+find_package(pipewalker 0.3 CONFIG REQUIRED)
 foreach(t core job io sweep optim app)
   if(NOT TARGET pipewalker::${t})
     message(FATAL_ERROR "find_package(pipewalker) gave no pipewalker::${t}")
