@@ -177,7 +177,8 @@ def test_optimize_without_a_file(pw, tmp_path, monkeypatch):
 
 
 def test_ctrl_c_interrupts_speed_many(tmp_path):
-    """SIGINT during a long speed_many: KeyboardInterrupt within a second or so (blocks of 16)."""
+    """SIGINT during a long speed_many: KeyboardInterrupt at the next block of 16 designs, long
+    before the call would end."""
     script = textwrap.dedent("""
         import sys, time, numpy as np, pipewalker as pw
         print("start", flush=True)
@@ -196,4 +197,7 @@ def test_ctrl_c_interrupts_speed_many(tmp_path):
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 0, out
     stopped = float(out.split()[-1])
-    assert stopped - sent < 2.0, stopped - sent
+    # The whole call takes about a minute on one thread; stopping at the next block of 16 takes
+    # milliseconds, but a loaded CI machine stretches the process's response (2.03 s seen once
+    # with the bound at 2 s): any bound far below the call's length tells the two apart.
+    assert stopped - sent < 10.0, stopped - sent
