@@ -10,22 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/error_of.hpp"
 #include "core/parameters.hpp"
 #include "io/job.hpp"
 
 namespace pw {
 namespace {
 
-// The message of the InputError that `f` throws ("" if none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using pw_test::error_of;  // tests/support/error_of.hpp
 
 std::string parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return error_of([&] { parse_job(text, "job.toml", overrides); });

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/error_of.hpp"
 #include "core/parameters.hpp"
 #include "io/fingerprint.hpp"
 #include "io/job.hpp"
@@ -44,14 +45,10 @@ class Safety : public ::testing::Test {
   fs::path dir_;
 };
 
+// InputError, or remove_owned_directory's runtime_error
 template <class F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {  // InputError, or remove_owned_directory's runtime_error
-    return e.what();
-  }
-  return "";
+  return pw_test::error_of<std::exception>(f);
 }
 
 // ---- output paths -----------------------------------------------------------------------------

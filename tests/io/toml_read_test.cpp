@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/error_of.hpp"
 #include "io/toml_read.hpp"
 #include "job/input_error.hpp"
 
@@ -23,16 +24,7 @@ const Fail fail([](const toml::source_region& at, std::string_view key) {
 
 toml::table doc(std::string_view text) { return toml::parse(text, std::string_view("f.toml")); }
 
-// The message of the InputError `f` throws, or "" when it does not throw.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using pw_test::error_of;  // tests/support/error_of.hpp
 
 TEST(TomlRead, NumberTextAndShortestTomlText) {
   EXPECT_EQ(number_text(0.1), "0.1");
