@@ -3,7 +3,11 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(pipewalker main.cpp interrupted.cpp ${command_sources})
 target_link_libraries(pipewalker PRIVATE pipewalker::app CLI11::CLI11 nlohmann_json::nlohmann_json pipewalker::warnings)
-set_target_properties(pipewalker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# A unity build, six sources a unit: every command includes CLI11 (header-only), about 10 s of
+# a Release compile each on its own, 20 s for all of them this way. Each cmd_<name>.cpp keeps its
+# helpers in pw::cli::cmd_<name>, so that the sources can share a unit.
+set_target_properties(pipewalker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
+  UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 
 # Installed: bin/pipewalker, and the man page and bash completion made from its --help
 # (cmake/pipewalker_help_pages.cmake) whenever the executable or the script changes.

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace pw::cli {
+namespace pw::cli::cmd_keys {
 namespace {
 
 struct KeysOptions {
@@ -42,4 +42,4 @@ const CommandRegistration registration(5, "keys", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_keys

@@ -11,7 +11,7 @@
 #include "io/output_safety.hpp"
 #include "sweep/run.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_merge {
 namespace {
 
 void run(MergeOptions o) {
@@ -44,4 +44,4 @@ const CommandRegistration registration(50, "merge", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_merge

@@ -14,7 +14,7 @@
 #include "cli/shell.hpp"
 #include "io/job.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_optimize {
 namespace {
 
 using namespace pw::app;
@@ -48,4 +48,4 @@ const CommandRegistration registration(60, "optimize", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_optimize

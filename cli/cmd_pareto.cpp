@@ -9,7 +9,7 @@
 #include "cli/study_options.hpp"
 #include "io/job.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_pareto {
 namespace {
 
 void run(const StudyCliOptions& o) {
@@ -40,4 +40,4 @@ const CommandRegistration registration(75, "pareto", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_pareto

@@ -17,7 +17,7 @@
 #include "io/sweep_fields.hpp"
 #include "io/sweep_file.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_report {
 namespace {
 
 struct ReportOptions {
@@ -221,4 +221,4 @@ const CommandRegistration registration(40, "report", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_report

@@ -27,7 +27,7 @@
 #include "sweep/sensitivity_run.hpp"
 #include "sweep/sensitivity_study.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_sensitivity {
 namespace {
 
 // {"output", "method", "parameters": {KEY: {S1, S1_conf, ST, ST_conf | mu_star, ...}} ranked,
@@ -114,4 +114,4 @@ const CommandRegistration registration(35, "sensitivity", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_sensitivity

@@ -13,7 +13,7 @@
 #include "io/output_safety.hpp"
 #include "io/step_file.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_simulate {
 namespace {
 
 using namespace pw::app;
@@ -54,4 +54,4 @@ const CommandRegistration registration(20, "simulate", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_simulate

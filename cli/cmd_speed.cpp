@@ -15,7 +15,7 @@
 #include "core/speed_limit.hpp"
 #include "io/job.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_speed {
 namespace {
 
 using namespace pw::app;
@@ -117,4 +117,4 @@ const CommandRegistration registration(10, "speed", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_speed

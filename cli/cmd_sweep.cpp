@@ -16,7 +16,7 @@
 #include "io/job.hpp"
 #include "sweep/run.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_sweep {
 namespace {
 
 void run(const StudyCliOptions& o) {
@@ -47,4 +47,4 @@ const CommandRegistration registration(30, "sweep", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_sweep

@@ -20,7 +20,7 @@
 #include "sweep/run.hpp"
 #include "sweep/uncertainty_run.hpp"
 
-namespace pw::cli {
+namespace pw::cli::cmd_uncertainty {
 namespace {
 
 // {"output", "n", "P_walk": {"value", "interval": [lower, upper]}, "mean", "std",
@@ -109,4 +109,4 @@ const CommandRegistration registration(37, "uncertainty", [](CLI::App& app) {
 });
 
 }  // namespace
-}  // namespace pw::cli
+}  // namespace pw::cli::cmd_uncertainty
