@@ -21,8 +21,11 @@
 #   MB/s run    file / wall
 #   designs/s   designs / wall (end to end)
 #   RSS         peak resident memory (/usr/bin/time), MB
-#   e2e/comp    compress / wall: the end-to-end rate of file data against what compression alone
-#               on the same cores allows (issue 22, item 18's target: >= 0.8)
+#   e2e/comp    compress / wall: the share of the run spent in the workers' compression phase
+#               (its wall time, which other threads on the same cores stretch)
+#   e2e/cpu     (compression's CPU time / threads) / wall: the end-to-end rate of file data against
+#               what compressing it alone on the same cores allows (issue 22, item 18's target:
+#               >= 0.8); "-" for a binary that does not report that CPU time
 #   read 1      seconds for pipewalker.results.design_step(file, <a stored design>) (fresh process)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -67,7 +70,7 @@ trajectories = "all"
 EOF
 
 echo "trajectories = \"all\" sweep of $((side * side)) designs ($side x $side)${shard:+, shard $shard}, $(nproc) cores, $(date -u +%FT%TZ)"
-printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s %9s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1" "e2e/comp"
+printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s %9s %8s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1" "e2e/comp" "e2e/cpu"
 i=0
 for _ in $(seq "$repeats"); do
 for b in "$@"; do
@@ -79,8 +82,12 @@ for b in "$@"; do
   PYTHONPATH="${PIPEWALKER_BUILD_DIR:-$here/build}/python" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" <<'EOF'
 import os, re, subprocess, sys, h5py
 b, out, wall, rss_kb = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
-m = re.search(r"compressed by the workers in ([0-9.e+-]+) s", open(sys.argv[5]).read())
+err = open(sys.argv[5]).read()
+m = re.search(r"compressed by the workers in ([0-9.e+-]+) s", err)
 compress = float(m.group(1)) if m else 0.0
+m = re.search(r"compressed by the workers in [0-9.e+-]+ s \(([0-9.e+-]+) s of CPU\)", err)
+t = re.search(r"designs/s, ([0-9]+) threads?\)", err)
+e2e_cpu = "%.2f" % (float(m.group(1)) / int(t.group(1)) / wall) if m and t else "-"
 with h5py.File(out, "r") as f:
     a = f.attrs
     shard = a["kind"] == "sweep_partial"
@@ -98,7 +105,7 @@ if not shard:
                                           env=dict(os.environ)).stdout.split()[-1])
 name = b if len(b) <= 28 else "..." + b[-25:]
 print(f"{name:<28} {wall:8.2f} {compute:8.2f} {compress:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
-      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7} {compress / wall:9.2f}")
+      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7} {compress / wall:9.2f} {e2e_cpu:>8}")
 EOF
   rm -f "$out"
 done

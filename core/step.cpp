@@ -1,7 +1,9 @@
 #include "core/step.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "core/drive_limits.hpp"
 #include "core/gait.hpp"
@@ -10,27 +12,60 @@
 
 namespace pw {
 
+StepSpans spans_of(StepTrajectory& st) {
+  return {st.n_samples, st.t, st.q, st.qdot, st.qddot, st.torque, st.foot, st.reaction, st.supporting};
+}
+
 StepTrajectory simulate_step(const Model& mo, double v) {
+  StepTrajectory st;
+  const std::size_t rows = std::size_t(mo.design.solver.samples) + 1;
+  st.n_samples = int(rows);
+  st.speed = v;
+  st.period = mo.design.s / v;
+  st.t.resize(rows);
+  for (auto* a : {&st.q, &st.qdot, &st.qddot, &st.torque, &st.foot}) a->resize(rows * kLegs * 2);
+  st.reaction.resize(rows * kLegs * 3);
+  st.supporting.resize(rows * kLegs);
+  st.ok = simulate_step(mo, v, spans_of(st), &st.problem);
+  return st;
+}
+
+namespace {
+
+// Zeros samples [from, n) of every array but t, and t's samples [t_from, n).
+void zero_from(const StepSpans& o, std::size_t t_from, std::size_t from) {
+  const auto zero = [](auto span, std::size_t first) {
+    std::fill(span.begin() + std::ptrdiff_t(std::min(first, span.size())), span.end(), 0);
+  };
+  zero(o.t, t_from);
+  for (auto a : {o.q, o.qdot, o.qddot, o.torque, o.foot}) zero(a, from * kLegs * 2);
+  zero(o.reaction, from * kLegs * 3);
+  zero(o.supporting, from * kLegs);
+}
+
+}  // namespace
+
+bool simulate_step(const Model& mo, double v, const StepSpans& out, std::string* problem) {
   const Design& d = mo.design;
   const int N = d.solver.samples;
   const LegLengths len = leg_lengths(mo);
   const LegInertia inertia = leg_inertia(mo);
-
-  StepTrajectory st;
-  st.n_samples = N + 1;
-  st.speed = v;
-  st.period = d.s / v;
-  const double T = st.period;
   const std::size_t rows = std::size_t(N) + 1;
-  st.t.assign(rows, 0.0);
-  for (auto* a : {&st.q, &st.qdot, &st.qddot, &st.torque, &st.foot}) a->assign(rows * kLegs * 2, 0.0);
-  st.reaction.assign(rows * kLegs * 3, 0.0);
-  st.supporting.assign(rows * kLegs, 0);
+  if (out.n_samples != int(rows) || out.t.size() != rows || out.q.size() != rows * kLegs * 2 ||
+      out.qdot.size() != out.q.size() || out.qddot.size() != out.q.size() || out.torque.size() != out.q.size() ||
+      out.foot.size() != out.q.size() || out.reaction.size() != rows * kLegs * 3 || out.supporting.size() != rows * kLegs)
+    throw std::logic_error("simulate_step: spans of another shape than the step's");
+  const double T = d.s / v;
+  auto fail = [&](const char* why, std::size_t t_from, std::size_t from) {
+    zero_from(out, t_from, from);
+    if (problem) *problem = why;
+    return false;
+  };
 
   for (int n = 0; n <= N; ++n) {
     const double theta = double(n) / double(N);
     const double t = theta * T;
-    st.t[n] = t;
+    out.t[n] = t;
     JointTrig trig[kPairs];
     JointRates rates[kPairs];
     FootState foot[kPairs];
@@ -41,12 +76,10 @@ StepTrajectory simulate_step(const Model& mo, double v) {
       foot[k] = foot_law_time(mo, k, tl, v);
       const auto ik = inverse_kinematics(len, foot[k].x, foot[k].y, d.gamma[k]);
       if (!ik) {
-        st.ok = false;
         char b[160];
         std::snprintf(b, sizeof b, "(1.6) foot of pair %d at (%.6g, %.6g) m out of reach at t/T = %.6g",
                       k + 1, foot[k].x, foot[k].y, theta);
-        st.problem = b;
-        return st;
+        return fail(b, std::size_t(n) + 1, std::size_t(n));
       }
       trig[k] = *ik;
       rates[k] = joint_rates(len, trig[k], foot[k].dx, foot[k].dy, foot[k].ddx, foot[k].ddy);
@@ -70,34 +103,32 @@ StepTrajectory simulate_step(const Model& mo, double v) {
                    qdd[2] = {rates[k].ddq1, rates[k].ddq2}, fp[2] = {foot[k].x, foot[k].y};
       for (int j = 0; j < 2; ++j) {
         const std::size_t idx = StepTrajectory::at(n, i, j);
-        st.q[idx] = qv[j];
-        st.qdot[idx] = qd[j];
-        st.qddot[idx] = qdd[j];
-        st.torque[idx] = M[j];
-        st.foot[idx] = fp[j];
+        out.q[idx] = qv[j];
+        out.qdot[idx] = qd[j];
+        out.qddot[idx] = qdd[j];
+        out.torque[idx] = M[j];
+        out.foot[idx] = fp[j];
       }
       const std::size_t r = (std::size_t(n) * kLegs + i) * 3;
-      st.reaction[r] = reac[i].F;
-      st.reaction[r + 1] = reac[i].N;
-      st.reaction[r + 2] = reac[i].Phi;
-      st.supporting[std::size_t(n) * kLegs + i] = plane_of_leg(i) == plane ? 1 : 0;
+      out.reaction[r] = reac[i].F;
+      out.reaction[r + 1] = reac[i].N;
+      out.reaction[r + 2] = reac[i].Phi;
+      out.supporting[std::size_t(n) * kLegs + i] = plane_of_leg(i) == plane ? 1 : 0;
     }
     // A stretched knee or a speed beyond double's range: never hand on NaN or inf as a result.
-    bool finite = std::isfinite(st.t[n]);
+    bool finite = std::isfinite(out.t[n]);
     for (std::size_t i = std::size_t(n) * kLegs * 2; i < std::size_t(n + 1) * kLegs * 2; ++i)
-      finite = finite && std::isfinite(st.q[i]) && std::isfinite(st.qdot[i]) && std::isfinite(st.qddot[i]) &&
-               std::isfinite(st.torque[i]);
+      finite = finite && std::isfinite(out.q[i]) && std::isfinite(out.qdot[i]) && std::isfinite(out.qddot[i]) &&
+               std::isfinite(out.torque[i]);
     for (std::size_t i = std::size_t(n) * kLegs * 3; i < std::size_t(n + 1) * kLegs * 3; ++i)
-      finite = finite && std::isfinite(st.reaction[i]);
+      finite = finite && std::isfinite(out.reaction[i]);
     if (!finite) {
-      st.ok = false;
       char b[160];
       std::snprintf(b, sizeof b, "non-finite joint rates, torques or reactions at t/T = %.6g (v = %g m/s)", theta, v);
-      st.problem = b;
-      return st;
+      return fail(b, std::size_t(n) + 1, std::size_t(n) + 1);
     }
   }
-  return st;
+  return true;
 }
 
 LimitsCheck check_limits(const Model& mo, const StepTrajectory& step, double tolerance) {

@@ -6,6 +6,7 @@
 // once per trial speed, and it is the independent reference for the exact mode's coefficients.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,22 @@ struct StepTrajectory {
   static std::size_t at(int n, int leg, int joint) { return (std::size_t(n) * kLegs + leg) * 2 + joint; }
 };
 
+// One step's arrays in storage another owns (a row of a sweep's stacked steps): the shapes of
+// StepTrajectory's arrays, each span exactly that long for `n_samples` rows.
+struct StepSpans {
+  int n_samples = 0;
+  std::span<double> t, q, qdot, qddot, torque, foot, reaction;
+  std::span<unsigned char> supporting;
+};
+// The spans of `step`'s own arrays.
+StepSpans spans_of(StepTrajectory& step);
+
 // Simulates one step at speed v > 0. Gait feasibility is not checked here (see check_gait).
 StepTrajectory simulate_step(const Model& model, double v);
+// The same into `out` (n_samples = samples + 1), every value written whatever was there: a step
+// that breaks off (see StepTrajectory::ok) keeps the samples computed and zeros after them.
+// Returns false if it broke off, with the reason in `problem` (if given).
+bool simulate_step(const Model& model, double v, const StepSpans& out, std::string* problem = nullptr);
 
 // Whether every joint at every sample of `step` meets (5.5)-(5.6); if not, the first violation.
 // `tolerance` (relative, >= 0): a slack down to -tolerance times the limit's scale (w0 for the

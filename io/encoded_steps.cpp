@@ -31,7 +31,6 @@ void check(herr_t r, const std::string& what) {
 constexpr const char* kGroup = "encoded_steps";
 
 template <class T> hid_t file_type();
-template <> hid_t file_type<std::uint8_t>() { return H5T_STD_U8LE; }
 template <> hid_t file_type<std::uint32_t>() { return H5T_STD_U32LE; }
 template <> hid_t file_type<std::uint64_t>() { return H5T_STD_U64LE; }
 template <class T> hid_t mem_type();
@@ -51,6 +50,29 @@ void write_vector(hid_t loc, const std::string& name, const std::vector<T>& v) {
   Id ds(H5Dcreate2(loc, name.c_str(), file_type<T>(), space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
         "create dataset " + name);
   if (n > 0) check(H5Dwrite(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);
+}
+
+// The encoded chunks `chunks` one after another as a 1-d uint8 dataset, contiguous and unfiltered,
+// each written from where it is (no copy into one buffer): every byte of it belongs to a chunk
+// that carries its own Fletcher32, checked on read, so HDF5's checksum over them would be a second.
+void write_chunk_bytes(hid_t loc, const std::string& name, const std::vector<const EncodedChunk*>& chunks) {
+  hsize_t n = 0;
+  for (const EncodedChunk* c : chunks) n += c->bytes.size();
+  Id space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create dataspace");
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create property list");
+  check(H5Pset_layout(dcpl, H5D_CONTIGUOUS), "set contiguous layout");
+  check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "set fill time");
+  Id ds(H5Dcreate2(loc, name.c_str(), H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
+        "create dataset " + name);
+  hsize_t at = 0;
+  for (const EncodedChunk* c : chunks) {
+    const hsize_t k = c->bytes.size();
+    if (k == 0) continue;
+    Id mem(H5Screate_simple(1, &k, nullptr), H5Sclose, "create dataspace");
+    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &at, nullptr, &k, nullptr), "select " + name);
+    check(H5Dwrite(ds, H5T_NATIVE_UINT8, mem, space, H5P_DEFAULT, c->bytes.data()), "write " + name);
+    at += k;
+  }
 }
 
 template <class T>
@@ -125,18 +147,18 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
   if (s.design.size() != s.n_rows) throw std::logic_error("encoded steps: one design index per row expected");
   write_vector(g, "design", s.design);
   for (std::size_t a = 0; a < arrays.size(); ++a) {
-    std::vector<std::uint8_t> bytes;
+    std::vector<const EncodedChunk*> chunks;
     std::vector<std::uint64_t> sizes;
     std::vector<std::uint32_t> masks;
     auto add = [&](const EncodedChunk& c) {
-      bytes.insert(bytes.end(), c.bytes.begin(), c.bytes.end());
+      chunks.push_back(&c);
       sizes.push_back(c.bytes.size());
       masks.push_back(c.filter_mask);
     };
     for (const auto& c : s.runs[a].chunks) add(c);
     add(s.open[a]);
     const std::string& n = arrays[a].name;
-    write_vector(g, n + ".bytes", bytes);
+    write_chunk_bytes(g, n + ".bytes", chunks);
     write_vector(g, n + ".sizes", sizes);
     write_vector(g, n + ".masks", masks);
     Id ds(H5Dopen2(g, (n + ".sizes").c_str(), H5P_DEFAULT), H5Dclose, "open " + n + ".sizes");

@@ -9,7 +9,9 @@
 // three datasets (besides `design`, the rows' design indices): `<name>.bytes` (uint8: the completed chunks' bytes, then the open chunk's),
 // `<name>.sizes` (uint64: bytes of each completed chunk, then of the open chunk, 0 if none) and
 // `<name>.masks` (uint32: filter masks, same order), `<name>.sizes` with attribute `first_chunk`.
-// Every dataset is chunked with Fletcher32, and each stored chunk carries its own Fletcher32.
+// Each stored chunk carries its own Fletcher32 (checked on read, with every byte of `.bytes` in
+// some chunk); `.bytes` is contiguous and unfiltered (written from the chunks where they are), every
+// other dataset chunked with Fletcher32.
 #pragma once
 
 #include "io/hdf5.hpp"  // the HDF5 C API (the one layer)

@@ -171,8 +171,10 @@ class JobParser {
       return w;
     }
     std::string w = job_.path;
-    if (r.begin.line > 0) w += ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
-    return w + ": " + std::string(key);
+    if (r.begin.line > 0) {  // appended piece by piece: GCC 12's -Wrestrict false positive (bug 105329) on a + chain
+      w.append(":").append(std::to_string(r.begin.line)).append(":").append(std::to_string(r.begin.column));
+    }
+    return w.append(": ").append(key);
   }
 
   void walk(const toml::table& t, const std::string& prefix) {

@@ -23,7 +23,7 @@ struct Context {
   const toml_read::Fail& fail;  // names the place "FILE:LINE:COL: KEY" or "--set KEY"
   std::string key;              // the key being read
   std::string job_dir;          // relative paths in the job resolve against it
-  std::string where(const toml::source_region& r, std::string_view key) const { return fail.where()(r, key); }
+  std::string where(const toml::source_region& r, std::string_view name) const { return fail.where()(r, name); }
 };
 
 void read(const Context& c, const toml::node& n, std::string& field, rule::Text);

@@ -224,6 +224,17 @@ void PartFile::write(const std::function<void(hid_t)>& fill) {
   guarded("write", [&](Impl& I) { fill(I.file); });
 }
 
+void PartFile::start_writeback() {
+  auto& I = *impl_;
+  if (!I.open) return;
+  void* handle = nullptr;  // the sec2 driver's file descriptor
+  if (H5Fget_vfd_handle(I.file, H5P_DEFAULT, &handle) < 0 || !handle) {
+    H5Eclear2(H5E_DEFAULT);
+    return;  // only an early start: commit's fsync makes the file durable in any case
+  }
+  ::sync_file_range(*static_cast<int*>(handle), 0, 0, SYNC_FILE_RANGE_WRITE);
+}
+
 void PartFile::commit() {
   guarded("commit", [](Impl& I) {
     h5::close_file(I.file, I.part);        // a failed close: the file is incomplete, never committed

@@ -78,6 +78,9 @@ class PartFile {
   // Calls fill on the open file; an HDF5 error becomes a WriteError naming `path` and removes the
   // partial file (as does any other error thrown by fill).
   void write(const std::function<void(hid_t file)>& fill);
+  // Has the OS start writing what the file holds so far to the disk, without waiting for it
+  // (sync_file_range): a file filled over a whole run then finds little left for commit's fsync.
+  void start_writeback();
   void commit();
 
  private:

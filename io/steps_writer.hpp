@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -21,13 +22,18 @@ class StepsWriter {
   // `grid`: the design set's shape, for grid_index (final files); empty for partial files.
   // `direct`: a final file's meta: every array chunked over whole designs and written encoded
   // (final_trajectory_arrays, final_trajectory_codec); null: HDF5's pipeline, one design a chunk.
-  StepsWriter(hid_t file, std::uint64_t count, int n_samples, const std::vector<hsize_t>& grid,
+  // `count`: the steps to come; a final file's may be unknown (nullopt): its arrays grow as steps
+  // come (extendible along `design`, as every direct array is) and the `design` coordinate, of a
+  // fixed size, is written by finish() (the steps' design indices kept until then, 8 bytes each).
+  StepsWriter(hid_t file, std::optional<std::uint64_t> count, int n_samples, const std::vector<hsize_t>& grid,
               const std::vector<std::string>& keys, const std::string& description, bool compress,
               const SweepMeta* direct = nullptr)
-      : K_(count), ns_(n_samples), grid_(grid) {
+      : K_(count), direct_(direct != nullptr), ns_(n_samples), grid_(grid) {
+    if (!count && !direct) throw std::logic_error("steps of a partial file: their count is needed first");
     group_ = h5::create_group(file, "trajectories");
     h5::set_attr(group_, "description", description);
-    const hsize_t K = count, chunk_k = std::max<hsize_t>(1, std::min<hsize_t>(K, 4096));
+    // direct arrays start empty and grow; the others are written into their final size
+    const hsize_t K = direct ? 0 : *count, chunk_k = std::max<hsize_t>(1, std::min<hsize_t>(K, 4096));
     std::vector<StackedArray> layout;
     if (direct) {
       meta_ = *direct;
@@ -47,13 +53,11 @@ class StepsWriter {
       return create_direct_dataset(group_, name, t, dims, it->chunk_rows, it->codec(codec_));
     };
     (void)f32;
-    design_ = h5::create_dataset<std::int64_t>(group_, "design", {K}, {chunk_k});  // fixed size: a fixed dimension
-    h5::describe(design_, "1", "index of the stored design in the sweep (C order over the coordinates)");
-    h5::set_scale(design_, "design");
+    if (!direct_) make_design_scale(K);
     scales_ = write_step_scales(group_, n_samples);
     speed_ = make("speed", H5T_IEEE_F64LE, {K}, double{}, {chunk_k}, false);
     h5::describe(speed_, "m/s", "speed v of the step (the design's V)");
-    h5::attach(speed_, design_, 0);
+    attach_design(speed_);
 #define PW_X(name, type, dims, units, long_name)                                              \
   {                                                                                          \
     const StepArrayInfo info{#name, #type, dims, units, long_name};                          \
@@ -64,7 +68,7 @@ class StepsWriter {
     }                                                                                        \
     Handle d = make(#name, h5::file_type<type>(), shape, type{}, chunk, compress);          \
     write_attributes(d, step_array_attributes(info));                                        \
-    h5::attach(d, design_, 0);                                                               \
+    attach_design(d);                                                                        \
     const auto dn = split_words(dims);                                                       \
     for (unsigned k = 0; k < dn.size(); ++k) h5::attach(d, scales_.of(dn[k]), k + 1);        \
     arrays_.push_back(std::move(d));                                                         \
@@ -93,16 +97,16 @@ class StepsWriter {
                  "values derived for the stored design by make_model: h = rho - d, lift Delta, a2, b2, I2 "
                  "(units: line k of derived_units)");
     h5::set_attr(derived_values_, "derived_units", join_lines({std::begin(kDerivedUnits), std::end(kDerivedUnits)}));
-    h5::attach(design_values_, design_, 0);
+    attach_design(design_values_);
     h5::attach(design_values_, parameter, 1);
-    h5::attach(derived_values_, design_, 0);
+    attach_design(derived_values_);
     h5::attach(derived_values_, derived, 1);
     if (!grid_.empty()) {
       const hsize_t d = grid_.size();
       Handle axis_dim = h5::write_string_coordinate(group_, "axis_dim", keys, "sweep axis (coordinate key)");
       grid_index_ = make("grid_index", H5T_STD_I64LE, {K, d}, std::int64_t{}, {chunk_k, d}, false);
       h5::describe(grid_index_, "1", "multi-index of the design along each coordinate");
-      h5::attach(grid_index_, design_, 0);
+      attach_design(grid_index_);
       h5::attach(grid_index_, axis_dim, 1);
     }
   }
@@ -143,7 +147,7 @@ class StepsWriter {
     const hsize_t k = s.count();
     if (k == 0) return;
     if (chunker_ || !grid_.empty()) throw std::logic_error("stored step chunks are a partial file's");
-    if (next_ + k > K_) throw std::logic_error("more trajectories than announced");
+    if (next_ + k > *K_) throw std::logic_error("more trajectories than announced");
     if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
     if (st.chunks.size() != arrays_.size()) throw std::logic_error("stored steps: one chunk list per step array");
     for (std::size_t a = 0; a < arrays_.size(); ++a) {
@@ -161,11 +165,10 @@ class StepsWriter {
   void append_encoded(const EncodedSteps& e) {
     if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
     if (e.first_row != next_) throw std::runtime_error("encoded steps out of order");
-    if (next_ + e.n_rows > K_) throw std::logic_error("more trajectories than announced");
-    if (e.n_rows > 0) {
-      std::vector<std::int64_t> design(e.design.begin(), e.design.end());
-      h5::write_box<std::int64_t>(design_, {next_}, {e.n_rows}, design.data());
-    }
+    if (K_ && next_ + e.n_rows > *K_) throw std::logic_error("more trajectories than announced");
+    if (e.design.size() != e.n_rows) throw std::logic_error("encoded steps: one design index per row expected");
+    design_rows_.insert(design_rows_.end(), e.design.begin(), e.design.end());
+    grow(next_ + e.n_rows);
     store(e.runs);
     next_ += e.n_rows;
     saved_open_ = e.open;
@@ -175,12 +178,12 @@ class StepsWriter {
   void append(const StackedSteps& s) {
     const hsize_t k = s.count();
     if (k == 0) return;
-    if (next_ + k > K_) throw std::logic_error("more trajectories than announced");
+    if (K_ && next_ + k > *K_) throw std::logic_error("more trajectories than announced");
     if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
     if (chunker_) {  // encode (runner's threads), then store
       sync_chunker();
-      std::vector<std::int64_t> design(s.design.begin(), s.design.end());
-      h5::write_box<std::int64_t>(design_, {next_}, {k}, design.data());
+      design_rows_.insert(design_rows_.end(), s.design.begin(), s.design.end());
+      grow(next_ + k);
       std::vector<std::int64_t> gi;
       const std::size_t tasks = chunker_->add(trajectory_rows(s, next_, meta_, gi));
       runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { chunker_->encode(t, scratch); });
@@ -227,7 +230,7 @@ class StepsWriter {
   }
 
   void finish() {
-    if (next_ != K_) throw std::logic_error("fewer trajectories written than announced");
+    if (K_ && next_ != *K_) throw std::logic_error("fewer trajectories written than announced");
     if (!chunker_) return;
     // the edge chunks: the open rows, zero-padded, with the final pipeline
     sync_chunker();
@@ -238,9 +241,39 @@ class StepsWriter {
       if (chunker_->open_rows(a) > 0) runs[a].chunks.push_back(edge[a]);
     }
     store(runs);
+    // the coordinate, now that its size is known
+    make_design_scale(next_);
+    if (next_ > 0) {
+      std::vector<std::int64_t> design(design_rows_.begin(), design_rows_.end());
+      h5::write_box<std::int64_t>(design_, {0}, {next_}, design.data());
+    }
+    for (hid_t d : stacked_datasets())
+      if (d >= 0) h5::attach(d, design_, 0);
   }
 
  private:
+  // The `design` coordinate of `K` steps: a fixed size, so that readers see a fixed dimension.
+  void make_design_scale(hsize_t K) {
+    const hsize_t chunk_k = std::max<hsize_t>(1, std::min<hsize_t>(K, 4096));
+    design_ = h5::create_dataset<std::int64_t>(group_, "design", {K}, {chunk_k});
+    h5::describe(design_, "1", "index of the stored design in the sweep (C order over the coordinates)");
+    h5::set_scale(design_, "design");
+  }
+  // Dimension 0 of `d` is `design` (direct arrays: attached by finish(), once it exists).
+  void attach_design(hid_t d) {
+    if (!direct_) h5::attach(d, design_, 0);
+  }
+  // Every direct array to `rows` designs (their chunks at offsets below it can then be written).
+  void grow(hsize_t rows) {
+    for (hid_t d : stacked_datasets()) {
+      if (d < 0) continue;
+      std::vector<hsize_t> shape = h5::shape(d);
+      if (shape.empty() || shape[0] >= rows) continue;
+      shape[0] = rows;
+      h5::check(H5Dset_extent(d, shape.data()), "extend a trajectory array to " + std::to_string(rows) + " steps");
+    }
+  }
+
   // After encoded steps: the chunker continues from their saved open chunks.
   void sync_chunker() {
     if (chunker_synced_) return;
@@ -255,7 +288,10 @@ class StepsWriter {
   EncodeRunner runner_ = serial_encode_runner();
   std::vector<EncodedChunk> saved_open_;
   bool chunker_synced_ = true;
-  hsize_t K_ = 0, next_ = 0;
+  std::optional<hsize_t> K_;          // the steps announced (nullopt: a final file's, not known)
+  hsize_t next_ = 0;
+  bool direct_ = false;
+  std::vector<std::uint64_t> design_rows_;  // direct: the design index of every step so far
   int ns_ = 0;
   std::vector<hsize_t> grid_;
   Handle group_, design_, speed_, design_values_, derived_values_, grid_index_;

@@ -190,6 +190,41 @@ void StackedSteps::append(std::uint64_t index, const Model& model, const StepTra
   derived_values.insert(derived_values.end(), dv, dv + kDerivedCount);
 }
 
+void StackedSteps::resize(std::size_t k, int samples) {
+  n_samples = samples;
+  design.resize(k);
+  speed.resize(k);
+#define PW_X(name, type, dims, units, long_name)                                                     \
+  {                                                                                                 \
+    std::size_t per = 1;                                                                            \
+    for (auto d : step_array_shape(StepArrayInfo{#name, #type, dims, units, long_name}, samples)) per *= d; \
+    name.resize(k * per);                                                                           \
+  }
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  design_values.resize(k * parameter_count());
+  derived_values.resize(k * kDerivedCount);
+}
+
+void StackedSteps::set_row(std::size_t r, std::uint64_t index, const Model& model, double v) {
+  design[r] = index;
+  speed[r] = v;
+  double* values = design_values.data() + r * parameter_count();
+  for (const ParameterSpec& p : parameter_table()) *values++ = p.get(model.design);
+  const double dv[kDerivedCount] = {model.h, model.lift, model.a2, model.b2, model.I2};
+  std::copy(dv, dv + kDerivedCount, derived_values.begin() + std::ptrdiff_t(r * kDerivedCount));
+}
+
+StepSpans StackedSteps::row(std::size_t r) {
+  StepSpans out;
+  out.n_samples = n_samples;
+  const std::size_t k = count();
+#define PW_X(name, ...) out.name = std::span(name.data() + r * (name.size() / k), name.size() / k);
+  PW_STEP_ARRAYS(PW_X)
+#undef PW_X
+  return out;
+}
+
 void StackedSteps::append(const StackedSteps& o, std::size_t i) {
   if (design.empty()) n_samples = o.n_samples;
   if (o.n_samples != n_samples) throw std::logic_error("steps of different sample counts cannot be stacked");

@@ -11,10 +11,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/drive_limits.hpp"
@@ -130,13 +133,34 @@ void output_row(const SweepColumns& columns, std::size_t i, std::span<double> ou
 // the worst scenario's), or nullopt. `row0` numbers the rows in the message.
 std::optional<std::string> check_columns(const SweepColumns& c, double v_max, std::uint64_t row0 = 0);
 
+// An allocator whose resize leaves new values unset (default-initialised, no zeros written):
+// for arrays whose every value is written next (a sweep's steps, simulated in place).
+template <class T>
+struct UnsetOnResize : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UnsetOnResize<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+template <class T>
+using StepArray = std::vector<T, UnsetOnResize<T>>;
+
 // Steps of several designs, stacked (the /trajectories group), each with the values its design
 // was evaluated with (handed over by whoever evaluated it).
 struct StackedSteps {
   int n_samples = 0;                   // rows per step (samples + 1)
   std::vector<std::uint64_t> design;   // design index of each step
   std::vector<double> speed;           // [K] V of each
-#define PW_X(name, type, ...) std::vector<type> name;
+#define PW_X(name, type, ...) StepArray<type> name;
   PW_STEP_ARRAYS(PW_X)
 #undef PW_X
   std::vector<double> design_values;   // [K][parameter_count()]
@@ -144,6 +168,12 @@ struct StackedSteps {
   std::size_t count() const { return design.size(); }
   // Appends the step of design `index`, evaluated with `model`.
   void append(std::uint64_t index, const Model& model, const StepTrajectory& step);
+  // In place (no copies): `k` rows of `n_samples` (what was there is gone, values unset), then
+  // row r's design, speed and values (set_row) and its step arrays (simulate_step into row(r)),
+  // distinct rows by any thread.
+  void resize(std::size_t k, int n_samples);
+  void set_row(std::size_t r, std::uint64_t index, const Model& model, double v);
+  StepSpans row(std::size_t r);
   void append(const StackedSteps& other, std::size_t i);  // step i of other
   void clear();
   // Keeps the steps at positions `keep` (in that order).

@@ -70,7 +70,7 @@ void SweepFileWriter::write(std::uint64_t begin, const SweepColumns& columns) {
   impl_->fields.write(impl_->shape, begin, columns);
 }
 
-void SweepFileWriter::begin_steps(std::uint64_t count) {
+void SweepFileWriter::begin_steps(std::optional<std::uint64_t> count) {
   const auto& m = impl_->meta;
   impl_->steps = std::make_unique<StepsWriter>(
       impl_->file, count, m.n_samples, impl_->shape, axis_keys(m),

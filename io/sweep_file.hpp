@@ -33,9 +33,10 @@ class SweepFileWriter {
 
   // Writes the designs [begin, begin + columns.size()).
   void write(std::uint64_t begin, const SweepColumns& columns);
-  // Creates /trajectories for `count` steps; then appends steps (in order), encoded with
-  // `runner` (set_encode_runner), or chunks already encoded (the workers'), verified first.
-  void begin_steps(std::uint64_t count);
+  // Creates /trajectories for `count` steps (nullopt: as many as come, the arrays growing with
+  // them); then appends steps (in order), encoded with `runner` (set_encode_runner), or chunks
+  // already encoded (the workers'), verified first.
+  void begin_steps(std::optional<std::uint64_t> count);
   void write_steps(const StackedSteps& steps);
   void write_encoded_steps(const EncodedSteps& steps);
   void set_encode_runner(EncodeRunner runner);

@@ -287,7 +287,7 @@ py::dict optimize_in_memory(const pw::Job& job, const std::string& from) {
           else {
             py::array_t<T> a(shape);
             std::copy(x.begin(), x.end(), a.mutable_data());
-            return std::move(a);
+            return py::object(std::move(a));
           }
         },
         v.data);

@@ -68,11 +68,8 @@ struct FinalAssembly::Impl {
     guarded([&](hid_t f) {
       w = std::make_unique<SweepFileWriter>(f, job, written);
       w->set_encode_runner(tbb_encode_runner(tbb::info::default_concurrency()));
-      if (job.output.trajectories == TrajectoryOutput::All) {  // every chunk is in src (FinalAssembly::streams)
-        std::uint64_t count = 0;
-        for (std::uint64_t c = 0; c < plan.n_chunks; ++c) count += src.steps_in(c);
-        w->begin_steps(count);
-      }
+      // "all": /trajectories grows as the chunks come (their step counts known only then)
+      if (job.output.trajectories == TrajectoryOutput::All) w->begin_steps(std::nullopt);
     });
   }
 
@@ -120,8 +117,6 @@ FinalAssembly::FinalAssembly(const std::string& out, const Job& job, const Desig
 
 FinalAssembly::~FinalAssembly() = default;
 
-bool FinalAssembly::streams(const Job& job) { return job.output.trajectories != TrajectoryOutput::All; }
-
 void FinalAssembly::add_computed(const ChunkResult& r) {
   auto& I = *impl_;
   if (r.chunk < I.next) throw std::logic_error("chunk added twice or out of order");
@@ -129,6 +124,7 @@ void FinalAssembly::add_computed(const ChunkResult& r) {
     I.put_from_files(r.chunk, false);  // the computing loop answers the stop flag
     I.put(r);
   });
+  I.file.start_writeback();  // on the writer's thread: the commit then waits for little
 }
 
 void FinalAssembly::finish(SweepTiming timing, double t_start_write) {

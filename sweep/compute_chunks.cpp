@@ -9,6 +9,8 @@
 #include <memory>
 #include <optional>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "core/model.hpp"
@@ -45,28 +47,34 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
   const std::size_t n = std::size_t(end - begin);
   SweepColumns& c = out.columns;
   out.begin = begin;
-  out.steps.clear();
-  out.steps.n_samples = job.design.solver.samples + 1;
   const bool all = job.output.trajectories == TrajectoryOutput::All;
-  struct Kept {
-    Model model;
-    StepTrajectory step;
-  };
-  std::vector<std::unique_ptr<Kept>> kept(all ? n : 0);
+  if (!all) out.steps.clear();  // "all" resizes its rows below: the memory of the chunk before kept, not zeroed again
+  out.steps.n_samples = job.design.solver.samples + 1;
+  // "all": the model of each design with a step (its worst scenario's, the one its V is from)
+  std::vector<std::unique_ptr<Model>> models(all ? n : 0);
   Evaluator::OnResult keep;
-  if (all)  // the step of each design at its V, in its worst scenario (the model of that one)
+  if (all)
     keep = [&](std::size_t i, Model& model, const SpeedResult&) {
-      if (c.feasible[i] && c.V[i] > 0 && std::isfinite(c.V[i])) {
-        StepTrajectory step = simulate_step(model, c.V[i]);
-        kept[i] = std::make_unique<Kept>(Kept{std::move(model), std::move(step)});
-      }
+      if (c.feasible[i] && c.V[i] > 0 && std::isfinite(c.V[i])) models[i] = std::make_unique<Model>(std::move(model));
     };
   const bool done = ev.run(begin, n, set.designs_in(begin, end), c, stop, keep,
                            [&](std::size_t k) { progress.add(k); });
   if (!done) return false;
-  if (all) {
+  if (all) {  // each step simulated at its V straight into its row of out.steps, rows in parallel
+    std::vector<std::size_t> rows;
     for (std::size_t i = 0; i < n; ++i)
-      if (kept[i]) out.steps.append(begin + i, kept[i]->model, kept[i]->step);
+      if (models[i]) rows.push_back(i);
+    out.steps.resize(rows.size(), job.design.solver.samples + 1);
+    ev.arena().execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 8), [&](const tbb::blocked_range<std::size_t>& b) {
+        for (std::size_t r = b.begin(); r != b.end(); ++r) {
+          const std::size_t i = rows[r];
+          out.steps.set_row(r, begin + i, *models[i], c.V[i]);
+          simulate_step(*models[i], c.V[i], out.steps.row(r));  // a step that breaks off is stored as it is
+          models[i].reset();
+        }
+      });
+    });
   } else if (job.output.trajectories == TrajectoryOutput::Best) {
     // The chunk's best K: the sweep's best K are among the chunks' best, so assembly only
     // picks from what the chunks hold (stored in ascending index, like "all").
@@ -156,10 +164,10 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
       std::vector<std::int64_t> grid_index;
       b.encoded = encoder->encode(trajectory_rows(b.steps, first_row, r.meta, grid_index));
       b.encoded->design = b.steps.design;
-      steps_of[c] = b.steps.count();
-      b.steps.clear();
+      steps_of[c] = b.steps.count();  // b.steps stays as it is (its memory for chunk after next): the encoded bytes are what is written
       last_encoded = c;
       sum.encode_seconds += now_seconds() - t1;
+      sum.encode_cpu_seconds = encoder->cpu_seconds();
     }
     b.chunk = c;
     b.compute_seconds = t1 - t0;

@@ -98,7 +98,8 @@ std::string summary_line(const SweepSummary& s) {
     line.insert(at + 8, " x " + std::to_string(s.scenarios) + " scenarios");
   }
   if (s.encode_seconds > 0) {
-    std::snprintf(buf, sizeof buf, "; trajectories compressed by the workers in %.3g s", s.encode_seconds);
+    std::snprintf(buf, sizeof buf, "; trajectories compressed by the workers in %.3g s (%.3g s of CPU)", s.encode_seconds,
+                  s.encode_cpu_seconds);
     line += buf;
   }
   if (s.chunk_write_seconds > 0 && s.output_rows_seconds > 0) {
@@ -153,10 +154,9 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
   sum.threads = threads;
   sum.prepare_seconds = now_seconds() - t_run;
-  // A whole run's output is opened now and filled as the chunks come (but for trajectories "all":
-  // sized by every chunk's steps, it is assembled after); a stopped run removes it.
+  // A whole run's output is opened now and filled as the chunks come; a stopped run removes it.
   std::unique_ptr<FinalAssembly> assembly;
-  if (r.part.whole() && FinalAssembly::streams(job))
+  if (r.part.whole())
     assembly = std::make_unique<FinalAssembly>(r.out, job, set, r.meta, src, opt.force, opt.stop, todo);
   const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum, assembly.get());
   sum.chunks_done = src.where.size();
@@ -167,8 +167,8 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
     return sum;
   }
 
-  // Stage 5: the output finished (the chunks of earlier runs put in from their verified files) or,
-  // for trajectories "all", assembled from the verified chunk files; then the chunk directory goes.
+  // Stage 5: the output finished (the chunks of earlier runs put in from their verified files) or
+  // a shard assembled from the verified chunk files; then the chunk directory goes.
   const double t_write = now_seconds();
   const double total_compute = resumed_compute + sum.compute_seconds;
   SweepTiming timing;
@@ -180,8 +180,6 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   try {
     if (assembly)
       assembly->finish(timing, t_write);
-    else if (r.part.whole())
-      assemble_final(r.out, job, set, r.meta, src, timing, t_write, opt.stop, opt.force);
     else
       assemble_shard(r.out, job, r.meta, r.part, r.chunks, src, timing, t_write, opt.stop, opt.force);
   } catch (const AnalysisFailed& e) {  // the chunks stay: the computed designs are not lost

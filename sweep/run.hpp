@@ -1,9 +1,10 @@
 // pipewalker/sweep/run.hpp — running a sweep: parallel, chunked, resumable, sharded; merging.
 //
-// Each finished chunk goes to its own file in OUT.chunks/ (written atomically); at the end the
-// final file is assembled from the chunks and the directory removed. `resume` reuses the chunks
-// of an interrupted run of the same job. The stop flag (set from a signal handler) is checked
-// between small blocks of designs: finished chunks are kept, the run returns interrupted.
+// Each finished chunk goes to its own file in OUT.chunks/ (written atomically) and, for a whole
+// run, into the output being filled; at the end the output is renamed into place and the
+// directory removed. `resume` reuses the chunks of an interrupted run of the same job. The stop
+// flag (set from a signal handler) is checked between small blocks of designs: finished chunks
+// are kept, the run returns interrupted.
 #pragma once
 
 #include <atomic>
@@ -52,6 +53,7 @@ struct SweepSummary {
   std::uint64_t chunks_done = 0, chunks_total = 0;
   double compute_seconds = 0.0;       // this run's evaluation time
   double encode_seconds = 0.0;        // compressing trajectories in the workers ("all"), after each chunk
+  double encode_cpu_seconds = 0.0;    // the same as CPU time summed over the workers (what compression alone costs)
   double write_seconds = 0.0;         // time the run spent writing: waiting for chunk files, assembly
   double chunk_write_seconds = 0.0;   // chunk files written in the background (overlaps computing)
   double output_rows_seconds = 0.0;   // computed chunks put in the output, in the background too

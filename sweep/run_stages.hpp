@@ -146,9 +146,6 @@ class FinalAssembly {
   ~FinalAssembly();
   FinalAssembly(const FinalAssembly&) = delete;
   FinalAssembly& operator=(const FinalAssembly&) = delete;
-  // Whether the chunks can go in as they are computed: not with trajectories "all", whose
-  // /trajectories is sized by every chunk's step count (assembled once all are done).
-  static bool streams(const Job& job);
   // Chunk r, computed now, after the chunks before it not yet in (from `src`).
   void add_computed(const ChunkResult& r);
   // The chunks left (from `src`), "best" steps, the study's group, the timing; then the file is
@@ -159,7 +156,7 @@ class FinalAssembly {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-// The whole of stage 5 at once (every chunk in `src`): merge, and runs of trajectories "all".
+// The whole of stage 5 at once (every chunk in `src`): merge.
 void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
                            ChunkSource& src, SweepTiming timing, double t_start_write, const std::atomic<bool>* stop,
                            bool replace);

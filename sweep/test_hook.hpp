@@ -8,8 +8,8 @@
 // "after-chunk=K": once this run has committed its K-th chunk file (K >= 1; counted in this run,
 // chunks reused from an earlier run not counted); "in-assembly=K": once the output being assembled
 // (final file or shard, by sweep, sensitivity, uncertainty or merge) has taken K chunks (K >= 1;
-// a whole run without trajectories "all" fills its output as the chunks are computed, so there
-// this lands among the chunks: chunk K - 1 put in, whether computed now or reused);
+// a whole run fills its output as the chunks are computed, so there this lands among the chunks:
+// chunk K - 1 put in, whether computed now or reused);
 // "after-analysis=1": once a study's analysis (sweep/study_analysis.hpp) is written into the
 // output being assembled, before it is closed and renamed.
 // Unset (every user's case) it does nothing; a value it cannot read is refused (exit 2).

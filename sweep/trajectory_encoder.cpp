@@ -1,9 +1,21 @@
 #include "sweep/trajectory_encoder.hpp"
 
+#include <time.h>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 namespace pw {
+namespace {
+
+// CPU time of the calling thread [s].
+double thread_cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+}  // namespace
 
 TrajectoryEncoder::TrajectoryEncoder(std::vector<StackedArray> arrays, const ChunkCodec& codec, tbb::task_arena& arena)
     : chunker_(std::move(arrays), codec), arena_(arena) {}
@@ -24,12 +36,20 @@ EncodedSteps TrajectoryEncoder::encode(const StackedRows& rows) {
   arena_.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
       ChunkScratch& scratch = scratch_.local();
+      const double c0 = thread_cpu_seconds();
       for (std::size_t t = r.begin(); t != r.end(); ++t) chunker_.encode(t, scratch);
+      cpu_seconds_.local() += thread_cpu_seconds() - c0;
     });
   });
   out.runs = chunker_.take();
-  out.open = chunker_.encode_open(saved_open_codec());
+  out.open = chunker_.encode_open(saved_open_codec());  // saved state, not the file's data: not in cpu_seconds
   return out;
+}
+
+double TrajectoryEncoder::cpu_seconds() const {
+  double s = 0.0;
+  for (double t : cpu_seconds_) s += t;
+  return s;
 }
 
 }  // namespace pw

@@ -36,10 +36,16 @@ class TrajectoryEncoder {
   // The open rows as the datasets' edge chunks (the final codec): after the last rows.
   std::vector<EncodedChunk> edge_chunks() const { return chunker_.encode_open(); }
 
+  // CPU time of encoding the file's chunks so far (not the open chunks saved between runs), summed
+  // over the threads that ran it [s]: what compressing the data alone costs, whatever else shared
+  // the cores meanwhile (bench/trajectory_write.sh's e2e/cpu).
+  double cpu_seconds() const;
+
  private:
   StackedChunker chunker_;
   tbb::task_arena& arena_;
   tbb::enumerable_thread_specific<ChunkScratch> scratch_;
+  tbb::enumerable_thread_specific<double> cpu_seconds_{0.0};  // per thread
 };
 
 }  // namespace pw

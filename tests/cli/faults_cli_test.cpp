@@ -324,39 +324,61 @@ TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {
 
 // ---- crashes and resources -------------------------------------------------------------------
 
-// Item 9: a disk that fills after the chunk stage (assembly of trajectories "all"; merge onto a
-// full disk) is one line naming the output and the OS's reason, exit 1, no part file; the chunks
-// stay for --resume.
+// Item 9: a disk that fills while a sweep of trajectories "all" writes (its chunk files and its
+// output grow together, the output filled as the chunks come) or under a merge is one line naming
+// the file written and the OS's reason, exit 1, no part file; the chunks committed stay, and
+// --resume once there is room ends in the uninterrupted results.
 TEST_F(FaultsCli, AFullDiskNamesThePathAndTheReason) {
   const std::string job = sweep("g", kG, "ref.h5");
   for (const char* k : {"1/2", "2/2"}) ASSERT_EQ(run({"sweep", job, "--shard", k, "-o", std::string("s") + k[0] + ".h5", "-q"}).code, 0);
-  // the chunk directory's size when every chunk is done (stopped as assembly starts)
-  ASSERT_EQ(run({"sweep", job, "-o", "m.h5", "-q"}, hook("stop-in-assembly=1")).code, 130);
+  // the chunk directory's size when every chunk is done (stopped before the output is finished)
+  ASSERT_EQ(run({"sweep", job, "-o", "m.h5", "-q"}, hook("stop-after-chunk=5")).code, 130);
   std::uintmax_t chunks = 0;
   for (const auto& e : fs::directory_iterator(path("m.h5.chunks"))) chunks += fs::file_size(e.path());
   fs::remove_all(path("m.h5.chunks"));
   const std::uintmax_t final_size = fs::file_size(path("ref.h5"));
-  auto mount_tmpfs = [&](const std::string& name, std::uintmax_t bytes) {
+  const int n_chunks = int(pw::h5::get_attr<std::uint64_t>(pw::h5::open_file(path("ref.h5")), "n_chunks").value_or(0));
+  ASSERT_EQ(n_chunks, 5);
+  auto mount_tmpfs = [&](const std::string& name, std::uintmax_t bytes, unsigned long flags = 0) {
     fs::create_directories(path(name));
     const std::string opt = "size=" + std::to_string(bytes / 1024 + 1) + "k";
-    if (::mount("tmpfs", path(name).c_str(), "tmpfs", 0, opt.c_str()) == 0) return true;
+    if (::mount("tmpfs", path(name).c_str(), "tmpfs", flags, opt.c_str()) == 0) return true;
     const char* ci = std::getenv("CI");
     EXPECT_FALSE(ci && std::string(ci) == "true") << "cannot mount a tmpfs under CI";
     return false;
   };
-  if (!mount_tmpfs("full", chunks + final_size / 2)) GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
+  if (!mount_tmpfs("full", chunks / 2)) GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
   struct Unmount {
     std::string dir;
     ~Unmount() { ::umount(dir.c_str()); }
   } unmount{path("full")};
-  const auto r = run({"sweep", job, "-o", "full/out.h5", "-q", "-j", "2"});
-  EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_HAS(r.err, "full/out.h5'");
-  EXPECT_HAS(r.err, "No space left on device");
-  EXPECT_FALSE(fs::exists(path("full/out.h5")));
-  for (const auto& e : fs::directory_iterator(path("full"))) EXPECT_EQ(e.path().string().find(".part-"), std::string::npos);
-  EXPECT_EQ(pw_test::chunk_files_in(path("full/out.h5")), int(pw::h5::get_attr<std::uint64_t>(pw::h5::open_file(path("ref.h5")), "n_chunks").value_or(0)));
-  fs::remove_all(path("full/out.h5.chunks"));
+  // Room for half the chunks, for the chunks and half the output, for all but the output's last
+  // tenth: the disk fills under a chunk file or under the output.
+  bool first = true;
+  for (const std::uintmax_t bytes : {chunks / 2, chunks + final_size / 2, chunks + final_size - final_size / 10}) {
+    if (!first) {
+      ::umount(path("full").c_str());
+      ASSERT_TRUE(mount_tmpfs("full", bytes));
+    }
+    first = false;
+    const auto r = run({"sweep", job, "-o", "full/out.h5", "-q", "-j", "2"});
+    EXPECT_EQ(r.code, 1) << bytes << "\n" << r.err;
+    EXPECT_HAS(r.err, "'" + std::string("full/out.h5"));  // the output or one of its chunk files
+    EXPECT_HAS(r.err, "No space left on device");
+    EXPECT_FALSE(fs::exists(path("full/out.h5")));
+    for (const auto& e : fs::directory_iterator(path("full"))) EXPECT_EQ(e.path().string().find(".part-"), std::string::npos);
+    const int kept = pw_test::chunk_files_in(path("full/out.h5"));
+    EXPECT_LE(kept, n_chunks) << bytes;
+    if (kept == n_chunks) {  // the disk filled under the output itself
+      EXPECT_HAS(r.err, "full/out.h5'");
+    }
+    // room again (the same tmpfs, larger: the chunks stay): --resume finishes the same file
+    ASSERT_TRUE(mount_tmpfs("full", 2 * (chunks + final_size), MS_REMOUNT));
+    const auto resumed = run({"sweep", job, "-o", "full/out.h5", "-q", "--resume"});
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    pw_test::expect_same_datasets(path("ref.h5"), path("full/out.h5"));
+    fs::remove(path("full/out.h5"));
+  }
   // merge onto a disk too small for the sweep file (half of it; 64 KiB)
   for (const std::uintmax_t bytes : {final_size / 2, std::uintmax_t(64 * 1024)}) {
     ::umount(path("full").c_str());

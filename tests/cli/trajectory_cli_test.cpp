@@ -222,15 +222,17 @@ TEST_F(TrajectoryCli, ADamagedEncodedChunkIsComputedAgainOnResume) {
   const std::string first = out + ".chunks/chunk-00000001.h5";
   ASSERT_EQ(wait_code(pid), 128 + SIGKILL) << slurp(dir_ / "e.txt");
   ASSERT_TRUE(fs::exists(first));
-  // flip one byte inside the stored chunk of encoded_steps/q.bytes (its HDF5 chunk's address)
+  // flip one byte in the middle of encoded_steps/q.bytes (contiguous: its bytes' offset in the
+  // file), inside one of the encoded chunks it holds
   const std::string script = write("damage.py", R"(
 import sys, h5py
 with h5py.File(sys.argv[1], "r") as f:
-    info = f["encoded_steps/q.bytes"].id.get_chunk_info(0)
+    ds = f["encoded_steps/q.bytes"].id
+    at = ds.get_offset() + ds.get_storage_size() // 2
 with open(sys.argv[1], "r+b") as f:
-    f.seek(info.byte_offset + info.size // 2)
+    f.seek(at)
     b = f.read(1)
-    f.seek(info.byte_offset + info.size // 2)
+    f.seek(at)
     f.write(bytes([b[0] ^ 0x20]))
 print("damaged")
 )");
