@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/error_of.hpp"
+#include "tests/support/job_text.hpp"
 #include "core/parameters.hpp"
 #include "io/job.hpp"
 
@@ -19,9 +20,7 @@ namespace {
 
 using pw_test::error_of;  // tests/support/error_of.hpp
 
-std::string parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  return error_of([&] { parse_job(text, "job.toml", overrides); });
-}
+using pw_test::parse_error;  // tests/support/job_text.hpp
 
 bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/job_text.hpp"
 #include "io/fingerprint.hpp"
 #include "io/job.hpp"
 #include "job/keys.hpp"
@@ -19,14 +20,7 @@ namespace {
 
 #define EXPECT_HAS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
-std::string parse_error(const std::string& text, const std::vector<std::string>& sets = {}) {
-  try {
-    parse_job(text, "job.toml", sets);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using pw_test::parse_error;  // tests/support/job_text.hpp
 
 struct TempDir {
   std::filesystem::path path;

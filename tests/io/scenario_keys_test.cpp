@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/job_text.hpp"
 #include "io/fingerprint.hpp"
 #include "io/job.hpp"
 #include "job/keys.hpp"
@@ -15,14 +16,7 @@
 namespace pw {
 namespace {
 
-std::string parse_error(const std::string& text, const std::vector<std::string>& sets = {}) {
-  try {
-    parse_job(text, "job.toml", sets);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using pw_test::parse_error;  // tests/support/job_text.hpp
 
 void expect_round_trip(const Job& job) {
   const std::string text = resolved_job_text(job);

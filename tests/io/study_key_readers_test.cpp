@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/job_text.hpp"
 #include "io/job.hpp"
 
 namespace pw {
@@ -13,14 +14,7 @@ namespace {
 
 #define EXPECT_HAS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
-std::string parse_error(const std::string& text) {
-  try {
-    parse_job(text, "job.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using pw_test::parse_error;  // tests/support/job_text.hpp
 
 std::string uncertain(const std::string& parameter) {
   return "[uncertainty]\nn = 16\nparameters = [\n  " + parameter + "\n]\n";

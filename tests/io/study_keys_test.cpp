@@ -8,20 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/job_text.hpp"
 #include "io/job.hpp"
 #include "io/points_csv.hpp"
 
 namespace pw {
 namespace {
 
-std::string parse_error(const std::string& text, const std::string& path = "job.toml") {
-  try {
-    parse_job(text, path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using pw_test::parse_error;  // tests/support/job_text.hpp
 
 #define EXPECT_HAS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 

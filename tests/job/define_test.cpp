@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/error_of.hpp"
+#include "tests/support/job_text.hpp"
 #include "core/parameters.hpp"
 #include "io/fingerprint.hpp"
 #include "io/job.hpp"
@@ -19,9 +20,7 @@ namespace pw {
 namespace {
 
 using pw_test::error_of;  // tests/support/error_of.hpp
-std::string parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  return error_of([&] { parse_job(text, "job.toml", overrides); });
-}
+using pw_test::parse_error;  // tests/support/job_text.hpp
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 double key(const Job& j, const std::string& k) { return find_parameter(k)->get(j.design); }
 
