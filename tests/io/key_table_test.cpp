@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/job_text.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "io/fingerprint.hpp"
 #include "io/job.hpp"
 #include "job/keys.hpp"
@@ -22,20 +23,7 @@ namespace {
 
 using pw_test::parse_error;  // tests/support/job_text.hpp
 
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    path = std::filesystem::temp_directory_path() / ("pw_keys_" + std::to_string(::getpid()) + "_" +
-                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return (path / name).string();
-  }
-};
+using pw_test::TempDir;  // tests/support/temp_dir.hpp
 
 // A resolved job, read back, is the same job: the same fingerprint, and the same resolved text.
 void expect_round_trip(const Job& job) {
@@ -129,7 +117,7 @@ zip = [ { key = "env.mu", values = [0.5, 1.0] }, { key = "mass.m", values = [5, 
 
 // A points CSV is written inline: the resolved job does not need the file (pickled jobs, workers).
 TEST(KeyTable, AResolvedJobCarriesItsPointsCsv) {
-  TempDir dir;
+  TempDir dir("pw_keys_");
   dir.write("d.csv", "robot.l2,gait.s\n0.2,0.1\n0.21,0.12\n");
   const Job job = load_job(dir.write("job.toml", "[sweep]\npoints = \"d.csv\"\n"));
   const std::string text = resolved_job_text(job);
@@ -196,7 +184,7 @@ TEST(KeyTable, AJobFileThatNeverEndsIsRefused) {
 
 // Issue 22 item 14: a UTF-8 byte order mark before the first key is not part of it.
 TEST(KeyTable, AByteOrderMarkIsDropped) {
-  TempDir dir;
+  TempDir dir("pw_keys_");
   const Job job = load_job(dir.write("bom.toml", "\xEF\xBB\xBFgait.s = 0.2\n[robot]\nl2 = 0.21\n"));
   EXPECT_EQ(job.design.s, 0.2);
   EXPECT_EQ(job.design.l2, 0.21);

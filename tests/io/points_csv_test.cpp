@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/temp_dir.hpp"
 #include "io/job.hpp"
 #include "io/points_csv.hpp"
 
@@ -16,20 +17,7 @@ namespace {
 
 #define EXPECT_HAS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    path = std::filesystem::temp_directory_path() / ("pw_csv_" + std::to_string(::getpid()) + "_" +
-                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return (path / name).string();
-  }
-};
+using pw_test::TempDir;  // tests/support/temp_dir.hpp
 
 std::string csv_error(const std::string& text) {
   try {
@@ -41,7 +29,7 @@ std::string csv_error(const std::string& text) {
 }
 
 TEST(PointsCsv, ErrorsNameTheLineAndKey) {
-  TempDir dir;
+  TempDir dir("pw_csv_");
   dir.write("a.csv", "robot.l2,gait.ss\n0.2,0.1\n");
   std::string job = dir.write("job.toml", "[sweep]\npoints = \"a.csv\"\n");
   auto err = [&] {
@@ -92,7 +80,7 @@ TEST(PointsCsv, AByteOrderMarkIsDropped) {
 // Issue 22 item 8: a file that never ends (or is absurdly large) is refused, not read forever.
 TEST(PointsCsv, ADeviceThatNeverEndsIsRefused) {
   if (!std::filesystem::exists("/dev/zero")) GTEST_FAIL() << "no /dev/zero on this machine";
-  TempDir dir;
+  TempDir dir("pw_csv_");
   const std::string job = dir.write("job.toml", "[sweep]\npoints = \"/dev/zero\"\n");
   std::string e;
   try {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/job_text.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "io/job.hpp"
 #include "io/points_csv.hpp"
 
@@ -19,20 +20,7 @@ using pw_test::parse_error;  // tests/support/job_text.hpp
 
 #define EXPECT_HAS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    path = std::filesystem::temp_directory_path() / ("pw_study_" + std::to_string(::getpid()) + "_" +
-                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return (path / name).string();
-  }
-};
+using pw_test::TempDir;  // tests/support/temp_dir.hpp
 
 TEST(StudySpec, EnumWordsRoundTrip) {
   for (auto w : words<SamplingMethod>()) EXPECT_EQ(word(*from_word<SamplingMethod>(w)), w);
@@ -90,7 +78,7 @@ TEST(StudySpec, SampledSweepErrorsNameFileLineAndKey) {
 }
 
 TEST(StudySpec, PointsCsvRelativeToJobFile) {
-  TempDir dir;
+  TempDir dir("pw_study_");
   dir.write("designs.csv", "# designs\nrobot.l2, gait.s\n0.20, 0.1\n\n0.21,0.12\n");
   const std::string job_path = dir.write("job.toml", "[sweep]\npoints = \"designs.csv\"\n");
   const Job job = load_job(job_path);

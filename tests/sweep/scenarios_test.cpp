@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <set>
 
+#include "tests/support/temp_dir.hpp"
 #include "io/job.hpp"
 #include "io/sweep_file.hpp"
 #include "sweep/evaluate.hpp"
@@ -39,17 +40,7 @@ std::string num(double v) {
   return buf;
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("pw_scen_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using pw_test::TempDir;  // tests/support/temp_dir.hpp
 
 // A grid where designs walk in some scenarios and not in others (long second links reach the
 // smaller pipe's clearance; vertical pipes load the drives differently), and a binding limit that
@@ -132,7 +123,7 @@ TEST(ScenarioOrder, InfeasibleFirstThenSmallestVExactThenLowestIndex) {
 // The test: one sweep per scenario (the scenario's values set in the job), then the worst
 // of them, against the sweep over the scenarios: every field equal bit for bit.
 TEST(ScenarioSweep, EqualsTheWorstOfOneSweepPerScenario) {
-  TempDir dir;
+  TempDir dir("pw_scen_");
   const Job job = parse_job(std::string(kSweep) + kScenarios, "scenarios.toml");
   const ScenarioSet sc = scenario_set(job);
   const std::size_t k = sc.count();
@@ -196,7 +187,7 @@ TEST(ScenarioSweep, EqualsTheWorstOfOneSweepPerScenario) {
 }
 
 TEST(ScenarioSweep, SameBitsForAnyThreadCountAsAListAndOneByOne) {
-  TempDir dir;
+  TempDir dir("pw_scen_");
   const Job job = parse_job(std::string(kSweep) + kScenarios, "scenarios.toml");
   const SweepFileContents a = sweep_to(job, dir.file("j1.h5"), 1);
   for (int threads : {2, 3}) {
@@ -245,7 +236,7 @@ TEST(ScenarioSweep, ADesignListMayNotVaryAScenarioKey) {
 }
 
 TEST(ScenarioSweep, WithoutScenariosEachDesignIsItsOwnWorst) {
-  TempDir dir;
+  TempDir dir("pw_scen_");
   const SweepFileContents f = sweep_to(parse_job(kSweep, "plain.toml"), dir.file("plain.h5"), 2);
   EXPECT_EQ(f.columns.scenarios, 0u);
   EXPECT_TRUE(f.scenarios.empty());
