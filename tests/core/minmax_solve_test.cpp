@@ -10,6 +10,7 @@
 #include "core/speed_stages.hpp"
 #include "core/step.hpp"
 #include "tests/core/random_design.hpp"
+#include "tests/support/flag_everything.hpp"
 
 namespace pw::detail {
 namespace {
@@ -54,12 +55,7 @@ TEST(MinmaxSolve, ReactionsAreSupportReactionsAtQOfU) {
   }
 }
 
-void flag_everything(SpeedScratch& sc) {
-  const int S = sc.samples + 1;
-  sc.fail_mask.setConstant(S, double((1 << (2 * kPairs)) - 1));
-  sc.flagged.resize(std::size_t(S));
-  for (int n = 0; n < S; ++n) sc.flagged[std::size_t(n)] = n;
-}
+using pw_test::flag_everything;  // tests/support/flag_everything.hpp
 
 TEST(MinmaxSolve, ScreenedEqualsUnscreened) {
   int solved = 0;
