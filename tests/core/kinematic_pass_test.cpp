@@ -15,7 +15,7 @@ namespace pw::detail {
 namespace {
 
 // Random designs (every parameter, x2 and gamma per pair), even and odd sample counts.
-std::vector<Design> designs() {
+std::vector<Design> pass_designs() {
   std::mt19937 rng(20261219);  // the seed, for a failure's report
   std::vector<Design> out{Design{}};
   for (int k = 0; k < 40; ++k) {
@@ -30,7 +30,7 @@ std::vector<Design> designs() {
 }
 
 TEST(KinematicPass, TablesAreTheScalarFunctionsSampleBySample) {
-  for (const Design& d : designs()) {
+  for (const Design& d : pass_designs()) {
     const Model m = make_model(d);
     SpeedWorkspace ws;
     ASSERT_TRUE(kinematic_pass(m, ws));
@@ -84,7 +84,7 @@ TEST(KinematicPass, TablesAreTheScalarFunctionsSampleBySample) {
 // Pair k at sample n reads its law at law_index: the foot law of its own x2 and gamma at its own
 // leg phase (pairs (5,6), (7,8) half a period later).
 TEST(KinematicPass, EveryPairReadsItsOwnFootLaw) {
-  for (const Design& d : designs()) {
+  for (const Design& d : pass_designs()) {
     const Model m = make_model(d);
     SpeedWorkspace ws;
     ASSERT_TRUE(kinematic_pass(m, ws));

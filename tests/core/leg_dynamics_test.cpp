@@ -11,7 +11,7 @@
 namespace pw {
 namespace {
 
-const LegInertia kLeg{0.15, 0.19, 0.075, 0.01, 0.09, -0.02, 1.2, 0.8, 0.009, 0.011};
+const LegInertia kLegInertia{0.15, 0.19, 0.075, 0.01, 0.09, -0.02, 1.2, 0.8, 0.009, 0.011};
 const std::array<double, 2> kGravity{-3.1, -8.7};
 
 // Positions in the leg frame of link 1's centre, the knee, link 2's centre and the foot.
@@ -19,7 +19,7 @@ struct Points {
   double c1x, c1y, kx, ky, c2x, c2y, fx, fy;
 };
 Points points(double q1, double q2) {
-  const LegInertia& L = kLeg;
+  const LegInertia& L = kLegInertia;
   const double p = q1 - q2;
   Points P{};
   P.c1x = L.a1 * std::sin(q1) + L.b1 * std::cos(q1);
@@ -36,7 +36,7 @@ Points points(double q1, double q2) {
 // Kinetic energy from first principles: link 1 rotates about the hip (I1 about the hip axis);
 // link 2: knee velocity, rotation rate p', I2 about the knee axis.
 double kinetic(double q1, double q2, double w1, double w2) {
-  const LegInertia& L = kLeg;
+  const LegInertia& L = kLegInertia;
   const double p = q1 - q2, wp = w1 - w2;
   const double vkx = L.l1 * std::cos(q1) * w1, vky = L.l1 * std::sin(q1) * w1;
   // r = knee -> centre of link 2; its velocity wp x r.
@@ -47,7 +47,8 @@ double kinetic(double q1, double q2, double w1, double w2) {
 }
 double potential(double q1, double q2) {
   const Points P = points(q1, q2);
-  return -(kLeg.m1 * (kGravity[0] * P.c1x + kGravity[1] * P.c1y) + kLeg.m2 * (kGravity[0] * P.c2x + kGravity[1] * P.c2y));
+  return -(kLegInertia.m1 * (kGravity[0] * P.c1x + kGravity[1] * P.c1y) +
+           kLegInertia.m2 * (kGravity[0] * P.c2x + kGravity[1] * P.c2y));
 }
 
 TEST(LegDynamics, TorquesEqualEulerLagrangeByFiniteDifferences) {
@@ -78,7 +79,7 @@ TEST(LegDynamics, TorquesEqualEulerLagrangeByFiniteDifferences) {
           const FootXY unused{};
           (void)unused;
           JointTrig t{std::sin(q1), std::cos(q1), std::sin(q2), std::cos(q2), std::sin(q1 - q2), std::cos(q1 - q2)};
-          const TorqueTerms terms = torque_terms(kLeg, t, {w1, w2, a1, a2}, kGravity);
+          const TorqueTerms terms = torque_terms(kLegInertia, t, {w1, w2, a1, a2}, kGravity);
           const auto M = drive_torques(terms, F, N);
           EXPECT_NEAR(M[0], M_ref[0], 2e-5) << q1 << " " << q2;
           EXPECT_NEAR(M[1], M_ref[1], 2e-5) << q1 << " " << q2;
@@ -90,11 +91,11 @@ TEST(LegDynamics, MassMomentAndItsSecondDerivative) {
   auto Mx = [&](double t) {
     const double Q1 = q1 + w1 * t + 0.5 * a1 * t * t, Q2 = q2 + w2 * t + 0.5 * a2 * t * t;
     const Points P = points(Q1, Q2);
-    return kLeg.m1 * P.c1x + kLeg.m2 * P.c2x;  // (2.5) times (m1 + m2)
+    return kLegInertia.m1 * P.c1x + kLegInertia.m2 * P.c2x;  // (2.5) times (m1 + m2)
   };
   JointTrig t{std::sin(q1), std::cos(q1), std::sin(q2), std::cos(q2), std::sin(q1 - q2), std::cos(q1 - q2)};
-  EXPECT_NEAR(leg_mass_moment(kLeg, t).Mx, Mx(0), 1e-14);
-  EXPECT_NEAR(leg_mass_moment_x_dd(kLeg, t, {w1, w2, a1, a2}), (Mx(h) - 2 * Mx(0) + Mx(-h)) / (h * h), 1e-6);
+  EXPECT_NEAR(leg_mass_moment(kLegInertia, t).Mx, Mx(0), 1e-14);
+  EXPECT_NEAR(leg_mass_moment_x_dd(kLegInertia, t, {w1, w2, a1, a2}), (Mx(h) - 2 * Mx(0) + Mx(-h)) / (h * h), 1e-6);
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 namespace pw::detail {
 namespace {
 
-std::vector<Design> designs() {
+std::vector<Design> statics_designs() {
   std::mt19937 rng(20261220);  // the seed, for a failure's report
   std::vector<Design> out{Design{}};
   for (int k = 0; k < 40; ++k) {
@@ -25,7 +25,7 @@ std::vector<Design> designs() {
 }
 
 TEST(SampleStatics, EverySampleIsSupportStaticsOfWhatThePairsRead) {
-  for (const Design& d : designs()) {
+  for (const Design& d : statics_designs()) {
     const Model m = make_model(d);
     SpeedWorkspace ws;
     ASSERT_FALSE(prepare(m, ws, true).has_value());
@@ -62,7 +62,7 @@ TEST(SampleStatics, EverySampleIsSupportStaticsOfWhatThePairsRead) {
 // The nu-term of (4.22): one leg of each pair presses exactly as friction needs, the other that
 // much plus |X|; and the moment balance (4.9): Phi1 = -Phi2, Phi3 = -Phi4.
 TEST(SampleStatics, NuTermsAndPhiHaveTheirSigns) {
-  for (const Design& d : designs()) {
+  for (const Design& d : statics_designs()) {
     SpeedWorkspace ws;
     ASSERT_FALSE(prepare(make_model(d), ws, true).has_value());
     const SampleStatics& st = ws.scratch().statics;
@@ -78,7 +78,7 @@ TEST(SampleStatics, NuTermsAndPhiHaveTheirSigns) {
 }
 
 TEST(SampleStatics, SegmentsCoverTheStepOncePerPlaneWithFixedOffsets) {
-  for (const Design& d : designs()) {
+  for (const Design& d : statics_designs()) {
     SpeedWorkspace ws;
     ASSERT_FALSE(prepare(make_model(d), ws, true).has_value());
     const SpeedScratch& sc = ws.scratch();

@@ -14,7 +14,7 @@
 namespace pw::detail {
 namespace {
 
-std::vector<Design> designs() {
+std::vector<Design> margin_designs() {
   std::mt19937 rng(20261226);  // the seed, for a failure's report
   std::vector<Design> out{Design{}};
   Design mm;
@@ -57,7 +57,7 @@ SpeedResult scalar_margins(const Model& m, const SpeedScratch& sc, double u) {
 }
 
 TEST(SpeedMargins, VectorLoopsGiveTheScalarMarginsBitForBit) {
-  for (const Design& d : designs()) {
+  for (const Design& d : margin_designs()) {
     const Model m = make_model(d);
     SpeedWorkspace ws;
     const SpeedResult e = max_speed_exact(m, ws, {.margins = false});
@@ -79,7 +79,7 @@ TEST(SpeedMargins, VectorLoopsGiveTheScalarMarginsBitForBit) {
 
 TEST(SpeedMargins, AgreeWithTheTimeDomainStep) {
   int compared = 0;
-  for (const Design& d : designs()) {
+  for (const Design& d : margin_designs()) {
     const Model m = make_model(d);
     SpeedWorkspace ws;
     const SpeedResult e = max_speed_exact(m, ws);  // margins at V_exact

@@ -13,7 +13,7 @@
 namespace pw::detail {
 namespace {
 
-std::vector<Design> designs() {
+std::vector<Design> screen_designs() {
   std::mt19937 rng(20261221);  // the seed, for a failure's report
   std::vector<Design> out{Design{}};
   Design mm;
@@ -46,7 +46,7 @@ double screen(const Model& m, SpeedWorkspace& ws) {
 
 TEST(SpeedScreen, ClearedColumnsStayInsideTheEnvelopeUpToU) {
   int cleared = 0, designs_checked = 0;
-  for (const Design& d : designs()) {
+  for (const Design& d : screen_designs()) {
     const Model m = make_model(d);
     SpeedWorkspace ws;
     const double U = screen(m, ws);
@@ -78,7 +78,7 @@ TEST(SpeedScreen, ClearedColumnsStayInsideTheEnvelopeUpToU) {
 // The limit that binds must have been flagged at its sample (else it could not have been solved).
 TEST(SpeedScreen, TheBindingColumnIsFlagged) {
   int checked = 0;
-  for (const Design& d : designs()) {
+  for (const Design& d : screen_designs()) {
     SpeedWorkspace ws;
     const SpeedResult r = max_speed_exact(make_model(d), ws, {.margins = false});
     if (r.status != SpeedStatus::Feasible && r.status != SpeedStatus::AtRest) continue;
