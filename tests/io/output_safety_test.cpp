@@ -45,9 +45,10 @@ class Safety : public ::testing::Test {
   fs::path dir_;
 };
 
-// InputError, or remove_owned_directory's runtime_error
+// The message of any std::exception `f` throws: an InputError, or remove_owned_directory's
+// runtime_error (pw_test::error_of catches InputError only).
 template <class F>
-std::string error_of(F&& f) {
+std::string any_error_of(F&& f) {
   return pw_test::error_of<std::exception>(f);
 }
 
@@ -55,23 +56,23 @@ std::string error_of(F&& f) {
 
 TEST_F(Safety, OutputPathRefusals) {
   const std::string job = write("job.toml", "robot.l2 = 0.2\n");
-  EXPECT_NE(error_of([&] { check_output_path("", {{"job file", job}}); }).find("empty"), std::string::npos);
-  EXPECT_NE(error_of([&] { check_output_path(path("sub/"), {{"job file", job}}); }).find("ends in '/'"), std::string::npos);
-  EXPECT_NE(error_of([&] { check_output_path(dir_.string(), {{"job file", job}}); }).find("is a directory"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { check_output_path("", {{"job file", job}}); }).find("empty"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { check_output_path(path("sub/"), {{"job file", job}}); }).find("ends in '/'"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { check_output_path(dir_.string(), {{"job file", job}}); }).find("is a directory"), std::string::npos);
   // The job itself, by another spelling, through a symlink and through a hard link.
-  EXPECT_NE(error_of([&] { check_output_path(job, {{"job file", job}}); }).find("is the job file"), std::string::npos);
-  EXPECT_NE(error_of([&] { check_output_path((dir_ / "." / "job.toml").string(), {{"job file", job}}); }).find("is the job file"),
+  EXPECT_NE(any_error_of([&] { check_output_path(job, {{"job file", job}}); }).find("is the job file"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { check_output_path((dir_ / "." / "job.toml").string(), {{"job file", job}}); }).find("is the job file"),
             std::string::npos);
   fs::create_symlink(job, path("link.toml"));
   fs::create_hard_link(job, path("hard.toml"));
-  EXPECT_NE(error_of([&] { check_output_path(path("link.toml"), {{"job file", job}}); }).find("is the job file"), std::string::npos);
-  EXPECT_NE(error_of([&] { check_output_path(path("hard.toml"), {{"shard", ""}, {"job file", job}}); }).find("is the job file"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { check_output_path(path("link.toml"), {{"job file", job}}); }).find("is the job file"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { check_output_path(path("hard.toml"), {{"shard", ""}, {"job file", job}}); }).find("is the job file"), std::string::npos);
   // Under a regular file: the OS's reason.
-  EXPECT_NE(error_of([&] { check_output_path(path("job.toml/out.h5"), {}); }).find("Not a directory"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { check_output_path(path("job.toml/out.h5"), {}); }).find("Not a directory"), std::string::npos);
   // Allowed: a new file, a file in directories still to be made, an existing non-input file.
-  EXPECT_EQ(error_of([&] { check_output_path(path("out.h5"), {{"job file", job}}); }), "");
-  EXPECT_EQ(error_of([&] { check_output_path(path("a/b/out.h5"), {{"job file", job}}); }), "");
-  EXPECT_EQ(error_of([&] { check_output_path(write("old.h5", "x"), {{"job file", job}}); }), "");
+  EXPECT_EQ(any_error_of([&] { check_output_path(path("out.h5"), {{"job file", job}}); }), "");
+  EXPECT_EQ(any_error_of([&] { check_output_path(path("a/b/out.h5"), {{"job file", job}}); }), "");
+  EXPECT_EQ(any_error_of([&] { check_output_path(write("old.h5", "x"), {{"job file", job}}); }), "");
   EXPECT_EQ(read(job), "robot.l2 = 0.2\n");
 }
 
@@ -83,8 +84,8 @@ TEST_F(Safety, ReadOnlyDirectoryRefusedWithTheReason) {
     if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true") FAIL() << "cannot mount a tmpfs under CI";
     GTEST_SKIP() << "cannot mount a read-only tmpfs here (not root?)";
   }
-  const std::string e1 = error_of([&] { check_output_path(ro + "/out.h5", {}); });
-  const std::string e2 = error_of([&] { check_output_path(ro + "/new/dir/out.h5", {}); });
+  const std::string e1 = any_error_of([&] { check_output_path(ro + "/out.h5", {}); });
+  const std::string e2 = any_error_of([&] { check_output_path(ro + "/new/dir/out.h5", {}); });
   ::umount(ro.c_str());
   EXPECT_NE(e1.find("Read-only file system"), std::string::npos) << e1;
   EXPECT_NE(e1.find(ro), std::string::npos) << e1;
@@ -128,21 +129,21 @@ TEST_F(Safety, DirectoriesWithoutTheMarkerAreNeverEmptied) {
   const std::string theirs = path("other.h5.chunks");
   fs::create_directories(theirs);
   write("other.h5.chunks/notes.txt", "x");
-  const std::string e = error_of([&] { empty_owned_directory(theirs); });
+  const std::string e = any_error_of([&] { empty_owned_directory(theirs); });
   EXPECT_NE(e.find(theirs), std::string::npos) << e;
   EXPECT_NE(e.find("not made by pipewalker"), std::string::npos) << e;
-  EXPECT_NE(error_of([&] { remove_owned_directory(theirs); }), "");
+  EXPECT_NE(any_error_of([&] { remove_owned_directory(theirs); }), "");
   EXPECT_EQ(read(path("other.h5.chunks/notes.txt")), "x");
 
   // A symlink to the user's directory: its target is left intact.
   fs::create_directory_symlink(theirs, path("link.h5.chunks"));
-  const std::string el = error_of([&] { remove_owned_directory(path("link.h5.chunks")); });
+  const std::string el = any_error_of([&] { remove_owned_directory(path("link.h5.chunks")); });
   EXPECT_NE(el.find("symlink"), std::string::npos) << el;
-  EXPECT_NE(error_of([&] { empty_owned_directory(path("link.h5.chunks")); }), "");
+  EXPECT_NE(any_error_of([&] { empty_owned_directory(path("link.h5.chunks")); }), "");
   EXPECT_EQ(read(path("other.h5.chunks/notes.txt")), "x");
   EXPECT_TRUE(fs::is_symlink(path("link.h5.chunks")));
   // An existing path is not taken over.
-  EXPECT_NE(error_of([&] { create_owned_directory(theirs); }), "");
+  EXPECT_NE(any_error_of([&] { create_owned_directory(theirs); }), "");
 }
 
 // Issue 22, item 2: a marker copied into the user's directory does not make it pipewalker's; a
@@ -156,9 +157,9 @@ TEST_F(Safety, OnlyTheDirectoryAMarkerNamesAndOnlyPipewalkersFilesInIt) {
   write("fo.h5.chunks/data.txt", "precious");
   fs::copy_file(mine + "/" + std::string(kOwnedMarker), foreign + "/" + std::string(kOwnedMarker));
   EXPECT_FALSE(is_owned_directory(foreign));
-  const std::string e = error_of([&] { empty_owned_directory(foreign); });
+  const std::string e = any_error_of([&] { empty_owned_directory(foreign); });
   EXPECT_NE(e.find("does not name this directory"), std::string::npos) << e;
-  EXPECT_NE(error_of([&] { remove_owned_directory(foreign); }), "");
+  EXPECT_NE(any_error_of([&] { remove_owned_directory(foreign); }), "");
   EXPECT_EQ(read(path("fo.h5.chunks/data.txt")), "precious");
   // a symlinked marker: no better
   const std::string linked = path("fl.h5.chunks");
@@ -169,8 +170,8 @@ TEST_F(Safety, OnlyTheDirectoryAMarkerNamesAndOnlyPipewalkersFilesInIt) {
   write("res.h5.chunks/chunk-00000000.h5", "x");
   fs::create_directory_symlink(mine, path("sl.h5.chunks"));
   EXPECT_FALSE(is_owned_directory(path("sl.h5.chunks")));
-  EXPECT_NE(error_of([&] { empty_owned_directory(path("sl.h5.chunks")); }).find("symlink"), std::string::npos);
-  EXPECT_NE(error_of([&] { remove_owned_directory(path("sl.h5.chunks")); }), "");
+  EXPECT_NE(any_error_of([&] { empty_owned_directory(path("sl.h5.chunks")); }).find("symlink"), std::string::npos);
+  EXPECT_NE(any_error_of([&] { remove_owned_directory(path("sl.h5.chunks")); }), "");
   EXPECT_TRUE(fs::exists(path("res.h5.chunks/chunk-00000000.h5")));
   // the user's file in a real chunk directory: left, named; pipewalker's files removed
   write("res.h5.chunks/notes.txt", "mine");
@@ -181,7 +182,7 @@ TEST_F(Safety, OnlyTheDirectoryAMarkerNamesAndOnlyPipewalkersFilesInIt) {
   EXPECT_EQ(left, (std::vector<std::string>{"chunk-00000002.h5", "notes.txt"}));
   EXPECT_FALSE(fs::exists(path("res.h5.chunks/chunk-00000000.h5")));
   EXPECT_FALSE(fs::exists(path("res.h5.chunks/MANIFEST")));
-  const std::string r = error_of([&] { remove_owned_directory(mine); });
+  const std::string r = any_error_of([&] { remove_owned_directory(mine); });
   EXPECT_NE(r.find("notes.txt"), std::string::npos) << r;
   EXPECT_EQ(read(path("res.h5.chunks/notes.txt")), "mine");
   EXPECT_TRUE(is_owned_directory(mine));  // the marker stays with the files left
@@ -320,18 +321,18 @@ TEST(Fingerprint, CanonicalTextNamesEverySetting) {
 
 TEST(Fingerprint, AnotherVersionIsRefusedNamingBoth) {
   EXPECT_NO_THROW(require_same_version("s.h5", PIPEWALKER_VERSION, kFileFormatVersion, "merge"));
-  const std::string e = error_of([] { require_same_version("s.h5", "0.0.1", kFileFormatVersion, "merge"); });
+  const std::string e = any_error_of([] { require_same_version("s.h5", "0.0.1", kFileFormatVersion, "merge"); });
   EXPECT_NE(e.find("'s.h5'"), std::string::npos) << e;
   EXPECT_NE(e.find("pipewalker 0.0.1"), std::string::npos) << e;
   EXPECT_NE(e.find("pipewalker " PIPEWALKER_VERSION), std::string::npos) << e;
   EXPECT_NE(e.find("merge"), std::string::npos) << e;
-  EXPECT_NE(error_of([] { require_same_version("s.h5", PIPEWALKER_VERSION, kFileFormatVersion - 1, "resume"); }), "");
+  EXPECT_NE(any_error_of([] { require_same_version("s.h5", PIPEWALKER_VERSION, kFileFormatVersion - 1, "resume"); }), "");
 }
 
 // ---- job-file messages (issue 10 item 11) ----------------------------------------------------------
 
 TEST(JobMessages, DuplicateAxisValueNamesFileAndLine) {
-  const std::string e = error_of([] {
+  const std::string e = any_error_of([] {
     parse_job("[sweep]\naxes = [\n  { key = \"robot.l2\", values = [0.13, 0.15, 0.13] },\n]\n", "dup.toml");
   });
   EXPECT_NE(e.find("dup.toml:3:"), std::string::npos) << e;
@@ -344,14 +345,14 @@ TEST(JobMessages, NeverSuggestsTheKeyTyped) {
     for (const std::string& text :
          {"[sweep]\naxes = [ { key = \"" + std::string(key) + "\", values = [1] } ]\n",
           "[optimize]\nvariables = [ { key = \"" + std::string(key) + "\", lower = 0, upper = 1 } ]\n"}) {
-      const std::string e = error_of([&] { parse_job(text, "j.toml"); });
+      const std::string e = any_error_of([&] { parse_job(text, "j.toml"); });
       EXPECT_NE(e, "") << text;
       EXPECT_EQ(e.find("did you mean '" + std::string(key) + "'"), std::string::npos) << e;
       EXPECT_NE(e.find("not a numeric parameter"), std::string::npos) << e;
     }
   }
   // A typo still gets its suggestion.
-  const std::string e = error_of([] { parse_job("[sweep]\naxes = [ { key = \"robot.l22\", values = [1] } ]\n", "j"); });
+  const std::string e = any_error_of([] { parse_job("[sweep]\naxes = [ { key = \"robot.l22\", values = [1] } ]\n", "j"); });
   EXPECT_NE(e.find("did you mean 'robot.l2'"), std::string::npos) << e;
 }
 
@@ -360,13 +361,13 @@ TEST(JobMessages, SetOfASweptKeyIsRefused) {
   EXPECT_NO_THROW(refuse_overrides_of_axes(ok));
   for (const char* set : {"gait.s=0.25", " gait.s = 0.25"}) {
     const Job j = parse_job(kJob, "a.toml", {set});
-    const std::string e = error_of([&] { refuse_overrides_of_axes(j); });
+    const std::string e = any_error_of([&] { refuse_overrides_of_axes(j); });
     EXPECT_NE(e.find("--set gait.s"), std::string::npos) << e;
     EXPECT_NE(e.find("[sweep] axis"), std::string::npos) << e;
   }
   const Job arr = parse_job("[sweep]\naxes = [ { key = \"gait.x2[1]\", values = [0.05, 0.1] } ]\n", "b.toml",
                             {"gait.x2=0.07"});
-  EXPECT_NE(error_of([&] { refuse_overrides_of_axes(arr); }), "");
+  EXPECT_NE(any_error_of([&] { refuse_overrides_of_axes(arr); }), "");
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ namespace {
 
 using pw_test::parse_error;  // tests/support/job_text.hpp
 
-void expect_round_trip(const Job& job) {
+// The resolved job reads back to the same job, fingerprint, text and scenarios.
+void expect_scenarios_round_trip(const Job& job) {
   const std::string text = resolved_job_text(job);
   Job back;
   try {
@@ -44,17 +45,17 @@ zip = [ { key = "env.mu", values = [0.5, 1.0] }, { key = "mass.m", values = [5, 
   EXPECT_EQ(grid.scenarios.keys(), (std::vector<std::string>{"pipe.inclination", "pipe.roll", "env.mu", "mass.m"}));
   EXPECT_EQ(grid.scenarios.set.axes[0].values, (std::vector<double>{0.0, 0.5, 1.0, 1.5}));
   EXPECT_EQ(grid.scenarios.axes_where.at(1).second, "grid.toml:4:82: scenarios.axes[1] (pipe.roll)");
-  expect_round_trip(grid);
+  expect_scenarios_round_trip(grid);
   const Job points = parse_job(R"([scenarios]
 points = [ { pipe.radius = 0.35, pipe.inclination = 0 }, { pipe.radius = 0.4, pipe.inclination = 1.5707963267948966 } ]
 )", "points.toml");
   ASSERT_TRUE(points.scenarios.set.points);
   EXPECT_EQ(points.scenarios.set.points->values, (std::vector<double>{0.35, 0.0, 0.4, 1.5707963267948966}));
-  expect_round_trip(points);
+  expect_scenarios_round_trip(points);
   // In --set as anywhere; [scenarios] is in the resolved job only when given.
   const Job set = parse_job("", "set.toml", {"scenarios.axes=[{ key = \"pipe.radius\", values = [0.35, 0.4] }]"});
   EXPECT_TRUE(set.scenarios.present);
-  expect_round_trip(set);
+  expect_scenarios_round_trip(set);
   EXPECT_EQ(resolved_job_text(parse_job("", "none.toml")).find("scenarios"), std::string::npos);
 }
 
@@ -68,7 +69,7 @@ TEST(ScenarioKeys, APointsCsvNextToTheJob) {
   std::filesystem::remove_all(dir);
   ASSERT_TRUE(job.scenarios.set.points);
   EXPECT_EQ(job.scenarios.set.points->size(), 2u);
-  expect_round_trip(job);
+  expect_scenarios_round_trip(job);
 }
 
 // The scenarios are part of what a result was computed from.
