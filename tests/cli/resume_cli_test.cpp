@@ -267,8 +267,6 @@ std::string h5py(const fs::path& dir, const std::string& code) {
   return out;
 }
 
-}  // namespace
-
 // A shard of another file format version is refused naming the file and both format versions,
 // exit 2, nothing written; also when this version cannot read it as a shard at all.
 TEST_F(SafetyResume, AShardOfAnotherFormatVersionIsRefusedNamingBoth) {
@@ -347,3 +345,5 @@ TEST_F(SafetyResume, AResumeByAnotherBuildNamesBothBuilds) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(h5py(dir_, "print(h5py.File('r.h5').attrs['instruction_set'])"), other + ", " + mine);
 }
+
+}  // namespace
