@@ -10,6 +10,8 @@ function(pipewalker_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main pipewalker::warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  # Unity build, eight files a unit: GoogleTest and project headers parsed once a unit, not a file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   # The code under test is the libraries' (Release); a test's own code compiles at -O1, a fifth
   # faster to build than -O3 (the same IEEE results: no -ffast-math, no FMA contraction in ISO C++).
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
