@@ -28,7 +28,9 @@ ExprError error_of(const mu::Parser::exception_type& e, std::string_view text) {
   std::string msg = e.GetMsg();
   if (msg.size() > 1 && msg.back() == '.') msg.resize(msg.size() - 1);
   const int pos = e.GetPos();
-  return ExprError("'" + std::string(text) + "': " + msg, pos);
+  std::string what = "'";  // appended piece by piece: GCC 12's -Wrestrict false positive (bug 105329) on a + chain
+  what.append(text).append("': ").append(msg);
+  return ExprError(what, pos);
 }
 
 // The names in `text`, in order of first appearance (muParser's own map is sorted). A name's
