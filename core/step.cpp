@@ -70,6 +70,7 @@ bool simulate_step(const Model& mo, double v, const StepSpans& out, std::string*
     JointRates rates[kPairs];
     FootState foot[kPairs];
     double Mx[kPairs], Mx_dd[kPairs];  // (2.5) and its d2/dt2, per pair (both legs alike, (3.2))
+    double q1[kPairs], q2[kPairs];     // joint angles (1.5), per pair
     for (int k = 0; k < kPairs; ++k) {
       double tl = k >= 2 ? t + 0.5 * T : t;  // pairs (5,6), (7,8): half a period later
       while (tl >= T) tl -= T;               // periodic (3.5): t = T is t = 0
@@ -85,6 +86,7 @@ bool simulate_step(const Model& mo, double v, const StepSpans& out, std::string*
       rates[k] = joint_rates(len, trig[k], foot[k].dx, foot[k].dy, foot[k].ddx, foot[k].ddy);
       Mx[k] = leg_mass_moment(inertia, trig[k]).Mx;
       Mx_dd[k] = leg_mass_moment_x_dd(inertia, trig[k], rates[k]);
+      angles_of(trig[k], q1[k], q2[k]);
     }
     const double sum_Mx = sum_over_legs(Mx[0], Mx[1], Mx[2], Mx[3]);
     const double D = sum_over_legs(Mx_dd[0], Mx_dd[1], Mx_dd[2], Mx_dd[3]);  // (4.7)
@@ -97,9 +99,7 @@ bool simulate_step(const Model& mo, double v, const StepSpans& out, std::string*
       const int k = pair_of_leg(i);
       const TorqueTerms terms = torque_terms(inertia, trig[k], rates[k], mo.g_leg[i]);
       const auto M = drive_torques(terms, reac[i].F, reac[i].N);
-      double q1, q2;
-      angles_of(trig[k], q1, q2);
-      const double qv[2] = {q1, q2}, qd[2] = {rates[k].dq1, rates[k].dq2},
+      const double qv[2] = {q1[k], q2[k]}, qd[2] = {rates[k].dq1, rates[k].dq2},
                    qdd[2] = {rates[k].ddq1, rates[k].ddq2}, fp[2] = {foot[k].x, foot[k].y};
       for (int j = 0; j < 2; ++j) {
         const std::size_t idx = StepTrajectory::at(n, i, j);

@@ -119,9 +119,13 @@ ChunkCodec saved_open_codec() { return ChunkCodec{.compression = ChunkCompressio
 std::vector<EncodedChunk> StackedChunker::encode_open(const ChunkCodec& codec) const {
   std::vector<EncodedChunk> out(arrays_.size());
   ChunkScratch scratch;
-  for (std::size_t a = 0; a < arrays_.size(); ++a)
-    if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(codec), open_[a], out[a], scratch);
+  for (std::size_t a = 0; a < arrays_.size(); ++a) encode_open(a, codec, out[a], scratch);
   return out;
+}
+
+void StackedChunker::encode_open(std::size_t a, const ChunkCodec& codec, EncodedChunk& out, ChunkScratch& scratch) const {
+  out = {};
+  if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(codec), open_[a], out, scratch);
 }
 
 void StackedChunker::restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open, const ChunkCodec& codec) {

@@ -92,6 +92,9 @@ class StackedChunker {
   // every row is in; with a cheap one (saved_open_codec), the state restore() takes back.
   std::vector<EncodedChunk> encode_open(const ChunkCodec& codec) const;
   std::vector<EncodedChunk> encode_open() const { return encode_open(codec_); }
+  // The same for array a alone (`out` its encoded open chunk), with the caller's scratch: distinct
+  // arrays may run concurrently.
+  void encode_open(std::size_t a, const ChunkCodec& codec, EncodedChunk& out, ChunkScratch& scratch) const;
   // Continues after `next_row` rows whose open chunks were saved by encode_open(codec); verifies
   // their checksums and sizes (std::runtime_error if damaged).
   void restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open, const ChunkCodec& codec);

@@ -42,7 +42,14 @@ EncodedSteps TrajectoryEncoder::encode(const StackedRows& rows) {
     });
   });
   out.runs = chunker_.take();
-  out.open = chunker_.encode_open(saved_open_codec());  // saved state, not the file's data: not in cpu_seconds
+  // the open chunks (saved state, not the file's data: not in cpu_seconds), one task an array
+  out.open.resize(arrays().size());
+  arena_.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.open.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      ChunkScratch& scratch = scratch_.local();
+      for (std::size_t a = r.begin(); a != r.end(); ++a) chunker_.encode_open(a, saved_open_codec(), out.open[a], scratch);
+    });
+  });
   return out;
 }
 
