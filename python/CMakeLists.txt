@@ -8,6 +8,10 @@ set(Python_EXECUTABLE ${PIPEWALKER_PYTHON_EXECUTABLE})
 find_package(pybind11 CONFIG REQUIRED)
 
 set(pw_python_dir ${PROJECT_BINARY_DIR}/python/pipewalker)
+# No link-time optimisation of the module (pybind11's default when this is unset): it is a thin
+# binding over libraries built without it, and GCC's serial LTO link took about 10 s of the build
+# (and warned "using serial compilation").
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(pipewalker_python MODULE core_module.cpp)
 set_target_properties(pipewalker_python PROPERTIES
   OUTPUT_NAME _core
