@@ -243,10 +243,7 @@ class StepsWriter {
     store(runs);
     // the coordinate, now that its size is known
     make_design_scale(next_);
-    if (next_ > 0) {
-      std::vector<std::int64_t> design(design_rows_.begin(), design_rows_.end());
-      h5::write_box<std::int64_t>(design_, {0}, {next_}, design.data());
-    }
+    if (next_ > 0) h5::write_box<std::int64_t>(design_, {0}, {next_}, design_rows_.data());
     for (hid_t d : stacked_datasets())
       if (d >= 0) h5::attach(d, design_, 0);
   }
@@ -291,7 +288,7 @@ class StepsWriter {
   std::optional<hsize_t> K_;          // the steps announced (nullopt: a final file's, not known)
   hsize_t next_ = 0;
   bool direct_ = false;
-  std::vector<std::uint64_t> design_rows_;  // direct: the design index of every step so far
+  std::vector<std::int64_t> design_rows_;  // direct: the design index of every step so far (as stored)
   int ns_ = 0;
   std::vector<hsize_t> grid_;
   Handle group_, design_, speed_, design_values_, derived_values_, grid_index_;
