@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/paper_robot.hpp"
+
 namespace pw {
 namespace {
 
-const DriveLimits kHip{1.363, 43.0, 68.0, 276.0};
+using pw_test::kHip;
 
 TEST(DriveLimits, PsiHasThePiecesOfFig4) {
   const double wstar = 1.363 * (1 - 43.0 / 276.0);

@@ -7,10 +7,12 @@
 
 #include "core/speed_limit.hpp"
 
+#include "tests/support/paper_robot.hpp"
+
 namespace pw {
 namespace {
 
-const DriveLimits kHip{1.363, 43.0, 68.0, 276.0};
+using pw_test::kHip;
 
 TEST(LimitUse, OneOnTheBoundaryOfEveryPiece) {
   const double ws = 1.363 * (1 - 43.0 / 276.0);

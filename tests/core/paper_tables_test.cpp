@@ -9,8 +9,12 @@
 
 #include "core/speed_limit.hpp"
 
+#include "tests/support/paper_robot.hpp"
+
 namespace pw {
 namespace {
+
+using pw_test::with_gait;
 
 // Rows of a CSV with '#' comments and a header; an empty field is NaN (the tables' "-").
 std::vector<std::vector<double>> read_table(const std::string& name) {
@@ -37,14 +41,6 @@ std::vector<std::vector<double>> read_table(const std::string& name) {
 
 // The paper prints V to 3 decimals; ours is a multiple of dv = 0.001.
 long millis(double v) { return std::lround(v * 1000.0); }
-
-Design with_gait(double l2, double s, double x2) {
-  Design d;
-  d.l2 = l2;
-  d.s = s;
-  d.x2 = {x2, x2, x2, x2};
-  return d;
-}
 
 TEST(PaperTables, Table1AllTenCellsExact) {
   const auto rows = read_table("table1.csv");

@@ -21,8 +21,12 @@
 #include "core/speed_steps.hpp"
 #include "tests/core/random_design.hpp"
 
+#include "tests/support/paper_robot.hpp"
+
 namespace pw {
 namespace {
+
+using pw_test::with_gait;
 
 const std::string kFile = std::string(PIPEWALKER_TEST_DATA) + "/speed_reference.csv";
 
@@ -32,14 +36,6 @@ std::vector<const ParameterSpec*> element_keys() {
   for (const ParameterSpec& p : parameter_table())
     if (p.key != "gait.x2" && p.key != "gait.gamma") out.push_back(&p);
   return out;
-}
-
-Design with_gait(double l2, double s, double x2) {
-  Design d;
-  d.l2 = l2;
-  d.s = s;
-  d.x2 = {x2, x2, x2, x2};
-  return d;
 }
 
 // The paper's tables (both kappa rules) and 300 random designs.

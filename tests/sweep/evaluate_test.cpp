@@ -10,8 +10,12 @@
 #include "io/job.hpp"
 #include "sweep/grid.hpp"
 
+#include "tests/support/same_bits.hpp"
+
 namespace pw {
 namespace {
+
+using pw_test::same_bits;
 
 const char* kJob = R"(
 [sweep]
@@ -19,11 +23,6 @@ axes = [ { key = "robot.l2", values = [0.13, 0.19, 0.25] },
          { key = "gait.s", from = 0.02, to = 0.46, step = 0.04 },
          { key = "gait.x2[1]", values = [0.15, 0.05, -0.05, -0.15] } ]
 )";
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
 
 TEST(EvaluateDesignList, EqualsTheSweepsEvaluationForAnyThreadCount) {
   const Job job = parse_job(kJob, "list.toml");

@@ -20,15 +20,14 @@
 #include "sweep/grid.hpp"
 #include "sweep/run.hpp"
 
+#include "tests/support/same_bits.hpp"
+
 namespace pw {
 namespace {
 
-namespace fs = std::filesystem;
+using pw_test::same_bits;
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
+namespace fs = std::filesystem;
 
 // Shortest text reading back as v (the per-scenario jobs write the scenario values so).
 std::string num(double v) {
