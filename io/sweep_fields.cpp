@@ -180,14 +180,14 @@ std::optional<std::string> check_columns(const SweepColumns& c, double v_max, st
 void StackedSteps::append(std::uint64_t index, const Model& model, const StepTrajectory& step) {
   if (design.empty()) n_samples = step.n_samples;
   if (step.n_samples != n_samples) throw std::logic_error("steps of different sample counts cannot be stacked");
-  design.push_back(index);
-  speed.push_back(step.speed);
 #define PW_X(name, ...) name.insert(name.end(), step.name.begin(), step.name.end());
   PW_STEP_ARRAYS(PW_X)
 #undef PW_X
-  for (const ParameterSpec& p : parameter_table()) design_values.push_back(p.get(model.design));
-  const double dv[kDerivedCount] = {model.h, model.lift, model.a2, model.b2, model.I2};
-  derived_values.insert(derived_values.end(), dv, dv + kDerivedCount);
+  design.emplace_back();
+  speed.emplace_back();
+  design_values.resize(design_values.size() + parameter_count());
+  derived_values.resize(derived_values.size() + kDerivedCount);
+  set_row(count() - 1, index, model, step.speed);
 }
 
 void StackedSteps::resize(std::size_t k, int samples) {
