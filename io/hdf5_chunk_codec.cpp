@@ -146,12 +146,14 @@ void encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t> raw, En
     cur = d;
     n = kLz4Header + 4 + std::size_t(c);
   }
-  out.bytes.resize(n + (codec.fletcher32 ? kFletcherBytes : 0));
-  std::memcpy(out.bytes.data(), cur, n);
+  // the stored bytes, copied once (no zeros written first: a chunk's bytes are MBs a chunk file)
+  out.bytes.clear();
+  out.bytes.reserve(n + (codec.fletcher32 ? kFletcherBytes : 0));
+  out.bytes.insert(out.bytes.end(), cur, cur + n);
   // 3. Fletcher-32 of everything before it, little-endian
   if (codec.fletcher32) {
     const std::uint32_t f = hdf5_fletcher32({out.bytes.data(), n});
-    for (unsigned k = 0; k < 4; ++k) out.bytes[n + k] = std::uint8_t(f >> (8 * k));
+    for (unsigned k = 0; k < 4; ++k) out.bytes.push_back(std::uint8_t(f >> (8 * k)));
   }
 }
 

@@ -23,6 +23,7 @@
 #include "core/drive_limits.hpp"
 #include "core/model.hpp"
 #include "core/step.hpp"
+#include "io/large_buffer.hpp"
 
 namespace pw {
 
@@ -133,26 +134,10 @@ void output_row(const SweepColumns& columns, std::size_t i, std::span<double> ou
 // the worst scenario's), or nullopt. `row0` numbers the rows in the message.
 std::optional<std::string> check_columns(const SweepColumns& c, double v_max, std::uint64_t row0 = 0);
 
-// An allocator whose resize leaves new values unset (default-initialised, no zeros written):
-// for arrays whose every value is written next (a sweep's steps, simulated in place).
+// A step array of a sweep's chunk: every value is written next (simulated in place), and the
+// arrays are large (io/large_buffer.hpp).
 template <class T>
-struct UnsetOnResize : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UnsetOnResize<U>;
-  };
-  using std::allocator<T>::allocator;
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... A>
-  void construct(U* p, A&&... a) {
-    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-  }
-};
-template <class T>
-using StepArray = std::vector<T, UnsetOnResize<T>>;
+using StepArray = LargeBuffer<T>;
 
 // Steps of several designs, stacked (the /trajectories group), each with the values its design
 // was evaluated with (handed over by whoever evaluated it).

@@ -1,0 +1,56 @@
+// pipewalker/io/large_buffer.hpp — memory for large arrays that are filled, then refilled
+// (a chunk's stacked steps, simulated in place).
+//
+// Two things an ordinary std::vector does that such arrays do not need:
+//  - resize writes zeros that the next pass overwrites: LargeBufferAllocator default-initialises
+//    (no zeros written);
+//  - the first touch of fresh memory faults once per 4 KiB page, and on virtual machines a fault
+//    costs about 10 us (a sweep of every trajectory faulted 15,000 times in the steps alone):
+//    blocks of kLargeBlock bytes or more are 2 MiB-aligned, whole 2 MiB pages, and marked for
+//    transparent huge pages (madvise MADV_HUGEPAGE), one fault per 2 MiB. Where the kernel has no
+//    transparent huge pages (or "never"), the advice is ignored and they are ordinary memory.
+#pragma once
+
+#include <cstddef>
+#include <new>
+#include <utility>
+#include <vector>
+
+namespace pw {
+
+inline constexpr std::size_t kLargeBlock = std::size_t(2) << 20;  // 2 MiB: one huge page
+
+// `bytes` of memory (throws std::bad_alloc): from operator new below kLargeBlock, else 2 MiB-
+// aligned whole pages advised as huge. free_large takes back what allocate_large gave, with the
+// same `bytes`.
+void* allocate_large(std::size_t bytes);
+void free_large(void* p, std::size_t bytes) noexcept;
+
+template <class T>
+struct LargeBufferAllocator {
+  using value_type = T;
+  LargeBufferAllocator() = default;
+  template <class U>
+  LargeBufferAllocator(const LargeBufferAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+    return static_cast<T*>(allocate_large(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept { free_large(p, n * sizeof(T)); }
+  template <class U>
+  void construct(U* p) noexcept {  // resize: new values unset
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+  template <class U>
+  bool operator==(const LargeBufferAllocator<U>&) const noexcept { return true; }
+};
+
+// A large array whose resize leaves new values unset, for arrays whose every value is written next.
+template <class T>
+using LargeBuffer = std::vector<T, LargeBufferAllocator<T>>;
+
+}  // namespace pw
