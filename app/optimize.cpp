@@ -196,7 +196,8 @@ OptimizeRun optimize_job(const Job& job, const OptimizeRequest& o) {
   // The step at the optimum's speed V (V = 0 when the design cannot move: no step).
   std::unique_ptr<StepTrajectory> step;
   if (r.V > 0.0) {
-    step = std::make_unique<StepTrajectory>(simulate_step(model, r.V));
+    SpeedWorkspace ws;
+    step = std::make_unique<StepTrajectory>(scaled_step(model, r.V, ws));  // as a sweep stores it
     if (!step->ok) {
       std::string w;
       appendf(w, "cannot simulate the optimum at V = %g m/s: %s", r.V, step->problem.c_str());

@@ -6,6 +6,8 @@
 #include "app/simulate.hpp"
 #include "core/drive_limits.hpp"
 #include "core/gait.hpp"
+#include "core/speed_limit.hpp"
+#include "core/step.hpp"
 #include "sweep/evaluate.hpp"
 
 namespace pw::app {
@@ -38,7 +40,8 @@ SimulateRun simulate_job(const Job& job, double speed) {
   const GaitCheck gait = check_gait(model);
   if (!gait.feasible) run.warnings.push_back("the gait is infeasible (" + gait.condition + "); simulating anyway");
 
-  run.step = simulate_step(model, speed);
+  SpeedWorkspace ws;
+  run.step = scaled_step(model, speed, ws);  // the step a sweep stores at this speed
   if (!run.step.ok) throw InputError(job.path + ": cannot simulate at v = " + v + " m/s: " + run.step.problem);
 
   const LimitsCheck limits = check_limits(model, run.step, kRoundingTolerance);  // at V_exact: equality, up to rounding

@@ -17,3 +17,8 @@ endforeach()
 add_executable(speed_dump speed_dump.cpp)
 target_link_libraries(speed_dump PRIVATE pipewalker::core pipewalker::warnings)
 set_target_properties(speed_dump PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# compress_alone: a sweep file's trajectories compressed alone on T threads (issue 22, item 18's
+# reference; bench/trajectory_write.sh runs it on each output).
+add_executable(compress_alone compress_alone.cpp)
+target_link_libraries(compress_alone PRIVATE pipewalker::io TBB::tbb pipewalker::warnings)
+set_target_properties(compress_alone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/speed_limit.hpp"
+#include "core/step.hpp"
 
 namespace {
 
@@ -59,6 +60,20 @@ void BM_Example1_Scan(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pw::max_speed_scan(m).V);
 }
 // Per design, averaged over Table 2's 48 feasible designs.
+// One step at V into a row's arrays (what a sweep of trajectories "all" stores per design): the
+// time-domain step (the paper's simulation, sample by sample) and the step from the tables.
+void step_at_V(benchmark::State& state, bool scaled) {
+  const pw::Model m = pw::make_model(gait(0.30, 0.08));
+  pw::SpeedWorkspace ws;
+  const double V = pw::max_speed(m, ws).V;
+  pw::StepTrajectory st = pw::empty_step(m, V);
+  const pw::StepSpans row = pw::spans_of(st);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(scaled ? pw::scaled_step(m, V, row, ws) : pw::simulate_step(m, V, row));
+}
+void BM_Example1_StepTimeDomain(benchmark::State& state) { step_at_V(state, false); }
+void BM_Example1_StepScaled(benchmark::State& state) { step_at_V(state, true); }
+
 void BM_Table2_KinematicPass(benchmark::State& state) {
   const auto models = table2_models(pw::SpeedMode::Exact);
   pw::SpeedWorkspace ws;
@@ -92,6 +107,8 @@ BENCHMARK(BM_Example1_Exact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Example1_ExactWithMargins)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Example1_ExactMinMax)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Example1_Scan)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Example1_StepTimeDomain)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Example1_StepScaled)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table2_KinematicPass)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table2_Exact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table2_ExactMinMax)->Unit(benchmark::kMicrosecond);

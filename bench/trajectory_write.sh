@@ -27,6 +27,11 @@
 #               what compressing it alone on the same cores allows (issue 22, item 18's target:
 #               >= 0.8); "-" for a binary that does not report that CPU time
 #   read 1      seconds for pipewalker.results.design_step(file, <a stored design>) (fresh process)
+#   alone       compressing the output's trajectories alone on the run's threads, best of 3, s
+#               (build/bin/compress_alone: every chunk through its dataset's pipeline, nothing
+#               else; the same code whichever binary wrote the file)
+#   e2e/alone   alone / wall: the run's rate of file data against compression alone on the same
+#               cores, measured side by side (issue 22, item 18's target: >= 0.8)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 side=201
@@ -70,7 +75,9 @@ trajectories = "all"
 EOF
 
 echo "trajectories = \"all\" sweep of $((side * side)) designs ($side x $side)${shard:+, shard $shard}, $(nproc) cores, $(date -u +%FT%TZ)"
-printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s %9s %8s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1" "e2e/comp" "e2e/cpu"
+printf '%-28s %8s %8s %8s %8s %8s %8s %9s %10s %7s %7s %9s %8s %7s %9s\n' binary "wall s" "compute" "compress" "write s" "file MB" "MB/s" "MB/s run" "designs/s" "RSS MB" "read 1" "e2e/comp" "e2e/cpu" "alone" "e2e/alone"
+alone_bin="${PIPEWALKER_BUILD_DIR:-$here/build}/bin/compress_alone"
+[ -x "$alone_bin" ] || { echo "$0: $alone_bin not built (cmake --build build --target compress_alone)" >&2; exit 2; }
 i=0
 for _ in $(seq "$repeats"); do
 for b in "$@"; do
@@ -79,9 +86,9 @@ for b in "$@"; do
   /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force ${shard:+--shard "$shard"} \
     >/dev/null 2>"$work/err$i"
   read -r wall rss_kb <"$work/time$i"
-  PYTHONPATH="${PIPEWALKER_BUILD_DIR:-$here/build}/python" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" <<'EOF'
+  PYTHONPATH="${PIPEWALKER_BUILD_DIR:-$here/build}/python" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" "$alone_bin" <<'EOF'
 import os, re, subprocess, sys, h5py
-b, out, wall, rss_kb = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
+b, out, wall, rss_kb, alone_bin = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), sys.argv[6]
 err = open(sys.argv[5]).read()
 m = re.search(r"compressed by the workers in ([0-9.e+-]+) s", err)
 compress = float(m.group(1)) if m else 0.0
@@ -103,9 +110,12 @@ if not shard:
             f"s=r.design_step({out!r}, {pick}); s['q'].values; print(time.perf_counter()-t)")
     read1 = "%.3f" % float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                                           env=dict(os.environ)).stdout.split()[-1])
+alone_line = subprocess.run([alone_bin, out, t.group(1) if t else "2", "3"], capture_output=True, text=True, check=True).stdout
+alone = float(re.search(r"compression alone: ([0-9.]+) s wall", alone_line).group(1))
 name = b if len(b) <= 28 else "..." + b[-25:]
 print(f"{name:<28} {wall:8.2f} {compute:8.2f} {compress:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
-      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7} {compress / wall:9.2f} {e2e_cpu:>8}")
+      f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7} {compress / wall:9.2f} {e2e_cpu:>8} "
+      f"{alone:7.2f} {alone / wall:9.2f}")
 EOF
   rm -f "$out"
 done

@@ -12,6 +12,7 @@ add_library(pipewalker_core
   leg_dynamics.cpp
   reactions.cpp
   step.cpp
+  scaled_step.cpp
   speed_limit.cpp
   kinematic_pass.cpp
   sample_statics.cpp

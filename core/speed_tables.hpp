@@ -42,6 +42,7 @@ struct LawTable {
   Array dq1, dq2, ddq1, ddq2;                  // d/dtheta, d2/dtheta2 [rad]
   Array Mx, dMx1, dMx2, dMy1, dMy2, Mx_dd;     // (2.5) and derivatives; d2(Mx)/dtheta2 [kg m]
   Array inertial[2], arm_F[2], arm_N[2];       // (2.16) per joint, gravity apart
+  Array q1, q2;                                // (1.5)'s angles [rad]: only the step from the tables fills them
   Eigen::Array<bool, Eigen::Dynamic, 1> supporting;
 };
 

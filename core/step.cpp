@@ -16,7 +16,7 @@ StepSpans spans_of(StepTrajectory& st) {
   return {st.n_samples, st.t, st.q, st.qdot, st.qddot, st.torque, st.foot, st.reaction, st.supporting};
 }
 
-StepTrajectory simulate_step(const Model& mo, double v) {
+StepTrajectory empty_step(const Model& mo, double v) {
   StepTrajectory st;
   const std::size_t rows = std::size_t(mo.design.solver.samples) + 1;
   st.n_samples = int(rows);
@@ -26,6 +26,19 @@ StepTrajectory simulate_step(const Model& mo, double v) {
   for (auto* a : {&st.q, &st.qdot, &st.qddot, &st.torque, &st.foot}) a->resize(rows * kLegs * 2);
   st.reaction.resize(rows * kLegs * 3);
   st.supporting.resize(rows * kLegs);
+  return st;
+}
+
+void check_step_spans(const Model& mo, const StepSpans& out) {
+  const std::size_t rows = std::size_t(mo.design.solver.samples) + 1;
+  if (out.n_samples != int(rows) || out.t.size() != rows || out.q.size() != rows * kLegs * 2 ||
+      out.qdot.size() != out.q.size() || out.qddot.size() != out.q.size() || out.torque.size() != out.q.size() ||
+      out.foot.size() != out.q.size() || out.reaction.size() != rows * kLegs * 3 || out.supporting.size() != rows * kLegs)
+    throw std::logic_error("a step's spans of another shape than the model's step");
+}
+
+StepTrajectory simulate_step(const Model& mo, double v) {
+  StepTrajectory st = empty_step(mo, v);
   st.ok = simulate_step(mo, v, spans_of(st), &st.problem);
   return st;
 }
@@ -50,11 +63,7 @@ bool simulate_step(const Model& mo, double v, const StepSpans& out, std::string*
   const int N = d.solver.samples;
   const LegLengths len = leg_lengths(mo);
   const LegInertia inertia = leg_inertia(mo);
-  const std::size_t rows = std::size_t(N) + 1;
-  if (out.n_samples != int(rows) || out.t.size() != rows || out.q.size() != rows * kLegs * 2 ||
-      out.qdot.size() != out.q.size() || out.qddot.size() != out.q.size() || out.torque.size() != out.q.size() ||
-      out.foot.size() != out.q.size() || out.reaction.size() != rows * kLegs * 3 || out.supporting.size() != rows * kLegs)
-    throw std::logic_error("simulate_step: spans of another shape than the step's");
+  check_step_spans(mo, out);
   const double T = d.s / v;
   auto fail = [&](const char* why, std::size_t t_from, std::size_t from) {
     zero_from(out, t_from, from);

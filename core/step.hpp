@@ -14,6 +14,8 @@
 
 namespace pw {
 
+class SpeedWorkspace;  // core/speed_limit.hpp
+
 // Shapes are given as [dims]; storage is row-major, contiguous.
 struct StepTrajectory {
   int n_samples = 0;         // samples + 1 rows
@@ -44,12 +46,25 @@ struct StepSpans {
 // The spans of `step`'s own arrays.
 StepSpans spans_of(StepTrajectory& step);
 
-// Simulates one step at speed v > 0. Gait feasibility is not checked here (see check_gait).
+// A step's arrays for `model` (samples + 1 rows, values zero) at speed v.
+StepTrajectory empty_step(const Model& model, double v);
+// Throws std::logic_error unless `out` has the shapes of `model`'s step.
+void check_step_spans(const Model& model, const StepSpans& out);
+
+// Simulates one step at speed v > 0 in the time domain, sample by sample: the paper's simulation
+// and the independent reference. Gait feasibility is not checked here (see check_gait).
 StepTrajectory simulate_step(const Model& model, double v);
 // The same into `out` (n_samples = samples + 1), every value written whatever was there: a step
 // that breaks off (see StepTrajectory::ok) keeps the samples computed and zeros after them.
 // Returns false if it broke off, with the reason in `problem` (if given).
 bool simulate_step(const Model& model, double v, const StepSpans& out, std::string* problem = nullptr);
+
+// The same step from the exact speed limit's tables in `ws` (the kinematic pass in the phase
+// theta = t/T, scaled to v: core/scaled_step.cpp), 3 to 4 times faster: equal to simulate_step
+// to rounding, with the torques the speed limit decides V on. What sweeps store, `simulate` writes
+// and `optimize` reports. A step that breaks off is simulate_step's, with its reason.
+bool scaled_step(const Model& model, double v, const StepSpans& out, SpeedWorkspace& ws, std::string* problem = nullptr);
+StepTrajectory scaled_step(const Model& model, double v, SpeedWorkspace& ws);
 
 // Whether every joint at every sample of `step` meets (5.5)-(5.6); if not, the first violation.
 // `tolerance` (relative, >= 0): a slack down to -tolerance times the limit's scale (w0 for the

@@ -60,7 +60,7 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
   const bool done = ev.run(begin, n, set.designs_in(begin, end), c, stop, keep,
                            [&](std::size_t k) { progress.add(k); });
   if (!done) return false;
-  if (all) {  // each step simulated at its V straight into its row of out.steps, rows in parallel
+  if (all) {  // each step at its V (from the speed limit's tables) straight into its row of out.steps, rows in parallel
     std::vector<std::size_t> rows;
     for (std::size_t i = 0; i < n; ++i)
       if (models[i]) rows.push_back(i);
@@ -70,7 +70,7 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
         for (std::size_t r = b.begin(); r != b.end(); ++r) {
           const std::size_t i = rows[r];
           out.steps.set_row(r, begin + i, *models[i], c.V[i]);
-          simulate_step(*models[i], c.V[i], out.steps.row(r));  // a step that breaks off is stored as it is
+          scaled_step(*models[i], c.V[i], out.steps.row(r), ev.workspace());  // a step that breaks off is stored as it is
           models[i].reset();
         }
       });
@@ -82,7 +82,7 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
     std::sort(rows.begin(), rows.end());
     for (std::size_t i : rows) {  // in the worst scenario, as "all"
       const Model model = make_model(ev.scenarios().apply(set.design_at(begin + i), std::size_t(c.worst_scenario[i])));
-      out.steps.append(begin + i, model, simulate_step(model, c.V[i]));
+      out.steps.append(begin + i, model, scaled_step(model, c.V[i], ev.workspace()));
     }
   }
   return true;
@@ -114,6 +114,10 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   std::map<std::uint64_t, std::uint64_t> steps_of;  // chunk -> its steps
   for (const auto& [c, w] : src.where) steps_of[c] = src.steps_in(c);
   std::optional<std::uint64_t> last_encoded;
+  // With the encoder: the steps of the chunk being computed (25 MB for 512 designs of 100-sample
+  // steps), one set for all chunks, since the writer writes their encoded bytes: memory touched
+  // once, not once per buffer.
+  StackedSteps steps;
   // Two buffers: chunk c is written by a background task while chunk c+1 is computed.
   const bool background = threads > 1;
   ChunkResult buf[2];
@@ -143,6 +147,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     }
     ChunkResult& b = buf[cur];
     b.encoded.reset();
+    if (encoder) std::swap(b.steps, steps);  // the one set of step rows (its memory kept)
     const double t0 = now_seconds();
     const bool done = evaluate_chunk(ev, job, set, opt.stop, progress, r.plan.begin(c), r.plan.end(c), b);
     const double t1 = now_seconds();
@@ -164,7 +169,8 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
       std::vector<std::int64_t> grid_index;
       b.encoded = encoder->encode(trajectory_rows(b.steps, first_row, r.meta, grid_index));
       b.encoded->design = b.steps.design;
-      steps_of[c] = b.steps.count();  // b.steps stays as it is (its memory for chunk after next): the encoded bytes are what is written
+      steps_of[c] = b.steps.count();
+      std::swap(b.steps, steps);  // the encoded bytes are what is written: the rows serve the next chunk
       last_encoded = c;
       sum.encode_seconds += now_seconds() - t1;
       sum.encode_cpu_seconds = encoder->cpu_seconds();

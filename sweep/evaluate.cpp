@@ -92,6 +92,7 @@ Evaluator::~Evaluator() = default;
 int Evaluator::threads() const { return impl_->threads; }
 const ScenarioSet& Evaluator::scenarios() const { return impl_->scenarios; }
 tbb::task_arena& Evaluator::arena() { return *impl_->arena; }
+SpeedWorkspace& Evaluator::workspace() { return impl_->workspaces.local(); }
 
 bool Evaluator::run(std::uint64_t first, std::size_t n, const DesignAt& design_at, SweepColumns& c,
                     const std::atomic<bool>* stop, const OnResult& on_result, const std::function<void(std::size_t)>& done) {

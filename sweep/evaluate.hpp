@@ -60,6 +60,8 @@ class Evaluator {
   int threads() const;
   const ScenarioSet& scenarios() const;
   tbb::task_arena& arena();  // for other work on the same threads (encoding trajectories)
+  // The calling thread's workspace (for other core work on the arena's threads: steps).
+  SpeedWorkspace& workspace();
 
   // Design i of the designs evaluated (first + row), before its scenario's keys are set.
   using DesignAt = std::function<Design(std::uint64_t i)>;

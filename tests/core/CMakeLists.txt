@@ -24,4 +24,5 @@ pipewalker_add_test(core_tests
     minmax_solve_test.cpp
     speed_margins_test.cpp
     speed_scan_test.cpp
+    scaled_step_test.cpp
   LIBS pipewalker::core Eigen3::Eigen)
