@@ -8,6 +8,8 @@ target_link_libraries(pipewalker PRIVATE pipewalker::app CLI11::CLI11 nlohmann_j
 # helpers in pw::cli::cmd_<name>, so that the sources can share a unit.
 set_target_properties(pipewalker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
   UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+# `pareto` loads the pagmo2 module from bin/../LIBDIR/pipewalker (optim/pareto_loader.cpp).
+add_dependencies(pipewalker pipewalker_pagmo)
 
 # Installed: bin/pipewalker, and the man page and bash completion made from its --help
 # (cmake/pipewalker_help_pages.cmake) whenever the executable or the script changes.

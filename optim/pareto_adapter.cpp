@@ -1,5 +1,6 @@
 // pipewalker/optim/pareto_adapter.cpp — see optim/pareto_adapter.hpp.
 #include "optim/pareto_adapter.hpp"
+#include "optim/pareto_module.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -338,3 +339,11 @@ ParetoResult evolve_front(MultiObjective& problem, const ParetoOptions& o, const
 }
 
 }  // namespace pw::optim
+
+// ---- the module's entry (optim/pareto_module.hpp) ----------------------------------------------
+
+extern "C" __attribute__((visibility("default"))) const pw::optim::ParetoModule* pipewalker_pareto_module() {
+  static const pw::optim::ParetoModule table{PIPEWALKER_VERSION, &pw::optim::evolve_front, &pw::optim::nondomination_ranks,
+                                             &pw::optim::hypervolume_of};
+  return &table;
+}

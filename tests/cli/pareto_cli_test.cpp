@@ -192,4 +192,40 @@ TEST_F(ParetoCli, BadJobsExit2NamingTheCulprit) {
   EXPECT_EQ(shard.code, 2);
 }
 
+// pagmo2 comes in a module of its own (optim/pareto_module.hpp), loaded by `pareto` alone: other
+// commands never load libpagmo (and its 60-70 ms of static initialisation).
+TEST_F(ParetoCli, PagmoIsLoadedByParetoAlone) {
+  std::ofstream(dir_ / "plain.toml") << "[gait]\ns = 0.30\n";
+  const auto speed = run_env("LD_DEBUG=files", "speed plain.toml --json");
+  ASSERT_EQ(speed.code, 0) << speed.err;
+  EXPECT_EQ(speed.err.find("libpagmo"), std::string::npos);
+  EXPECT_EQ(speed.err.find("libpipewalker_pagmo"), std::string::npos);
+  EXPECT_NE(speed.err.find("libhdf5"), std::string::npos) << "LD_DEBUG=files lists no libraries";
+  const auto pareto = run_env("LD_DEBUG=files", "pareto front.toml -o p.h5 -q --set pareto.generations=1");
+  ASSERT_EQ(pareto.code, 0) << pareto.err.substr(pareto.err.size() > 4000 ? pareto.err.size() - 4000 : 0);
+  EXPECT_NE(pareto.err.find("libpipewalker_pagmo.so"), std::string::npos);
+  EXPECT_NE(pareto.err.find("libpagmo"), std::string::npos);
+}
+
+// A module that is not there, or not a module, fails `pareto` with the path and the reason
+// (exit 1, no output), and nothing else.
+TEST_F(ParetoCli, AMissingOrDamagedPagmoModuleIsAClearError) {
+  const std::string missing = (dir_ / "none" / "libpipewalker_pagmo.so").string();
+  const auto r = run_env("PIPEWALKER_PAGMO_MODULE='" + missing + "'", "pareto front.toml -o m.h5 -q");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot find the pagmo2 module"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("PIPEWALKER_PAGMO_MODULE"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m.h5"));
+  std::ofstream(dir_ / "bad.so") << "not a shared library\n";
+  const auto bad = run_env("PIPEWALKER_PAGMO_MODULE='" + (dir_ / "bad.so").string() + "'", "pareto front.toml -o m.h5 -q");
+  EXPECT_EQ(bad.code, 1) << bad.err;
+  EXPECT_NE(bad.err.find("cannot load the pagmo2 module"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.so"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m.h5"));
+  // the other commands do not need it
+  std::ofstream(dir_ / "plain.toml") << "";
+  EXPECT_EQ(run_env("PIPEWALKER_PAGMO_MODULE='" + missing + "'", "speed plain.toml").code, 0);
+}
+
 }  // namespace

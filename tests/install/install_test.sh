@@ -39,6 +39,16 @@ mkdir -p "$run"
 cd "$run"
 v="$("${clean_env[@]}" "$exe" speed "$examples/example1.toml" --json | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["V"])')"
 [ "$v" = "0.079" ] || fail "installed pipewalker: Example 1 V = $v, expected 0.079"
+# `pareto` loads pagmo2 through the module installed in LIBDIR/pipewalker (optim/pareto_loader.cpp)
+cat >"$run/front.toml" <<'EOF'
+[pareto]
+objectives = [ { expr = "V_exact", sense = "maximize" }, { expr = "gait.s", sense = "minimize" } ]
+variables = [ { key = "gait.s", lower = 0.02, upper = 0.60 } ]
+population = 8
+generations = 2
+EOF
+"${clean_env[@]}" "$exe" pareto "$run/front.toml" -o "$run/front.h5" --quiet >/dev/null ||
+  fail "installed pipewalker: pareto does not run (its pagmo2 module not installed beside it?)"
 for t in table1 table2 table3; do
   "${clean_env[@]}" "$exe" sweep "$examples/$t.toml" -o "$run/$t.h5" --quiet >/dev/null
 done
@@ -52,6 +62,8 @@ where = os.path.realpath(pw.__file__)
 assert where.startswith(os.path.realpath(sys.argv[1]) + os.sep), where
 assert pw.speed(pw.Job(sys.argv[2]))["V"] == 0.079
 assert pipewalker.results.open_sweep("table2.h5").sizes["gait.s"] == 10
+front = pw.pareto(pw.Job("front.toml"), output="py_front.h5")
+assert front.sizes["evaluation"] == 8 * 3, dict(front.sizes)  # generations 0, 1, 2
 EOF
   fail "the installed Python package does not import or compute from $prefix/$pydir"
 "${clean_env[@]}" PYTHONPATH="$prefix/$pydir" /usr/bin/python3 -m pipewalker.plot heatmap table2.h5 -o heatmap.png >/dev/null
@@ -91,6 +103,8 @@ dpkg-deb -x "$deb" "$root"
 v="$("${clean_env[@]}" "$root/usr/bin/pipewalker" speed "$root/usr/share/doc/pipewalker/examples/paper/example1.toml" --json |
      /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["V"])')"
 [ "$v" = "0.079" ] || fail "the unpacked .deb: Example 1 V = $v"
+"${clean_env[@]}" "$root/usr/bin/pipewalker" pareto "$run/front.toml" -o "$tmp/deb_front.h5" --quiet >/dev/null ||
+  fail "the unpacked .deb: pareto does not run"
 "${clean_env[@]}" PYTHONPATH="$root/usr/lib/python3/dist-packages" /usr/bin/python3 -c '
 import os, sys, pipewalker as pw, pipewalker.plot
 assert os.path.realpath(pw.__file__).startswith(os.path.realpath(sys.argv[1])), pw.__file__
