@@ -30,6 +30,9 @@ struct EncodedSteps {
   std::vector<EncodedChunkRun> runs;    // per stacked array: the chunks these rows completed
   std::vector<EncodedChunk> open;       // per stacked array: the open chunk after them (saved_open_codec)
   std::vector<std::uint64_t> design;    // [n_rows] the design index of each row (written as it is)
+  // After the sweep's last rows (else empty): per stacked array its edge chunk through the final
+  // pipeline (the open rows, zero-padded), encoded by the workers too. Not in chunk files.
+  std::vector<EncodedChunk> edge;
   std::uint64_t stored_bytes() const;   // of the completed chunks
 };
 

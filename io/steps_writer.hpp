@@ -173,6 +173,8 @@ class StepsWriter {
     next_ += e.n_rows;
     saved_open_ = e.open;
     chunker_synced_ = false;
+    final_edge_ = e.edge;  // the edges after these rows, if they are the last
+    final_edge_row_ = next_;
   }
 
   void append(const StackedSteps& s) {
@@ -232,13 +234,19 @@ class StepsWriter {
   void finish() {
     if (K_ && next_ != *K_) throw std::logic_error("fewer trajectories written than announced");
     if (!chunker_) return;
-    // the edge chunks: the open rows, zero-padded, with the final pipeline
-    sync_chunker();
-    const std::vector<EncodedChunk> edge = chunker_->encode_open();
+    // the edge chunks: the open rows, zero-padded, with the final pipeline (from the workers when
+    // the last encoded steps brought them)
+    const bool given = !final_edge_.empty() && final_edge_row_ == next_;
+    if (!given) sync_chunker();
+    const auto& layout = chunker_->arrays();
+    if (given && final_edge_.size() != layout.size()) throw std::logic_error("edge chunks: one per array");
+    const std::vector<EncodedChunk> edge = given ? std::move(final_edge_) : chunker_->encode_open();
     std::vector<EncodedChunkRun> runs(edge.size());
     for (std::size_t a = 0; a < edge.size(); ++a) {
-      runs[a].first_chunk = chunker_->open_chunk(a);
-      if (chunker_->open_rows(a) > 0) runs[a].chunks.push_back(edge[a]);
+      const hsize_t R = layout[a].chunk_rows;  // the open chunk after next_ rows, as the chunker has it
+      runs[a].first_chunk = next_ / R;
+      if (edge[a].bytes.empty() != (next_ % R == 0)) throw std::logic_error("edge chunk of " + layout[a].name + " does not match its rows");
+      if (next_ % R > 0) runs[a].chunks.push_back(edge[a]);
     }
     store(runs);
     // the coordinate, now that its size is known
@@ -285,6 +293,8 @@ class StepsWriter {
   EncodeRunner runner_ = serial_encode_runner();
   std::vector<EncodedChunk> saved_open_;
   bool chunker_synced_ = true;
+  std::vector<EncodedChunk> final_edge_;  // EncodedSteps::edge of the last append_encoded
+  hsize_t final_edge_row_ = 0;            // rows stored when it came
   std::optional<hsize_t> K_;          // the steps announced (nullopt: a final file's, not known)
   hsize_t next_ = 0;
   bool direct_ = false;

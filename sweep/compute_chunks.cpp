@@ -169,6 +169,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
       std::vector<std::int64_t> grid_index;
       b.encoded = encoder->encode(trajectory_rows(b.steps, first_row, r.meta, grid_index));
       b.encoded->design = b.steps.design;
+      if (c + 1 == r.plan.n_chunks) b.encoded->edge = encoder->edge_chunks();  // the last rows: the edges too, in parallel
       steps_of[c] = b.steps.count();
       std::swap(b.steps, steps);  // the encoded bytes are what is written: the rows serve the next chunk
       last_encoded = c;

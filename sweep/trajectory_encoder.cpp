@@ -53,6 +53,17 @@ EncodedSteps TrajectoryEncoder::encode(const StackedRows& rows) {
   return out;
 }
 
+std::vector<EncodedChunk> TrajectoryEncoder::edge_chunks() {
+  std::vector<EncodedChunk> edge(arrays().size());
+  arena_.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      ChunkScratch& scratch = scratch_.local();
+      for (std::size_t a = r.begin(); a != r.end(); ++a) chunker_.encode_open(a, chunker_.codec(), edge[a], scratch);
+    });
+  });
+  return edge;
+}
+
 double TrajectoryEncoder::cpu_seconds() const {
   double s = 0.0;
   for (double t : cpu_seconds_) s += t;

@@ -33,8 +33,9 @@ class TrajectoryEncoder {
   // complete, and the open chunks after them (saved_open_codec).
   EncodedSteps encode(const StackedRows& rows);
 
-  // The open rows as the datasets' edge chunks (the final codec): after the last rows.
-  std::vector<EncodedChunk> edge_chunks() const { return chunker_.encode_open(); }
+  // The open rows as the datasets' edge chunks (the final codec), one task an array on the
+  // arena's threads: after the last rows.
+  std::vector<EncodedChunk> edge_chunks();
 
   // CPU time of encoding the file's chunks so far (not the open chunks saved between runs), summed
   // over the threads that ran it [s]: what compressing the data alone costs, whatever else shared
