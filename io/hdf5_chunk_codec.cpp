@@ -7,6 +7,9 @@
 #include <zlib.h>
 
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -18,13 +21,53 @@ namespace {
 constexpr std::size_t kFletcherBytes = 4;
 
 // H5Zshuffle.c: element i's byte k goes to k * n_elements + i; the remainder stays at the end.
-void shuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t size, std::uint8_t* dst) {
-  const std::size_t n = nbytes / size;
+// Elements [from, n) byte by byte (the reference, and what the vector loops leave).
+void shuffle_tail(const std::uint8_t* src, std::size_t n, std::size_t size, std::size_t from, std::uint8_t* dst) {
   for (std::size_t k = 0; k < size; ++k) {
     const std::uint8_t* s = src + k;
     std::uint8_t* d = dst + k * n;
-    for (std::size_t i = 0; i < n; ++i) d[i] = s[i * size];
+    for (std::size_t i = from; i < n; ++i) d[i] = s[i * size];
   }
+}
+
+#if defined(__SSE2__)
+// 16 elements of 8 bytes at a time: a 16 x 8 byte transpose in registers (c-blosc's
+// shuffle8_sse2 scheme: bytes, then 16-, 32- and 64-bit lanes interleaved), each of the 8 rows
+// stored as 16 bytes. Returns the elements done (a multiple of 16).
+std::size_t shuffle8_sse2(const std::uint8_t* src, std::size_t n, std::uint8_t* dst) {
+  const std::size_t done = n / 16 * 16;
+  for (std::size_t j = 0; j < done; j += 16) {
+    __m128i a[8], b[8];
+    for (int k = 0; k < 8; ++k) {
+      a[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + j * 8 + std::size_t(k) * 16));
+      b[k] = _mm_unpacklo_epi8(a[k], _mm_shuffle_epi32(a[k], 0x4e));  // bytes of its two elements interleaved
+    }
+    for (int k = 0, l = 0; k < 4; ++k, l += 2) {
+      a[k * 2] = _mm_unpacklo_epi16(b[l], b[l + 1]);
+      a[k * 2 + 1] = _mm_unpackhi_epi16(b[l], b[l + 1]);
+    }
+    for (int k = 0, l = 0; k < 4; ++k, ++l) {
+      if (k == 2) l += 2;
+      b[k * 2] = _mm_unpacklo_epi32(a[l], a[l + 2]);
+      b[k * 2 + 1] = _mm_unpackhi_epi32(a[l], a[l + 2]);
+    }
+    for (int k = 0; k < 4; ++k) {
+      a[k * 2] = _mm_unpacklo_epi64(b[k], b[k + 4]);
+      a[k * 2 + 1] = _mm_unpackhi_epi64(b[k], b[k + 4]);
+    }
+    for (int k = 0; k < 8; ++k) _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + j + std::size_t(k) * n), a[k]);
+  }
+  return done;
+}
+#endif
+
+void shuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t size, std::uint8_t* dst) {
+  const std::size_t n = nbytes / size;
+  std::size_t from = 0;
+#if defined(__SSE2__)
+  if (size == 8) from = shuffle8_sse2(src, n, dst);  // float64, int64: the trajectories' arrays
+#endif
+  shuffle_tail(src, n, size, from, dst);
   std::memcpy(dst + n * size, src + n * size, nbytes - n * size);
 }
 
@@ -53,13 +96,20 @@ std::uint32_t hdf5_fletcher32(std::span<const std::uint8_t> bytes) {
   std::size_t len = bytes.size() / 2;  // 16-bit words
   std::uint32_t sum1 = 0, sum2 = 0;
   while (len) {
-    std::size_t tlen = len > 360 ? 360 : len;  // most sums without overflow
+    const std::size_t tlen = len > 360 ? 360 : len;  // most sums without overflow (H5checksum.c)
     len -= tlen;
-    do {
-      sum1 += (std::uint32_t(data[0]) << 8) | std::uint32_t(data[1]);
-      data += 2;
-      sum2 += sum1;
-    } while (--tlen);
+    // H5checksum.c's loop, sum1 += w_i; sum2 += sum1, in closed form over the block so that the
+    // words are independent: sum1 + W and sum2 + tlen sum1 + sum of (tlen - i) w_i. No partial
+    // sum exceeds 32 bits (the 360), so the folds below see the same values.
+    std::uint64_t W = 0, V = 0;
+    for (std::size_t i = 0; i < tlen; ++i) {
+      const std::uint64_t w = (std::uint64_t(data[2 * i]) << 8) | std::uint64_t(data[2 * i + 1]);
+      W += w;
+      V += (tlen - i) * w;
+    }
+    data += 2 * tlen;
+    sum2 = std::uint32_t(sum2 + std::uint64_t(tlen) * sum1 + V);
+    sum1 = std::uint32_t(sum1 + W);
     sum1 = (sum1 & 0xffff) + (sum1 >> 16);
     sum2 = (sum2 & 0xffff) + (sum2 >> 16);
   }

@@ -121,7 +121,9 @@ class StepsWriter {
     return v;
   }
 
-  // Stores encoded chunks (direct mode), each verified against its own Fletcher32 first.
+  // Stores encoded chunks (direct mode): encoded in this process, or read back from a chunk file
+  // by read_encoded_steps, which verified each one's own Fletcher32 (not again here: 1.3 % of a
+  // trajectories "all" sweep's CPU went into checking bytes just computed).
   void store(const std::vector<EncodedChunkRun>& runs) {
     const std::vector<hid_t> ds = stacked_datasets();
     const auto& layout = chunker_->arrays();
@@ -130,8 +132,6 @@ class StepsWriter {
       for (std::size_t k = 0; k < runs[a].chunks.size(); ++k) {
         const EncodedChunk& c = runs[a].chunks[k];
         if (c.bytes.empty()) continue;  // an empty open chunk
-        if (!chunk_checksum_ok(c.bytes))
-          throw std::runtime_error(layout[a].name + ": an encoded chunk fails its Fletcher32 checksum");
         offset[0] = (runs[a].first_chunk + k) * layout[a].chunk_rows;
         write_encoded_chunk(ds[a], offset, c);
       }

@@ -146,6 +146,66 @@ TEST_F(ChunkCodecTest, FletcherIsHdf5sAlgorithm) {
   EXPECT_EQ(hdf5_fletcher32({}), 0u);
 }
 
+// H5checksum.c's loop as written there, word by word: the reference the closed form is held to.
+std::uint32_t fletcher32_reference(const std::vector<std::uint8_t>& bytes) {
+  const std::uint8_t* data = bytes.data();
+  std::size_t len = bytes.size() / 2;
+  std::uint32_t sum1 = 0, sum2 = 0;
+  while (len) {
+    std::size_t tlen = len > 360 ? 360 : len;
+    len -= tlen;
+    do {
+      sum1 += (std::uint32_t(data[0]) << 8) | std::uint32_t(data[1]);
+      data += 2;
+      sum2 += sum1;
+    } while (--tlen);
+    sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+    sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  }
+  if (bytes.size() % 2) {
+    sum1 += std::uint32_t(*data) << 8;
+    sum2 += sum1;
+    sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+    sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  }
+  sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+  sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  return (sum2 << 16) | sum1;
+}
+
+TEST_F(ChunkCodecTest, FletcherAndShuffleEqualTheirByteByByteForms) {
+  std::mt19937_64 rng(20261218);  // the seed, for a failure's report
+  // every length up to 2,000 bytes and some long ones, random bytes and all-0xff ones (the sums'
+  // largest values, where a fold could differ)
+  std::vector<std::size_t> lengths;
+  for (std::size_t n = 0; n <= 2000; ++n) lengths.push_back(n);
+  for (std::size_t n : {719u, 720u, 721u, 1440u, 65536u, 1048576u + 3u}) lengths.push_back(n);
+  for (std::size_t n : lengths)
+    for (int fill = 0; fill < 2; ++fill) {
+      std::vector<std::uint8_t> v(n);
+      for (auto& b : v) b = fill ? 0xff : std::uint8_t(rng());
+      ASSERT_EQ(hdf5_fletcher32(v), fletcher32_reference(v)) << n << " bytes, fill " << fill;
+    }
+  // shuffle: element sizes 1 to 16, element counts around the vector loops' blocks of 16, and a
+  // remainder of bytes past the last whole element
+  for (std::size_t size = 1; size <= 16; ++size)
+    for (std::size_t count : {0u, 1u, 15u, 16u, 17u, 31u, 32u, 33u, 100u, 1000u})
+      for (std::size_t extra : {std::size_t(0), size / 2}) {
+        std::vector<std::uint8_t> v(count * size + extra);
+        for (auto& b : v) b = std::uint8_t(rng());
+        std::vector<std::uint8_t> want(v.size());
+        for (std::size_t k = 0; k < size; ++k)
+          for (std::size_t i = 0; i < count; ++i) want[k * count + i] = v[i * size + k];
+        std::copy(v.end() - std::ptrdiff_t(extra), v.end(), want.end() - std::ptrdiff_t(extra));
+        const ChunkCodec codec{.element_size = size, .shuffle = true, .compression = ChunkCompression::None, .fletcher32 = false};
+        const EncodedChunk e = encode_chunk(codec, v);
+        ASSERT_EQ(e.bytes, size > 1 ? want : v) << "element size " << size << ", " << count << " elements, " << extra << " more bytes";
+        if (!v.empty()) {
+          ASSERT_EQ(decode_chunk(codec, e, v.size()), v) << size << " x " << count;
+        }
+      }
+}
+
 TEST_F(ChunkCodecTest, AFlippedByteIsDetectedByHdf5AndByDecode) {
   const ChunkCodec codec{.element_size = 8, .shuffle = true, .level = 1, .fletcher32 = true};
   const std::vector<double> data = smooth_values(32 * 101 * 16, 1.0);
