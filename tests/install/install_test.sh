@@ -81,7 +81,9 @@ complete_words() {  # the completion's candidates for the words given (the last 
 [ "$(complete_words pipewalker sweep job.toml --res)" = "--resume" ] || fail "completion of sweep --res"
 
 # ---- 2. find_package(pipewalker) ---------------------------------------------------------------
+installed_version="$("$exe" --version | awk '{print $2}')"  # e.g. 0.4.0: find_package asks for 0.4
 cmake -S "$src/tests/install/consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+  -DPIPEWALKER_VERSION_WANTED="${installed_version%.*}" \
   >"$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log" >&2; fail "find_package(pipewalker) does not configure"; }
 cmake --build "$tmp/consumer" -j2 >>"$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log" >&2; fail "the consumer does not build"; }
 v="$("$tmp/consumer/consumer" "$examples/example1.toml")"

@@ -2,7 +2,10 @@
 # and the libraries as pipewalker::core, ::io (tests/install/install_test.sh builds and runs it).
 cmake_minimum_required(VERSION 3.20)
 project(pipewalker_consumer LANGUAGES C CXX)
-find_package(pipewalker 0.3 CONFIG REQUIRED)
+# The version asked for: the install test passes the installed executable's major.minor (its
+# package config accepts the same minor version only: SameMinorVersion).
+set(PIPEWALKER_VERSION_WANTED "" CACHE STRING "pipewalker version for find_package (empty: any)")
+find_package(pipewalker ${PIPEWALKER_VERSION_WANTED} CONFIG REQUIRED)
 foreach(t core job io sweep optim app)
   if(NOT TARGET pipewalker::${t})
     message(FATAL_ERROR "find_package(pipewalker) gave no pipewalker::${t}")
