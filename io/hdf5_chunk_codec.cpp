@@ -68,7 +68,7 @@ void shuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t size
   if (size == 8) from = shuffle8_sse2(src, n, dst);  // float64, int64: the trajectories' arrays
 #endif
   shuffle_tail(src, n, size, from, dst);
-  std::memcpy(dst + n * size, src + n * size, nbytes - n * size);
+  if (nbytes > n * size) std::memcpy(dst + n * size, src + n * size, nbytes - n * size);  // (no memcpy of nothing: null pointers)
 }
 
 void unshuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t size, std::uint8_t* dst) {
@@ -78,7 +78,7 @@ void unshuffle_bytes(const std::uint8_t* src, std::size_t nbytes, std::size_t si
     std::uint8_t* d = dst + k;
     for (std::size_t i = 0; i < n; ++i) d[i * size] = s[i];
   }
-  std::memcpy(dst + n * size, src + n * size, nbytes - n * size);
+  if (nbytes > n * size) std::memcpy(dst + n * size, src + n * size, nbytes - n * size);  // (no memcpy of nothing: null pointers)
 }
 
 bool has_bit(std::uint32_t mask, int bit) { return bit >= 0 && (mask >> unsigned(bit)) & 1u; }
