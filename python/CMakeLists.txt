@@ -18,11 +18,13 @@ set_target_properties(pipewalker_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${pw_python_dir})
 target_link_libraries(pipewalker_python PRIVATE pipewalker::app pipewalker::sweep pipewalker::optim
                       pipewalker::io pipewalker::core pipewalker::warnings)
-# The pagmo2 module beside _core (optim/pareto_loader.cpp looks there first), installed with it.
-add_custom_command(TARGET pipewalker_python POST_BUILD
-                   COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:pipewalker_pagmo> ${pw_python_dir}/
-                   VERBATIM)
-add_dependencies(pipewalker_python pipewalker_pagmo)
+# The pagmo2 module beside _core (optim/pareto_loader.cpp looks there first), installed with it:
+# copied again whenever the module is rebuilt.
+add_custom_command(OUTPUT ${pw_python_dir}/libpipewalker_pagmo.so
+                   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:pipewalker_pagmo> ${pw_python_dir}/libpipewalker_pagmo.so
+                   DEPENDS pipewalker_pagmo VERBATIM)
+add_custom_target(pipewalker_python_pagmo ALL DEPENDS ${pw_python_dir}/libpipewalker_pagmo.so)
+add_dependencies(pipewalker_python pipewalker_python_pagmo)
 
 # The pure-Python part (the API, pipewalker.results, pipewalker.plot), copied next to _core: the
 # build tree's package is the installed one (a change re-runs the copy).
