@@ -28,17 +28,15 @@ namespace {
 // `out` holds nothing of use).
 bool from_tables(const Model& mo, double v, SpeedWorkspace& ws, const StepSpans& out) {
   using namespace detail;
-  if (!kinematic_pass(mo, ws)) return false;
+  if (!build_tables(mo, ws)) return false;
   SpeedScratch& sc = ws.scratch();
-  for (int l = 0; l < sc.n_laws; ++l) {
+  for (int l = 0; l < sc.n_laws; ++l) {  // (1.5)'s angles, once a law
     LawTable& L = sc.laws[l];
-    compute_motion_terms(mo, L);
     const int S = int(L.s1.size());
     L.q1.resize(S);
     L.q2.resize(S);
-    for (int i = 0; i < S; ++i) angles_of({L.s1[i], L.c1[i], L.s2[i], L.c2[i], L.sp[i], L.cp[i]}, L.q1[i], L.q2[i]);  // (1.5), once a law
+    for (int i = 0; i < S; ++i) angles_of({L.s1[i], L.c1[i], L.s2[i], L.c2[i], L.sp[i], L.cp[i]}, L.q1[i], L.q2[i]);
   }
-  build_statics(mo, sc);
   const SampleStatics& st = sc.statics;
   const Design& d = mo.design;
   const int N = d.solver.samples;

@@ -79,16 +79,22 @@ std::optional<SpeedResult> prepare(const Model& mo, SpeedWorkspace& ws, bool exp
   const GaitCheck gc = check_gait(mo, explain);
   if (!gc.feasible) return infeasible(gc.condition);
   SpeedScratch& sc = ws.scratch();
-  if (!kinematic_pass(mo, ws)) {
+  if (!build_tables(mo, ws)) {
     if (!explain) return infeasible("");
     char b[128];
     std::snprintf(b, sizeof b, "(1.6) foot of pair %d out of reach at t/T = %.6g", sc.bad_pair + 1,
                   double(sc.bad_sample) / mo.design.solver.samples);
     return infeasible(b);
   }
+  return std::nullopt;
+}
+
+bool build_tables(const Model& mo, SpeedWorkspace& ws) {
+  if (!kinematic_pass(mo, ws)) return false;
+  SpeedScratch& sc = ws.scratch();
   for (int l = 0; l < sc.n_laws; ++l) compute_motion_terms(mo, sc.laws[l]);
   build_statics(mo, sc);
-  return std::nullopt;
+  return true;
 }
 
 }  // namespace detail

@@ -28,6 +28,10 @@ namespace pw::detail {
 // Gait constraints, the kinematic pass and the tables (speed_limit.cpp); an infeasible result
 // (explain: with the broken condition in words), or nullopt.
 std::optional<SpeedResult> prepare(const Model& model, SpeedWorkspace& ws, bool explain);
+// The tables alone, gait constraints unchecked (prepare, and the step from the tables,
+// core/scaled_step.cpp): the kinematic pass, the motion terms, the statics; false if a foot is out
+// of reach (sc.bad_sample, sc.bad_pair say where).
+bool build_tables(const Model& model, SpeedWorkspace& ws);
 
 // ---- kinematic pass, statics ------------------------------------------------------------------
 
