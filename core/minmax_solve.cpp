@@ -26,12 +26,7 @@ constexpr double kRootTol = 1e-13;
 }  // namespace
 
 PlaceForces minmax_forces(const Model& mo, const SampleStatics& st, int n, double u) {
-  SupportStatics s;
-  s.plane = st.plane[n];
-  for (int i = 0; i < 4; ++i) {
-    s.Phi[i] = st.Phi[i][n];
-    s.N_offset[i] = st.N_offset[i][n];
-  }
+  const SupportStatics s = support_statics_at(st, n);
   const double Q = mo.P * mo.sin_delta + st.D2[n] * u * u;  // (4.1)
   const double k1 = choose_kappa(mo, s, Q);
   const double inv_mu = 1.0 / mo.design.mu;

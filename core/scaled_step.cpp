@@ -44,13 +44,9 @@ bool from_tables(const Model& mo, double v, SpeedWorkspace& ws, const StepSpans&
   bool finite = std::isfinite(T) && std::isfinite(u2);
   for (int n = 0; n <= N; ++n) {
     out.t[n] = double(n) / double(N) * T;  // as the time-domain step: theta, then theta T
-    // (4.9)-(4.22) at D = u^2 D2 for the sample's supporting plane (nu is not read by the reactions)
+    // (4.9)-(4.22) at D = u^2 D2 for the sample's supporting plane
     const int plane = st.plane[n];
-    const SupportStatics statics{plane,
-                                 {st.Phi[0][n], st.Phi[1][n], st.Phi[2][n], st.Phi[3][n]},
-                                 {st.N_offset[0][n], st.N_offset[1][n], st.N_offset[2][n], st.N_offset[3][n]},
-                                 {0.0, 0.0}};
-    const std::array<FootReaction, kLegs> reac = support_reactions(mo, statics, u2 * st.D2[n]);
+    const std::array<FootReaction, kLegs> reac = support_reactions(mo, support_statics_at(st, n), u2 * st.D2[n]);
     for (int k = 0; k < kPairs; ++k) {
       const LawTable& L = sc.laws[sc.pairs[k].law];
       const int i = law_index(sc, k, n);

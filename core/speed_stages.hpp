@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "core/leg_setup.hpp"
+#include "core/reactions.hpp"
 #include "core/speed_limit.hpp"
 #include "core/speed_tables.hpp"
 #include "core/speed_torque.hpp"
@@ -95,6 +96,15 @@ void screen_minmax(const Model& model, SpeedScratch& sc, double U);  // after bu
 // The speed limit (5.5) in closed form, u <= w0 / |dq| at the sample and pair where |dq| is
 // largest, per joint: taken into best.
 void speed_limit_bound(const Model& model, const SpeedScratch& sc, Candidate& best);
+
+// Sample n's support problem as support_reactions and choose_kappa (core/reactions.hpp) take it,
+// from the statics tables (nu, which they do not read, left 0).
+inline SupportStatics support_statics_at(const SampleStatics& st, int n) {
+  return {st.plane[n],
+          {st.Phi[0][n], st.Phi[1][n], st.Phi[2][n], st.Phi[3][n]},
+          {st.N_offset[0][n], st.N_offset[1][n], st.N_offset[2][n], st.N_offset[3][n]},
+          {0.0, 0.0}};
+}
 
 // Reactions at u for the minmax rule at sample n: F and N by support place.
 struct PlaceForces {
