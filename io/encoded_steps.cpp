@@ -2,9 +2,18 @@
 
 #include "io/hdf5.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <optional>
+#include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include "io/output_safety.hpp"
 
 namespace pw {
 
@@ -136,39 +145,95 @@ std::vector<std::uint64_t> read_encoded_design(hid_t loc) {
   return read_vector<std::uint64_t>(g, "design");
 }
 
+std::string read_encoded_part_file(hid_t loc) {
+  Id g(H5Gopen2(loc, kGroup, H5P_DEFAULT), H5Gclose, "open group encoded_steps");
+  return h5::get_attr_string(g, "part_file").value_or("");
+}
+
 bool has_encoded_steps(hid_t loc) { return H5Lexists(loc, kGroup, H5P_DEFAULT) > 0; }
 
 void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& s) {
-  if (s.runs.size() != arrays.size() || s.open.size() != arrays.size())
-    throw std::logic_error("encoded steps: one run and one open chunk per stacked array expected");
+  if (s.runs.size() != arrays.size() || s.open.size() != arrays.size() || s.addresses.size() != arrays.size())
+    throw std::logic_error("encoded steps: one run, one open chunk and one address list per stacked array expected");
+  if (!is_run_part_file_name(s.part_file)) throw std::logic_error("encoded steps: no part file to refer to");
   Id g(H5Gcreate2(loc, kGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create group encoded_steps");
   set_u64(g, "first_row", s.first_row);
   set_u64(g, "n_rows", s.n_rows);
+  h5::set_attr(g, "part_file", s.part_file);
   if (s.design.size() != s.n_rows) throw std::logic_error("encoded steps: one design index per row expected");
   write_vector(g, "design", s.design);
   for (std::size_t a = 0; a < arrays.size(); ++a) {
-    std::vector<const EncodedChunk*> chunks;
+    const auto& chunks = s.runs[a].chunks;
+    if (s.addresses[a].size() != chunks.size()) throw std::logic_error("encoded steps: one address per completed chunk");
     std::vector<std::uint64_t> sizes;
-    std::vector<std::uint32_t> masks;
-    auto add = [&](const EncodedChunk& c) {
-      chunks.push_back(&c);
+    std::vector<std::uint32_t> masks, sums;
+    for (const auto& c : chunks) {
+      if (c.bytes.size() < 4) throw std::logic_error("encoded chunk without its checksum");
       sizes.push_back(c.bytes.size());
       masks.push_back(c.filter_mask);
-    };
-    for (const auto& c : s.runs[a].chunks) add(c);
-    add(s.open[a]);
+      std::uint32_t f = 0;  // the Fletcher32 the chunk ends with, as the file has it (little endian)
+      for (int b = 3; b >= 0; --b) f = (f << 8) | c.bytes[c.bytes.size() - 4 + std::size_t(b)];
+      sums.push_back(f);
+    }
+    sizes.push_back(s.open[a].bytes.size());
+    masks.push_back(s.open[a].filter_mask);
     const std::string& n = arrays[a].name;
-    write_chunk_bytes(g, n + ".bytes", chunks);
+    write_chunk_bytes(g, n + ".bytes", {&s.open[a]});
     write_vector(g, n + ".sizes", sizes);
     write_vector(g, n + ".masks", masks);
+    write_vector(g, n + ".addresses", s.addresses[a]);
+    write_vector(g, n + ".fletcher32", sums);
     Id ds(H5Dopen2(g, (n + ".sizes").c_str(), H5P_DEFAULT), H5Dclose, "open " + n + ".sizes");
     set_u64(ds, "first_chunk", s.runs[a].first_chunk);
   }
 }
 
-EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const ChunkCodec& codec) {
+namespace {
+// The part file a chunk file refers to, opened for reading: a name pipewalker gives its part
+// files, a regular file in `dir` (not a link). Throws std::runtime_error naming it.
+class PartFileReader {
+ public:
+  PartFileReader(const std::string& dir, const std::string& name) : path_(dir + "/" + name) {
+    if (!is_run_part_file_name(name)) throw std::runtime_error("it refers to '" + name + "', not a part file's name");
+    fd_ = ::open(path_.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error("its trajectories are in '" + path_ + "', which cannot be read: " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) throw std::runtime_error("'" + path_ + "' is not a regular file");
+    size_ = std::uint64_t(st.st_size);
+  }
+  ~PartFileReader() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  PartFileReader(const PartFileReader&) = delete;
+  PartFileReader& operator=(const PartFileReader&) = delete;
+  const std::string& path() const { return path_; }
+  // `n` bytes at `address`, or why not.
+  std::string read(std::uint64_t address, std::uint64_t n, std::vector<std::uint8_t>& out) const {
+    if (address > size_ || n > size_ - address) return "past its end (" + std::to_string(size_) + " bytes)";
+    out.resize(n);
+    std::uint64_t got = 0;
+    while (got < n) {
+      const ssize_t k = ::pread(fd_, out.data() + got, n - got, off_t(address + got));
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) return k < 0 ? std::string(std::strerror(errno)) : std::string("past its end");
+      got += std::uint64_t(k);
+    }
+    return "";
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
+}  // namespace
+
+EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const ChunkCodec& codec,
+                                const std::string& dir, bool completed) {
   Id g(H5Gopen2(loc, kGroup, H5P_DEFAULT), H5Gclose, "open group encoded_steps");
   EncodedSteps s;
+  s.part_file = h5::get_attr_string(g, "part_file").value_or("");
+  std::optional<PartFileReader> part;  // opened for the first completed chunk (a chunk may complete none)
   s.first_row = get_u64(g, "first_row");
   s.n_rows = get_u64(g, "n_rows");
   const std::uint64_t end = s.first_row + s.n_rows;
@@ -181,26 +246,42 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
     const auto bytes = read_vector<std::uint8_t>(g, n + ".bytes");
     const auto sizes = read_vector<std::uint64_t>(g, n + ".sizes");
     const auto masks = read_vector<std::uint32_t>(g, n + ".masks");
+    const auto addresses = read_vector<std::uint64_t>(g, n + ".addresses");
+    const auto sums = read_vector<std::uint32_t>(g, n + ".fletcher32");
     Id ds(H5Dopen2(g, (n + ".sizes").c_str(), H5P_DEFAULT), H5Dclose, "open " + n + ".sizes");
     EncodedChunkRun run;
     run.first_chunk = get_u64(ds, "first_chunk");
     // the rows [first_row, end) complete chunks [first_row / R, end / R)
     const std::uint64_t R = arr.chunk_rows, expect = end / R - s.first_row / R;
-    if (sizes.empty() || masks.size() != sizes.size() || sizes.size() != expect + 1 || run.first_chunk != s.first_row / R)
+    if (sizes.empty() || masks.size() != sizes.size() || sizes.size() != expect + 1 || run.first_chunk != s.first_row / R ||
+        addresses.size() != expect || sums.size() != expect)
       throw std::runtime_error(n + ": encoded chunks do not match rows " + std::to_string(s.first_row) + ".." +
                                std::to_string(end));
-    std::uint64_t at = 0;
+    std::vector<std::uint64_t>& where = s.addresses.emplace_back();
     for (std::size_t k = 0; k < sizes.size(); ++k) {
-      if (at + sizes[k] > bytes.size()) throw std::runtime_error(n + ": encoded chunk sizes exceed the bytes held");
-      EncodedChunk c;
-      c.bytes.assign(bytes.begin() + std::ptrdiff_t(at), bytes.begin() + std::ptrdiff_t(at + sizes[k]));
-      c.filter_mask = masks[k];
-      at += sizes[k];
       const bool is_open = k + 1 == sizes.size();
-      if (!c.bytes.empty() && !chunk_checksum_ok(c.bytes))
-        throw std::runtime_error(n + ": " + (is_open ? std::string("open chunk") : "chunk " + std::to_string(run.first_chunk + k)) +
-                                 " fails its Fletcher32 checksum (damaged)");
-      if (!is_open && c.bytes.empty()) throw std::runtime_error(n + ": empty chunk");
+      if (!is_open && !completed) continue;
+      EncodedChunk c;
+      c.filter_mask = masks[k];
+      const std::string what = is_open ? std::string("open chunk") : "chunk " + std::to_string(run.first_chunk + k);
+      if (is_open) {  // in this file
+        if (sizes[k] != bytes.size()) throw std::runtime_error(n + ": the open chunk's size does not match its bytes");
+        c.bytes = bytes;
+      } else {  // in the part file, where the output got it: read back, then checked below
+        if (sizes[k] < 4) throw std::runtime_error(n + ": " + what + " is too small to hold its checksum");
+        if (!part) part.emplace(dir, s.part_file);
+        if (const std::string why = part->read(addresses[k], sizes[k], c.bytes); !why.empty())
+          throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
+                                   "' cannot be read: " + why);
+        std::uint32_t f = 0;
+        for (int b = 3; b >= 0; --b) f = (f << 8) | c.bytes[c.bytes.size() - 4 + std::size_t(b)];
+        if (f != sums[k] || !chunk_checksum_ok(c.bytes))
+          throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
+                                   "' is not the chunk this file recorded (damaged, or another run's file)");
+        where.push_back(addresses[k]);
+      }
+      if (is_open && !c.bytes.empty() && !chunk_checksum_ok(c.bytes))
+        throw std::runtime_error(n + ": open chunk fails its Fletcher32 checksum (damaged)");
       // The mask's domain: every filter applied; only deflate skips itself (a chunk that did
       // not shrink, then stored raw: its size says so). A rewritten mask is refused here.
       if (c.filter_mask != 0) {
@@ -209,13 +290,11 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
                                      c.filter_mask == (1u << unsigned(ac.compression_bit())) &&
                                      c.bytes.size() == arr.chunk_bytes() + 4;
         if (!deflate_skipped)
-          throw std::runtime_error(n + ": " + (is_open ? std::string("open chunk") : "chunk " + std::to_string(run.first_chunk + k)) +
-                                   " has filter mask " + std::to_string(c.filter_mask) + ", outside its domain (damaged)");
+          throw std::runtime_error(n + ": " + what + " has filter mask " + std::to_string(c.filter_mask) + ", outside its domain (damaged)");
       }
       if (is_open && c.bytes.empty() != (end % R == 0)) throw std::runtime_error(n + ": open chunk does not match rows");
       (is_open ? s.open.emplace_back() : run.chunks.emplace_back()) = std::move(c);
     }
-    if (at != bytes.size()) throw std::runtime_error(n + ": encoded bytes left over");
     s.runs.push_back(std::move(run));
   }
   return s;

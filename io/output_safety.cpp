@@ -192,16 +192,28 @@ std::string not_owned_because(const std::string& dir) {
 
 bool is_owned_directory(const std::string& dir) { return not_owned_because(dir).empty(); }
 
+namespace {
+// `name` is PREFIX, 8 or more decimal digits, SUFFIX.
+bool digits_between(std::string_view name, std::string_view prefix, std::string_view suffix) {
+  if (name.size() < prefix.size() + suffix.size() + 8 || name.substr(0, prefix.size()) != prefix ||
+      name.substr(name.size() - suffix.size()) != suffix)
+    return false;
+  const std::string_view mid = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  return mid.find_first_not_of("0123456789") == std::string_view::npos;
+}
+}  // namespace
+
+bool is_run_part_file_name(std::string_view name) { return digits_between(name, "part-", ".h5"); }
+
+std::string run_part_file_name(std::uint64_t run) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "part-%08llu.h5", static_cast<unsigned long long>(run));
+  return buf;
+}
+
 bool is_owned_entry_name(std::string_view name) {
-  auto digits_then = [&](std::string_view prefix, std::string_view suffix) {
-    if (name.size() < prefix.size() + suffix.size() + 8 || name.substr(0, prefix.size()) != prefix ||
-        name.substr(name.size() - suffix.size()) != suffix)
-      return false;
-    const std::string_view mid = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-    return mid.find_first_not_of("0123456789") == std::string_view::npos;
-  };
   return name == kOwnedMarker || name == "LOCK" || name == "MANIFEST" || name == "MANIFEST.tmp" ||
-         digits_then("chunk-", ".h5") || digits_then("chunk-", ".h5.tmp");
+         digits_between(name, "chunk-", ".h5") || digits_between(name, "chunk-", ".h5.tmp") || is_run_part_file_name(name);
 }
 
 void require_owned_directory(const std::string& dir, std::string_view action) {

@@ -61,8 +61,14 @@ void create_owned_directory(const std::string& dir);
 bool is_owned_directory(const std::string& dir);
 
 // The names pipewalker writes in an owned directory: the marker, LOCK, MANIFEST(.tmp),
-// chunk-NNNNNNNN.h5(.tmp). Nothing else in it is ever removed.
+// chunk-NNNNNNNN.h5(.tmp), part-NNNNNNNN.h5. Nothing else in it is ever removed.
 bool is_owned_entry_name(std::string_view name);
+
+// A whole trajectories = "all" run writes its output in its chunk directory, as
+// part-NNNNNNNN.h5 (NNNNNNNN: the run's number there), and its chunk files refer to the
+// trajectory chunks in it; the file is moved to the output when complete.
+std::string run_part_file_name(std::uint64_t run);
+bool is_run_part_file_name(std::string_view name);
 
 // Throws InputError unless `dir` is a directory pipewalker created: "'DIR' was not made by
 // pipewalker (...): refusing to ACTION it; ...", or "'DIR' is a symlink (to ...)".

@@ -186,6 +186,7 @@ PartialInfo read_partial_open(hid_t f) {
   }
   if (rows != s.n_rows) throw std::runtime_error("the rows do not match the chunks held");
   s.encoded_steps = has_encoded_steps(f);
+  if (s.encoded_steps) s.steps_part_file = read_encoded_part_file(f);
   if (s.encoded_steps && (!s.chunk_file || s.chunks.size() != 1)) throw std::runtime_error("encoded steps outside a chunk file");
   s.n_steps = s.encoded_steps ? h5::get_attr<std::uint64_t>(f, "n_steps").value_or(0) : read_step_index(f).size();
   s.pipewalker_version = h5::get_attr_string(f, "pipewalker_version").value_or("");
@@ -383,11 +384,13 @@ std::uint64_t PartialReader::count_steps(std::uint64_t lo, std::uint64_t hi) con
                        std::lower_bound(d.begin(), d.end(), std::int64_t(lo)));
 }
 
-EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
+EncodedSteps PartialReader::read_encoded(const SweepMeta& meta, bool completed) {
   auto& I = *impl_;
   if (!I.info.encoded_steps) throw std::logic_error("read_encoded of a file without encoded steps");
   try {
-    EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta), final_trajectory_codec(meta));
+    const std::filesystem::path dir = std::filesystem::path(I.path).parent_path();
+    EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta), final_trajectory_codec(meta),
+                                        dir.empty() ? std::string(".") : dir.string(), completed);
     if (e.n_rows != I.info.n_steps) throw std::runtime_error("encoded steps hold " + std::to_string(e.n_rows) + " steps, expected " + std::to_string(I.info.n_steps));
     return e;
   } catch (const h5::H5Error& ex) {

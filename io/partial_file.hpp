@@ -26,6 +26,7 @@ struct PartialInfo {
   std::uint64_t n_rows = 0;             // designs held
   std::uint64_t n_steps = 0;            // steps held
   bool encoded_steps = false;           // a chunk file holding its steps encoded (EncodedSteps)
+  std::string steps_part_file;          // ... which refers to this part file, in its directory
   int threads = 1;
   std::string pipewalker_version, job_text, job_path, job_overrides;  // "" where missing
   int format_version = 0;                                              // 0 where missing
@@ -106,8 +107,9 @@ class PartialReader {
   std::uint64_t count_steps(std::uint64_t design_begin, std::uint64_t design_end) const;
   std::vector<std::uint64_t> step_designs() const;  // design index of every stored step
   // A chunk file's encoded steps (info().encoded_steps), verified against `meta`'s arrays
-  // (structure, every chunk's Fletcher32); throws DamagedFile.
-  EncodedSteps read_encoded(const SweepMeta& meta);
+  // (structure, every chunk's Fletcher32; the completed chunks read from the part file in the
+  // chunk file's directory, or only the open chunks when not `completed`); throws DamagedFile.
+  EncodedSteps read_encoded(const SweepMeta& meta, bool completed = true);
   // Reads everything once (rows, steps) and throws DamagedFile at the first problem; encoded
   // steps are checked against `meta`'s arrays.
   void verify(std::uint64_t chunk_size, const SweepMeta& meta);

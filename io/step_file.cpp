@@ -161,16 +161,19 @@ struct PartFile::Impl {
   std::unique_ptr<PartFileGuard> guard;
   h5::Handle file;
   bool open = false;  // the partial file exists (removed by the destructor)
+  bool keep = false;  // ... unless kept
 
   void discard() {
     std::error_code ec;
     file.reset();
-    std::filesystem::remove(part, ec);
+    if (!keep) std::filesystem::remove(part, ec);
     open = false;
   }
 };
 
-PartFile::PartFile(const std::string& path, bool force) : impl_(new Impl) {
+PartFile::PartFile(const std::string& path, bool force) : PartFile(path, force, "", false) {}
+
+PartFile::PartFile(const std::string& path, bool force, const std::string& part, bool keep) : impl_(new Impl) {
   namespace fs = std::filesystem;
   auto& I = *impl_;
   I.path = path;
@@ -183,8 +186,10 @@ PartFile::PartFile(const std::string& path, bool force) : impl_(new Impl) {
       fs::create_directories(parent, ec);
       if (ec) throw InputError("cannot create directory '" + parent.string() + "' for output '" + path + "': " + ec.message());
     }
-    I.part = part_file_path(path);
-    I.guard = std::make_unique<PartFileGuard>(I.part);
+    I.part = part.empty() ? part_file_path(path) : part;
+    I.keep = keep;
+    if (!keep) I.guard = std::make_unique<PartFileGuard>(I.part);
+    if (keep && fs::exists(fs::symlink_status(I.part, ec))) throw std::logic_error("part file '" + I.part + "' exists");
     try {
       I.open = true;
       I.file = h5::create_file(I.part);
@@ -234,6 +239,16 @@ void PartFile::start_writeback() {
   }
   ::sync_file_range(*static_cast<int*>(handle), 0, 0, SYNC_FILE_RANGE_WRITE);
 }
+
+void PartFile::sync_data() {
+  guarded("sync_data", [](Impl& I) {
+    void* handle = nullptr;  // the sec2 driver's file descriptor
+    if (H5Fget_vfd_handle(I.file, H5P_DEFAULT, &handle) < 0 || !handle) h5::fail("get the file's descriptor");
+    if (::fdatasync(*static_cast<int*>(handle)) != 0) throw WriteError("cannot write '" + I.part + "': " + std::strerror(errno));
+  });
+}
+
+const std::string& PartFile::part_path() const { return impl_->part; }
 
 void PartFile::commit() {
   guarded("commit", [](Impl& I) {

@@ -72,6 +72,9 @@ void write_file_atomically(const std::string& path, bool force, const std::funct
 class PartFile {
  public:
   PartFile(const std::string& path, bool force);  // the checks and errors of write_file_atomically
+  // The partial file at `part` (not PATH.part-HOST-PID), kept when `keep`: left in place by an
+  // error or by the destructor (a run's output in its chunk directory, which chunk files refer to).
+  PartFile(const std::string& path, bool force, const std::string& part, bool keep);
   ~PartFile();
   PartFile(const PartFile&) = delete;
   PartFile& operator=(const PartFile&) = delete;
@@ -81,6 +84,9 @@ class PartFile {
   // Has the OS start writing what the file holds so far to the disk, without waiting for it
   // (sync_file_range): a file filled over a whole run then finds little left for commit's fsync.
   void start_writeback();
+  // Makes what the file holds so far durable (fdatasync); a failure is a WriteError naming it.
+  void sync_data();
+  const std::string& part_path() const;
   void commit();
 
  private:

@@ -123,10 +123,12 @@ class StepsWriter {
 
   // Stores encoded chunks (direct mode): encoded in this process, or read back from a chunk file
   // by read_encoded_steps, which verified each one's own Fletcher32 (not again here: 1.3 % of a
-  // trajectories "all" sweep's CPU went into checking bytes just computed).
-  void store(const std::vector<EncodedChunkRun>& runs) {
+  // trajectories "all" sweep's CPU went into checking bytes just computed). With `addresses`:
+  // where each chunk now lies in the file ([array][chunk], as HDF5's chunk index has it).
+  void store(const std::vector<EncodedChunkRun>& runs, std::vector<std::vector<std::uint64_t>>* addresses = nullptr) {
     const std::vector<hid_t> ds = stacked_datasets();
     const auto& layout = chunker_->arrays();
+    if (addresses) addresses->assign(runs.size(), {});
     for (std::size_t a = 0; a < runs.size(); ++a) {
       std::vector<hsize_t> offset(h5::shape(ds[a]).size(), 0);
       for (std::size_t k = 0; k < runs[a].chunks.size(); ++k) {
@@ -134,6 +136,7 @@ class StepsWriter {
         if (c.bytes.empty()) continue;  // an empty open chunk
         offset[0] = (runs[a].first_chunk + k) * layout[a].chunk_rows;
         write_encoded_chunk(ds[a], offset, c);
+        if (addresses) (*addresses)[a].push_back(chunk_address(ds[a], offset, c));
       }
     }
   }
@@ -161,20 +164,23 @@ class StepsWriter {
     write_rows(s);
   }
 
-  // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows).
-  void append_encoded(const EncodedSteps& e) {
+  // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows). Returns the byte
+  // address of each of e's completed chunks in the file ([array][chunk]).
+  std::vector<std::vector<std::uint64_t>> append_encoded(const EncodedSteps& e) {
     if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
     if (e.first_row != next_) throw std::runtime_error("encoded steps out of order");
     if (K_ && next_ + e.n_rows > *K_) throw std::logic_error("more trajectories than announced");
     if (e.design.size() != e.n_rows) throw std::logic_error("encoded steps: one design index per row expected");
     design_rows_.insert(design_rows_.end(), e.design.begin(), e.design.end());
     grow(next_ + e.n_rows);
-    store(e.runs);
+    std::vector<std::vector<std::uint64_t>> addresses;
+    store(e.runs, &addresses);
     next_ += e.n_rows;
     saved_open_ = e.open;
     chunker_synced_ = false;
     final_edge_ = e.edge;  // the edges after these rows, if they are the last
     final_edge_row_ = next_;
+    return addresses;
   }
 
   void append(const StackedSteps& s) {
@@ -257,6 +263,16 @@ class StepsWriter {
   }
 
  private:
+  // The byte address of the chunk at `offset` of `d`, just written as `c` (checked: its size and mask).
+  static std::uint64_t chunk_address(hid_t d, const std::vector<hsize_t>& offset, const EncodedChunk& c) {
+    unsigned mask = 0;
+    haddr_t addr = HADDR_UNDEF;
+    hsize_t size = 0;
+    h5::check(H5Dget_chunk_info_by_coord(d, offset.data(), &mask, &addr, &size), "locate a trajectory chunk");
+    if (addr == HADDR_UNDEF || size != c.bytes.size() || mask != c.filter_mask)
+      throw std::logic_error("a trajectory chunk is not where HDF5 was asked to write it");
+    return std::uint64_t(addr);
+  }
   // The `design` coordinate of `K` steps: a fixed size, so that readers see a fixed dimension.
   void make_design_scale(hsize_t K) {
     const hsize_t chunk_k = std::max<hsize_t>(1, std::min<hsize_t>(K, 4096));

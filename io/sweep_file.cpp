@@ -80,9 +80,9 @@ void SweepFileWriter::begin_steps(std::optional<std::uint64_t> count) {
   if (impl_->runner) impl_->steps->set_runner(impl_->runner);
 }
 
-void SweepFileWriter::write_encoded_steps(const EncodedSteps& steps) {
+std::vector<std::vector<std::uint64_t>> SweepFileWriter::write_encoded_steps(const EncodedSteps& steps) {
   if (!impl_->steps) throw std::logic_error("write_encoded_steps before begin_steps");
-  impl_->steps->append_encoded(steps);
+  return impl_->steps->append_encoded(steps);
 }
 
 void SweepFileWriter::set_encode_runner(EncodeRunner runner) {

@@ -35,10 +35,11 @@ class SweepFileWriter {
   void write(std::uint64_t begin, const SweepColumns& columns);
   // Creates /trajectories for `count` steps (nullopt: as many as come, the arrays growing with
   // them); then appends steps (in order), encoded with `runner` (set_encode_runner), or chunks
-  // already encoded (the workers'), verified first.
+  // already encoded (the workers' or a chunk file's, verified there); write_encoded_steps returns
+  // where each completed chunk now lies in the file (byte addresses, [array][chunk]).
   void begin_steps(std::optional<std::uint64_t> count);
   void write_steps(const StackedSteps& steps);
-  void write_encoded_steps(const EncodedSteps& steps);
+  std::vector<std::vector<std::uint64_t>> write_encoded_steps(const EncodedSteps& steps);
   void set_encode_runner(EncodeRunner runner);
   void finish(const SweepTiming& timing);
 

@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <numeric>
+#include <set>
+#include <utility>
 
 #include <tbb/info.h>
 
 #include "core/build_info.hpp"
+#include "io/output_safety.hpp"
 #include "io/sensitivity_file.hpp"
 #include "io/step_file.hpp"
 #include "sweep/study_analysis.hpp"
@@ -43,6 +46,23 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
   best = std::move(all);
 }
 
+// The path of a whole "all" run's part file in its chunk directory: the next run number there,
+// one more than any part file's there and any a chunk file in `src` names (which may be gone: its
+// name is never given to another file while a chunk file refers to it). The directory is locked.
+std::string run_part_path(const RunPlan& run, const ChunkSource& src) {
+  std::uint64_t last = 0;
+  auto see = [&](const std::string& name) {
+    if (is_run_part_file_name(name)) last = std::max<std::uint64_t>(last, std::stoull(name.substr(5, name.size() - 8)));
+  };
+  for (const auto& e : fs::directory_iterator(run.dir)) see(e.path().filename().string());
+  for (const auto& f : src.files) see(f.part_file);
+  return (fs::path(run.dir) / run_part_file_name(last + 1)).string();
+}
+
+bool run_writes_chunk_files(const RunPlan* run, const Job& job) {
+  return run && run->part.whole() && job.output.trajectories == TrajectoryOutput::All;
+}
+
 }  // namespace
 
 struct FinalAssembly::Impl {
@@ -56,14 +76,24 @@ struct FinalAssembly::Impl {
   StackedSteps best;              // "best": the best steps of the chunks added so far
   std::uint64_t next = 0;         // the next chunk to add (chunks go in in order)
   std::uint64_t added = 0;        // chunks added, for the test hook
+  const RunPlan* run;             // writing the chunk files (writes_chunk_files), else null
   PartFile file;                  // before the writer: destroyed after it
+  std::string part_name;          // run: the part file's name in run->dir
+  std::map<std::string, std::set<std::uint64_t>> referring;  // run: earlier part files -> chunks whose files refer to them
   std::unique_ptr<SweepFileWriter> w;
 
   Impl(const std::string& out_, const Job& job_, const DesignSet& set, const SweepMeta& meta, ChunkSource& src_,
-       bool replace, const std::atomic<bool>* stop_, const std::vector<std::uint64_t>& computed)
+       bool replace, const std::atomic<bool>* stop_, const std::vector<std::uint64_t>& computed, const RunPlan* run_)
       : out(out_), job(job_), plan(plan_of(meta)), src(src_), stop(stop_), study(make_study_analysis(job_, set)),
-        file(out_, replace) {  // without --force: never over a file that appeared
+        run(run_writes_chunk_files(run_, job_) ? run_ : nullptr),
+        // without --force: never over a file that appeared
+        file(out_, replace, run ? run_part_path(*run, src_) : std::string(), run != nullptr) {
     best.n_samples = meta.n_samples;
+    if (run) {
+      part_name = fs::path(file.part_path()).filename().string();
+      for (const auto& [c, where] : src.where)
+        if (const std::string& p = src.files[where.file].part_file; !p.empty()) referring[p].insert(c);
+    }
     const SweepMeta& written = with_builds(meta, src, scratch, computed);
     guarded([&](hid_t f) {
       w = std::make_unique<SweepFileWriter>(f, job, written);
@@ -87,16 +117,58 @@ struct FinalAssembly::Impl {
     });
   }
 
-  // One chunk's results into the file (and the study, and "best").
-  void put(const ChunkResult& r) {
+  // One chunk's results into the file (and the study, and "best"); a run's chunk file of it too.
+  ChunkWriteTimes put(ChunkResult& r, bool from_file) {
+    ChunkWriteTimes took;
+    const double t0 = now_seconds();
     const auto traj = job.output.trajectories;
     w->write(plan.begin(r.chunk), r.columns);
     if (study) study->add(plan.begin(r.chunk), r.columns);
-    if (traj == TrajectoryOutput::All && r.encoded) w->write_encoded_steps(*r.encoded);  // copied, not recompressed
-    else if (traj == TrajectoryOutput::All) w->write_steps(r.steps);
+    if (traj == TrajectoryOutput::All && r.encoded) {  // copied, not recompressed
+      std::vector<std::vector<std::uint64_t>> addresses = w->write_encoded_steps(*r.encoded);
+      if (run) {
+        r.encoded->part_file = part_name;
+        r.encoded->addresses = std::move(addresses);
+      }
+    } else if (traj == TrajectoryOutput::All) {
+      w->write_steps(r.steps);
+    }
     if (traj == TrajectoryOutput::Best) keep_best(best, r.steps, std::size_t(std::max(job.output.best, 0)));
     ++next;
     test_hook(TestHookPoint::InAssembly, ++added, stop);  // tests only (sweep/test_hook.hpp)
+    took.output = now_seconds() - t0;
+    if (run && r.encoded) {
+      record(r, from_file);
+      took.chunk_files = now_seconds() - t0 - took.output;
+    }
+    return took;
+  }
+  // Chunk r's file, recording where its trajectory chunks are in this part file, once they are
+  // durable there (a chunk from an earlier run's file: its file again, in place, atomically);
+  // an earlier part file no chunk file refers to any more goes.
+  void record(const ChunkResult& r, bool from_file) {
+    file.sync_data();
+    if (!from_file) {
+      write_chunk_file(chunk_path(run->dir, r.chunk), job, run->meta, run->part, r);
+      return;
+    }
+    ChunkSource::File& f = src.files[src.where.at(r.chunk).file];
+    SweepMeta as_computed;  // as the chunk file had it: the build that computed the chunk
+    const SweepMeta* m = &run->meta;
+    if (f.instruction_set != run->meta.instruction_set) {
+      as_computed = run->meta;
+      as_computed.instruction_set = f.instruction_set;
+      m = &as_computed;
+    }
+    write_chunk_file(chunk_path(run->dir, r.chunk), job, *m, run->part, r);
+    const std::string before = std::exchange(f.part_file, part_name);
+    if (before == part_name) throw std::logic_error("a chunk file names the part file being written");
+    if (auto it = referring.find(before); it != referring.end() && it->second.erase(r.chunk) && it->second.empty()) {
+      referring.erase(it);
+      std::error_code ec;
+      const fs::path p = fs::path(run->dir) / before;
+      if (is_run_part_file_name(before) && fs::is_regular_file(fs::symlink_status(p, ec))) fs::remove(p, ec);
+    }
   }
   // The chunks below `end` not added yet, from their verified files.
   void put_from_files(std::uint64_t end, bool stoppable) {
@@ -105,26 +177,30 @@ struct FinalAssembly::Impl {
       if (stoppable && stop && stop->load()) throw Stopped{};
       src.read(next, r);
       if (r.chunk != next) throw std::logic_error("chunk read out of order");
-      put(r);
+      put(r, true);
     }
   }
 };
 
 FinalAssembly::FinalAssembly(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
                              ChunkSource& src, bool replace, const std::atomic<bool>* stop,
-                             const std::vector<std::uint64_t>& computed)
-    : impl_(std::make_unique<Impl>(out, job, set, meta, src, replace, stop, computed)) {}
+                             const std::vector<std::uint64_t>& computed, const RunPlan* run)
+    : impl_(std::make_unique<Impl>(out, job, set, meta, src, replace, stop, computed, run)) {}
 
 FinalAssembly::~FinalAssembly() = default;
 
-void FinalAssembly::add_computed(const ChunkResult& r) {
+bool FinalAssembly::writes_chunk_files() const { return impl_->run != nullptr; }
+
+ChunkWriteTimes FinalAssembly::add_computed(ChunkResult& r) {
   auto& I = *impl_;
   if (r.chunk < I.next) throw std::logic_error("chunk added twice or out of order");
+  ChunkWriteTimes took;
   I.guarded([&](hid_t) {
     I.put_from_files(r.chunk, false);  // the computing loop answers the stop flag
-    I.put(r);
+    took = I.put(r, false);
   });
-  I.file.start_writeback();  // on the writer's thread: the commit then waits for little
+  if (!I.run) I.file.start_writeback();  // on the writer's thread: the commit then waits for little
+  return took;
 }
 
 void FinalAssembly::finish(SweepTiming timing, double t_start_write) {

@@ -25,6 +25,7 @@ void ChunkSource::add(std::unique_ptr<PartialReader> r, bool keep_open) {
   f.keep_open = keep_open;
   f.step_design = r->step_designs();
   f.instruction_set = r->info().meta.instruction_set;
+  f.part_file = r->info().steps_part_file;
   if (keep_open) f.reader = std::move(r);
   add(std::move(f));
 }
@@ -35,6 +36,7 @@ void ChunkSource::add_written(const std::string& path, const ChunkResult& c) {
   f.chunk_seconds = {c.compute_seconds};
   f.step_design = c.encoded ? c.encoded->design : c.steps.design;
   f.instruction_set = build_instruction_set();
+  if (c.encoded) f.part_file = c.encoded->part_file;
   add(std::move(f));
 }
 std::string ChunkSource::instruction_sets(const std::vector<std::uint64_t>& computed) const {
@@ -50,7 +52,7 @@ std::uint64_t ChunkSource::steps_in(std::uint64_t c) const {
   return std::uint64_t(std::lower_bound(d.begin(), d.end(), plan.end(c)) - std::lower_bound(d.begin(), d.end(), plan.begin(c)));
 }
 std::vector<EncodedChunk> ChunkSource::saved_open(std::uint64_t c) const {
-  return PartialReader(files[where.at(c).file].path).read_encoded(*meta).open;
+  return PartialReader(files[where.at(c).file].path).read_encoded(*meta, false).open;
 }
 void ChunkSource::read(std::uint64_t c, ChunkResult& out) {
   const Where& w = where.at(c);

@@ -185,13 +185,19 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     writing = std::async(background ? std::launch::async : std::launch::deferred,
                          [&job, &r, &b, &opt, assembly, written = ++chunks_written] {
       Written took;
-      const double w0 = now_seconds();
-      write_chunk_file(chunk_path(r.dir, b.chunk), job, r.meta, r.part, b);
-      const double w1 = now_seconds();
-      took.chunk_file = w1 - w0;
-      if (assembly) {  // its rows into the output from memory: no second read, no assembly after
-        assembly->add_computed(b);
-        took.output = now_seconds() - w1;
+      if (assembly && assembly->writes_chunk_files()) {  // into the output, then its chunk file refers to it there
+        const ChunkWriteTimes t = assembly->add_computed(b);
+        took.output = t.output;
+        took.chunk_file = t.chunk_files;
+      } else {
+        const double w0 = now_seconds();
+        write_chunk_file(chunk_path(r.dir, b.chunk), job, r.meta, r.part, b);
+        const double w1 = now_seconds();
+        took.chunk_file = w1 - w0;
+        if (assembly) {  // its rows into the output from memory: no second read, no assembly after
+          assembly->add_computed(b);
+          took.output = now_seconds() - w1;
+        }
       }
       test_hook(TestHookPoint::AfterChunk, written, opt.stop);  // tests only (sweep/test_hook.hpp)
       return took;

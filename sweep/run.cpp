@@ -157,7 +157,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   // A whole run's output is opened now and filled as the chunks come; a stopped run removes it.
   std::unique_ptr<FinalAssembly> assembly;
   if (r.part.whole())
-    assembly = std::make_unique<FinalAssembly>(r.out, job, set, r.meta, src, opt.force, opt.stop, todo);
+    assembly = std::make_unique<FinalAssembly>(r.out, job, set, r.meta, src, opt.force, opt.stop, todo, &r);
   const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum, assembly.get());
   sum.chunks_done = src.where.size();
   sum.designs_per_second = sum.compute_seconds > 0 ? double(sum.computed) / sum.compute_seconds : 0.0;

@@ -74,6 +74,7 @@ struct ChunkSource {
     std::vector<double> chunk_seconds;
     std::vector<std::uint64_t> step_design;  // design index of each stored step, ascending
     std::string instruction_set;             // of the build(s) that computed its chunks
+    std::string part_file;                   // a chunk file's: the part file its trajectory chunks are in
     bool keep_open = false;
     std::unique_ptr<PartialReader> reader;
   };
@@ -101,7 +102,8 @@ struct ChunkSource {
   std::string instruction_sets(const std::vector<std::uint64_t>& computed = {}) const;
   std::uint64_t steps_in(std::uint64_t c) const;
   double compute_seconds(std::uint64_t c) const { return where.at(c).seconds; }
-  // The open trajectory chunks saved with chunk c's encoded steps (verified).
+  // The open trajectory chunks saved with chunk c's encoded steps (verified; the completed ones
+  // are not read).
   std::vector<EncodedChunk> saved_open(std::uint64_t c) const;
   // Chunk c, verified (DamagedFile naming the file otherwise).
   void read(std::uint64_t c, ChunkResult& out);
@@ -138,16 +140,30 @@ struct AnalysisFailed : InputError {
 // never recomputes); a sampled study's designs also get the study's group (AnalysisFailed
 // otherwise). Created before the first chunk is computed (an output that cannot be written is
 // found before any work); destroyed unfinished, it removes its partial file.
+//
+// A whole trajectories = "all" run (`run` given) writes each trajectory byte once: the output is
+// written as part-NNNNNNNN.h5 in the run's chunk directory, and the assembly writes each chunk's
+// file itself, after the chunk is in the output and durable there (fdatasync), recording where
+// its trajectory chunks lie instead of their bytes. A chunk taken from an earlier run's file is
+// recorded again, in this part file, and an earlier part file goes once no chunk file refers to
+// it. Unfinished, this part file stays for --resume (the chunk files refer to it).
+struct ChunkWriteTimes {
+  double output = 0, chunk_files = 0;  // seconds putting chunks in the output, writing chunk files
+};
 class FinalAssembly {
  public:
   // `computed`: the chunks this run computes (add_computed), the others being in `src`.
   FinalAssembly(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta, ChunkSource& src,
-                bool replace, const std::atomic<bool>* stop, const std::vector<std::uint64_t>& computed = {});
+                bool replace, const std::atomic<bool>* stop, const std::vector<std::uint64_t>& computed = {},
+                const RunPlan* run = nullptr);
   ~FinalAssembly();
   FinalAssembly(const FinalAssembly&) = delete;
   FinalAssembly& operator=(const FinalAssembly&) = delete;
-  // Chunk r, computed now, after the chunks before it not yet in (from `src`).
-  void add_computed(const ChunkResult& r);
+  // Whether this assembly writes the chunk files (a whole "all" run).
+  bool writes_chunk_files() const;
+  // Chunk r, computed now, after the chunks before it not yet in (from `src`); with
+  // writes_chunk_files(), r's chunk file too (r.encoded then records where its chunks are).
+  ChunkWriteTimes add_computed(ChunkResult& r);
   // The chunks left (from `src`), "best" steps, the study's group, the timing; then the file is
   // committed. Stopped when the stop flag is set.
   void finish(SweepTiming timing, double t_start_write);

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "io/fingerprint.hpp"
 #include "io/output_safety.hpp"
@@ -194,6 +195,15 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
       fs::remove(p, ec);
       todo.push_back(c);
     }
+  }
+  // An earlier run's output in the directory (a whole "all" run's part file) that no chunk file
+  // kept refers to holds nothing to reuse: it goes.
+  std::set<std::string> referred;
+  for (const auto& f : src.files) referred.insert(f.part_file);
+  for (const auto& e : fs::directory_iterator(r.dir)) {
+    const std::string name = e.path().filename().string();
+    if (is_run_part_file_name(name) && !referred.count(name) && fs::is_regular_file(fs::symlink_status(e.path(), ec)))
+      fs::remove(e.path(), ec);
   }
   return todo;
 }

@@ -331,10 +331,12 @@ TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {
 TEST_F(FaultsCli, AFullDiskNamesThePathAndTheReason) {
   const std::string job = sweep("g", kG, "ref.h5");
   for (const char* k : {"1/2", "2/2"}) ASSERT_EQ(run({"sweep", job, "--shard", k, "-o", std::string("s") + k[0] + ".h5", "-q"}).code, 0);
-  // the chunk directory's size when every chunk is done (stopped before the output is finished)
+  // the chunk files' size when every chunk is done (stopped before the output is finished; the
+  // output being written, part-NNNNNNNN.h5 in the directory, not counted)
   ASSERT_EQ(run({"sweep", job, "-o", "m.h5", "-q"}, hook("stop-after-chunk=5")).code, 130);
   std::uintmax_t chunks = 0;
-  for (const auto& e : fs::directory_iterator(path("m.h5.chunks"))) chunks += fs::file_size(e.path());
+  for (const auto& e : fs::directory_iterator(path("m.h5.chunks")))
+    if (e.path().filename().string().rfind("part-", 0) != 0) chunks += fs::file_size(e.path());
   fs::remove_all(path("m.h5.chunks"));
   const std::uintmax_t final_size = fs::file_size(path("ref.h5"));
   const int n_chunks = int(pw::h5::get_attr<std::uint64_t>(pw::h5::open_file(path("ref.h5")), "n_chunks").value_or(0));

@@ -245,6 +245,136 @@ print("damaged")
   expect_same_datasets(ref, out);
 }
 
+// The part files (part-NNNNNNNN.h5: the output being written) in OUT.chunks, sorted.
+std::vector<std::string> part_files_in(const std::string& out) {
+  std::vector<std::string> v;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out + ".chunks", ec))
+    if (e.path().filename().string().rfind("part-", 0) == 0) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// Each trajectory byte is written once: the chunk files of an interrupted run hold their rows and
+// where their trajectory chunks lie in the output being written (part-00000001.h5 in the chunk
+// directory), not the bytes; --resume reads them back from there and ends in the uninterrupted
+// file, the directory gone.
+TEST_F(TrajectoryCli, ChunkFilesReferToTheOutputsOwnTrajectoryChunks) {
+  const std::string job = write("long.toml", kLongAll), ref = path("ref.h5"), out = path("o.h5");
+  ASSERT_EQ(run({"sweep", job, "-o", ref, "-q", "-j", "2"}).code, 0);
+  pid_t pid = start_pipewalker({"sweep", job, "-o", out, "-q", "-j", "2"}, dir_ / "o.txt", dir_ / "e.txt", {},
+                               pw_test::hook("kill-after-chunk=3"));
+  ASSERT_EQ(wait_code(pid), 128 + SIGKILL) << slurp(dir_ / "e.txt");
+  ASSERT_EQ(part_files_in(out), std::vector<std::string>{"part-00000001.h5"});
+  std::uintmax_t chunk_bytes = 0, referred = 0, open = 0;
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(out + ".chunks")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("chunk-", 0) != 0) continue;
+    ++files;
+    chunk_bytes += fs::file_size(e.path());
+    H5 f{H5Fopen(e.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    ASSERT_GE(f.id, 0) << name;
+    EXPECT_EQ(pw::h5::get_attr_string(pw::h5::open_group(f, "encoded_steps"), "part_file").value_or(""), "part-00000001.h5");
+    for (const char* a : kStepArrays) {
+      const auto sizes = as<std::uint64_t>(read_raw(f, std::string("encoded_steps/") + a + ".sizes"));
+      for (std::size_t k = 0; k + 1 < sizes.size(); ++k) referred += sizes[k];  // completed chunks: in the part file
+      open += sizes.back();
+      EXPECT_EQ(dims_of(f, std::string("encoded_steps/") + a + ".bytes"), std::vector<hsize_t>{sizes.back()}) << name << " " << a;
+    }
+  }
+  ASSERT_EQ(files, 3);
+  const std::uintmax_t part = fs::file_size(out + ".chunks/part-00000001.h5");
+  EXPECT_GT(referred, 0u);
+  EXPECT_GE(part, referred);
+  // files that held the completed chunks too would be larger than those and the open ones together
+  EXPECT_LT(chunk_bytes, referred + open) << "the chunk files hold " << chunk_bytes << " bytes against " << referred
+                                          << " of completed trajectory chunks in the part file and " << open << " open";
+  Result r = run({"sweep", job, "-o", out, "-j", "2", "--resume"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out + ".chunks"));
+  expect_same_datasets(ref, out);
+}
+
+// The part file an interrupted run's chunk files refer to, missing, damaged, replaced by another
+// run's, or a link: --resume names it, computes the chunks it cannot verify again (the others'
+// bytes read back from it), and ends in the uninterrupted file.
+TEST_F(TrajectoryCli, AMissingDamagedForeignOrLinkedPartFileIsComputedAgain) {
+  const std::string job = write("all.toml", kAll), ref = path("ref.h5");
+  ASSERT_EQ(run({"sweep", job, "-o", ref, "-q"}).code, 0);
+  const std::string other = write("other.toml", kAll + "[robot]\nl1 = 0.27\n");
+  std::mt19937 rng(pw_test::test_seed());
+  for (const std::string fault : {"missing", "damaged", "foreign", "link", "truncated"}) {
+    SCOPED_TRACE(fault);
+    const std::string out = path(fault + ".h5"), part = out + ".chunks/part-00000001.h5";
+    pid_t pid = start_pipewalker({"sweep", job, "-o", out, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt", {},
+                                 pw_test::hook("kill-after-chunk=5"));
+    ASSERT_EQ(wait_code(pid), 128 + SIGKILL) << slurp(dir_ / "e.txt");
+    ASSERT_TRUE(fs::exists(part));
+    if (fault == "missing") {
+      fs::remove(part);
+    } else if (fault == "damaged") {
+      pw_test::flip_bytes(part, rng);
+    } else if (fault == "foreign") {  // the same place in another job's interrupted run
+      const std::string o = path("other-" + fault + ".h5");
+      pid_t p2 = start_pipewalker({"sweep", other, "-o", o, "-q", "-j", "1"}, dir_ / "o.txt", dir_ / "e.txt", {},
+                                  pw_test::hook("kill-after-chunk=5"));
+      ASSERT_EQ(wait_code(p2), 128 + SIGKILL) << slurp(dir_ / "e.txt");
+      fs::copy_file(o + ".chunks/part-00000001.h5", part, fs::copy_options::overwrite_existing);
+    } else if (fault == "link") {  // to a copy of itself elsewhere: not read through the link
+      fs::copy_file(part, path("copy.h5"), fs::copy_options::overwrite_existing);
+      fs::remove(part);
+      fs::create_symlink(path("copy.h5"), part);
+    } else {
+      fs::resize_file(part, fs::file_size(part) / 2);
+    }
+    Result r = run({"sweep", job, "-o", out, "-j", "1", "--resume"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("part-00000001.h5"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("again"), std::string::npos) << r.err;
+    expect_same_datasets(ref, out);
+    if (fault == "link") {  // the link is not pipewalker's to remove, nor what it points to
+      EXPECT_TRUE(fs::exists(path("copy.h5")));
+      EXPECT_TRUE(fs::is_symlink(part));
+      EXPECT_NE(r.err.find("pipewalker did not write (part-00000001.h5)"), std::string::npos) << r.err;
+    } else {
+      EXPECT_FALSE(fs::exists(out + ".chunks"));
+    }
+  }
+}
+
+// Killed again and again: each run records the chunks it took from the earlier run's part file
+// again, in its own, and the earlier file goes once no chunk file refers to it, so the chunk
+// directory holds one part file (two only while one run copies from the other); a kill between
+// the copy and its record leaves both, and --resume still ends in the uninterrupted file.
+TEST_F(TrajectoryCli, RepeatedKillsLeaveOnePartFileAndTheUninterruptedResult) {
+  const std::string job = write("all.toml", kAll), ref = path("ref.h5"), out = path("r.h5");
+  ASSERT_EQ(run({"sweep", job, "-o", ref, "-q"}).code, 0);
+  auto killed_at = [&](const std::string& hook_text, bool resume) {
+    std::vector<std::string> args{"sweep", job, "-o", out, "-q", "-j", "2"};
+    if (resume) args.push_back("--resume");
+    pid_t pid = start_pipewalker(args, dir_ / "o.txt", dir_ / "e.txt", {}, pw_test::hook(hook_text));
+    EXPECT_EQ(wait_code(pid), 128 + SIGKILL) << hook_text << "\n" << slurp(dir_ / "e.txt");
+  };
+  killed_at("kill-after-chunk=2", false);
+  EXPECT_EQ(part_files_in(out), std::vector<std::string>{"part-00000001.h5"});
+  killed_at("kill-after-chunk=2", true);  // chunks 0, 1 taken from part 1, 2 and 3 computed
+  EXPECT_EQ(pw_test::chunk_files_in(out), 4);
+  EXPECT_EQ(part_files_in(out), std::vector<std::string>{"part-00000002.h5"});
+  killed_at("kill-in-assembly=1", true);  // chunk 0 copied into part 3, not yet recorded there
+  EXPECT_EQ(part_files_in(out), (std::vector<std::string>{"part-00000002.h5", "part-00000003.h5"}));
+  // part 3, which no chunk file refers to, goes (and its number is free again); 0..3 are copied
+  // into the new part 3 and recorded there, and part 2 goes
+  killed_at("kill-after-chunk=1", true);
+  EXPECT_EQ(part_files_in(out), std::vector<std::string>{"part-00000003.h5"});
+  EXPECT_EQ(pw_test::chunk_files_in(out), 5);
+  Result r = run({"sweep", job, "-o", out, "-j", "2", "--resume"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("again"), std::string::npos) << r.err;  // nothing computed twice
+  EXPECT_FALSE(fs::exists(out + ".chunks"));
+  expect_same_datasets(ref, out);
+}
+
 TEST_F(TrajectoryCli, Float32IsAnExplicitOptionAndStoresRoundedValues) {
   const std::string job = write("all.toml", kAll);
   ASSERT_EQ(run({"sweep", job, "-o", path("f64.h5"), "-q"}).code, 0);

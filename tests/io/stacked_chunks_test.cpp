@@ -33,8 +33,8 @@ struct Rows {
   std::vector<double> q;
   std::vector<std::uint8_t> supporting;
   std::vector<std::int64_t> design;
-  explicit Rows(std::size_t k) : K(k), q(k * 1616), supporting(k * 808), design(k) {
-    for (std::size_t i = 0; i < q.size(); ++i) q[i] = std::sin(1e-3 * double(i)) * (1 + double(i % 5) / 3.0);
+  explicit Rows(std::size_t k, double scale = 1.0) : K(k), q(k * 1616), supporting(k * 808), design(k) {
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = scale * std::sin(1e-3 * double(i)) * (1 + double(i % 5) / 3.0);
     for (std::size_t i = 0; i < supporting.size(); ++i) supporting[i] = std::uint8_t((i / 37) % 2);
     for (std::size_t i = 0; i < K; ++i) design[i] = std::int64_t(3 * i + 1);
   }
@@ -172,6 +172,41 @@ TEST_F(StackedChunksTest, Float32StoresRoundedValues) {
   EXPECT_EQ(f, 0.0f);
 }
 
+// The completed chunks of `e` into a part file `dir/name` as the output would hold them (after
+// `gap` bytes of other data, with 100 bytes between chunks); `e` then refers to them there.
+void write_part_file(const fs::path& dir, const std::string& name, EncodedSteps& e, std::size_t gap = 1000) {
+  std::string bytes(gap, '\x17');
+  e.part_file = name;
+  e.addresses.assign(e.runs.size(), {});
+  for (std::size_t a = 0; a < e.runs.size(); ++a)
+    for (const EncodedChunk& c : e.runs[a].chunks) {
+      e.addresses[a].push_back(bytes.size());
+      bytes.append(reinterpret_cast<const char*>(c.bytes.data()), c.bytes.size());
+      bytes.append(100, '\x42');
+    }
+  std::FILE* f = std::fopen((dir / name).c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fwrite(bytes.data(), 1, bytes.size(), f);
+  std::fclose(f);
+}
+
+void write_chunk_file(const std::string& path, const std::vector<StackedArray>& arrays, const EncodedSteps& e) {
+  h5::Handle f{H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
+  write_encoded_steps(f, arrays, e);
+}
+
+// The reason read_encoded_steps refuses the chunk file at `path` ("" if it reads it).
+std::string refusal(const std::string& path, const std::vector<StackedArray>& arrays, const ChunkCodec& codec,
+                    const fs::path& dir) {
+  h5::Handle f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "file"};
+  try {
+    read_encoded_steps(f, arrays, codec, dir.string());
+    return "";
+  } catch (const std::runtime_error& ex) {
+    return ex.what();
+  }
+}
+
 TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefused) {
   const Rows r(120);
   StackedChunker c(arrays(), ChunkCodec{});
@@ -190,56 +225,114 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   ASSERT_EQ(e.runs[0].first_chunk, 1u);
   ASSERT_EQ(e.runs[0].chunks.size(), 2u);  // q chunks 1, 2 (rows 32..95); 96..119 open
   ASSERT_EQ(e.runs[2].chunks.size(), 1u);  // design chunk 0 (rows 0..63)
+  const fs::path dir = path_ + ".d";
+  fs::create_directories(dir);
+  write_part_file(dir, "part-00000001.h5", e);
+  write_chunk_file(path_, c.arrays(), e);
   {
-    h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
-    write_encoded_steps(file, c.arrays(), e);
+    h5::Handle file{H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "file"};
+    ASSERT_TRUE(has_encoded_steps(file));
+    EXPECT_EQ(read_encoded_part_file(file), "part-00000001.h5");
+    const EncodedSteps back = read_encoded_steps(file, c.arrays(), c.codec(), dir.string());
+    EXPECT_EQ(back.first_row, 45u);
+    EXPECT_EQ(back.n_rows, 75u);
+    EXPECT_EQ(back.design, e.design);
+    EXPECT_EQ(back.part_file, e.part_file);
+    EXPECT_EQ(back.addresses, e.addresses);
+    for (std::size_t a = 0; a < 3; ++a) {
+      EXPECT_EQ(back.runs[a].first_chunk, e.runs[a].first_chunk);
+      ASSERT_EQ(back.runs[a].chunks.size(), e.runs[a].chunks.size());
+      for (std::size_t k = 0; k < e.runs[a].chunks.size(); ++k) EXPECT_EQ(back.runs[a].chunks[k].bytes, e.runs[a].chunks[k].bytes);
+      EXPECT_EQ(back.open[a].bytes, e.open[a].bytes);
+    }
+    // the open chunks alone: the part file is not needed
+    const EncodedSteps open = read_encoded_steps(file, c.arrays(), c.codec(), (dir / "nowhere").string(), false);
+    for (std::size_t a = 0; a < 3; ++a) {
+      EXPECT_TRUE(open.runs[a].chunks.empty());
+      EXPECT_EQ(open.open[a].bytes, e.open[a].bytes);
+    }
   }
-  h5::Handle file{H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "file"};
-  ASSERT_TRUE(has_encoded_steps(file));
-  const EncodedSteps back = read_encoded_steps(file, c.arrays(), c.codec());
-  EXPECT_EQ(back.first_row, 45u);
-  EXPECT_EQ(back.n_rows, 75u);
-  EXPECT_EQ(back.design, e.design);
-  for (std::size_t a = 0; a < 3; ++a) {
-    EXPECT_EQ(back.runs[a].first_chunk, e.runs[a].first_chunk);
-    ASSERT_EQ(back.runs[a].chunks.size(), e.runs[a].chunks.size());
-    for (std::size_t k = 0; k < e.runs[a].chunks.size(); ++k) EXPECT_EQ(back.runs[a].chunks[k].bytes, e.runs[a].chunks[k].bytes);
-    EXPECT_EQ(back.open[a].bytes, e.open[a].bytes);
+  const auto arr = c.arrays();
+  const fs::path part = dir / "part-00000001.h5";
+  // the part file missing, a link to it, cut short: each refused, naming it
+  fs::rename(part, dir / "kept");
+  EXPECT_NE(refusal(path_, arr, c.codec(), dir).find("part-00000001.h5', which cannot be read"), std::string::npos)
+      << refusal(path_, arr, c.codec(), dir);
+  fs::create_symlink("kept", part);
+  EXPECT_NE(refusal(path_, arr, c.codec(), dir).find("cannot be read"), std::string::npos) << refusal(path_, arr, c.codec(), dir);
+  fs::remove(part);
+  fs::copy_file(dir / "kept", part);
+  fs::resize_file(part, e.addresses[0][1] + 10);
+  EXPECT_NE(refusal(path_, arr, c.codec(), dir).find("past its end"), std::string::npos) << refusal(path_, arr, c.codec(), dir);
+  // one byte of a chunk changed in the part file
+  fs::remove(part);
+  fs::copy_file(dir / "kept", part);
+  {
+    std::FILE* f = std::fopen(part.c_str(), "r+b");
+    std::fseek(f, long(e.addresses[0][1] + 100), SEEK_SET);
+    const int ch = std::fgetc(f);
+    std::fseek(f, long(e.addresses[0][1] + 100), SEEK_SET);
+    std::fputc(ch ^ 0x40, f);
+    std::fclose(f);
   }
+  EXPECT_NE(refusal(path_, arr, c.codec(), dir).find("chunk 2 at byte"), std::string::npos) << refusal(path_, arr, c.codec(), dir);
+  // a chunk at its place that is whole (its own Fletcher32 right) but not the one recorded: the
+  // recorded Fletcher32 rewritten (through HDF5, so that the chunk file itself stays whole)
+  {
+    const std::string copy = path_ + ".sum.h5";
+    fs::copy_file(path_, copy);
+    {
+      h5::Handle f{H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "file"};
+      h5::Handle ds{H5Dopen2(f, "encoded_steps/q.fletcher32", H5P_DEFAULT), "q.fletcher32"};
+      std::uint32_t sums[2] = {};
+      ASSERT_GE(H5Dread(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, sums), 0);
+      sums[0] ^= 1u;
+      ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, sums), 0);
+    }
+    EXPECT_NE(refusal(copy, arr, c.codec(), dir).find("chunk 1 at byte"), std::string::npos) << refusal(copy, arr, c.codec(), dir);
+    fs::remove(copy);
+  }
+  // another run's part file of that name: other chunks (valid, each with its own Fletcher32)
+  {
+    const Rows other(120, 7.0);
+    StackedChunker d(arrays(), ChunkCodec{});
+    const std::size_t n = d.add(StackedRows{0, 120, {other.q.data(), other.supporting.data(), other.design.data()}});
+    for (std::size_t t = 0; t < n; ++t) d.encode(t, scratch);
+    EncodedSteps o = e;
+    const auto runs = d.take();
+    for (std::size_t a = 0; a < 3; ++a)
+      for (std::size_t k = 0; k < o.runs[a].chunks.size(); ++k) o.runs[a].chunks[k] = runs[a].chunks[o.runs[a].first_chunk + k];
+    write_part_file(dir, "part-00000001.h5", o, 2000);
+  }
+  EXPECT_NE(refusal(path_, arr, c.codec(), dir).find("not the chunk this file recorded"), std::string::npos)
+      << refusal(path_, arr, c.codec(), dir);
+  fs::remove(part);
+  fs::rename(dir / "kept", part);
+  EXPECT_EQ(refusal(path_, arr, c.codec(), dir), "");
   // a chunk whose bytes were damaged before they were written, and rows that do not match
-  auto arr = c.arrays();
   EncodedSteps bad = e;
   bad.runs[0].chunks[1].bytes[100] ^= 0x40;
   const std::string other = path_ + ".bad.h5";
-  {
-    h5::Handle f{H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "f"};
-    write_encoded_steps(f, arr, bad);
-  }
-  {
-    h5::Handle f{H5Fopen(other.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "f"};
-    EXPECT_THROW(read_encoded_steps(f, arr, c.codec()), std::runtime_error);
-  }
-  arr[0].chunk_rows = 16;  // read as another layout
-  EXPECT_THROW(read_encoded_steps(file, arr, c.codec()), std::runtime_error);
+  write_part_file(dir, "part-00000002.h5", bad);
+  write_chunk_file(other, arr, bad);
+  EXPECT_NE(refusal(other, arr, c.codec(), dir), "");
+  auto relaid = arr;
+  relaid[0].chunk_rows = 16;  // read as another layout
+  EXPECT_NE(refusal(path_, relaid, c.codec(), dir).find("do not match rows"), std::string::npos);
   // a rewritten filter mask (compression "skipped" on a compressed chunk): refused, not decoded as raw
   EncodedSteps masked = e;
   masked.runs[0].chunks[0].filter_mask = 1u << unsigned(c.codec().compression_bit());
   const std::string remasked = path_ + ".mask.h5";
-  {
-    h5::Handle f{H5Fcreate(remasked.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "f"};
-    write_encoded_steps(f, c.arrays(), masked);
-  }
-  {
-    h5::Handle f{H5Fopen(remasked.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "f"};
-    try {
-      read_encoded_steps(f, c.arrays(), c.codec());
-      ADD_FAILURE() << "a rewritten mask was accepted";
-    } catch (const std::runtime_error& ex) {
-      EXPECT_NE(std::string(ex.what()).find("filter mask"), std::string::npos) << ex.what();
-    }
-  }
+  write_chunk_file(remasked, c.arrays(), masked);
+  EXPECT_NE(refusal(remasked, arr, c.codec(), dir).find("filter mask"), std::string::npos) << refusal(remasked, arr, c.codec(), dir);
+  // references without a part file's name are never written
+  EncodedSteps unnamed = e;
+  unnamed.part_file = "../elsewhere.h5";
+  EXPECT_THROW(write_chunk_file(path_ + ".unnamed.h5", arr, unnamed), std::logic_error);
+  fs::remove(path_ + ".unnamed.h5");
   fs::remove(remasked);
   fs::remove(other);
+  fs::remove_all(dir);
 }
 
 TEST(TrajectoryChunkRows, WholeDesignsWithinOneMebibyte) {

@@ -201,7 +201,8 @@ inline int chunk_files_in(const std::string& out) {
 // SIGKILL at a point drawn from `rng` (the test hook: after the K-th chunk file this run commits,
 // or while assembling, after K chunks), every run after the first with --resume; each run must
 // die of the kill (a run that finishes instead fails the test). After each kill one of the chunk
-// files left may be damaged (`damage`: flips bytes inside it), to be named and computed again.
+// files left, or the output being written that they refer to (part-NNNNNNNN.h5), may be damaged
+// (`damage`: flips bytes inside it), to be named and its chunks computed again.
 // Returns the kills done.
 inline int sigkill_at_hooked_points(const std::vector<std::string>& args, const std::string& out,
                                     const std::filesystem::path& scratch, int n_chunks, int kills, std::mt19937& rng,
@@ -227,9 +228,11 @@ inline int sigkill_at_hooked_points(const std::vector<std::string>& args, const 
     ++killed;
     if (damage && chunk_files_in(out) > 0 && std::uniform_int_distribution<int>(0, 1)(rng) == 1) {
       std::vector<std::string> files;
-      for (const auto& e : std::filesystem::directory_iterator(out + ".chunks"))
-        if (e.path().filename().string().rfind("chunk-", 0) == 0 && e.path().extension() == ".h5")
+      for (const auto& e : std::filesystem::directory_iterator(out + ".chunks")) {
+        const std::string name = e.path().filename().string();  // a chunk file, or the output being written
+        if ((name.rfind("chunk-", 0) == 0 || name.rfind("part-", 0) == 0) && e.path().extension() == ".h5")
           files.push_back(e.path().string());
+      }
       std::sort(files.begin(), files.end());
       const std::string victim = files[std::uniform_int_distribution<std::size_t>(0, files.size() - 1)(rng)];
       std::printf("[ fault    ] damaged %s\n", victim.c_str());
