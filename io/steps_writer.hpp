@@ -39,7 +39,7 @@ class StepsWriter {
       meta_ = *direct;
       layout = final_trajectory_arrays(meta_);
       codec_ = final_trajectory_codec(meta_);
-      chunker_ = std::make_unique<StackedChunker>(layout, codec_);
+      layout_ = layout;  // the chunker itself made when first needed (encoded steps need none)
     }
     // the dataset of stacked array `name` (direct) or as before
     const bool f32 = direct && direct->precision == TrajectoryPrecision::Float32;
@@ -127,7 +127,7 @@ class StepsWriter {
   // where each chunk now lies in the file ([array][chunk], as HDF5's chunk index has it).
   void store(const std::vector<EncodedChunkRun>& runs, std::vector<std::vector<std::uint64_t>>* addresses = nullptr) {
     const std::vector<hid_t> ds = stacked_datasets();
-    const auto& layout = chunker_->arrays();
+    const auto& layout = layout_;
     if (addresses) addresses->assign(runs.size(), {});
     for (std::size_t a = 0; a < runs.size(); ++a) {
       std::vector<hsize_t> offset(h5::shape(ds[a]).size(), 0);
@@ -149,7 +149,7 @@ class StepsWriter {
     const StackedSteps& s = st.rows;
     const hsize_t k = s.count();
     if (k == 0) return;
-    if (chunker_ || !grid_.empty()) throw std::logic_error("stored step chunks are a partial file's");
+    if (direct_ || !grid_.empty()) throw std::logic_error("stored step chunks are a partial file's");
     if (next_ + k > *K_) throw std::logic_error("more trajectories than announced");
     if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
     if (st.chunks.size() != arrays_.size()) throw std::logic_error("stored steps: one chunk list per step array");
@@ -167,7 +167,7 @@ class StepsWriter {
   // Chunks the workers encoded (direct mode): rows [next_, next_ + e.n_rows). Returns the byte
   // address of each of e's completed chunks in the file ([array][chunk]).
   std::vector<std::vector<std::uint64_t>> append_encoded(const EncodedSteps& e) {
-    if (!chunker_) throw std::logic_error("encoded steps for a file without direct chunks");
+    if (!direct_) throw std::logic_error("encoded steps for a file without direct chunks");
     if (e.first_row != next_) throw std::runtime_error("encoded steps out of order");
     if (K_ && next_ + e.n_rows > *K_) throw std::logic_error("more trajectories than announced");
     if (e.design.size() != e.n_rows) throw std::logic_error("encoded steps: one design index per row expected");
@@ -188,14 +188,15 @@ class StepsWriter {
     if (k == 0) return;
     if (K_ && next_ + k > *K_) throw std::logic_error("more trajectories than announced");
     if (s.n_samples != ns_) throw std::logic_error("trajectory sample count mismatch");
-    if (chunker_) {  // encode (runner's threads), then store
+    if (direct_) {  // encode (runner's threads), then store
       sync_chunker();
       design_rows_.insert(design_rows_.end(), s.design.begin(), s.design.end());
       grow(next_ + k);
       std::vector<std::int64_t> gi;
-      const std::size_t tasks = chunker_->add(trajectory_rows(s, next_, meta_, gi));
-      runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { chunker_->encode(t, scratch); });
-      store(chunker_->take());
+      StackedChunker& c = chunker();
+      const std::size_t tasks = c.add(trajectory_rows(s, next_, meta_, gi));
+      runner_(tasks, [&](std::size_t t, ChunkScratch& scratch) { c.encode(t, scratch); });
+      store(c.take());
       next_ += k;
       return;
     }
@@ -239,14 +240,14 @@ class StepsWriter {
 
   void finish() {
     if (K_ && next_ != *K_) throw std::logic_error("fewer trajectories written than announced");
-    if (!chunker_) return;
+    if (!direct_) return;
     // the edge chunks: the open rows, zero-padded, with the final pipeline (from the workers when
     // the last encoded steps brought them)
     const bool given = !final_edge_.empty() && final_edge_row_ == next_;
     if (!given) sync_chunker();
-    const auto& layout = chunker_->arrays();
+    const auto& layout = layout_;
     if (given && final_edge_.size() != layout.size()) throw std::logic_error("edge chunks: one per array");
-    const std::vector<EncodedChunk> edge = given ? std::move(final_edge_) : chunker_->encode_open();
+    const std::vector<EncodedChunk> edge = given ? std::move(final_edge_) : chunker().encode_open();
     std::vector<EncodedChunkRun> runs(edge.size());
     for (std::size_t a = 0; a < edge.size(); ++a) {
       const hsize_t R = layout[a].chunk_rows;  // the open chunk after next_ rows, as the chunker has it
@@ -298,14 +299,19 @@ class StepsWriter {
   // After encoded steps: the chunker continues from their saved open chunks.
   void sync_chunker() {
     if (chunker_synced_) return;
-    chunker_->restore(next_, saved_open_.empty() ? std::vector<EncodedChunk>(chunker_->arrays().size()) : saved_open_,
+    chunker().restore(next_, saved_open_.empty() ? std::vector<EncodedChunk>(layout_.size()) : saved_open_,
                       saved_open_codec());
     chunker_synced_ = true;
   }
 
   SweepMeta meta_;
   ChunkCodec codec_;
-  std::unique_ptr<StackedChunker> chunker_;
+  std::vector<StackedArray> layout_;  // direct: the stacked arrays
+  std::unique_ptr<StackedChunker> chunker_;  // direct: made by chunker() when first needed
+  StackedChunker& chunker() {
+    if (!chunker_) chunker_ = std::make_unique<StackedChunker>(layout_, codec_);
+    return *chunker_;
+  }
   EncodeRunner runner_ = serial_encode_runner();
   std::vector<EncodedChunk> saved_open_;
   bool chunker_synced_ = true;
