@@ -43,7 +43,6 @@ template <class T> hid_t file_type();
 template <> hid_t file_type<std::uint32_t>() { return H5T_STD_U32LE; }
 template <> hid_t file_type<std::uint64_t>() { return H5T_STD_U64LE; }
 template <class T> hid_t mem_type();
-template <> hid_t mem_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 template <> hid_t mem_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
 template <> hid_t mem_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 
@@ -61,27 +60,11 @@ void write_vector(hid_t loc, const std::string& name, const std::vector<T>& v) {
   if (n > 0) check(H5Dwrite(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);
 }
 
-// The encoded chunks `chunks` one after another as a 1-d uint8 dataset, contiguous and unfiltered,
-// each written from where it is (no copy into one buffer): every byte of it belongs to a chunk
-// that carries its own Fletcher32, checked on read, so HDF5's checksum over them would be a second.
-void write_chunk_bytes(hid_t loc, const std::string& name, const std::vector<const EncodedChunk*>& chunks) {
-  hsize_t n = 0;
-  for (const EncodedChunk* c : chunks) n += c->bytes.size();
-  Id space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create dataspace");
-  Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create property list");
-  check(H5Pset_layout(dcpl, H5D_CONTIGUOUS), "set contiguous layout");
-  check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "set fill time");
-  Id ds(H5Dcreate2(loc, name.c_str(), H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
-        "create dataset " + name);
-  hsize_t at = 0;
-  for (const EncodedChunk* c : chunks) {
-    const hsize_t k = c->bytes.size();
-    if (k == 0) continue;
-    Id mem(H5Screate_simple(1, &k, nullptr), H5Sclose, "create dataspace");
-    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &at, nullptr, &k, nullptr), "select " + name);
-    check(H5Dwrite(ds, H5T_NATIVE_UINT8, mem, space, H5P_DEFAULT, c->bytes.data()), "write " + name);
-    at += k;
-  }
+// The Fletcher32 an encoded chunk ends with, as the file has it (little endian).
+std::uint32_t trailing_fletcher32(const std::vector<std::uint8_t>& bytes) {
+  std::uint32_t f = 0;
+  for (int b = 3; b >= 0; --b) f = (f << 8) | bytes[bytes.size() - 4 + std::size_t(b)];
+  return f;
 }
 
 template <class T>
@@ -153,8 +136,8 @@ std::string read_encoded_part_file(hid_t loc) {
 bool has_encoded_steps(hid_t loc) { return H5Lexists(loc, kGroup, H5P_DEFAULT) > 0; }
 
 void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& s) {
-  if (s.runs.size() != arrays.size() || s.open.size() != arrays.size() || s.addresses.size() != arrays.size())
-    throw std::logic_error("encoded steps: one run, one open chunk and one address list per stacked array expected");
+  if (s.runs.size() != arrays.size() || s.addresses.size() != arrays.size())
+    throw std::logic_error("encoded steps: one run and one address list per stacked array expected");
   if (!is_run_part_file_name(s.part_file)) throw std::logic_error("encoded steps: no part file to refer to");
   Id g(H5Gcreate2(loc, kGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create group encoded_steps");
   set_u64(g, "first_row", s.first_row);
@@ -171,14 +154,9 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
       if (c.bytes.size() < 4) throw std::logic_error("encoded chunk without its checksum");
       sizes.push_back(c.bytes.size());
       masks.push_back(c.filter_mask);
-      std::uint32_t f = 0;  // the Fletcher32 the chunk ends with, as the file has it (little endian)
-      for (int b = 3; b >= 0; --b) f = (f << 8) | c.bytes[c.bytes.size() - 4 + std::size_t(b)];
-      sums.push_back(f);
+      sums.push_back(trailing_fletcher32(c.bytes));
     }
-    sizes.push_back(s.open[a].bytes.size());
-    masks.push_back(s.open[a].filter_mask);
     const std::string& n = arrays[a].name;
-    write_chunk_bytes(g, n + ".bytes", {&s.open[a]});
     write_vector(g, n + ".sizes", sizes);
     write_vector(g, n + ".masks", masks);
     write_vector(g, n + ".addresses", s.addresses[a]);
@@ -229,7 +207,7 @@ class PartFileReader {
 }  // namespace
 
 EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const ChunkCodec& codec,
-                                const std::string& dir, bool completed) {
+                                const std::string& dir) {
   Id g(H5Gopen2(loc, kGroup, H5P_DEFAULT), H5Gclose, "open group encoded_steps");
   EncodedSteps s;
   s.part_file = h5::get_attr_string(g, "part_file").value_or("");
@@ -243,7 +221,6 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
     if (s.design[i] <= s.design[i - 1]) throw std::runtime_error("encoded steps: design indices not ascending");
   for (const StackedArray& arr : arrays) {
     const std::string& n = arr.name;
-    const auto bytes = read_vector<std::uint8_t>(g, n + ".bytes");
     const auto sizes = read_vector<std::uint64_t>(g, n + ".sizes");
     const auto masks = read_vector<std::uint32_t>(g, n + ".masks");
     const auto addresses = read_vector<std::uint64_t>(g, n + ".addresses");
@@ -253,48 +230,37 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
     run.first_chunk = get_u64(ds, "first_chunk");
     // the rows [first_row, end) complete chunks [first_row / R, end / R)
     const std::uint64_t R = arr.chunk_rows, expect = end / R - s.first_row / R;
-    if (sizes.empty() || masks.size() != sizes.size() || sizes.size() != expect + 1 || run.first_chunk != s.first_row / R ||
-        addresses.size() != expect || sums.size() != expect)
+    if (sizes.size() != expect || masks.size() != expect || addresses.size() != expect || sums.size() != expect ||
+        run.first_chunk != s.first_row / R)
       throw std::runtime_error(n + ": encoded chunks do not match rows " + std::to_string(s.first_row) + ".." +
                                std::to_string(end));
-    std::vector<std::uint64_t>& where = s.addresses.emplace_back();
-    for (std::size_t k = 0; k < sizes.size(); ++k) {
-      const bool is_open = k + 1 == sizes.size();
-      if (!is_open && !completed) continue;
+    for (std::size_t k = 0; k < expect; ++k) {
       EncodedChunk c;
       c.filter_mask = masks[k];
-      const std::string what = is_open ? std::string("open chunk") : "chunk " + std::to_string(run.first_chunk + k);
-      if (is_open) {  // in this file
-        if (sizes[k] != bytes.size()) throw std::runtime_error(n + ": the open chunk's size does not match its bytes");
-        c.bytes = bytes;
-      } else {  // in the part file, where the output got it: read back, then checked below
-        if (sizes[k] < 4) throw std::runtime_error(n + ": " + what + " is too small to hold its checksum");
-        if (!part) part.emplace(dir, s.part_file);
-        if (const std::string why = part->read(addresses[k], sizes[k], c.bytes); !why.empty())
-          throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
-                                   "' cannot be read: " + why);
-        std::uint32_t f = 0;
-        for (int b = 3; b >= 0; --b) f = (f << 8) | c.bytes[c.bytes.size() - 4 + std::size_t(b)];
-        if (f != sums[k] || !chunk_checksum_ok(c.bytes))
-          throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
-                                   "' is not the chunk this file recorded (damaged, or another run's file)");
-        where.push_back(addresses[k]);
-      }
-      if (is_open && !c.bytes.empty() && !chunk_checksum_ok(c.bytes))
-        throw std::runtime_error(n + ": open chunk fails its Fletcher32 checksum (damaged)");
+      const std::string what = "chunk " + std::to_string(run.first_chunk + k);
+      // in the part file, where the output got it: read back and checked
+      if (sizes[k] < 4) throw std::runtime_error(n + ": " + what + " is too small to hold its checksum");
+      if (!part) part.emplace(dir, s.part_file);
+      if (const std::string why = part->read(addresses[k], sizes[k], c.bytes); !why.empty())
+        throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
+                                 "' cannot be read: " + why);
+      if (trailing_fletcher32(c.bytes) != sums[k] || !chunk_checksum_ok(c.bytes))
+        throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
+                                 "' is not the chunk this file recorded (damaged, or another run's file)");
       // The mask's domain: every filter applied; only deflate skips itself (a chunk that did
       // not shrink, then stored raw: its size says so). A rewritten mask is refused here.
       if (c.filter_mask != 0) {
         const ChunkCodec ac = arr.codec(codec);
-        const bool deflate_skipped = !is_open && ac.compression == ChunkCompression::Deflate &&
+        const bool deflate_skipped = ac.compression == ChunkCompression::Deflate &&
                                      c.filter_mask == (1u << unsigned(ac.compression_bit())) &&
                                      c.bytes.size() == arr.chunk_bytes() + 4;
         if (!deflate_skipped)
-          throw std::runtime_error(n + ": " + what + " has filter mask " + std::to_string(c.filter_mask) + ", outside its domain (damaged)");
+          throw std::runtime_error(n + ": " + what + " has filter mask " + std::to_string(c.filter_mask) +
+                                   ", outside its domain (damaged)");
       }
-      if (is_open && c.bytes.empty() != (end % R == 0)) throw std::runtime_error(n + ": open chunk does not match rows");
-      (is_open ? s.open.emplace_back() : run.chunks.emplace_back()) = std::move(c);
+      run.chunks.push_back(std::move(c));
     }
+    s.addresses.push_back(addresses);
     s.runs.push_back(std::move(run));
   }
   return s;

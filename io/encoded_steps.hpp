@@ -6,17 +6,17 @@
 // OUT.chunks/part-NNNNNNNN.h5). Each byte is written once: the chunk file records where each HDF5
 // chunk lies in that part file, with its size, filter mask and Fletcher32, and a resume reads the
 // chunks back from there, verified, into its own part file (nothing is compressed twice).
+// The rows that continue into the next chunk (each array's open HDF5 chunk) are not kept: a
+// resume computes those steps again from their verified designs and V (sweep/open_rows.cpp).
 // Layout in the chunk file: group `encoded_steps` with attributes `first_row`, `n_rows` (the
 // stored designs before this chunk and the ones it adds) and `part_file` (the part file's name,
 // in the chunk file's directory), the dataset `design` (the rows' design indices), and for each
-// stacked array `<name>`:
-//   `<name>.sizes`      uint64 [completed + 1]  bytes of each completed chunk, then of the open chunk (0: none)
-//   `<name>.masks`      uint32 [completed + 1]  filter masks, same order
-//   `<name>.addresses`  uint64 [completed]      byte address of each completed chunk in the part file
-//   `<name>.fletcher32` uint32 [completed]      the Fletcher32 each completed chunk ends with
-//   `<name>.bytes`      uint8  [open size]      the open chunk (rows that continue into the next chunk)
-// `<name>.sizes` has attribute `first_chunk`. `.bytes` is contiguous and unfiltered (the open chunk
-// carries its own Fletcher32), every other dataset chunked with Fletcher32.
+// stacked array `<name>` one entry per HDF5 chunk these rows complete:
+//   `<name>.sizes`      uint64 [completed]  bytes of each (attribute `first_chunk`: the first's index)
+//   `<name>.masks`      uint32 [completed]  their filter masks
+//   `<name>.addresses`  uint64 [completed]  their byte addresses in the part file
+//   `<name>.fletcher32` uint32 [completed]  the Fletcher32 each ends with
+// every dataset chunked with Fletcher32.
 #pragma once
 
 #include "io/hdf5.hpp"  // the HDF5 C API (the one layer)
@@ -33,7 +33,6 @@ struct EncodedSteps {
   std::uint64_t first_row = 0;          // stored designs before this chunk
   std::uint64_t n_rows = 0;             // stored designs this chunk adds
   std::vector<EncodedChunkRun> runs;    // per stacked array: the chunks these rows completed
-  std::vector<EncodedChunk> open;       // per stacked array: the open chunk after them (saved_open_codec)
   std::vector<std::uint64_t> design;    // [n_rows] the design index of each row (written as it is)
   // After the sweep's last rows (else empty): per stacked array its edge chunk through the final
   // pipeline (the open rows, zero-padded), encoded by the workers too. Not in chunk files.
@@ -46,18 +45,17 @@ struct EncodedSteps {
 };
 
 // Writes `steps` into group `encoded_steps` of `loc` (created): the references to its completed
-// chunks (steps.part_file and addresses, required) and its open chunks' bytes.
+// chunks (steps.part_file and addresses, required).
 void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const EncodedSteps& steps);
 
 // Reads group `encoded_steps` of `loc` back, verifying the datasets' checksums, the structure
-// against `arrays`, and every chunk: the completed ones read from the part file in `dir` (the
-// chunk file's directory; a regular file of a part file's name, not a link), each of the size and
-// Fletcher32 recorded, and its own Fletcher32 right; every chunk's filter mask against `codec`
-// (the arrays' pipeline: 0, or deflate skipped for a chunk that did not shrink, stored at its raw
-// size; an open chunk, LZ4, 0). Throws std::runtime_error naming what is wrong. `completed`
-// false: only the open chunks (runs and addresses left empty, the part file not opened).
+// against `arrays`, and every completed chunk, read from the part file in `dir` (the chunk file's
+// directory; a regular file of a part file's name, not a link): each of the size and Fletcher32
+// recorded, its own Fletcher32 right, and its filter mask against `codec` (the arrays' pipeline:
+// 0, or deflate skipped for a chunk that did not shrink, stored at its raw size). Throws
+// std::runtime_error naming what is wrong.
 EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, const ChunkCodec& codec,
-                                const std::string& dir, bool completed = true);
+                                const std::string& dir);
 
 // The stacked arrays of a final file's /trajectories, in this order: speed, t, q,
 // qdot, qddot, torque, foot, reaction, supporting (uint8), design_values (n_parameters

@@ -384,13 +384,13 @@ std::uint64_t PartialReader::count_steps(std::uint64_t lo, std::uint64_t hi) con
                        std::lower_bound(d.begin(), d.end(), std::int64_t(lo)));
 }
 
-EncodedSteps PartialReader::read_encoded(const SweepMeta& meta, bool completed) {
+EncodedSteps PartialReader::read_encoded(const SweepMeta& meta) {
   auto& I = *impl_;
   if (!I.info.encoded_steps) throw std::logic_error("read_encoded of a file without encoded steps");
   try {
     const std::filesystem::path dir = std::filesystem::path(I.path).parent_path();
     EncodedSteps e = read_encoded_steps(I.file, final_trajectory_arrays(meta), final_trajectory_codec(meta),
-                                        dir.empty() ? std::string(".") : dir.string(), completed);
+                                        dir.empty() ? std::string(".") : dir.string());
     if (e.n_rows != I.info.n_steps) throw std::runtime_error("encoded steps hold " + std::to_string(e.n_rows) + " steps, expected " + std::to_string(I.info.n_steps));
     return e;
   } catch (const h5::H5Error& ex) {

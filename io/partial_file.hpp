@@ -107,9 +107,9 @@ class PartialReader {
   std::uint64_t count_steps(std::uint64_t design_begin, std::uint64_t design_end) const;
   std::vector<std::uint64_t> step_designs() const;  // design index of every stored step
   // A chunk file's encoded steps (info().encoded_steps), verified against `meta`'s arrays
-  // (structure, every chunk's Fletcher32; the completed chunks read from the part file in the
-  // chunk file's directory, or only the open chunks when not `completed`); throws DamagedFile.
-  EncodedSteps read_encoded(const SweepMeta& meta, bool completed = true);
+  // (structure, every chunk's Fletcher32; the chunks read from the part file in the chunk file's
+  // directory); throws DamagedFile.
+  EncodedSteps read_encoded(const SweepMeta& meta);
   // Reads everything once (rows, steps) and throws DamagedFile at the first problem; encoded
   // steps are checked against `meta`'s arrays.
   void verify(std::uint64_t chunk_size, const SweepMeta& meta);

@@ -114,7 +114,6 @@ std::vector<EncodedChunkRun> StackedChunker::take() {
   return std::move(done_);
 }
 
-ChunkCodec saved_open_codec() { return ChunkCodec{.compression = ChunkCompression::Lz4}; }
 
 std::vector<EncodedChunk> StackedChunker::encode_open(const ChunkCodec& codec) const {
   std::vector<EncodedChunk> out(arrays_.size());
@@ -128,24 +127,26 @@ void StackedChunker::encode_open(std::size_t a, const ChunkCodec& codec, Encoded
   if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(codec), open_[a], out, scratch);
 }
 
-void StackedChunker::restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open, const ChunkCodec& codec) {
-  if (open.size() != arrays_.size()) throw std::runtime_error("open chunks: one per stacked array expected");
+std::uint64_t StackedChunker::rows_open_at(std::uint64_t next_row) const {
+  std::uint64_t k = 0;
+  for (const auto& a : arrays_) k = std::max<std::uint64_t>(k, next_row % a.chunk_rows);
+  return k;
+}
+
+void StackedChunker::restore_rows(std::uint64_t next_row, const StackedRows& before) {
+  if (before.data.size() != arrays_.size()) throw std::logic_error("rows before: one pointer per array expected");
+  if (before.first + before.count != next_row) throw std::logic_error("rows before do not end at the row restored");
+  if (before.count < rows_open_at(next_row)) throw std::logic_error("fewer rows before than the open chunks hold");
   next_ = next_row;
   pending_ = {};
   pending_.first = next_;
   for (std::size_t a = 0; a < arrays_.size(); ++a) {
-    const std::size_t n = arrays_[a].chunk_bytes();
-    if (open_rows(a) == 0) {
-      if (!open[a].bytes.empty()) throw std::runtime_error("open chunk of " + arrays_[a].name + ": unexpected data");
-      std::fill(open_[a].begin(), open_[a].end(), std::uint8_t(0));
-      continue;
-    }
-    const std::string what = "open chunk of " + arrays_[a].name;
-    open_[a] = decode_chunk(arrays_[a].codec(codec), open[a], n, what.c_str());
-    // rows past the open ones must be the zero padding
-    const std::size_t used = std::size_t(open_rows(a)) * arrays_[a].row_bytes();
-    if (std::any_of(open_[a].begin() + std::ptrdiff_t(used), open_[a].end(), [](std::uint8_t b) { return b != 0; }))
-      throw std::runtime_error(what + ": holds more rows than recorded");
+    std::fill(open_[a].begin(), open_[a].end(), std::uint8_t(0));
+    const std::uint64_t used = open_rows(a);  // the last `used` rows of `before`
+    if (used == 0) continue;
+    const auto* src = static_cast<const std::uint8_t*>(before.data[a]) +
+                      std::size_t(before.count - used) * arrays_[a].row_values * arrays_[a].memory_size();
+    to_stored(a, src, used, open_[a].data());
   }
 }
 

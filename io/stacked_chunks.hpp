@@ -8,9 +8,9 @@
 // Fletcher32) that worker threads run in parallel, and the writer stores the finished bytes with
 // H5Dwrite_chunk. The rows of the last, unfinished chunk of each array stay "open" (raw, in the
 // stored type) until later rows complete it; at the end it is the dataset's edge chunk,
-// zero-padded to the full chunk. The open chunks travel with a partial sweep (encoded, see
-// encode_open/restore) so that a resumed run continues exactly where the interrupted one stood:
-// every stored byte is a pure function of the rows, whatever was interrupted.
+// zero-padded to the full chunk. A resumed run continues exactly where the interrupted one stood
+// from the open rows (restore_rows: a sweep computes them again): every stored byte is a pure
+// function of the rows, whatever was interrupted.
 //
 // Why whole designs per chunk, R designs (trajectory_chunk_rows): every reader of trajectories
 // asks for designs — one design's step (design_step, animation, plots) or a run of consecutive
@@ -51,10 +51,6 @@ struct StackedArray {
 // 1 MiB, between 1 and 1024. For the default 100 samples: 32 designs.
 std::uint64_t trajectory_chunk_rows(std::size_t largest_row_bytes);
 
-// The pipeline for saving open chunks between runs (not for final files): shuffle, LZ4 (fast),
-// Fletcher32.
-ChunkCodec saved_open_codec();
-
 // Rows [first, first + count) of every array (in StackedChunker's array order), each contiguous
 // and design-major in memory type; they must stay valid until take().
 struct StackedRows {
@@ -89,15 +85,19 @@ class StackedChunker {
   std::uint64_t open_rows(std::size_t a) const { return next_ % arrays_[a].chunk_rows; }
   // The open chunks, encoded zero-padded through `codec`'s pipeline with each array's element
   // size (empty for an array with no open rows): with the dataset's codec, its edge chunks once
-  // every row is in; with a cheap one (saved_open_codec), the state restore() takes back.
+  // every row is in.
   std::vector<EncodedChunk> encode_open(const ChunkCodec& codec) const;
   std::vector<EncodedChunk> encode_open() const { return encode_open(codec_); }
   // The same for array a alone (`out` its encoded open chunk), with the caller's scratch: distinct
   // arrays may run concurrently.
   void encode_open(std::size_t a, const ChunkCodec& codec, EncodedChunk& out, ChunkScratch& scratch) const;
-  // Continues after `next_row` rows whose open chunks were saved by encode_open(codec); verifies
-  // their checksums and sizes (std::runtime_error if damaged).
-  void restore(std::uint64_t next_row, const std::vector<EncodedChunk>& open, const ChunkCodec& codec);
+  // Continues after `next_row` rows from the rows that end there: `before` holds rows
+  // [before.first, next_row), at least as many as the largest open_rows() there (a resume computes
+  // those again: chunk files do not keep open chunks). The state is then the one an uninterrupted
+  // chunker had after `next_row` rows.
+  void restore_rows(std::uint64_t next_row, const StackedRows& before);
+  // The rows restore_rows needs before `next_row`: the most any array holds open there.
+  std::uint64_t rows_open_at(std::uint64_t next_row) const;
 
  private:
   struct Task {

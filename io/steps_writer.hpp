@@ -176,7 +176,6 @@ class StepsWriter {
     std::vector<std::vector<std::uint64_t>> addresses;
     store(e.runs, &addresses);
     next_ += e.n_rows;
-    saved_open_ = e.open;
     chunker_synced_ = false;
     final_edge_ = e.edge;  // the edges after these rows, if they are the last
     final_edge_row_ = next_;
@@ -296,11 +295,13 @@ class StepsWriter {
     }
   }
 
-  // After encoded steps: the chunker continues from their saved open chunks.
+  // After encoded steps the chunker continues at their end, which must close every chunk
+  // (encoded steps do not carry their open rows: the edges come with the last of them).
   void sync_chunker() {
     if (chunker_synced_) return;
-    chunker().restore(next_, saved_open_.empty() ? std::vector<EncodedChunk>(layout_.size()) : saved_open_,
-                      saved_open_codec());
+    if (chunker().rows_open_at(next_) > 0)
+      throw std::logic_error("rows after encoded steps whose open rows were not given");
+    chunker().restore_rows(next_, StackedRows{next_, 0, std::vector<const void*>(layout_.size(), nullptr)});
     chunker_synced_ = true;
   }
 
@@ -313,7 +314,6 @@ class StepsWriter {
     return *chunker_;
   }
   EncodeRunner runner_ = serial_encode_runner();
-  std::vector<EncodedChunk> saved_open_;
   bool chunker_synced_ = true;
   std::vector<EncodedChunk> final_edge_;  // EncodedSteps::edge of the last append_encoded
   hsize_t final_edge_row_ = 0;            // rows stored when it came

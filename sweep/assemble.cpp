@@ -71,6 +71,8 @@ struct FinalAssembly::Impl {
   ChunkPlan plan;
   ChunkSource& src;
   const std::atomic<bool>* stop;
+  const DesignSet& set;
+  const SweepMeta& meta;
   SweepMeta scratch;
   std::unique_ptr<StudyAnalysis> study;
   StackedSteps best;              // "best": the best steps of the chunks added so far
@@ -82,9 +84,10 @@ struct FinalAssembly::Impl {
   std::map<std::string, std::set<std::uint64_t>> referring;  // run: earlier part files -> chunks whose files refer to them
   std::unique_ptr<SweepFileWriter> w;
 
-  Impl(const std::string& out_, const Job& job_, const DesignSet& set, const SweepMeta& meta, ChunkSource& src_,
+  Impl(const std::string& out_, const Job& job_, const DesignSet& set_, const SweepMeta& meta_, ChunkSource& src_,
        bool replace, const std::atomic<bool>* stop_, const std::vector<std::uint64_t>& computed, const RunPlan* run_)
-      : out(out_), job(job_), plan(plan_of(meta)), src(src_), stop(stop_), study(make_study_analysis(job_, set)),
+      : out(out_), job(job_), plan(plan_of(meta_)), src(src_), stop(stop_), set(set_), meta(meta_),
+        study(make_study_analysis(job_, set_)),
         run(run_writes_chunk_files(run_, job_) ? run_ : nullptr),
         // without --force: never over a file that appeared
         file(out_, replace, run ? run_part_path(*run, src_) : std::string(), run != nullptr) {
@@ -125,6 +128,7 @@ struct FinalAssembly::Impl {
     w->write(plan.begin(r.chunk), r.columns);
     if (study) study->add(plan.begin(r.chunk), r.columns);
     if (traj == TrajectoryOutput::All && r.encoded) {  // copied, not recompressed
+      if (from_file && r.chunk + 1 == plan.n_chunks) r.encoded->edge = edges_after(*r.encoded);
       std::vector<std::vector<std::uint64_t>> addresses = w->write_encoded_steps(*r.encoded);
       if (run) {
         r.encoded->part_file = part_name;
@@ -142,6 +146,16 @@ struct FinalAssembly::Impl {
       took.chunk_files = now_seconds() - t0 - took.output;
     }
     return took;
+  }
+  // The edge chunks after the last chunk's encoded steps `e`, read from its file (a chunk file
+  // does not keep the open rows): their steps computed again, encoded through the final pipeline.
+  std::vector<EncodedChunk> edges_after(const EncodedSteps& e) {
+    StackedChunker chunker(final_trajectory_arrays(meta), final_trajectory_codec(meta));
+    const std::uint64_t rows = e.first_row + e.n_rows, k = chunker.rows_open_at(rows);
+    const StackedSteps before = steps_before(plan.n_chunks, k, src, set, job);
+    std::vector<std::int64_t> grid_index;
+    chunker.restore_rows(rows, trajectory_rows(before, rows - k, meta, grid_index));
+    return chunker.encode_open();
   }
   // Chunk r's file, recording where its trajectory chunks are in this part file, once they are
   // durable there (a chunk from an earlier run's file: its file again, in place, atomically);

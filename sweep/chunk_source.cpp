@@ -51,9 +51,6 @@ std::uint64_t ChunkSource::steps_in(std::uint64_t c) const {
   const auto& d = files[where.at(c).file].step_design;
   return std::uint64_t(std::lower_bound(d.begin(), d.end(), plan.end(c)) - std::lower_bound(d.begin(), d.end(), plan.begin(c)));
 }
-std::vector<EncodedChunk> ChunkSource::saved_open(std::uint64_t c) const {
-  return PartialReader(files[where.at(c).file].path).read_encoded(*meta, false).open;
-}
 void ChunkSource::read(std::uint64_t c, ChunkResult& out) {
   const Where& w = where.at(c);
   File& f = files[w.file];

@@ -105,7 +105,8 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   const std::string label(word(job.study));  // sweep, sensitivity, uncertainty
   Progress progress(opt.sharded() ? label + " shard " + r.part.text() : label, to_compute, opt.quiet, start);
   // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
-  // chunks right here, on the same threads; the chunk file keeps the encoded bytes. The chunks
+  // chunks right here, on the same threads; the writer puts them into the output and the chunk
+  // file records where. The chunks
   // are computed in order, so each one's first stored row is known: the steps of the chunks
   // before it (computed now or by an earlier run).
   std::optional<TrajectoryEncoder> encoder;
@@ -159,11 +160,15 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     if (encoder) {
       std::uint64_t first_row = 0;
       for (std::uint64_t k = 0; k < c; ++k) first_row += steps_of.at(k);  // every earlier chunk is done
-      if (!(last_encoded && *last_encoded + 1 == c)) {  // continue from the chunk before's open rows
-        if (c == 0)
-          encoder->restore(0, {});
-        else
-          encoder->restore(first_row, src.saved_open(c - 1));
+      if (c > 0 && !(last_encoded && *last_encoded + 1 == c)) {
+        // continue from the open rows before: their steps computed again from the chunks before
+        // (in src: a chunk this run computed is once its write is joined)
+        join_write();
+        const std::uint64_t k = encoder->rows_open_at(first_row);
+        StackedSteps before;
+        arena.execute([&] { before = steps_before(c, k, src, set, job); });  // on the run's threads
+        std::vector<std::int64_t> grid_index;
+        encoder->restore_rows(first_row, trajectory_rows(before, first_row - k, r.meta, grid_index));
       }
       if (encoder->next_row() != first_row) throw std::logic_error("trajectory rows out of step");
       std::vector<std::int64_t> grid_index;

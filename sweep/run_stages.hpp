@@ -102,9 +102,6 @@ struct ChunkSource {
   std::string instruction_sets(const std::vector<std::uint64_t>& computed = {}) const;
   std::uint64_t steps_in(std::uint64_t c) const;
   double compute_seconds(std::uint64_t c) const { return where.at(c).seconds; }
-  // The open trajectory chunks saved with chunk c's encoded steps (verified; the completed ones
-  // are not read).
-  std::vector<EncodedChunk> saved_open(std::uint64_t c) const;
   // Chunk c, verified (DamagedFile naming the file otherwise).
   void read(std::uint64_t c, ChunkResult& out);
 };
@@ -124,6 +121,14 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
 // Stage 4 (compute_chunks.cpp): computes `todo`, each chunk written to its file in the
 // background while the next is computed. Returns false when stopped.
 // With `assembly`, each chunk also goes into the output as soon as its chunk file is written.
+// The steps of the `k` stored rows before the chunks from `c_end` on (trajectories "all": the
+// steps of the chunks before c_end, all in `src`, in chunk order), computed again (open_rows.cpp)
+// from each design's V and worst scenario as its chunk file holds them (verified): the step from
+// the speed limit's tables at V, bit for bit the one the run stored. A resume continues the open
+// HDF5 chunks with them, which chunk files do not keep.
+StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, const ChunkSource& src, const DesignSet& set,
+                          const Job& job);
+
 class FinalAssembly;
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
                     const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum,

@@ -20,12 +20,8 @@ double thread_cpu_seconds() {
 TrajectoryEncoder::TrajectoryEncoder(std::vector<StackedArray> arrays, const ChunkCodec& codec, tbb::task_arena& arena)
     : chunker_(std::move(arrays), codec), arena_(arena) {}
 
-void TrajectoryEncoder::restore(std::uint64_t first_row, const std::vector<EncodedChunk>& saved_open) {
-  if (first_row == 0 && saved_open.empty()) {
-    chunker_.restore(0, std::vector<EncodedChunk>(arrays().size()), saved_open_codec());
-    return;
-  }
-  chunker_.restore(first_row, saved_open, saved_open_codec());
+void TrajectoryEncoder::restore_rows(std::uint64_t first_row, const StackedRows& before) {
+  chunker_.restore_rows(first_row, before);
 }
 
 EncodedSteps TrajectoryEncoder::encode(const StackedRows& rows) {
@@ -42,14 +38,6 @@ EncodedSteps TrajectoryEncoder::encode(const StackedRows& rows) {
     });
   });
   out.runs = chunker_.take();
-  // the open chunks (saved state, not the file's data: not in cpu_seconds), one task an array
-  out.open.resize(arrays().size());
-  arena_.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.open.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      ChunkScratch& scratch = scratch_.local();
-      for (std::size_t a = r.begin(); a != r.end(); ++a) chunker_.encode_open(a, saved_open_codec(), out.open[a], scratch);
-    });
-  });
   return out;
 }
 

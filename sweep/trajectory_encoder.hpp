@@ -25,19 +25,20 @@ class TrajectoryEncoder {
   const ChunkCodec& codec() const { return chunker_.codec(); }
   std::uint64_t next_row() const { return chunker_.next_row(); }
 
-  // Continues after `first_row` stored rows, from the open chunks saved with them (EncodedSteps::
-  // open of the chunk before; empty vectors for first_row 0). Throws if they are damaged.
-  void restore(std::uint64_t first_row, const std::vector<EncodedChunk>& saved_open);
+  // Continues after `first_row` stored rows, from the rows before it (at least rows_open_at(
+  // first_row) of them, ending at first_row: computed again by a resume).
+  void restore_rows(std::uint64_t first_row, const StackedRows& before);
+  std::uint64_t rows_open_at(std::uint64_t first_row) const { return chunker_.rows_open_at(first_row); }
 
   // Encodes rows [next_row(), next_row() + rows.count) on the arena's threads: the chunks they
-  // complete, and the open chunks after them (saved_open_codec).
+  // complete (the open rows after them stay here, not saved: a resume computes them again).
   EncodedSteps encode(const StackedRows& rows);
 
   // The open rows as the datasets' edge chunks (the final codec), one task an array on the
   // arena's threads: after the last rows.
   std::vector<EncodedChunk> edge_chunks();
 
-  // CPU time of encoding the file's chunks so far (not the open chunks saved between runs), summed
+  // CPU time of encoding the file's chunks so far (not the edge chunks), summed
   // over the threads that ran it [s]: what compressing the data alone costs, whatever else shared
   // the cores meanwhile (bench/trajectory_write.sh's e2e/cpu).
   double cpu_seconds() const;

@@ -306,15 +306,22 @@ TEST_F(FaultsCli, AChunkStoredWithoutItsChecksumIsComputedAgain) {
 TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {
   const std::string job = write("g.toml", kG);
   ASSERT_EQ(run({"sweep", job, "-o", "ref.h5", "-q"}).code, 0);
-  ASSERT_EQ(run({"sweep", job, "-o", "o.h5", "-q", "-j", "1"}, hook("stop-after-chunk=1")).code, 130);
-  const std::string chunk = path("o.h5.chunks/chunk-00000000.h5");
+  ASSERT_EQ(run({"sweep", job, "-o", "o.h5", "-q", "-j", "1"}, hook("stop-after-chunk=5")).code, 130);
+  // a chunk whose rows complete HDF5 chunks of the step arrays (their masks recorded in its file)
+  int c = -1;
+  for (int k = 0; k < 5 && c < 0; ++k) {
+    const pw::h5::Handle f = pw::h5::open_file(path("o.h5.chunks/chunk-0000000" + std::to_string(k) + ".h5"));
+    if (pw::h5::shape(pw::h5::open_dataset(f, "encoded_steps/q.masks")).at(0) > 0) c = k;
+  }
+  ASSERT_GE(c, 0);
+  const std::string chunk = path("o.h5.chunks/chunk-0000000" + std::to_string(c) + ".h5");
   for (const std::string arr : {"q", "supporting"}) {
     SCOPED_TRACE(arr);
     ASSERT_TRUE(pw_test::rewrite_u32(chunk, "encoded_steps/" + arr + ".masks", 2));
     const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q"}, hook("stop-after-chunk=1"));
     EXPECT_EQ(r.code, 130) << r.err;
     EXPECT_HAS(r.err, "filter mask");
-    EXPECT_HAS(r.err, "computing chunk 0 again");
+    EXPECT_HAS(r.err, "computing chunk " + std::to_string(c) + " again");
   }
   const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q"});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -222,13 +222,13 @@ TEST_F(TrajectoryCli, ADamagedEncodedChunkIsComputedAgainOnResume) {
   const std::string first = out + ".chunks/chunk-00000001.h5";
   ASSERT_EQ(wait_code(pid), 128 + SIGKILL) << slurp(dir_ / "e.txt");
   ASSERT_TRUE(fs::exists(first));
-  // flip one byte in the middle of encoded_steps/q.bytes (contiguous: its bytes' offset in the
-  // file), inside one of the encoded chunks it holds
+  // flip one byte in the middle of encoded_steps/q.addresses as stored (its one HDF5 chunk, which
+  // carries its Fletcher32): where chunk 1's q chunks lie in the part file
   const std::string script = write("damage.py", R"(
 import sys, h5py
 with h5py.File(sys.argv[1], "r") as f:
-    ds = f["encoded_steps/q.bytes"].id
-    at = ds.get_offset() + ds.get_storage_size() // 2
+    info = f["encoded_steps/q.addresses"].id.get_chunk_info(0)
+    at = info.byte_offset + info.size // 2
 with open(sys.argv[1], "r+b") as f:
     f.seek(at)
     b = f.read(1)
@@ -266,7 +266,7 @@ TEST_F(TrajectoryCli, ChunkFilesReferToTheOutputsOwnTrajectoryChunks) {
                                pw_test::hook("kill-after-chunk=3"));
   ASSERT_EQ(wait_code(pid), 128 + SIGKILL) << slurp(dir_ / "e.txt");
   ASSERT_EQ(part_files_in(out), std::vector<std::string>{"part-00000001.h5"});
-  std::uintmax_t chunk_bytes = 0, referred = 0, open = 0;
+  std::uintmax_t chunk_bytes = 0, referred = 0;
   int files = 0;
   for (const auto& e : fs::directory_iterator(out + ".chunks")) {
     const std::string name = e.path().filename().string();
@@ -278,18 +278,18 @@ TEST_F(TrajectoryCli, ChunkFilesReferToTheOutputsOwnTrajectoryChunks) {
     EXPECT_EQ(pw::h5::get_attr_string(pw::h5::open_group(f, "encoded_steps"), "part_file").value_or(""), "part-00000001.h5");
     for (const char* a : kStepArrays) {
       const auto sizes = as<std::uint64_t>(read_raw(f, std::string("encoded_steps/") + a + ".sizes"));
-      for (std::size_t k = 0; k + 1 < sizes.size(); ++k) referred += sizes[k];  // completed chunks: in the part file
-      open += sizes.back();
-      EXPECT_EQ(dims_of(f, std::string("encoded_steps/") + a + ".bytes"), std::vector<hsize_t>{sizes.back()}) << name << " " << a;
+      for (std::uint64_t n : sizes) referred += n;  // completed chunks: in the part file
+      EXPECT_TRUE(dims_of(f, std::string("encoded_steps/") + a + ".bytes").empty()) << name << " " << a;  // no bytes here
     }
   }
   ASSERT_EQ(files, 3);
   const std::uintmax_t part = fs::file_size(out + ".chunks/part-00000001.h5");
   EXPECT_GT(referred, 0u);
   EXPECT_GE(part, referred);
-  // files that held the completed chunks too would be larger than those and the open ones together
-  EXPECT_LT(chunk_bytes, referred + open) << "the chunk files hold " << chunk_bytes << " bytes against " << referred
-                                          << " of completed trajectory chunks in the part file and " << open << " open";
+  // their rows only: a tenth of the trajectory bytes they refer to (files that held those bytes
+  // would be larger than them)
+  EXPECT_LT(chunk_bytes, referred / 10) << "the chunk files hold " << chunk_bytes << " bytes against " << referred
+                                        << " of trajectory chunks in the part file";
   Result r = run({"sweep", job, "-o", out, "-j", "2", "--resume"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(out + ".chunks"));
@@ -373,6 +373,27 @@ TEST_F(TrajectoryCli, RepeatedKillsLeaveOnePartFileAndTheUninterruptedResult) {
   EXPECT_EQ(r.err.find("again"), std::string::npos) << r.err;  // nothing computed twice
   EXPECT_FALSE(fs::exists(out + ".chunks"));
   expect_same_datasets(ref, out);
+}
+
+// Stopped after its last chunk, before the output was finished: --resume takes every chunk from
+// its file and the output's edge chunks (the open rows, which chunk files do not keep) from those
+// rows' steps computed again; the file is the uninterrupted one's, at -j 1 and -j 2.
+TEST_F(TrajectoryCli, ResumedWithEveryChunkDoneComputesOnlyTheOpenRowsAgain) {
+  const std::string job = write("all.toml", kAll), ref = path("ref.h5");
+  ASSERT_EQ(run({"sweep", job, "-o", ref, "-q"}).code, 0);
+  const int n_chunks = int(pw::h5::get_attr<std::uint64_t>(pw::h5::open_file(ref), "n_chunks").value_or(0));
+  for (const char* j : {"1", "2"}) {
+    const std::string out = path(std::string("e") + j + ".h5");
+    Result stopped = pw_test::run_argv(dir_, {"sweep", job, "-o", out, "-q", "-j", j}, {},
+                                       pw_test::hook("stop-after-chunk=" + std::to_string(n_chunks)));
+    ASSERT_EQ(stopped.code, 130) << stopped.err;
+    ASSERT_EQ(pw_test::chunk_files_in(out), n_chunks);
+    Result r = run({"sweep", job, "-o", out, "-j", j, "--resume"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("again"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out + ".chunks"));
+    expect_same_datasets(ref, out);
+  }
 }
 
 TEST_F(TrajectoryCli, Float32IsAnExplicitOptionAndStoresRoundedValues) {

@@ -125,7 +125,7 @@ TEST_F(StackedChunksTest, RunsOfAnyLengthReadBackExactlyAndMatchHdf5) {
   }
 }
 
-TEST_F(StackedChunksTest, ResumedFromSavedOpenChunksGivesTheSameChunks) {
+TEST_F(StackedChunksTest, ResumedFromTheRowsBeforeGivesTheSameChunks) {
   const Rows r(150);
   Chunks whole, resumed;
   StackedChunker a(arrays(), ChunkCodec{});
@@ -134,21 +134,31 @@ TEST_F(StackedChunksTest, ResumedFromSavedOpenChunksGivesTheSameChunks) {
 
   StackedChunker b(arrays(), ChunkCodec{});
   feed(b, r, 0, {17, 50}, resumed);
-  const std::uint64_t at = b.next_row();
-  const auto saved = b.encode_open(saved_open_codec());  // what a chunk of a partial sweep keeps
-  StackedChunker c(arrays(), ChunkCodec{});              // a new process
-  c.restore(at, saved, saved_open_codec());
+  const std::uint64_t at = b.next_row();  // 67: q and supporting hold 3 rows open, design 3 (of 64)
+  StackedChunker c(arrays(), ChunkCodec{});  // a new process, from the rows before (computed again)
+  const std::uint64_t k = c.rows_open_at(at);
+  ASSERT_EQ(k, 3u);
+  c.restore_rows(at, StackedRows{at - k, k, {r.q.data() + (at - k) * 1616, r.supporting.data() + (at - k) * 808, r.design.data() + (at - k)}});
+  EXPECT_EQ(c.next_row(), at);
   feed(c, r, at, {3, 80}, resumed);
   EXPECT_EQ(whole.size(), resumed.size());
   for (const auto& [key, chunk] : whole) EXPECT_EQ(chunk.bytes, resumed.at(key).bytes);
   const auto end_open2 = c.encode_open();
   for (std::size_t i = 0; i < end_open.size(); ++i) EXPECT_EQ(end_open[i].bytes, end_open2[i].bytes);
 
-  // a damaged saved open chunk is refused, not used
-  auto bad = saved;
-  bad[0].bytes[bad[0].bytes.size() / 3] ^= 1;
+  // more rows before than open is fine (only the last ones are taken); fewer, or rows that do not
+  // end at the row restored, are refused
   StackedChunker d(arrays(), ChunkCodec{});
-  EXPECT_THROW(d.restore(at, bad, saved_open_codec()), std::runtime_error);
+  d.restore_rows(at, StackedRows{at - 10, 10, {r.q.data() + (at - 10) * 1616, r.supporting.data() + (at - 10) * 808, r.design.data() + (at - 10)}});
+  Chunks again;
+  feed(d, r, at, {3, 80}, again);
+  for (const auto& [key, chunk] : whole)
+    if (key.second >= 2) {
+      EXPECT_EQ(chunk.bytes, again.at(key).bytes);
+    }
+  StackedChunker e(arrays(), ChunkCodec{});
+  EXPECT_THROW(e.restore_rows(at, StackedRows{at - 2, 2, {r.q.data(), r.supporting.data(), r.design.data()}}), std::logic_error);
+  EXPECT_THROW(e.restore_rows(at, StackedRows{at - 4, 3, {r.q.data(), r.supporting.data(), r.design.data()}}), std::logic_error);
 }
 
 TEST_F(StackedChunksTest, Float32StoresRoundedValues) {
@@ -220,7 +230,6 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
   e.first_row = 45;
   e.n_rows = 75;
   e.runs = c.take();
-  e.open = c.encode_open(saved_open_codec());
   e.design.assign(r.design.begin() + 45, r.design.end());
   ASSERT_EQ(e.runs[0].first_chunk, 1u);
   ASSERT_EQ(e.runs[0].chunks.size(), 2u);  // q chunks 1, 2 (rows 32..95); 96..119 open
@@ -243,13 +252,6 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
       EXPECT_EQ(back.runs[a].first_chunk, e.runs[a].first_chunk);
       ASSERT_EQ(back.runs[a].chunks.size(), e.runs[a].chunks.size());
       for (std::size_t k = 0; k < e.runs[a].chunks.size(); ++k) EXPECT_EQ(back.runs[a].chunks[k].bytes, e.runs[a].chunks[k].bytes);
-      EXPECT_EQ(back.open[a].bytes, e.open[a].bytes);
-    }
-    // the open chunks alone: the part file is not needed
-    const EncodedSteps open = read_encoded_steps(file, c.arrays(), c.codec(), (dir / "nowhere").string(), false);
-    for (std::size_t a = 0; a < 3; ++a) {
-      EXPECT_TRUE(open.runs[a].chunks.empty());
-      EXPECT_EQ(open.open[a].bytes, e.open[a].bytes);
     }
   }
   const auto arr = c.arrays();

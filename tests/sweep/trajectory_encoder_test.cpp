@@ -1,8 +1,8 @@
 // sweep/trajectory_encoder: stacked rows encoded on a TBB arena, in runs of rows. Every completed
 // chunk, decoded with io's codec, holds exactly its R designs' values (built here from the rows
 // by hand, little-endian stored type); the edge chunks the open rows then zeros. An encoder
-// restored from the open chunks saved after a run continues byte for byte as the uninterrupted
-// one; a damaged saved chunk is refused.
+// restored from the rows before a point (a resume computes them again) continues byte for byte
+// as the uninterrupted one.
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -62,7 +62,6 @@ TEST(TrajectoryEncoder, ChunksDecodeToTheirRows) {
   tbb::task_arena arena(2);
   const Data data;
   TrajectoryEncoder enc(arrays(), ChunkCodec{}, arena);
-  enc.restore(0, {});
   Chunks chunks;
   for (auto [first, count] : {std::pair<std::uint64_t, std::uint64_t>{0, 3}, {3, 4}, {7, 4}}) {
     const EncodedSteps e = enc.encode(data.rows(first, count));
@@ -100,20 +99,14 @@ TEST(TrajectoryEncoder, RestoredContinuesAsUninterrupted) {
   ChunkCodec codec;
   codec.engine = DeflateEngine::Libdeflate;
   TrajectoryEncoder whole(arrays(), codec, arena);
-  whole.restore(0, {});
   (void)whole.encode(data.rows(0, 6));
   Chunks rest_whole;
   collect(whole.encode(data.rows(6, 5)), rest_whole);
 
-  TrajectoryEncoder first(arrays(), codec, arena);  // the interrupted run: 6 rows, open chunks saved
-  first.restore(0, {});
-  const EncodedSteps saved = first.encode(data.rows(0, 6));
-  ASSERT_EQ(saved.open.size(), 3u);
-  EXPECT_FALSE(saved.open[0].bytes.empty());  // a: rows 4, 5 open
-  EXPECT_TRUE(saved.open[1].bytes.empty());   // b: 6 rows = 2 whole chunks, nothing open
-
-  TrajectoryEncoder resumed(arrays(), codec, arena);  // a new process
-  resumed.restore(6, saved.open);
+  // A new process after 6 rows: a holds rows 4, 5 open, b nothing (2 whole chunks), c row 5.
+  TrajectoryEncoder resumed(arrays(), codec, arena);
+  ASSERT_EQ(resumed.rows_open_at(6), 2u);
+  resumed.restore_rows(6, data.rows(4, 2));
   EXPECT_EQ(resumed.next_row(), 6u);
   Chunks rest;
   collect(resumed.encode(data.rows(6, 5)), rest);
@@ -127,11 +120,9 @@ TEST(TrajectoryEncoder, RestoredContinuesAsUninterrupted) {
   for (std::size_t n = 0; n < 3; ++n) EXPECT_EQ(e1[n].bytes, e2[n].bytes) << n;
   // And both are the rows: a's chunk 1 (rows 4..7) spans the interruption.
   EXPECT_EQ(decode_chunk(arrays()[0].codec(codec), rest.at({0, 1}), 96), data.chunk(0, 1));
-
-  auto bad = saved.open;
-  bad[0].bytes[bad[0].bytes.size() / 2] ^= 0x5A;
-  TrajectoryEncoder damaged(arrays(), codec, arena);
-  EXPECT_THROW(damaged.restore(6, bad), std::runtime_error);
+  // Fewer rows than are open there: refused.
+  TrajectoryEncoder short_of(arrays(), codec, arena);
+  EXPECT_THROW(short_of.restore_rows(6, data.rows(5, 1)), std::logic_error);
 }
 
 }  // namespace
