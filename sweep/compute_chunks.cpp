@@ -106,9 +106,8 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
   Progress progress(opt.sharded() ? label + " shard " + r.part.text() : label, to_compute, opt.quiet, start);
   // A whole run's "all" trajectories: each chunk's steps are encoded into the final file's HDF5
   // chunks right here, on the same threads; the writer puts them into the output and the chunk
-  // file records where. The chunks
-  // are computed in order, so each one's first stored row is known: the steps of the chunks
-  // before it (computed now or by an earlier run).
+  // file records where. The chunks are computed in order, so each one's first stored row is
+  // known: the steps of the chunks before it (computed now or by an earlier run).
   std::optional<TrajectoryEncoder> encoder;
   if (r.part.whole() && job.output.trajectories == TrajectoryOutput::All)
     encoder.emplace(final_trajectory_arrays(r.meta), final_trajectory_codec(r.meta), arena);
