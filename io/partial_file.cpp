@@ -421,11 +421,14 @@ std::vector<std::uint64_t> PartialReader::step_designs() const {
 
 void PartialReader::verify(std::uint64_t chunk_size, const SweepMeta& meta) {
   const auto& info = impl_->info;
-  // Every dataset at the root (the rows, their index and chunk list): each chunk's filter mask,
-  // size and Fletcher32, as stored. H5Dread alone would trust a damaged mask that says the
-  // checksum was skipped. The steps below are checked as they are read.
+  // Every dataset at the root (the rows, their index and chunk list) and of encoded steps (where
+  // their chunks are): each chunk's filter mask, size and Fletcher32, as stored. H5Dread alone
+  // would trust a damaged mask that says the checksum was skipped. The steps below are checked
+  // as they are read.
   try {
-    verify_every_chunk(impl_->file, [](const std::string& name) { return name.find('/') != std::string::npos; });
+    verify_every_chunk(impl_->file, [](const std::string& name) {
+      return name.find('/') != std::string::npos && name.rfind("encoded_steps/", 0) != 0;
+    });
   } catch (const h5::H5Error& e) {
     throw DamagedFile(impl_->path, e.what());
   } catch (const std::runtime_error& e) {

@@ -323,6 +323,16 @@ TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {
     EXPECT_HAS(r.err, "filter mask");
     EXPECT_HAS(r.err, "computing chunk " + std::to_string(c) + " again");
   }
+  // where the chunks are, and their rows' designs, stored again with masks that skip their
+  // checksums (H5Dread would return the changed values without a word): refused all the same
+  for (const std::string ds : {"design", "q.addresses", "q.sizes"}) {
+    SCOPED_TRACE(ds);
+    ASSERT_TRUE(pw_test::store_chunk_skipping_its_checksum(chunk, "encoded_steps/" + ds));
+    const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q"}, hook("stop-after-chunk=1"));
+    EXPECT_EQ(r.code, 130) << r.err;
+    EXPECT_HAS(r.err, "chunk-0000000" + std::to_string(c) + ".h5' is damaged");
+    EXPECT_HAS(r.err, "computing chunk " + std::to_string(c) + " again");
+  }
   const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q"});
   ASSERT_EQ(r.code, 0) << r.err;
   pw_test::expect_same_datasets(path("ref.h5"), path("o.h5"));
