@@ -1,9 +1,9 @@
 // pipewalker/sweep/trajectory_encoder.hpp — a sweep's trajectories encoded in the worker threads.
 //
 // The evaluation hands each chunk's steps over in stored order; their HDF5 chunks (whole designs,
-// io/stacked_chunks.hpp) are compressed as tasks on the same TBB arena as the evaluation, and the
-// chunk file keeps the finished bytes (io/encoded_steps.hpp). The writer of the final file only
-// copies them (H5Dwrite_chunk): compression runs on every core, the single writer at disk speed.
+// io/stacked_chunks.hpp) are compressed as tasks on the same TBB arena as the evaluation; the
+// writer puts the finished bytes into the output (H5Dwrite_chunk) and the chunk file records where
+// (io/encoded_steps.hpp): compression runs on every core, the single writer at disk speed.
 #pragma once
 
 #include <cstdint>

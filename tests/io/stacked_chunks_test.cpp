@@ -1,7 +1,8 @@
 // io/stacked_chunks: rows arriving in runs of any length are cut into chunks of whole designs;
 // stored by direct chunk write they read back (H5Dread, checksums verified) equal to the rows,
-// byte for byte what HDF5's own pipeline stores, and an interrupted sequence continued from its
-// saved open chunks gives the same chunks as an uninterrupted one.
+// byte for byte what HDF5's own pipeline stores, and an interrupted sequence continued from the
+// rows before it gives the same chunks as an uninterrupted one. Encoded steps round-trip through
+// a chunk file that refers to their chunks in a part file, and every fault of that file is refused.
 #include <unistd.h>
 
 #include <cmath>
