@@ -94,12 +94,6 @@ std::uint64_t get_u64(hid_t obj, const char* name) {
 
 }  // namespace
 
-std::uint64_t EncodedSteps::stored_bytes() const {
-  std::uint64_t n = 0;
-  for (const auto& r : runs)
-    for (const auto& c : r.chunks) n += c.bytes.size();
-  return n;
-}
 
 std::vector<StackedArray> trajectory_arrays(int n_samples, std::size_t n_parameters, std::size_t grid_rank,
                                            bool float32) {

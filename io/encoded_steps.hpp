@@ -35,13 +35,13 @@ struct EncodedSteps {
   std::vector<EncodedChunkRun> runs;    // per stacked array: the chunks these rows completed
   std::vector<std::uint64_t> design;    // [n_rows] the design index of each row (written as it is)
   // After the sweep's last rows (else empty): per stacked array its edge chunk through the final
-  // pipeline (the open rows, zero-padded), encoded by the workers too. Not in chunk files.
+  // pipeline (the open rows, zero-padded), encoded by the workers, or by the assembly from those
+  // rows computed again when the last chunk comes from its file. Not in chunk files.
   std::vector<EncodedChunk> edge;
   // Where the completed chunks lie once they are in the output being written: its part file (a
   // name in the chunk directory) and per stacked array the byte address of each of runs[a].chunks.
   std::string part_file;
   std::vector<std::vector<std::uint64_t>> addresses;  // [array][completed chunk]
-  std::uint64_t stored_bytes() const;   // of the completed chunks
 };
 
 // Writes `steps` into group `encoded_steps` of `loc` (created): the references to its completed
