@@ -60,13 +60,6 @@ void write_vector(hid_t loc, const std::string& name, const std::vector<T>& v) {
   if (n > 0) check(H5Dwrite(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);
 }
 
-// The Fletcher32 an encoded chunk ends with, as the file has it (little endian).
-std::uint32_t trailing_fletcher32(const std::vector<std::uint8_t>& bytes) {
-  std::uint32_t f = 0;
-  for (int b = 3; b >= 0; --b) f = (f << 8) | bytes[bytes.size() - 4 + std::size_t(b)];
-  return f;
-}
-
 template <class T>
 std::vector<T> read_vector(hid_t loc, const std::string& name) {
   Id ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
@@ -148,7 +141,7 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
       if (c.bytes.size() < 4) throw std::logic_error("encoded chunk without its checksum");
       sizes.push_back(c.bytes.size());
       masks.push_back(c.filter_mask);
-      sums.push_back(trailing_fletcher32(c.bytes));
+      sums.push_back(stored_fletcher32(c.bytes));
     }
     const std::string& n = arrays[a].name;
     write_vector(g, n + ".sizes", sizes);
@@ -238,7 +231,7 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
       if (const std::string why = part->read(addresses[k], sizes[k], c.bytes); !why.empty())
         throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
                                  "' cannot be read: " + why);
-      if (trailing_fletcher32(c.bytes) != sums[k] || !chunk_checksum_ok(c.bytes))
+      if (stored_fletcher32(c.bytes) != sums[k] || !chunk_checksum_ok(c.bytes))
         throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
                                  "' is not the chunk this file recorded (damaged, or another run's file)");
       // The mask's domain: every filter applied; only deflate skips itself (a chunk that did

@@ -214,12 +214,17 @@ EncodedChunk encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t>
   return out;
 }
 
-bool chunk_checksum_ok(std::span<const std::uint8_t> stored) {
-  if (stored.size() < kFletcherBytes) return false;
+std::uint32_t stored_fletcher32(std::span<const std::uint8_t> stored) {
+  if (stored.size() < kFletcherBytes) throw std::logic_error("a stored chunk shorter than its checksum");
   const std::size_t n = stored.size() - kFletcherBytes;
   std::uint32_t f = 0;
   for (unsigned k = 0; k < 4; ++k) f |= std::uint32_t(stored[n + k]) << (8 * k);
-  return f == hdf5_fletcher32(stored.first(n));
+  return f;
+}
+
+bool chunk_checksum_ok(std::span<const std::uint8_t> stored) {
+  if (stored.size() < kFletcherBytes) return false;
+  return stored_fletcher32(stored) == hdf5_fletcher32(stored.first(stored.size() - kFletcherBytes));
 }
 
 std::vector<std::uint8_t> decode_chunk(const ChunkCodec& codec, const EncodedChunk& stored, std::size_t raw_size,

@@ -99,6 +99,8 @@ void encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t> raw, En
                   ChunkScratch& scratch);
 EncodedChunk encode_chunk(const ChunkCodec& codec, std::span<const std::uint8_t> raw);
 
+// The Fletcher-32 a stored chunk ends with (its last 4 bytes, little-endian; 4 bytes or more).
+std::uint32_t stored_fletcher32(std::span<const std::uint8_t> stored);
 // True if the stored chunk's Fletcher-32 matches its bytes (codec.fletcher32 required).
 bool chunk_checksum_ok(std::span<const std::uint8_t> stored);
 
