@@ -1,5 +1,4 @@
 // pipewalker — design-space exploration of an eight-legged in-pipe walking robot.
-#include <malloc.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -9,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "io/file_attributes.hpp"
 #include "io/job.hpp"
+#include "io/large_buffer.hpp"
 
 namespace pw::cli {
 namespace {
@@ -32,11 +32,9 @@ void set_exit_code(int code) { g_exit_code = code; }
 
 int main(int argc, char** argv) {
   using namespace pw::cli;
-  // Buffers of a chunk's trajectories (MBs, allocated and freed every chunk) stay in the heap
-  // instead of going back to the OS and faulting in again: 10 % less system time for a sweep of
-  // trajectories "all" (bench/trajectory_write.sh).
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // Memory freed stays in one heap of huge pages (io/large_buffer.hpp): a sweep of trajectories
+  // "all" touches less memory for the first time (bench/trajectory_write.sh).
+  pw::configure_heap();
   pw::set_invocation(pw::command_line(argc, argv));  // the files' `history`
   CLI::App app{"pipewalker: maximum speed and design optimisation of an eight-legged robot walking in a pipe"};
   app.set_version_flag("--version", std::string("pipewalker ") + PIPEWALKER_VERSION);

@@ -26,6 +26,23 @@ inline constexpr std::size_t kLargeBlock = std::size_t(2) << 20;  // 2 MiB: one 
 void* allocate_large(std::size_t bytes);
 void free_large(void* p, std::size_t bytes) noexcept;
 
+// The process's heap (glibc malloc), set once at the start of a program, before its threads:
+//  - freed memory stays in the heap (no trimming below 512 MiB, blocks below 64 MiB from the
+//    heap, not mmap): the MBs a chunk's trajectories take are allocated and freed every chunk,
+//    and memory given back to the OS faults in again;
+//  - one heap for every thread (M_ARENA_MAX 1), grown `reserve_bytes` at a time (M_TOP_PAD),
+//    and what it spans advised as transparent huge pages, as glibc.malloc.hugetlb=1 does (a
+//    tunable only the environment sets): on a virtual machine a 4 KiB fault costs about 10 us,
+//    2.4 ms a MiB of memory touched for the first time, a huge page far less when the host
+//    backs it already. Threads do not keep memory of their own, so what one frees another
+//    reuses.
+// Does nothing where malloc is not glibc's brk heap (a sanitizer's allocator: the first block
+// is not within the heap's end).
+void configure_heap(std::size_t reserve_bytes = std::size_t(256) << 20);
+// Advises as huge pages the heap the last call or configure_heap did not (the heap grew since):
+// cheap, for a loop to call every round. Thread-safe.
+void advise_heap_huge_pages();
+
 template <class T>
 struct LargeBufferAllocator {
   using value_type = T;

@@ -16,6 +16,7 @@
 #include "core/model.hpp"
 #include "core/speed_limit.hpp"
 #include "core/step.hpp"
+#include "io/large_buffer.hpp"
 #include "sweep/evaluate.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/trajectory_encoder.hpp"
@@ -147,6 +148,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     }
     ChunkResult& b = buf[cur];
     b.encoded.reset();
+    advise_heap_huge_pages();  // the heap grown since the last chunk (io/large_buffer.hpp)
     if (encoder) std::swap(b.steps, steps);  // the one set of step rows (its memory kept)
     const double t0 = now_seconds();
     const bool done = evaluate_chunk(ev, job, set, opt.stop, progress, r.plan.begin(c), r.plan.end(c), b);

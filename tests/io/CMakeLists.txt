@@ -18,3 +18,8 @@ pipewalker_add_test(io_tests
     toml_read_test.cpp
     sensitivity_file_test.cpp
   LIBS pipewalker::io)
+# configure_heap sets malloc for the whole process: a binary of its own; not in a sanitizer build,
+# whose allocator replaces glibc's heap.
+if(NOT PIPEWALKER_SANITIZE)
+  pipewalker_add_test(heap_tests SOURCES large_buffer_test.cpp LIBS pipewalker::io)
+endif()
