@@ -40,10 +40,8 @@ void check(herr_t r, const std::string& what) {
 constexpr const char* kGroup = "encoded_steps";
 
 template <class T> hid_t file_type();
-template <> hid_t file_type<std::uint32_t>() { return H5T_STD_U32LE; }
 template <> hid_t file_type<std::uint64_t>() { return H5T_STD_U64LE; }
 template <class T> hid_t mem_type();
-template <> hid_t mem_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
 template <> hid_t mem_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 
 // A 1-d dataset, chunked with Fletcher32 (extendible, so it may be empty).
@@ -68,6 +66,38 @@ std::vector<T> read_vector(hid_t loc, const std::string& name) {
   std::vector<T> v(std::size_t(H5Sget_simple_extent_npoints(space)));
   if (!v.empty())  // checksums verified by the pipeline
     check(H5Dread(ds, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + name + " (damaged?)");
+  return v;
+}
+
+// The completed chunks of every array as one table: a row per chunk (kChunkColumns below), the
+// arrays' rows one after another in the arrays' order. A 2-d dataset, chunked with Fletcher32
+// (extendible in rows, so it may be empty).
+enum ChunkColumn : std::size_t { kArray, kChunk, kAddress, kSize, kFilterMask, kFletcher32, kChunkColumns };
+constexpr const char* kChunkTable = "chunks";
+
+void write_table(hid_t loc, const char* name, const std::vector<std::uint64_t>& v) {
+  const hsize_t dims[2] = {v.size() / kChunkColumns, kChunkColumns}, maxdims[2] = {H5S_UNLIMITED, kChunkColumns};
+  const hsize_t chunk[2] = {std::clamp<hsize_t>(dims[0], 1, (hsize_t(1) << 20) / (8 * kChunkColumns)), kChunkColumns};
+  Id space(H5Screate_simple(2, dims, maxdims), H5Sclose, "create dataspace");
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create property list");
+  check(H5Pset_chunk(dcpl, 2, chunk), "set chunk");
+  check(H5Pset_fletcher32(dcpl), "set fletcher32");
+  Id ds(H5Dcreate2(loc, name, H5T_STD_U64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
+        std::string("create dataset ") + name);
+  if (!v.empty()) check(H5Dwrite(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), std::string("write ") + name);
+}
+
+std::vector<std::uint64_t> read_table(hid_t loc, const char* name) {
+  Id ds(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose, std::string("open dataset ") + name);
+  Id space(H5Dget_space(ds), H5Sclose, "get dataspace");
+  hsize_t dims[2] = {0, 0};
+  if (H5Sget_simple_extent_ndims(space) != 2 || H5Sget_simple_extent_dims(space, dims, nullptr) != 2 ||
+      dims[1] != kChunkColumns)
+    throw std::runtime_error(std::string(name) + ": not a table of " + std::to_string(kChunkColumns) + " columns");
+  const std::size_t n_values = std::size_t(dims[0]) * kChunkColumns;
+  std::vector<std::uint64_t> v(n_values);
+  if (!v.empty())  // checksums verified by the pipeline
+    check(H5Dread(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), std::string("read ") + name + " (damaged?)");
   return v;
 }
 
@@ -132,25 +162,19 @@ void write_encoded_steps(hid_t loc, const std::vector<StackedArray>& arrays, con
   h5::set_attr(g, "part_file", s.part_file);
   if (s.design.size() != s.n_rows) throw std::logic_error("encoded steps: one design index per row expected");
   write_vector(g, "design", s.design);
+  std::vector<std::uint64_t> table;  // kChunkColumns a completed chunk
   for (std::size_t a = 0; a < arrays.size(); ++a) {
     const auto& chunks = s.runs[a].chunks;
     if (s.addresses[a].size() != chunks.size()) throw std::logic_error("encoded steps: one address per completed chunk");
-    std::vector<std::uint64_t> sizes;
-    std::vector<std::uint32_t> masks, sums;
-    for (const auto& c : chunks) {
+    for (std::size_t k = 0; k < chunks.size(); ++k) {
+      const EncodedChunk& c = chunks[k];
       if (c.bytes.size() < 4) throw std::logic_error("encoded chunk without its checksum");
-      sizes.push_back(c.bytes.size());
-      masks.push_back(c.filter_mask);
-      sums.push_back(stored_fletcher32(c.bytes));
+      const std::uint64_t row[kChunkColumns] = {a, s.runs[a].first_chunk + k, s.addresses[a][k], c.bytes.size(),
+                                                c.filter_mask, stored_fletcher32(c.bytes)};
+      table.insert(table.end(), row, row + kChunkColumns);
     }
-    const std::string& n = arrays[a].name;
-    write_vector(g, n + ".sizes", sizes);
-    write_vector(g, n + ".masks", masks);
-    write_vector(g, n + ".addresses", s.addresses[a]);
-    write_vector(g, n + ".fletcher32", sums);
-    Id ds(H5Dopen2(g, (n + ".sizes").c_str(), H5P_DEFAULT), H5Dclose, "open " + n + ".sizes");
-    set_u64(ds, "first_chunk", s.runs[a].first_chunk);
   }
+  write_table(g, kChunkTable, table);
 }
 
 namespace {
@@ -206,33 +230,37 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
   if (s.design.size() != s.n_rows) throw std::runtime_error("encoded steps: " + std::to_string(s.design.size()) + " design indices for " + std::to_string(s.n_rows) + " rows");
   for (std::size_t i = 1; i < s.design.size(); ++i)
     if (s.design[i] <= s.design[i - 1]) throw std::runtime_error("encoded steps: design indices not ascending");
-  for (const StackedArray& arr : arrays) {
+  const std::vector<std::uint64_t> table = read_table(g, kChunkTable);
+  const std::size_t n_table = table.size() / kChunkColumns;
+  std::size_t t = 0;  // the table's next row
+  for (std::size_t a = 0; a < arrays.size(); ++a) {
+    const StackedArray& arr = arrays[a];
     const std::string& n = arr.name;
-    const auto sizes = read_vector<std::uint64_t>(g, n + ".sizes");
-    const auto masks = read_vector<std::uint32_t>(g, n + ".masks");
-    const auto addresses = read_vector<std::uint64_t>(g, n + ".addresses");
-    const auto sums = read_vector<std::uint32_t>(g, n + ".fletcher32");
-    Id ds(H5Dopen2(g, (n + ".sizes").c_str(), H5P_DEFAULT), H5Dclose, "open " + n + ".sizes");
-    EncodedChunkRun run;
-    run.first_chunk = get_u64(ds, "first_chunk");
-    // the rows [first_row, end) complete chunks [first_row / R, end / R)
+    // the rows [first_row, end) complete chunks [first_row / R, end / R): the next `expect` rows
+    // of the table, this array's, in chunk order
     const std::uint64_t R = arr.chunk_rows, expect = end / R - s.first_row / R;
-    if (sizes.size() != expect || masks.size() != expect || addresses.size() != expect || sums.size() != expect ||
-        run.first_chunk != s.first_row / R)
-      throw std::runtime_error(n + ": encoded chunks do not match rows " + std::to_string(s.first_row) + ".." +
-                               std::to_string(end));
-    for (std::size_t k = 0; k < expect; ++k) {
+    EncodedChunkRun run;
+    run.first_chunk = s.first_row / R;
+    std::vector<std::uint64_t> addresses;
+    for (std::uint64_t k = 0; k < expect; ++k, ++t) {
+      const std::uint64_t* row = table.data() + t * kChunkColumns;
+      if (t >= n_table || row[kArray] != a || row[kChunk] != run.first_chunk + k)
+        throw std::runtime_error(n + ": encoded chunks do not match rows " + std::to_string(s.first_row) + ".." +
+                                 std::to_string(end));
       EncodedChunk c;
-      c.filter_mask = masks[k];
+      const std::uint64_t address = row[kAddress], size = row[kSize];
       const std::string what = "chunk " + std::to_string(run.first_chunk + k);
+      if (row[kFilterMask] > 0xffffffffu || row[kFletcher32] > 0xffffffffu)
+        throw std::runtime_error(n + ": " + what + " has a filter mask or checksum beyond 32 bits (damaged)");
+      c.filter_mask = std::uint32_t(row[kFilterMask]);
       // in the part file, where the output got it: read back and checked
-      if (sizes[k] < 4) throw std::runtime_error(n + ": " + what + " is too small to hold its checksum");
+      if (size < 4) throw std::runtime_error(n + ": " + what + " is too small to hold its checksum");
       if (!part) part.emplace(dir, s.part_file);
-      if (const std::string why = part->read(addresses[k], sizes[k], c.bytes); !why.empty())
-        throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
+      if (const std::string why = part->read(address, size, c.bytes); !why.empty())
+        throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(address) + " of '" + part->path() +
                                  "' cannot be read: " + why);
-      if (stored_fletcher32(c.bytes) != sums[k] || !chunk_checksum_ok(c.bytes))
-        throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(addresses[k]) + " of '" + part->path() +
+      if (stored_fletcher32(c.bytes) != row[kFletcher32] || !chunk_checksum_ok(c.bytes))
+        throw std::runtime_error(n + ": " + what + " at byte " + std::to_string(address) + " of '" + part->path() +
                                  "' is not the chunk this file recorded (damaged, or another run's file)");
       // The mask's domain: every filter applied; only deflate skips itself (a chunk that did
       // not shrink, then stored raw: its size says so). A rewritten mask is refused here.
@@ -245,11 +273,15 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
           throw std::runtime_error(n + ": " + what + " has filter mask " + std::to_string(c.filter_mask) +
                                    ", outside its domain (damaged)");
       }
+      addresses.push_back(address);
       run.chunks.push_back(std::move(c));
     }
-    s.addresses.push_back(addresses);
+    s.addresses.push_back(std::move(addresses));
     s.runs.push_back(std::move(run));
   }
+  if (t != n_table)
+    throw std::runtime_error("encoded steps: " + std::to_string(n_table) + " chunks recorded, " + std::to_string(t) +
+                             " expected for rows " + std::to_string(s.first_row) + ".." + std::to_string(end));
   return s;
 }
 

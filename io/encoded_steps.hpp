@@ -10,13 +10,13 @@
 // resume computes those steps again from their verified designs and V (sweep/open_rows.cpp).
 // Layout in the chunk file: group `encoded_steps` with attributes `first_row`, `n_rows` (the
 // stored designs before this chunk and the ones it adds) and `part_file` (the part file's name,
-// in the chunk file's directory), the dataset `design` (the rows' design indices), and for each
-// stacked array `<name>` one entry per HDF5 chunk these rows complete:
-//   `<name>.sizes`      uint64 [completed]  bytes of each (attribute `first_chunk`: the first's index)
-//   `<name>.masks`      uint32 [completed]  their filter masks
-//   `<name>.addresses`  uint64 [completed]  their byte addresses in the part file
-//   `<name>.fletcher32` uint32 [completed]  the Fletcher32 each ends with
-// every dataset chunked with Fletcher32.
+// in the chunk file's directory), the dataset `design` (the rows' design indices), and the table
+// `chunks`, uint64 [completed][6], one row per HDF5 chunk these rows complete, the arrays' rows one
+// after another in the arrays' order, each array's in chunk order:
+//   array, chunk (the array's index in trajectory_arrays, the chunk's index in its dataset),
+//   address, size (its bytes in the part file), filter mask, Fletcher32 (the one it ends with);
+// both datasets chunked with Fletcher32. One table, not four datasets an array: a chunk file is
+// written every chunk, and each HDF5 dataset costs its creation.
 #pragma once
 
 #include "io/hdf5.hpp"  // the HDF5 C API (the one layer)

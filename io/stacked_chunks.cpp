@@ -65,6 +65,11 @@ std::size_t StackedChunker::add(const StackedRows& rows) {
     done_[a].chunks.resize(std::size_t(j1 - j0));
     for (std::uint64_t j = j0; j < j1; ++j) tasks_.push_back({a, j});
   }
+  // the largest chunks first (their array's chunk bytes: the cost of encoding one), so that the
+  // last tasks the threads share out are the small ones and none waits long for the others
+  std::stable_sort(tasks_.begin(), tasks_.end(), [&](const Task& x, const Task& y) {
+    return arrays_[x.array].chunk_bytes() > arrays_[y.array].chunk_bytes();
+  });
   return tasks_.size();
 }
 

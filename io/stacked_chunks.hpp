@@ -73,7 +73,8 @@ class StackedChunker {
   const ChunkCodec& codec() const { return codec_; }
   std::uint64_t next_row() const { return next_; }  // rows taken so far
 
-  // Takes the rows [next_row(), next_row() + rows.count); returns the number of encode tasks.
+  // Takes the rows [next_row(), next_row() + rows.count); returns the number of encode tasks,
+  // numbered largest first (run in that order, threads sharing them end together).
   std::size_t add(const StackedRows& rows);
   // Runs encode task `task` of the last add(); distinct tasks may run concurrently.
   void encode(std::size_t task, ChunkScratch& scratch);

@@ -30,12 +30,14 @@ EncodedSteps TrajectoryEncoder::encode(const StackedRows& rows) {
   out.n_rows = rows.count;
   const std::size_t tasks = chunker_.add(rows);
   arena_.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    auto body = [&](const tbb::blocked_range<std::size_t>& r) {
       ChunkScratch& scratch = scratch_.local();
       const double c0 = thread_cpu_seconds();
       for (std::size_t t = r.begin(); t != r.end(); ++t) chunker_.encode(t, scratch);
       cpu_seconds_.local() += thread_cpu_seconds() - c0;
-    });
+    };
+    // one task at a time, in the chunker's order (the largest first): the threads end together
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), body, tbb::simple_partitioner());
   });
   out.runs = chunker_.take();
   return out;

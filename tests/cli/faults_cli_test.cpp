@@ -307,17 +307,19 @@ TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {
   const std::string job = write("g.toml", kG);
   ASSERT_EQ(run({"sweep", job, "-o", "ref.h5", "-q"}).code, 0);
   ASSERT_EQ(run({"sweep", job, "-o", "o.h5", "-q", "-j", "1"}, hook("stop-after-chunk=5")).code, 130);
-  // a chunk whose rows complete HDF5 chunks of the step arrays (their masks recorded in its file)
+  // a chunk whose rows complete HDF5 chunks of the step arrays (their masks recorded in its
+  // file's table encoded_steps/chunks: array, chunk, address, size, mask, Fletcher32)
+  constexpr std::uint64_t kQ = 2, kSupporting = 8;  // the arrays' indices (io/HDF5_LAYOUT.md)
+  constexpr std::size_t kMaskColumn = 4;
   int c = -1;
-  for (int k = 0; k < 5 && c < 0; ++k) {
-    const pw::h5::Handle f = pw::h5::open_file(path("o.h5.chunks/chunk-0000000" + std::to_string(k) + ".h5"));
-    if (pw::h5::shape(pw::h5::open_dataset(f, "encoded_steps/q.masks")).at(0) > 0) c = k;
-  }
+  for (int k = 0; k < 5 && c < 0; ++k)
+    for (const auto& row : pw_test::read_u64_table(path("o.h5.chunks/chunk-0000000" + std::to_string(k) + ".h5"), "encoded_steps/chunks"))
+      if (row.at(0) == kQ) c = k;
   ASSERT_GE(c, 0);
   const std::string chunk = path("o.h5.chunks/chunk-0000000" + std::to_string(c) + ".h5");
-  for (const std::string arr : {"q", "supporting"}) {
+  for (const std::uint64_t arr : {kQ, kSupporting}) {
     SCOPED_TRACE(arr);
-    ASSERT_TRUE(pw_test::rewrite_u32(chunk, "encoded_steps/" + arr + ".masks", 2));
+    ASSERT_TRUE(pw_test::rewrite_u64_table_column(chunk, "encoded_steps/chunks", arr, kMaskColumn, 2));
     const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q"}, hook("stop-after-chunk=1"));
     EXPECT_EQ(r.code, 130) << r.err;
     EXPECT_HAS(r.err, "filter mask");
@@ -325,7 +327,7 @@ TEST_F(FaultsCli, ARewrittenFilterMaskIsComputedAgain) {
   }
   // where the chunks are, and their rows' designs, stored again with masks that skip their
   // checksums (H5Dread would return the changed values without a word): refused all the same
-  for (const std::string ds : {"design", "q.addresses", "q.sizes"}) {
+  for (const std::string ds : {"design", "chunks"}) {
     SCOPED_TRACE(ds);
     ASSERT_TRUE(pw_test::store_chunk_skipping_its_checksum(chunk, "encoded_steps/" + ds));
     const auto r = run({"sweep", job, "-o", "o.h5", "--resume", "-q"}, hook("stop-after-chunk=1"));

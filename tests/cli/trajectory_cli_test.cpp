@@ -27,6 +27,7 @@
 #include "io/hdf5.hpp"
 
 #include "tests/support/cli_support.hpp"
+#include "tests/support/h5_damage.hpp"
 #include "tests/support/h5_dump.hpp"
 
 namespace {
@@ -222,12 +223,12 @@ TEST_F(TrajectoryCli, ADamagedEncodedChunkIsComputedAgainOnResume) {
   const std::string first = out + ".chunks/chunk-00000001.h5";
   ASSERT_EQ(wait_code(pid), 128 + SIGKILL) << slurp(dir_ / "e.txt");
   ASSERT_TRUE(fs::exists(first));
-  // flip one byte in the middle of encoded_steps/q.addresses as stored (its one HDF5 chunk, which
-  // carries its Fletcher32): where chunk 1's q chunks lie in the part file
+  // flip one byte in the middle of encoded_steps/chunks as stored (its one HDF5 chunk, which
+  // carries its Fletcher32): where chunk 1's trajectory chunks lie in the part file
   const std::string script = write("damage.py", R"(
 import sys, h5py
 with h5py.File(sys.argv[1], "r") as f:
-    info = f["encoded_steps/q.addresses"].id.get_chunk_info(0)
+    info = f["encoded_steps/chunks"].id.get_chunk_info(0)
     at = info.byte_offset + info.size // 2
 with open(sys.argv[1], "r+b") as f:
     f.seek(at)
@@ -276,11 +277,10 @@ TEST_F(TrajectoryCli, ChunkFilesReferToTheOutputsOwnTrajectoryChunks) {
     H5 f{H5Fopen(e.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
     ASSERT_GE(f.id, 0) << name;
     EXPECT_EQ(pw::h5::get_attr_string(pw::h5::open_group(f, "encoded_steps"), "part_file").value_or(""), "part-00000001.h5");
-    for (const char* a : kStepArrays) {
-      const auto sizes = as<std::uint64_t>(read_raw(f, std::string("encoded_steps/") + a + ".sizes"));
-      for (std::uint64_t n : sizes) referred += n;  // completed chunks: in the part file
-      EXPECT_TRUE(dims_of(f, std::string("encoded_steps/") + a + ".bytes").empty()) << name << " " << a;  // no bytes here
-    }
+    // completed chunks: in the part file (the table's size column), no bytes here
+    for (const auto& row : pw_test::read_u64_table(e.path().string(), "encoded_steps/chunks")) referred += row.at(3);
+    for (const char* a : kStepArrays)
+      EXPECT_TRUE(dims_of(f, std::string("encoded_steps/") + a + ".bytes").empty()) << name << " " << a;
   }
   ASSERT_EQ(files, 3);
   const std::uintmax_t part = fs::file_size(out + ".chunks/part-00000001.h5");

@@ -286,11 +286,15 @@ TEST_F(StackedChunksTest, EncodedStepsRoundTripThroughAChunkFileAndDamageIsRefus
     fs::copy_file(path_, copy);
     {
       h5::Handle f{H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "file"};
-      h5::Handle ds{H5Dopen2(f, "encoded_steps/q.fletcher32", H5P_DEFAULT), "q.fletcher32"};
-      std::uint32_t sums[2] = {};
-      ASSERT_GE(H5Dread(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, sums), 0);
-      sums[0] ^= 1u;
-      ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, sums), 0);
+      // the table encoded_steps/chunks: array, chunk, address, size, mask, Fletcher32; its first
+      // row is q's (array 0) first completed chunk
+      h5::Handle ds{H5Dopen2(f, "encoded_steps/chunks", H5P_DEFAULT), "chunks"};
+      std::vector<std::uint64_t> table(std::size_t(H5Sget_simple_extent_npoints(h5::Handle{H5Dget_space(ds), "space"})));
+      ASSERT_GE(table.size(), 6u);
+      ASSERT_GE(H5Dread(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data()), 0);
+      ASSERT_EQ(table[0], 0u);
+      table[5] ^= 1u;
+      ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data()), 0);
     }
     EXPECT_NE(refusal(copy, arr, c.codec(), dir).find("chunk 1 at byte"), std::string::npos) << refusal(copy, arr, c.codec(), dir);
     fs::remove(copy);

@@ -120,4 +120,51 @@ inline bool rewrite_u32(const std::string& file, const std::string& name, std::u
   return ok;
 }
 
+// A 2-d uint64 table (a chunk file's encoded_steps/chunks), row by row.
+inline std::vector<std::vector<std::uint64_t>> read_u64_table(const std::string& file, const std::string& name) {
+  std::vector<std::vector<std::uint64_t>> rows;
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return rows;
+  hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  if (ds >= 0) {
+    hid_t sp = H5Dget_space(ds);
+    hsize_t dims[2] = {0, 0};
+    if (H5Sget_simple_extent_ndims(sp) == 2 && H5Sget_simple_extent_dims(sp, dims, nullptr) == 2) {
+      std::vector<std::uint64_t> v(std::size_t(dims[0] * dims[1]));
+      if (v.empty() || H5Dread(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0)
+        for (hsize_t r = 0; r < dims[0]; ++r) rows.emplace_back(v.begin() + std::ptrdiff_t(r * dims[1]), v.begin() + std::ptrdiff_t((r + 1) * dims[1]));
+    }
+    H5Sclose(sp);
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  return rows;
+}
+
+// Sets column `column` of the rows of 2-d uint64 table `name` whose first column is `key` to
+// `value`, through HDF5 (checksums recomputed); false if no row matched.
+inline bool rewrite_u64_table_column(const std::string& file, const std::string& name, std::uint64_t key,
+                                     std::size_t column, std::uint64_t value) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return false;
+  hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  bool ok = false;
+  if (ds >= 0) {
+    hid_t sp = H5Dget_space(ds);
+    hsize_t dims[2] = {0, 0};
+    if (H5Sget_simple_extent_ndims(sp) == 2 && H5Sget_simple_extent_dims(sp, dims, nullptr) == 2 && column < dims[1]) {
+      std::vector<std::uint64_t> v(std::size_t(dims[0] * dims[1]));
+      if (!v.empty() && H5Dread(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0) {
+        for (hsize_t r = 0; r < dims[0]; ++r)
+          if (v[r * dims[1]] == key) v[r * dims[1] + column] = value, ok = true;
+        ok = ok && H5Dwrite(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+      }
+    }
+    H5Sclose(sp);
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  return ok;
+}
+
 }  // namespace pw_test
