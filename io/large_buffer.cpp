@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <mutex>
@@ -16,14 +17,22 @@ std::size_t whole_pages(std::size_t bytes) { return (bytes + kLargeBlock - 1) / 
 std::mutex g_heap_mutex;
 std::uintptr_t g_heap_advised = 0;  // the heap is advised up to here (0: not configured)
 
+std::atomic<bool> g_heap_configured{false};  // configure_heap advised the heap
+
 std::uintptr_t heap_end() { return reinterpret_cast<std::uintptr_t>(::sbrk(0)); }
 }  // namespace
 
 void* allocate_large(std::size_t bytes) {
   if (bytes < kLargeBlock) return ::operator new(bytes);
+  // In a heap configure_heap advised, as it comes (blocks side by side share their huge pages);
+  // else 2 MiB-aligned whole pages advised here. Both from the heap (kept there between chunks),
+  // so memory the heap hands out again keeps its huge pages.
+  if (g_heap_configured.load(std::memory_order_relaxed)) {
+    void* p = std::malloc(bytes);
+    if (!p) throw std::bad_alloc();
+    return p;
+  }
   const std::size_t n = whole_pages(bytes);
-  // From the heap (kept there between chunks: cli/main.cpp's mallopt), advised once: memory the
-  // heap hands out again keeps its huge pages.
   void* p = std::aligned_alloc(kLargeBlock, n);
   if (!p) throw std::bad_alloc();
   ::madvise(p, n, MADV_HUGEPAGE);  // advice only: no huge pages is no error
@@ -64,6 +73,7 @@ void configure_heap(std::size_t reserve_bytes) {
       g_heap_advised = (a + kLargeBlock - 1) / kLargeBlock * kLargeBlock;
     }
     advise_heap_huge_pages();
+    g_heap_configured.store(true, std::memory_order_relaxed);
   }
   std::free(p);
 }

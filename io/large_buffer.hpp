@@ -6,9 +6,10 @@
 //    (no zeros written);
 //  - the first touch of fresh memory faults once per 4 KiB page, and on virtual machines a fault
 //    costs about 10 us (a sweep of every trajectory faulted 15,000 times in the steps alone):
-//    blocks of kLargeBlock bytes or more are 2 MiB-aligned, whole 2 MiB pages, and marked for
-//    transparent huge pages (madvise MADV_HUGEPAGE), one fault per 2 MiB. Where the kernel has no
-//    transparent huge pages (or "never"), the advice is ignored and they are ordinary memory.
+//    blocks of kLargeBlock bytes or more are in transparent huge pages (madvise MADV_HUGEPAGE),
+//    one fault per 2 MiB: the heap's, once configure_heap advised it, else 2 MiB-aligned whole
+//    pages advised for each block. Where the kernel has no transparent huge pages (or "never"),
+//    the advice is ignored and they are ordinary memory.
 #pragma once
 
 #include <cstddef>
@@ -20,9 +21,9 @@ namespace pw {
 
 inline constexpr std::size_t kLargeBlock = std::size_t(2) << 20;  // 2 MiB: one huge page
 
-// `bytes` of memory (throws std::bad_alloc): from operator new below kLargeBlock, else 2 MiB-
-// aligned whole pages advised as huge. free_large takes back what allocate_large gave, with the
-// same `bytes`.
+// `bytes` of memory (throws std::bad_alloc): from operator new below kLargeBlock, else from the
+// heap configure_heap advised (or 2 MiB-aligned whole pages advised as huge, where it did not).
+// free_large takes back what allocate_large gave, with the same `bytes`.
 void* allocate_large(std::size_t bytes);
 void free_large(void* p, std::size_t bytes) noexcept;
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -70,6 +71,12 @@ TEST(Heap, OneHeapForEveryThreadAdvisedAsHugePagesAndAdvisedAgainWhenItGrows) {
   std::memset(c, 3, 40 * kMiB);
   EXPECT_EQ(a[0], 1);
   EXPECT_EQ(b[0], 2);
+  // a large buffer: from the advised heap as it comes (not 2 MiB-aligned blocks of its own)
+  LargeBuffer<double> big(std::size_t(3) << 20);  // 24 MiB, values unset
+  std::fill(big.begin(), big.end(), 1.5);
+  EXPECT_LE(reinterpret_cast<std::uintptr_t>(big.data() + big.size()), reinterpret_cast<std::uintptr_t>(::sbrk(0)));
+  advise_heap_huge_pages();
+  EXPECT_TRUE(has_huge_page_advice(big.data() + big.size() / 2)) << vm_flags_at(big.data() + big.size() / 2);
   std::free(c);
   std::free(b);
   std::free(a);
