@@ -96,8 +96,8 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
 // in the output) in the background while the next is computed (on one thread: after it is
 // computed). Returns false when stopped.
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
-                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum, FinalAssembly* assembly) {
-  if (assembly && !std::is_sorted(todo.begin(), todo.end())) throw std::logic_error("chunks to compute out of order");
+                    const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum, OpeningAssembly* opening) {
+  if (opening && !std::is_sorted(todo.begin(), todo.end())) throw std::logic_error("chunks to compute out of order");
   Evaluator ev(threads, scenario_set(job));
   tbb::task_arena& arena = ev.arena();
   std::uint64_t to_compute = 0;
@@ -165,6 +165,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
         // continue from the open rows before: their steps computed again from the chunks before
         // (in src: a chunk this run computed is once its write is joined)
         join_write();
+        if (opening) opening->get();  // its HDF5 calls done (the library is not thread-safe)
         const std::uint64_t k = encoder->rows_open_at(first_row);
         StackedSteps before;
         arena.execute([&] { before = steps_before(c, k, src, set, job); });  // on the run's threads
@@ -185,6 +186,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
     b.chunk = c;
     b.compute_seconds = t1 - t0;
     join_write();
+    FinalAssembly* const assembly = opening ? opening->get() : nullptr;  // created meanwhile
     pending = &b;
     // With 2 or more threads the chunk is written by a writer thread of its own while the next
     // is computed; -j 1 is one thread: it is written right here (deferred: run by join_write).

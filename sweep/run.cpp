@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <filesystem>
 #include <memory>
 
@@ -154,11 +155,15 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
   sum.threads = threads;
   sum.prepare_seconds = now_seconds() - t_run;
-  // A whole run's output is opened now and filled as the chunks come; a stopped run removes it.
-  std::unique_ptr<FinalAssembly> assembly;
+  // A whole run's output is opened now (while the first chunk is computed) and filled as the
+  // chunks come; a stopped run removes it.
+  OpeningAssembly opening;
   if (r.part.whole())
-    assembly = std::make_unique<FinalAssembly>(r.out, job, set, r.meta, src, opt.force, opt.stop, todo, &r);
-  const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum, assembly.get());
+    opening.creating = std::async(std::launch::async, [&] {
+      return std::make_unique<FinalAssembly>(r.out, job, set, r.meta, src, opt.force, opt.stop, todo, &r);
+    });
+  const bool complete = compute_chunks(job, set, r, todo, opt, threads, src, sum, r.part.whole() ? &opening : nullptr);
+  FinalAssembly* assembly = opening.get();  // what its creation threw, if nothing asked before
   sum.chunks_done = src.where.size();
   sum.designs_per_second = sum.compute_seconds > 0 ? double(sum.computed) / sum.compute_seconds : 0.0;
   if (!complete) {
@@ -190,7 +195,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
     sum.run_seconds = now_seconds() - t_run;
     return sum;
   }
-  assembly.reset();
+  opening.assembly.reset();
   sum.assemble_seconds = now_seconds() - t_write;
   sum.write_seconds += sum.assemble_seconds;
   src.files.clear();

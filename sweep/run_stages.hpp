@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -130,9 +131,10 @@ StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, const ChunkSourc
                           const Job& job);
 
 class FinalAssembly;
+struct OpeningAssembly;
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
                     const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum,
-                    FinalAssembly* assembly = nullptr);
+                    OpeningAssembly* assembly = nullptr);
 // A [sensitivity] study whose indices cannot be computed (an output without variance): nothing
 // is written.
 struct AnalysisFailed : InputError {
@@ -176,6 +178,19 @@ class FinalAssembly {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+// A whole run's FinalAssembly, created on a thread of its own while the first chunk is computed
+// (creating the output is some 10 ms of a run's start that nothing else waits for): get() waits
+// for it, once, and rethrows what its creation threw. Whoever uses HDF5 meanwhile (not thread-
+// safe) calls get() first: compute_chunks before it reads a chunk file or hands a chunk to the
+// writer.
+struct OpeningAssembly {
+  std::future<std::unique_ptr<FinalAssembly>> creating;
+  std::unique_ptr<FinalAssembly> assembly;
+  FinalAssembly* get() {
+    if (creating.valid()) assembly = creating.get();
+    return assembly.get();
+  }
 };
 // The whole of stage 5 at once (every chunk in `src`): merge.
 void assemble_final(const std::string& out, const Job& job, const DesignSet& set, const SweepMeta& meta,
