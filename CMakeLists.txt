@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(pipewalker VERSION 0.4.1 LANGUAGES C CXX)  # C: FindHDF5's C component needs it
+project(pipewalker VERSION 0.4.2 LANGUAGES C CXX)  # C: FindHDF5's C component needs it
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

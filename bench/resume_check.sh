@@ -50,8 +50,11 @@ a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else No
 other = []
 b.visititems(lambda n, o: other.append(n) if isinstance(o, h5py.Dataset) else None)
 assert sorted(names) == sorted(other), "different datasets"
-bad = [n for n in names if a[n].dtype != b[n].dtype or a[n].shape != b[n].shape or
-       not np.array_equal(np.ascontiguousarray(a[n][()]).view(np.uint8), np.ascontiguousarray(b[n][()]).view(np.uint8))]
+def same(x, y):  # bit for bit; words (variable-length strings) as the words
+    if x.dtype == object or y.dtype == object:
+        return x.dtype == y.dtype and x.shape == y.shape and x.tolist() == y.tolist()
+    return np.array_equal(np.ascontiguousarray(x).view(np.uint8), np.ascontiguousarray(y).view(np.uint8))
+bad = [n for n in names if a[n].dtype != b[n].dtype or a[n].shape != b[n].shape or not same(a[n][()], b[n][()])]
 k = a["trajectories/design"].shape[0] if "trajectories" in a else 0
 print(f"{len(names)} datasets, {k} stored trajectories: " + ("identical" if not bad else f"DIFFERENT: {bad}"))
 sys.exit(1 if bad else 0)
