@@ -1,6 +1,6 @@
 // Test helpers: damage an HDF5 file the way a disk or a user would (issue 22's reproductions):
 // bytes flipped inside one chunk of one dataset (its Fletcher32 then fails), an attribute
-// removed or rewritten, a dataset's values rewritten through HDF5 (checksums recomputed).
+// removed or rewritten, a table's values rewritten through HDF5 (checksums recomputed).
 #pragma once
 
 #include <hdf5.h>
@@ -103,23 +103,6 @@ inline bool set_root_string(const std::string& file, const std::string& attr, co
   return ok;
 }
 
-// Rewrites every value of the uint32 dataset `name` with `value` (through HDF5: checksums valid).
-inline bool rewrite_u32(const std::string& file, const std::string& name, std::uint32_t value) {
-  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (f < 0) return false;
-  hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
-  bool ok = false;
-  if (ds >= 0) {
-    hid_t sp = H5Dget_space(ds);
-    std::vector<std::uint32_t> v(std::size_t(H5Sget_simple_extent_npoints(sp)), value);
-    ok = H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
-    H5Sclose(sp);
-    H5Dclose(ds);
-  }
-  H5Fclose(f);
-  return ok;
-}
-
 // A 2-d uint64 table (a chunk file's encoded_steps/chunks), row by row.
 inline std::vector<std::vector<std::uint64_t>> read_u64_table(const std::string& file, const std::string& name) {
   std::vector<std::vector<std::uint64_t>> rows;
@@ -145,24 +128,19 @@ inline std::vector<std::vector<std::uint64_t>> read_u64_table(const std::string&
 // `value`, through HDF5 (checksums recomputed); false if no row matched.
 inline bool rewrite_u64_table_column(const std::string& file, const std::string& name, std::uint64_t key,
                                      std::size_t column, std::uint64_t value) {
+  std::vector<std::uint64_t> v;
+  bool matched = false;
+  for (auto& row : read_u64_table(file, name)) {
+    if (column >= row.size()) return false;
+    if (row[0] == key) row[column] = value, matched = true;
+    v.insert(v.end(), row.begin(), row.end());
+  }
+  if (!matched) return false;
   hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (f < 0) return false;
   hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
-  bool ok = false;
-  if (ds >= 0) {
-    hid_t sp = H5Dget_space(ds);
-    hsize_t dims[2] = {0, 0};
-    if (H5Sget_simple_extent_ndims(sp) == 2 && H5Sget_simple_extent_dims(sp, dims, nullptr) == 2 && column < dims[1]) {
-      std::vector<std::uint64_t> v(std::size_t(dims[0] * dims[1]));
-      if (!v.empty() && H5Dread(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0) {
-        for (hsize_t r = 0; r < dims[0]; ++r)
-          if (v[r * dims[1]] == key) v[r * dims[1] + column] = value, ok = true;
-        ok = ok && H5Dwrite(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
-      }
-    }
-    H5Sclose(sp);
-    H5Dclose(ds);
-  }
+  const bool ok = ds >= 0 && H5Dwrite(ds, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+  if (ds >= 0) H5Dclose(ds);
   H5Fclose(f);
   return ok;
 }
