@@ -92,7 +92,7 @@ bool evaluate_chunk(Evaluator& ev, const Job& job, const DesignSet& set, const s
 
 }  // namespace
 
-// Stage 4: computes the chunks `todo`, each written to its chunk file (and, with `assembly`, put
+// Stage 4: computes the chunks `todo`, each written to its chunk file (and, with `opening`, put
 // in the output) in the background while the next is computed (on one thread: after it is
 // computed). Returns false when stopped.
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <future>
 #include <filesystem>
+#include <future>
 #include <memory>
 
 #include <tbb/info.h>

@@ -134,7 +134,7 @@ class FinalAssembly;
 struct OpeningAssembly;
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
                     const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum,
-                    OpeningAssembly* assembly = nullptr);
+                    OpeningAssembly* opening = nullptr);
 // A [sensitivity] study whose indices cannot be computed (an output without variance): nothing
 // is written.
 struct AnalysisFailed : InputError {
