@@ -10,6 +10,12 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # The libraries also go into the Python module (python/), a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# No run path in the build tree either: every shared library the programs need is in the system's
+# directories (the project's own are static; the pagmo2 module is loaded by its path). FindHDF5's
+# libraries in hdf5/serial/ gave the build-tree programs a run path with an empty entry, so
+# build/bin/pipewalker looked for its libraries in the current directory first (tested:
+# tests/cli/CMakeLists.txt, cli_libraries_not_from_the_working_directory).
+set(CMAKE_SKIP_BUILD_RPATH ON)
 
 option(PIPEWALKER_BUILD_TESTS "Build the tests" ON)
 option(PIPEWALKER_BUILD_BENCH "Build the benchmarks" ON)

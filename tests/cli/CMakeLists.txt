@@ -20,6 +20,13 @@ pipewalker_add_cli_test(faults_cli pipewalker::io nlohmann_json::nlohmann_json)
 pipewalker_add_cli_test(uncertainty_cli pipewalker::sweep pipewalker::io nlohmann_json::nlohmann_json)
 pipewalker_add_cli_test(scenarios_cli pipewalker::io pipewalker::hdf5 nlohmann_json::nlohmann_json)
 
+# Run in a directory holding a file named after each shared library pipewalker needs (not a
+# library), it loads its own libraries all the same: none from the working directory.
+add_test(NAME cli_libraries_not_from_the_working_directory
+  COMMAND sh -c "d=$(mktemp -d) && cd \"$d\" && for l in $(ldd \"$1\" | awk '/=>/ {print $1}'); do echo 'not a library' > \"$l\"; done && \"$1\" --version; rc=$?; rm -rf \"$d\"; exit $rc"
+          sh $<TARGET_FILE:pipewalker>)
+set_tests_properties(cli_libraries_not_from_the_working_directory PROPERTIES PASS_REGULAR_EXPRESSION "^pipewalker [0-9]")
+
 # xarray/h5netcdf read a sweep file (with /trajectories) as labelled arrays.
 if(EXISTS ${PIPEWALKER_PYTHON})
   set(_xr_file ${CMAKE_CURRENT_BINARY_DIR}/sweep_xarray/table2.h5)
