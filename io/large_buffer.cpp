@@ -59,7 +59,6 @@ void advise_heap_huge_pages() {
 void configure_heap(std::size_t reserve_bytes) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  mallopt(M_ARENA_MAX, 1);
   mallopt(M_TOP_PAD, int(reserve_bytes));
   // A block larger than the heap's top makes it grow by reserve_bytes more; the heap from that
   // block on is advised (its start, faulted in already, keeps its pages).
@@ -76,6 +75,10 @@ void configure_heap(std::size_t reserve_bytes) {
     g_heap_configured.store(true, std::memory_order_relaxed);
   }
   std::free(p);
+}
+
+void share_one_heap() {
+  if (g_heap_configured.load(std::memory_order_relaxed)) mallopt(M_ARENA_MAX, 1);
 }
 
 }  // namespace pw

@@ -31,18 +31,22 @@ void free_large(void* p, std::size_t bytes) noexcept;
 //  - freed memory stays in the heap (no trimming below 512 MiB, blocks below 64 MiB from the
 //    heap, not mmap): the MBs a chunk's trajectories take are allocated and freed every chunk,
 //    and memory given back to the OS faults in again;
-//  - one heap for every thread (M_ARENA_MAX 1), grown `reserve_bytes` at a time (M_TOP_PAD),
-//    and what it spans advised as transparent huge pages, as glibc.malloc.hugetlb=1 does (a
-//    tunable only the environment sets): on a virtual machine a 4 KiB fault costs about 10 us,
-//    2.4 ms a MiB of memory touched for the first time, a huge page far less when the host
-//    backs it already. Threads do not keep memory of their own, so what one frees another
-//    reuses.
+//  - the heap grows `reserve_bytes` at a time (M_TOP_PAD), and what it spans is advised as
+//    transparent huge pages, as glibc.malloc.hugetlb=1 does (a tunable only the environment
+//    sets): on a virtual machine a 4 KiB fault costs about 10 us, 2.4 ms a MiB of memory touched
+//    for the first time, a huge page far less when the host backs it already.
 // Does nothing where malloc is not glibc's brk heap (a sanitizer's allocator: the first block
 // is not within the heap's end).
 void configure_heap(std::size_t reserve_bytes = std::size_t(256) << 20);
 // Advises as huge pages the heap the last call or configure_heap did not (the heap grew since):
 // cheap, for a loop to call every round. Thread-safe.
 void advise_heap_huge_pages();
+// After configure_heap (else nothing), before the program's threads first allocate: every thread
+// allocates from that one heap (M_ARENA_MAX 1), not an arena of its own that nobody advised, so
+// what one thread frees another reuses. For a run whose workers allocate MBs a chunk (every
+// trajectory compressed: 5,700 pages touched for the first time against 1,500); not for the
+// others, whose many threads would then share one lock on a node of many cores.
+void share_one_heap();
 
 template <class T>
 struct LargeBufferAllocator {

@@ -11,6 +11,7 @@
 
 #include <tbb/info.h>
 
+#include "io/large_buffer.hpp"
 #include "io/output_safety.hpp"
 #include "sweep/run_stages.hpp"
 #include "sweep/test_hook.hpp"
@@ -122,6 +123,8 @@ std::string summary_line(const SweepSummary& s) {
 SweepSummary run_sweep(const Job& job, const SweepOptions& opt) {
   const double t_run = now_seconds();
   opt.validate();
+  // every trajectory: the workers' MBs of compressed bytes from the one advised heap
+  if (job.output.trajectories == TrajectoryOutput::All) share_one_heap();
   check_test_hook();
   SweepSummary sum;
   std::unique_ptr<DesignSet> prepared;

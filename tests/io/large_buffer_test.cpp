@@ -1,5 +1,5 @@
-// io/large_buffer: the heap configure_heap sets up (one heap for every thread, advised as
-// transparent huge pages, grown and advised again), read back from /proc/self/smaps. A binary of
+// io/large_buffer: the heap configure_heap and share_one_heap set up (one heap for every thread,
+// advised as transparent huge pages, grown and advised again), read back from /proc/self/smaps. A binary of
 // its own: configure_heap sets the malloc of the whole process.
 #include "io/large_buffer.hpp"
 
@@ -45,6 +45,7 @@ TEST(Heap, OneHeapForEveryThreadAdvisedAsHugePagesAndAdvisedAgainWhenItGrows) {
     GTEST_SKIP() << "this kernel has no transparent huge pages (/sys/kernel/mm/transparent_hugepage)";
   constexpr std::size_t kMiB = std::size_t(1) << 20;
   configure_heap(16 * kMiB);
+  share_one_heap();
   // a block of the main thread: in the advised heap
   auto* a = static_cast<unsigned char*>(std::malloc(8 * kMiB));
   ASSERT_NE(a, nullptr);
