@@ -32,7 +32,7 @@ void set_exit_code(int code) { g_exit_code = code; }
 
 int main(int argc, char** argv) {
   using namespace pw::cli;
-  // Memory freed stays in one heap of huge pages (io/large_buffer.hpp): a sweep of trajectories
+  // Memory freed stays in the heap, in huge pages (io/large_buffer.hpp): a sweep of trajectories
   // "all" touches less memory for the first time (bench/trajectory_write.sh).
   pw::configure_heap();
   pw::set_invocation(pw::command_line(argc, argv));  // the files' `history`
