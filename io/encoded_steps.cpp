@@ -243,8 +243,8 @@ EncodedSteps read_encoded_steps(hid_t loc, const std::vector<StackedArray>& arra
     run.first_chunk = s.first_row / R;
     std::vector<std::uint64_t> addresses;
     for (std::uint64_t k = 0; k < expect; ++k, ++t) {
-      const std::uint64_t* row = table.data() + t * kChunkColumns;
-      if (t >= n_table || row[kArray] != a || row[kChunk] != run.first_chunk + k)
+      const std::uint64_t* row = t < n_table ? table.data() + t * kChunkColumns : nullptr;
+      if (!row || row[kArray] != a || row[kChunk] != run.first_chunk + k)
         throw std::runtime_error(n + ": encoded chunks do not match rows " + std::to_string(s.first_row) + ".." +
                                  std::to_string(end));
       EncodedChunk c;
