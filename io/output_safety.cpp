@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -204,6 +205,20 @@ bool digits_between(std::string_view name, std::string_view prefix, std::string_
 }  // namespace
 
 bool is_run_part_file_name(std::string_view name) { return digits_between(name, "part-", ".h5"); }
+
+std::uint64_t run_part_file_number(std::string_view name) {
+  if (!is_run_part_file_name(name)) return 0;
+  const std::string_view digits = name.substr(5, name.size() - 5 - 3);  // part-NNNNNNNN.h5
+  std::uint64_t n = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+  return ec == std::errc() && end == digits.data() + digits.size() ? n : 0;
+}
+
+void remove_run_part_file(const std::string& dir, const std::string& name) {
+  std::error_code ec;
+  const fs::path p = fs::path(dir) / name;
+  if (is_run_part_file_name(name) && fs::is_regular_file(fs::symlink_status(p, ec))) fs::remove(p, ec);
+}
 
 std::string run_part_file_name(std::uint64_t run) {
   char buf[32];

@@ -69,6 +69,11 @@ bool is_owned_entry_name(std::string_view name);
 // trajectory chunks in it; the file is moved to the output when complete.
 std::string run_part_file_name(std::uint64_t run);
 bool is_run_part_file_name(std::string_view name);
+// The run number a part file's name gives (0: not a part file's name, or beyond 2^64).
+std::uint64_t run_part_file_number(std::string_view name);
+// Removes `dir`/`name` if it is a part file: a part file's name, a regular file (a link, or
+// what it points to, is left). Errors are ignored: a part file left is only untidy.
+void remove_run_part_file(const std::string& dir, const std::string& name);
 
 // Throws InputError unless `dir` is a directory pipewalker created: "'DIR' was not made by
 // pipewalker (...): refusing to ACTION it; ...", or "'DIR' is a symlink (to ...)".

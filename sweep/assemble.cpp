@@ -51,11 +51,9 @@ void keep_best(StackedSteps& best, const StackedSteps& offered, std::size_t k) {
 // name is never given to another file while a chunk file refers to it). The directory is locked.
 std::string run_part_path(const RunPlan& run, const ChunkSource& src) {
   std::uint64_t last = 0;
-  auto see = [&](const std::string& name) {
-    if (is_run_part_file_name(name)) last = std::max<std::uint64_t>(last, std::stoull(name.substr(5, name.size() - 8)));
-  };
-  for (const auto& e : fs::directory_iterator(run.dir)) see(e.path().filename().string());
-  for (const auto& f : src.files) see(f.part_file);
+  for (const auto& e : fs::directory_iterator(run.dir))
+    last = std::max(last, run_part_file_number(e.path().filename().string()));
+  for (const auto& f : src.files) last = std::max(last, run_part_file_number(f.part_file));
   return (fs::path(run.dir) / run_part_file_name(last + 1)).string();
 }
 
@@ -151,10 +149,7 @@ struct FinalAssembly::Impl {
   // does not keep the open rows): their steps computed again, encoded through the final pipeline.
   std::vector<EncodedChunk> edges_after(const EncodedSteps& e) {
     StackedChunker chunker(final_trajectory_arrays(meta), final_trajectory_codec(meta));
-    const std::uint64_t rows = e.first_row + e.n_rows, k = chunker.rows_open_at(rows);
-    const StackedSteps before = steps_before(plan.n_chunks, k, src, set, job);
-    std::vector<std::int64_t> grid_index;
-    chunker.restore_rows(rows, trajectory_rows(before, rows - k, meta, grid_index));
+    restore_open_rows(chunker, e.first_row + e.n_rows, plan.n_chunks, src, set, job, meta);
     return chunker.encode_open();
   }
   // Chunk r's file, recording where its trajectory chunks are in this part file, once they are
@@ -179,9 +174,7 @@ struct FinalAssembly::Impl {
     if (before == part_name) throw std::logic_error("a chunk file names the part file being written");
     if (auto it = referring.find(before); it != referring.end() && it->second.erase(r.chunk) && it->second.empty()) {
       referring.erase(it);
-      std::error_code ec;
-      const fs::path p = fs::path(run->dir) / before;
-      if (is_run_part_file_name(before) && fs::is_regular_file(fs::symlink_status(p, ec))) fs::remove(p, ec);
+      remove_run_part_file(run->dir, before);
     }
   }
   // The chunks below `end` not added yet, from their verified files.

@@ -166,11 +166,7 @@ bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, cons
         // (in src: a chunk this run computed is once its write is joined)
         join_write();
         if (opening) opening->get();  // its HDF5 calls done (the library is not thread-safe)
-        const std::uint64_t k = encoder->rows_open_at(first_row);
-        StackedSteps before;
-        arena.execute([&] { before = steps_before(c, k, src, set, job); });  // on the run's threads
-        std::vector<std::int64_t> grid_index;
-        encoder->restore_rows(first_row, trajectory_rows(before, first_row - k, r.meta, grid_index));
+        arena.execute([&] { restore_open_rows(*encoder, first_row, c, src, set, job, r.meta); });  // on the run's threads
       }
       if (encoder->next_row() != first_row) throw std::logic_error("trajectory rows out of step");
       std::vector<std::int64_t> grid_index;

@@ -119,9 +119,6 @@ std::unique_ptr<DirLock> open_work_dir(const RunPlan& r, const Job& job, const S
 // Stage 3 (work_dir.cpp): the chunks an earlier run finished, verified; returns those to compute.
 std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& src, SweepSummary& sum,
                                                  double& resumed_compute);
-// Stage 4 (compute_chunks.cpp): computes `todo`, each chunk written to its file in the
-// background while the next is computed. Returns false when stopped.
-// With `assembly`, each chunk also goes into the output as soon as its chunk file is written.
 // The steps of the `k` stored rows before the chunks from `c_end` on (trajectories "all": the
 // steps of the chunks before c_end, all in `src`, in chunk order), computed again (open_rows.cpp)
 // from each design's V and worst scenario as its chunk file holds them (verified): the step from
@@ -129,9 +126,22 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
 // HDF5 chunks with them, which chunk files do not keep.
 StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, const ChunkSource& src, const DesignSet& set,
                           const Job& job);
+// Continues `chunker` (a StackedChunker or a TrajectoryEncoder) after `rows` stored rows, the last
+// of chunk c_end - 1, from the rows it holds open there computed again (steps_before).
+template <class Chunker>
+void restore_open_rows(Chunker& chunker, std::uint64_t rows, std::uint64_t c_end, const ChunkSource& src,
+                       const DesignSet& set, const Job& job, const SweepMeta& meta) {
+  const std::uint64_t k = chunker.rows_open_at(rows);
+  const StackedSteps before = steps_before(c_end, k, src, set, job);
+  std::vector<std::int64_t> grid_index;
+  chunker.restore_rows(rows, trajectory_rows(before, rows - k, meta, grid_index));
+}
 
 class FinalAssembly;
 struct OpeningAssembly;
+// Stage 4 (compute_chunks.cpp): computes `todo`, each chunk written to its file in the
+// background while the next is computed. Returns false when stopped. With `opening` (a whole
+// run), each chunk also goes into the output, from memory.
 bool compute_chunks(const Job& job, const DesignSet& set, const RunPlan& r, const std::vector<std::uint64_t>& todo,
                     const SweepOptions& opt, int threads, ChunkSource& src, SweepSummary& sum,
                     OpeningAssembly* opening = nullptr);

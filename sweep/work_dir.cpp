@@ -200,11 +200,8 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
   // kept refers to holds nothing to reuse: it goes.
   std::set<std::string> referred;
   for (const auto& f : src.files) referred.insert(f.part_file);
-  for (const auto& e : fs::directory_iterator(r.dir)) {
-    const std::string name = e.path().filename().string();
-    if (is_run_part_file_name(name) && !referred.count(name) && fs::is_regular_file(fs::symlink_status(e.path(), ec)))
-      fs::remove(e.path(), ec);
-  }
+  for (const auto& e : fs::directory_iterator(r.dir))
+    if (const std::string name = e.path().filename().string(); !referred.count(name)) remove_run_part_file(r.dir, name);
   return todo;
 }
 

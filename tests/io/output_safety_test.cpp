@@ -52,6 +52,32 @@ std::string any_error_of(F&& f) {
   return pw_test::error_of<std::exception>(f);
 }
 
+// ---- a run's part files -----------------------------------------------------------------------
+
+// The names and numbers of a whole "all" run's part files, and the one way they are removed: a
+// regular file of such a name, never a link, its target, or another file.
+TEST_F(Safety, PartFilesByNameAndNumberAndRemovedOnlyAsThemselves) {
+  EXPECT_EQ(run_part_file_name(7), "part-00000007.h5");
+  EXPECT_EQ(run_part_file_number(run_part_file_name(7)), 7u);
+  EXPECT_EQ(run_part_file_number("part-123456789.h5"), 123456789u);
+  for (const char* not_one : {"part-0000001.h5", "part-0000000a.h5", "part-00000001.h5.tmp", "chunk-00000001.h5", ""})
+    EXPECT_EQ(run_part_file_number(not_one), 0u) << not_one;
+  EXPECT_TRUE(is_run_part_file_name("part-99999999999999999999999.h5"));
+  EXPECT_EQ(run_part_file_number("part-99999999999999999999999.h5"), 0u);  // beyond 2^64: no number (no throw)
+  const std::string target = write("target.h5", "kept");
+  write("part-00000001.h5", "ours");
+  write("part-1.h5", "not a part file's name");
+  fs::create_symlink(target, path("part-00000002.h5"));
+  fs::create_directory(path("part-00000003.h5"));
+  for (const char* name : {"part-00000001.h5", "part-1.h5", "part-00000002.h5", "part-00000003.h5", "missing.h5"})
+    remove_run_part_file(dir_.string(), name);
+  EXPECT_FALSE(fs::exists(path("part-00000001.h5")));
+  EXPECT_TRUE(fs::exists(path("part-1.h5")));
+  EXPECT_TRUE(fs::is_symlink(path("part-00000002.h5")));
+  EXPECT_EQ(read(target), "kept");
+  EXPECT_TRUE(fs::is_directory(path("part-00000003.h5")));
+}
+
 // ---- output paths -----------------------------------------------------------------------------
 
 TEST_F(Safety, OutputPathRefusals) {
