@@ -47,10 +47,31 @@ target_compile_options(pipewalker_warnings INTERFACE -Wall -Wextra -Wpedantic -W
                        -Wno-sign-conversion)
 add_library(pipewalker::warnings ALIAS pipewalker_warnings)
 
-# HDF5 as an imported target (FindHDF5 on Debian gives variables).
+# HDF5 as an imported target (FindHDF5 on Debian gives variables). Programs link HDF5's static
+# archives where the system has them (Debian's libhdf5-dev does): the shared libhdf5 brings 32
+# more shared libraries (libcurl, GnuTLS, Kerberos, LDAP, ...) that every start maps and
+# relocates, 830 page faults and 17 ms of CPU for `pipewalker --version` against 380 and 7 ms.
+# The Python module and other shared objects link the shared library (the archives are not
+# position-independent; h5py in the same interpreter uses that library too).
 add_library(pipewalker_hdf5 INTERFACE)
 target_include_directories(pipewalker_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(pipewalker_hdf5 INTERFACE ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES})
+set(pw_hdf5_shared ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
+set(pw_hdf5_static "")
+foreach(lib IN LISTS pw_hdf5_shared)
+  if(NOT lib MATCHES "/libhdf5[^/]*\\.so$")  # HDF5's dependencies (libsz, libz, ...) stay as they are
+    list(APPEND pw_hdf5_static "${lib}")
+    continue()
+  endif()
+  string(REGEX REPLACE "\\.so$" ".a" archive "${lib}")
+  if(NOT EXISTS "${archive}")  # a shared libhdf5 without its archive: the shared libraries for all
+    set(pw_hdf5_static "${pw_hdf5_shared}")
+    break()
+  endif()
+  list(APPEND pw_hdf5_static "${archive}")
+endforeach()
+set(pw_is_program "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
+target_link_libraries(pipewalker_hdf5 INTERFACE "$<${pw_is_program}:${pw_hdf5_static}>"
+                      "$<$<NOT:${pw_is_program}>:${pw_hdf5_shared}>")
 target_compile_definitions(pipewalker_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 add_library(pipewalker::hdf5 ALIAS pipewalker_hdf5)
 

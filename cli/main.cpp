@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "io/file_attributes.hpp"
+#include "io/hdf5_chunk_codec.hpp"
 #include "io/job.hpp"
 #include "io/large_buffer.hpp"
 
@@ -35,6 +36,14 @@ int main(int argc, char** argv) {
   // Memory freed stays in the heap, in huge pages (io/large_buffer.hpp): a sweep of trajectories
   // "all" touches less memory for the first time (bench/trajectory_write.sh).
   pw::configure_heap();
+  // HDF5 is linked in statically (CMakeLists.txt): LZ4 chunks through the program's own filter,
+  // never a plugin (which would load the shared libhdf5 as well).
+  try {
+    pw::use_own_lz4_filter();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pipewalker: failed: %s\n", e.what());
+    return 1;
+  }
   pw::set_invocation(pw::command_line(argc, argv));  // the files' `history`
   CLI::App app{"pipewalker: maximum speed and design optimisation of an eight-legged robot walking in a pipe"};
   app.set_version_flag("--version", std::string("pipewalker ") + PIPEWALKER_VERSION);

@@ -6,7 +6,10 @@
 #include <lz4.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -304,6 +307,83 @@ bool chunk_pipeline_matches(hid_t dataset, const ChunkCodec& codec) {
   }
   H5Pclose(dcpl);
   return ok;
+}
+
+// ---- H5Z-LZ4 inside the program -----------------------------------------------------------------
+
+namespace {
+// The plugin's filter function (H5Zlz4.c), for H5Dwrite and H5Dread: forward, the chunk as one
+// block of at most cd_values[0] bytes each (0: the plugin's 1 GiB), in the format above; reverse,
+// any number of blocks. Returns the new size with *buf replaced (malloc'd, as HDF5 frees it), or
+// 0 on failure (HDF5 then fails the read or write).
+extern "C" std::size_t lz4_filter(unsigned flags, std::size_t cd_nelmts, const unsigned cd_values[], std::size_t nbytes,
+                                  std::size_t* buf_size, void** buf) {
+  const auto* in = static_cast<const std::uint8_t*>(*buf);
+  std::uint8_t* out = nullptr;
+  std::size_t out_n = 0;
+  if (flags & H5Z_FLAG_REVERSE) {
+    if (nbytes < kLz4Header) return 0;
+    std::uint64_t raw = 0;
+    for (int k = 0; k < 8; ++k) raw = (raw << 8) | in[k];
+    const std::uint32_t block = get_be32(in + 8);
+    if (block == 0 || raw > std::uint64_t(PTRDIFF_MAX)) return 0;
+    out = static_cast<std::uint8_t*>(std::malloc(std::max<std::size_t>(std::size_t(raw), 1)));
+    if (!out) return 0;
+    auto fail = [&] {
+      std::free(out);
+      return std::size_t(0);
+    };
+    std::size_t at = kLz4Header;
+    for (std::uint64_t done = 0; done < raw;) {
+      const std::size_t want = std::size_t(std::min<std::uint64_t>(block, raw - done));
+      if (nbytes - at < 4) return fail();
+      const std::uint32_t c = get_be32(in + at);
+      at += 4;
+      if (c > nbytes - at) return fail();
+      if (c == want) {  // stored raw
+        std::memcpy(out + done, in + at, want);
+      } else if (LZ4_decompress_safe(reinterpret_cast<const char*>(in + at), reinterpret_cast<char*>(out + done), int(c),
+                                     int(want)) != int(want)) {
+        return fail();
+      }
+      at += c;
+      done += want;
+    }
+    out_n = std::size_t(raw);
+  } else {
+    std::size_t block = cd_nelmts > 0 && cd_values[0] > 0 ? cd_values[0] : std::size_t(1) << 30;
+    block = std::min({block, std::max<std::size_t>(nbytes, 1), std::size_t(LZ4_MAX_INPUT_SIZE)});
+    const std::size_t blocks = (nbytes + block - 1) / block;
+    const std::size_t cap = kLz4Header + blocks * (4 + std::size_t(LZ4_compressBound(int(block))));
+    out = static_cast<std::uint8_t*>(std::malloc(cap));
+    if (!out) return 0;
+    for (int k = 0; k < 8; ++k) out[k] = std::uint8_t(std::uint64_t(nbytes) >> (8 * (7 - k)));
+    put_be32(out + 8, std::uint32_t(block));
+    std::size_t at = kLz4Header;
+    for (std::size_t done = 0; done < nbytes; done += block) {
+      const std::size_t n = std::min(block, nbytes - done);
+      int c = LZ4_compress_default(reinterpret_cast<const char*>(in + done), reinterpret_cast<char*>(out + at + 4), int(n),
+                                   LZ4_compressBound(int(n)));
+      if (c <= 0 || std::size_t(c) >= n) {  // not smaller: the raw block
+        c = int(n);
+        std::memcpy(out + at + 4, in + done, n);
+      }
+      put_be32(out + at, std::uint32_t(c));
+      at += 4 + std::size_t(c);
+    }
+    out_n = at;
+  }
+  std::free(*buf);
+  *buf = out;
+  *buf_size = std::max<std::size_t>(out_n, 1);
+  return out_n;
+}
+}  // namespace
+
+void use_own_lz4_filter() {
+  static const H5Z_class2_t lz4{H5Z_CLASS_T_VERS, kLz4FilterId, 1, 1, "lz4 (pipewalker)", nullptr, nullptr, lz4_filter};
+  check(H5Zregister(&lz4), "register the LZ4 filter (32004)");
+  check(H5PLset_loading_state(0), "turn HDF5's plugin loading off");
 }
 
 void write_encoded_chunk(hid_t dataset, std::span<const hsize_t> offset, const EncodedChunk& chunk) {

@@ -118,6 +118,12 @@ void set_chunk_pipeline(hid_t dcpl, const ChunkCodec& codec);
 // case in which encode_chunk's bytes may be stored into it.
 bool chunk_pipeline_matches(hid_t dataset, const ChunkCodec& codec);
 
+// For a program with HDF5's static library (the CLI): registers the program's own H5Z-LZ4
+// filter (32004, the format above; H5Dwrite and H5Dread) and turns HDF5's plugin loading off.
+// A plugin links the shared libhdf5: a second HDF5 library, with its own state, in the process.
+// Call once, before any file is opened; throws if HDF5 refuses.
+void use_own_lz4_filter();
+
 // Stores an encoded chunk at chunk-aligned element `offset` (H5Dwrite_chunk). The chunk must
 // hold the full chunk extent, also at the dataset's edge (elements past the extent are stored
 // but never read).

@@ -200,7 +200,7 @@ TEST_F(ParetoCli, PagmoIsLoadedByParetoAlone) {
   ASSERT_EQ(speed.code, 0) << speed.err;
   EXPECT_EQ(speed.err.find("libpagmo"), std::string::npos);
   EXPECT_EQ(speed.err.find("libpipewalker_pagmo"), std::string::npos);
-  EXPECT_NE(speed.err.find("libhdf5"), std::string::npos) << "LD_DEBUG=files lists no libraries";
+  EXPECT_NE(speed.err.find("libtbb"), std::string::npos) << "LD_DEBUG=files lists no libraries";
   const auto pareto = run_env("LD_DEBUG=files", "pareto front.toml -o p.h5 -q --set pareto.generations=1");
   ASSERT_EQ(pareto.code, 0) << pareto.err.substr(pareto.err.size() > 4000 ? pareto.err.size() - 4000 : 0);
   EXPECT_NE(pareto.err.find("libpipewalker_pagmo.so"), std::string::npos);

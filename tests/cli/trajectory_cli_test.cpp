@@ -184,6 +184,33 @@ TEST_F(TrajectoryCli, FourShardsOfAnAllSweepMergeIntoTheOneMachineFile) {
   expect_same_datasets(path("one.h5"), path("merged.h5"));
 }
 
+// LZ4 through the program's own filter (CLI: HDF5 linked in statically): shards written, read
+// back and merged (H5Dread and H5Dwrite of LZ4 chunks) give the deflate run's numbers, and no
+// HDF5 plugin or shared libhdf5 (a second HDF5 library) is ever loaded.
+TEST_F(TrajectoryCli, Lz4ShardsMergeWithoutAnyHdf5PluginLoaded) {
+  const std::string job = write("all.toml", kAll);
+  ASSERT_EQ(run({"sweep", job, "-o", path("gz.h5"), "-q"}).code, 0);
+  const std::vector<std::string> lz4{"--set", "output.compression=\"lz4\""};
+  std::vector<std::string> merge{"merge", path("merged.h5")};
+  std::vector<pw_test::CliResult> runs;
+  for (const char* k : {"1", "2"}) {
+    const std::string s = path(std::string("s") + k + ".h5");
+    std::vector<std::string> args{"sweep", job, "--shard", std::string(k) + "/2", "-o", s, "-q"};
+    args.insert(args.end(), lz4.begin(), lz4.end());
+    runs.push_back(pw_test::run_argv(dir_, args, {}, {"LD_DEBUG=files"}));
+    ASSERT_EQ(runs.back().code, 0) << runs.back().err.substr(0, 2000);
+    merge.push_back(s);
+  }
+  runs.push_back(pw_test::run_argv(dir_, merge, {}, {"LD_DEBUG=files"}));
+  ASSERT_EQ(runs.back().code, 0) << runs.back().err.substr(0, 2000);
+  expect_same_datasets(path("gz.h5"), path("merged.h5"));
+  for (const auto& r : runs) {
+    EXPECT_NE(r.err.find("libtbb"), std::string::npos) << "LD_DEBUG=files lists no libraries";
+    EXPECT_EQ(r.err.find("libhdf5"), std::string::npos) << r.err.substr(0, 4000);
+    EXPECT_EQ(r.err.find("plugin"), std::string::npos) << r.err.substr(0, 4000);
+  }
+}
+
 // ~20,000 designs of 21-sample steps: a few seconds at -j 2, most of it trajectories.
 const std::string kLongAll = kDesign + R"(
 [sweep]

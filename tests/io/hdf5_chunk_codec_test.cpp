@@ -269,6 +269,58 @@ TEST_F(ChunkCodecTest, LibdeflateAndLz4ChunksReadBackThroughHdf5) {
   }
 }
 
+// The program's own H5Z-LZ4 (use_own_lz4_filter, for the CLI's static HDF5) against the plugin:
+// it reads what the plugin wrote through H5Dwrite in blocks of cd_values[0] bytes (some of them
+// stored raw), writes the very same bytes, and refuses a damaged block. At the end the plugin
+// is HDF5's again, for the other tests of this process.
+TEST_F(ChunkCodecTest, TheProgramsOwnLz4FilterWritesAndReadsWhatThePluginDoes) {
+  const std::vector<hsize_t> dims{5000}, chunk{2000};
+  std::vector<double> data = smooth_values(5000, 0.4);
+  std::uint64_t x = 12345;  // a stretch of noise: blocks LZ4 cannot make smaller, stored raw
+  for (std::size_t i = 2100; i < 2400; ++i) data[i] = double(x = x * 6364136223846793005u + 1442695040888963407u);
+  h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
+  auto make = [&](const char* name) {
+    h5::Handle space{H5Screate_simple(1, dims.data(), nullptr), "space"};
+    h5::Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), "dcpl"};
+    H5Pset_chunk(dcpl, 1, chunk.data());
+    const unsigned block[1] = {1024};  // 16 blocks a chunk, the last one short
+    H5Pset_filter(dcpl, kLz4FilterId, H5Z_FLAG_MANDATORY, 1, block);
+    return H5Dcreate2(file, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  };
+  auto raw_chunk = [](hid_t ds, hsize_t at) {
+    const hsize_t offset[1] = {at};
+    return read_encoded_chunk(ds, offset).bytes;
+  };
+  {
+    h5::Handle by_plugin{make("by_plugin"), "by_plugin (LZ4: Debian's hdf5-filter-plugin)"};
+    ASSERT_GE(H5Dwrite(by_plugin, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
+  }
+  use_own_lz4_filter();
+  unsigned state = 1;
+  EXPECT_GE(H5PLget_loading_state(&state), 0);
+  EXPECT_EQ(state, 0u);
+  {
+    h5::Handle by_plugin{H5Dopen2(file, "by_plugin", H5P_DEFAULT), "by_plugin"};
+    h5::Handle own{make("own"), "own"};
+    ASSERT_GE(H5Dwrite(own, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
+    for (const hid_t ds : {hid_t(by_plugin), hid_t(own)}) {
+      std::vector<double> back(data.size());
+      ASSERT_GE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0);
+      EXPECT_EQ(std::memcmp(back.data(), data.data(), data.size() * 8), 0);
+    }
+    for (hsize_t at : {0, 2000, 4000}) EXPECT_EQ(raw_chunk(own, at), raw_chunk(by_plugin, at)) << "chunk at " << at;
+    // a block's compressed size beyond the chunk: the read fails, nothing is made up
+    EncodedChunk bad{raw_chunk(own, 0), 0};
+    bad.bytes[12] ^= 0x40;
+    const hsize_t origin[1] = {0};
+    write_encoded_chunk(own, origin, bad);
+    std::vector<double> back(data.size());
+    EXPECT_LT(H5Dread(own, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0);
+  }
+  H5Zunregister(kLz4FilterId);
+  H5PLset_loading_state(H5PL_ALL_PLUGIN);
+}
+
 TEST_F(ChunkCodecTest, PipelineMismatchIsRecognised) {
   h5::Handle file{H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file"};
   const ChunkCodec gz1{.element_size = 8, .shuffle = true, .level = 1, .fletcher32 = true};
