@@ -34,7 +34,7 @@ StackedChunker::StackedChunker(std::vector<StackedArray> arrays, const ChunkCode
     : arrays_(std::move(arrays)), codec_(codec) {
   for (const auto& a : arrays_) {
     if (a.chunk_rows == 0 || a.row_values == 0) throw std::invalid_argument("stacked array " + a.name + ": empty chunk");
-    open_.emplace_back(a.chunk_bytes(), std::uint8_t(0));
+    open_.emplace_back(a.chunk_bytes());  // unset (LargeBuffer): rows are written before they are read
   }
 }
 
@@ -85,7 +85,8 @@ std::span<const std::uint8_t> StackedChunker::chunk_bytes(std::size_t a, std::ui
     return scratch.gather;
   }
   // the open chunk: its rows [lo, p0) so far, then pending rows up to (j + 1) R
-  scratch.gather = open_[a];
+  scratch.gather.resize(s.chunk_bytes());
+  std::memcpy(scratch.gather.data(), open_[a].data(), std::size_t(p0 - lo) * s.row_bytes());
   to_stored(a, src, lo + R - p0, scratch.gather.data() + std::size_t(p0 - lo) * s.row_bytes());
   return scratch.gather;
 }
@@ -103,11 +104,10 @@ std::vector<EncodedChunkRun> StackedChunker::take() {
     const StackedArray& s = arrays_[a];
     const std::uint64_t R = s.chunk_rows;
     const auto* src = static_cast<const std::uint8_t*>(pending_.data[a]);
-    std::vector<std::uint8_t>& open = open_[a];
+    LargeBuffer<std::uint8_t>& open = open_[a];
     if (p1 / R == p0 / R) {  // still the same open chunk: append
       to_stored(a, src, p1 - p0, open.data() + std::size_t(p0 % R) * s.row_bytes());
     } else {  // a new open chunk: the rows past the last completed chunk
-      std::fill(open.begin(), open.end(), std::uint8_t(0));
       const std::uint64_t lo = (p1 / R) * R;
       to_stored(a, src + std::size_t(lo - p0) * s.row_values * s.memory_size(), p1 - lo, open.data());
     }
@@ -129,7 +129,13 @@ std::vector<EncodedChunk> StackedChunker::encode_open(const ChunkCodec& codec) c
 
 void StackedChunker::encode_open(std::size_t a, const ChunkCodec& codec, EncodedChunk& out, ChunkScratch& scratch) const {
   out = {};
-  if (open_rows(a) > 0) encode_chunk(arrays_[a].codec(codec), open_[a], out, scratch);
+  const std::size_t used = std::size_t(open_rows(a)) * arrays_[a].row_bytes();
+  if (used == 0) return;
+  // the open rows, then zeros to the chunk's end (the edge chunk's elements past the extent)
+  scratch.gather.resize(arrays_[a].chunk_bytes());
+  std::memcpy(scratch.gather.data(), open_[a].data(), used);
+  std::memset(scratch.gather.data() + used, 0, scratch.gather.size() - used);
+  encode_chunk(arrays_[a].codec(codec), scratch.gather, out, scratch);
 }
 
 std::uint64_t StackedChunker::rows_open_at(std::uint64_t next_row) const {
@@ -146,7 +152,6 @@ void StackedChunker::restore_rows(std::uint64_t next_row, const StackedRows& bef
   pending_ = {};
   pending_.first = next_;
   for (std::size_t a = 0; a < arrays_.size(); ++a) {
-    std::fill(open_[a].begin(), open_[a].end(), std::uint8_t(0));
     const std::uint64_t used = open_rows(a);  // the last `used` rows of `before`
     if (used == 0) continue;
     const auto* src = static_cast<const std::uint8_t*>(before.data[a]) +

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "io/hdf5_chunk_codec.hpp"
+#include "io/large_buffer.hpp"
 
 namespace pw {
 
@@ -112,7 +113,10 @@ class StackedChunker {
   std::vector<StackedArray> arrays_;
   ChunkCodec codec_;
   std::uint64_t next_ = 0;
-  std::vector<std::vector<std::uint8_t>> open_;  // per array: chunk_bytes() raw, zero beyond open_rows
+  // per array: chunk_bytes() raw, its first open_rows() rows set; the rest unset (never read:
+  // zeros only where an open chunk is encoded as it is, in encode_open). Not zeroed ahead: that
+  // was up to 12 ms of first-touched memory at the start of a run, with the other cores idle.
+  std::vector<LargeBuffer<std::uint8_t>> open_;
   StackedRows pending_;
   std::vector<Task> tasks_;
   std::vector<EncodedChunkRun> done_;
