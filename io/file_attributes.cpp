@@ -7,8 +7,6 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <toml++/toml.h>
-
 #include "core/build_info.hpp"
 #include "core/parameters.hpp"
 #include "io/fingerprint.hpp"
@@ -74,27 +72,6 @@ std::string command_line(int argc, const char* const* argv) {
 
 // ---- root attributes -------------------------------------------------------------------------
 
-std::string job_title(const Job& job) {
-  std::string title;
-  try {
-    const toml::table t = toml::parse(job.text);
-    if (auto v = t["title"].value<std::string>()) title = *v;
-    for (const std::string& o : job.overrides) {  // --set title="..." (validated by the job reader)
-      const auto eq = o.find('=');
-      if (eq == std::string::npos || o.substr(0, eq).find_first_not_of(" \t") == std::string::npos) continue;
-      std::string key = o.substr(0, eq);
-      key.erase(key.find_last_not_of(" \t") + 1);
-      key.erase(0, key.find_first_not_of(" \t"));
-      if (key != "title") continue;
-      const toml::table one = toml::parse("title = " + o.substr(eq + 1));
-      if (auto v = one["title"].value<std::string>()) title = *v;
-    }
-  } catch (const std::exception&) {
-    // The job reader accepted the text; a title it cannot give is left out.
-  }
-  return title;
-}
-
 std::string_view paper_reference() {
   return "N. N. Bolotnik, G. V. Kostin, F. L. Chernousko, Modelling and optimization of the motion of a walking "
          "robot in a pipe (Моделирование и оптимизация движения шагающего робота в трубе), 1996, in Russian";
@@ -123,7 +100,6 @@ std::string default_title(std::string_view kind, const Job& job) {
 Attributes common_attributes(std::string_view kind, const Job& job, std::string_view instruction_set,
                              const JobFingerprint* fingerprint) {
   const std::string now = utc_now();
-  const std::string title = job_title(job);
   std::string overrides;
   for (std::size_t i = 0; i < job.overrides.size(); ++i) overrides += (i ? "\n" : "") + job.overrides[i];
   const JobFingerprint fp = fingerprint ? *fingerprint : resolved_fingerprint(job);  // what the results were computed from
@@ -131,7 +107,7 @@ Attributes common_attributes(std::string_view kind, const Job& job, std::string_
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fp.hash));
   return {
       {"Conventions", std::string("CF-1.10")},
-      {"title", title.empty() ? default_title(kind, job) : title},
+      {"title", job.title.empty() ? default_title(kind, job) : job.title},  // the file's or --set's (job/job_keys.hpp)
       {"history", now + ": " + invocation()},
       {"source", source_attribute()},
       {"references", std::string(paper_reference())},

@@ -47,9 +47,6 @@ std::string invocation();
 // argv as one shell-quoted line (words with spaces or quotes in single quotes).
 std::string command_line(int argc, const char* const* argv);
 
-// The job's `title` (the job file's, a --set title=... after it wins), or "" when it has none.
-std::string job_title(const Job& job);
-
 // The reference every file cites (the paper: docs/PAPER.md), and `source`.
 std::string_view paper_reference();
 std::string source_attribute();

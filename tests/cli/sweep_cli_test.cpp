@@ -87,6 +87,20 @@ TEST_F(SweepCli, OneAndTwoThreadsWriteIdenticalDatasets) {
   EXPECT_TRUE(d.count("/trajectories/q") || d.count("trajectories/q"));
 }
 
+// The output's `title`: the job file's, a --set title=... over it, else one made from the study.
+TEST_F(SweepCli, TheTitleIsTheJobsOrTheSetOne) {
+  const std::string axes = "[sweep]\naxes = [ { key = \"gait.s\", values = [0.2, 0.3] } ]\n";
+  const std::string titled = write("titled.toml", "title = \"pipe 2, \\\"dry\\\"\"\n" + axes), plain = write("plain.toml", axes);
+  ASSERT_EQ(run({"sweep", titled, "-o", path("t1.h5"), "-q"}).code, 0);
+  ASSERT_EQ(run({"sweep", titled, "-o", path("t2.h5"), "-q", "--set", "title = 'set here'"}).code, 0);
+  ASSERT_EQ(run({"sweep", plain, "-o", path("t3.h5"), "-q"}).code, 0);
+  EXPECT_EQ(root_attributes(path("t1.h5"))["title"], "pipe 2, \"dry\"");
+  EXPECT_EQ(root_attributes(path("t2.h5"))["title"], "set here");
+  const std::string made = root_attributes(path("t3.h5"))["title"];
+  EXPECT_FALSE(made.empty());
+  EXPECT_EQ(made.find("set here"), std::string::npos);
+}
+
 // A whole run puts each chunk into its output as soon as it is computed (from memory) and the
 // chunks of an earlier run from their files, in chunk order: any mix of the two makes the
 // uninterrupted file, on one thread (chunks written between computing them) or two (a writer
