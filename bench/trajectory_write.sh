@@ -32,6 +32,7 @@
 #               else; the same code whichever binary wrote the file)
 #   e2e/alone   alone / wall: the run's rate of file data against compression alone on the same
 #               cores, measured side by side (issue 22, item 18's target: >= 0.8)
+# With -r 2 or more, a last table: per binary, the median wall and alone of its runs and their ratio.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 side=201
@@ -86,7 +87,7 @@ for b in "$@"; do
   /usr/bin/time -f "%e %M" -o "$work/time$i" "$b" sweep "$work/job.toml" -o "$out" --force ${shard:+--shard "$shard"} \
     >/dev/null 2>"$work/err$i"
   read -r wall rss_kb <"$work/time$i"
-  PYTHONPATH="${PIPEWALKER_BUILD_DIR:-$here/build}/python" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" "$alone_bin" <<'EOF'
+  PYTHONPATH="${PIPEWALKER_BUILD_DIR:-$here/build}/python" /usr/bin/python3 - "$b" "$out" "$wall" "$rss_kb" "$work/err$i" "$alone_bin" "$work/summary" <<'EOF'
 import os, re, subprocess, sys, h5py
 b, out, wall, rss_kb, alone_bin = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), sys.argv[6]
 err = open(sys.argv[5]).read()
@@ -116,7 +117,25 @@ name = b if len(b) <= 28 else "..." + b[-25:]
 print(f"{name:<28} {wall:8.2f} {compute:8.2f} {compress:8.2f} {write:8.2f} {size_mb:8.1f} {size_mb / max(write, 1e-9):8.0f} "
       f"{size_mb / wall:9.0f} {n / wall:10.0f} {rss_kb / 1024:7.0f} {read1:>7} {compress / wall:9.2f} {e2e_cpu:>8} "
       f"{alone:7.2f} {alone / wall:9.2f}")
+with open(sys.argv[7], "a") as f:
+    f.write(f"{b}\t{wall}\t{alone}\n")
 EOF
   rm -f "$out"
 done
 done
+# With -r 2 or more: per binary, the medians of its runs (the figures least moved by a run the
+# machine slowed): wall, alone, and e2e/alone of the medians.
+if ((repeats > 1)); then
+  /usr/bin/python3 - "$work/summary" <<'EOF'
+import sys, statistics
+runs = {}
+for line in open(sys.argv[1]):
+    b, wall, alone = line.rstrip("\n").split("\t")
+    runs.setdefault(b, []).append((float(wall), float(alone)))
+print("medians of the runs:")
+for b, r in runs.items():
+    w, a = statistics.median(x for x, _ in r), statistics.median(y for _, y in r)
+    name = b if len(b) <= 28 else "..." + b[-25:]
+    print(f"  {name:<28} wall {w:.3f} s, alone {a:.3f} s, e2e/alone {a / w:.2f} ({len(r)} runs)")
+EOF
+fi
