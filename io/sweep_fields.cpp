@@ -73,6 +73,12 @@ std::span<const StepArrayInfo> step_arrays() {
   return table;
 }
 
+bool is_step_array(std::string_view name) {
+  for (const StepArrayInfo& a : step_arrays())
+    if (a.name == name) return true;
+  return false;
+}
+
 std::vector<std::string> split_words(std::string_view s) {
   std::vector<std::string> out;
   std::size_t p = 0;

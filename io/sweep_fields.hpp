@@ -100,6 +100,7 @@ struct StepArrayInfo {
   std::string_view name, type, dims, units, long_name;
 };
 std::span<const StepArrayInfo> step_arrays();
+bool is_step_array(std::string_view name);  // one of PW_STEP_ARRAYS (per sample), not a per-design array
 // Sizes of a step array's dims (after `design`) for `n_samples` rows.
 std::vector<std::uint64_t> step_array_shape(const StepArrayInfo& a, int n_samples);
 std::vector<std::string> split_words(std::string_view s);

@@ -3,6 +3,7 @@
 #include "sweep/run_stages.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -15,8 +16,9 @@
 
 namespace pw::sweep_run {
 
-StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, const ChunkSource& src, const DesignSet& set,
-                          const Job& job) {
+StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, std::uint64_t k_steps, const ChunkSource& src,
+                          const DesignSet& set, const Job& job) {
+  if (k_steps > k) throw std::logic_error("more step rows than rows before a chunk");
   // The last k stored designs before chunk c_end, latest first: each one's V and worst scenario
   // from its chunk's verified rows.
   struct Stored {
@@ -44,7 +46,8 @@ StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, const ChunkSourc
   if (rows.size() != k)
     throw std::logic_error("the chunks before " + std::to_string(c_end) + " hold fewer than " + std::to_string(k) + " steps");
   std::reverse(rows.begin(), rows.end());
-  // Each step as evaluate_chunk stored it: in its worst scenario, from the tables at its V.
+  // Each step as evaluate_chunk stored it: in its worst scenario, from the tables at its V (the
+  // last k_steps rows; the step rows of the others stay unset, never read, never touched).
   StackedSteps steps;
   steps.resize(rows.size(), job.design.solver.samples + 1);
   const ScenarioSet scenarios = scenario_set(job);
@@ -53,7 +56,7 @@ StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, const ChunkSourc
     for (std::size_t j = r.begin(); j != r.end(); ++j) {
       const Model model = make_model(scenarios.apply(set.design_at(rows[j].design), rows[j].scenario));
       steps.set_row(j, rows[j].design, model, rows[j].V);
-      scaled_step(model, rows[j].V, steps.row(j), workspaces.local());
+      if (j + k_steps >= rows.size()) scaled_step(model, rows[j].V, steps.row(j), workspaces.local());
     }
   });
   return steps;

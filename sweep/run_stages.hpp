@@ -123,16 +123,23 @@ std::vector<std::uint64_t> reuse_finished_chunks(const RunPlan& r, ChunkSource& 
 // steps of the chunks before c_end, all in `src`, in chunk order), computed again (open_rows.cpp)
 // from each design's V and worst scenario as its chunk file holds them (verified): the step from
 // the speed limit's tables at V, bit for bit the one the run stored. A resume continues the open
-// HDF5 chunks with them, which chunk files do not keep.
-StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, const ChunkSource& src, const DesignSet& set,
-                          const Job& job);
+// HDF5 chunks with them, which chunk files do not keep. Of the k rows, only the last `k_steps`
+// get their step arrays (the rest hold their design, V and values; their step rows are unset):
+// the rows the per-sample arrays hold open.
+StackedSteps steps_before(std::uint64_t c_end, std::uint64_t k, std::uint64_t k_steps, const ChunkSource& src,
+                          const DesignSet& set, const Job& job);
 // Continues `chunker` (a StackedChunker or a TrajectoryEncoder) after `rows` stored rows, the last
 // of chunk c_end - 1, from the rows it holds open there computed again (steps_before).
 template <class Chunker>
 void restore_open_rows(Chunker& chunker, std::uint64_t rows, std::uint64_t c_end, const ChunkSource& src,
                        const DesignSet& set, const Job& job, const SweepMeta& meta) {
   const std::uint64_t k = chunker.rows_open_at(rows);
-  const StackedSteps before = steps_before(c_end, k, src, set, job);
+  // The per-sample arrays hold far fewer rows open (HDF5 chunks of 32 designs for 100-sample
+  // steps) than the per-design ones (kSmallArrayChunkRows): only those rows' steps are needed.
+  std::uint64_t k_steps = 0;
+  for (const StackedArray& a : chunker.arrays())
+    if (is_step_array(a.name)) k_steps = std::max<std::uint64_t>(k_steps, rows % a.chunk_rows);
+  const StackedSteps before = steps_before(c_end, k, k_steps, src, set, job);
   std::vector<std::int64_t> grid_index;
   chunker.restore_rows(rows, trajectory_rows(before, rows - k, meta, grid_index));
 }

@@ -239,6 +239,34 @@ TEST_F(TrajectoryCli, KilledAllSweepResumesToTheUninterruptedFile) {
   expect_same_datasets(ref, out);
 }
 
+// A resume continues the open HDF5 chunks from their rows computed again: the per-design arrays
+// (speed, design_values, ...: chunks of 4096 designs) hold up to 4095 rows open, the per-sample
+// arrays (q, torque, ...: 16 designs of 101-sample steps) at most 15, and only those rows' steps
+// are computed. 61 x 61 designs in chunks of 256, killed after 10: about 1,300 stored rows open,
+// 74 kB of steps each, computed again would be 96 MB more than the uninterrupted run's peak
+// memory. The resumed file is the uninterrupted one.
+TEST_F(TrajectoryCli, AResumeComputesAgainOnlyTheStepsItsOpenChunksHold) {
+  std::string axes;
+  for (const char* key : {"gait.s", "gait.x2"}) {
+    const double lo = key[5] == 's' ? 0.10 : -0.15;
+    axes += std::string("  { key = \"") + key + "\", values = [";
+    for (int i = 0; i < 61; ++i) axes += (i ? ", " : "") + std::to_string(lo + 0.30 * i / 60);
+    axes += "] },\n";
+  }
+  const std::string job = write("open.toml", "[sweep]\naxes = [\n" + axes + "]\n[output]\ntrajectories = \"all\"\n");
+  const std::string ref = path("ref.h5"), out = path("r.h5");
+  const pw_test::CliResult whole = run({"sweep", job, "-o", ref, "-q"});
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  const pw_test::CliResult killed = pw_test::run_argv(dir_, {"sweep", job, "-o", out, "-q"}, {}, pw_test::hook("kill-after-chunk=10"));
+  ASSERT_EQ(killed.code, 128 + SIGKILL) << killed.err;
+  const pw_test::CliResult resumed = run({"sweep", job, "-o", out, "-q", "--resume"});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  expect_same_datasets(ref, out);
+  EXPECT_GT(whole.peak_rss_kb, 0);
+  EXPECT_LT(resumed.peak_rss_kb, whole.peak_rss_kb + 40 * 1024)
+      << "resumed " << resumed.peak_rss_kb << " kB, uninterrupted " << whole.peak_rss_kb << " kB";
+}
+
 // A chunk file whose encoded trajectory bytes were damaged on disk is named and computed again
 // by --resume, and the file is the uninterrupted one's.
 TEST_F(TrajectoryCli, ADamagedEncodedChunkIsComputedAgainOnResume) {

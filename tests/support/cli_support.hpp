@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,6 +48,7 @@ struct CliResult {
   int code = -1;  // exit code; run_pipewalker: -1 if killed by a signal; run_argv: 128 + signal
   std::string out, err;
   double seconds = 0;  // wall time (run_argv)
+  long peak_rss_kb = 0;  // the process's peak resident memory (run_argv: getrusage's ru_maxrss)
 };
 
 inline std::string slurp(const std::filesystem::path& p) {
@@ -137,10 +139,12 @@ inline pid_t start_pipewalker(const std::vector<std::string>& args, const std::f
   return pid;
 }
 
-// Waits for `pid`: its exit code, or 128 + the signal that killed it.
-inline int wait_code(pid_t pid) {
+// Waits for `pid`: its exit code, or 128 + the signal that killed it (and its peak memory, kB).
+inline int wait_code(pid_t pid, long* peak_rss_kb = nullptr) {
   int status = 0;
-  waitpid(pid, &status, 0);
+  struct rusage use {};
+  wait4(pid, &status, 0, &use);
+  if (peak_rss_kb) *peak_rss_kb = use.ru_maxrss;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
@@ -153,7 +157,7 @@ inline CliResult run_argv(const std::filesystem::path& scratch, const std::vecto
   const std::filesystem::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
   const auto t0 = std::chrono::steady_clock::now();
   CliResult r;
-  r.code = wait_code(start_pipewalker(args, out, err, cwd, env));
+  r.code = wait_code(start_pipewalker(args, out, err, cwd, env), &r.peak_rss_kb);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.out = slurp(out);
   r.err = slurp(err);
