@@ -241,7 +241,7 @@ TEST_F(TrajectoryCli, KilledAllSweepResumesToTheUninterruptedFile) {
 
 // A resume continues the open HDF5 chunks from their rows computed again: the per-design arrays
 // (speed, design_values, ...: chunks of 4096 designs) hold up to 4095 rows open, the per-sample
-// arrays (q, torque, ...: 16 designs of 101-sample steps) at most 15, and only those rows' steps
+// arrays (q, torque, ...: 32 designs of 101-sample steps) at most 31, and only those rows' steps
 // are computed. 61 x 61 designs in chunks of 256, killed after 10: about 1,300 stored rows open,
 // 74 kB of steps each, computed again would be 96 MB more than the uninterrupted run's peak
 // memory. The resumed file is the uninterrupted one.
